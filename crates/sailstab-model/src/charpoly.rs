@@ -1,0 +1,156 @@
+//! Characteristic polynomials of small dense matrices.
+//!
+//! Method: orthogonal (Householder) reduction to upper Hessenberg form H,
+//! which preserves the eigenvalues and is backward stable, followed by
+//! La Budde's recursion on the leading principal submatrices of H
+//! (Wilkinson, *The Algebraic Eigenvalue Problem*, §6.57; Rehman & Ipsen,
+//! "La Budde's method for computing characteristic polynomials", 2011):
+//!
+//! $$p_0 = 1,\quad p_{i+1}(\lambda) = (\lambda - h_{ii})\,p_i(\lambda)
+//!   - \sum_{m=1}^{i} h_{i-m,i}\Big(\prod_{j=i-m+1}^{i} h_{j,j-1}\Big)\, p_{i-m}(\lambda).$$
+//!
+//! Unlike Faddeev–LeVerrier or expansion by minors it needs no division and
+//! no cancellation-prone traces; the tests below check its accuracy against
+//! exact integer arithmetic.
+
+use nalgebra::DMatrix;
+
+/// Coefficients of det(λI − A), monic, in descending powers (leading 1 first).
+///
+/// ```
+/// use nalgebra::DMatrix;
+/// use sailstab_model::charpoly::char_poly;
+/// // [[0, 1], [-2, -3]] has det(λI − A) = λ² + 3λ + 2.
+/// let a = DMatrix::from_row_slice(2, 2, &[0.0, 1.0, -2.0, -3.0]);
+/// let p = char_poly(&a);
+/// assert!((p[1] - 3.0).abs() < 1e-15 && (p[2] - 2.0).abs() < 1e-15);
+/// ```
+pub fn char_poly(a: &DMatrix<f64>) -> Vec<f64> {
+    assert!(a.is_square(), "char_poly needs a square matrix");
+    let n = a.nrows();
+    if n == 0 {
+        return vec![1.0];
+    }
+    let h = a.clone().hessenberg().h();
+    la_budde(&h)
+}
+
+/// La Budde's recursion on an upper Hessenberg matrix `h` (entries below the
+/// subdiagonal are ignored). Descending coefficients.
+pub fn la_budde(h: &DMatrix<f64>) -> Vec<f64> {
+    let n = h.nrows();
+    // p[i] holds p_i in ascending powers, length i + 1.
+    let mut p: Vec<Vec<f64>> = Vec::with_capacity(n + 1);
+    p.push(vec![1.0]);
+    for i in 0..n {
+        let mut next = vec![0.0; i + 2];
+        for (d, &c) in p[i].iter().enumerate() {
+            next[d + 1] += c;
+            next[d] -= h[(i, i)] * c;
+        }
+        let mut beta = 1.0;
+        for m in 1..=i {
+            beta *= h[(i - m + 1, i - m)];
+            let w = h[(i - m, i)] * beta;
+            if w != 0.0 {
+                for (d, &c) in p[i - m].iter().enumerate() {
+                    next[d] -= w * c;
+                }
+            }
+        }
+        p.push(next);
+    }
+    p.pop().unwrap_or_default().into_iter().rev().collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Exact det(λI − A) for an integer matrix by the Faddeev–LeVerrier
+    /// recursion in i128 (every division is exact for integer A).
+    fn exact_char_poly(a: &[Vec<i128>]) -> Vec<i128> {
+        let n = a.len();
+        let mul = |x: &Vec<Vec<i128>>, y: &Vec<Vec<i128>>| -> Vec<Vec<i128>> {
+            (0..n).map(|i| (0..n).map(|j| (0..n).map(|k| x[i][k] * y[k][j]).sum()).collect()).collect()
+        };
+        let mut c = vec![1i128];
+        let mut m: Vec<Vec<i128>> = vec![vec![0; n]; n];
+        let a = a.to_vec();
+        for k in 1..=n {
+            // M_k = A M_{k-1} + c_{k-1} I ; c_k = -tr(A M_k)/k
+            let mut mk = mul(&a, &m);
+            for (i, row) in mk.iter_mut().enumerate() {
+                row[i] += c[k - 1];
+            }
+            let am = mul(&a, &mk);
+            let tr: i128 = (0..n).map(|i| am[i][i]).sum();
+            assert_eq!(tr % k as i128, 0);
+            c.push(-tr / k as i128);
+            m = mk;
+        }
+        c
+    }
+
+    /// A small deterministic generator (xorshift) for reproducible matrices.
+    fn xorshift(state: &mut u64) -> u64 {
+        *state ^= *state << 13;
+        *state ^= *state >> 7;
+        *state ^= *state << 17;
+        *state
+    }
+
+    #[test]
+    fn la_budde_matches_exact_integer_polynomials() {
+        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        for n in 1..=10 {
+            for _ in 0..20 {
+                let ai: Vec<Vec<i128>> = (0..n)
+                    .map(|_| (0..n).map(|_| (xorshift(&mut seed) % 19) as i128 - 9).collect())
+                    .collect();
+                let exact = exact_char_poly(&ai);
+                let a = DMatrix::from_fn(n, n, |i, j| ai[i][j] as f64);
+                let got = char_poly(&a);
+                let norm = a.norm(); // Frobenius
+                for (k, (&g, &e)) in got.iter().zip(&exact).enumerate() {
+                    // The k-th coefficient is a sum of C(n,k) principal minors of
+                    // order k, each bounded by ‖A‖^k: the natural scale.
+                    let scale = binomial(n, k) * norm.powi(k as i32);
+                    let err = (g - e as f64).abs();
+                    assert!(err <= 64.0 * f64::EPSILON * scale * n as f64, "n={n} k={k}: {g} vs {e}");
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn keeps_relative_accuracy_on_graded_matrices() {
+        // Companion-like matrix of (λ − 10⁻³)(λ − 1)(λ − 10³)…: coefficients over
+        // many decades, the kind of grading sail Jacobians show for small ε and k.
+        let roots = [1e-3, 2e-2, 1.0, 7.0, 3e2, 1e3];
+        let mut exact = vec![1.0f64];
+        for r in roots {
+            let mut next = vec![0.0; exact.len() + 1];
+            for (i, &c) in exact.iter().enumerate() {
+                next[i] += c;
+                next[i + 1] -= r * c;
+            }
+            exact = next;
+        }
+        // A = diag(roots) similar-transformed by a unit upper bidiagonal matrix
+        // keeps the eigenvalues exactly representable.
+        let n = roots.len();
+        let d = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&roots));
+        let t = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else if j == i + 1 { 0.5 } else { 0.0 });
+        let tinv = t.clone().try_inverse().unwrap();
+        let a = &t * d * tinv;
+        let got = char_poly(&a);
+        for (g, e) in got.iter().zip(&exact) {
+            assert!(((g - e) / e).abs() < 1e-10, "{g} vs {e}");
+        }
+    }
+
+    fn binomial(n: usize, k: usize) -> f64 {
+        (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64)
+    }
+}

@@ -1,0 +1,154 @@
+//! Relative equilibria: y is cyclic and ÿ a uniform acceleration, every other
+//! coordinate at rest. Newton's method on the accelerations of the non-cyclic
+//! coordinates, with its Jacobian from automatic differentiation.
+
+use crate::error::ModelError;
+use crate::jacobian::jacobian;
+use crate::sail::Sail;
+use nalgebra::{DMatrix, DVector};
+use serde::Serialize;
+
+/// Settings of the Newton solve.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct NewtonParams {
+    /// Largest number of Newton steps.
+    pub max_iterations: usize,
+    /// Stop when max |q̈| of the non-cyclic coordinates is at most this.
+    pub tolerance: f64,
+}
+
+impl Default for NewtonParams {
+    fn default() -> Self {
+        NewtonParams { max_iterations: 50, tolerance: 1e-14 }
+    }
+}
+
+/// A point is called an equilibrium when the largest acceleration of a
+/// non-cyclic coordinate is below this (non-dimensional units, forces O(1)).
+pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-12;
+
+/// A solved relative equilibrium.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Equilibrium {
+    /// The state (velocities zero, y = 0).
+    pub state: Vec<f64>,
+    /// max |q̈| over the non-cyclic coordinates at `state`.
+    pub residual: f64,
+    /// ÿ at `state`: the uniform acceleration along the beam.
+    pub acceleration_y: f64,
+    /// Newton steps taken.
+    pub iterations: usize,
+    /// The residual at the point the paper linearises about.
+    pub paper_point_residual: f64,
+    /// Whether the paper's point is itself an equilibrium.
+    pub paper_point_is_equilibrium: bool,
+}
+
+/// Residual max |q̈_i| over the non-cyclic coordinates i of `f`.
+fn residual<const N: usize>(f: &[f64; N], cyclic: usize) -> f64 {
+    (0..N / 2).filter(|&i| i != cyclic).map(|i| f[N / 2 + i].abs()).fold(0.0, f64::max)
+}
+
+/// Solves for the relative equilibrium from the paper's point.
+///
+/// Unknowns are the non-cyclic coordinates (x, θ and the internal one), the
+/// equations their accelerations; velocities stay zero. Every iterate must lie
+/// in the model's validity region.
+///
+/// ```
+/// use sailstab_model::{equilibrium::{solve, NewtonParams}, ma::{MaSail, DEFAULT}};
+/// let eq = solve(&MaSail(DEFAULT), &NewtonParams::default()).unwrap();
+/// assert!(!eq.paper_point_is_equilibrium);  // Appendix B linearises about a non-equilibrium
+/// assert!(eq.residual < 1e-14);
+/// ```
+pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Result<Equilibrium, ModelError> {
+    let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != S::Y).collect();
+    let mut z = sail.paper_point();
+    sail.check_state(&z)?;
+    let (f0, _) = jacobian(sail, &z);
+    let paper_point_residual = residual(&f0, S::Y);
+    let mut iterations = 0;
+    loop {
+        let (f, j) = jacobian(sail, &z);
+        if f.iter().any(|v| !v.is_finite()) {
+            return Err(ModelError::NonFinite { what: "the equations of motion at the Newton iterate" });
+        }
+        let r = residual(&f, S::Y);
+        if r <= params.tolerance {
+            return Ok(Equilibrium {
+                state: z.to_vec(),
+                residual: r,
+                acceleration_y: f[S::VY],
+                iterations,
+                paper_point_residual,
+                paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
+            });
+        }
+        if iterations == params.max_iterations {
+            return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r });
+        }
+        let m = unknowns.len();
+        let a = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]]);
+        let b = DVector::from_fn(m, |r, _| -f[N / 2 + unknowns[r]]);
+        let step = a.lu().solve(&b).ok_or(ModelError::EquilibriumSingular { iteration: iterations })?;
+        let before = z;
+        for (u, s) in unknowns.iter().zip(step.iter()) {
+            z[*u] += s;
+        }
+        iterations += 1;
+        sail.check_state(&z)?;
+        if z == before {
+            // The step is below rounding: no further progress is possible.
+            let (f, _) = jacobian(sail, &z);
+            let r = residual(&f, S::Y);
+            if r > EQUILIBRIUM_TOLERANCE {
+                return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r });
+            }
+            return Ok(Equilibrium {
+                state: z.to_vec(),
+                residual: r,
+                acceleration_y: f[S::VY],
+                iterations,
+                paper_point_residual,
+                paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
+            });
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::ma::{equilibrium_residual, MaParams, MaSail};
+    use crate::mm::{MmSail, MmSpec};
+    use crate::simple::{SimpleSail, SimpleSpec};
+
+    #[test]
+    fn mm_and_simple_paper_points_are_equilibria() {
+        let mm = solve(&MmSail(MmSpec::default().resolve().unwrap()), &NewtonParams::default()).unwrap();
+        assert!(mm.paper_point_is_equilibrium && mm.iterations == 0);
+        assert_eq!(mm.state, vec![0.0; 8]);
+        let s = solve(&SimpleSail(SimpleSpec::default().resolve().unwrap()), &NewtonParams::default()).unwrap();
+        assert!(s.paper_point_is_equilibrium);
+    }
+
+    #[test]
+    fn mm_acceleration_matches_sec4() {
+        // Sec. IV: y(t) ≈ (1 + δ₀) cos³φ t², i.e. ÿ = 2(1 + δ₀) cos³φ.
+        let p = MmSpec { delta0: 0.1, ..MmSpec::default() }.resolve().unwrap();
+        let eq = solve(&MmSail(p), &NewtonParams::default()).unwrap();
+        let expect = 2.0 * 1.1 * p.phi.cos().powi(3);
+        assert!((eq.acceleration_y - expect).abs() < 1e-15);
+    }
+
+    #[test]
+    fn ma_equilibrium_balances_spring_and_laser() {
+        let p = MaParams::new(0.1, 0.2, 1.0, 0.1, 1.0).unwrap();
+        let eq = solve(&MaSail(p), &NewtonParams::default()).unwrap();
+        let a = eq.state[3];
+        assert!(equilibrium_residual(&p, a).abs() < 1e-14);
+        assert!(eq.state[0] == 0.0 && eq.state[2] == 0.0);
+        assert!(a < p.alpha0 && a > p.phi, "alpha* = {a}");
+        assert!((eq.paper_point_residual - equilibrium_residual(&p, 1.0).abs()).abs() < 1e-14);
+    }
+}

@@ -1,0 +1,71 @@
+//! Linearisation about the solved relative equilibrium: exact Jacobian,
+//! exact split of the trivial λ² of the cyclic y, and the monic non-trivial
+//! factor of the characteristic polynomial.
+
+use crate::charpoly::char_poly;
+use crate::equilibrium::{solve, Equilibrium, NewtonParams};
+use crate::error::ModelError;
+use crate::jacobian::jacobian;
+use crate::sail::Sail;
+use nalgebra::DMatrix;
+use serde::Serialize;
+
+/// The result of linearising a sail about its equilibrium.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Linearisation {
+    /// The relative equilibrium linearised about.
+    pub equilibrium: Equilibrium,
+    /// J = ∂f/∂z at the equilibrium (rows = components of f), N × N.
+    pub jacobian: Vec<Vec<f64>>,
+    /// The monic non-trivial factor of det(λI − J), descending powers.
+    pub char_poly: Vec<f64>,
+    /// Number of zero roots split off exactly (the λ² of the cyclic y, ẏ).
+    pub trivial_zero_roots: usize,
+}
+
+/// Linearises `sail` about its relative equilibrium.
+///
+/// The columns of y and ẏ in J vanish except ∂ẏ/∂ẏ-row entry J[y][ẏ] = 1,
+/// exactly (y is cyclic and no force depends on ẏ); after moving (y, ẏ) last,
+/// J is block lower-triangular with the nilpotent block [[0, 1], [0, 0]], so
+/// det(λI − J) = λ² det(λI − J′) with J′ the Jacobian without y and ẏ. This is
+/// checked entry by entry, never assumed.
+///
+/// ```
+/// use sailstab_model::{linearise::linearise, mm::{MmSail, MmSpec, lambda}};
+/// let sail = MmSail(MmSpec::default().resolve().unwrap());
+/// let lin = linearise(&sail).unwrap();
+/// assert_eq!(lin.trivial_zero_roots, 2);
+/// let l = lambda(&sail.0);
+/// assert!((lin.char_poly[6] - l[0]).abs() < 1e-12 * l[0].abs());
+/// ```
+pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, ModelError> {
+    let equilibrium = solve(sail, &NewtonParams::default())?;
+    let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
+    let (_, j) = jacobian(sail, &z);
+    if j.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(ModelError::NonFinite { what: "the Jacobian" });
+    }
+    check_cyclic(&j, S::Y, S::VY)?;
+    let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
+    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |r, c| j[keep[r]][keep[c]]);
+    Ok(Linearisation {
+        equilibrium,
+        jacobian: j.iter().map(|row| row.to_vec()).collect(),
+        char_poly: char_poly(&reduced),
+        trivial_zero_roots: 2,
+    })
+}
+
+/// Checks that the columns of y and ẏ are zero but for J[y][ẏ] = 1.
+fn check_cyclic<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Result<(), ModelError> {
+    for (row, r) in j.iter().enumerate() {
+        for col in [y, vy] {
+            let expect = if row == y && col == vy { 1.0 } else { 0.0 };
+            if r[col] != expect {
+                return Err(ModelError::NotCyclic { row, col, value: r[col] });
+            }
+        }
+    }
+    Ok(())
+}

@@ -1,0 +1,60 @@
+//! The interface every sail model implements.
+
+use crate::error::StateError;
+use num_dual::DualNum;
+
+/// The scalar type the equations of motion are written over: `f64` for plain
+/// evaluation, num-dual's dual numbers for exact derivatives. One generic
+/// function serves both, so a derivative can never drift from the model.
+pub trait Scalar: DualNum<Primitive = f64> + Copy {}
+impl<D: DualNum<Primitive = f64> + Copy> Scalar for D {}
+
+/// A sail model: a first-order system dz/dt = f(z; p) of dimension `N`.
+///
+/// The state holds the `N/2` generalised coordinates followed by their
+/// velocities. The coordinate y along the beam is cyclic (no right-hand side
+/// depends on y or ẏ), which produces the trivial factor λ² of every
+/// characteristic polynomial.
+pub trait Sail<const N: usize> {
+    /// Short model name as used on the command line (`mm`, `ma`, `simple`).
+    const NAME: &'static str;
+    /// Index of the cyclic coordinate y in the state.
+    const Y: usize = 1;
+    /// Index of ẏ in the state.
+    const VY: usize = N / 2 + 1;
+
+    /// Names of the state components, in order.
+    fn state_names(&self) -> [&'static str; N];
+
+    /// The right-hand side f(z; p) of the non-dimensional equations of motion.
+    fn rhs<D: Scalar>(&self, z: &[D; N]) -> [D; N];
+
+    /// Checks that `z` lies where the equations of motion hold.
+    fn check_state(&self, z: &[f64; N]) -> Result<(), StateError>;
+
+    /// The point the paper linearises about (velocities zero, y = 0).
+    fn paper_point(&self) -> [f64; N];
+
+    /// The monic non-trivial factor of the characteristic polynomial from the
+    /// first-principles closed form, in descending powers (leading 1 first).
+    fn closed_form_char_poly(&self) -> Vec<f64>;
+}
+
+/// Checks every component of `z` for finiteness.
+pub(crate) fn check_finite<const N: usize>(
+    names: &[&'static str; N],
+    z: &[f64; N],
+) -> Result<(), StateError> {
+    for (name, &value) in names.iter().zip(z) {
+        if !value.is_finite() {
+            return Err(StateError::NotFinite { name, value });
+        }
+    }
+    Ok(())
+}
+
+/// Builds a constant of the scalar type.
+#[inline]
+pub(crate) fn c<D: Scalar>(x: f64) -> D {
+    D::from(x)
+}
