@@ -66,6 +66,7 @@ pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Res
     let mut z = sail.paper_point();
     sail.check_state(&z)?;
     let (f0, _) = jacobian(sail, &z);
+    // `f0` is finite for a valid state; the loop re-checks every iterate.
     let paper_point_residual = residual(&f0, S::Y);
     let mut iterations = 0;
     loop {
@@ -91,29 +92,50 @@ pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Res
         let a = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]]);
         let b = DVector::from_fn(m, |r, _| -f[N / 2 + unknowns[r]]);
         let step = a.lu().solve(&b).ok_or(ModelError::EquilibriumSingular { iteration: iterations })?;
-        let before = z;
-        for (u, s) in unknowns.iter().zip(step.iter()) {
-            z[*u] += s;
-        }
         iterations += 1;
-        sail.check_state(&z)?;
-        if z == before {
-            // The step is below rounding: no further progress is possible.
-            let (f, _) = jacobian(sail, &z);
-            let r = residual(&f, S::Y);
-            if r > EQUILIBRIUM_TOLERANCE {
-                return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r });
+        match damped_step(sail, &z, &unknowns, step.as_slice(), r) {
+            Some(next) => z = next,
+            None if r <= EQUILIBRIUM_TOLERANCE => {
+                // No step improves on rounding level: this is the equilibrium.
+                return Ok(Equilibrium {
+                    state: z.to_vec(),
+                    residual: r,
+                    acceleration_y: f[S::VY],
+                    iterations,
+                    paper_point_residual,
+                    paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
+                });
             }
-            return Ok(Equilibrium {
-                state: z.to_vec(),
-                residual: r,
-                acceleration_y: f[S::VY],
-                iterations,
-                paper_point_residual,
-                paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
-            });
+            None => return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r }),
         }
     }
+}
+
+/// The Newton step, halved until the iterate stays in the validity region and
+/// lowers the residual (at most 40 halvings); `None` if no such step exists.
+fn damped_step<S: Sail<N>, const N: usize>(
+    sail: &S,
+    z: &[f64; N],
+    unknowns: &[usize],
+    step: &[f64],
+    r: f64,
+) -> Option<[f64; N]> {
+    let mut t = 1.0;
+    for _ in 0..40 {
+        let mut next = *z;
+        for (u, s) in unknowns.iter().zip(step) {
+            next[*u] += t * s;
+        }
+        if next != *z && sail.check_state(&next).is_ok() {
+            let (f, _) = jacobian(sail, &next);
+            let rn = residual(&f, S::Y);
+            if rn < r {
+                return Some(next);
+            }
+        }
+        t *= 0.5;
+    }
+    None
 }
 
 #[cfg(test)]
@@ -150,5 +172,15 @@ mod tests {
         assert!(eq.state[0] == 0.0 && eq.state[2] == 0.0);
         assert!(a < p.alpha0 && a > p.phi, "alpha* = {a}");
         assert!((eq.paper_point_residual - equilibrium_residual(&p, 1.0).abs()).abs() < 1e-14);
+    }
+
+    #[test]
+    fn unreachable_equilibrium_is_an_error_not_a_result() {
+        // α₀ = 2.35 > π/2: the only root of the α̈ residual lies just above the
+        // pole at π/2; Newton from α₀ stalls at a local minimum of |α̈|.
+        let p = MaParams::new(0.0, 0.05, 0.6042, 0.0, 2.3469).unwrap();
+        let e = solve(&MaSail(p), &NewtonParams::default()).unwrap_err();
+        assert!(matches!(e, ModelError::EquilibriumNoConvergence { .. }), "{e}");
+        assert!(e.to_string().contains("did not converge"));
     }
 }

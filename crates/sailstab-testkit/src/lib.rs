@@ -1,0 +1,44 @@
+//! The shared tolerance helper of sailstab's tests: one definition of "close",
+//! so every test states its tolerance in the same units.
+
+/// Relative difference |a − b| / max(|a|, |b|, floor), where `floor` is the
+/// natural scale below which a difference is absolute (use 0 for a purely
+/// relative comparison). Returns 0 for a == b, infinity if either is NaN.
+///
+/// ```
+/// use sailstab_testkit::rel_diff;
+/// assert_eq!(rel_diff(1.0, 1.0, 0.0), 0.0);
+/// assert!((rel_diff(1.0, 1.0 + 1e-12, 0.0) - 1e-12).abs() < 1e-24);
+/// assert!(rel_diff(f64::NAN, 1.0, 0.0).is_infinite());
+/// ```
+pub fn rel_diff(a: f64, b: f64, floor: f64) -> f64 {
+    if a.is_nan() || b.is_nan() {
+        return f64::INFINITY;
+    }
+    if a == b {
+        return 0.0;
+    }
+    (a - b).abs() / a.abs().max(b.abs()).max(floor)
+}
+
+/// Largest [`rel_diff`] over two equally long slices (infinity if the lengths
+/// differ).
+pub fn max_rel_diff(a: &[f64], b: &[f64], floor: f64) -> f64 {
+    if a.len() != b.len() {
+        return f64::INFINITY;
+    }
+    a.iter().zip(b).map(|(&x, &y)| rel_diff(x, y, floor)).fold(0.0, f64::max)
+}
+
+/// Asserts `rel_diff(a, b, floor) <= tol`, showing both values on failure.
+#[macro_export]
+macro_rules! assert_close {
+    ($a:expr, $b:expr, $tol:expr) => {
+        $crate::assert_close!($a, $b, $tol, 0.0)
+    };
+    ($a:expr, $b:expr, $tol:expr, $floor:expr) => {{
+        let (a, b, tol): (f64, f64, f64) = ($a, $b, $tol);
+        let d = $crate::rel_diff(a, b, $floor);
+        assert!(d <= tol, "not close: {} = {a:e} vs {} = {b:e} (relative difference {d:e} > {tol:e})", stringify!($a), stringify!($b));
+    }};
+}
