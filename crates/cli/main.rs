@@ -1,1 +1,65 @@
-fn main(){}
+//! `sailstab`: the command-line tool. Thin: parse, call the libraries, print.
+//!
+//! Exit status: 0 success, 1 numerical failure, 2 bad input. Diagnostics go to
+//! stderr as one line prefixed `sailstab: `; a closed stdout pipe is success.
+
+mod args;
+mod eig;
+mod error;
+mod sail;
+
+use args::{Cli, Command};
+use clap::error::ErrorKind;
+use clap::Parser;
+use error::CliError;
+use std::io::Write;
+use std::process::ExitCode;
+
+fn main() -> ExitCode {
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
+            let _ = e.print();
+            return ExitCode::SUCCESS;
+        }
+        Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
+            return fail(&CliError::Usage(
+                "no command given; try 'sailstab --help'".into(),
+            ));
+        }
+        Err(e) => return fail(&CliError::Usage(first_line(&e.to_string()))),
+    };
+    match run(&cli).and_then(|out| write_stdout(&out)) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(e) => fail(&e),
+    }
+}
+
+fn run(cli: &Cli) -> Result<String, CliError> {
+    match &cli.command {
+        Command::Eig(a) => eig::run(a),
+    }
+}
+
+/// Writes to stdout; a closed pipe (`| head`) is not an error.
+fn write_stdout(s: &str) -> Result<(), CliError> {
+    let mut out = std::io::stdout().lock();
+    match out.write_all(s.as_bytes()).and_then(|_| out.flush()) {
+        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+        r => r.map_err(CliError::from),
+    }
+}
+
+fn fail(e: &CliError) -> ExitCode {
+    eprintln!("sailstab: {}", e.message());
+    e.exit_code()
+}
+
+/// clap's first message line, without its `error: ` prefix.
+fn first_line(s: &str) -> String {
+    let line = s
+        .lines()
+        .find(|l| !l.trim().is_empty())
+        .unwrap_or("invalid arguments");
+    line.trim().trim_start_matches("error: ").to_string()
+}

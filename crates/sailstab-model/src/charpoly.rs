@@ -72,7 +72,13 @@ mod tests {
     fn exact_char_poly(a: &[Vec<i128>]) -> Vec<i128> {
         let n = a.len();
         let mul = |x: &Vec<Vec<i128>>, y: &Vec<Vec<i128>>| -> Vec<Vec<i128>> {
-            (0..n).map(|i| (0..n).map(|j| (0..n).map(|k| x[i][k] * y[k][j]).sum()).collect()).collect()
+            (0..n)
+                .map(|i| {
+                    (0..n)
+                        .map(|j| (0..n).map(|k| x[i][k] * y[k][j]).sum())
+                        .collect()
+                })
+                .collect()
         };
         let mut c = vec![1i128];
         let mut m: Vec<Vec<i128>> = vec![vec![0; n]; n];
@@ -106,7 +112,11 @@ mod tests {
         for n in 1..=10 {
             for _ in 0..20 {
                 let ai: Vec<Vec<i128>> = (0..n)
-                    .map(|_| (0..n).map(|_| (xorshift(&mut seed) % 19) as i128 - 9).collect())
+                    .map(|_| {
+                        (0..n)
+                            .map(|_| (xorshift(&mut seed) % 19) as i128 - 9)
+                            .collect()
+                    })
                     .collect();
                 let exact = exact_char_poly(&ai);
                 let a = DMatrix::from_fn(n, n, |i, j| ai[i][j] as f64);
@@ -117,7 +127,10 @@ mod tests {
                     // order k, each bounded by ‖A‖^k: the natural scale.
                     let scale = binomial(n, k) * norm.powi(k as i32);
                     let err = (g - e as f64).abs();
-                    assert!(err <= 64.0 * f64::EPSILON * scale * n as f64, "n={n} k={k}: {g} vs {e}");
+                    assert!(
+                        err <= 64.0 * f64::EPSILON * scale * n as f64,
+                        "n={n} k={k}: {g} vs {e}"
+                    );
                 }
             }
         }
@@ -141,7 +154,15 @@ mod tests {
         // keeps the eigenvalues exactly representable.
         let n = roots.len();
         let d = DMatrix::from_diagonal(&nalgebra::DVector::from_row_slice(&roots));
-        let t = DMatrix::from_fn(n, n, |i, j| if i == j { 1.0 } else if j == i + 1 { 0.5 } else { 0.0 });
+        let t = DMatrix::from_fn(n, n, |i, j| {
+            if i == j {
+                1.0
+            } else if j == i + 1 {
+                0.5
+            } else {
+                0.0
+            }
+        });
         let tinv = t.clone().try_inverse().unwrap();
         let a = &t * d * tinv;
         let got = char_poly(&a);

@@ -19,7 +19,10 @@ pub struct NewtonParams {
 
 impl Default for NewtonParams {
     fn default() -> Self {
-        NewtonParams { max_iterations: 50, tolerance: 1e-14 }
+        NewtonParams {
+            max_iterations: 50,
+            tolerance: 1e-14,
+        }
     }
 }
 
@@ -46,7 +49,10 @@ pub struct Equilibrium {
 
 /// Residual max |q̈_i| over the non-cyclic coordinates i of `f`.
 fn residual<const N: usize>(f: &[f64; N], cyclic: usize) -> f64 {
-    (0..N / 2).filter(|&i| i != cyclic).map(|i| f[N / 2 + i].abs()).fold(0.0, f64::max)
+    (0..N / 2)
+        .filter(|&i| i != cyclic)
+        .map(|i| f[N / 2 + i].abs())
+        .fold(0.0, f64::max)
 }
 
 /// Solves for the relative equilibrium from the paper's point.
@@ -61,7 +67,10 @@ fn residual<const N: usize>(f: &[f64; N], cyclic: usize) -> f64 {
 /// assert!(!eq.paper_point_is_equilibrium);  // Appendix B linearises about a non-equilibrium
 /// assert!(eq.residual < 1e-14);
 /// ```
-pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Result<Equilibrium, ModelError> {
+pub fn solve<S: Sail<N>, const N: usize>(
+    sail: &S,
+    params: &NewtonParams,
+) -> Result<Equilibrium, ModelError> {
     let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != S::Y).collect();
     let mut z = sail.paper_point();
     sail.check_state(&z)?;
@@ -72,7 +81,9 @@ pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Res
     loop {
         let (f, j) = jacobian(sail, &z);
         if f.iter().any(|v| !v.is_finite()) {
-            return Err(ModelError::NonFinite { what: "the equations of motion at the Newton iterate" });
+            return Err(ModelError::NonFinite {
+                what: "the equations of motion at the Newton iterate",
+            });
         }
         let r = residual(&f, S::Y);
         if r <= params.tolerance {
@@ -86,12 +97,17 @@ pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Res
             });
         }
         if iterations == params.max_iterations {
-            return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r });
+            return Err(ModelError::EquilibriumNoConvergence {
+                iterations,
+                residual: r,
+            });
         }
         let m = unknowns.len();
         let a = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]]);
         let b = DVector::from_fn(m, |r, _| -f[N / 2 + unknowns[r]]);
-        let step = a.lu().solve(&b).ok_or(ModelError::EquilibriumSingular { iteration: iterations })?;
+        let step = a.lu().solve(&b).ok_or(ModelError::EquilibriumSingular {
+            iteration: iterations,
+        })?;
         iterations += 1;
         match damped_step(sail, &z, &unknowns, step.as_slice(), r) {
             Some(next) => z = next,
@@ -106,7 +122,12 @@ pub fn solve<S: Sail<N>, const N: usize>(sail: &S, params: &NewtonParams) -> Res
                     paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
                 });
             }
-            None => return Err(ModelError::EquilibriumNoConvergence { iterations, residual: r }),
+            None => {
+                return Err(ModelError::EquilibriumNoConvergence {
+                    iterations,
+                    residual: r,
+                })
+            }
         }
     }
 }
@@ -147,17 +168,30 @@ mod tests {
 
     #[test]
     fn mm_and_simple_paper_points_are_equilibria() {
-        let mm = solve(&MmSail(MmSpec::default().resolve().unwrap()), &NewtonParams::default()).unwrap();
+        let mm = solve(
+            &MmSail(MmSpec::default().resolve().unwrap()),
+            &NewtonParams::default(),
+        )
+        .unwrap();
         assert!(mm.paper_point_is_equilibrium && mm.iterations == 0);
         assert_eq!(mm.state, vec![0.0; 8]);
-        let s = solve(&SimpleSail(SimpleSpec::default().resolve().unwrap()), &NewtonParams::default()).unwrap();
+        let s = solve(
+            &SimpleSail(SimpleSpec::default().resolve().unwrap()),
+            &NewtonParams::default(),
+        )
+        .unwrap();
         assert!(s.paper_point_is_equilibrium);
     }
 
     #[test]
     fn mm_acceleration_matches_sec4() {
         // Sec. IV: y(t) ≈ (1 + δ₀) cos³φ t², i.e. ÿ = 2(1 + δ₀) cos³φ.
-        let p = MmSpec { delta0: 0.1, ..MmSpec::default() }.resolve().unwrap();
+        let p = MmSpec {
+            delta0: 0.1,
+            ..MmSpec::default()
+        }
+        .resolve()
+        .unwrap();
         let eq = solve(&MmSail(p), &NewtonParams::default()).unwrap();
         let expect = 2.0 * 1.1 * p.phi.cos().powi(3);
         assert!((eq.acceleration_y - expect).abs() < 1e-15);
@@ -180,7 +214,10 @@ mod tests {
         // pole at π/2; Newton from α₀ stalls at a local minimum of |α̈|.
         let p = MaParams::new(0.0, 0.05, 0.6042, 0.0, 2.3469).unwrap();
         let e = solve(&MaSail(p), &NewtonParams::default()).unwrap_err();
-        assert!(matches!(e, ModelError::EquilibriumNoConvergence { .. }), "{e}");
+        assert!(
+            matches!(e, ModelError::EquilibriumNoConvergence { .. }),
+            "{e}"
+        );
         assert!(e.to_string().contains("did not converge"));
     }
 }

@@ -41,7 +41,9 @@ pub enum StateError {
     #[error("state component {name} = {value} is not a finite number")]
     NotFinite { name: &'static str, value: f64 },
     /// The state violates the model's validity condition.
-    #[error("state outside the model's validity region: {condition} ({label}) fails, value {value}")]
+    #[error(
+        "state outside the model's validity region: {condition} ({label}) fails, value {value}"
+    )]
     Invalid {
         condition: &'static str,
         label: &'static str,
@@ -65,7 +67,9 @@ pub enum ModelError {
     EquilibriumSingular { iteration: usize },
     /// The cyclic coordinate y is not decoupled in the Jacobian, so the trivial
     /// factor λ² cannot be split off exactly.
-    #[error("the Jacobian does not decouple the cyclic coordinate y (entry ({row}, {col}) = {value:e})")]
+    #[error(
+        "the Jacobian does not decouple the cyclic coordinate y (entry ({row}, {col}) = {value:e})"
+    )]
     NotCyclic { row: usize, col: usize, value: f64 },
     /// Something evaluated to NaN or infinity.
     #[error("{what} is not finite")]

@@ -22,5 +22,8 @@ pub fn jacobian<S: Sail<N>, const N: usize>(sail: &S, z: &[f64; N]) -> ([f64; N]
         SVector::from(sail.rhs(&zd))
     };
     let (f, j) = ad_jacobian(g, &SVector::from(*z));
-    (std::array::from_fn(|i| f[i]), std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)])))
+    (
+        std::array::from_fn(|i| f[i]),
+        std::array::from_fn(|r| std::array::from_fn(|c| j[(r, c)])),
+    )
 }

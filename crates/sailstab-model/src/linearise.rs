@@ -44,7 +44,9 @@ pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, 
     let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
     let (_, j) = jacobian(sail, &z);
     if j.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(ModelError::NonFinite { what: "the Jacobian" });
+        return Err(ModelError::NonFinite {
+            what: "the Jacobian",
+        });
     }
     check_cyclic(&j, S::Y, S::VY)?;
     let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
@@ -63,7 +65,11 @@ fn check_cyclic<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Resul
         for col in [y, vy] {
             let expect = if row == y && col == vy { 1.0 } else { 0.0 };
             if r[col] != expect {
-                return Err(ModelError::NotCyclic { row, col, value: r[col] });
+                return Err(ModelError::NotCyclic {
+                    row,
+                    col,
+                    value: r[col],
+                });
             }
         }
     }

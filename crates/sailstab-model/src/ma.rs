@@ -31,7 +31,13 @@ pub struct MaParams {
 
 /// Default MA parameters. The paper gives no numbers for the MA sail; these
 /// are ours: δ₀ = 0.1, φ = 0.2, k = 1, Γ = 0.1, α₀ = 1.
-pub const DEFAULT: MaParams = MaParams { delta0: 0.1, phi: 0.2, k: 1.0, gamma: 0.1, alpha0: 1.0 };
+pub const DEFAULT: MaParams = MaParams {
+    delta0: 0.1,
+    phi: 0.2,
+    k: 1.0,
+    gamma: 0.1,
+    alpha0: 1.0,
+};
 
 /// How close to π/2 the rest angle α₀ may come.
 const SINGULAR_MARGIN: f64 = 1e-9;
@@ -192,7 +198,8 @@ impl Sail<8> for MaSail {
         let ax = fl * cl - fr * cr + f * sin_a * sin_t;
         let ay = fl * sl + fr * sr - f * sin_a * cos_t;
         let ath = -(val * vth * 2.0 * cos_a) / sin_a - (fl - fr) * (al - p.phi).sin() / sin_a;
-        let aal = (val * val + vth * vth) * sin_a / cos_a + f - (fl + fr) * (al - p.phi).cos() / cos_a;
+        let aal =
+            (val * val + vth * vth) * sin_a / cos_a + f - (fl + fr) * (al - p.phi).cos() / cos_a;
         [vx, vy, vth, val, ax, ay, ath, aal]
     }
 
@@ -206,12 +213,24 @@ impl Sail<8> for MaSail {
         let checks = [
             ("0 < alpha < pi", al, al > 0.0 && al < PI),
             ("alpha != pi/2", al, (al - HALF_PI).abs() > SINGULAR_MARGIN),
-            ("sin(alpha + theta - phi) > 0", (al + th - self.0.phi).sin(), (al + th - self.0.phi).sin() > 0.0),
-            ("sin(alpha - theta - phi) > 0", (al - th - self.0.phi).sin(), (al - th - self.0.phi).sin() > 0.0),
+            (
+                "sin(alpha + theta - phi) > 0",
+                (al + th - self.0.phi).sin(),
+                (al + th - self.0.phi).sin() > 0.0,
+            ),
+            (
+                "sin(alpha - theta - phi) > 0",
+                (al - th - self.0.phi).sin(),
+                (al - th - self.0.phi).sin() > 0.0,
+            ),
         ];
         for (condition, value, ok) in checks {
             if !ok {
-                return Err(StateError::Invalid { condition, label, value });
+                return Err(StateError::Invalid {
+                    condition,
+                    label,
+                    value,
+                });
             }
         }
         Ok(())
@@ -237,7 +256,9 @@ mod tests {
 
     #[test]
     fn alpha0_at_half_pi_is_refused() {
-        let e = MaParams::new(0.1, 0.2, 1.0, 0.1, HALF_PI).unwrap_err().to_string();
+        let e = MaParams::new(0.1, 0.2, 1.0, 0.1, HALF_PI)
+            .unwrap_err()
+            .to_string();
         assert!(e.contains("alpha0") && e.contains("(pi/2, pi)"), "{e}");
         assert!(MaParams::new(0.1, 0.2, 1.0, 0.1, 0.0).is_err());
         assert!(MaParams::new(0.1, 0.2, -1.0, 0.1, 1.0).is_err());
@@ -248,7 +269,8 @@ mod tests {
         let p = DEFAULT;
         let r = equilibrium_residual(&p, p.alpha0);
         // −2(0.1 + sin²1) sin²0.8 cos0.8 / cos1 at the defaults.
-        let expect = -2.0 * (0.1 + 1f64.sin().powi(2)) * 0.8f64.sin().powi(2) * 0.8f64.cos() / 1f64.cos();
+        let expect =
+            -2.0 * (0.1 + 1f64.sin().powi(2)) * 0.8f64.sin().powi(2) * 0.8f64.cos() / 1f64.cos();
         assert!((r - expect).abs() < 1e-15 && r.abs() > 0.5, "{r}");
     }
 

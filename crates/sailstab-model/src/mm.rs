@@ -72,19 +72,40 @@ impl MmSpec {
         };
         let phi = in_range("phi", phi, "(0, pi/2)", |p| p > 0.0 && p < HALF_PI)?;
         let k = match self.k {
-            Value::Ratio(r) => in_range("k_ratio", r, "[0, inf)", |r| r >= 0.0)? * k_min(delta0, epsilon, phi),
+            Value::Ratio(r) => {
+                in_range("k_ratio", r, "[0, inf)", |r| r >= 0.0)? * k_min(delta0, epsilon, phi)
+            }
             Value::Absolute(v) => v,
         };
         let k = in_range("k", k, "[0, inf)", |k| k >= 0.0)?;
         let gamma = in_range("gamma", self.gamma, "[0, inf)", |g| g >= 0.0)?;
-        Ok(MmParams { delta0, epsilon, phi, k, gamma })
+        Ok(MmParams {
+            delta0,
+            epsilon,
+            phi,
+            k,
+            gamma,
+        })
     }
 }
 
 impl MmParams {
     /// Validates absolute parameters.
-    pub fn new(delta0: f64, epsilon: f64, phi: f64, k: f64, gamma: f64) -> Result<Self, ParamError> {
-        MmSpec { delta0, epsilon, phi: Value::Absolute(phi), k: Value::Absolute(k), gamma }.resolve()
+    pub fn new(
+        delta0: f64,
+        epsilon: f64,
+        phi: f64,
+        k: f64,
+        gamma: f64,
+    ) -> Result<Self, ParamError> {
+        MmSpec {
+            delta0,
+            epsilon,
+            phi: Value::Absolute(phi),
+            k: Value::Absolute(k),
+            gamma,
+        }
+        .resolve()
     }
 }
 
@@ -130,7 +151,13 @@ pub fn lambda(p: &MmParams) -> [f64; 6] {
 /// Λ₀…Λ₅ verbatim as printed in Appendix D, Eq. `eq:app:eom_coefficiences_mm`
 /// (Λ₅ = 2Γ/(1 − ε) is misprinted; kept for the checker).
 pub fn lambda_printed(p: &MmParams) -> [f64; 6] {
-    let MmParams { delta0: d, epsilon: e, phi, k, gamma: g } = *p;
+    let MmParams {
+        delta0: d,
+        epsilon: e,
+        phi,
+        k,
+        gamma: g,
+    } = *p;
     let (s, co) = phi.sin_cos();
     let c2 = co * co;
     let c4 = c2 * c2;
@@ -149,7 +176,9 @@ pub fn lambda_printed(p: &MmParams) -> [f64; 6] {
 
 /// Descending monic coefficients [1, Λ₅, …, Λ₀] from Λ₀…Λ₅.
 pub fn descending(lambda: &[f64; 6]) -> Vec<f64> {
-    std::iter::once(1.0).chain(lambda.iter().rev().copied()).collect()
+    std::iter::once(1.0)
+        .chain(lambda.iter().rev().copied())
+        .collect()
 }
 
 /// The MM sail with its parameters.
@@ -175,10 +204,10 @@ impl Sail<8> for MmSail {
     /// $$\begin{aligned}
     /// \ddot x &= -\bar I_L \cos^2(\theta-\phi)\sin(\theta-\phi) - \bar I_R\cos^2(\theta+\phi)\sin(\theta+\phi),\\
     /// \ddot y &= \bar I_L\cos^3(\theta-\phi) + \bar I_R\cos^3(\theta+\phi),\\
-    /// \ddot\theta &= -\frac{2\varepsilon\xi\dot\xi\dot\theta}{1+\varepsilon\xi^2}
-    ///   - \frac{\cos\phi\,[(1+\varepsilon\xi)\bar I_L\cos^2(\theta-\phi) - (1-\varepsilon\xi)\bar I_R\cos^2(\theta+\phi)]}{(1-\varepsilon)(1+\varepsilon\xi^2)},\\
-    /// \ddot\xi &= \xi\dot\theta^2 - \frac{2k\xi + 2\Gamma\dot\xi}{\varepsilon(1-\varepsilon)}
-    ///   - \frac{\sin\phi\,[\bar I_L\cos^2(\theta-\phi) - \bar I_R\cos^2(\theta+\phi)]}{1-\varepsilon},
+    /// \ddot\theta &= -\frac{2\varepsilon\xi\dot\xi\dot\theta}{1+\varepsilon\xi^2} -
+    ///   \frac{\cos\phi\,[(1+\varepsilon\xi)\bar I_L\cos^2(\theta-\phi) - (1-\varepsilon\xi)\bar I_R\cos^2(\theta+\phi)]}{(1-\varepsilon)(1+\varepsilon\xi^2)},\\
+    /// \ddot\xi &= \xi\dot\theta^2 - \frac{2k\xi + 2\Gamma\dot\xi}{\varepsilon(1-\varepsilon)} -
+    ///   \frac{\sin\phi\,[\bar I_L\cos^2(\theta-\phi) - \bar I_R\cos^2(\theta+\phi)]}{1-\varepsilon},
     /// \end{aligned}$$
     ///
     /// with Ī_{L,R} = δ₀ + (x ∓ (1 ± εξ) cos θ)².
@@ -213,7 +242,11 @@ impl Sail<8> for MmSail {
             ("0 < phi - theta < pi/2", self.0.phi - z[2]),
         ] {
             if !(value > 0.0 && value < HALF_PI) {
-                return Err(StateError::Invalid { condition, label: "eq:angle_restriction_mm", value });
+                return Err(StateError::Invalid {
+                    condition,
+                    label: "eq:angle_restriction_mm",
+                    value,
+                });
             }
         }
         Ok(())
@@ -251,10 +284,26 @@ mod tests {
         assert!(bad(MmSpec { epsilon: 1.0, ..d }).contains("epsilon = 1"));
         assert!(bad(MmSpec { epsilon: 0.0, ..d }).contains("(0, 1)"));
         assert!(bad(MmSpec { delta0: -0.1, ..d }).contains("delta0 = -0.1"));
-        assert!(bad(MmSpec { gamma: f64::NAN, ..d }).contains("gamma = NaN"));
-        assert!(bad(MmSpec { k: Value::Absolute(-1.0), ..d }).contains("k = -1"));
-        assert!(bad(MmSpec { phi: Value::Ratio(3.0), ..d }).contains("phi = "));
-        assert!(bad(MmSpec { phi: Value::Absolute(f64::INFINITY), ..d }).contains("not a finite"));
+        assert!(bad(MmSpec {
+            gamma: f64::NAN,
+            ..d
+        })
+        .contains("gamma = NaN"));
+        assert!(bad(MmSpec {
+            k: Value::Absolute(-1.0),
+            ..d
+        })
+        .contains("k = -1"));
+        assert!(bad(MmSpec {
+            phi: Value::Ratio(3.0),
+            ..d
+        })
+        .contains("phi = "));
+        assert!(bad(MmSpec {
+            phi: Value::Absolute(f64::INFINITY),
+            ..d
+        })
+        .contains("not a finite"));
     }
 
     #[test]

@@ -85,7 +85,15 @@ impl Scales {
         let ydd = 2.0 * (1.0 + n.delta0) * phi.cos().powi(3);
         let t_s = (ydd * n.l / a_target).sqrt();
         let i0 = m_s * n.l * C / (2.0 * n.area * t_s * t_s);
-        Scales { m1, m_s, x_s: n.l, t_s, k_s: m_s / (t_s * t_s), gamma_s: m_s / t_s, i0 }
+        Scales {
+            m1,
+            m_s,
+            x_s: n.l,
+            t_s,
+            k_s: m_s / (t_s * t_s),
+            gamma_s: m_s / t_s,
+            i0,
+        }
     }
 
     /// A non-dimensional rate or angular frequency (Re λ, Im λ) in 1/s (rad/s).

@@ -51,7 +51,9 @@ struct ValueFile {
 /// All presets by name.
 pub fn presets() -> BTreeMap<String, Preset> {
     // The file is part of the build; a malformed file fails the test suite.
-    serde_json::from_str::<PresetFile>(PRESETS_JSON).map(|f| f.presets).unwrap_or_default()
+    serde_json::from_str::<PresetFile>(PRESETS_JSON)
+        .map(|f| f.presets)
+        .unwrap_or_default()
 }
 
 /// The preset called `name`.
@@ -63,13 +65,18 @@ pub fn presets() -> BTreeMap<String, Preset> {
 pub fn preset(name: &str) -> Result<Preset, ParamError> {
     let all = presets();
     all.get(name).cloned().ok_or_else(|| {
-        ParamError::UnknownPreset(name.to_string(), all.keys().cloned().collect::<Vec<_>>().join(", "))
+        ParamError::UnknownPreset(
+            name.to_string(),
+            all.keys().cloned().collect::<Vec<_>>().join(", "),
+        )
     })
 }
 
 /// All published values.
 pub fn paper_values() -> Vec<PaperValue> {
-    serde_json::from_str::<ValueFile>(PAPER_VALUES_JSON).map(|f| f.values).unwrap_or_default()
+    serde_json::from_str::<ValueFile>(PAPER_VALUES_JSON)
+        .map(|f| f.values)
+        .unwrap_or_default()
 }
 
 /// The published value called `name`, if the data file has it.
@@ -84,11 +91,18 @@ mod tests {
     #[test]
     fn data_files_parse_and_reference_known_presets() {
         serde_json::from_str::<PresetFile>(PRESETS_JSON).unwrap();
-        let values = serde_json::from_str::<ValueFile>(PAPER_VALUES_JSON).unwrap().values;
+        let values = serde_json::from_str::<ValueFile>(PAPER_VALUES_JSON)
+            .unwrap()
+            .values;
         assert!(values.len() > 30);
         let names = presets();
         for v in &values {
-            assert!(names.contains_key(&v.params), "{} names unknown preset {}", v.name, v.params);
+            assert!(
+                names.contains_key(&v.params),
+                "{} names unknown preset {}",
+                v.name,
+                v.params
+            );
             assert!(v.half_width >= 0.0 && !v.source.is_empty());
         }
         assert!(preset("nope").unwrap_err().to_string().contains("fig3a"));

@@ -28,7 +28,10 @@ pub struct SimpleSpec {
 impl Default for SimpleSpec {
     /// δ₀ = 0 and φ/φ_min = 1.05, as in the paper's Sec. VI default set.
     fn default() -> Self {
-        SimpleSpec { delta0: 0.0, phi: Value::Ratio(1.05) }
+        SimpleSpec {
+            delta0: 0.0,
+            phi: Value::Ratio(1.05),
+        }
     }
 }
 
@@ -121,7 +124,11 @@ impl Sail<6> for SimpleSail {
             ("0 < phi - theta < pi/2", self.0.phi - z[2]),
         ] {
             if !(value > 0.0 && value < HALF_PI) {
-                return Err(StateError::Invalid { condition, label: "eq:angle_restriction_mm", value });
+                return Err(StateError::Invalid {
+                    condition,
+                    label: "eq:angle_restriction_mm",
+                    value,
+                });
             }
         }
         Ok(())
@@ -154,7 +161,10 @@ mod tests {
     #[test]
     fn discriminant_vanishes_at_phi_min() {
         for d in [0.0, 0.2, 1.0] {
-            let p = SimpleParams { delta0: d, phi: phi_min(d) };
+            let p = SimpleParams {
+                delta0: d,
+                phi: phi_min(d),
+            };
             let disc = lambda4(&p).powi(2) - 4.0 * lambda2(&p);
             assert!(disc.abs() < 1e-13 * lambda4(&p).powi(2), "disc = {disc}");
         }

@@ -32,7 +32,13 @@ fn poly_diff(ad: &[f64], closed: &[f64], j: &[Vec<f64>]) -> f64 {
 }
 
 fn mm_params() -> impl Strategy<Value = MmParams> {
-    (0.0..1.0f64, 0.02..0.98f64, 0.05..1.5f64, 0.0..3.0f64, 0.0..2.0f64)
+    (
+        0.0..1.0f64,
+        0.02..0.98f64,
+        0.05..1.5f64,
+        0.0..3.0f64,
+        0.0..2.0f64,
+    )
         .prop_map(|(d, e, phi, k, g)| MmParams::new(d, e, phi, k, g).unwrap())
 }
 
@@ -41,7 +47,13 @@ fn ma_params() -> impl Strategy<Value = MaParams> {
     // is positive at α = φ and negative at α = α₀, so an equilibrium exists
     // between them. (Above π/2 one may exist only next to the pole at π/2,
     // out of Newton's reach from α₀; the solver then reports non-convergence.)
-    (0.0..1.0f64, 0.05..0.6f64, 0.05..5.0f64, 0.0..2.0f64, 0.7..1.5f64)
+    (
+        0.0..1.0f64,
+        0.05..0.6f64,
+        0.05..5.0f64,
+        0.0..2.0f64,
+        0.7..1.5f64,
+    )
         .prop_map(|(d, phi, k, g, a0)| MaParams::new(d, phi, k, g, a0).unwrap())
 }
 

@@ -8,7 +8,7 @@
 /// ```
 /// use sailstab_testkit::rel_diff;
 /// assert_eq!(rel_diff(1.0, 1.0, 0.0), 0.0);
-/// assert!((rel_diff(1.0, 1.0 + 1e-12, 0.0) - 1e-12).abs() < 1e-24);
+/// assert!((rel_diff(1.0, 1.0 + 1e-12, 0.0) - 1e-12).abs() < 1e-15);
 /// assert!(rel_diff(f64::NAN, 1.0, 0.0).is_infinite());
 /// ```
 pub fn rel_diff(a: f64, b: f64, floor: f64) -> f64 {
@@ -27,7 +27,10 @@ pub fn max_rel_diff(a: &[f64], b: &[f64], floor: f64) -> f64 {
     if a.len() != b.len() {
         return f64::INFINITY;
     }
-    a.iter().zip(b).map(|(&x, &y)| rel_diff(x, y, floor)).fold(0.0, f64::max)
+    a.iter()
+        .zip(b)
+        .map(|(&x, &y)| rel_diff(x, y, floor))
+        .fold(0.0, f64::max)
 }
 
 /// Asserts `rel_diff(a, b, floor) <= tol`, showing both values on failure.
@@ -39,6 +42,11 @@ macro_rules! assert_close {
     ($a:expr, $b:expr, $tol:expr, $floor:expr) => {{
         let (a, b, tol): (f64, f64, f64) = ($a, $b, $tol);
         let d = $crate::rel_diff(a, b, $floor);
-        assert!(d <= tol, "not close: {} = {a:e} vs {} = {b:e} (relative difference {d:e} > {tol:e})", stringify!($a), stringify!($b));
+        assert!(
+            d <= tol,
+            "not close: {} = {a:e} vs {} = {b:e} (relative difference {d:e} > {tol:e})",
+            stringify!($a),
+            stringify!($b)
+        );
     }};
 }

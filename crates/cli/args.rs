@@ -1,0 +1,85 @@
+//! Command-line arguments: raw clap definitions, then validation into the
+//! library's parameter types.
+
+use clap::{Args, Parser, Subcommand, ValueEnum};
+
+/// Linear stability analysis of laser-driven light sails with damped internal
+/// degrees of freedom (Rafat et al., "Self-stabilization of light sails by
+/// damped internal degrees of freedom").
+///
+/// Exit status: 0 success, 1 numerical failure, 2 bad input.
+#[derive(Debug, Parser)]
+#[command(name = "sailstab", version, about, long_about)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Linearise a sail about its equilibrium: Jacobian and characteristic
+    /// polynomial (defaults: the paper's Sec. VI parameter set).
+    Eig(EigArgs),
+}
+
+/// The sail models.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum Model {
+    /// Moveable Mass sail (Sec. III), state (x, y, θ, ξ, ẋ, ẏ, θ̇, ξ̇).
+    Mm,
+    /// Moving Arms sail (Appendix B), state (x, y, θ, α, ẋ, ẏ, θ̇, α̇).
+    Ma,
+    /// Simple rigid sail (Appendix A), state (x, y, θ, ẋ, ẏ, θ̇).
+    Simple,
+}
+
+impl Model {
+    pub fn parse_name(name: &str) -> Option<Model> {
+        <Model as ValueEnum>::from_str(name, true).ok()
+    }
+}
+
+/// Sail parameters, shared by every command that takes a sail.
+#[derive(Debug, Clone, Args)]
+pub struct SailArgs {
+    /// Sail model [default: mm, or the preset's]
+    #[arg(long, value_enum)]
+    pub model: Option<Model>,
+    /// Load a parameter preset by name (fig3a, fig3b, fig3c, fig4,
+    /// sec6-default, appc-nominal, simple-default, ma-default); flags override it
+    #[arg(long, value_name = "NAME")]
+    pub preset: Option<String>,
+    /// Minimum beam intensity δ₀ ≥ 0 [default: 0; MA 0.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub delta0: Option<f64>,
+    /// Mass ratio ε ∈ (0, 1), MM only [default: 0.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub epsilon: Option<f64>,
+    /// Mirror angle φ in radians, (0, π/2)
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "phi_ratio")]
+    pub phi: Option<f64>,
+    /// Mirror angle as φ/φ_min (MM, simple) [default: 1.05]
+    #[arg(long, allow_negative_numbers = true)]
+    pub phi_ratio: Option<f64>,
+    /// Spring constant k ≥ 0 (MM, MA) [default: MA 1]
+    #[arg(long, allow_negative_numbers = true, conflicts_with = "k_ratio")]
+    pub k: Option<f64>,
+    /// Spring constant as k/k_min (MM) [default: 1.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub k_ratio: Option<f64>,
+    /// Damping coefficient Γ ≥ 0 (MM, MA) [default: 0.01; MA 0.1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub gamma: Option<f64>,
+    /// Rest half-angle α₀ of the MA hinge, (0, π) without π/2 [default: 1]
+    #[arg(long, allow_negative_numbers = true)]
+    pub alpha0: Option<f64>,
+}
+
+#[derive(Debug, Args)]
+pub struct EigArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// Print one JSON object instead of the readable table
+    #[arg(long)]
+    pub json: bool,
+}

@@ -1,0 +1,188 @@
+//! From command-line parameters to a validated sail model.
+
+use crate::args::{Model, SailArgs};
+use crate::error::CliError;
+use sailstab_model::ma::{self, MaParams, MaSail};
+use sailstab_model::mm::{self, MmSail, MmSpec};
+use sailstab_model::params::Value;
+use sailstab_model::presets::{preset, Preset};
+use sailstab_model::simple::{self, SimpleSail, SimpleSpec};
+use serde_json::{json, Value as Json};
+
+/// A validated sail of any model.
+#[derive(Debug, Clone, Copy)]
+pub enum AnySail {
+    Mm(MmSail),
+    Ma(MaSail),
+    Simple(SimpleSail),
+}
+
+impl AnySail {
+    pub fn name(&self) -> &'static str {
+        match self {
+            AnySail::Mm(_) => "mm",
+            AnySail::Ma(_) => "ma",
+            AnySail::Simple(_) => "simple",
+        }
+    }
+
+    /// Resolved parameters with the minima the paper defines for the model.
+    pub fn params_json(&self) -> Json {
+        match self {
+            AnySail::Mm(s) => {
+                let p = s.0;
+                json!({
+                    "delta0": p.delta0, "epsilon": p.epsilon, "phi": p.phi, "k": p.k, "gamma": p.gamma,
+                    "phi_min": mm::phi_min(p.delta0, p.epsilon),
+                    "k_min": mm::k_min(p.delta0, p.epsilon, p.phi),
+                })
+            }
+            AnySail::Ma(s) => {
+                let p = s.0;
+                json!({
+                    "delta0": p.delta0, "phi": p.phi, "k": p.k, "gamma": p.gamma, "alpha0": p.alpha0,
+                    "phi_min": null, "k_min": null,
+                })
+            }
+            AnySail::Simple(s) => {
+                let p = s.0;
+                json!({
+                    "delta0": p.delta0, "phi": p.phi,
+                    "phi_min": simple::phi_min(p.delta0),
+                    "phi_min_printed": simple::phi_min_printed(p.delta0),
+                    "k_min": null,
+                })
+            }
+        }
+    }
+}
+
+/// Flags layered over a preset: a flag wins over the preset's value.
+fn pick(flag: Option<f64>, preset: Option<f64>) -> Option<f64> {
+    flag.or(preset)
+}
+
+/// Either an absolute or a relative value, from flags then preset, else `default`.
+fn value(
+    abs: Option<f64>,
+    ratio: Option<f64>,
+    p_abs: Option<f64>,
+    p_ratio: Option<f64>,
+    default: Value,
+) -> Value {
+    match (abs, ratio) {
+        (Some(v), _) => Value::Absolute(v),
+        (None, Some(r)) => Value::Ratio(r),
+        (None, None) => match (p_abs, p_ratio) {
+            (Some(v), _) => Value::Absolute(v),
+            (None, Some(r)) => Value::Ratio(r),
+            (None, None) => default,
+        },
+    }
+}
+
+/// Builds the sail from the flags (and a preset, if named).
+pub fn build(a: &SailArgs) -> Result<AnySail, CliError> {
+    let pre: Option<Preset> = match &a.preset {
+        Some(name) => Some(preset(name)?),
+        None => None,
+    };
+    let preset_model =
+        match &pre {
+            Some(p) => Some(Model::parse_name(&p.model).ok_or_else(|| {
+                CliError::Usage(format!("preset names unknown model '{}'", p.model))
+            })?),
+            None => None,
+        };
+    let model = match (a.model, preset_model) {
+        (Some(m), Some(pm)) if m != pm => {
+            return Err(CliError::Usage(format!(
+                "preset '{}' is for the {} model, not the one given by --model",
+                a.preset.as_deref().unwrap_or_default(),
+                pre.as_ref().map(|p| p.model.as_str()).unwrap_or_default()
+            )))
+        }
+        (Some(m), _) => m,
+        (None, Some(pm)) => pm,
+        (None, None) => Model::Mm,
+    };
+    let p = pre.unwrap_or(Preset {
+        model: String::new(),
+        delta0: None,
+        epsilon: None,
+        phi: None,
+        phi_ratio: None,
+        k: None,
+        k_ratio: None,
+        gamma: None,
+        alpha0: None,
+        source: String::new(),
+    });
+    let unused = |name: &str, given: bool| -> Result<(), CliError> {
+        if given {
+            Err(CliError::Usage(format!(
+                "--{name} does not apply to the {} model",
+                model_name(model)
+            )))
+        } else {
+            Ok(())
+        }
+    };
+    match model {
+        Model::Mm => {
+            unused("alpha0", a.alpha0.is_some())?;
+            let d = MmSpec::default();
+            let spec = MmSpec {
+                delta0: pick(a.delta0, p.delta0).unwrap_or(d.delta0),
+                epsilon: pick(a.epsilon, p.epsilon).unwrap_or(d.epsilon),
+                phi: value(a.phi, a.phi_ratio, p.phi, p.phi_ratio, d.phi),
+                k: value(a.k, a.k_ratio, p.k, p.k_ratio, d.k),
+                gamma: pick(a.gamma, p.gamma).unwrap_or(d.gamma),
+            };
+            Ok(AnySail::Mm(MmSail(spec.resolve()?)))
+        }
+        Model::Ma => {
+            unused("epsilon", a.epsilon.is_some())?;
+            if a.phi_ratio.is_some() {
+                return Err(CliError::Usage("--phi-ratio is not defined for the ma model (the paper gives no phi_min for it); use --phi".into()));
+            }
+            if a.k_ratio.is_some() {
+                return Err(CliError::Usage("--k-ratio is not defined for the ma model (the paper gives no k_min for it); use --k".into()));
+            }
+            let d = ma::DEFAULT;
+            let params = MaParams::new(
+                pick(a.delta0, p.delta0).unwrap_or(d.delta0),
+                pick(a.phi, p.phi).unwrap_or(d.phi),
+                pick(a.k, p.k).unwrap_or(d.k),
+                pick(a.gamma, p.gamma).unwrap_or(d.gamma),
+                pick(a.alpha0, p.alpha0).unwrap_or(d.alpha0),
+            )?;
+            Ok(AnySail::Ma(MaSail(params)))
+        }
+        Model::Simple => {
+            for (name, given) in [
+                ("epsilon", a.epsilon.is_some()),
+                ("k", a.k.is_some()),
+                ("k-ratio", a.k_ratio.is_some()),
+                ("gamma", a.gamma.is_some()),
+                ("alpha0", a.alpha0.is_some()),
+            ] {
+                unused(name, given)?;
+            }
+            let d = SimpleSpec::default();
+            let spec = SimpleSpec {
+                delta0: pick(a.delta0, p.delta0).unwrap_or(d.delta0),
+                phi: value(a.phi, a.phi_ratio, p.phi, p.phi_ratio, d.phi),
+            };
+            Ok(AnySail::Simple(SimpleSail(spec.resolve()?)))
+        }
+    }
+}
+
+fn model_name(m: Model) -> &'static str {
+    match m {
+        Model::Mm => "mm",
+        Model::Ma => "ma",
+        Model::Simple => "simple",
+    }
+}

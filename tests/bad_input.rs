@@ -1,0 +1,67 @@
+//! Bad input never panics: one line on stderr naming the problem, exit 2.
+
+use crate::util::sailstab;
+
+/// Each case: arguments and a word the message must contain.
+const CASES: &[(&[&str], &str)] = &[
+    (&[], "no command"),
+    (&["frob"], "frob"),
+    (&["eig", "--bogus"], "--bogus"),
+    (&["eig", "--epsilon", "1.5"], "epsilon"),
+    (&["eig", "--epsilon", "0"], "epsilon"),
+    (&["eig", "--epsilon", "nan"], "epsilon"),
+    (&["eig", "--epsilon", "abc"], "epsilon"),
+    (&["eig", "--delta0", "-0.1"], "delta0"),
+    (&["eig", "--delta0", "inf"], "delta0"),
+    (&["eig", "--phi", "0"], "phi"),
+    (&["eig", "--phi", "1.6"], "phi"),
+    (&["eig", "--phi-ratio", "3"], "phi"),
+    (&["eig", "--phi-ratio", "-1"], "phi_ratio"),
+    (&["eig", "--k", "-1"], "k"),
+    (&["eig", "--k-ratio", "-2"], "k_ratio"),
+    (&["eig", "--gamma", "-0.01"], "gamma"),
+    (&["eig", "--gamma", "NaN"], "gamma"),
+    (&["eig", "--k", "1", "--k-ratio", "2"], "--k"),
+    (&["eig", "--phi", "1", "--phi-ratio", "1"], "--phi"),
+    (&["eig", "--model", "zz"], "zz"),
+    (
+        &["eig", "--model", "ma", "--alpha0", "1.5707963267948966"],
+        "alpha0",
+    ),
+    (&["eig", "--model", "ma", "--alpha0", "0"], "alpha0"),
+    (&["eig", "--model", "ma", "--alpha0", "3.2"], "alpha0"),
+    (&["eig", "--model", "ma", "--phi-ratio", "1.1"], "phi-ratio"),
+    (&["eig", "--model", "ma", "--k-ratio", "1.1"], "k-ratio"),
+    (&["eig", "--model", "ma", "--epsilon", "0.1"], "epsilon"),
+    (&["eig", "--model", "ma", "--phi", "1.2"], "sin(alpha"),
+    (&["eig", "--model", "simple", "--gamma", "0.1"], "gamma"),
+    (&["eig", "--model", "simple", "--k", "0.1"], "k"),
+    (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
+    (&["eig", "--preset", "nope"], "nope"),
+    (
+        &["eig", "--preset", "ma-default", "--model", "mm"],
+        "ma-default",
+    ),
+];
+
+#[test]
+fn every_bad_input_is_refused_cleanly() {
+    for (args, word) in CASES {
+        let run = sailstab(args);
+        run.assert_refused(2, args);
+        assert!(
+            run.stderr.contains(word),
+            "{args:?}: message does not name {word}: {}",
+            run.stderr
+        );
+    }
+}
+
+#[test]
+fn help_and_version_succeed() {
+    for args in [&["--help"][..], &["--version"], &["eig", "--help"]] {
+        let run = sailstab(args);
+        assert_eq!(run.status, 0, "{args:?}");
+        assert!(!run.stdout.is_empty());
+    }
+}

@@ -1,0 +1,98 @@
+//! `sailstab eig`: the JSON contract and the paper's numbers.
+
+use crate::util::sailstab;
+use sailstab_model::presets::paper_value;
+use sailstab_testkit::{max_rel_diff, rel_diff};
+
+fn floats(v: &serde_json::Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+#[test]
+fn issue_example_has_every_field() {
+    let doc = sailstab(&[
+        "eig",
+        "--model",
+        "mm",
+        "--delta0",
+        "0.1",
+        "--epsilon",
+        "0.1",
+        "--phi-ratio",
+        "1.15",
+        "--k-ratio",
+        "1.1",
+        "--gamma",
+        "0.04",
+        "--json",
+    ])
+    .json();
+    assert_eq!(doc["model"], "mm");
+    let p = &doc["params"];
+    let phi_min = p["phi_min"].as_f64().unwrap();
+    assert!(rel_diff(p["phi"].as_f64().unwrap(), 1.15 * phi_min, 0.0) < 1e-15);
+    assert!(
+        rel_diff(
+            p["k"].as_f64().unwrap(),
+            1.1 * p["k_min"].as_f64().unwrap(),
+            0.0
+        ) < 1e-15
+    );
+    assert_eq!(doc["trivial_zero_roots"], 2);
+    assert_eq!(floats(&doc["equilibrium"]["state"]), vec![0.0; 8]);
+    assert_eq!(doc["equilibrium"]["residual"], 0.0);
+    let jac = doc["jacobian"].as_array().unwrap();
+    assert_eq!(jac.len(), 8);
+    assert!(jac.iter().all(|r| r.as_array().unwrap().len() == 8));
+    let cp = floats(&doc["char_poly"]);
+    assert_eq!(cp.len(), 7);
+    assert_eq!(cp[0], 1.0);
+    // Λ5 = 2Γ/(ε(1 − ε)) = 0.08/0.09 from first principles.
+    assert!(rel_diff(cp[1], 0.08 / 0.09, 0.0) < 1e-14, "{}", cp[1]);
+    assert!(max_rel_diff(&cp, &floats(&doc["char_poly_closed_form"]), 0.0) < 1e-12);
+}
+
+#[test]
+fn defaults_are_the_sec6_set_and_match_published_minima() {
+    let doc = sailstab(&["eig", "--json"]).json();
+    let preset = sailstab(&["eig", "--preset", "sec6-default", "--json"]).json();
+    assert_eq!(doc, preset);
+    for (field, name) in [("phi_min", "sec6.phi_min"), ("k_min", "sec6.k_min")] {
+        let published = paper_value(name).expect("in data/paper_values.json");
+        let ours = doc["params"][field].as_f64().unwrap();
+        assert!(
+            (ours - published.value).abs() <= published.half_width,
+            "{field} = {ours} vs published {} ± {} ({})",
+            published.value,
+            published.half_width,
+            published.source
+        );
+    }
+}
+
+#[test]
+fn ma_reports_the_paper_point_is_no_equilibrium() {
+    let doc = sailstab(&["eig", "--model", "ma", "--json"]).json();
+    let eq = &doc["equilibrium"];
+    assert_eq!(eq["paper_point_is_equilibrium"], false);
+    assert!(eq["paper_point_residual"].as_f64().unwrap() > 0.5);
+    assert!(eq["residual"].as_f64().unwrap() < 1e-14);
+    let alpha = floats(&eq["state"])[3];
+    assert!(alpha > 0.2 && alpha < 1.0, "alpha* = {alpha}");
+    assert_eq!(floats(&doc["char_poly"]).len(), 7);
+}
+
+#[test]
+fn simple_sail_has_degree_four_and_corrected_phi_min() {
+    let doc = sailstab(&["eig", "--model", "simple", "--json"]).json();
+    assert_eq!(floats(&doc["char_poly"]).len(), 5);
+    let pm = doc["params"]["phi_min"].as_f64().unwrap();
+    assert!(rel_diff(pm, (0.5f64).sqrt().atan(), 0.0) < 1e-15);
+    let readable = sailstab(&["eig", "--model", "simple"]);
+    assert_eq!(readable.status, 0);
+    assert!(readable.stdout.contains("closed form"));
+}

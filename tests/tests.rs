@@ -1,0 +1,7 @@
+//! Integration tests of the `sailstab` binary (one test binary, modules per
+//! command, as ripgrep does).
+
+mod util;
+
+mod bad_input;
+mod eig;

@@ -1,0 +1,66 @@
+//! Runs the binary and checks how it ended.
+
+use std::process::{Command, Output};
+
+/// The result of one run of `sailstab`.
+pub struct Run {
+    pub status: i32,
+    pub stdout: String,
+    pub stderr: String,
+}
+
+/// Runs `sailstab` with `args`.
+pub fn sailstab(args: &[&str]) -> Run {
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = Command::new(env!("CARGO_BIN_EXE_sailstab"))
+        .args(args)
+        .output()
+        .expect("the sailstab binary runs");
+    Run {
+        status: status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&stderr).into_owned(),
+    }
+}
+
+impl Run {
+    /// Asserts success and parses stdout as one JSON document.
+    pub fn json(&self) -> serde_json::Value {
+        assert_eq!(self.status, 0, "stderr: {}", self.stderr);
+        serde_json::from_str(&self.stdout).expect("stdout is one JSON document")
+    }
+
+    /// Asserts a clean refusal: exit status `code`, exactly one line on
+    /// stderr prefixed with the program name, nothing on stdout, no panic.
+    pub fn assert_refused(&self, code: i32, args: &[&str]) {
+        assert_eq!(
+            self.status, code,
+            "{args:?}: status {} stderr {}",
+            self.status, self.stderr
+        );
+        assert!(
+            !self.stderr.contains("panicked"),
+            "{args:?} panicked: {}",
+            self.stderr
+        );
+        assert_eq!(
+            self.stderr.lines().count(),
+            1,
+            "{args:?}: stderr not one line: {}",
+            self.stderr
+        );
+        assert!(
+            self.stderr.starts_with("sailstab: "),
+            "{args:?}: {}",
+            self.stderr
+        );
+        assert!(
+            self.stdout.is_empty(),
+            "{args:?}: partial output {}",
+            self.stdout
+        );
+    }
+}
