@@ -59,6 +59,30 @@ pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, 
     })
 }
 
+/// The Jacobian at an arbitrary valid state `z` and the monic non-trivial
+/// factor of its characteristic polynomial. Not a linearisation unless `z` is
+/// an equilibrium: this exists to evaluate printed formulas at the points
+/// where the paper evaluates them (Appendix B's α = α₀, see `docs/errata.md`).
+pub fn char_poly_at<S: Sail<N>, const N: usize>(
+    sail: &S,
+    z: &[f64; N],
+) -> Result<Vec<f64>, ModelError> {
+    sail.check_state(z)?;
+    let (_, j) = jacobian(sail, z);
+    if j.iter().flatten().any(|v| !v.is_finite()) {
+        return Err(ModelError::NonFinite {
+            what: "the Jacobian",
+        });
+    }
+    check_cyclic(&j, S::Y, S::VY)?;
+    let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
+    Ok(char_poly(&DMatrix::from_fn(
+        keep.len(),
+        keep.len(),
+        |r, c| j[keep[r]][keep[c]],
+    )))
+}
+
 /// Checks that the columns of y and ẏ are zero but for J[y][ẏ] = 1.
 fn check_cyclic<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Result<(), ModelError> {
     for (row, r) in j.iter().enumerate() {

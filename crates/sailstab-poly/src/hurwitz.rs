@@ -1,0 +1,91 @@
+//! Hurwitz determinants Δ₁…Δₙ of a real polynomial.
+//!
+//! For p(λ) = a₀λⁿ + a₁λⁿ⁻¹ + … + aₙ with a₀ > 0, the Hurwitz matrix has
+//! entries H_{ij} = a_{2j−i} (1-based, a_k = 0 outside 0…n), and Δ_m is its
+//! m-th leading principal minor. All roots lie in the open left half-plane
+//! iff Δ₁, …, Δₙ > 0 (Routh–Hurwitz; Gradshteyn & Ryzhik §15.715). Their
+//! values show the margin to the stability boundary.
+
+/// Δ₁…Δₙ of the polynomial with descending coefficients `a` (a[0] leading,
+/// assumed nonzero), by Gaussian elimination with partial pivoting on each
+/// leading block.
+///
+/// ```
+/// use sailstab_poly::hurwitz::hurwitz_determinants;
+/// // (λ + 1)(λ + 2)(λ + 3) = λ³ + 6λ² + 11λ + 6: Δ = 6, 6·11 − 6 = 60, 6·60 = 360.
+/// let d = hurwitz_determinants(&[1.0, 6.0, 11.0, 6.0]);
+/// assert!((d[0] - 6.0).abs() < 1e-12 && (d[1] - 60.0).abs() < 1e-12 && (d[2] - 360.0).abs() < 1e-9);
+/// ```
+pub fn hurwitz_determinants(a: &[f64]) -> Vec<f64> {
+    let n = a.len().saturating_sub(1);
+    let coef = |k: isize| {
+        if k >= 0 && (k as usize) <= n {
+            a[k as usize]
+        } else {
+            0.0
+        }
+    };
+    let h: Vec<Vec<f64>> = (0..n)
+        .map(|i| {
+            (0..n)
+                .map(|j| coef(2 * j as isize - i as isize + 1))
+                .collect()
+        })
+        .collect();
+    (1..=n)
+        .map(|m| determinant(h[..m].iter().map(|r| r[..m].to_vec()).collect()))
+        .collect()
+}
+
+/// Determinant by LU with partial pivoting.
+fn determinant(mut m: Vec<Vec<f64>>) -> f64 {
+    let n = m.len();
+    let mut det = 1.0;
+    for c in 0..n {
+        let Some(p) = (c..n).max_by(|&i, &j| m[i][c].abs().total_cmp(&m[j][c].abs())) else {
+            return 0.0;
+        };
+        if m[p][c] == 0.0 {
+            return 0.0;
+        }
+        if p != c {
+            m.swap(p, c);
+            det = -det;
+        }
+        det *= m[c][c];
+        for r in c + 1..n {
+            let f = m[r][c] / m[c][c];
+            for k in c..n {
+                m[r][k] -= f * m[c][k];
+            }
+        }
+    }
+    det
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quartic_closed_form() {
+        // a0 λ⁴ + a1 λ³ + a2 λ² + a3 λ + a4: Δ2 = a1a2 − a0a3, Δ3 = a3Δ2 − a1²a4, Δ4 = a4Δ3.
+        let a = [1.0, 2.0, 5.0, 3.0, 0.5];
+        let d = hurwitz_determinants(&a);
+        let d2 = a[1] * a[2] - a[0] * a[3];
+        let d3 = a[3] * d2 - a[1] * a[1] * a[4];
+        for (got, want) in d.iter().zip([a[1], d2, d3, a[4] * d3]) {
+            assert!(
+                (got - want).abs() < 1e-12 * want.abs().max(1.0),
+                "{got} vs {want}"
+            );
+        }
+    }
+
+    #[test]
+    fn sign_pattern_of_an_unstable_polynomial() {
+        // (λ − 1)(λ + 2)(λ + 3) = λ³ + 4λ² + λ − 6: not all Δ positive.
+        let d = hurwitz_determinants(&[1.0, 4.0, 1.0, -6.0]);
+        assert!(d.iter().any(|&x| x <= 0.0));
+    }
+}
