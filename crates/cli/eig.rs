@@ -5,7 +5,7 @@
 //! "state_names", "residual", "acceleration_y", "iterations",
 //! "paper_point_residual", "paper_point_is_equilibrium"}, "jacobian": [rows],
 //! "char_poly": [1, …] (monic non-trivial factor, descending powers),
-//! "char_poly_closed_form": [1, …], "trivial_zero_roots": 2}`.
+//! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2}`.
 
 use crate::args::EigArgs;
 use crate::error::CliError;
@@ -55,9 +55,39 @@ pub fn document(sail: &AnySail) -> Result<Json, CliError> {
         },
         "jacobian": jacobian,
         "char_poly": char_poly,
+        "routes_max_rel_diff": routes_disagreement(&char_poly, &closed, &jacobian),
         "char_poly_closed_form": closed,
         "trivial_zero_roots": trivial_zero_roots,
     }))
+}
+
+/// Largest relative difference between the AD and closed-form coefficients,
+/// relative where the closed form is nonzero, else against the natural scale
+/// C(n,k)‖J‖_F^k. Near 1e-15 at the paper's parameters; large values flag a
+/// badly graded Jacobian (ε ≲ 10⁻⁶, say) where Hessenberg + La Budde loses
+/// the small coefficients, or a coefficient near a cancellation (k ≈ k_min).
+fn routes_disagreement(ad: &[f64], closed: &[f64], j: &[Vec<f64>]) -> f64 {
+    let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+    let n = ad.len().saturating_sub(1);
+    let binom = |k: usize| (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64);
+    ad.iter()
+        .zip(closed)
+        .enumerate()
+        .map(|(k, (&a, &c))| {
+            // Relative where the closed form is nonzero; an exact zero (Γ = 0)
+            // is measured against the coefficient's natural scale.
+            let scale = if c == 0.0 {
+                binom(k) * norm.powi(k as i32)
+            } else {
+                a.abs().max(c.abs())
+            };
+            if a == c {
+                0.0
+            } else {
+                (a - c).abs() / scale
+            }
+        })
+        .fold(0.0, f64::max)
 }
 
 /// Runs `sailstab eig`, returning what to print on stdout.

@@ -1,7 +1,10 @@
 //! Characteristic polynomials of small dense matrices.
 //!
-//! Method: orthogonal (Householder) reduction to upper Hessenberg form H,
-//! which preserves the eigenvalues and is backward stable, followed by
+//! Method: balancing by a diagonal similarity with powers of two (Parlett &
+//! Reinsch; exact in floating point, it evens out row and column norms of
+//! graded matrices such as sail Jacobians at small ε), orthogonal
+//! (Householder) reduction to upper Hessenberg form H, which preserves the
+//! eigenvalues and is backward stable, followed by
 //! La Budde's recursion on the leading principal submatrices of H
 //! (Wilkinson, *The Algebraic Eigenvalue Problem*, §6.57; Rehman & Ipsen,
 //! "La Budde's method for computing characteristic polynomials", 2011):
@@ -31,8 +34,51 @@ pub fn char_poly(a: &DMatrix<f64>) -> Vec<f64> {
     if n == 0 {
         return vec![1.0];
     }
-    let h = a.clone().hessenberg().h();
+    let mut balanced = a.clone();
+    balance(&mut balanced);
+    let h = balanced.hessenberg().h();
     la_budde(&h)
+}
+
+/// Largest number of balancing sweeps. nalgebra's `balance_parlett_reinsch`
+/// has no such cap and does not terminate on matrices with entries near the
+/// overflow threshold, hence this bounded version.
+const MAX_BALANCE_SWEEPS: usize = 64;
+
+/// Parlett–Reinsch balancing in the 1-norm with radix 2, as LAPACK's `gebal`
+/// without permutation: each row/column pair is scaled by a power of two until
+/// their norms are within a factor of two. Exact similarity: the eigenvalues
+/// and the characteristic polynomial are unchanged.
+fn balance(a: &mut DMatrix<f64>) {
+    let n = a.nrows();
+    for _ in 0..MAX_BALANCE_SWEEPS {
+        let mut changed = false;
+        for i in 0..n {
+            let col: f64 = (0..n).filter(|&r| r != i).map(|r| a[(r, i)].abs()).sum();
+            let row: f64 = (0..n).filter(|&c| c != i).map(|c| a[(i, c)].abs()).sum();
+            if col == 0.0 || row == 0.0 || !(col + row).is_finite() {
+                continue;
+            }
+            // f = 2^e with e the nearest integer to log2(√(row/col)).
+            let e = (0.5 * (row / col).log2()).round();
+            if e.abs() < 1.0 || !e.is_finite() {
+                continue;
+            }
+            let f = 2f64.powi(e.clamp(-1000.0, 1000.0) as i32);
+            if (col * f + row / f) < 0.95 * (col + row) {
+                changed = true;
+                for r in 0..n {
+                    a[(r, i)] *= f;
+                }
+                for c in 0..n {
+                    a[(i, c)] /= f;
+                }
+            }
+        }
+        if !changed {
+            break;
+        }
+    }
 }
 
 /// La Budde's recursion on an upper Hessenberg matrix `h` (entries below the

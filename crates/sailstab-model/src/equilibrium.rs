@@ -82,7 +82,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
         let (f, j) = jacobian(sail, &z);
         if f.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite {
-                what: "the equations of motion at the Newton iterate",
+                what: "the right-hand side f(z) at the Newton iterate",
             });
         }
         let r = residual(&f, S::Y);

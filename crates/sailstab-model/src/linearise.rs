@@ -42,19 +42,12 @@ pub struct Linearisation {
 pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, ModelError> {
     let equilibrium = solve(sail, &NewtonParams::default())?;
     let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
+    let char_poly = char_poly_at(sail, &z)?;
     let (_, j) = jacobian(sail, &z);
-    if j.iter().flatten().any(|v| !v.is_finite()) {
-        return Err(ModelError::NonFinite {
-            what: "the Jacobian",
-        });
-    }
-    check_cyclic(&j, S::Y, S::VY)?;
-    let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
-    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |r, c| j[keep[r]][keep[c]]);
     Ok(Linearisation {
         equilibrium,
         jacobian: j.iter().map(|row| row.to_vec()).collect(),
-        char_poly: char_poly(&reduced),
+        char_poly,
         trivial_zero_roots: 2,
     })
 }
@@ -76,11 +69,15 @@ pub fn char_poly_at<S: Sail<N>, const N: usize>(
     }
     check_cyclic(&j, S::Y, S::VY)?;
     let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
-    Ok(char_poly(&DMatrix::from_fn(
-        keep.len(),
-        keep.len(),
-        |r, c| j[keep[r]][keep[c]],
-    )))
+    let p = char_poly(&DMatrix::from_fn(keep.len(), keep.len(), |r, c| {
+        j[keep[r]][keep[c]]
+    }));
+    if p.iter().any(|c| !c.is_finite()) {
+        return Err(ModelError::NonFinite {
+            what: "the characteristic polynomial",
+        });
+    }
+    Ok(p)
 }
 
 /// Checks that the columns of y and ẏ are zero but for J[y][ẏ] = 1.
