@@ -77,6 +77,14 @@ pub fn solve<S: Sail<N>, const N: usize>(
     let (f0, _) = jacobian(sail, &z);
     // `f0` is finite for a valid state; the loop re-checks every iterate.
     let paper_point_residual = residual(&f0, S::Y);
+    let done = |z: &[f64; N], residual: f64, acceleration_y: f64, iterations: usize| Equilibrium {
+        state: z.to_vec(),
+        residual,
+        acceleration_y,
+        iterations,
+        paper_point_residual,
+        paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
+    };
     let mut iterations = 0;
     loop {
         let (f, j) = jacobian(sail, &z);
@@ -87,14 +95,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
         }
         let r = residual(&f, S::Y);
         if r <= params.tolerance {
-            return Ok(Equilibrium {
-                state: z.to_vec(),
-                residual: r,
-                acceleration_y: f[S::VY],
-                iterations,
-                paper_point_residual,
-                paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
-            });
+            return Ok(done(&z, r, f[S::VY], iterations));
         }
         if iterations == params.max_iterations {
             return Err(ModelError::EquilibriumNoConvergence {
@@ -113,14 +114,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
             Some(next) => z = next,
             None if r <= EQUILIBRIUM_TOLERANCE => {
                 // No step improves on rounding level: this is the equilibrium.
-                return Ok(Equilibrium {
-                    state: z.to_vec(),
-                    residual: r,
-                    acceleration_y: f[S::VY],
-                    iterations,
-                    paper_point_residual,
-                    paper_point_is_equilibrium: paper_point_residual <= EQUILIBRIUM_TOLERANCE,
-                });
+                return Ok(done(&z, r, f[S::VY], iterations));
             }
             None => {
                 return Err(ModelError::EquilibriumNoConvergence {
