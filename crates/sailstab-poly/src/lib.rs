@@ -1,6 +1,25 @@
-//! Real polynomials and stability criteria. Knows nothing about sails.
+//! Real polynomials: roots with guaranteed inclusion radii, Routh–Hurwitz and
+//! stability classification. Knows nothing about sails.
 //!
 //! Coefficient order, everywhere in this crate: descending powers, leading
 //! coefficient first (`[1, 0, -2]` is λ² − 2).
+//!
+//! ```
+//! use sailstab_poly::poly::Poly;
+//! let roots = Poly::new(&[1.0, 0.0, -2.0])?.roots()?;
+//! assert_eq!(roots.roots.len(), 2);
+//! for r in &roots.roots {
+//!     // √2 lies within the reported radius of the first root.
+//!     assert!(r.radius < 1e-14 && (r.re.abs() - 2f64.sqrt()).abs() <= r.radius.max(1e-16));
+//! }
+//! # Ok::<(), sailstab_poly::error::PolyError>(())
+//! ```
 
+pub mod aberth;
+pub mod balance;
+pub mod companion;
+pub mod error;
 pub mod hurwitz;
+pub mod inclusion;
+pub mod poly;
+pub mod roots;

@@ -1,0 +1,155 @@
+//! Aberth–Ehrlich simultaneous iteration for all roots of a polynomial.
+//!
+//! Each approximation z_k moves by the Aberth correction
+//!
+//! $$ w_k = \frac{N_k}{1 - N_k \sum_{j\ne k} (z_k - z_j)^{-1}}, \qquad N_k = p(z_k)/p'(z_k), $$
+//!
+//! applied in Gauss–Seidel order (Bini, "Numerical computation of polynomial
+//! zeros by means of Aberth's method", Numer. Algorithms 13, 1996). Starting
+//! points lie on circles whose radii come from the Newton polygon of the
+//! coefficient moduli (the upper convex hull of (i, log|a_i|)), so that roots
+//! of very different magnitudes start near their own scale. An approximation
+//! stops moving once |p(z_k)| is below the guaranteed bound on its evaluation
+//! error: nothing more can be learnt from p there.
+
+use crate::error::PolyError;
+use crate::poly::Poly;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Settings of the iteration.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct AberthParams {
+    /// Largest number of sweeps over all approximations.
+    pub max_iterations: usize,
+}
+
+impl Default for AberthParams {
+    fn default() -> Self {
+        AberthParams {
+            max_iterations: 200,
+        }
+    }
+}
+
+/// How the iteration ended, and with what.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AberthResult {
+    /// One approximation per root (multiple roots appear repeatedly).
+    pub roots: Vec<Complex64>,
+    /// Sweeps taken.
+    pub iterations: usize,
+}
+
+/// Starting points from the Newton polygon (Bini 1996, §3).
+pub fn initial_points(p: &Poly) -> Vec<Complex64> {
+    let a = p.coeffs();
+    let n = p.degree();
+    // Ascending index i ↔ coefficient of z^i is a[n − i].
+    let logs: Vec<f64> = (0..=n).map(|i| a[n - i].abs().ln()).collect();
+    let hull = upper_hull(&logs);
+    let sigma = 0.7;
+    let mut z = Vec::with_capacity(n);
+    for w in hull.windows(2) {
+        let (i, j) = (w[0], w[1]);
+        let m = j - i;
+        let u = ((logs[i] - logs[j]) / m as f64).exp();
+        for t in 0..m {
+            let angle = 2.0 * PI * t as f64 / m as f64 + 2.0 * PI * i as f64 / n as f64 + sigma;
+            z.push(Complex64::from_polar(u, angle));
+        }
+    }
+    z
+}
+
+/// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
+/// from the first to the last (both always finite: a₀ ≠ 0 and aₙ ≠ 0 here).
+fn upper_hull(v: &[f64]) -> Vec<usize> {
+    let mut hull: Vec<usize> = Vec::new();
+    for (i, &vi) in v.iter().enumerate() {
+        if !vi.is_finite() {
+            continue;
+        }
+        while hull.len() >= 2 {
+            let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+            // Remove b if it lies on or below the segment a → i.
+            let cross = (b - a) as f64 * (vi - v[a]) - (i - a) as f64 * (v[b] - v[a]);
+            if cross >= 0.0 {
+                hull.pop();
+            } else {
+                break;
+            }
+        }
+        hull.push(i);
+    }
+    hull
+}
+
+/// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
+/// method. Non-convergence within `max_iterations` sweeps is an error.
+pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError> {
+    let n = p.degree();
+    let mut z = initial_points(p);
+    let mut done = vec![false; n];
+    for iteration in 1..=params.max_iterations {
+        for k in 0..n {
+            if done[k] {
+                continue;
+            }
+            let (v, e) = p.eval_with_bound(z[k]);
+            if v.norm() <= e {
+                done[k] = true;
+                continue;
+            }
+            let (_, dp) = p.eval_with_derivative(z[k]);
+            let newton = v / dp;
+            let s: Complex64 = (0..n)
+                .filter(|&j| j != k)
+                .map(|j| (z[k] - z[j]).inv())
+                .sum();
+            let w = newton / (1.0 - newton * s);
+            if !w.re.is_finite() || !w.im.is_finite() {
+                // p′(z_k) = 0 or a collision: nudge and try again next sweep.
+                let nudge = Complex64::from_polar(1e-8 * (1.0 + z[k].norm()), 1.0 + k as f64);
+                z[k] += nudge;
+                continue;
+            }
+            z[k] -= w;
+        }
+        if done.iter().all(|&d| d) {
+            return Ok(AberthResult {
+                roots: z,
+                iterations: iteration,
+            });
+        }
+    }
+    Err(PolyError::NoConvergence {
+        method: "Aberth iteration",
+        iterations: params.max_iterations,
+    })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn newton_polygon_radii_follow_the_root_magnitudes() {
+        // (z − 1e-3)(z − 1)(z − 1e3): start radii near 1e-3, 1, 1e3.
+        let p = Poly::new(&[1.0, -1001.001, 1001.001, -1.0]).unwrap();
+        let mut r: Vec<f64> = initial_points(&p).iter().map(|z| z.norm()).collect();
+        r.sort_by(f64::total_cmp);
+        for (got, want) in r.iter().zip([1e-3, 1.0, 1e3]) {
+            assert!((got / want).ln().abs() < 0.1, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn converges_on_a_quadratic() {
+        let p = Poly::new(&[1.0, 0.0, 1.0]).unwrap();
+        let r = aberth(&p, &AberthParams::default()).unwrap();
+        for z in r.roots {
+            assert!(((z * z) + 1.0).norm() < 1e-15);
+        }
+    }
+}

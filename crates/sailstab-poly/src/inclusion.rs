@@ -1,0 +1,99 @@
+//! Guaranteed inclusion discs for approximate roots.
+//!
+//! Theorem (Gerschgorin applied to the Weierstrass form; Bini & Fiorentino,
+//! "Design, analysis, and implementation of a multiprecision polynomial
+//! rootfinder", Numer. Algorithms 23, 2000, Thm. 9, after Neumaier): let
+//! z₁, …, zₙ be pairwise distinct and p of degree n with leading coefficient
+//! a₀. With the Weierstrass corrections
+//!
+//! $$ W_k = \frac{p(z_k)}{a_0 \prod_{j\ne k} (z_k - z_j)}, $$
+//!
+//! every root of p lies in the union of the discs D_k = {|z − z_k| ≤ n|W_k|},
+//! and every connected component of that union formed by m discs holds exactly
+//! m roots, counted with multiplicity.
+//!
+//! Rounding is accounted for: |p(z_k)| is replaced by its computed value plus
+//! the guaranteed Horner bound ([`Poly::eval_with_bound`]), and the product by
+//! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
+//! inflated by γ_{4}.
+
+use crate::poly::{gamma, Poly};
+use num_complex::Complex64;
+
+/// The radii n|W_k| (rounding included) for the approximations `z`. A radius
+/// is infinite where two approximations coincide.
+pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
+    let n = z.len();
+    let a0 = p.coeffs()[0].abs();
+    (0..n)
+        .map(|k| {
+            let (v, e) = p.eval_with_bound(z[k]);
+            let prod: f64 = (0..n)
+                .filter(|&j| j != k)
+                .map(|j| (z[k] - z[j]).norm())
+                .product();
+            let lower = a0 * prod * (1.0 - gamma(2 * n + 2));
+            if lower <= 0.0 {
+                return f64::INFINITY;
+            }
+            n as f64 * (v.norm() + e) / lower * (1.0 + gamma(4))
+        })
+        .collect()
+}
+
+/// The connected components of the union of discs (centres `z`, radii `r`),
+/// each as a list of indices, in order of their smallest index.
+pub fn components(z: &[Complex64], r: &[f64]) -> Vec<Vec<usize>> {
+    let n = z.len();
+    let mut parent: Vec<usize> = (0..n).collect();
+    fn find(parent: &mut [usize], i: usize) -> usize {
+        let mut i = i;
+        while parent[i] != i {
+            parent[i] = parent[parent[i]];
+            i = parent[i];
+        }
+        i
+    }
+    for i in 0..n {
+        for j in i + 1..n {
+            if (z[i] - z[j]).norm() <= r[i] + r[j] {
+                let (a, b) = (find(&mut parent, i), find(&mut parent, j));
+                parent[a.max(b)] = a.min(b);
+            }
+        }
+    }
+    let mut groups: Vec<Vec<usize>> = Vec::new();
+    let mut slot = vec![usize::MAX; n];
+    for i in 0..n {
+        let root = find(&mut parent, i);
+        if slot[root] == usize::MAX {
+            slot[root] = groups.len();
+            groups.push(Vec::new());
+        }
+        groups[slot[root]].push(i);
+    }
+    groups
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn discs_contain_the_roots_of_a_perturbed_guess() {
+        // p = (z − 1)(z − 2)(z − 3); guesses off by 1e-3.
+        let p = Poly::new(&[1.0, -6.0, 11.0, -6.0]).unwrap();
+        let z = [1.001, 1.999, 3.0005].map(|x| Complex64::new(x, 0.0));
+        let r = inclusion_radii(&p, &z);
+        for (k, root) in [1.0, 2.0, 3.0].iter().enumerate() {
+            assert!(
+                (z[k].re - root).abs() <= r[k],
+                "{k}: {} > {}",
+                (z[k].re - root).abs(),
+                r[k]
+            );
+            assert!(r[k] < 1e-2);
+        }
+        assert_eq!(components(&z, &r).len(), 3);
+    }
+}

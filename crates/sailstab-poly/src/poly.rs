@@ -1,0 +1,148 @@
+//! Real polynomials in descending coefficient order, evaluated with a
+//! guaranteed bound on the rounding error.
+
+use crate::error::PolyError;
+use num_complex::Complex64;
+
+/// Unit roundoff u = 2⁻⁵³ of IEEE double precision.
+pub const UNIT_ROUNDOFF: f64 = f64::EPSILON / 2.0;
+
+/// γ_k = k u / (1 − k u) (Higham, *Accuracy and Stability*, §3.1).
+pub fn gamma(k: usize) -> f64 {
+    let ku = k as f64 * UNIT_ROUNDOFF;
+    ku / (1.0 - ku)
+}
+
+/// A real polynomial p(z) = a₀zⁿ + a₁zⁿ⁻¹ + … + aₙ, a₀ ≠ 0, stored in
+/// descending powers (`coeffs()[0]` = a₀).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Poly {
+    coeffs: Vec<f64>,
+}
+
+impl Poly {
+    /// Builds a polynomial from descending coefficients. Leading zeros are
+    /// trimmed (so `[0, 1, -2]` is z − 2); an empty list, an all-zero list or
+    /// a non-finite coefficient is an error.
+    ///
+    /// ```
+    /// use sailstab_poly::poly::Poly;
+    /// let p = Poly::new(&[0.0, 1.0, 0.0, -2.0]).unwrap();
+    /// assert_eq!(p.degree(), 2);
+    /// assert_eq!(p.coeffs(), &[1.0, 0.0, -2.0]);
+    /// assert!(Poly::new(&[0.0, 0.0]).is_err());
+    /// ```
+    pub fn new(coeffs: &[f64]) -> Result<Poly, PolyError> {
+        if coeffs.is_empty() {
+            return Err(PolyError::Empty);
+        }
+        if let Some((index, &value)) = coeffs.iter().enumerate().find(|(_, c)| !c.is_finite()) {
+            return Err(PolyError::NonFinite { index, value });
+        }
+        let first = coeffs
+            .iter()
+            .position(|&c| c != 0.0)
+            .ok_or(PolyError::AllZero)?;
+        Ok(Poly {
+            coeffs: coeffs[first..].to_vec(),
+        })
+    }
+
+    /// The coefficients, descending, leading one nonzero.
+    pub fn coeffs(&self) -> &[f64] {
+        &self.coeffs
+    }
+
+    /// The degree n.
+    pub fn degree(&self) -> usize {
+        self.coeffs.len() - 1
+    }
+
+    /// p(x) at a real point by Horner's rule.
+    pub fn eval(&self, x: f64) -> f64 {
+        self.coeffs.iter().fold(0.0, |acc, &c| acc * x + c)
+    }
+
+    /// p(z) and p′(z) at a complex point by Horner's rule.
+    pub fn eval_with_derivative(&self, z: Complex64) -> (Complex64, Complex64) {
+        let mut p = Complex64::new(self.coeffs[0], 0.0);
+        let mut dp = Complex64::new(0.0, 0.0);
+        for &c in &self.coeffs[1..] {
+            dp = dp * z + p;
+            p = p * z + c;
+        }
+        (p, dp)
+    }
+
+    /// p(z) and a guaranteed bound on |fl(p(z)) − p(z)| for Horner's rule in
+    /// complex floating-point arithmetic: γ_{4n+2} Σ |a_i||z|^{n−i}
+    /// (each complex multiply-add costs at most a relative 2√2·u + u ≤ 4u,
+    /// Higham §3.6; the coefficients are taken as exact data).
+    ///
+    /// ```
+    /// use num_complex::Complex64;
+    /// use sailstab_poly::poly::Poly;
+    /// let p = Poly::new(&[1.0, 0.0, 1.0]).unwrap(); // z² + 1
+    /// let (v, e) = p.eval_with_bound(Complex64::new(0.0, 1.0));
+    /// assert!(v.norm() <= e);
+    /// ```
+    pub fn eval_with_bound(&self, z: Complex64) -> (Complex64, f64) {
+        let r = z.norm();
+        let mut p = Complex64::new(self.coeffs[0], 0.0);
+        let mut s = self.coeffs[0].abs();
+        for &c in &self.coeffs[1..] {
+            p = p * z + c;
+            s = s * r + c.abs();
+        }
+        (p, gamma(4 * self.degree() + 2) * s)
+    }
+
+    /// The derivative p′.
+    pub fn derivative(&self) -> Option<Poly> {
+        let n = self.degree();
+        let d: Vec<f64> = self.coeffs[..n]
+            .iter()
+            .enumerate()
+            .map(|(i, &c)| c * (n - i) as f64)
+            .collect();
+        Poly::new(&d).ok()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn errors_name_the_problem() {
+        assert_eq!(Poly::new(&[]).unwrap_err(), PolyError::Empty);
+        assert_eq!(Poly::new(&[0.0]).unwrap_err(), PolyError::AllZero);
+        let e = Poly::new(&[1.0, f64::NAN]).unwrap_err();
+        assert_eq!(
+            e.to_string(),
+            "coefficient 1 (of the descending list) is NaN, not a finite number"
+        );
+    }
+
+    #[test]
+    fn bound_covers_the_true_error() {
+        // (z − 1)^6 expanded: catastrophic cancellation near z = 1.
+        let p = Poly::new(&[1.0, -6.0, 15.0, -20.0, 15.0, -6.0, 1.0]).unwrap();
+        for k in 0..200 {
+            let z = Complex64::new(0.99 + 1e-4 * k as f64, 1e-3);
+            let (v, e) = p.eval_with_bound(z);
+            let exact = (z - 1.0).powi(6);
+            assert!((v - exact).norm() <= e, "{z}: {} > {e}", (v - exact).norm());
+        }
+    }
+
+    #[test]
+    fn derivative_and_evaluation() {
+        let p = Poly::new(&[2.0, -3.0, 0.0, 5.0]).unwrap();
+        assert_eq!(p.derivative().unwrap().coeffs(), &[6.0, -6.0, 0.0]);
+        assert_eq!(p.eval(2.0), 9.0);
+        let (v, d) = p.eval_with_derivative(Complex64::new(2.0, 0.0));
+        assert_eq!((v.re, d.re), (9.0, 12.0));
+        assert!(Poly::new(&[3.0]).unwrap().derivative().is_none());
+    }
+}

@@ -1,0 +1,221 @@
+//! All roots of a real polynomial, each with a guaranteed inclusion radius,
+//! exact conjugate symmetry, exactly real isolated real roots, and clusters
+//! (multiple roots) reported as one entry with their multiplicity.
+
+use crate::aberth::{aberth, AberthParams};
+use crate::companion::companion_roots;
+use crate::error::PolyError;
+use crate::inclusion::{components, inclusion_radii};
+use crate::poly::Poly;
+use num_complex::Complex64;
+
+/// A root, or a cluster of `multiplicity` roots, of a polynomial: the disc of
+/// `radius` about (re, im) holds exactly `multiplicity` roots (guaranteed).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Root {
+    pub re: f64,
+    pub im: f64,
+    pub radius: f64,
+    pub multiplicity: usize,
+}
+
+impl Root {
+    pub fn value(&self) -> Complex64 {
+        Complex64::new(self.re, self.im)
+    }
+}
+
+/// Which method produced the approximations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Method {
+    Aberth,
+    /// Aberth did not converge; the companion eigenvalues were used.
+    CompanionFallback,
+}
+
+/// The roots of a polynomial and how they were found.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Roots {
+    /// Roots and clusters, sorted by real part descending, then imaginary part
+    /// descending. Multiplicities add up to the degree.
+    pub roots: Vec<Root>,
+    pub method: Method,
+    /// Aberth sweeps (0 for the fallback).
+    pub iterations: usize,
+}
+
+impl Roots {
+    /// The largest real part over all discs: max(re + radius). An upper bound
+    /// on the spectral abscissa max Re λ.
+    pub fn spectral_abscissa_bound(&self) -> f64 {
+        self.roots
+            .iter()
+            .map(|r| r.re + r.radius)
+            .fold(f64::NEG_INFINITY, f64::max)
+    }
+
+    /// The spectral abscissa estimate max re, with its radius.
+    pub fn spectral_abscissa(&self) -> (f64, f64) {
+        self.roots
+            .iter()
+            .max_by(|a, b| a.re.total_cmp(&b.re))
+            .map(|r| (r.re, r.radius))
+            .unwrap_or((f64::NEG_INFINITY, 0.0))
+    }
+}
+
+impl Poly {
+    /// All roots with guaranteed radii: [`find_roots`] with default settings.
+    ///
+    /// ```
+    /// use sailstab_poly::poly::Poly;
+    /// // λ² + 2λ + 5 = (λ + 1)² + 4: roots −1 ± 2i.
+    /// let r = Poly::new(&[1.0, 2.0, 5.0]).unwrap().roots().unwrap();
+    /// assert_eq!(r.roots.len(), 2);
+    /// assert_eq!(r.roots[0].im, -r.roots[1].im);          // exact conjugates
+    /// assert!((r.roots[0].re + 1.0).abs() <= r.roots[0].radius.max(1e-15));
+    /// ```
+    pub fn roots(&self) -> Result<Roots, PolyError> {
+        find_roots(self, &AberthParams::default())
+    }
+}
+
+/// All roots of `p`. Exact zero roots (trailing zero coefficients) are split
+/// off first and reported with radius 0.
+pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
+    let c = p.coeffs();
+    let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
+    let q = Poly::new(&c[..c.len() - zeros])?;
+    let mut out = Vec::new();
+    if zeros > 0 {
+        out.push(Root {
+            re: 0.0,
+            im: 0.0,
+            radius: 0.0,
+            multiplicity: zeros,
+        });
+    }
+    let (mut z, method, iterations) = if q.degree() == 0 {
+        (Vec::new(), Method::Aberth, 0)
+    } else {
+        match aberth(&q, params) {
+            Ok(r) => (r.roots, Method::Aberth, r.iterations),
+            Err(_) => (companion_roots(&q)?, Method::CompanionFallback, 0),
+        }
+    };
+    if !z.is_empty() {
+        polish(&q, &mut z);
+        let provisional = inclusion_radii(&q, &z);
+        symmetrize(&mut z, &provisional);
+        out.extend(assemble(&q, &z));
+    }
+    out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    Ok(Roots {
+        roots: out,
+        method,
+        iterations,
+    })
+}
+
+/// One Newton step per approximation, kept where it lowers |p|.
+fn polish(p: &Poly, z: &mut [Complex64]) {
+    for zk in z.iter_mut() {
+        let (v, dp) = p.eval_with_derivative(*zk);
+        let next = *zk - v / dp;
+        if next.re.is_finite()
+            && next.im.is_finite()
+            && p.eval_with_derivative(next).0.norm() < v.norm()
+        {
+            *zk = next;
+        }
+    }
+}
+
+/// Makes the approximations conjugate-symmetric: those whose provisional disc
+/// meets the real axis become real; the others are matched with their nearest
+/// conjugate partner and replaced by the pair's average. This never weakens
+/// the guarantee (the inclusion theorem holds for any distinct centres).
+fn symmetrize(z: &mut [Complex64], r: &[f64]) {
+    let n = z.len();
+    let mut paired = vec![false; n];
+    for k in 0..n {
+        if z[k].im.abs() <= r[k] || !r[k].is_finite() && z[k].im.abs() <= 1e-8 * z[k].norm() {
+            z[k].im = 0.0;
+            paired[k] = true;
+        }
+    }
+    for k in 0..n {
+        if paired[k] || z[k].im < 0.0 {
+            continue;
+        }
+        let partner = (0..n)
+            .filter(|&j| !paired[j] && z[j].im < 0.0)
+            .min_by(|&a, &b| {
+                (z[a].conj() - z[k])
+                    .norm()
+                    .total_cmp(&(z[b].conj() - z[k]).norm())
+            });
+        if let Some(j) = partner {
+            let m = (z[k] + z[j].conj()) * 0.5;
+            z[k] = m;
+            z[j] = m.conj();
+            paired[k] = true;
+            paired[j] = true;
+        }
+    }
+    // Distinct centres are needed; separate exact duplicates by a few ulps.
+    for k in 0..n {
+        for j in 0..k {
+            if z[j] == z[k] {
+                z[k].re += 4.0 * f64::EPSILON * z[k].re.abs().max(f64::MIN_POSITIVE);
+            }
+        }
+    }
+}
+
+/// Radii and clusters for symmetric, distinct approximations.
+fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
+    let mut r = inclusion_radii(p, z);
+    // Conjugates get one radius, the larger of the two computed.
+    for k in 0..z.len() {
+        if let Some(j) = (0..z.len()).find(|&j| j != k && z[j] == z[k].conj() && z[k].im != 0.0) {
+            let m = r[k].max(r[j]);
+            r[k] = m;
+            r[j] = m;
+        }
+    }
+    components(z, &r)
+        .into_iter()
+        .map(|members| {
+            if members.len() == 1 {
+                let k = members[0];
+                return Root {
+                    re: z[k].re,
+                    im: z[k].im,
+                    radius: r[k],
+                    multiplicity: 1,
+                };
+            }
+            let m = members.len();
+            let centre = members.iter().map(|&k| z[k]).sum::<Complex64>() / m as f64;
+            let symmetric = members
+                .iter()
+                .all(|&k| members.iter().any(|&j| z[j] == z[k].conj()));
+            let centre = if symmetric {
+                Complex64::new(centre.re, 0.0)
+            } else {
+                centre
+            };
+            let radius = members
+                .iter()
+                .map(|&k| (z[k] - centre).norm() + r[k])
+                .fold(0.0, f64::max);
+            Root {
+                re: centre.re,
+                im: centre.im,
+                radius: radius * (1.0 + 4.0 * f64::EPSILON),
+                multiplicity: m,
+            }
+        })
+        .collect()
+}
