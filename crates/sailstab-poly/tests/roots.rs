@@ -1,0 +1,200 @@
+//! Roots by construction: polynomials whose coefficients are exact in
+//! double precision (expanded in integer arithmetic, kept only when every
+//! coefficient fits in 53 bits), so that the constructed roots are the true
+//! roots of the stored polynomial. Every true root must lie in a reported
+//! disc, and each disc must hold as many true roots as its multiplicity.
+
+use num_complex::Complex64;
+use proptest::prelude::*;
+use sailstab_poly::companion::companion_roots;
+use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::Root;
+
+/// A factor of the constructed polynomial in w = 2z: a real root r/2
+/// (w − r) or a conjugate pair (a ± bi)/2 (w² − 2aw + a² + b²).
+#[derive(Debug, Clone, Copy)]
+enum Factor {
+    Real(i64),
+    Pair(i64, i64),
+}
+
+/// Expands the factors exactly (i128, ascending powers of w), then rescales
+/// to z = w/2. `None` if a coefficient would not be exact in f64.
+fn expand(factors: &[Factor]) -> Option<(Vec<f64>, Vec<Complex64>)> {
+    let mut c: Vec<i128> = vec![1];
+    let mut roots = Vec::new();
+    let mul = |c: &[i128], f: &[i128]| -> Option<Vec<i128>> {
+        let mut out = vec![0i128; c.len() + f.len() - 1];
+        for (i, &x) in c.iter().enumerate() {
+            for (j, &y) in f.iter().enumerate() {
+                out[i + j] = out[i + j].checked_add(x.checked_mul(y)?)?;
+            }
+        }
+        Some(out)
+    };
+    for f in factors {
+        match *f {
+            Factor::Real(r) => {
+                c = mul(&c, &[-(r as i128), 1])?;
+                roots.push(Complex64::new(r as f64 / 2.0, 0.0));
+            }
+            Factor::Pair(a, b) => {
+                c = mul(&c, &[(a * a + b * b) as i128, -2 * a as i128, 1])?;
+                roots.push(Complex64::new(a as f64 / 2.0, b as f64 / 2.0));
+                roots.push(Complex64::new(a as f64 / 2.0, -b as f64 / 2.0));
+            }
+        }
+    }
+    // p(z) = Σ c_i (2z)^i = Σ c_i 2^i z^i: exact while the odd part of
+    // each |c_i| has fewer than 54 bits.
+    let n = c.len() - 1;
+    let exact = |x: i128| x == 0 || (x.unsigned_abs() >> x.trailing_zeros()) < 1u128 << 53;
+    if !c.iter().all(|&x| exact(x)) {
+        return None;
+    }
+    let desc: Vec<f64> = (0..=n)
+        .rev()
+        .map(|i| c[i] as f64 * 2f64.powi(i as i32))
+        .collect();
+    Some((desc, roots))
+}
+
+/// Checks the guarantee: each true root in exactly one reported disc, and
+/// the multiplicities equal the counts.
+fn check_inclusion(reported: &[Root], truth: &[Complex64]) -> Result<(), String> {
+    let mut counts = vec![0usize; reported.len()];
+    for t in truth {
+        let holders: Vec<usize> = (0..reported.len())
+            .filter(|&i| (reported[i].value() - t).norm() <= reported[i].radius)
+            .collect();
+        match holders.as_slice() {
+            [i] => counts[*i] += 1,
+            [] => return Err(format!("true root {t} in no disc: {reported:?}")),
+            _ => {
+                return Err(format!(
+                    "true root {t} in several discs {holders:?}: {reported:?}"
+                ))
+            }
+        }
+    }
+    for (r, c) in reported.iter().zip(&counts) {
+        if r.multiplicity != *c {
+            return Err(format!("disc {r:?} holds {c} true roots"));
+        }
+    }
+    Ok(())
+}
+
+fn factor() -> impl Strategy<Value = Factor> {
+    prop_oneof![
+        (-16i64..=16).prop_map(Factor::Real),
+        ((-16i64..=16), (1i64..=16)).prop_map(|(a, b)| Factor::Pair(a, b)),
+    ]
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(500))]
+
+    #[test]
+    fn constructed_roots_lie_in_their_discs(factors in prop::collection::vec(factor(), 1..12)) {
+        let Some((coeffs, truth)) = expand(&factors) else { return Ok(()) };
+        let p = Poly::new(&coeffs).unwrap();
+        let r = p.roots().unwrap();
+        prop_assert_eq!(r.roots.iter().map(|x| x.multiplicity).sum::<usize>(), p.degree());
+        if let Err(e) = check_inclusion(&r.roots, &truth) {
+            return Err(TestCaseError::fail(format!("{e}\nfactors {factors:?}")));
+        }
+        // Non-real roots come in exact conjugate pairs.
+        for x in r.roots.iter().filter(|x| x.im != 0.0) {
+            prop_assert!(r.roots.iter().any(|y| y.re == x.re && y.im == -x.im && y.radius == x.radius));
+        }
+    }
+
+    #[test]
+    fn companion_route_agrees(factors in prop::collection::vec(factor(), 1..10)) {
+        let Some((coeffs, _)) = expand(&factors) else { return Ok(()) };
+        let p = Poly::new(&coeffs).unwrap();
+        let r = p.roots().unwrap();
+        for z in companion_roots(&p).unwrap() {
+            // Within the nearest disc, inflated by the companion route's own
+            // accuracy (backward stable QR: about √u at a double root).
+            let d = r.roots.iter().map(|x| (x.value() - z).norm() - x.radius).fold(f64::INFINITY, f64::min);
+            prop_assert!(d <= 1e-6 * (1.0 + z.norm()), "{z} is {d} outside every disc: {:?}", r.roots);
+        }
+    }
+}
+
+#[test]
+fn isolated_real_roots_are_exactly_real() {
+    let (c, _) = expand(&[Factor::Real(2), Factor::Real(-6), Factor::Pair(1, 3)]).unwrap();
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    let reals: Vec<&Root> = r.roots.iter().filter(|x| x.im == 0.0).collect();
+    assert_eq!(reals.len(), 2);
+    assert_eq!(reals[0].re.to_bits(), 1.0f64.to_bits()); // exactly 1 here: the disc is tiny
+}
+
+#[test]
+fn double_and_triple_roots_are_clusters() {
+    let (c, truth) = expand(&[
+        Factor::Real(2),
+        Factor::Real(2),
+        Factor::Real(-4),
+        Factor::Real(-4),
+        Factor::Real(-4),
+        Factor::Real(7),
+    ])
+    .unwrap();
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    check_inclusion(&r.roots, &truth).unwrap();
+    let mult: Vec<usize> = r.roots.iter().map(|x| x.multiplicity).collect();
+    assert_eq!(mult, vec![1, 2, 3]); // 3.5, then 1 (double), then −2 (triple)
+                                     // A double complex pair (an exceptional point of a real system has these).
+    let (c, truth) = expand(&[Factor::Pair(-1, 4), Factor::Pair(-1, 4)]).unwrap();
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    check_inclusion(&r.roots, &truth).unwrap();
+    assert!(r.roots.iter().all(|x| x.multiplicity == 2));
+}
+
+#[test]
+fn wilkinson_like_degrees_up_to_fifteen() {
+    for n in 1..=15 {
+        let factors: Vec<Factor> = (1..=n).map(|k| Factor::Real(2 * k)).collect(); // roots 1..n
+        let (c, truth) = expand(&factors).unwrap();
+        let r = Poly::new(&c).unwrap().roots().unwrap();
+        check_inclusion(&r.roots, &truth).unwrap_or_else(|e| panic!("n = {n}: {e}"));
+    }
+}
+
+#[test]
+fn wide_dynamic_range() {
+    // Roots 2^-1 … 2^8 spaced by factors of two and 3·2^-1 … 3·2^8 between
+    // them (w = 2z: integers), three decades, expanded exactly.
+    let factors: Vec<Factor> = (0..=9)
+        .flat_map(|e| [Factor::Real(1 << e), Factor::Real(3 << e)])
+        .take(16)
+        .collect();
+    let (c, truth) = expand(&factors).expect("exact in f64");
+    let r = Poly::new(&c).unwrap().roots().unwrap();
+    check_inclusion(&r.roots, &truth).unwrap();
+    for x in &r.roots {
+        // Radii reflect the conditioning (about 1e-9 relative at 48 here).
+        assert!(x.radius <= 1e-6 * x.re.abs(), "{x:?}");
+    }
+}
+
+#[test]
+fn degree_twenty_with_zero_roots() {
+    let mut factors: Vec<Factor> = (0..9).map(|k| Factor::Pair(k - 4, 1 + k % 3)).collect();
+    factors.push(Factor::Real(1));
+    let (mut c, mut truth) = expand(&factors).unwrap();
+    c.push(0.0); // times z: one exact zero root
+    truth.push(Complex64::new(0.0, 0.0));
+    let p = Poly::new(&c).unwrap();
+    assert_eq!(p.degree(), 20);
+    let r = p.roots().unwrap();
+    check_inclusion(&r.roots, &truth).unwrap();
+    assert!(r
+        .roots
+        .iter()
+        .any(|x| x.re == 0.0 && x.im == 0.0 && x.radius == 0.0));
+}
