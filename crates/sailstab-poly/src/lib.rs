@@ -23,3 +23,5 @@ pub mod hurwitz;
 pub mod inclusion;
 pub mod poly;
 pub mod roots;
+pub mod routh;
+pub mod stability;

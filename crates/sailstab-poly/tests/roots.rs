@@ -198,3 +198,42 @@ fn degree_twenty_with_zero_roots() {
         .iter()
         .any(|x| x.re == 0.0 && x.im == 0.0 && x.radius == 0.0));
 }
+
+mod routh_against_roots {
+    use super::*;
+    use sailstab_poly::routh::routh;
+    use sailstab_poly::stability::{classify, Stability};
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(500))]
+
+        /// Routh's counts equal the root discs' counts wherever no disc
+        /// meets the imaginary axis. A disc that meets it is on the boundary
+        /// (its sign cannot be resolved at the radius): then Routh's count to
+        /// the right lies between the discs certainly right and those plus
+        /// the boundary ones, and the verdict is never "asymptotically stable".
+        #[test]
+        ///
+        /// Degrees up to 10: the Routh recursion amplifies rounding with depth
+        /// (at degree 14 it miscounts well-separated roots), which is why the
+        /// verdict rests on the discs and Routh is the cross-check.
+        fn counts_agree(factors in prop::collection::vec(factor(), 1..6)) {
+            let Some((coeffs, truth)) = expand(&factors) else { return Ok(()) };
+            let p = Poly::new(&coeffs).unwrap();
+            let r = p.roots().unwrap();
+            let t = routh(&coeffs).counts;
+            let v = classify(&p, &r);
+            let boundary = v.disc_counts.imag_axis;
+            if boundary == 0 {
+                prop_assert_eq!(t, v.disc_counts, "on {:?}", factors);
+                let exact_rhp = truth.iter().filter(|z| z.re > 0.0).count();
+                prop_assert_eq!(t.rhp, exact_rhp);
+                let expected = if exact_rhp > 0 { Stability::Unstable } else { Stability::AsymptoticallyStable };
+                prop_assert_eq!(v.stability, expected);
+            } else {
+                prop_assert!(v.disc_counts.rhp <= t.rhp && t.rhp <= v.disc_counts.rhp + boundary, "Routh {:?}, discs {:?} on {:?}", t, v.disc_counts, factors);
+                prop_assert!(v.stability != Stability::AsymptoticallyStable);
+            }
+        }
+    }
+}

@@ -1,0 +1,214 @@
+//! The Routh array, with both singular cases handled without an ε
+//! substitution, and the Liénard–Chipart test.
+//!
+//! Rows r₀ = (a₀, a₂, …), r₁ = (a₁, a₃, …), then
+//! r_{k+1}[j] = (r_k[0] r_{k−1}[j+1] − r_{k−1}[0] r_k[j+1]) / r_k[0].
+//! The number of sign changes down the first column is the number of roots in
+//! the open right half-plane (Gantmacher, *Theory of Matrices* II, ch. XV).
+//!
+//! - A row whose first m entries vanish but which is not all zero is replaced
+//!   by itself plus (−1)^m times itself shifted left by m (Benidir &
+//!   Picinbono, "Extended table for eliminating the singularities in Routh's
+//!   array", IEEE Trans. Autom. Control 35, 1990), which keeps the count.
+//! - An all-zero row after row r (degree d) means the auxiliary polynomial
+//!   A(λ) = r[0]λ^d + r[1]λ^{d−2} + … divides p; its roots are symmetric about
+//!   the origin. The zero row is replaced by the coefficients of A′(λ); the
+//!   sign changes from row r down count the right-half-plane roots of A, and
+//!   the rest of A's roots (d − 2·that) lie on the imaginary axis.
+//!
+//! Exact zero roots (trailing zero coefficients) are split off first and
+//! counted on the axis. Floating point: an entry is treated as zero when it
+//! is below `ZERO_TOL` times the largest entry of its two parent rows. The
+//! recursion amplifies rounding (an exactly zero row of a degree-8 integer
+//! polynomial was computed as 1.5e-9 relative), so exact zero rows of
+//! floating-point data are detected only up to that tolerance; the root
+//! discs, not the table, carry the guarantee.
+
+/// Relative size below which a computed Routh entry is taken as zero.
+pub const ZERO_TOL: f64 = 1e-9;
+
+/// Root counts by half-plane.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Counts {
+    /// Roots with Re λ > 0.
+    pub rhp: usize,
+    /// Roots with Re λ = 0.
+    pub imag_axis: usize,
+    /// Roots with Re λ < 0.
+    pub lhp: usize,
+}
+
+/// The Routh array's first column and the counts it gives.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Routh {
+    /// The first column, one entry per row (n + 1 rows for degree n after
+    /// splitting off zero roots).
+    pub first_column: Vec<f64>,
+    /// Half-plane root counts.
+    pub counts: Counts,
+    /// Whether a leading-zero row was met (Benidir–Picinbono rule used).
+    pub leading_zero_rows: usize,
+    /// Degree of the auxiliary polynomial, if an all-zero row was met.
+    pub auxiliary_degree: Option<usize>,
+}
+
+/// Routh's table of the polynomial with descending coefficients `a`
+/// (leading coefficient nonzero).
+///
+/// ```
+/// use sailstab_poly::routh::routh;
+/// // (λ − 1)(λ + 2)(λ + 3) = λ³ + 4λ² + λ − 6: one root to the right.
+/// let r = routh(&[1.0, 4.0, 1.0, -6.0]);
+/// assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (1, 0, 2));
+/// // λ⁴ + 5λ² + 4 = (λ² + 1)(λ² + 4): all four on the axis.
+/// let r = routh(&[1.0, 0.0, 5.0, 0.0, 4.0]);
+/// assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (0, 4, 0));
+/// ```
+pub fn routh(a: &[f64]) -> Routh {
+    let zeros = a
+        .iter()
+        .rev()
+        .take_while(|&&x| x == 0.0)
+        .count()
+        .min(a.len().saturating_sub(1));
+    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+    let a: Vec<f64> = a[..a.len() - zeros].iter().map(|x| x * sign).collect();
+    let n = a.len() - 1;
+    let width = n / 2 + 1;
+    let row_of = |start: usize| -> Vec<f64> {
+        (0..width)
+            .map(|j| a.get(start + 2 * j).copied().unwrap_or(0.0))
+            .collect()
+    };
+    let mut rows: Vec<Vec<f64>> = vec![row_of(0)];
+    if n >= 1 {
+        rows.push(row_of(1));
+    }
+    let mut leading_zero_rows = 0;
+    let mut aux: Option<(usize, usize)> = None; // (row index of A, degree of A)
+    while rows.len() <= n {
+        let k = rows.len() - 1;
+        let scale = rows[k]
+            .iter()
+            .chain(&rows[k - 1])
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let tiny = |x: f64| x.abs() <= ZERO_TOL * scale;
+        if rows[k].iter().all(|&x| tiny(x)) {
+            // All-zero row: replace by A′ of the previous row.
+            let d = n - (k - 1);
+            if aux.is_none() {
+                aux = Some((k - 1, d));
+            }
+            rows[k] = (0..width)
+                .map(|j| {
+                    if d >= 2 * j {
+                        rows[k - 1][j] * (d - 2 * j) as f64
+                    } else {
+                        0.0
+                    }
+                })
+                .collect();
+            continue;
+        }
+        if tiny(rows[k][0]) {
+            leading_zero_rows += 1;
+            let m = rows[k].iter().position(|&x| !tiny(x)).unwrap_or(0);
+            let s = if m % 2 == 0 { 1.0 } else { -1.0 };
+            let shifted: Vec<f64> = (0..width)
+                .map(|j| rows[k].get(j + m).copied().unwrap_or(0.0))
+                .collect();
+            let replaced: Vec<f64> = rows[k]
+                .iter()
+                .zip(&shifted)
+                .map(|(x, y)| if tiny(*x) { 0.0 } else { *x } + s * y)
+                .collect();
+            rows[k] = replaced;
+            continue;
+        }
+        let (prev, cur) = (&rows[k - 1], &rows[k]);
+        let next: Vec<f64> = (0..width)
+            .map(|j| {
+                let p1 = prev.get(j + 1).copied().unwrap_or(0.0);
+                let c1 = cur.get(j + 1).copied().unwrap_or(0.0);
+                let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
+                if v.abs() <= ZERO_TOL * scale {
+                    0.0
+                } else {
+                    v
+                }
+            })
+            .collect();
+        rows.push(next);
+    }
+    let first_column: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let changes = |col: &[f64]| {
+        col.windows(2)
+            .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
+            .count()
+    };
+    let rhp = changes(&first_column);
+    let imag = match aux {
+        Some((row, d)) => d - 2 * changes(&first_column[row..]),
+        None => 0,
+    };
+    Routh {
+        first_column,
+        counts: Counts {
+            rhp,
+            imag_axis: imag + zeros,
+            lhp: n - rhp - imag,
+        },
+        leading_zero_rows,
+        auxiliary_degree: aux.map(|(_, d)| d),
+    }
+}
+
+/// Liénard–Chipart: for a₀ > 0, all roots lie in the open left half-plane iff
+/// every aᵢ > 0 and Δ_{n−1}, Δ_{n−3}, … > 0 (Hurwitz determinants). The
+/// cheap yes/no test.
+///
+/// ```
+/// use sailstab_poly::routh::lienard_chipart;
+/// assert!(lienard_chipart(&[1.0, 6.0, 11.0, 6.0]));
+/// assert!(!lienard_chipart(&[1.0, 4.0, 1.0, -6.0]));
+/// ```
+pub fn lienard_chipart(a: &[f64]) -> bool {
+    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+    let a: Vec<f64> = a.iter().map(|x| x * sign).collect();
+    if a.iter().any(|&x| x <= 0.0) {
+        return false;
+    }
+    let n = a.len() - 1;
+    let d = crate::hurwitz::hurwitz_determinants(&a);
+    (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn leading_zero_case() {
+        // λ⁴ + λ³ + 2λ² + 2λ + 3: row 2 starts with zero (classic ε example): two RHP roots.
+        let r = routh(&[1.0, 1.0, 2.0, 2.0, 3.0]);
+        assert!(r.leading_zero_rows >= 1);
+        assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (2, 0, 2));
+    }
+
+    #[test]
+    fn all_zero_row_case() {
+        // (λ + 2)(λ² + 1)(λ − 3) = λ⁴ − λ³ − 5λ² − λ − 6.
+        let r = routh(&[1.0, -1.0, -5.0, -1.0, -6.0]);
+        assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (1, 2, 1));
+        // (λ + 1)(λ² + 4) = λ³ + λ² + 4λ + 4.
+        let r = routh(&[1.0, 1.0, 4.0, 4.0]);
+        assert_eq!(r.auxiliary_degree, Some(2));
+        assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (0, 2, 1));
+    }
+
+    #[test]
+    fn zero_roots_are_on_the_axis() {
+        let r = routh(&[1.0, 3.0, 2.0, 0.0, 0.0]); // λ²(λ + 1)(λ + 2)
+        assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (0, 2, 2));
+    }
+}
