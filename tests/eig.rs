@@ -54,6 +54,53 @@ fn issue_example_has_every_field() {
     // Λ5 = 2Γ/(ε(1 − ε)) = 0.08/0.09 from first principles.
     assert!(rel_diff(cp[1], 0.08 / 0.09, 0.0) < 1e-14, "{}", cp[1]);
     assert!(max_rel_diff(&cp, &floats(&doc["char_poly_closed_form"]), 0.0) < 1e-12);
+    // Eigenvalues, verdict and Routh–Hurwitz of the non-trivial factor.
+    let ev = doc["eigenvalues"].as_array().unwrap();
+    assert_eq!(
+        ev.iter()
+            .map(|e| e["multiplicity"].as_u64().unwrap())
+            .sum::<u64>(),
+        6
+    );
+    assert_eq!(doc["stability"], "asymptotically_stable");
+    assert_eq!(doc["routh_hurwitz"]["lhp"], 6);
+    assert_eq!(doc["routh_hurwitz"]["lienard_chipart"], true);
+    assert_eq!(doc["routh_hurwitz"]["hurwitz"].as_array().unwrap().len(), 6);
+}
+
+#[test]
+fn fig3a_imaginary_parts_in_the_printed_ranges() {
+    // Sec. III: 0.5 ≲ |Im λ1,2| ≲ 0.52 and 1.6 ≲ |Im λ3,4| ≲ 1.7 (Fig. 3).
+    let doc = sailstab(&["eig", "--preset", "fig4", "--json"]).json();
+    let mut im: Vec<f64> = doc["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| e["im"].as_f64().unwrap())
+        .filter(|&x| x > 0.0)
+        .collect();
+    im.sort_by(f64::total_cmp);
+    let lo = |n: &str| paper_value(n).unwrap().value;
+    assert!(
+        im[0] >= lo("fig3.im_lambda12_low") && im[0] <= lo("fig3.im_lambda12_high") + 5e-3,
+        "{im:?}"
+    );
+    assert!(
+        im[1] >= lo("fig3.im_lambda34_low") && im[1] <= lo("fig3.im_lambda34_high"),
+        "{im:?}"
+    );
+}
+
+#[test]
+fn every_model_gets_a_verdict() {
+    for (model, verdict) in [
+        ("mm", "asymptotically_stable"),
+        ("simple", "marginally_stable"),
+        ("ma", "unstable"),
+    ] {
+        let doc = sailstab(&["eig", "--model", model, "--json"]).json();
+        assert_eq!(doc["stability"], verdict, "{model}");
+    }
 }
 
 #[test]

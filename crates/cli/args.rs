@@ -20,6 +20,37 @@ pub enum Command {
     /// Linearise a sail about its equilibrium: Jacobian and characteristic
     /// polynomial (defaults: the paper's Sec. VI parameter set).
     Eig(EigArgs),
+    /// Roots of real polynomials with guaranteed inclusion radii, and their
+    /// stability verdict with Routh–Hurwitz counts.
+    Roots(RootsArgs),
+}
+
+/// Output format of `sailstab roots`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum RootsFormat {
+    /// Readable table
+    Table,
+    /// One JSON object per polynomial and line (same as --json)
+    Json,
+    /// One CSV row per root
+    Csv,
+}
+
+#[derive(Debug, Args)]
+pub struct RootsArgs {
+    /// Coefficients in descending powers: `sailstab roots 1 0 -2` is λ² − 2
+    #[arg(allow_negative_numbers = true, value_name = "COEFF")]
+    pub coefficients: Vec<f64>,
+    /// Read polynomials from FILE, one per line (whitespace or comma
+    /// separated, descending powers; `#` starts a comment line; `-` is stdin)
+    #[arg(long, value_name = "FILE")]
+    pub file: Option<String>,
+    /// Output format
+    #[arg(long, value_enum, default_value = "table")]
+    pub format: RootsFormat,
+    /// JSON output, one object per line (same as --format json)
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// The sail models.

@@ -5,14 +5,19 @@
 //! "state_names", "residual", "acceleration_y", "iterations",
 //! "paper_point_residual", "paper_point_is_equilibrium"}, "jacobian": [rows],
 //! "char_poly": [1, …] (monic non-trivial factor, descending powers),
-//! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2}`.
+//! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2,
+//! "eigenvalues", "stability", "routh_hurwitz", "spectral_abscissa"}` (the last
+//! four as specified in `report.rs`, for the non-trivial factor; the trivial
+//! zero roots are the separate count).
 
 use crate::args::EigArgs;
 use crate::error::CliError;
+use crate::report::analyse;
 use crate::sail::{build, AnySail};
 use sailstab_model::linearise::{linearise, Linearisation};
 use sailstab_model::ma;
 use sailstab_model::sail::Sail;
+use sailstab_poly::poly::Poly;
 use serde_json::{json, Value as Json};
 use std::fmt::Write as _;
 
@@ -41,6 +46,8 @@ pub fn document(sail: &AnySail) -> Result<Json, CliError> {
         char_poly,
         trivial_zero_roots,
     } = lin;
+    let poly = Poly::new(&char_poly).map_err(|e| CliError::Numerical(e.to_string()))?;
+    let analysis = analyse(&poly)?;
     Ok(json!({
         "model": sail.name(),
         "params": sail.params_json(),
@@ -58,6 +65,10 @@ pub fn document(sail: &AnySail) -> Result<Json, CliError> {
         "routes_max_rel_diff": routes_disagreement(&char_poly, &closed, &jacobian),
         "char_poly_closed_form": closed,
         "trivial_zero_roots": trivial_zero_roots,
+        "eigenvalues": analysis.roots_json(),
+        "stability": analysis.stability(),
+        "routh_hurwitz": analysis.routh_hurwitz_json(),
+        "spectral_abscissa": analysis.spectral_abscissa_json(),
     }))
 }
 
@@ -157,6 +168,45 @@ fn readable(doc: &Json) -> String {
         for (i, (a, c)) in ad.iter().zip(cf).enumerate() {
             let _ = writeln!(out, "  {:<6} {:>22} {:>22}", deg - i, num(a), num(c));
         }
+    }
+    let _ = writeln!(
+        out,
+        "eigenvalues of the non-trivial factor (plus {} trivial zeros):",
+        doc["trivial_zero_roots"]
+    );
+    let _ = writeln!(
+        out,
+        "  {:>24} {:>24} {:>10} {:>4}",
+        "re", "im", "radius", "mult"
+    );
+    if let Some(ev) = doc["eigenvalues"].as_array() {
+        for e in ev {
+            let _ = writeln!(
+                out,
+                "  {:>24.16e} {:>24.16e} {:>10.2e} {:>4}",
+                e["re"].as_f64().unwrap_or(f64::NAN),
+                e["im"].as_f64().unwrap_or(f64::NAN),
+                e["radius"].as_f64().unwrap_or(f64::NAN),
+                e["multiplicity"]
+            );
+        }
+    }
+    let rh = &doc["routh_hurwitz"];
+    let _ = writeln!(
+        out,
+        "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {})",
+        doc["stability"].as_str().unwrap_or("?"),
+        rh["rhp"],
+        rh["imag_axis"],
+        rh["lhp"],
+        rh["lienard_chipart"]
+    );
+    if let Some(h) = rh["hurwitz"].as_array() {
+        let cells: Vec<String> = h
+            .iter()
+            .map(|v| format!("{:.4e}", v.as_f64().unwrap_or(f64::NAN)))
+            .collect();
+        let _ = writeln!(out, "Hurwitz determinants: {}", cells.join(" "));
     }
     out
 }

@@ -6,6 +6,8 @@
 mod args;
 mod eig;
 mod error;
+mod report;
+mod roots;
 mod sail;
 
 use args::{Cli, Command};
@@ -38,6 +40,7 @@ fn main() -> ExitCode {
 fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
         Command::Eig(a) => eig::run(a),
+        Command::Roots(a) => roots::run(a),
     }
 }
 

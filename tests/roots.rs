@@ -1,0 +1,57 @@
+//! `sailstab roots`: JSON per line, CSV, line-numbered errors.
+
+use crate::util::{sailstab, sailstab_stdin};
+
+#[test]
+fn json_per_line_reads_back() {
+    let run = sailstab_stdin(
+        &["roots", "--file", "-", "--json"],
+        "1 0 -2\n# comment\n\n1, 2, 5\n1 0 5 0 4\n",
+    );
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let docs: Vec<serde_json::Value> = run
+        .stdout
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    assert_eq!(docs.len(), 3);
+    assert_eq!(docs[0]["line"], 1);
+    assert_eq!(docs[0]["stability"], "unstable");
+    assert_eq!(docs[1]["line"], 4);
+    assert_eq!(docs[1]["stability"], "asymptotically_stable");
+    assert_eq!(docs[2]["stability"], "marginally_stable");
+    assert_eq!(docs[2]["routh_hurwitz"]["imag_axis"], 4);
+    let r = &docs[1]["roots"][0];
+    // −1 ± 2i within the radius.
+    let (re, im, rad) = (
+        r["re"].as_f64().unwrap(),
+        r["im"].as_f64().unwrap(),
+        r["radius"].as_f64().unwrap(),
+    );
+    assert!(((re + 1.0).powi(2) + (im.abs() - 2.0).powi(2)).sqrt() <= rad.max(1e-16));
+    assert_eq!(r["multiplicity"], 1);
+}
+
+#[test]
+fn csv_has_a_row_per_root() {
+    let run = sailstab(&["roots", "1", "-3", "2", "--format", "csv"]);
+    assert_eq!(run.status, 0);
+    let lines: Vec<&str> = run.stdout.lines().collect();
+    assert_eq!(lines[0], "line,degree,re,im,radius,multiplicity,stability");
+    assert_eq!(lines.len(), 3);
+}
+
+#[test]
+fn a_double_root_is_one_cluster() {
+    let doc: serde_json::Value =
+        serde_json::from_str(&sailstab(&["roots", "1", "-2", "1", "--json"]).stdout).unwrap();
+    assert_eq!(doc["roots"].as_array().unwrap().len(), 1);
+    assert_eq!(doc["roots"][0]["multiplicity"], 2);
+}
+
+#[test]
+fn malformed_line_is_named_and_nothing_is_written() {
+    let run = sailstab_stdin(&["roots", "--file", "-", "--json"], "1 0 -2\n1 x 2\n");
+    run.assert_refused(2, &["roots", "--file", "-"]);
+    assert!(run.stderr.contains("line 2"), "{}", run.stderr);
+}
