@@ -54,9 +54,11 @@ pub fn initial_points(p: &Poly) -> Vec<Complex64> {
         let (i, j) = (w[0], w[1]);
         let m = j - i;
         let u = ((logs[i] - logs[j]) / m as f64).exp();
-        for t in 0..m {
-            let angle = 2.0 * PI * t as f64 / m as f64 + 2.0 * PI * i as f64 / n as f64 + sigma;
-            z.push(Complex64::from_polar(u, angle));
+        let step = Complex64::from_polar(1.0, 2.0 * PI / m as f64);
+        let mut w = Complex64::from_polar(u, 2.0 * PI * i as f64 / n as f64 + sigma);
+        for _ in 0..m {
+            z.push(w);
+            w *= step;
         }
     }
     z
@@ -96,17 +98,19 @@ pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError
             if done[k] {
                 continue;
             }
-            let (v, e) = p.eval_with_bound(z[k]);
-            if v.norm() <= e {
+            let (v, dp, e) = p.eval_all(z[k]);
+            if v.norm_sqr() <= e * e {
                 done[k] = true;
                 continue;
             }
-            let (_, dp) = p.eval_with_derivative(z[k]);
             let newton = v / dp;
-            let s: Complex64 = (0..n)
-                .filter(|&j| j != k)
-                .map(|j| (z[k] - z[j]).inv())
-                .sum();
+            let mut s = Complex64::new(0.0, 0.0);
+            for (j, &zj) in z.iter().enumerate() {
+                if j != k {
+                    let d = z[k] - zj;
+                    s += d.conj() * d.norm_sqr().recip();
+                }
+            }
             let w = newton / (1.0 - newton * s);
             if !w.re.is_finite() || !w.im.is_finite() {
                 // p′(z_k) = 0 or a collision: nudge and try again next sweep.
@@ -115,6 +119,10 @@ pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError
                 continue;
             }
             z[k] -= w;
+            // A correction at rounding level cannot be improved on either.
+            if w.norm_sqr() <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z[k].norm_sqr() {
+                done[k] = true;
+            }
         }
         if done.iter().all(|&d| d) {
             return Ok(AberthResult {

@@ -17,7 +17,7 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
-use crate::poly::{gamma, Poly};
+use crate::poly::{abs, gamma, Poly};
 use num_complex::Complex64;
 
 /// The radii n|W_k| (rounding included) for the approximations `z`. A radius
@@ -30,13 +30,15 @@ pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
             let (v, e) = p.eval_with_bound(z[k]);
             let prod: f64 = (0..n)
                 .filter(|&j| j != k)
-                .map(|j| (z[k] - z[j]).norm())
+                .map(|j| abs(z[k] - z[j]))
                 .product();
-            let lower = a0 * prod * (1.0 - gamma(2 * n + 2));
+            // Each factor carries ≤ 3u (subtraction, √ of a sum of squares),
+            // the product n more roundings.
+            let lower = a0 * prod * (1.0 - gamma(4 * n + 2));
             if lower <= 0.0 {
                 return f64::INFINITY;
             }
-            n as f64 * (v.norm() + e) / lower * (1.0 + gamma(4))
+            n as f64 * (abs(v) + e) / lower * (1.0 + gamma(4))
         })
         .collect()
 }
@@ -56,7 +58,7 @@ pub fn components(z: &[Complex64], r: &[f64]) -> Vec<Vec<usize>> {
     }
     for i in 0..n {
         for j in i + 1..n {
-            if (z[i] - z[j]).norm() <= r[i] + r[j] {
+            if abs(z[i] - z[j]) <= r[i] + r[j] {
                 let (a, b) = (find(&mut parent, i), find(&mut parent, j));
                 parent[a.max(b)] = a.min(b);
             }

@@ -13,6 +13,14 @@ pub fn gamma(k: usize) -> f64 {
     ku / (1.0 - ku)
 }
 
+/// |z| as √(x² + y²): within 2u of the true modulus (no overflow care
+/// needed at the magnitudes of characteristic polynomials), and several times
+/// faster than `hypot`.
+#[inline]
+pub fn abs(z: Complex64) -> f64 {
+    z.norm_sqr().sqrt()
+}
+
 /// A real polynomial p(z) = a₀zⁿ + a₁zⁿ⁻¹ + … + aₙ, a₀ ≠ 0, stored in
 /// descending powers (`coeffs()[0]` = a₀).
 #[derive(Debug, Clone, PartialEq)]
@@ -75,9 +83,10 @@ impl Poly {
     }
 
     /// p(z) and a guaranteed bound on |fl(p(z)) − p(z)| for Horner's rule in
-    /// complex floating-point arithmetic: γ_{4n+2} Σ |a_i||z|^{n−i}
+    /// complex floating-point arithmetic: γ_{4n+4} Σ |a_i||z|^{n−i}
     /// (each complex multiply-add costs at most a relative 2√2·u + u ≤ 4u,
-    /// Higham §3.6; the coefficients are taken as exact data).
+    /// Higham §3.6; |z| computed as √(x² + y²) adds at most 2u per power;
+    /// the coefficients are taken as exact data).
     ///
     /// ```
     /// use num_complex::Complex64;
@@ -87,14 +96,28 @@ impl Poly {
     /// assert!(v.norm() <= e);
     /// ```
     pub fn eval_with_bound(&self, z: Complex64) -> (Complex64, f64) {
-        let r = z.norm();
+        let (p, _, e) = self.eval_all(z);
+        (p, e)
+    }
+
+    /// p(z), p′(z) and the error bound of [`Poly::eval_with_bound`], in one
+    /// Horner pass.
+    #[inline]
+    pub fn eval_all(&self, z: Complex64) -> (Complex64, Complex64, f64) {
+        let r = abs(z);
         let mut p = Complex64::new(self.coeffs[0], 0.0);
+        let mut dp = Complex64::new(0.0, 0.0);
         let mut s = self.coeffs[0].abs();
         for &c in &self.coeffs[1..] {
+            dp = dp * z + p;
             p = p * z + c;
             s = s * r + c.abs();
         }
-        (p, gamma(4 * self.degree() + 2) * s)
+        (
+            p,
+            dp,
+            gamma(4 * self.degree() + 4) * s * (1.0 + 4.0 * UNIT_ROUNDOFF),
+        )
     }
 
     /// The derivative p′.

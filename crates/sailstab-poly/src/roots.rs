@@ -6,7 +6,7 @@ use crate::aberth::{aberth, AberthParams};
 use crate::companion::companion_roots;
 use crate::error::PolyError;
 use crate::inclusion::{components, inclusion_radii};
-use crate::poly::Poly;
+use crate::poly::{abs, Poly};
 use num_complex::Complex64;
 
 /// A root, or a cluster of `multiplicity` roots, of a polynomial: the disc of
@@ -105,8 +105,7 @@ pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
     };
     if !z.is_empty() {
         polish(&q, &mut z);
-        let provisional = inclusion_radii(&q, &z);
-        symmetrize(&mut z, &provisional);
+        symmetrize(&mut z);
         out.extend(assemble(&q, &z));
     }
     out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
@@ -124,22 +123,26 @@ fn polish(p: &Poly, z: &mut [Complex64]) {
         let next = *zk - v / dp;
         if next.re.is_finite()
             && next.im.is_finite()
-            && p.eval_with_derivative(next).0.norm() < v.norm()
+            && p.eval_with_derivative(next).0.norm_sqr() < v.norm_sqr()
         {
             *zk = next;
         }
     }
 }
 
-/// Makes the approximations conjugate-symmetric: those whose provisional disc
-/// meets the real axis become real; the others are matched with their nearest
-/// conjugate partner and replaced by the pair's average. This never weakens
-/// the guarantee (the inclusion theorem holds for any distinct centres).
-fn symmetrize(z: &mut [Complex64], r: &[f64]) {
+/// Relative size of Im z below which an approximation is taken as real.
+const REAL_SNAP: f64 = 1e-10;
+
+/// Makes the approximations conjugate-symmetric: those with
+/// |Im z| ≤ `REAL_SNAP`·|z| become real; the others are matched with their
+/// nearest conjugate partner and replaced by the pair's average. This never
+/// weakens the guarantee, which holds for any distinct centres: a wrong snap
+/// only shows as overlapping discs, i.e. a cluster.
+fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
     let mut paired = vec![false; n];
     for k in 0..n {
-        if z[k].im.abs() <= r[k] || !r[k].is_finite() && z[k].im.abs() <= 1e-8 * z[k].norm() {
+        if z[k].im.abs() <= REAL_SNAP * abs(z[k]) {
             z[k].im = 0.0;
             paired[k] = true;
         }
@@ -152,8 +155,8 @@ fn symmetrize(z: &mut [Complex64], r: &[f64]) {
             .filter(|&j| !paired[j] && z[j].im < 0.0)
             .min_by(|&a, &b| {
                 (z[a].conj() - z[k])
-                    .norm()
-                    .total_cmp(&(z[b].conj() - z[k]).norm())
+                    .norm_sqr()
+                    .total_cmp(&(z[b].conj() - z[k]).norm_sqr())
             });
         if let Some(j) = partner {
             let m = (z[k] + z[j].conj()) * 0.5;
@@ -161,6 +164,13 @@ fn symmetrize(z: &mut [Complex64], r: &[f64]) {
             z[j] = m.conj();
             paired[k] = true;
             paired[j] = true;
+        }
+    }
+    // A non-real approximation left without a partner cannot be one of a
+    // conjugate pair of roots: make it real too.
+    for k in 0..n {
+        if !paired[k] {
+            z[k].im = 0.0;
         }
     }
     // Distinct centres are needed; separate exact duplicates by a few ulps.
@@ -208,7 +218,7 @@ fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
             };
             let radius = members
                 .iter()
-                .map(|&k| (z[k] - centre).norm() + r[k])
+                .map(|&k| abs(z[k] - centre) + r[k])
                 .fold(0.0, f64::max);
             Root {
                 re: centre.re,
