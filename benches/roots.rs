@@ -7,6 +7,7 @@ use sailstab_model::mm::{descending, lambda, MmSpec};
 use sailstab_model::params::Value;
 use sailstab_poly::companion::companion_roots;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::stability::classify;
 use std::hint::black_box;
 
 /// Degree-6 MM polynomials (first-principles closed form) over a log Γ sweep
@@ -62,6 +63,17 @@ fn bench_mm_sweep(c: &mut Criterion) {
             polys
                 .iter()
                 .map(|p| companion_roots(black_box(p)).unwrap().len())
+                .sum::<usize>()
+        })
+    });
+    g.bench_function("aberth_with_radii_and_verdict", |b| {
+        b.iter(|| {
+            polys
+                .iter()
+                .map(|p| {
+                    let r = black_box(p).roots().unwrap();
+                    classify(p, &r).stability as usize
+                })
                 .sum::<usize>()
         })
     });

@@ -6,3 +6,4 @@ mod util;
 mod bad_input;
 mod eig;
 mod roots;
+mod sail_roots;

@@ -51,6 +51,10 @@ pub struct RootsArgs {
     /// JSON output, one object per line (same as --format json)
     #[arg(long)]
     pub json: bool,
+    /// Print on stderr how long root finding took (parsing and printing
+    /// excluded): for benchmarking root finding, e.g. against numpy.roots
+    #[arg(long)]
+    pub timing: bool,
 }
 
 /// The sail models.

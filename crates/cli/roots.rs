@@ -84,8 +84,20 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
     if format == RootsFormat::Csv {
         out.push_str("line,degree,re,im,radius,multiplicity,stability\n");
     }
-    for (line, p) in &polys {
-        let a = analyse(p)?;
+    let start = std::time::Instant::now();
+    let analyses = polys
+        .iter()
+        .map(|(_, p)| analyse(p))
+        .collect::<Result<Vec<_>, _>>()?;
+    if args.timing {
+        let t = start.elapsed().as_secs_f64();
+        eprintln!(
+            "sailstab: {} polynomials in {t:.6} s ({:.3} us each: roots, radii, verdict)",
+            polys.len(),
+            t / polys.len() as f64 * 1e6
+        );
+    }
+    for ((line, p), a) in polys.iter().zip(analyses) {
         match format {
             RootsFormat::Json => {
                 let doc = json!({

@@ -7,8 +7,10 @@
 //! values show the margin to the stability boundary.
 
 /// Δ₁…Δₙ of the polynomial with descending coefficients `a` (a[0] leading,
-/// assumed nonzero), by Gaussian elimination with partial pivoting on each
-/// leading block.
+/// assumed nonzero). One LU factorisation without pivoting gives every
+/// leading minor at once (Δ_m = u₁₁⋯u_mm; this is Routh's recursion in matrix
+/// form); where a pivot vanishes, the remaining minors are computed by
+/// Gaussian elimination with partial pivoting on each leading block.
 ///
 /// ```
 /// use sailstab_poly::hurwitz::hurwitz_determinants;

@@ -175,12 +175,13 @@ pub fn routh(a: &[f64]) -> Routh {
 pub fn lienard_chipart(a: &[f64]) -> bool {
     let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
     let a: Vec<f64> = a.iter().map(|x| x * sign).collect();
-    if a.iter().any(|&x| x <= 0.0) {
-        return false;
-    }
+    lienard_chipart_with(&a, &crate::hurwitz::hurwitz_determinants(&a))
+}
+
+/// Liénard–Chipart with the Hurwitz determinants `d` of `a` (a₀ > 0) at hand.
+pub fn lienard_chipart_with(a: &[f64], d: &[f64]) -> bool {
     let n = a.len() - 1;
-    let d = crate::hurwitz::hurwitz_determinants(&a);
-    (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
+    a.iter().all(|&x| x > 0.0) && (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
 }
 
 #[cfg(test)]

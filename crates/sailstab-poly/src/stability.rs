@@ -4,7 +4,7 @@
 use crate::hurwitz::hurwitz_determinants;
 use crate::poly::Poly;
 use crate::roots::Roots;
-use crate::routh::{lienard_chipart, routh, Counts, Routh};
+use crate::routh::{lienard_chipart_with, routh, Counts, Routh};
 
 /// The verdict on the zero solution of a linear system with this
 /// characteristic polynomial.
@@ -77,6 +77,7 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
     let positive: Vec<f64> = a.iter().map(|x| x * sign).collect();
     let rc = table.counts;
     let consistent = rc == disc;
+    let hurwitz = hurwitz_determinants(&positive);
     let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 {
         Stability::Unstable
     } else if disc.imag_axis == 0 {
@@ -90,8 +91,8 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
         stability,
         disc_counts: disc,
         routh: table,
-        hurwitz: hurwitz_determinants(&positive),
-        lienard_chipart: lienard_chipart(&positive),
+        lienard_chipart: lienard_chipart_with(&positive, &hurwitz),
+        hurwitz,
         consistent,
     }
 }
