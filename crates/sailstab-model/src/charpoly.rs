@@ -17,6 +17,7 @@
 //! exact integer arithmetic.
 
 use nalgebra::DMatrix;
+use sailstab_poly::balance::balance;
 
 /// Coefficients of det(λI − A), monic, in descending powers (leading 1 first).
 ///
@@ -34,51 +35,15 @@ pub fn char_poly(a: &DMatrix<f64>) -> Vec<f64> {
     if n == 0 {
         return vec![1.0];
     }
-    let mut balanced = a.clone();
-    balance(&mut balanced);
+    // Row-major copy, balanced by sailstab-poly's bounded Parlett–Reinsch.
+    let mut rows: Vec<f64> = (0..n)
+        .flat_map(|i| (0..n).map(move |j| (i, j)))
+        .map(|(i, j)| a[(i, j)])
+        .collect();
+    balance(&mut rows, n);
+    let balanced = DMatrix::from_row_slice(n, n, &rows);
     let h = balanced.hessenberg().h();
     la_budde(&h)
-}
-
-/// Largest number of balancing sweeps. nalgebra's `balance_parlett_reinsch`
-/// has no such cap and does not terminate on matrices with entries near the
-/// overflow threshold, hence this bounded version.
-const MAX_BALANCE_SWEEPS: usize = 64;
-
-/// Parlett–Reinsch balancing in the 1-norm with radix 2, as LAPACK's `gebal`
-/// without permutation: each row/column pair is scaled by a power of two until
-/// their norms are within a factor of two. Exact similarity: the eigenvalues
-/// and the characteristic polynomial are unchanged.
-fn balance(a: &mut DMatrix<f64>) {
-    let n = a.nrows();
-    for _ in 0..MAX_BALANCE_SWEEPS {
-        let mut changed = false;
-        for i in 0..n {
-            let col: f64 = (0..n).filter(|&r| r != i).map(|r| a[(r, i)].abs()).sum();
-            let row: f64 = (0..n).filter(|&c| c != i).map(|c| a[(i, c)].abs()).sum();
-            if col == 0.0 || row == 0.0 || !(col + row).is_finite() {
-                continue;
-            }
-            // f = 2^e with e the nearest integer to log2(√(row/col)).
-            let e = (0.5 * (row / col).log2()).round();
-            if e.abs() < 1.0 || !e.is_finite() {
-                continue;
-            }
-            let f = 2f64.powi(e.clamp(-1000.0, 1000.0) as i32);
-            if (col * f + row / f) < 0.95 * (col + row) {
-                changed = true;
-                for r in 0..n {
-                    a[(r, i)] *= f;
-                }
-                for c in 0..n {
-                    a[(i, c)] /= f;
-                }
-            }
-        }
-        if !changed {
-            break;
-        }
-    }
 }
 
 /// La Budde's recursion on an upper Hessenberg matrix `h` (entries below the
