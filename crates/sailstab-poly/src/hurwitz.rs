@@ -27,16 +27,35 @@ pub fn hurwitz_determinants(a: &[f64]) -> Vec<f64> {
             0.0
         }
     };
-    let h: Vec<Vec<f64>> = (0..n)
-        .map(|i| {
-            (0..n)
-                .map(|j| coef(2 * j as isize - i as isize + 1))
-                .collect()
-        })
+    // Row-major n × n Hurwitz matrix, H_{ij} = a_{2j−i+1} (0-based).
+    let h: Vec<f64> = (0..n * n)
+        .map(|ij| coef(2 * (ij % n) as isize - (ij / n) as isize + 1))
         .collect();
-    (1..=n)
-        .map(|m| determinant(h[..m].iter().map(|r| r[..m].to_vec()).collect()))
-        .collect()
+    let mut out = Vec::with_capacity(n);
+    let mut lu = h.clone();
+    let mut product = 1.0;
+    for c in 0..n {
+        let pivot = lu[c * n + c];
+        if pivot == 0.0 || !pivot.is_finite() {
+            break;
+        }
+        product *= pivot;
+        out.push(product);
+        for r in c + 1..n {
+            let f = lu[r * n + c] / pivot;
+            if f != 0.0 {
+                for k in c..n {
+                    lu[r * n + k] -= f * lu[c * n + k];
+                }
+            }
+        }
+    }
+    for m in out.len() + 1..=n {
+        out.push(determinant(
+            (0..m).map(|i| h[i * n..i * n + m].to_vec()).collect(),
+        ));
+    }
+    out
 }
 
 /// Determinant by LU with partial pivoting.

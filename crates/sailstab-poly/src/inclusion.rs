@@ -43,9 +43,10 @@ pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
         .collect()
 }
 
-/// The connected components of the union of discs (centres `z`, radii `r`),
-/// each as a list of indices, in order of their smallest index.
-pub fn components(z: &[Complex64], r: &[f64]) -> Vec<Vec<usize>> {
+/// The connected components of the union of discs (centres `z`, radii `r`):
+/// a label per disc, labels numbered 0, 1, … in order of first appearance,
+/// and the number of components.
+pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
     let n = z.len();
     let mut parent: Vec<usize> = (0..n).collect();
     fn find(parent: &mut [usize], i: usize) -> usize {
@@ -64,17 +65,19 @@ pub fn components(z: &[Complex64], r: &[f64]) -> Vec<Vec<usize>> {
             }
         }
     }
-    let mut groups: Vec<Vec<usize>> = Vec::new();
-    let mut slot = vec![usize::MAX; n];
+    // Roots of the union-find trees are the smallest index of each component,
+    // so first appearance order is index order of the roots.
+    let mut label = vec![usize::MAX; n];
+    let mut count = 0;
     for i in 0..n {
         let root = find(&mut parent, i);
-        if slot[root] == usize::MAX {
-            slot[root] = groups.len();
-            groups.push(Vec::new());
+        if label[root] == usize::MAX {
+            label[root] = count;
+            count += 1;
         }
-        groups[slot[root]].push(i);
+        label[i] = label[root];
     }
-    groups
+    (label, count)
 }
 
 #[cfg(test)]
@@ -96,6 +99,6 @@ mod tests {
             );
             assert!(r[k] < 1e-2);
         }
-        assert_eq!(components(&z, &r).len(), 3);
+        assert_eq!(components(&z, &r).1, 3);
     }
 }

@@ -194,11 +194,14 @@ fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
             r[j] = m;
         }
     }
-    components(z, &r)
-        .into_iter()
-        .map(|members| {
-            if members.len() == 1 {
-                let k = members[0];
+    let (label, count) = components(z, &r);
+    let label = &label;
+    (0..count)
+        .map(|c| {
+            let members = || (0..z.len()).filter(move |&k| label[k] == c);
+            let m = members().count();
+            if m == 1 {
+                let k = members().next().unwrap_or(0);
                 return Root {
                     re: z[k].re,
                     im: z[k].im,
@@ -206,19 +209,15 @@ fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
                     multiplicity: 1,
                 };
             }
-            let m = members.len();
-            let centre = members.iter().map(|&k| z[k]).sum::<Complex64>() / m as f64;
-            let symmetric = members
-                .iter()
-                .all(|&k| members.iter().any(|&j| z[j] == z[k].conj()));
+            let centre = members().map(|k| z[k]).sum::<Complex64>() / m as f64;
+            let symmetric = members().all(|k| members().any(|j| z[j] == z[k].conj()));
             let centre = if symmetric {
                 Complex64::new(centre.re, 0.0)
             } else {
                 centre
             };
-            let radius = members
-                .iter()
-                .map(|&k| abs(z[k] - centre) + r[k])
+            let radius = members()
+                .map(|k| abs(z[k] - centre) + r[k])
                 .fold(0.0, f64::max);
             Root {
                 re: centre.re,

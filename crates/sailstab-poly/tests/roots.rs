@@ -116,10 +116,13 @@ proptest! {
         let p = Poly::new(&coeffs).unwrap();
         let r = p.roots().unwrap();
         for z in companion_roots(&p).unwrap() {
-            // Within the nearest disc, inflated by the companion route's own
-            // accuracy (backward stable QR: about √u at a double root).
-            let d = r.roots.iter().map(|x| (x.value() - z).norm() - x.radius).fold(f64::INFINITY, f64::min);
-            prop_assert!(d <= 1e-6 * (1.0 + z.norm()), "{z} is {d} outside every disc: {:?}", r.roots);
+            // Within a disc, inflated by the companion route's own accuracy:
+            // backward stable QR perturbs an m-fold root by about u^{1/m}.
+            let ok = r.roots.iter().any(|x| {
+                let slack = 8.0 * (f64::EPSILON / 2.0).powf(1.0 / x.multiplicity as f64) * (1.0 + z.norm());
+                (x.value() - z).norm() <= x.radius + slack
+            });
+            prop_assert!(ok, "{z} outside every disc: {:?}", r.roots);
         }
     }
 }
