@@ -90,8 +90,32 @@ fn upper_hull(v: &[f64]) -> Vec<usize> {
 /// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
 /// method. Non-convergence within `max_iterations` sweeps is an error.
 pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError> {
+    aberth_from(p, initial_points(p), params)
+}
+
+/// Aberth's method from the starting points `start` (one per root, e.g. the
+/// roots of a neighbouring polynomial along a sweep; coincident points are
+/// separated first). Falls back to the Newton-polygon start if `start` has
+/// the wrong length.
+pub fn aberth_from(
+    p: &Poly,
+    start: Vec<Complex64>,
+    params: &AberthParams,
+) -> Result<AberthResult, PolyError> {
     let n = p.degree();
-    let mut z = initial_points(p);
+    let mut z = if start.len() == n {
+        start
+    } else {
+        initial_points(p)
+    };
+    for k in 1..n {
+        for j in 0..k {
+            if z[j] == z[k] {
+                let nudge = Complex64::from_polar(1e-7 * (1.0 + z[k].norm()), 0.5 + k as f64);
+                z[k] += nudge;
+            }
+        }
+    }
     let mut done = vec![false; n];
     for iteration in 1..=params.max_iterations {
         for k in 0..n {

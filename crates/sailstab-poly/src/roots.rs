@@ -2,7 +2,7 @@
 //! exact conjugate symmetry, exactly real isolated real roots, and clusters
 //! (multiple roots) reported as one entry with their multiplicity.
 
-use crate::aberth::{aberth, AberthParams};
+use crate::aberth::{aberth_from, initial_points, AberthParams};
 use crate::companion::companion_roots;
 use crate::error::PolyError;
 use crate::inclusion::{components, inclusion_radii};
@@ -83,6 +83,18 @@ impl Poly {
 /// All roots of `p`. Exact zero roots (trailing zero coefficients) are split
 /// off first and reported with radius 0.
 pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
+    find_roots_from(p, None, params)
+}
+
+/// [`find_roots`] with Aberth started from `start` (the roots of a nearby
+/// polynomial, one per root counted with multiplicity, exact zero roots
+/// excluded) instead of the Newton-polygon points: along a fine sweep this
+/// needs one or two sweeps instead of four to six. The guarantee is the same.
+pub fn find_roots_from(
+    p: &Poly,
+    start: Option<&[Complex64]>,
+    params: &AberthParams,
+) -> Result<Roots, PolyError> {
     let c = p.coeffs();
     let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
     let q = Poly::new(&c[..c.len() - zeros])?;
@@ -98,7 +110,11 @@ pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
     let (mut z, method, iterations) = if q.degree() == 0 {
         (Vec::new(), Method::Aberth, 0)
     } else {
-        match aberth(&q, params) {
+        let z0 = match start {
+            Some(s) if s.len() == q.degree() => s.to_vec(),
+            _ => initial_points(&q),
+        };
+        match aberth_from(&q, z0, params) {
             Ok(r) => (r.roots, Method::Aberth, r.iterations),
             Err(_) => (companion_roots(&q)?, Method::CompanionFallback, 0),
         }

@@ -1,0 +1,5 @@
+//! Eigenvalue branches along parameter sweeps. Knows polynomials' roots, not
+//! sails: the caller supplies the roots at each parameter value.
+
+pub mod hungarian;
+pub mod track;

@@ -1,0 +1,191 @@
+//! Branch tracking along a one-parameter sweep.
+//!
+//! Each label follows one continuous eigenvalue: from its last two positions
+//! the next one is predicted linearly in the swept parameter, and the new
+//! roots are assigned to the labels by minimum total squared distance
+//! ([`crate::hungarian::assign`]). Where the assignment is ambiguous (some
+//! label's assigned root is not clearly nearer than the next-nearest one:
+//! near-crossings, exceptional points), the step is halved and tracked through
+//! the midpoint, up to `max_refinements` times; midpoints are not reported.
+//!
+//! Labels follow the paper's convention: at the first point the roots are
+//! ordered by real part, largest (slowest decay) first, a conjugate pair with
+//! its positive imaginary part first, so λ₁,₂ is the slowest-decaying pair.
+
+use crate::hungarian::assign;
+use num_complex::Complex64;
+
+/// Settings of the tracker.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct TrackParams {
+    /// Largest number of step halvings at an ambiguous assignment.
+    pub max_refinements: usize,
+    /// An assignment is clear when each label's distance to its root is at
+    /// most this fraction of its distance to the next-nearest root.
+    pub clear_ratio: f64,
+}
+
+impl Default for TrackParams {
+    fn default() -> Self {
+        TrackParams {
+            max_refinements: 12,
+            clear_ratio: 0.5,
+        }
+    }
+}
+
+/// The tracked branches.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Tracked {
+    /// The swept values, as given.
+    pub values: Vec<f64>,
+    /// `branches[b][i]`: branch b at values[i].
+    pub branches: Vec<Vec<Complex64>>,
+    /// Steps that needed refinement, and those still ambiguous at the limit
+    /// (a genuine double root: an exceptional point or a coalescence).
+    pub refined_steps: usize,
+    pub unresolved_steps: usize,
+}
+
+/// Orders roots by the paper's labelling convention.
+pub fn paper_order(roots: &mut [Complex64]) {
+    roots.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+}
+
+/// Tracks the roots returned by `roots_at(value, start)` over `values`;
+/// `start` is the predicted position of every label (a warm start for the
+/// root finder). Every call must return the same number of roots.
+pub fn track<E>(
+    values: &[f64],
+    mut roots_at: impl FnMut(f64, Option<&[Complex64]>) -> Result<Vec<Complex64>, E>,
+    params: &TrackParams,
+) -> Result<Tracked, E> {
+    let mut out = Tracked {
+        values: values.to_vec(),
+        branches: Vec::new(),
+        refined_steps: 0,
+        unresolved_steps: 0,
+    };
+    let Some(&v0) = values.first() else {
+        return Ok(out);
+    };
+    let mut first = roots_at(v0, None)?;
+    paper_order(&mut first);
+    let n = first.len();
+    out.branches = (0..n).map(|b| vec![first[b]]).collect();
+    // (value, positions) of the last two accepted points, for prediction.
+    let mut last = (v0, first);
+    let mut before: Option<(f64, Vec<Complex64>)> = None;
+    for &v in &values[1..] {
+        let (next, refined, unresolved) = step(
+            &mut roots_at,
+            &last,
+            before.as_ref(),
+            v,
+            params,
+            params.max_refinements,
+        )?;
+        out.refined_steps += refined as usize;
+        out.unresolved_steps += unresolved as usize;
+        for b in 0..n {
+            out.branches[b].push(next[b]);
+        }
+        before = Some(std::mem::replace(&mut last, (v, next)));
+    }
+    Ok(out)
+}
+
+/// Linear prediction of every label at `v`.
+fn predict(
+    last: &(f64, Vec<Complex64>),
+    before: Option<&(f64, Vec<Complex64>)>,
+    v: f64,
+) -> Vec<Complex64> {
+    match before {
+        Some((vb, zb)) if *vb != last.0 => {
+            let t = (v - last.0) / (last.0 - vb);
+            last.1
+                .iter()
+                .zip(zb)
+                .map(|(a, b)| a + (a - b) * t)
+                .collect()
+        }
+        _ => last.1.clone(),
+    }
+}
+
+/// One step to `v`: assignment, and refinement through the midpoint when the
+/// assignment is not clear. Returns the labelled roots and whether refinement
+/// was needed / did not resolve.
+fn step<E>(
+    roots_at: &mut impl FnMut(f64, Option<&[Complex64]>) -> Result<Vec<Complex64>, E>,
+    last: &(f64, Vec<Complex64>),
+    before: Option<&(f64, Vec<Complex64>)>,
+    v: f64,
+    params: &TrackParams,
+    depth: usize,
+) -> Result<(Vec<Complex64>, bool, bool), E> {
+    let pred = predict(last, before, v);
+    let roots = roots_at(v, Some(&pred))?;
+    let (labelled, clear) = assign_labels(&pred, &roots, params.clear_ratio);
+    if clear || depth == 0 {
+        return Ok((labelled, false, !clear));
+    }
+    let mid = 0.5 * (last.0 + v);
+    let (at_mid, _, unresolved_mid) = step(roots_at, last, before, mid, params, depth - 1)?;
+    let mid_point = (mid, at_mid);
+    let (at_v, _, unresolved) = step(roots_at, &mid_point, Some(last), v, params, depth - 1)?;
+    Ok((at_v, true, unresolved || unresolved_mid))
+}
+
+/// Assigns `roots` to the predicted positions; `clear` when every label's
+/// root is at most `ratio` times as far as the next-nearest root.
+fn assign_labels(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> (Vec<Complex64>, bool) {
+    let n = pred.len();
+    let cost: Vec<f64> = (0..n * n)
+        .map(|ij| (pred[ij / n] - roots[ij % n]).norm_sqr())
+        .collect();
+    let a = assign(&cost, n);
+    let mut clear = true;
+    for i in 0..n {
+        let d = cost[i * n + a[i]];
+        let second = (0..n)
+            .filter(|&j| j != a[i])
+            .map(|j| cost[i * n + j])
+            .fold(f64::INFINITY, f64::min);
+        if d > ratio * ratio * second {
+            clear = false;
+        }
+    }
+    ((0..n).map(|i| roots[a[i]]).collect(), clear)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn labels_follow_crossing_branches() {
+        // Two real roots crossing linearly: z = ±(v − 0.5). Sorting by value
+        // would swap them at v = 0.5; tracking must not.
+        let values: Vec<f64> = (0..=20).map(|i| i as f64 / 20.0).collect();
+        let t = track(
+            &values,
+            |v, _| -> Result<Vec<Complex64>, ()> {
+                let mut r = vec![Complex64::new(v - 0.5, 0.0), Complex64::new(0.5 - v, 0.0)];
+                paper_order(&mut r); // the root finder's own order carries no label
+                Ok(r)
+            },
+            &TrackParams::default(),
+        )
+        .unwrap();
+        // Branch 0 starts at +0.5 (largest real part) and must end at −0.5.
+        assert_eq!(t.branches[0][0].re, 0.5);
+        assert!(
+            (t.branches[0][20].re + 0.5).abs() < 1e-15,
+            "{:?}",
+            t.branches[0]
+        );
+        assert!(t.branches[1].iter().zip(&values).all(|(z, v)| (z.re - (0.5 - v)).abs() < 1e-15));
+    }
+}
