@@ -186,6 +186,9 @@ mod tests {
             "{:?}",
             t.branches[0]
         );
-        assert!(t.branches[1].iter().zip(&values).all(|(z, v)| (z.re - (0.5 - v)).abs() < 1e-15));
+        assert!(t.branches[1]
+            .iter()
+            .zip(&values)
+            .all(|(z, v)| (z.re - (v - 0.5)).abs() < 1e-15));
     }
 }
