@@ -7,3 +7,4 @@ mod bad_input;
 mod eig;
 mod roots;
 mod sail_roots;
+mod table;

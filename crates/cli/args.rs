@@ -23,6 +23,43 @@ pub enum Command {
     /// Roots of real polynomials with guaranteed inclusion radii, and their
     /// stability verdict with Routh–Hurwitz counts.
     Roots(RootsArgs),
+    /// Eigenvalues against one swept parameter, each branch tracked
+    /// continuously (the data behind the paper's Fig. 3).
+    Table(TableArgs),
+}
+
+/// Output format of `sailstab table`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
+pub enum TableFormat {
+    Csv,
+    Json,
+}
+
+#[derive(Debug, Args)]
+pub struct TableArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// The parameter to sweep
+    #[arg(long, value_enum)]
+    pub over: crate::sail::Over,
+    /// First value of the sweep
+    #[arg(long, allow_negative_numbers = true)]
+    pub from: f64,
+    /// Last value of the sweep
+    #[arg(long, allow_negative_numbers = true)]
+    pub to: f64,
+    /// Number of values, ends included
+    #[arg(long, default_value_t = 101)]
+    pub points: usize,
+    /// Logarithmic spacing (both ends must be positive)
+    #[arg(long)]
+    pub log: bool,
+    /// Output format
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: TableFormat,
+    /// Write to FILE (completely or not at all) instead of stdout
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<String>,
 }
 
 /// Output format of `sailstab roots`.

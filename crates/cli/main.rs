@@ -9,6 +9,7 @@ mod error;
 mod report;
 mod roots;
 mod sail;
+mod table;
 
 use args::{Cli, Command};
 use clap::error::ErrorKind;
@@ -41,6 +42,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
     match &cli.command {
         Command::Eig(a) => eig::run(a),
         Command::Roots(a) => roots::run(a),
+        Command::Table(a) => table::run(a),
     }
 }
 

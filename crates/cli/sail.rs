@@ -6,6 +6,7 @@ use sailstab_model::ma::{self, MaParams, MaSail};
 use sailstab_model::mm::{self, MmSail, MmSpec};
 use sailstab_model::params::Value;
 use sailstab_model::presets::{preset, Preset};
+use sailstab_model::sail::Sail;
 use sailstab_model::simple::{self, SimpleSail, SimpleSpec};
 use serde_json::{json, Value as Json};
 
@@ -18,6 +19,18 @@ pub enum AnySail {
 }
 
 impl AnySail {
+    /// The monic non-trivial factor of the characteristic polynomial,
+    /// descending: the first-principles closed form for the MM and simple
+    /// sails (checked against the AD route by the property tests), the AD
+    /// route at the solved equilibrium for the MA sail.
+    pub fn char_poly(&self) -> Result<Vec<f64>, CliError> {
+        Ok(match self {
+            AnySail::Mm(s) => s.closed_form_char_poly(),
+            AnySail::Simple(s) => s.closed_form_char_poly(),
+            AnySail::Ma(s) => sailstab_model::linearise::linearise(s)?.char_poly,
+        })
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             AnySail::Mm(_) => "mm",
@@ -81,8 +94,103 @@ fn value(
     }
 }
 
+/// A sail's parameters before resolution, so that a sweep can vary one.
+#[derive(Debug, Clone, Copy)]
+pub enum SailSpec {
+    Mm(MmSpec),
+    /// δ₀, φ, k, Γ, α₀ (validated on resolution).
+    Ma([f64; 5]),
+    Simple(SimpleSpec),
+}
+
+/// The parameters a sweep can vary.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum Over {
+    Gamma,
+    K,
+    KRatio,
+    Phi,
+    PhiRatio,
+    Delta0,
+    Epsilon,
+    Alpha0,
+}
+
+impl Over {
+    /// The name used in output headers.
+    pub fn name(&self) -> &'static str {
+        match self {
+            Over::Gamma => "gamma",
+            Over::K => "k",
+            Over::KRatio => "k_ratio",
+            Over::Phi => "phi",
+            Over::PhiRatio => "phi_ratio",
+            Over::Delta0 => "delta0",
+            Over::Epsilon => "epsilon",
+            Over::Alpha0 => "alpha0",
+        }
+    }
+}
+
+impl SailSpec {
+    /// The validated sail.
+    pub fn resolve(&self) -> Result<AnySail, CliError> {
+        Ok(match *self {
+            SailSpec::Mm(s) => AnySail::Mm(MmSail(s.resolve()?)),
+            SailSpec::Ma([d, phi, k, g, a0]) => {
+                AnySail::Ma(MaSail(MaParams::new(d, phi, k, g, a0)?))
+            }
+            SailSpec::Simple(s) => AnySail::Simple(SimpleSail(s.resolve()?)),
+        })
+    }
+
+    /// The same spec with parameter `over` set to `v`; an error if the model
+    /// has no such parameter.
+    pub fn with(&self, over: Over, v: f64) -> Result<SailSpec, CliError> {
+        let missing = |model: &str| {
+            CliError::Usage(format!(
+                "--over {} does not apply to the {model} model",
+                over.name().replace('_', "-")
+            ))
+        };
+        let mut s = *self;
+        match &mut s {
+            SailSpec::Mm(m) => match over {
+                Over::Gamma => m.gamma = v,
+                Over::K => m.k = Value::Absolute(v),
+                Over::KRatio => m.k = Value::Ratio(v),
+                Over::Phi => m.phi = Value::Absolute(v),
+                Over::PhiRatio => m.phi = Value::Ratio(v),
+                Over::Delta0 => m.delta0 = v,
+                Over::Epsilon => m.epsilon = v,
+                Over::Alpha0 => return Err(missing("mm")),
+            },
+            SailSpec::Ma(p) => match over {
+                Over::Delta0 => p[0] = v,
+                Over::Phi => p[1] = v,
+                Over::K => p[2] = v,
+                Over::Gamma => p[3] = v,
+                Over::Alpha0 => p[4] = v,
+                _ => return Err(missing("ma")),
+            },
+            SailSpec::Simple(m) => match over {
+                Over::Delta0 => m.delta0 = v,
+                Over::Phi => m.phi = Value::Absolute(v),
+                Over::PhiRatio => m.phi = Value::Ratio(v),
+                _ => return Err(missing("simple")),
+            },
+        }
+        Ok(s)
+    }
+}
+
 /// Builds the sail from the flags (and a preset, if named).
 pub fn build(a: &SailArgs) -> Result<AnySail, CliError> {
+    spec(a)?.resolve()
+}
+
+/// The unresolved parameters from the flags (and a preset, if named).
+pub fn spec(a: &SailArgs) -> Result<SailSpec, CliError> {
     let pre: Option<Preset> = match &a.preset {
         Some(name) => Some(preset(name)?),
         None => None,
@@ -139,7 +247,7 @@ pub fn build(a: &SailArgs) -> Result<AnySail, CliError> {
                 k: value(a.k, a.k_ratio, p.k, p.k_ratio, d.k),
                 gamma: pick(a.gamma, p.gamma).unwrap_or(d.gamma),
             };
-            Ok(AnySail::Mm(MmSail(spec.resolve()?)))
+            Ok(SailSpec::Mm(spec))
         }
         Model::Ma => {
             unused("epsilon", a.epsilon.is_some())?;
@@ -150,14 +258,13 @@ pub fn build(a: &SailArgs) -> Result<AnySail, CliError> {
                 return Err(CliError::Usage("--k-ratio is not defined for the ma model (the paper gives no k_min for it); use --k".into()));
             }
             let d = ma::DEFAULT;
-            let params = MaParams::new(
+            Ok(SailSpec::Ma([
                 pick(a.delta0, p.delta0).unwrap_or(d.delta0),
                 pick(a.phi, p.phi).unwrap_or(d.phi),
                 pick(a.k, p.k).unwrap_or(d.k),
                 pick(a.gamma, p.gamma).unwrap_or(d.gamma),
                 pick(a.alpha0, p.alpha0).unwrap_or(d.alpha0),
-            )?;
-            Ok(AnySail::Ma(MaSail(params)))
+            ]))
         }
         Model::Simple => {
             for (name, given) in [
@@ -174,7 +281,7 @@ pub fn build(a: &SailArgs) -> Result<AnySail, CliError> {
                 delta0: pick(a.delta0, p.delta0).unwrap_or(d.delta0),
                 phi: value(a.phi, a.phi_ratio, p.phi, p.phi_ratio, d.phi),
             };
-            Ok(AnySail::Simple(SimpleSail(spec.resolve()?)))
+            Ok(SailSpec::Simple(spec))
         }
     }
 }

@@ -1,0 +1,184 @@
+//! `sailstab table`: eigenvalues against one swept parameter, branches
+//! tracked (`sailstab-trace`).
+//!
+//! CSV: header `{over},re1,im1,…,reN,imN,spectral_abscissa`, one row per
+//! value. JSON: `{"over", "model", "values", "branches": [{"label",
+//! "points": [[value, re, im], …]}], "spectral_abscissa": [[value, s], …],
+//! "refined_steps", "unresolved_steps"}`. Labels: `lambda1` … in the paper's
+//! order at the first value (largest real part first, positive imaginary part
+//! first within a pair). With `--output FILE` the file is written completely
+//! or not at all (a temporary file renamed into place).
+
+use crate::args::{TableArgs, TableFormat};
+use crate::error::CliError;
+use crate::sail::spec;
+use indicatif::{ProgressBar, ProgressStyle};
+use num_complex::Complex64;
+use sailstab_poly::aberth::AberthParams;
+use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::find_roots_from;
+use sailstab_trace::track::{track, TrackParams, Tracked};
+use serde_json::json;
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+
+/// The swept values.
+fn values(a: &TableArgs) -> Result<Vec<f64>, CliError> {
+    if a.points == 0 {
+        return Err(CliError::Usage("--points must be at least 1".into()));
+    }
+    if !a.from.is_finite() || !a.to.is_finite() {
+        return Err(CliError::Usage(format!(
+            "--from {} and --to {} must be finite",
+            a.from, a.to
+        )));
+    }
+    if a.log && (a.from <= 0.0 || a.to <= 0.0) {
+        return Err(CliError::Usage(format!(
+            "--log needs positive bounds, got --from {} --to {}",
+            a.from, a.to
+        )));
+    }
+    if a.points > 1 && a.from == a.to {
+        return Err(CliError::Usage(format!(
+            "--from and --to are both {}: nothing to sweep",
+            a.from
+        )));
+    }
+    let n = a.points;
+    Ok((0..n)
+        .map(|i| {
+            let t = if n == 1 {
+                0.0
+            } else {
+                i as f64 / (n - 1) as f64
+            };
+            if a.log {
+                (a.from.ln() + t * (a.to.ln() - a.from.ln())).exp()
+            } else {
+                a.from + t * (a.to - a.from)
+            }
+        })
+        .collect())
+}
+
+/// Runs the sweep.
+fn sweep(a: &TableArgs, values: &[f64]) -> Result<(Tracked, &'static str), CliError> {
+    let base = spec(&a.sail)?;
+    let model = base.resolve()?.name();
+    let bar = (std::io::stderr().is_terminal() && values.len() >= 10_000).then(|| {
+        let b = ProgressBar::new(values.len() as u64);
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
+            b.set_style(style);
+        }
+        b
+    });
+    let params = AberthParams::default();
+    let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, CliError> {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        let sail = base
+            .with(a.over, v)?
+            .resolve()
+            .map_err(|e| CliError::Usage(format!("at {} = {v}: {}", a.over.name(), e.message())))?;
+        let poly = Poly::new(&sail.char_poly()?).map_err(|e| CliError::Numerical(e.to_string()))?;
+        let roots = find_roots_from(&poly, start, &params)
+            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))?;
+        Ok(roots
+            .roots
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
+            .collect())
+    };
+    let tracked = track(values, roots_at, &TrackParams::default())?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok((tracked, model))
+}
+
+fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
+    t.branches
+        .iter()
+        .map(|b| b[i].re)
+        .fold(f64::NEG_INFINITY, f64::max)
+}
+
+fn csv(t: &Tracked, over: &str) -> String {
+    let mut out = String::from(over);
+    for b in 1..=t.branches.len() {
+        let _ = write!(out, ",re{b},im{b}");
+    }
+    out.push_str(",spectral_abscissa\n");
+    for (i, v) in t.values.iter().enumerate() {
+        let _ = write!(out, "{v:e}");
+        for b in &t.branches {
+            let _ = write!(out, ",{:e},{:e}", b[i].re, b[i].im);
+        }
+        let _ = writeln!(out, ",{:e}", spectral_abscissa(t, i));
+    }
+    out
+}
+
+fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
+    let branches: Vec<_> = t
+        .branches
+        .iter()
+        .enumerate()
+        .map(|(b, z)| {
+            json!({
+                "label": format!("lambda{}", b + 1),
+                "points": t.values.iter().zip(z).map(|(v, z)| [*v, z.re, z.im]).collect::<Vec<_>>(),
+            })
+        })
+        .collect();
+    let sa: Vec<[f64; 2]> = (0..t.values.len())
+        .map(|i| [t.values[i], spectral_abscissa(t, i)])
+        .collect();
+    let doc = json!({
+        "over": over,
+        "model": model,
+        "values": t.values,
+        "branches": branches,
+        "spectral_abscissa": sa,
+        "refined_steps": t.refined_steps,
+        "unresolved_steps": t.unresolved_steps,
+    });
+    format!("{doc}\n")
+}
+
+/// Writes `text` to `path` completely or not at all.
+fn write_atomically(path: &str, text: &str) -> Result<(), CliError> {
+    let target = std::path::Path::new(path);
+    let tmp = target.with_file_name(format!(
+        ".{}.tmp-{}",
+        target
+            .file_name()
+            .and_then(|n| n.to_str())
+            .unwrap_or("table"),
+        std::process::id()
+    ));
+    let result = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, target));
+    if result.is_err() {
+        let _ = std::fs::remove_file(&tmp);
+    }
+    result.map_err(|e| CliError::Usage(format!("cannot write {path}: {e}")))
+}
+
+/// Runs `sailstab table`.
+pub fn run(a: &TableArgs) -> Result<String, CliError> {
+    let values = values(a)?;
+    let (tracked, model) = sweep(a, &values)?;
+    let text = match a.format {
+        TableFormat::Csv => csv(&tracked, a.over.name()),
+        TableFormat::Json => json_doc(&tracked, a.over.name(), model),
+    };
+    match &a.output {
+        Some(path) => {
+            write_atomically(path, &text)?;
+            Ok(String::new())
+        }
+        None => Ok(text),
+    }
+}

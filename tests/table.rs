@@ -1,0 +1,104 @@
+//! `sailstab table`: columns, atomic output, and labels that a fine
+//! reference sweep confirms.
+
+use crate::util::sailstab;
+
+/// Parses the CSV into (values, branches[b][i] = (re, im)).
+fn parse(csv: &str) -> (Vec<f64>, Vec<Vec<(f64, f64)>>) {
+    let mut lines = csv.lines();
+    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
+    let nb = (header.len() - 2) / 2;
+    let mut values = Vec::new();
+    let mut branches = vec![Vec::new(); nb];
+    for l in lines {
+        let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        values.push(f[0]);
+        for (b, branch) in branches.iter_mut().enumerate() {
+            branch.push((f[1 + 2 * b], f[2 + 2 * b]));
+        }
+    }
+    (values, branches)
+}
+
+#[test]
+fn header_and_rows() {
+    let run = sailstab(&[
+        "table", "--preset", "fig3a", "--over", "gamma", "--from", "1e-3", "--to", "1", "--points",
+        "7", "--log",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let first = run.stdout.lines().next().unwrap();
+    assert_eq!(
+        first,
+        "gamma,re1,im1,re2,im2,re3,im3,re4,im4,re5,im5,re6,im6,spectral_abscissa"
+    );
+    assert_eq!(run.stdout.lines().count(), 8);
+}
+
+#[test]
+fn labels_agree_with_a_fine_reference_sweep_through_the_bifurcation() {
+    // Fig. 3(b): λ5,6 turns real near Γ ≈ 0.05 (an exceptional point) and
+    // λ1,2 meets λ5,6 (a near-coalescence). A coarse sweep must label every
+    // branch as a 100 times finer one does at the shared values.
+    let args = |points: &str| {
+        sailstab(&[
+            "table", "--preset", "fig3b", "--over", "gamma", "--from", "0.001", "--to", "0.5",
+            "--points", points,
+        ])
+    };
+    let (vc, bc) = parse(&args("51").stdout);
+    let (vf, bf) = parse(&args("5001").stdout);
+    for (i, v) in vc.iter().enumerate() {
+        let j = i * 100;
+        assert!((vf[j] - v).abs() <= 1e-12 * v.abs());
+        for b in 0..bc.len() {
+            let (c, f) = (bc[b][i], bf[b][j]);
+            assert!(
+                ((c.0 - f.0).powi(2) + (c.1 - f.1).powi(2)).sqrt() < 1e-9,
+                "branch {b} at gamma = {v}: {c:?} vs {f:?}"
+            );
+        }
+    }
+}
+
+#[test]
+fn output_file_is_complete_or_absent() {
+    let dir = std::env::temp_dir().join(format!("sailstab-table-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let path = dir.join("t.json");
+    let p = path.to_str().unwrap();
+    let run = sailstab(&[
+        "table", "--over", "k-ratio", "--from", "1.1", "--to", "5", "--points", "11", "--format",
+        "json", "--output", p,
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&path).unwrap()).unwrap();
+    assert_eq!(doc["over"], "k_ratio");
+    assert_eq!(doc["branches"].as_array().unwrap().len(), 6);
+    assert_eq!(doc["branches"][0]["label"], "lambda1");
+    assert_eq!(doc["branches"][0]["points"].as_array().unwrap().len(), 11);
+    // A sweep that fails half-way (φ leaves (0, π/2)) writes nothing.
+    let bad = dir.join("bad.csv");
+    let run = sailstab(&[
+        "table",
+        "--over",
+        "phi-ratio",
+        "--from",
+        "1.05",
+        "--to",
+        "3",
+        "--points",
+        "11",
+        "--output",
+        bad.to_str().unwrap(),
+    ]);
+    run.assert_refused(2, &["table", "--over", "phi-ratio"]);
+    assert!(!bad.exists());
+    assert_eq!(
+        std::fs::read_dir(&dir).unwrap().count(),
+        1,
+        "no temporary file left behind"
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
