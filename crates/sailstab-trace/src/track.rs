@@ -87,8 +87,8 @@ pub fn track<E>(
         )?;
         out.refined_steps += refined as usize;
         out.unresolved_steps += unresolved as usize;
-        for b in 0..n {
-            out.branches[b].push(next[b]);
+        for (branch, z) in out.branches.iter_mut().zip(&next) {
+            branch.push(*z);
         }
         before = Some(std::mem::replace(&mut last, (v, next)));
     }
