@@ -106,17 +106,27 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 }
 
 fn csv(t: &Tracked, over: &str) -> String {
-    let mut out = String::from(over);
-    for b in 1..=t.branches.len() {
+    // Shortest round-trip formatting (ryu): the bulk of a large table's time
+    // was float formatting with `{:e}`.
+    let mut buf = ryu::Buffer::new();
+    let nb = t.branches.len();
+    let mut out = String::with_capacity((t.values.len() + 1) * (2 * nb + 2) * 24);
+    out.push_str(over);
+    for b in 1..=nb {
         let _ = write!(out, ",re{b},im{b}");
     }
     out.push_str(",spectral_abscissa\n");
     for (i, v) in t.values.iter().enumerate() {
-        let _ = write!(out, "{v:e}");
+        out.push_str(buf.format(*v));
         for b in &t.branches {
-            let _ = write!(out, ",{:e},{:e}", b[i].re, b[i].im);
+            out.push(',');
+            out.push_str(buf.format(b[i].re));
+            out.push(',');
+            out.push_str(buf.format(b[i].im));
         }
-        let _ = writeln!(out, ",{:e}", spectral_abscissa(t, i));
+        out.push(',');
+        out.push_str(buf.format(spectral_abscissa(t, i)));
+        out.push('\n');
     }
     out
 }

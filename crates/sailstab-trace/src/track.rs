@@ -145,7 +145,20 @@ fn assign_labels(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> (Vec<Co
     let cost: Vec<f64> = (0..n * n)
         .map(|ij| (pred[ij / n] - roots[ij % n]).norm_sqr())
         .collect();
-    let a = assign(&cost, n);
+    // Fast path: every label's nearest root is distinct and clearly nearest;
+    // then that is the unique optimal assignment and no Hungarian is needed.
+    let nearest: Vec<usize> = (0..n)
+        .map(|i| {
+            (0..n)
+                .min_by(|&a, &b| cost[i * n + a].total_cmp(&cost[i * n + b]))
+                .unwrap_or(0)
+        })
+        .collect();
+    let mut taken = vec![false; n];
+    let distinct = nearest
+        .iter()
+        .all(|&j| !std::mem::replace(&mut taken[j], true));
+    let a = if distinct { nearest } else { assign(&cost, n) };
     let mut clear = true;
     for i in 0..n {
         let d = cost[i * n + a[i]];
