@@ -6,7 +6,8 @@
 //! "points": [[value, re, im], …]}], "spectral_abscissa": [[value, s], …],
 //! "refined_steps", "unresolved_steps"}`. Labels: `lambda1` … in the paper's
 //! order at the first value (largest real part first, positive imaginary part
-//! first within a pair). With `--output FILE` the file is written completely
+//! first within a pair). The sweep runs in one piece per core, stitched at
+//! the shared end points. With `--output FILE` the file is written completely
 //! or not at all (a temporary file renamed into place).
 
 use crate::args::{TableArgs, TableFormat};
@@ -17,7 +18,7 @@ use num_complex::Complex64;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::find_roots_from;
-use sailstab_trace::track::{track, TrackParams, Tracked};
+use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::IsTerminal;
@@ -91,7 +92,9 @@ fn sweep(a: &TableArgs, values: &[f64]) -> Result<(Tracked, &'static str), CliEr
             .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
             .collect())
     };
-    let tracked = track(values, roots_at, &TrackParams::default())?;
+    // Independent pieces per core, stitched at their shared end points.
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let tracked = track_parallel(values, roots_at, &TrackParams::default(), cores)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }

@@ -95,6 +95,62 @@ pub fn track<E>(
     Ok(out)
 }
 
+/// [`track`] in `chunks` independent pieces run in parallel (rayon), stitched
+/// at their ends: consecutive pieces share their boundary value, where the
+/// roots are computed twice from the same polynomial, so the later piece's
+/// labels are matched to the earlier piece's by assignment at that point and
+/// its branches permuted accordingly. `roots_at` must be callable from
+/// several threads. With `chunks ≤ 1` this is [`track`].
+pub fn track_parallel<E: Send>(
+    values: &[f64],
+    roots_at: impl Fn(f64, Option<&[Complex64]>) -> Result<Vec<Complex64>, E> + Sync,
+    params: &TrackParams,
+    chunks: usize,
+) -> Result<Tracked, E> {
+    use rayon::prelude::*;
+    let n = values.len();
+    let chunks = chunks.clamp(1, (n / 64).max(1));
+    if chunks == 1 {
+        return track(values, &roots_at, params);
+    }
+    let bounds: Vec<(usize, usize)> = (0..chunks)
+        .map(|c| (c * (n - 1) / chunks, (c + 1) * (n - 1) / chunks))
+        .collect();
+    let pieces: Vec<Result<Tracked, E>> = bounds
+        .par_iter()
+        .map(|&(a, b)| track(&values[a..=b], &roots_at, params))
+        .collect();
+    let mut out: Option<Tracked> = None;
+    for piece in pieces {
+        let piece = piece?;
+        out = Some(match out {
+            None => piece,
+            Some(mut acc) => {
+                let ends: Vec<Complex64> = acc.branches.iter().map(|b| b[b.len() - 1]).collect();
+                let starts: Vec<Complex64> = piece.branches.iter().map(|b| b[0]).collect();
+                let m = ends.len();
+                let cost: Vec<f64> = (0..m * m)
+                    .map(|ij| (ends[ij / m] - starts[ij % m]).norm_sqr())
+                    .collect();
+                let perm = assign(&cost, m);
+                for (branch, &j) in acc.branches.iter_mut().zip(&perm) {
+                    branch.extend_from_slice(&piece.branches[j][1..]);
+                }
+                acc.values.extend_from_slice(&piece.values[1..]);
+                acc.refined_steps += piece.refined_steps;
+                acc.unresolved_steps += piece.unresolved_steps;
+                acc
+            }
+        });
+    }
+    Ok(out.unwrap_or(Tracked {
+        values: Vec::new(),
+        branches: Vec::new(),
+        refined_steps: 0,
+        unresolved_steps: 0,
+    }))
+}
+
 /// Linear prediction of every label at `v`.
 fn predict(
     last: &(f64, Vec<Complex64>),
@@ -203,5 +259,33 @@ mod tests {
             .iter()
             .zip(&values)
             .all(|(z, v)| (z.re - (v - 0.5)).abs() < 1e-15));
+    }
+
+    #[test]
+    fn parallel_pieces_stitch_to_the_serial_result() {
+        let values: Vec<f64> = (0..=1000).map(|i| i as f64 / 1000.0).collect();
+        let roots = |v: f64, _: Option<&[Complex64]>| -> Result<Vec<Complex64>, ()> {
+            // A pair that is complex for v < 0.3, real after (an exceptional
+            // point at v = 0.3), and a root crossing it at v = 0.7.
+            let d = v - 0.3;
+            let mut r = if d < 0.0 {
+                vec![
+                    Complex64::new(-1.0, (-d).sqrt()),
+                    Complex64::new(-1.0, -(-d).sqrt()),
+                ]
+            } else {
+                vec![
+                    Complex64::new(-1.0 + d.sqrt(), 0.0),
+                    Complex64::new(-1.0 - d.sqrt(), 0.0),
+                ]
+            };
+            r.push(Complex64::new(-1.4 + v, 0.0));
+            paper_order(&mut r);
+            Ok(r)
+        };
+        let serial = track(&values, roots, &TrackParams::default()).unwrap();
+        let parallel = track_parallel(&values, roots, &TrackParams::default(), 7).unwrap();
+        assert_eq!(serial.values, parallel.values);
+        assert_eq!(serial.branches, parallel.branches);
     }
 }
