@@ -17,8 +17,9 @@ pub struct Cli {
 
 #[derive(Debug, Subcommand)]
 pub enum Command {
-    /// Linearise a sail about its equilibrium: Jacobian and characteristic
-    /// polynomial (defaults: the paper's Sec. VI parameter set).
+    /// Linearise a sail about its equilibrium: Jacobian, characteristic
+    /// polynomial, eigenvalues with guaranteed radii and the stability
+    /// verdict (defaults: the paper's Sec. VI parameter set).
     Eig(EigArgs),
     /// Roots of real polynomials with guaranteed inclusion radii, and their
     /// stability verdict with Routh–Hurwitz counts.
@@ -57,6 +58,9 @@ pub struct TableArgs {
     /// Output format
     #[arg(long, value_enum, default_value = "csv")]
     pub format: TableFormat,
+    /// JSON output (same as --format json)
+    #[arg(long)]
+    pub json: bool,
     /// Write to FILE (completely or not at all) instead of stdout
     #[arg(long, value_name = "FILE")]
     pub output: Option<String>,

@@ -106,13 +106,21 @@ pub enum SailSpec {
 /// The parameters a sweep can vary.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
 pub enum Over {
+    /// Damping coefficient Γ (MM, MA)
     Gamma,
+    /// Spring constant k (MM, MA)
     K,
+    /// k/k_min, with k_min at each point's φ (MM)
     KRatio,
+    /// Mirror angle φ
     Phi,
+    /// φ/φ_min (MM, simple)
     PhiRatio,
+    /// Minimum beam intensity δ₀
     Delta0,
+    /// Mass ratio ε (MM)
     Epsilon,
+    /// Rest half-angle α₀ (MA)
     Alpha0,
 }
 

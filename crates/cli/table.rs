@@ -183,7 +183,8 @@ fn write_atomically(path: &str, text: &str) -> Result<(), CliError> {
 pub fn run(a: &TableArgs) -> Result<String, CliError> {
     let values = values(a)?;
     let (tracked, model) = sweep(a, &values)?;
-    let text = match a.format {
+    let format = if a.json { TableFormat::Json } else { a.format };
+    let text = match format {
         TableFormat::Csv => csv(&tracked, a.over.name()),
         TableFormat::Json => json_doc(&tracked, a.over.name(), model),
     };
