@@ -123,7 +123,7 @@ pub fn aberth_from(
                 continue;
             }
             let (v, dp, e) = p.eval_all(z[k]);
-            if v.norm_sqr() <= e * e {
+            if crate::poly::abs(v) <= e {
                 done[k] = true;
                 continue;
             }

@@ -33,9 +33,6 @@ pub fn companion_roots(p: &Poly) -> Result<Vec<Complex64>, PolyError> {
     }
     balance(&mut c, n);
     let m = Mat::<f64>::from_fn(n, n, |i, j| c[i * n + j]);
-    let ev = m.eigenvalues().map_err(|_| PolyError::NoConvergence {
-        method: "companion QR",
-        iterations: 0,
-    })?;
+    let ev = m.eigenvalues().map_err(|_| PolyError::CompanionFailed)?;
     Ok(ev.into_iter().map(|z| Complex64::new(z.re, z.im)).collect())
 }

@@ -14,6 +14,13 @@ pub enum PolyError {
     /// A coefficient is NaN or infinite.
     #[error("coefficient {index} (of the descending list) is {value}, not a finite number")]
     NonFinite { index: usize, value: f64 },
+    /// The roots cannot be bounded in double precision: evaluating p near
+    /// them overflows (coefficients or roots beyond about 1e150 in range).
+    #[error("the roots cannot be bounded in double precision (evaluation overflows); rescale the polynomial")]
+    OutOfRange,
+    /// The companion matrix's eigenvalue solver failed.
+    #[error("the companion-matrix eigenvalue solver failed")]
+    CompanionFailed,
     /// An iteration did not converge.
     #[error("{method} did not converge within {iterations} iterations")]
     NoConvergence {

@@ -13,12 +13,17 @@ pub fn gamma(k: usize) -> f64 {
     ku / (1.0 - ku)
 }
 
-/// |z| as √(x² + y²): within 2u of the true modulus (no overflow care
-/// needed at the magnitudes of characteristic polynomials), and several times
-/// faster than `hypot`.
+/// |z| as √(x² + y²), within 2u of the true modulus, several times faster
+/// than `hypot`; where x² + y² would overflow or lose accuracy to underflow,
+/// `hypot` itself.
 #[inline]
 pub fn abs(z: Complex64) -> f64 {
-    z.norm_sqr().sqrt()
+    let s = z.norm_sqr();
+    if s.is_finite() && s >= 1e-290 {
+        s.sqrt()
+    } else {
+        z.re.hypot(z.im)
+    }
 }
 
 /// A real polynomial p(z) = a₀zⁿ + a₁zⁿ⁻¹ + … + aₙ, a₀ ≠ 0, stored in

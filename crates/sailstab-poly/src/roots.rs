@@ -124,6 +124,14 @@ pub fn find_roots_from(
         symmetrize(&mut z);
         out.extend(assemble(&q, &z));
     }
+    // A non-finite centre or radius voids the guarantee: the coefficients span
+    // more than double precision can evaluate (overflow in |z|ⁿ).
+    if out
+        .iter()
+        .any(|r| !(r.re.is_finite() && r.im.is_finite() && r.radius.is_finite()))
+    {
+        return Err(PolyError::OutOfRange);
+    }
     out.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
     Ok(Roots {
         roots: out,

@@ -86,7 +86,12 @@ pub fn routh(a: &[f64]) -> Routh {
     }
     let mut leading_zero_rows = 0;
     let mut aux: Option<(usize, usize)> = None; // (row index of A, degree of A)
-    while rows.len() <= n {
+                                                // Each replacement is followed by a regular step (a replaced row has a
+                                                // nonzero leading entry), so 3n passes always suffice; the cap only
+                                                // guarantees termination on pathological floating-point input.
+    let mut passes = 0;
+    while rows.len() <= n && passes < 3 * n + 3 {
+        passes += 1;
         let k = rows.len() - 1;
         let scale = rows[k]
             .iter()
@@ -139,6 +144,9 @@ pub fn routh(a: &[f64]) -> Routh {
             })
             .collect();
         rows.push(next);
+    }
+    while rows.len() <= n {
+        rows.push(vec![0.0; width]); // only after the cap: counts then flag nothing
     }
     let first_column: Vec<f64> = rows.iter().map(|r| r[0]).collect();
     let changes = |col: &[f64]| {

@@ -240,3 +240,26 @@ mod routh_against_roots {
         }
     }
 }
+
+#[test]
+fn extreme_ranges_are_refused_or_bounded_never_falsely() {
+    // Roots ≈ −1e300 and −1e-300: |z|² overflows. The second root once came
+    // back as 0 with radius 0 (a false guarantee) when |z| was √(x² + y²).
+    let p = Poly::new(&[1.0, 1e300, 1.0]).unwrap();
+    match p.roots() {
+        Err(e) => assert!(e.to_string().contains("cannot be bounded")),
+        Ok(r) => check_inclusion(
+            &r.roots,
+            &[Complex64::new(-1e300, 0.0), Complex64::new(-1e-300, 0.0)],
+        )
+        .unwrap(),
+    }
+    // Tiny but representable roots: z² + 2e-200 z + 1e-400 underflows; z(z + 1e-200).
+    let p = Poly::new(&[1.0, 1e-200, 0.0]).unwrap();
+    let r = p.roots().unwrap();
+    check_inclusion(
+        &r.roots,
+        &[Complex64::new(0.0, 0.0), Complex64::new(-1e-200, 0.0)],
+    )
+    .unwrap();
+}
