@@ -42,8 +42,8 @@ pub struct Linearisation {
 pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, ModelError> {
     let equilibrium = solve(sail, &NewtonParams::default())?;
     let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
-    let char_poly = char_poly_at(sail, &z)?;
     let (_, j) = jacobian(sail, &z);
+    let char_poly = non_trivial_factor::<S, N>(&j)?;
     Ok(Linearisation {
         equilibrium,
         jacobian: j.iter().map(|row| row.to_vec()).collect(),
@@ -62,12 +62,20 @@ pub fn char_poly_at<S: Sail<N>, const N: usize>(
 ) -> Result<Vec<f64>, ModelError> {
     sail.check_state(z)?;
     let (_, j) = jacobian(sail, z);
+    non_trivial_factor::<S, N>(&j)
+}
+
+/// det(λI − J) / λ² for a Jacobian whose cyclic (y, ẏ) columns are checked
+/// to decouple; an error if J or the result is not finite.
+fn non_trivial_factor<S: Sail<N>, const N: usize>(
+    j: &[[f64; N]; N],
+) -> Result<Vec<f64>, ModelError> {
     if j.iter().flatten().any(|v| !v.is_finite()) {
         return Err(ModelError::NonFinite {
             what: "the Jacobian",
         });
     }
-    check_cyclic(&j, S::Y, S::VY)?;
+    check_cyclic(j, S::Y, S::VY)?;
     let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
     let p = char_poly(&DMatrix::from_fn(keep.len(), keep.len(), |r, c| {
         j[keep[r]][keep[c]]
