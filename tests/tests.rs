@@ -5,6 +5,7 @@ mod util;
 
 mod bad_input;
 mod eig;
+mod locate;
 mod roots;
 mod sail_roots;
 mod table;

@@ -27,6 +27,46 @@ pub enum Command {
     /// Eigenvalues against one swept parameter, each branch tracked
     /// continuously (the data behind the paper's Fig. 3).
     Table(TableArgs),
+    /// Locate exceptional points: real double roots of the characteristic
+    /// polynomial as the damping Γ varies (all of them, at once).
+    #[command(subcommand)]
+    Locate(LocateCommand),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum LocateCommand {
+    /// All real double roots in Γ > 0 at the given sail parameters
+    /// (--gamma is ignored: Γ is what is solved for).
+    Ep(EpArgs),
+    /// The curve Γ_EP(k): exceptional points for k/k_min from A to B (MM).
+    EpCurve(EpCurveArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct EpArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// Print one JSON object instead of the readable table
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct EpCurveArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// First k/k_min
+    #[arg(long, allow_negative_numbers = true)]
+    pub k_ratio_from: f64,
+    /// Last k/k_min
+    #[arg(long, allow_negative_numbers = true)]
+    pub k_ratio_to: f64,
+    /// Number of k values, ends included
+    #[arg(long, default_value_t = 21)]
+    pub points: usize,
+    /// Print one JSON object instead of the readable table
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Output format of `sailstab table`.

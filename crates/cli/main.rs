@@ -6,6 +6,7 @@
 mod args;
 mod eig;
 mod error;
+mod locate;
 mod report;
 mod roots;
 mod sail;
@@ -43,6 +44,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Eig(a) => eig::run(a),
         Command::Roots(a) => roots::run(a),
         Command::Table(a) => table::run(a),
+        Command::Locate(c) => locate::run(c),
     }
 }
 
