@@ -38,6 +38,53 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "simple", "--k", "0.1"], "k"),
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
+    (&["locate", "coalescence"], "near-k"),
+    (&["locate", "coalescence", "--near-k-ratio", "-1"], "k"),
+    (&["locate", "coalescence", "--near-k-ratio", "inf"], "k"),
+    (
+        &[
+            "locate",
+            "coalescence",
+            "--near-k-ratio",
+            "4.7",
+            "--near-gamma",
+            "0",
+        ],
+        "near-gamma",
+    ),
+    (
+        &[
+            "locate",
+            "coalescence",
+            "--model",
+            "simple",
+            "--near-k",
+            "1",
+        ],
+        "simple",
+    ),
+    (
+        &[
+            "locate",
+            "coalescence",
+            "--model",
+            "ma",
+            "--near-k-ratio",
+            "2",
+        ],
+        "near-k-ratio",
+    ),
+    (
+        &[
+            "locate",
+            "coalescence",
+            "--near-k-ratio",
+            "4.7",
+            "--epsilon",
+            "2",
+        ],
+        "epsilon",
+    ),
     (
         &["eig", "--preset", "ma-default", "--model", "mm"],
         "ma-default",

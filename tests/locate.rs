@@ -3,6 +3,7 @@
 
 use crate::util::sailstab;
 use sailstab_model::presets::paper_value;
+use sailstab_testkit::rel_diff;
 
 #[test]
 fn fig3_exceptional_point_is_a_double_root_at_rounding_level() {
@@ -66,4 +67,102 @@ fn ep_curve_follows_the_printed_square_root_scaling() {
         // The paper states an approximate law ("≈"); measured 0.0233…0.0251.
         assert!((c - printed).abs() < 0.1 * printed, "{p}");
     }
+}
+
+/// `locate coalescence --preset P --near-k-ratio X [extra]` as JSON.
+fn coalescence(preset: &str, near: &str, extra: &[&str]) -> serde_json::Value {
+    let mut args = vec![
+        "locate",
+        "coalescence",
+        "--preset",
+        preset,
+        "--near-k-ratio",
+        near,
+        "--json",
+    ];
+    args.extend_from_slice(extra);
+    sailstab(&args).json()
+}
+
+#[test]
+fn the_papers_two_coalescences_come_out_to_its_printed_digits() {
+    // Fig. 3 caption: k/k_min = 4.6869 (λ1,2 meets λ5,6) and 33.717 (λ3,4
+    // meets λ5,6); Newton starts from the text's rounded 4.69 and 33.7.
+    for (preset, near, name, im) in [
+        ("fig3b", "4.69", "fig3.k_ratio_b", (0.5, 0.52)),
+        ("fig3c", "33.7", "fig3.k_ratio_c", (1.5, 1.7)),
+    ] {
+        let doc = coalescence(preset, near, &[]);
+        let printed = paper_value(name).unwrap();
+        let kr = doc["k_ratio"].as_f64().unwrap();
+        assert!(
+            (kr - printed.value).abs() <= printed.half_width,
+            "{name}: {kr} vs {}",
+            printed.value
+        );
+        assert!(doc["residual"].as_f64().unwrap() < 1e-14, "{doc}");
+        assert_eq!(doc["double_root_confirmed"], true, "{doc}");
+        assert_eq!(doc["cluster"]["multiplicity"], 2, "{doc}");
+        // The meeting pairs' frequency is that of λ1,2 (resp. near λ3,4), Sec. III.
+        let w = doc["lambda"]["im"].as_f64().unwrap();
+        assert!(w > im.0 && w < im.1, "{name}: Im λ = {w}");
+    }
+}
+
+#[test]
+fn coalescence_is_the_same_point_from_different_starts() {
+    let a = coalescence("fig3b", "4.69", &[]);
+    let b = coalescence("fig3b", "4.5", &["--near-gamma", "0.02"]);
+    for key in ["k", "gamma"] {
+        let (x, y) = (a[key].as_f64().unwrap(), b[key].as_f64().unwrap());
+        assert!(rel_diff(x, y, 0.0) < 1e-12, "{key}: {x} vs {y}");
+    }
+    let (x, y) = (
+        a["lambda"]["re"].as_f64().unwrap(),
+        b["lambda"]["re"].as_f64().unwrap(),
+    );
+    assert!(rel_diff(x, y, 0.0) < 1e-12, "Re λ: {x} vs {y}");
+}
+
+#[test]
+fn coalescence_is_a_double_root_for_eig_too() {
+    // Independent of the Newton code: `eig` at the located (k, Γ) reports two
+    // eigenvalues (or a cluster) at the located λ.
+    let doc = coalescence("fig3b", "4.69", &[]);
+    let (k, g) = (doc["k"].as_f64().unwrap(), doc["gamma"].as_f64().unwrap());
+    let l = (
+        doc["lambda"]["re"].as_f64().unwrap(),
+        doc["lambda"]["im"].as_f64().unwrap(),
+    );
+    let eig = sailstab(&[
+        "eig",
+        "--preset",
+        "fig3b",
+        "--k",
+        &k.to_string(),
+        "--gamma",
+        &g.to_string(),
+        "--json",
+    ])
+    .json();
+    let count: u64 = eig["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|e| {
+            let d = (e["re"].as_f64().unwrap() - l.0).hypot(e["im"].as_f64().unwrap() - l.1);
+            d < 1e-5
+        })
+        .map(|e| e["multiplicity"].as_u64().unwrap_or(1))
+        .sum();
+    assert_eq!(count, 2, "{eig}");
+}
+
+#[test]
+fn a_coalescence_that_newton_cannot_reach_is_a_numerical_failure() {
+    // At the MA defaults P = (λ² + Γλ + Λ₁₀)(λ⁴ + Λ₂₁λ² + Λ₂₂) with Λ₂₂ < 0:
+    // its complex roots lie on Re λ = −Γ/2 and on the imaginary axis, so
+    // they never meet for Γ > 0 and Newton must say so.
+    let run = sailstab(&["locate", "coalescence", "--model", "ma", "--near-k", "1"]);
+    run.assert_refused(1, &["ma"]);
 }

@@ -40,6 +40,35 @@ pub enum LocateCommand {
     Ep(EpArgs),
     /// The curve Γ_EP(k): exceptional points for k/k_min from A to B (MM).
     EpCurve(EpCurveArgs),
+    /// A coalescence point: a complex double root of the characteristic
+    /// polynomial, by Newton on P = P′ = 0 in (k, Γ, Re λ, Im λ) with exact
+    /// (AD) parameter derivatives (--k/--k-ratio and --gamma are ignored: they
+    /// are solved for).
+    Coalescence(CoalescenceArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct CoalescenceArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// Start Newton at this k/k_min (MM)
+    #[arg(
+        long,
+        allow_negative_numbers = true,
+        conflicts_with = "near_k",
+        required_unless_present = "near_k"
+    )]
+    pub near_k_ratio: Option<f64>,
+    /// Start Newton at this spring constant k (any model with k)
+    #[arg(long, allow_negative_numbers = true)]
+    pub near_k: Option<f64>,
+    /// Start Newton at this Γ [default: where two complex roots come closest
+    /// on a log grid Γ ∈ [1e-4, 10] at the starting k]
+    #[arg(long, allow_negative_numbers = true)]
+    pub near_gamma: Option<f64>,
+    /// Print one JSON object instead of the readable summary
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Debug, Args)]

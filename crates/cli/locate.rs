@@ -192,5 +192,6 @@ pub fn run(c: &LocateCommand) -> Result<String, CliError> {
     match c {
         LocateCommand::Ep(a) => run_ep(a),
         LocateCommand::EpCurve(a) => run_curve(a),
+        LocateCommand::Coalescence(a) => crate::coalescence::run(a),
     }
 }

@@ -4,6 +4,7 @@
 //! stderr as one line prefixed `sailstab: `; a closed stdout pipe is success.
 
 mod args;
+mod coalescence;
 mod eig;
 mod error;
 mod locate;
@@ -62,11 +63,19 @@ fn fail(e: &CliError) -> ExitCode {
     e.exit_code()
 }
 
-/// clap's first message line, without its `error: ` prefix.
+/// clap's message on one line, without its `error: ` prefix: the first line,
+/// and when it ends in a colon (a list follows, e.g. of missing arguments)
+/// the listed items up to the usage line.
 fn first_line(s: &str) -> String {
-    let line = s
-        .lines()
-        .find(|l| !l.trim().is_empty())
-        .unwrap_or("invalid arguments");
-    line.trim().trim_start_matches("error: ").to_string()
+    let mut lines = s.lines().map(str::trim).filter(|l| !l.is_empty());
+    let first = lines
+        .next()
+        .unwrap_or("invalid arguments")
+        .trim_start_matches("error: ")
+        .to_string();
+    if !first.ends_with(':') {
+        return first;
+    }
+    let items: Vec<&str> = lines.take_while(|l| !l.starts_with("Usage")).collect();
+    format!("{first} {}", items.join(", "))
 }

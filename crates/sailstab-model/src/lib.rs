@@ -30,6 +30,7 @@ pub mod linearise;
 pub mod ma;
 pub mod mm;
 pub mod nominal;
+pub mod parametric;
 pub mod params;
 pub mod presets;
 pub mod sail;

@@ -65,18 +65,18 @@ impl MaParams {
 ///
 /// Verified: k + Δ₁(a) is the constant term of the quadratic factor of the
 /// characteristic polynomial of the Jacobian at α = a, whatever a is.
-pub fn delta1(p: &MaParams, a: f64) -> f64 {
+pub fn delta1<D: Scalar>(p: &MaParams, a: D) -> D {
     let (d, phi) = (p.delta0, p.phi);
-    (1.5 + 2.0 * d) * (2.0 * a - 3.0 * phi).sin() - (4.0 * a - 3.0 * phi).sin()
-        + 0.5 * (2.0 * a - phi).sin()
-        + 2.0 * (1.0 + d) * phi.cos().powi(2) / a.cos().powi(2) * phi.sin()
+    (a * 2.0 - 3.0 * phi).sin() * (1.5 + 2.0 * d) - (a * 4.0 - 3.0 * phi).sin()
+        + (a * 2.0 - phi).sin() * 0.5
+        + a.cos().powi(2).recip() * (2.0 * (1.0 + d) * phi.cos().powi(2) * phi.sin())
 }
 
 /// Δ₂ of Eq. `eq:app:stab_conds_ma_Deltas` at the half-angle `a`:
 /// $$\Delta_2 = 4\Big(1 + \frac{\delta_0}{2\sin^2 a}\Big)\sin a\,\sin^2(a-\phi)\cos(a-\phi) = \Lambda_{21}/2.$$
-pub fn delta2(p: &MaParams, a: f64) -> f64 {
+pub fn delta2<D: Scalar>(p: &MaParams, a: D) -> D {
     let s = (a - p.phi).sin();
-    4.0 * (1.0 + p.delta0 / (2.0 * a.sin().powi(2))) * a.sin() * s * s * (a - p.phi).cos()
+    (a.sin().powi(2).recip() * (p.delta0 / 2.0) + 1.0) * a.sin() * s * s * (a - p.phi).cos() * 4.0
 }
 
 /// Δ₃ verbatim as printed in Eq. `eq:app:stab_conds_ma_Deltas`, at α₀:
@@ -108,14 +108,33 @@ pub struct MaFactors {
 /// printed Δ's. At the true equilibrium a = α* (see [`equilibrium_residual`])
 /// Λ₂₂ = −8(δ₀ + sin²α*) sin⁵(α* − φ) sin φ / cos α* ([`lambda22_at_equilibrium`]).
 pub fn factors(p: &MaParams, a: f64) -> MaFactors {
-    let s = (a - p.phi).sin();
+    let [lambda11, lambda10, lambda21, lambda22] = factors_at(p, p.k, p.gamma, a);
     MaFactors {
-        lambda11: p.gamma,
-        lambda10: p.k + delta1(p, a),
-        lambda21: 2.0 * delta2(p, a),
-        lambda22: 8.0 * (p.delta0 + a.sin().powi(2)) * s.powi(6)
-            + 4.0 * p.k * (a - p.alpha0) * a.sin() * s.powi(3),
+        lambda11,
+        lambda10,
+        lambda21,
+        lambda22,
     }
+}
+
+/// [`factors`] as a generic function of k, Γ and the half-angle a (the other
+/// parameters from `p`), as [Λ₁₁, Λ₁₀, Λ₂₁, Λ₂₂]: on dual numbers it gives
+/// exact parameter derivatives.
+pub fn factors_at<D: Scalar>(p: &MaParams, k: D, gamma: D, a: D) -> [D; 4] {
+    let s = (a - p.phi).sin();
+    [
+        gamma,
+        k + delta1(p, a),
+        delta2(p, a) * 2.0,
+        (a.sin().powi(2) + p.delta0) * s.powi(6) * 8.0
+            + k * (a - p.alpha0) * a.sin() * s.powi(3) * 4.0,
+    ]
+}
+
+/// [`equilibrium_residual`] as a generic function of k and a.
+pub fn equilibrium_residual_at<D: Scalar>(p: &MaParams, k: D, a: D) -> D {
+    let s = (a - p.phi).sin();
+    k * (-a + p.alpha0) - (a.sin().powi(2) + p.delta0) * s * s * (a - p.phi).cos() * 2.0 / a.cos()
 }
 
 /// Λ₂₂ at a true equilibrium α*, where k(α₀ − α*) balances the laser torque:
@@ -141,8 +160,7 @@ impl MaFactors {
 /// equilibrium; at the paper's point α = α₀ it is −2(δ₀ + sin²α₀) sin²(α₀ − φ)
 /// cos(α₀ − φ)/cos α₀ ≠ 0 unless α₀ = φ.
 pub fn equilibrium_residual(p: &MaParams, a: f64) -> f64 {
-    let s = (a - p.phi).sin();
-    p.k * (p.alpha0 - a) - 2.0 * (p.delta0 + a.sin().powi(2)) * s * s * (a - p.phi).cos() / a.cos()
+    equilibrium_residual_at(p, p.k, a)
 }
 
 /// The eigenvalues verbatim as printed in Eq. `eq:app:eigenvalues_ma` with

@@ -143,20 +143,39 @@ pub fn phi_min(delta0: f64, epsilon: f64) -> f64 {
 /// assert!((l[5] - 2.0 * 0.04 / (0.1 * 0.9)).abs() < 1e-15);
 /// ```
 pub fn lambda(p: &MmParams) -> [f64; 6] {
-    let mut l = lambda_printed(p);
-    l[5] = 2.0 * p.gamma / (p.epsilon * (1.0 - p.epsilon));
+    lambda_at(p, p.k, p.gamma)
+}
+
+/// [`lambda`] as a generic function of k and Γ (the other parameters from
+/// `p`): on dual numbers it gives the exact parameter derivatives ∂Λ_i/∂k and
+/// ∂Λ_i/∂Γ that `locate coalescence` needs.
+///
+/// ```
+/// use num_dual::Dual64;
+/// use sailstab_model::mm::{lambda_at, MmParams};
+/// let p = MmParams::new(0.1, 0.1, 0.9, 0.01, 0.04).unwrap();
+/// let l = lambda_at(&p, Dual64::from(p.k), Dual64::new(p.gamma, 1.0));
+/// assert!((l[5].eps - 2.0 / (0.1 * 0.9)).abs() < 1e-13); // ∂Λ₅/∂Γ
+/// ```
+pub fn lambda_at<D: Scalar>(p: &MmParams, k: D, gamma: D) -> [D; 6] {
+    let mut l = lambda_printed_at(p, k, gamma);
+    l[5] = gamma * (2.0 / (p.epsilon * (1.0 - p.epsilon)));
     l
 }
 
 /// Λ₀…Λ₅ verbatim as printed in Appendix D, Eq. `eq:app:eom_coefficiences_mm`
 /// (Λ₅ = 2Γ/(1 − ε) is misprinted; kept for the checker).
 pub fn lambda_printed(p: &MmParams) -> [f64; 6] {
+    lambda_printed_at(p, p.k, p.gamma)
+}
+
+/// [`lambda_printed`] as a generic function of k and Γ.
+pub fn lambda_printed_at<D: Scalar>(p: &MmParams, k: D, g: D) -> [D; 6] {
     let MmParams {
         delta0: d,
         epsilon: e,
         phi,
-        k,
-        gamma: g,
+        ..
     } = *p;
     let (s, co) = phi.sin_cos();
     let c2 = co * co;
@@ -164,13 +183,13 @@ pub fn lambda_printed(p: &MmParams) -> [f64; 6] {
     let c6 = c4 * c2;
     let den = e * (1.0 - e) * (1.0 - e);
     [
-        16.0 * (1.0 + d) * c6 * (k - (1.0 + d) * e * e * c2 * s) / den,
-        16.0 * g * (1.0 + d) * c6 / den,
-        8.0 * (1.0 + d) * c4 * ((1.0 + d * e) * c2 - (1.0 + d) * e) / ((1.0 - e) * (1.0 - e))
-            + 8.0 * k * (2.0 + d - e) * c2 * s / den,
-        8.0 * g * (2.0 + d - e) * c2 * s / den,
-        (2.0 * k + 4.0 * (2.0 + d) * e * c2 * s) / (e * (1.0 - e)),
-        2.0 * g / (1.0 - e),
+        (k - (1.0 + d) * e * e * c2 * s) * (16.0 * (1.0 + d) * c6 / den),
+        g * (16.0 * (1.0 + d) * c6 / den),
+        k * (8.0 * (2.0 + d - e) * c2 * s / den)
+            + 8.0 * (1.0 + d) * c4 * ((1.0 + d * e) * c2 - (1.0 + d) * e) / ((1.0 - e) * (1.0 - e)),
+        g * (8.0 * (2.0 + d - e) * c2 * s / den),
+        (k * 2.0 + 4.0 * (2.0 + d) * e * c2 * s) / (e * (1.0 - e)),
+        g * (2.0 / (1.0 - e)),
     ]
 }
 

@@ -21,6 +21,7 @@ pub mod companion;
 pub mod error;
 pub mod hurwitz;
 pub mod inclusion;
+pub mod jet;
 pub mod pencil;
 pub mod poly;
 pub mod roots;

@@ -1,5 +1,6 @@
 //! Eigenvalue branches along parameter sweeps. Knows polynomials' roots, not
 //! sails: the caller supplies the roots at each parameter value.
 
+pub mod coalescence;
 pub mod hungarian;
 pub mod track;
