@@ -39,6 +39,44 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
     (&["locate", "coalescence"], "near-k"),
+    (
+        &[
+            "trace", "--over", "gamma", "--from", "0", "--to", "1", "--points", "0",
+        ],
+        "points",
+    ),
+    (
+        &[
+            "trace", "--over", "gamma", "--from", "0", "--to", "1", "--log",
+        ],
+        "log",
+    ),
+    (
+        &["trace", "--over", "alpha0", "--from", "0.5", "--to", "1"],
+        "alpha0",
+    ),
+    (
+        &["trace", "--over", "gamma", "--from", "-1", "--to", "1"],
+        "gamma",
+    ),
+    (
+        &[
+            "trace",
+            "--over",
+            "gamma",
+            "--from",
+            "0",
+            "--to",
+            "1",
+            "--coalescence-distance",
+            "0",
+        ],
+        "coalescence-distance",
+    ),
+    (
+        &["trace", "--over", "warp", "--from", "0", "--to", "1"],
+        "warp",
+    ),
     (&["locate", "coalescence", "--near-k-ratio", "-1"], "k"),
     (&["locate", "coalescence", "--near-k-ratio", "inf"], "k"),
     (

@@ -9,3 +9,4 @@ mod locate;
 mod roots;
 mod sail_roots;
 mod table;
+mod trace;

@@ -27,6 +27,10 @@ pub enum Command {
     /// Eigenvalues against one swept parameter, each branch tracked
     /// continuously (the data behind the paper's Fig. 3).
     Table(TableArgs),
+    /// Sweep one parameter and report the events along it, each refined to
+    /// full precision: exceptional points (with splitting exponent and
+    /// Petermann factor), coalescences of complex pairs, stability changes.
+    Trace(TraceArgs),
     /// Locate exceptional points: real double roots of the characteristic
     /// polynomial as the damping Γ varies (all of them, at once).
     #[command(subcommand)]
@@ -105,10 +109,9 @@ pub enum TableFormat {
     Json,
 }
 
+/// The swept parameter and its values, shared by `table` and `trace`.
 #[derive(Debug, Args)]
-pub struct TableArgs {
-    #[command(flatten)]
-    pub sail: SailArgs,
+pub struct SweepArgs {
     /// The parameter to sweep
     #[arg(long, value_enum)]
     pub over: crate::sail::Over,
@@ -124,6 +127,14 @@ pub struct TableArgs {
     /// Logarithmic spacing (both ends must be positive)
     #[arg(long)]
     pub log: bool,
+}
+
+#[derive(Debug, Args)]
+pub struct TableArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    #[command(flatten)]
+    pub sweep: SweepArgs,
     /// Output format
     #[arg(long, value_enum, default_value = "csv")]
     pub format: TableFormat,
@@ -133,6 +144,21 @@ pub struct TableArgs {
     /// Write to FILE (completely or not at all) instead of stdout
     #[arg(long, value_name = "FILE")]
     pub output: Option<String>,
+}
+
+#[derive(Debug, Args)]
+pub struct TraceArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    #[command(flatten)]
+    pub sweep: SweepArgs,
+    /// Report two complex pairs as coalescing where their distance, relative
+    /// to their size, has a local minimum below this
+    #[arg(long, default_value_t = 0.05)]
+    pub coalescence_distance: f64,
+    /// Print one JSON object instead of the readable list
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Output format of `sailstab roots`.

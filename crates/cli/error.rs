@@ -36,6 +36,12 @@ impl CliError {
     }
 }
 
+impl std::fmt::Display for CliError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.message())
+    }
+}
+
 impl From<ParamError> for CliError {
     fn from(e: ParamError) -> Self {
         CliError::Usage(e.to_string())

@@ -11,7 +11,9 @@ mod locate;
 mod report;
 mod roots;
 mod sail;
+mod sweep;
 mod table;
+mod trace;
 
 use args::{Cli, Command};
 use clap::error::ErrorKind;
@@ -45,6 +47,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Eig(a) => eig::run(a),
         Command::Roots(a) => roots::run(a),
         Command::Table(a) => table::run(a),
+        Command::Trace(a) => trace::run(a),
         Command::Locate(c) => locate::run(c),
     }
 }

@@ -31,6 +31,16 @@ impl AnySail {
         })
     }
 
+    /// The exact (AD) Jacobian at the solved equilibrium, rows as vectors.
+    pub fn jacobian(&self) -> Result<Vec<Vec<f64>>, CliError> {
+        use sailstab_model::linearise::linearise;
+        Ok(match self {
+            AnySail::Mm(s) => linearise(s)?.jacobian,
+            AnySail::Simple(s) => linearise(s)?.jacobian,
+            AnySail::Ma(s) => linearise(s)?.jacobian,
+        })
+    }
+
     pub fn name(&self) -> &'static str {
         match self {
             AnySail::Mm(_) => "mm",

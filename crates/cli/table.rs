@@ -12,94 +12,10 @@
 
 use crate::args::{TableArgs, TableFormat};
 use crate::error::CliError;
-use crate::sail::spec;
-use indicatif::{ProgressBar, ProgressStyle};
-use num_complex::Complex64;
-use sailstab_poly::aberth::AberthParams;
-use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::find_roots_from;
-use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
+use crate::sweep::{sweep, values};
+use sailstab_trace::track::Tracked;
 use serde_json::json;
 use std::fmt::Write as _;
-use std::io::IsTerminal;
-
-/// The swept values.
-fn values(a: &TableArgs) -> Result<Vec<f64>, CliError> {
-    if a.points == 0 {
-        return Err(CliError::Usage("--points must be at least 1".into()));
-    }
-    if !a.from.is_finite() || !a.to.is_finite() {
-        return Err(CliError::Usage(format!(
-            "--from {} and --to {} must be finite",
-            a.from, a.to
-        )));
-    }
-    if a.log && (a.from <= 0.0 || a.to <= 0.0) {
-        return Err(CliError::Usage(format!(
-            "--log needs positive bounds, got --from {} --to {}",
-            a.from, a.to
-        )));
-    }
-    if a.points > 1 && a.from == a.to {
-        return Err(CliError::Usage(format!(
-            "--from and --to are both {}: nothing to sweep",
-            a.from
-        )));
-    }
-    let n = a.points;
-    Ok((0..n)
-        .map(|i| {
-            let t = if n == 1 {
-                0.0
-            } else {
-                i as f64 / (n - 1) as f64
-            };
-            if a.log {
-                (a.from.ln() + t * (a.to.ln() - a.from.ln())).exp()
-            } else {
-                a.from + t * (a.to - a.from)
-            }
-        })
-        .collect())
-}
-
-/// Runs the sweep.
-fn sweep(a: &TableArgs, values: &[f64]) -> Result<(Tracked, &'static str), CliError> {
-    let base = spec(&a.sail)?;
-    let model = base.resolve()?.name();
-    let bar = (std::io::stderr().is_terminal() && values.len() >= 10_000).then(|| {
-        let b = ProgressBar::new(values.len() as u64);
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
-            b.set_style(style);
-        }
-        b
-    });
-    let params = AberthParams::default();
-    let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, CliError> {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-        let sail = base
-            .with(a.over, v)?
-            .resolve()
-            .map_err(|e| CliError::Usage(format!("at {} = {v}: {}", a.over.name(), e.message())))?;
-        let poly = Poly::new(&sail.char_poly()?).map_err(|e| CliError::Numerical(e.to_string()))?;
-        let roots = find_roots_from(&poly, start, &params)
-            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))?;
-        Ok(roots
-            .roots
-            .iter()
-            .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
-            .collect())
-    };
-    // Independent pieces per core, stitched at their shared end points.
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let tracked = track_parallel(values, roots_at, &TrackParams::default(), cores)?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
-    }
-    Ok((tracked, model))
-}
 
 fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
     t.branches
@@ -181,12 +97,12 @@ fn write_atomically(path: &str, text: &str) -> Result<(), CliError> {
 
 /// Runs `sailstab table`.
 pub fn run(a: &TableArgs) -> Result<String, CliError> {
-    let values = values(a)?;
-    let (tracked, model) = sweep(a, &values)?;
+    let values = values(&a.sweep)?;
+    let (tracked, model) = sweep(&a.sail, &a.sweep, &values)?;
     let format = if a.json { TableFormat::Json } else { a.format };
     let text = match format {
-        TableFormat::Csv => csv(&tracked, a.over.name()),
-        TableFormat::Json => json_doc(&tracked, a.over.name(), model),
+        TableFormat::Csv => csv(&tracked, a.sweep.over.name()),
+        TableFormat::Json => json_doc(&tracked, a.sweep.over.name(), model),
     };
     match &a.output {
         Some(path) => {

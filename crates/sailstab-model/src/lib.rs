@@ -29,6 +29,7 @@ pub mod jacobian;
 pub mod linearise;
 pub mod ma;
 pub mod mm;
+pub mod modes;
 pub mod nominal;
 pub mod parametric;
 pub mod params;

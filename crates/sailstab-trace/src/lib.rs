@@ -2,5 +2,6 @@
 //! sails: the caller supplies the roots at each parameter value.
 
 pub mod coalescence;
+pub mod events;
 pub mod hungarian;
 pub mod track;

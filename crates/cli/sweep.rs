@@ -1,0 +1,101 @@
+//! One swept parameter: its values, and the tracked roots along them
+//! (`sailstab-trace`), shared by `table` and `trace`.
+
+use crate::args::{SailArgs, SweepArgs};
+use crate::error::CliError;
+use crate::sail::{spec, SailSpec};
+use indicatif::{ProgressBar, ProgressStyle};
+use num_complex::Complex64;
+use sailstab_poly::aberth::AberthParams;
+use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::find_roots_from;
+use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
+use std::io::IsTerminal;
+
+/// The swept values.
+pub fn values(a: &SweepArgs) -> Result<Vec<f64>, CliError> {
+    if a.points == 0 {
+        return Err(CliError::Usage("--points must be at least 1".into()));
+    }
+    if !a.from.is_finite() || !a.to.is_finite() {
+        return Err(CliError::Usage(format!(
+            "--from {} and --to {} must be finite",
+            a.from, a.to
+        )));
+    }
+    if a.log && (a.from <= 0.0 || a.to <= 0.0) {
+        return Err(CliError::Usage(format!(
+            "--log needs positive bounds, got --from {} --to {}",
+            a.from, a.to
+        )));
+    }
+    if a.points > 1 && a.from == a.to {
+        return Err(CliError::Usage(format!(
+            "--from and --to are both {}: nothing to sweep",
+            a.from
+        )));
+    }
+    let n = a.points;
+    Ok((0..n)
+        .map(|i| {
+            let t = if n == 1 {
+                0.0
+            } else {
+                i as f64 / (n - 1) as f64
+            };
+            if a.log {
+                (a.from.ln() + t * (a.to.ln() - a.from.ln())).exp()
+            } else {
+                a.from + t * (a.to - a.from)
+            }
+        })
+        .collect())
+}
+
+/// The characteristic polynomial with the swept parameter at `v`; a value
+/// outside the model's valid region is bad input, named with the value.
+pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliError> {
+    base.with(a.over, v)?
+        .resolve()
+        .map_err(|e| CliError::Usage(format!("at {} = {v}: {}", a.over.name(), e.message())))?
+        .char_poly()
+}
+
+/// Runs the sweep: every branch tracked, in one piece per core stitched at
+/// the shared end points; a progress bar on a terminal for long sweeps.
+pub fn sweep(
+    sail: &SailArgs,
+    a: &SweepArgs,
+    values: &[f64],
+) -> Result<(Tracked, &'static str), CliError> {
+    let base = spec(sail)?;
+    let model = base.resolve()?.name();
+    let bar = (std::io::stderr().is_terminal() && values.len() >= 10_000).then(|| {
+        let b = ProgressBar::new(values.len() as u64);
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
+            b.set_style(style);
+        }
+        b
+    });
+    let params = AberthParams::default();
+    let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, CliError> {
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        let poly =
+            Poly::new(&poly_at(&base, a, v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
+        let roots = find_roots_from(&poly, start, &params)
+            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))?;
+        Ok(roots
+            .roots
+            .iter()
+            .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
+            .collect())
+    };
+    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
+    let tracked = track_parallel(values, roots_at, &TrackParams::default(), cores)?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    Ok((tracked, model))
+}
