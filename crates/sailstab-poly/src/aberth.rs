@@ -122,7 +122,13 @@ pub fn aberth_from(
             if done[k] {
                 continue;
             }
-            let (v, dp, e) = p.eval_all(z[k]);
+            // Goertzel's recurrence loses accuracy near the real axis (the
+            // quadratic has a near-double root there): complex Horner there.
+            let (v, dp, e) = if z[k].im.abs() >= 0.25 * z[k].re.abs() {
+                p.eval_real_quadratic(z[k])
+            } else {
+                p.eval_all(z[k])
+            };
             if crate::poly::abs(v) <= e {
                 done[k] = true;
                 continue;

@@ -125,6 +125,64 @@ impl Poly {
         )
     }
 
+    /// p(z), p′(z) and the error scale of [`Poly::eval_all`], from the real
+    /// coefficients without complex multiplications: dividing p by the real
+    /// quadratic z² − tz + s (t = 2 Re z, s = |z|²), which vanishes at z,
+    /// leaves p(z) = r₁z + r₀ (Goertzel's recurrence; Knuth, TAOCP 2, §4.6.4),
+    /// and a second division gives p′(z). About half the work of complex
+    /// Horner. The error scale is that of complex Horner and serves only as
+    /// Aberth's stopping test; the guaranteed radii use [`Poly::eval_with_bound`].
+    /// Near the real axis the recurrence is ill-conditioned (its quadratic
+    /// has a near-double root), so callers use it away from the axis only.
+    ///
+    /// ```
+    /// use num_complex::Complex64;
+    /// use sailstab_poly::poly::Poly;
+    /// let p = Poly::new(&[2.0, -3.0, 0.0, 5.0, 1.0]).unwrap();
+    /// let z = Complex64::new(0.3, -1.7);
+    /// let (v, d, _) = p.eval_real_quadratic(z);
+    /// let (w, e) = p.eval_with_derivative(z);
+    /// assert!((v - w).norm() < 1e-13 && (d - e).norm() < 1e-13);
+    /// ```
+    #[inline]
+    pub fn eval_real_quadratic(&self, z: Complex64) -> (Complex64, Complex64, f64) {
+        let a = &self.coeffs;
+        let n = a.len() - 1;
+        let (t, s) = (2.0 * z.re, z.norm_sqr());
+        let r = abs(z);
+        // p = q·(z² − tz + s) + (b1 z + b0'), with the quotient q = Σ c_i z^i.
+        // b: the recurrence for p; c: the same recurrence on b for q = p′ part.
+        let (mut b1, mut b2) = (0.0, 0.0); // b_{k-1}, b_{k-2}
+        let (mut c1, mut c2) = (0.0, 0.0);
+        let mut bound = 0.0;
+        for (k, &ak) in a.iter().enumerate() {
+            bound = bound * r + ak.abs();
+            let b = ak + t * b1 - s * b2;
+            if k + 2 <= n {
+                let c = b + t * c1 - s * c2;
+                c2 = c1;
+                c1 = c;
+            }
+            b2 = b1;
+            b1 = b;
+        }
+        // After the loop b1 = b_n, b2 = b_{n−1}: p(z) = b_{n−1} z + (b_n − t b_{n−1}).
+        let p = Complex64::new(b1 - z.re * b2, z.im * b2);
+        let dp = if n == 1 {
+            Complex64::new(a[0], 0.0)
+        } else {
+            // q(z) = c_{n−3} z + (c_{n−2} − t c_{n−3}) with c1 = c_{n−2}, c2 = c_{n−3};
+            // p′(z) = q(z)(2z − t) + b_{n−1}, and 2z − t = 2iy.
+            let q = Complex64::new(c1 - z.re * c2, z.im * c2);
+            q * Complex64::new(0.0, 2.0 * z.im) + b2
+        };
+        (
+            p,
+            dp,
+            gamma(4 * n + 4) * bound * (1.0 + 4.0 * UNIT_ROUNDOFF),
+        )
+    }
+
     /// The derivative p′.
     pub fn derivative(&self) -> Option<Poly> {
         let n = self.degree();
@@ -161,6 +219,34 @@ mod tests {
             let (v, e) = p.eval_with_bound(z);
             let exact = (z - 1.0).powi(6);
             assert!((v - exact).norm() <= e, "{z}: {} > {e}", (v - exact).norm());
+        }
+    }
+
+    #[test]
+    fn real_quadratic_evaluation_matches_complex_horner() {
+        let mut seed = 7u64;
+        let mut next = move || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
+        };
+        for n in 1..=12 {
+            let c: Vec<f64> = (0..=n).map(|_| next()).collect();
+            let p = Poly::new(&c).unwrap();
+            for _ in 0..20 {
+                let z = Complex64::new(2.0 * next(), 2.0 * next());
+                let (v, d, e) = p.eval_real_quadratic(z);
+                let (w, dw, ew) = p.eval_all(z);
+                let scale: f64 =
+                    c.iter().map(|a| a.abs()).sum::<f64>() * (1.0 + z.norm()).powi(n as i32);
+                assert!((v - w).norm() <= 1e-13 * scale, "n = {n}: {v} vs {w}");
+                assert!(
+                    (d - dw).norm() <= 1e-12 * scale * n as f64,
+                    "n = {n}: {d} vs {dw}"
+                );
+                assert_eq!(e, ew);
+            }
         }
     }
 

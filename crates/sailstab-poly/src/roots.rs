@@ -107,6 +107,7 @@ pub fn find_roots_from(
             multiplicity: zeros,
         });
     }
+    let zero_root_split = zeros > 0;
     let (mut z, method, iterations) = if q.degree() == 0 {
         (Vec::new(), Method::Aberth, 0)
     } else {
@@ -123,6 +124,9 @@ pub fn find_roots_from(
         polish(&q, &mut z);
         symmetrize(&mut z);
         out.extend(assemble(&q, &z));
+        if zero_root_split {
+            merge_zero_roots(&mut out);
+        }
     }
     // A non-finite centre or radius voids the guarantee: the coefficients span
     // more than double precision can evaluate (overflow in |z|ⁿ).
@@ -138,6 +142,26 @@ pub fn find_roots_from(
         method,
         iterations,
     })
+}
+
+/// The exact zero roots (first entry, radius 0) join a disc of the other
+/// roots that contains 0: that disc then holds them too, and the guarantee
+/// "exactly `multiplicity` roots in the disc" must count them.
+fn merge_zero_roots(out: &mut Vec<Root>) {
+    let Some(first) = out.first().copied() else {
+        return;
+    };
+    if !(first.re == 0.0 && first.im == 0.0 && first.radius == 0.0) {
+        return;
+    }
+    let covering = out[1..]
+        .iter()
+        .position(|r| abs(r.value()) <= r.radius)
+        .map(|i| i + 1);
+    if let Some(i) = covering {
+        out[i].multiplicity += first.multiplicity;
+        out.remove(0);
+    }
 }
 
 /// One Newton step per approximation, kept where it lowers |p|.
@@ -157,9 +181,14 @@ fn polish(p: &Poly, z: &mut [Complex64]) {
 /// Relative size of Im z below which an approximation is taken as real.
 const REAL_SNAP: f64 = 1e-10;
 
+/// Largest relative distance |z_k − conj(z_j)| / |z_k| at which two
+/// approximations are taken as one conjugate pair.
+const PAIR_DISTANCE: f64 = 1e-2;
+
 /// Makes the approximations conjugate-symmetric: those with
 /// |Im z| ≤ `REAL_SNAP`·|z| become real; the others are matched with their
-/// nearest conjugate partner and replaced by the pair's average. This never
+/// conjugate partners, closest pairs first, and replaced by the pair's
+/// average; one left without a partner becomes real. This never
 /// weakens the guarantee, which holds for any distinct centres: a wrong snap
 /// only shows as overlapping discs, i.e. a cluster.
 fn symmetrize(z: &mut [Complex64]) {
@@ -171,24 +200,28 @@ fn symmetrize(z: &mut [Complex64]) {
             paired[k] = true;
         }
     }
-    for k in 0..n {
-        if paired[k] || z[k].im < 0.0 {
+    // Pair closest first (an index-order greedy pairing can join an
+    // approximation of a clustered real root with a distant complex root),
+    // and only partners within PAIR_DISTANCE of each other's conjugate.
+    let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
+    for k in (0..n).filter(|&k| !paired[k] && z[k].im > 0.0) {
+        for j in (0..n).filter(|&j| !paired[j] && z[j].im < 0.0) {
+            let d = abs(z[k] - z[j].conj());
+            if d <= PAIR_DISTANCE * abs(z[k]) {
+                candidates.push((d, k, j));
+            }
+        }
+    }
+    candidates.sort_by(|a, b| a.0.total_cmp(&b.0));
+    for (_, k, j) in candidates {
+        if paired[k] || paired[j] {
             continue;
         }
-        let partner = (0..n)
-            .filter(|&j| !paired[j] && z[j].im < 0.0)
-            .min_by(|&a, &b| {
-                (z[a].conj() - z[k])
-                    .norm_sqr()
-                    .total_cmp(&(z[b].conj() - z[k]).norm_sqr())
-            });
-        if let Some(j) = partner {
-            let m = (z[k] + z[j].conj()) * 0.5;
-            z[k] = m;
-            z[j] = m.conj();
-            paired[k] = true;
-            paired[j] = true;
-        }
+        let m = (z[k] + z[j].conj()) * 0.5;
+        z[k] = m;
+        z[j] = m.conj();
+        paired[k] = true;
+        paired[j] = true;
     }
     // A non-real approximation left without a partner cannot be one of a
     // conjugate pair of roots: make it real too.
@@ -251,4 +284,54 @@ fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
             }
         })
         .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn zero_roots_inside_another_disc_are_counted_there() {
+        let zero = Root {
+            re: 0.0,
+            im: 0.0,
+            radius: 0.0,
+            multiplicity: 2,
+        };
+        let wide = Root {
+            re: 0.5,
+            im: 0.0,
+            radius: 1.0,
+            multiplicity: 3,
+        };
+        let far = Root {
+            re: 5.0,
+            im: 0.0,
+            radius: 0.1,
+            multiplicity: 1,
+        };
+        let mut out = vec![zero, far, wide];
+        merge_zero_roots(&mut out);
+        assert_eq!(out.len(), 2);
+        assert_eq!(out[1].multiplicity, 5);
+        let mut apart = vec![zero, far];
+        merge_zero_roots(&mut apart);
+        assert_eq!(apart.len(), 2);
+    }
+
+    #[test]
+    fn pairing_never_joins_a_cluster_point_with_a_distant_pair() {
+        // Approximations of a triple real root at −4.5 (spread 1e-4, as
+        // Aberth leaves them) next to the pair 4.5 ± 1.5i.
+        let mut z = vec![
+            Complex64::new(-4.49988, 4e-5),
+            Complex64::new(4.5, -1.5),
+            Complex64::new(-4.50002, -9e-5),
+            Complex64::new(-4.50012, 1.1e-4),
+            Complex64::new(4.5, 1.5),
+        ];
+        symmetrize(&mut z);
+        assert!(z.iter().all(|x| (x.re.abs() - 4.5).abs() < 1e-3), "{z:?}");
+        assert_eq!(z.iter().filter(|x| x.im.abs() > 1.0).count(), 2);
+    }
 }
