@@ -52,16 +52,7 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
             "the simple sail has no damping, so no exceptional points in gamma".into(),
         ));
     }
-    let (p0, p1, p2) = (poly_at(s, 0.0)?, poly_at(s, 1.0)?, poly_at(s, 2.0)?);
-    let b: Vec<f64> = p1.iter().zip(&p0).map(|(x, y)| x - y).collect();
-    for ((a, bb), c) in p0.iter().zip(&b).zip(&p2) {
-        let scale = a.abs() + 2.0 * bb.abs() + c.abs();
-        if (a + 2.0 * bb - c).abs() > 1e-10 * scale.max(1e-300) {
-            return Err(CliError::Numerical(
-                "the characteristic polynomial is not affine in gamma here".into(),
-            ));
-        }
-    }
+    let (p0, b) = s.gamma_pencil()?;
     let roots = real_double_roots(&p0, &b).map_err(|e| CliError::Numerical(e.to_string()))?;
     let mut out = Vec::new();
     for d in roots.into_iter().filter(|d| d.t > 0.0) {

@@ -162,6 +162,24 @@ impl SailSpec {
         })
     }
 
+    /// P = A + ΓB: the characteristic polynomial's two parts in the damping,
+    /// from P at Γ = 0 and 1, checked at Γ = 2 (to 1e-10 relative to the
+    /// terms' sizes); an error if the model has no Γ or P is not affine.
+    pub fn gamma_pencil(&self) -> Result<(Vec<f64>, Vec<f64>), CliError> {
+        let at = |g: f64| self.with(Over::Gamma, g)?.resolve()?.char_poly();
+        let (p0, p1, p2) = (at(0.0)?, at(1.0)?, at(2.0)?);
+        let b: Vec<f64> = p1.iter().zip(&p0).map(|(x, y)| x - y).collect();
+        for ((a, bb), c) in p0.iter().zip(&b).zip(&p2) {
+            let scale = a.abs() + 2.0 * bb.abs() + c.abs();
+            if (a + 2.0 * bb - c).abs() > 1e-10 * scale.max(1e-300) {
+                return Err(CliError::Numerical(
+                    "the characteristic polynomial is not affine in gamma here".into(),
+                ));
+            }
+        }
+        Ok((p0, b))
+    }
+
     /// The same spec with parameter `over` set to `v`; an error if the model
     /// has no such parameter.
     pub fn with(&self, over: Over, v: f64) -> Result<SailSpec, CliError> {

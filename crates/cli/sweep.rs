@@ -3,7 +3,7 @@
 
 use crate::args::{SailArgs, SweepArgs};
 use crate::error::CliError;
-use crate::sail::{spec, SailSpec};
+use crate::sail::{spec, Over, SailSpec};
 use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
 use sailstab_poly::aberth::AberthParams;
@@ -78,12 +78,23 @@ pub fn sweep(
         b
     });
     let params = AberthParams::default();
+    // Along Γ the polynomial is A + ΓB (checked): one axpy per point instead
+    // of resolving the model.
+    let pencil = match (a.over, &base) {
+        (Over::Gamma, SailSpec::Mm(_) | SailSpec::Ma(_)) => Some(base.gamma_pencil()?),
+        _ => None,
+    };
+    let poly_at_v = |v: f64| -> Result<Vec<f64>, CliError> {
+        match &pencil {
+            Some((p0, b)) if v >= 0.0 => Ok(p0.iter().zip(b).map(|(x, y)| x + v * y).collect()),
+            _ => poly_at(&base, a, v),
+        }
+    };
     let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, CliError> {
         if let Some(b) = &bar {
             b.inc(1);
         }
-        let poly =
-            Poly::new(&poly_at(&base, a, v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
+        let poly = Poly::new(&poly_at_v(v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
         let roots = find_roots_from(&poly, start, &params)
             .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))?;
         Ok(roots

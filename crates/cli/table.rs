@@ -24,30 +24,39 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-fn csv(t: &Tracked, over: &str) -> String {
-    // Shortest round-trip formatting (ryu): the bulk of a large table's time
-    // was float formatting with `{:e}`.
-    let mut buf = ryu::Buffer::new();
+/// The CSV text in blocks (header first), to be written in order.
+fn csv(t: &Tracked, over: &str) -> Vec<String> {
+    use rayon::prelude::*;
     let nb = t.branches.len();
-    let mut out = String::with_capacity((t.values.len() + 1) * (2 * nb + 2) * 24);
-    out.push_str(over);
+    let mut out = String::from(over);
     for b in 1..=nb {
         let _ = write!(out, ",re{b},im{b}");
     }
     out.push_str(",spectral_abscissa\n");
-    for (i, v) in t.values.iter().enumerate() {
-        out.push_str(buf.format(*v));
-        for b in &t.branches {
-            out.push(',');
-            out.push_str(buf.format(b[i].re));
-            out.push(',');
-            out.push_str(buf.format(b[i].im));
-        }
-        out.push(',');
-        out.push_str(buf.format(spectral_abscissa(t, i)));
-        out.push('\n');
-    }
-    out
+    // Rows are formatted in parallel blocks (shortest round-trip digits by
+    // ryu: `{:e}` formatting once took most of a large table's time).
+    let rows: Vec<usize> = (0..t.values.len()).collect();
+    let blocks: Vec<String> = rows
+        .par_chunks(4096)
+        .map(|chunk| {
+            let mut buf = ryu::Buffer::new();
+            let mut s = String::with_capacity(chunk.len() * (2 * nb + 2) * 24);
+            for &i in chunk {
+                s.push_str(buf.format(t.values[i]));
+                for b in &t.branches {
+                    s.push(',');
+                    s.push_str(buf.format(b[i].re));
+                    s.push(',');
+                    s.push_str(buf.format(b[i].im));
+                }
+                s.push(',');
+                s.push_str(buf.format(spectral_abscissa(t, i)));
+                s.push('\n');
+            }
+            s
+        })
+        .collect();
+    std::iter::once(out).chain(blocks).collect()
 }
 
 fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
@@ -77,8 +86,9 @@ fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
     format!("{doc}\n")
 }
 
-/// Writes `text` to `path` completely or not at all.
-fn write_atomically(path: &str, text: &str) -> Result<(), CliError> {
+/// Writes the blocks of `text` to `path` completely or not at all.
+fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {
+    use std::io::Write;
     let target = std::path::Path::new(path);
     let tmp = target.with_file_name(format!(
         ".{}.tmp-{}",
@@ -88,7 +98,15 @@ fn write_atomically(path: &str, text: &str) -> Result<(), CliError> {
             .unwrap_or("table"),
         std::process::id()
     ));
-    let result = std::fs::write(&tmp, text).and_then(|_| std::fs::rename(&tmp, target));
+    let write = || -> std::io::Result<()> {
+        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
+        for block in text {
+            f.write_all(block.as_bytes())?;
+        }
+        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
+        std::fs::rename(&tmp, target)
+    };
+    let result = write();
     if result.is_err() {
         let _ = std::fs::remove_file(&tmp);
     }
@@ -102,13 +120,15 @@ pub fn run(a: &TableArgs) -> Result<String, CliError> {
     let format = if a.json { TableFormat::Json } else { a.format };
     let text = match format {
         TableFormat::Csv => csv(&tracked, a.sweep.over.name()),
-        TableFormat::Json => json_doc(&tracked, a.sweep.over.name(), model),
+        TableFormat::Json => vec![json_doc(&tracked, a.sweep.over.name(), model)],
     };
     match &a.output {
-        Some(path) => {
-            write_atomically(path, &text)?;
-            Ok(String::new())
+        Some(path) => write_atomically(path, &text)?,
+        None => {
+            for block in &text {
+                crate::write_stdout(block)?;
+            }
         }
-        None => Ok(text),
     }
+    Ok(String::new())
 }

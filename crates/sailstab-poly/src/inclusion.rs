@@ -28,19 +28,31 @@ pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
     (0..n)
         .map(|k| {
             let (v, e) = p.eval_with_bound(z[k]);
-            let prod: f64 = (0..n)
-                .filter(|&j| j != k)
-                .map(|j| abs(z[k] - z[j]))
-                .product();
-            // Each factor carries ≤ 3u (subtraction, √ of a sum of squares),
-            // the product n more roundings.
-            let lower = a0 * prod * (1.0 - gamma(4 * n + 2));
-            if lower <= 0.0 {
-                return f64::INFINITY;
-            }
-            n as f64 * (abs(v) + e) / lower * (1.0 + gamma(4))
+            n as f64 * (abs(v) + e) / (a0 * distance_product_lower(z, k)) * (1.0 + gamma(4))
         })
+        .map(|r| if r.is_nan() { f64::INFINITY } else { r })
         .collect()
+}
+
+/// A lower bound on ∏_{j≠k} |z_k − z_j|: one square root of the product of
+/// squared moduli (each squared modulus within 4u of the exact one, the
+/// product n more roundings: γ_{5n+2} in all, halved by the root), or,
+/// where that product leaves the normal range, the product of moduli with
+/// γ_{4n+2}. Zero where two approximations coincide.
+fn distance_product_lower(z: &[Complex64], k: usize) -> f64 {
+    let n = z.len();
+    let sq: f64 = (0..n)
+        .filter(|&j| j != k)
+        .map(|j| (z[k] - z[j]).norm_sqr())
+        .product();
+    if sq.is_finite() && sq >= 1e-290 {
+        return (sq * (1.0 - gamma(5 * n + 2))).sqrt() * (1.0 - gamma(1));
+    }
+    let prod: f64 = (0..n)
+        .filter(|&j| j != k)
+        .map(|j| abs(z[k] - z[j]))
+        .product();
+    (prod * (1.0 - gamma(4 * n + 2))).max(0.0)
 }
 
 /// The connected components of the union of discs (centres `z`, radii `r`):

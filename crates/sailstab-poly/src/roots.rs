@@ -97,8 +97,14 @@ pub fn find_roots_from(
 ) -> Result<Roots, PolyError> {
     let c = p.coeffs();
     let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
-    let q = Poly::new(&c[..c.len() - zeros])?;
-    let mut out = Vec::new();
+    let deflated;
+    let q = if zeros == 0 {
+        p
+    } else {
+        deflated = Poly::new(&c[..c.len() - zeros])?;
+        &deflated
+    };
+    let mut out = Vec::with_capacity(q.degree() + 1);
     if zeros > 0 {
         out.push(Root {
             re: 0.0,
@@ -113,17 +119,22 @@ pub fn find_roots_from(
     } else {
         let z0 = match start {
             Some(s) if s.len() == q.degree() => s.to_vec(),
-            _ => initial_points(&q),
+            _ => initial_points(q),
         };
-        match aberth_from(&q, z0, params) {
+        match aberth_from(q, z0, params) {
             Ok(r) => (r.roots, Method::Aberth, r.iterations),
-            Err(_) => (companion_roots(&q)?, Method::CompanionFallback, 0),
+            Err(_) => (companion_roots(q)?, Method::CompanionFallback, 0),
         }
     };
     if !z.is_empty() {
-        polish(&q, &mut z);
+        // Aberth stops each root where |p| is below its evaluation error
+        // bound or the correction is at rounding level: a Newton step
+        // cannot improve on that. Only the companion fallback needs it.
+        if method == Method::CompanionFallback {
+            polish(q, &mut z);
+        }
         symmetrize(&mut z);
-        out.extend(assemble(&q, &z));
+        out.extend(assemble(q, &z));
         if zero_root_split {
             merge_zero_roots(&mut out);
         }
