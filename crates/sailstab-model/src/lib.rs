@@ -23,8 +23,10 @@
 //! ```
 
 pub mod charpoly;
+pub mod dalembert;
 pub mod equilibrium;
 pub mod error;
+pub mod geometry;
 pub mod jacobian;
 pub mod linearise;
 pub mod ma;

@@ -238,8 +238,7 @@ mod tests {
                 let z = Complex64::new(2.0 * next(), 2.0 * next());
                 let (v, d, e) = p.eval_real_quadratic(z);
                 let (w, dw, ew) = p.eval_all(z);
-                let scale: f64 =
-                    c.iter().map(|a| a.abs()).sum::<f64>() * (1.0 + z.norm()).powi(n);
+                let scale: f64 = c.iter().map(|a| a.abs()).sum::<f64>() * (1.0 + z.norm()).powi(n);
                 assert!((v - w).norm() <= 1e-13 * scale, "n = {n}: {v} vs {w}");
                 assert!(
                     (d - dw).norm() <= 1e-12 * scale * n as f64,

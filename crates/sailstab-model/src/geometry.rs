@@ -1,0 +1,484 @@
+//! The paper's sails, and one new design, described by geometry alone for
+//! the d'Alembert engine ([`crate::dalembert`]): point masses, their
+//! positions and the forces on them, in the non-dimensional units of
+//! Eq. `eq:MLT_scale_factors` (simple and MM: mass M, length L) and of
+//! Eq. `eq:MLT_scale_factors_ma` with m_s = m₁ (MA; see `docs/errata.md`, E3).
+//! The validity regions are those of the hand-typed models.
+
+use crate::dalembert::{engine_sail, laser_force, one, Geometry, Vec2};
+use crate::error::StateError;
+use crate::ma::{MaParams, MaSail};
+use crate::mm::{MmParams, MmSail};
+use crate::sail::{Sail, Scalar};
+use crate::simple::{SimpleParams, SimpleSail};
+
+/// r̂ = (cos θ, sin θ) along the rod and n̂ = (−sin θ, cos θ) across it.
+fn axes<S: Scalar>(theta: S) -> (Vec2<S>, Vec2<S>) {
+    let (s, c) = theta.sin_cos();
+    ([c, s], [-s, c])
+}
+
+/// a + t·b.
+fn along<S: Scalar>(a: [S; 2], t: S, b: Vec2<S>) -> Vec2<S> {
+    [a[0] + t * b[0], a[1] + t * b[1]]
+}
+
+fn add<S: Scalar>(a: Vec2<S>, b: Vec2<S>) -> Vec2<S> {
+    [a[0] + b[0], a[1] + b[1]]
+}
+
+/// The mirror normals n̂_{L,R} = [sin(θ ∓ φ), −cos(θ ∓ φ)] of
+/// Eq. `eq:normals_mirrors` (simple and MM sails).
+fn rod_mirror_normals<S: Scalar>(theta: S, phi: f64) -> [Vec2<S>; 2] {
+    let (sl, cl) = (theta - phi).sin_cos();
+    let (sr, cr) = (theta + phi).sin_cos();
+    [[sl, -cl], [sr, -cr]]
+}
+
+/// The q of a state with zero velocities, for the hand-typed models' checks.
+fn at_rest<const Q: usize, const N: usize>(q: &[f64; Q]) -> [f64; N] {
+    std::array::from_fn(|i| if i < Q { q[i] } else { 0.0 })
+}
+
+/// The simple rigid sail (Fig. 2(a)): mirrors of mass ½ at x_c ∓ r̂.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SimpleGeometry(pub SimpleParams);
+
+impl Geometry<3> for SimpleGeometry {
+    fn coordinate_names(&self) -> [&'static str; 3] {
+        ["x", "y", "theta"]
+    }
+    fn masses(&self) -> Vec<f64> {
+        vec![0.5, 0.5]
+    }
+    fn positions<S: Scalar>(&self, q: &[S; 3]) -> Vec<Vec2<S>> {
+        let (r, _) = axes(q[2]);
+        let c = [q[0], q[1]];
+        vec![along(c, -one::<S>(), r), along(c, one(), r)]
+    }
+    fn forces<S: Scalar>(&self, q: &[S; 3], _v: &[S; 3]) -> Vec<Vec2<S>> {
+        let x = self.positions(q);
+        let n = rod_mirror_normals(q[2], self.0.phi);
+        (0..2)
+            .map(|i| laser_force(self.0.delta0, 1.0, &x[i], &n[i]))
+            .collect()
+    }
+    fn check(&self, q: &[f64; 3]) -> Result<(), StateError> {
+        SimpleSail(self.0).check_state(&at_rest::<3, 6>(q))
+    }
+}
+
+/// The MM sail (Fig. 2(b), Eq. `eq:positions_mm`): mirrors of mass (1 − ε)/2
+/// at x_c ∓ (1 ± εξ) r̂, the moveable mass ε at x_c + (1 − ε)ξ r̂; the damped
+/// springs push (kξ + Γξ̇) r̂ on each mirror and −2(kξ + Γξ̇) r̂ on the mass
+/// (Eq. `eq:spring_force_mm`): internal forces, summing to zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MmGeometry(pub MmParams);
+
+impl Geometry<4> for MmGeometry {
+    fn coordinate_names(&self) -> [&'static str; 4] {
+        ["x", "y", "theta", "xi"]
+    }
+    fn masses(&self) -> Vec<f64> {
+        let e = self.0.epsilon;
+        vec![(1.0 - e) / 2.0, (1.0 - e) / 2.0, e]
+    }
+    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+        let e = self.0.epsilon;
+        let (r, _) = axes(q[2]);
+        let c = [q[0], q[1]];
+        let exi = q[3] * e;
+        vec![
+            along(c, -(exi + 1.0), r),
+            along(c, -exi + 1.0, r),
+            along(c, q[3] * (1.0 - e), r),
+        ]
+    }
+    fn forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> Vec<Vec2<S>> {
+        let x = self.positions(q);
+        let (r, _) = axes(q[2]);
+        let n = rod_mirror_normals(q[2], self.0.phi);
+        let spring = q[3] * self.0.k + v[3] * self.0.gamma;
+        let on_mirror = [spring * r[0], spring * r[1]];
+        vec![
+            add(laser_force(self.0.delta0, 1.0, &x[0], &n[0]), on_mirror),
+            add(laser_force(self.0.delta0, 1.0, &x[1], &n[1]), on_mirror),
+            [on_mirror[0] * (-2.0), on_mirror[1] * (-2.0)],
+        ]
+    }
+    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
+        MmSail(self.0).check_state(&at_rest::<4, 8>(q))
+    }
+}
+
+/// The MA sail (Fig. 2(c), Eq. `eq:app:positions_ma`): mirrors of mass 1 at
+/// x_c ∓ sin α r̂ with the normals of Eq. `eq:app:normals_mirrors`; the hinge
+/// is massless. The torsion spring acts as the paper states it
+/// (Eq. `eq:app:spring_force_ma`): f n̂_{Lr,Rr} on the mirrors with
+/// f = k(α₀ − α) − Γα̇ and n̂_{Lr,Rr} = [∓cos(α ± θ), −sin(α ± θ)]. These
+/// forces do not sum to zero (errata E6): this description reproduces the
+/// printed equations, not an internal spring; [`MaInternalGeometry`] is the
+/// internal one.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaGeometry(pub MaParams);
+
+/// MA positions, shared by both spring models.
+fn ma_positions<S: Scalar>(q: &[S; 4]) -> Vec<Vec2<S>> {
+    let (r, _) = axes(q[2]);
+    let c = [q[0], q[1]];
+    let reach = q[3].sin();
+    vec![along(c, -reach, r), along(c, reach, r)]
+}
+
+/// MA laser forces (scale 2 in the units m_s = m₁).
+fn ma_laser<S: Scalar>(p: &MaParams, q: &[S; 4]) -> Vec<Vec2<S>> {
+    let x = ma_positions(q);
+    let (th, al) = (q[2], q[3]);
+    let (sl, cl) = (al + th - p.phi).sin_cos();
+    let (sr, cr) = (al - th - p.phi).sin_cos();
+    let n = [[-cl, -sl], [cr, -sr]];
+    (0..2)
+        .map(|i| laser_force(p.delta0, 2.0, &x[i], &n[i]))
+        .collect()
+}
+
+impl Geometry<4> for MaGeometry {
+    fn coordinate_names(&self) -> [&'static str; 4] {
+        ["x", "y", "theta", "alpha"]
+    }
+    fn masses(&self) -> Vec<f64> {
+        vec![1.0, 1.0]
+    }
+    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+        ma_positions(q)
+    }
+    fn forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> Vec<Vec2<S>> {
+        let p = &self.0;
+        let (th, al) = (q[2], q[3]);
+        let f = (-al + p.alpha0) * p.k - v[3] * p.gamma;
+        let (sl, cl) = (al + th).sin_cos();
+        let (sr, cr) = (al - th).sin_cos();
+        let arm = [[-cl, -sl], [cr, -sr]];
+        ma_laser(p, q)
+            .into_iter()
+            .zip(arm)
+            .map(|(l, a)| add(l, [f * a[0], f * a[1]]))
+            .collect()
+    }
+    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
+        MaSail(self.0).check_state(&at_rest::<4, 8>(q))
+    }
+    fn start(&self) -> [f64; 4] {
+        [0.0, 0.0, 0.0, self.0.alpha0]
+    }
+}
+
+/// The MA sail with an internal torsion spring: a torque
+/// τ = k(α₀ − α) − Γα̇ between the arms, whose opening angle is 2α, does
+/// virtual work τ·2δα, a generalised force Q_α = 2τ and nothing else (the
+/// hinge is massless, the spring's forces on the two arms cancel). The
+/// laser and masses are those of [`MaGeometry`].
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaInternalGeometry(pub MaParams);
+
+impl Geometry<4> for MaInternalGeometry {
+    fn coordinate_names(&self) -> [&'static str; 4] {
+        ["x", "y", "theta", "alpha"]
+    }
+    fn masses(&self) -> Vec<f64> {
+        vec![1.0, 1.0]
+    }
+    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+        ma_positions(q)
+    }
+    fn forces<S: Scalar>(&self, q: &[S; 4], _v: &[S; 4]) -> Vec<Vec2<S>> {
+        ma_laser(&self.0, q)
+    }
+    fn generalised_forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> [S; 4] {
+        let tau = (-q[3] + self.0.alpha0) * self.0.k - v[3] * self.0.gamma;
+        [S::zero(), S::zero(), S::zero(), tau * 2.0]
+    }
+    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
+        MaSail(self.0).check_state(&at_rest::<4, 8>(q))
+    }
+    fn start(&self) -> [f64; 4] {
+        [0.0, 0.0, 0.0, self.0.alpha0]
+    }
+}
+
+/// A design of our own (not in the paper): the MM sail with its moveable
+/// mass sliding across the rod instead of along it. The rod centre is
+/// x_c − εη n̂, the mirrors of mass (1 − ε)/2 at x_c − εη n̂ ∓ r̂, the mass ε
+/// at x_c + (1 − ε)η n̂, the springs push (kη + Γη̇) n̂ on each mirror and
+/// −2(kη + Γη̇) n̂ on the mass. Parameters as for the MM sail.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct CrossMassGeometry(pub MmParams);
+
+impl Geometry<4> for CrossMassGeometry {
+    fn coordinate_names(&self) -> [&'static str; 4] {
+        ["x", "y", "theta", "eta"]
+    }
+    fn masses(&self) -> Vec<f64> {
+        let e = self.0.epsilon;
+        vec![(1.0 - e) / 2.0, (1.0 - e) / 2.0, e]
+    }
+    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+        let e = self.0.epsilon;
+        let (r, n) = axes(q[2]);
+        let centre = along([q[0], q[1]], q[3] * (-e), n);
+        vec![
+            along(centre, -one::<S>(), r),
+            along(centre, one(), r),
+            along([q[0], q[1]], q[3] * (1.0 - e), n),
+        ]
+    }
+    fn forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> Vec<Vec2<S>> {
+        let x = self.positions(q);
+        let (_, n) = axes(q[2]);
+        let normals = rod_mirror_normals(q[2], self.0.phi);
+        let spring = q[3] * self.0.k + v[3] * self.0.gamma;
+        let on_mirror = [spring * n[0], spring * n[1]];
+        vec![
+            add(
+                laser_force(self.0.delta0, 1.0, &x[0], &normals[0]),
+                on_mirror,
+            ),
+            add(
+                laser_force(self.0.delta0, 1.0, &x[1], &normals[1]),
+                on_mirror,
+            ),
+            [on_mirror[0] * (-2.0), on_mirror[1] * (-2.0)],
+        ]
+    }
+    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
+        MmSail(self.0).check_state(&at_rest::<4, 8>(q))
+    }
+}
+
+const NAMES_3: [&str; 6] = ["x", "y", "theta", "vx", "vy", "vtheta"];
+engine_sail!(SimpleGeometry, 3, 6, "simple-geometry", NAMES_3);
+engine_sail!(
+    MmGeometry,
+    4,
+    8,
+    "mm-geometry",
+    ["x", "y", "theta", "xi", "vx", "vy", "vtheta", "vxi"]
+);
+engine_sail!(
+    MaGeometry,
+    4,
+    8,
+    "ma-geometry",
+    ["x", "y", "theta", "alpha", "vx", "vy", "vtheta", "valpha"]
+);
+engine_sail!(
+    MaInternalGeometry,
+    4,
+    8,
+    "ma-internal-geometry",
+    ["x", "y", "theta", "alpha", "vx", "vy", "vtheta", "valpha"]
+);
+engine_sail!(
+    CrossMassGeometry,
+    4,
+    8,
+    "cross-mass-geometry",
+    ["x", "y", "theta", "eta", "vx", "vy", "vtheta", "veta"]
+);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dalembert::{accelerations, kinetic_energy, momentum, Engine};
+    use crate::linearise::linearise;
+    use crate::simple::SimpleSpec;
+    use sailstab_testkit::max_rel_diff;
+
+    /// A fixed xorshift stream in [0, 1).
+    fn stream(seed: u64) -> impl FnMut() -> f64 {
+        let mut s = seed;
+        move || {
+            s ^= s << 13;
+            s ^= s >> 7;
+            s ^= s << 17;
+            (s >> 11) as f64 / (1u64 << 53) as f64
+        }
+    }
+
+    /// Random states near the beam centre (valid for φ well inside (0, π/2)).
+    fn states<const N: usize>(
+        u: &mut impl FnMut() -> f64,
+        base: [f64; N],
+        count: usize,
+    ) -> Vec<[f64; N]> {
+        (0..count)
+            .map(|_| std::array::from_fn(|i| base[i] + 0.3 * (2.0 * u() - 1.0)))
+            .collect()
+    }
+
+    #[test]
+    fn engine_reproduces_the_printed_mm_equations() {
+        let mut u = stream(11);
+        for _ in 0..20 {
+            let p = MmParams::new(u(), 0.05 + 0.8 * u(), 0.7 + 0.6 * u(), u(), u()).unwrap();
+            let (engine, printed) = (Engine(MmGeometry(p)), MmSail(p));
+            for z in states(&mut u, [0.0; 8], 10) {
+                let (a, b) = (engine.rhs(&z), printed.rhs(&z));
+                assert!(
+                    max_rel_diff(&a, &b, 1.0) < 1e-12,
+                    "{p:?} {z:?}\n{a:?}\n{b:?}"
+                );
+            }
+        }
+    }
+
+    #[test]
+    fn engine_reproduces_the_printed_simple_equations() {
+        let mut u = stream(12);
+        for _ in 0..20 {
+            let spec = SimpleSpec {
+                delta0: u(),
+                phi: crate::params::Value::Absolute(0.7 + 0.6 * u()),
+            };
+            let p = spec.resolve().unwrap();
+            let (engine, printed) = (Engine(SimpleGeometry(p)), SimpleSail(p));
+            for z in states(&mut u, [0.0; 6], 10) {
+                let (a, b) = (engine.rhs(&z), printed.rhs(&z));
+                assert!(max_rel_diff(&a, &b, 1.0) < 1e-12, "{z:?}\n{a:?}\n{b:?}");
+            }
+        }
+    }
+
+    /// With the paper's own spring forces (E6) and m_s = m₁ (E3), the
+    /// printed MA equations are what d'Alembert's principle gives.
+    #[test]
+    fn engine_reproduces_the_printed_ma_equations() {
+        let mut u = stream(13);
+        for _ in 0..20 {
+            let p = MaParams::new(u(), 0.1 + 0.2 * u(), u(), u(), 0.9 + 0.3 * u()).unwrap();
+            let (engine, printed) = (Engine(MaGeometry(p)), MaSail(p));
+            let base = [0.0, 0.0, 0.0, p.alpha0, 0.0, 0.0, 0.0, 0.0];
+            for z in states(&mut u, base, 10) {
+                if printed.check_state(&z).is_err() {
+                    continue;
+                }
+                let (a, b) = (engine.rhs(&z), printed.rhs(&z));
+                assert!(max_rel_diff(&a, &b, 1.0) < 1e-12, "{z:?}\n{a:?}\n{b:?}");
+            }
+        }
+    }
+
+    #[test]
+    fn engine_linearisation_gives_the_closed_form_mm_polynomial() {
+        let p = crate::mm::MmSpec::default().resolve().unwrap();
+        let from_geometry = linearise(&Engine(MmGeometry(p))).unwrap().char_poly;
+        let closed = MmSail(p).closed_form_char_poly();
+        assert!(
+            max_rel_diff(&from_geometry, &closed, 1e-12) < 1e-10,
+            "{from_geometry:?}\n{closed:?}"
+        );
+    }
+
+    /// The MM springs and masses without the laser: no external force.
+    struct FreeMm(MmParams);
+
+    impl Geometry<4> for FreeMm {
+        fn coordinate_names(&self) -> [&'static str; 4] {
+            ["x", "y", "theta", "xi"]
+        }
+        fn masses(&self) -> Vec<f64> {
+            MmGeometry(self.0).masses()
+        }
+        fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+            MmGeometry(self.0).positions(q)
+        }
+        fn forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> Vec<Vec2<S>> {
+            let (r, _) = axes(q[2]);
+            let spring = q[3] * self.0.k + v[3] * self.0.gamma;
+            let m = [spring * r[0], spring * r[1]];
+            vec![m, m, [m[0] * (-2.0), m[1] * (-2.0)]]
+        }
+        fn check(&self, _q: &[f64; 4]) -> Result<(), StateError> {
+            Ok(())
+        }
+    }
+
+    /// Classical RK4 on (q, v) with the engine's accelerations.
+    fn rk4<G: Geometry<4>>(g: &G, z: [f64; 8], h: f64, steps: usize) -> Vec<[f64; 8]> {
+        let f = |z: &[f64; 8]| -> [f64; 8] {
+            let q: [f64; 4] = std::array::from_fn(|i| z[i]);
+            let v: [f64; 4] = std::array::from_fn(|i| z[4 + i]);
+            let a = accelerations(g, &q, &v);
+            std::array::from_fn(|i| if i < 4 { v[i] } else { a[i - 4] })
+        };
+        let add = |z: &[f64; 8], k: &[f64; 8], t: f64| -> [f64; 8] {
+            std::array::from_fn(|i| z[i] + t * k[i])
+        };
+        let mut out = vec![z];
+        let mut z = z;
+        for _ in 0..steps {
+            let k1 = f(&z);
+            let k2 = f(&add(&z, &k1, h / 2.0));
+            let k3 = f(&add(&z, &k2, h / 2.0));
+            let k4 = f(&add(&z, &k3, h));
+            z = std::array::from_fn(|i| {
+                z[i] + h / 6.0 * (k1[i] + 2.0 * k2[i] + 2.0 * k3[i] + k4[i])
+            });
+            out.push(z);
+        }
+        out
+    }
+
+    #[test]
+    fn momentum_is_conserved_without_external_forces() {
+        let p = MmParams::new(0.0, 0.2, 0.9, 0.3, 0.05).unwrap();
+        let g = FreeMm(p);
+        let z0 = [0.1, -0.2, 0.3, 0.2, 0.05, 0.1, 0.4, -0.3];
+        let q = |z: &[f64; 8]| -> ([f64; 4], [f64; 4]) {
+            (
+                std::array::from_fn(|i| z[i]),
+                std::array::from_fn(|i| z[4 + i]),
+            )
+        };
+        let (q0, v0) = q(&z0);
+        let p0 = momentum(&g, &q0, &v0);
+        for z in rk4(&g, z0, 1e-2, 1000) {
+            let (qz, vz) = q(&z);
+            let pz = momentum(&g, &qz, &vz);
+            // Linear invariants are kept by Runge–Kutta to rounding.
+            assert!(
+                (pz[0] - p0[0]).abs() < 1e-12 && (pz[1] - p0[1]).abs() < 1e-12,
+                "{pz:?} vs {p0:?}"
+            );
+        }
+    }
+
+    #[test]
+    fn energy_is_conserved_without_damping_and_laser() {
+        let p = MmParams::new(0.0, 0.2, 0.9, 0.3, 0.0).unwrap();
+        let g = FreeMm(p);
+        let z0 = [0.1, -0.2, 0.3, 0.2, 0.05, 0.1, 0.4, -0.3];
+        // Two springs, each ½kξ²: V = kξ², the generalised force −2kξ.
+        let energy = |z: &[f64; 8]| {
+            let q: [f64; 4] = std::array::from_fn(|i| z[i]);
+            let v: [f64; 4] = std::array::from_fn(|i| z[4 + i]);
+            kinetic_energy(&g, &q, &v) + p.k * z[3] * z[3]
+        };
+        let e0 = energy(&z0);
+        let drift = rk4(&g, z0, 1e-3, 10_000)
+            .iter()
+            .map(|z| (energy(z) - e0).abs() / e0)
+            .fold(0.0, f64::max);
+        assert!(drift < 1e-9, "relative energy drift {drift:e}");
+    }
+
+    /// The internal-spring MA sail differs from the printed equations only
+    /// by the spring terms: without a spring (k = Γ = 0) they agree.
+    #[test]
+    fn internal_and_printed_ma_agree_without_the_spring() {
+        let p = MaParams::new(0.1, 0.2, 0.0, 0.0, 1.0).unwrap();
+        let z = [0.05, 0.0, 0.02, 1.01, 0.01, 0.2, -0.03, 0.02];
+        let (a, b) = (Engine(MaInternalGeometry(p)).rhs(&z), MaSail(p).rhs(&z));
+        assert!(max_rel_diff(&a, &b, 1.0) < 1e-12, "{a:?}\n{b:?}");
+    }
+}
