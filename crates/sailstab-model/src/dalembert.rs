@@ -80,6 +80,7 @@ fn seeded<S: Scalar, const Q: usize>(q: &[S; Q], k: usize) -> [Dual<S>; Q] {
 /// let a = accelerations(&g, &[0.0; 4], &[0.0; 4]);
 /// assert!(a[0].abs() < 1e-15 && a[1] > 0.0); // pushed along the beam only
 /// ```
+#[allow(clippy::needless_range_loop)] // index loops over J_i[:, k] read as the formula
 pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
     g: &G,
     q: &[S; Q],
@@ -121,6 +122,7 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
 /// Solves A x = b by Gaussian elimination with partial pivoting on the real
 /// parts, generic over the scalar (the mass matrix is symmetric positive
 /// definite wherever the geometry is non-degenerate).
+#[allow(clippy::needless_range_loop)] // textbook elimination, rows and columns by index
 fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q] {
     for col in 0..Q {
         let pivot = (col..Q)
@@ -150,6 +152,7 @@ fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q]
 }
 
 /// The total momentum Σ m_i ẋ_i at (q, v) (conserved without external forces).
+#[allow(clippy::needless_range_loop)]
 pub fn momentum<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q], v: &[f64; Q]) -> Vec2<f64> {
     let m = g.masses();
     let mut p = [0.0; 2];
