@@ -39,6 +39,8 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
     (&["locate", "coalescence"], "near-k"),
+    (&["check", "--samples", "0"], "samples"),
+    (&["check", "--seed", "x"], "seed"),
     (
         &[
             "trace", "--over", "gamma", "--from", "0", "--to", "1", "--points", "0",

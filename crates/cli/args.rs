@@ -31,10 +31,33 @@ pub enum Command {
     /// full precision: exceptional points (with splitting exponent and
     /// Petermann factor), coalescences of complex pairs, stability changes.
     Trace(TraceArgs),
+    /// Hold every printed formula and stability condition of the paper
+    /// against first principles (the d'Alembert engine, AD polynomials,
+    /// boundaries located numerically) at random parameter points.
+    Check(CheckArgs),
     /// Locate exceptional points: real double roots of the characteristic
     /// polynomial as the damping Γ varies (all of them, at once).
     #[command(subcommand)]
     Locate(LocateCommand),
+}
+
+#[derive(Debug, Args)]
+pub struct CheckArgs {
+    /// Random parameter points per item
+    #[arg(long, default_value_t = 12)]
+    pub samples: usize,
+    /// Seed of the sampling
+    #[arg(long, default_value_t = 20261213)]
+    pub seed: u64,
+    /// Print one JSON object instead of the readable table
+    #[arg(long)]
+    pub json: bool,
+    /// Print the markdown table that docs/errata.md embeds
+    #[arg(long, conflicts_with = "json")]
+    pub markdown: bool,
+    /// Exit with status 1 if any item disagrees
+    #[arg(long)]
+    pub strict: bool,
 }
 
 #[derive(Debug, Subcommand)]

@@ -4,6 +4,7 @@
 //! stderr as one line prefixed `sailstab: `; a closed stdout pipe is success.
 
 mod args;
+mod check;
 mod coalescence;
 mod eig;
 mod error;
@@ -48,6 +49,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Roots(a) => roots::run(a),
         Command::Table(a) => table::run(a),
         Command::Trace(a) => trace::run(a),
+        Command::Check(a) => check::run(a),
         Command::Locate(c) => locate::run(c),
     }
 }

@@ -19,7 +19,10 @@ fn report<S: Sail<8>>(name: &str, sail: &S) -> Result<(), Box<dyn std::error::Er
     let v = classify(&p, &roots);
     println!("{name}: equilibrium {:?}", lin.equilibrium.state);
     for r in &roots.roots {
-        println!("  lambda = {:+.6e} {:+.6e}i  (radius {:.1e}, x{})", r.re, r.im, r.radius, r.multiplicity);
+        println!(
+            "  lambda = {:+.6e} {:+.6e}i  (radius {:.1e}, x{})",
+            r.re, r.im, r.radius, r.multiplicity
+        );
     }
     println!("  verdict: {}\n", v.stability.as_str());
     Ok(())
@@ -32,7 +35,13 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     }
     .resolve()?;
     report("MM sail (mass along the rod)", &Engine(MmGeometry(p)))?;
-    report("cross-mass sail (mass across the rod)", &Engine(CrossMassGeometry(p)))?;
-    report("MA sail, internal torsion spring", &Engine(MaInternalGeometry(DEFAULT)))?;
+    report(
+        "cross-mass sail (mass across the rod)",
+        &Engine(CrossMassGeometry(p)),
+    )?;
+    report(
+        "MA sail, internal torsion spring",
+        &Engine(MaInternalGeometry(DEFAULT)),
+    )?;
     Ok(())
 }
