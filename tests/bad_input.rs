@@ -40,6 +40,47 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--preset", "nope"], "nope"),
     (&["locate", "coalescence"], "near-k"),
     (&["check", "--samples", "0"], "samples"),
+    (
+        &[
+            "map", "--x", "gamma", "--x-from", "0", "--x-to", "1", "--y", "gamma", "--y-from", "0",
+            "--y-to", "1",
+        ],
+        "gamma",
+    ),
+    (
+        &[
+            "map", "--x", "alpha0", "--x-from", "0.5", "--x-to", "1", "--y", "gamma", "--y-from",
+            "0", "--y-to", "1",
+        ],
+        "alpha0",
+    ),
+    (
+        &[
+            "map",
+            "--x",
+            "k",
+            "--x-from",
+            "0",
+            "--x-to",
+            "1",
+            "--x-points",
+            "0",
+            "--y",
+            "gamma",
+            "--y-from",
+            "0",
+            "--y-to",
+            "1",
+        ],
+        "x-points",
+    ),
+    (
+        &[
+            "map", "--x", "k", "--x-from", "-1", "--x-to", "1", "--y", "gamma", "--y-from", "0",
+            "--y-to", "1",
+        ],
+        "k",
+    ),
     (&["check", "--seed", "x"], "seed"),
     (
         &[

@@ -7,6 +7,7 @@ mod bad_input;
 mod check;
 mod eig;
 mod locate;
+mod map;
 mod roots;
 mod sail_roots;
 mod table;

@@ -31,6 +31,9 @@ pub enum Command {
     /// full precision: exceptional points (with splitting exponent and
     /// Petermann factor), coalescences of complex pairs, stability changes.
     Trace(TraceArgs),
+    /// Stability map over two parameters: spectral abscissa and root counts
+    /// on a grid, with the printed boundaries φ_min and k_min beside them.
+    Map(MapArgs),
     /// Hold every printed formula and stability condition of the paper
     /// against first principles (the d'Alembert engine, AD polynomials,
     /// boundaries located numerically) at random parameter points.
@@ -39,6 +42,51 @@ pub enum Command {
     /// polynomial as the damping Γ varies (all of them, at once).
     #[command(subcommand)]
     Locate(LocateCommand),
+}
+
+#[derive(Debug, Args)]
+pub struct MapArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// The parameter along x
+    #[arg(long, value_enum)]
+    pub x: crate::sail::Over,
+    /// First x value
+    #[arg(long, allow_negative_numbers = true)]
+    pub x_from: f64,
+    /// Last x value
+    #[arg(long, allow_negative_numbers = true)]
+    pub x_to: f64,
+    /// Number of x values, ends included
+    #[arg(long, default_value_t = 101)]
+    pub x_points: usize,
+    /// Logarithmic spacing in x
+    #[arg(long)]
+    pub x_log: bool,
+    /// The parameter along y
+    #[arg(long, value_enum)]
+    pub y: crate::sail::Over,
+    /// First y value
+    #[arg(long, allow_negative_numbers = true)]
+    pub y_from: f64,
+    /// Last y value
+    #[arg(long, allow_negative_numbers = true)]
+    pub y_to: f64,
+    /// Number of y values, ends included
+    #[arg(long, default_value_t = 101)]
+    pub y_points: usize,
+    /// Logarithmic spacing in y
+    #[arg(long)]
+    pub y_log: bool,
+    /// Output format
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: TableFormat,
+    /// JSON output (same as --format json)
+    #[arg(long)]
+    pub json: bool,
+    /// Write to FILE (completely or not at all) instead of stdout
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<String>,
 }
 
 #[derive(Debug, Args)]

@@ -9,6 +9,8 @@ mod coalescence;
 mod eig;
 mod error;
 mod locate;
+mod map;
+mod output;
 mod report;
 mod roots;
 mod sail;
@@ -50,6 +52,7 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Table(a) => table::run(a),
         Command::Trace(a) => trace::run(a),
         Command::Check(a) => check::run(a),
+        Command::Map(a) => map::run(a),
         Command::Locate(c) => locate::run(c),
     }
 }

@@ -14,28 +14,32 @@ use std::io::IsTerminal;
 
 /// The swept values.
 pub fn values(a: &SweepArgs) -> Result<Vec<f64>, CliError> {
-    if a.points == 0 {
-        return Err(CliError::Usage("--points must be at least 1".into()));
-    }
-    if !a.from.is_finite() || !a.to.is_finite() {
+    spaced("", a.from, a.to, a.points, a.log)
+}
+
+/// `n` values from `from` to `to`, ends included, linear or logarithmic;
+/// `flag` prefixes the option names in messages (`x-` for `--x-from`).
+pub fn spaced(flag: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>, CliError> {
+    if n == 0 {
         return Err(CliError::Usage(format!(
-            "--from {} and --to {} must be finite",
-            a.from, a.to
+            "--{flag}points must be at least 1"
         )));
     }
-    if a.log && (a.from <= 0.0 || a.to <= 0.0) {
+    if !from.is_finite() || !to.is_finite() {
         return Err(CliError::Usage(format!(
-            "--log needs positive bounds, got --from {} --to {}",
-            a.from, a.to
+            "--{flag}from {from} and --{flag}to {to} must be finite"
         )));
     }
-    if a.points > 1 && a.from == a.to {
+    if log && (from <= 0.0 || to <= 0.0) {
         return Err(CliError::Usage(format!(
-            "--from and --to are both {}: nothing to sweep",
-            a.from
+            "--{flag}log needs positive bounds, got --{flag}from {from} --{flag}to {to}"
         )));
     }
-    let n = a.points;
+    if n > 1 && from == to {
+        return Err(CliError::Usage(format!(
+            "--{flag}from and --{flag}to are both {from}: nothing to sweep"
+        )));
+    }
     Ok((0..n)
         .map(|i| {
             let t = if n == 1 {
@@ -43,10 +47,10 @@ pub fn values(a: &SweepArgs) -> Result<Vec<f64>, CliError> {
             } else {
                 i as f64 / (n - 1) as f64
             };
-            if a.log {
-                (a.from.ln() + t * (a.to.ln() - a.from.ln())).exp()
+            if log {
+                (from.ln() + t * (to.ln() - from.ln())).exp()
             } else {
-                a.from + t * (a.to - a.from)
+                from + t * (to - from)
             }
         })
         .collect())

@@ -12,6 +12,7 @@
 
 use crate::args::{TableArgs, TableFormat};
 use crate::error::CliError;
+use crate::output::emit;
 use crate::sweep::{sweep, values};
 use sailstab_trace::track::Tracked;
 use serde_json::json;
@@ -86,33 +87,6 @@ fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
     format!("{doc}\n")
 }
 
-/// Writes the blocks of `text` to `path` completely or not at all.
-fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {
-    use std::io::Write;
-    let target = std::path::Path::new(path);
-    let tmp = target.with_file_name(format!(
-        ".{}.tmp-{}",
-        target
-            .file_name()
-            .and_then(|n| n.to_str())
-            .unwrap_or("table"),
-        std::process::id()
-    ));
-    let write = || -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        for block in text {
-            f.write_all(block.as_bytes())?;
-        }
-        f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
-        std::fs::rename(&tmp, target)
-    };
-    let result = write();
-    if result.is_err() {
-        let _ = std::fs::remove_file(&tmp);
-    }
-    result.map_err(|e| CliError::Usage(format!("cannot write {path}: {e}")))
-}
-
 /// Runs `sailstab table`.
 pub fn run(a: &TableArgs) -> Result<String, CliError> {
     let values = values(&a.sweep)?;
@@ -122,13 +96,6 @@ pub fn run(a: &TableArgs) -> Result<String, CliError> {
         TableFormat::Csv => csv(&tracked, a.sweep.over.name()),
         TableFormat::Json => vec![json_doc(&tracked, a.sweep.over.name(), model)],
     };
-    match &a.output {
-        Some(path) => write_atomically(path, &text)?,
-        None => {
-            for block in &text {
-                crate::write_stdout(block)?;
-            }
-        }
-    }
+    emit(a.output.as_deref(), &text)?;
     Ok(String::new())
 }

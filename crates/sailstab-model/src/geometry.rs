@@ -379,6 +379,35 @@ mod tests {
         );
     }
 
+    /// docs/geometry.md: the cross-mass design damps only its own mode; the
+    /// lateral modes stay on the imaginary axis (to the roots' radii).
+    #[test]
+    fn cross_mass_sail_does_not_damp_the_lateral_modes() {
+        let p = crate::mm::MmSpec {
+            gamma: 0.04,
+            ..crate::mm::MmSpec::default()
+        }
+        .resolve()
+        .unwrap();
+        let lin = linearise(&Engine(CrossMassGeometry(p))).unwrap();
+        let roots = sailstab_poly::poly::Poly::new(&lin.char_poly)
+            .unwrap()
+            .roots()
+            .unwrap();
+        let on_axis = roots
+            .roots
+            .iter()
+            .filter(|r| r.re.abs() <= r.radius.max(1e-14))
+            .count();
+        let damped = roots.roots.iter().filter(|r| r.re < -1e-3).count();
+        assert_eq!((on_axis, damped), (4, 2), "{roots:?}");
+        assert!(
+            lin.equilibrium.state[3] < -1.0,
+            "the mass lags behind: {:?}",
+            lin.equilibrium.state
+        );
+    }
+
     /// The MM springs and masses without the laser: no external force.
     struct FreeMm(MmParams);
 
