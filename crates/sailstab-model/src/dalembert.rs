@@ -77,7 +77,7 @@ fn seeded<S: Scalar, const Q: usize>(q: &[S; Q], k: usize) -> [Dual<S>; Q] {
 /// use sailstab_model::geometry::MmGeometry;
 /// use sailstab_model::mm::MmSpec;
 /// let g = MmGeometry(MmSpec::default().resolve().unwrap());
-/// let a = accelerations(&g, &[0.0; 4], &[0.0; 4]);
+/// let a = accelerations(&g, &[0.0f64; 4], &[0.0f64; 4]);
 /// assert!(a[0].abs() < 1e-15 && a[1] > 0.0); // pushed along the beam only
 /// ```
 #[allow(clippy::needless_range_loop)] // index loops over J_i[:, k] read as the formula
