@@ -8,7 +8,7 @@ use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::find_roots_from;
+use sailstab_poly::roots::approximate_roots_from;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 use std::io::IsTerminal;
 
@@ -66,7 +66,11 @@ pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliEr
 }
 
 /// Runs the sweep: every branch tracked, in one piece per core stitched at
-/// the shared end points; a progress bar on a terminal for long sweeps.
+/// the shared end points; a progress bar on a terminal for long sweeps. The
+/// tracked values are converged Aberth approximations
+/// ([`approximate_roots_from`]): a table carries no radii, so none are
+/// computed (`eig`, `roots` and the refined `trace` events use the
+/// guaranteed route).
 pub fn sweep(
     sail: &SailArgs,
     a: &SweepArgs,
@@ -99,13 +103,8 @@ pub fn sweep(
             b.inc(1);
         }
         let poly = Poly::new(&poly_at_v(v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
-        let roots = find_roots_from(&poly, start, &params)
-            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))?;
-        Ok(roots
-            .roots
-            .iter()
-            .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
-            .collect())
+        approximate_roots_from(&poly, start, &params)
+            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))
     };
     let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
     let tracked = track_parallel(values, roots_at, &TrackParams::default(), cores)?;

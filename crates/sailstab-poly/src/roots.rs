@@ -113,29 +113,10 @@ pub fn find_roots_from(
             multiplicity: zeros,
         });
     }
-    let zero_root_split = zeros > 0;
-    let (mut z, method, iterations) = if q.degree() == 0 {
-        (Vec::new(), Method::Aberth, 0)
-    } else {
-        let z0 = match start {
-            Some(s) if s.len() == q.degree() => s.to_vec(),
-            _ => initial_points(q),
-        };
-        match aberth_from(q, z0, params) {
-            Ok(r) => (r.roots, Method::Aberth, r.iterations),
-            Err(_) => (companion_roots(q)?, Method::CompanionFallback, 0),
-        }
-    };
+    let (z, method, iterations) = approximations(q, start, params)?;
     if !z.is_empty() {
-        // Aberth stops each root where |p| is below its evaluation error
-        // bound or the correction is at rounding level: a Newton step
-        // cannot improve on that. Only the companion fallback needs it.
-        if method == Method::CompanionFallback {
-            polish(q, &mut z);
-        }
-        symmetrize(&mut z);
         out.extend(assemble(q, &z));
-        if zero_root_split {
+        if zeros > 0 {
             merge_zero_roots(&mut out);
         }
     }
@@ -153,6 +134,73 @@ pub fn find_roots_from(
         method,
         iterations,
     })
+}
+
+/// Converged, conjugate-symmetric approximations of the roots of `q`
+/// (q(0) ≠ 0): Aberth from `start` or the Newton polygon, the companion
+/// eigenvalues (polished) if Aberth does not converge.
+fn approximations(
+    q: &Poly,
+    start: Option<&[Complex64]>,
+    params: &AberthParams,
+) -> Result<(Vec<Complex64>, Method, usize), PolyError> {
+    if q.degree() == 0 {
+        return Ok((Vec::new(), Method::Aberth, 0));
+    }
+    let z0 = match start {
+        Some(s) if s.len() == q.degree() => s.to_vec(),
+        _ => initial_points(q),
+    };
+    let (mut z, method, iterations) = match aberth_from(q, z0, params) {
+        Ok(r) => (r.roots, Method::Aberth, r.iterations),
+        Err(_) => (companion_roots(q)?, Method::CompanionFallback, 0),
+    };
+    // Aberth stops each root where |p| is below its evaluation error bound
+    // or the correction is at rounding level: a Newton step cannot improve
+    // on that. Only the companion fallback needs it.
+    if method == Method::CompanionFallback {
+        polish(q, &mut z);
+    }
+    symmetrize(&mut z);
+    Ok((z, method, iterations))
+}
+
+/// The approximations alone, one per root with multiplicity (exact zero
+/// roots as exact zeros), conjugate pairs exact and near-real roots real,
+/// without inclusion radii or clusters: for sweeps whose output carries no
+/// radii (`sailstab table`), at a fraction of the cost. A multiple root comes
+/// back as nearby approximations (about u^{1/m} apart) rather than one
+/// cluster centre; [`find_roots_from`] is the guaranteed route.
+///
+/// ```
+/// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::approximate_roots_from};
+/// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &AberthParams::default()).unwrap();
+/// assert_eq!(z.len(), 3);
+/// assert!(z.iter().any(|r| *r == num_complex::Complex64::new(0.0, 0.0)));
+/// ```
+pub fn approximate_roots_from(
+    p: &Poly,
+    start: Option<&[Complex64]>,
+    params: &AberthParams,
+) -> Result<Vec<Complex64>, PolyError> {
+    let c = p.coeffs();
+    let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
+    let deflated;
+    let q = if zeros == 0 {
+        p
+    } else {
+        deflated = Poly::new(&c[..c.len() - zeros])?;
+        &deflated
+    };
+    // Warm starts cover every root, the exact zeros included: with zeros
+    // split off they no longer match, so start afresh.
+    let start = if zeros == 0 { start } else { None };
+    let (mut z, _, _) = approximations(q, start, params)?;
+    if z.iter().any(|r| !(r.re.is_finite() && r.im.is_finite())) {
+        return Err(PolyError::OutOfRange);
+    }
+    z.extend(std::iter::repeat_n(Complex64::new(0.0, 0.0), zeros));
+    Ok(z)
 }
 
 /// The exact zero roots (first entry, radius 0) join a disc of the other
