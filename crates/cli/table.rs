@@ -27,6 +27,48 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 }
 
 /// The CSV text in blocks (header first), to be written in order.
+/// Shortest round-trip digits (ryu) for the numbers of one row, formatting
+/// each distinct magnitude once: a conjugate pair shares its real part and
+/// the negated imaginary part, the spectral abscissa repeats a real part.
+struct RowFormatter {
+    buf: ryu::Buffer,
+    /// (|x| bits, start and end of its digits in `text`, without sign).
+    seen: Vec<(u64, usize, usize)>,
+    text: String,
+}
+
+impl RowFormatter {
+    fn new() -> Self {
+        RowFormatter {
+            buf: ryu::Buffer::new(),
+            seen: Vec::with_capacity(16),
+            text: String::with_capacity(512),
+        }
+    }
+
+    /// Appends `x` to `out`.
+    fn push(&mut self, out: &mut String, x: f64) {
+        let key = x.abs().to_bits();
+        if x.is_sign_negative() && !x.is_nan() {
+            out.push('-');
+        }
+        if let Some(&(_, a, b)) = self.seen.iter().find(|e| e.0 == key) {
+            out.push_str(&self.text[a..b]);
+            return;
+        }
+        let digits = self.buf.format(x.abs());
+        let a = self.text.len();
+        self.text.push_str(digits);
+        self.seen.push((key, a, self.text.len()));
+        out.push_str(digits);
+    }
+
+    fn next_row(&mut self) {
+        self.seen.clear();
+        self.text.clear();
+    }
+}
+
 fn csv(t: &Tracked, over: &str) -> Vec<String> {
     use rayon::prelude::*;
     let nb = t.branches.len();
@@ -41,18 +83,19 @@ fn csv(t: &Tracked, over: &str) -> Vec<String> {
     let blocks: Vec<String> = rows
         .par_chunks(4096)
         .map(|chunk| {
-            let mut buf = ryu::Buffer::new();
+            let mut f = RowFormatter::new();
             let mut s = String::with_capacity(chunk.len() * (2 * nb + 2) * 24);
             for &i in chunk {
-                s.push_str(buf.format(t.values[i]));
+                f.next_row();
+                f.push(&mut s, t.values[i]);
                 for b in &t.branches {
                     s.push(',');
-                    s.push_str(buf.format(b[i].re));
+                    f.push(&mut s, b[i].re);
                     s.push(',');
-                    s.push_str(buf.format(b[i].im));
+                    f.push(&mut s, b[i].im);
                 }
                 s.push(',');
-                s.push_str(buf.format(spectral_abscissa(t, i)));
+                f.push(&mut s, spectral_abscissa(t, i));
                 s.push('\n');
             }
             s
