@@ -129,11 +129,17 @@ pub fn aberth_from(
             } else {
                 p.eval_all(z[k])
             };
-            if crate::poly::abs(v) <= e {
+            // |p| ≤ e, without a square root where |p|² is representable.
+            let v2 = v.norm_sqr();
+            let below = if v2.is_finite() && v2 >= 1e-290 {
+                v2 <= e * e
+            } else {
+                crate::poly::abs(v) <= e
+            };
+            if below {
                 done[k] = true;
                 continue;
             }
-            let newton = v / dp;
             let mut s = Complex64::new(0.0, 0.0);
             for (j, &zj) in z.iter().enumerate() {
                 if j != k {
@@ -141,7 +147,9 @@ pub fn aberth_from(
                     s += d.conj() * d.norm_sqr().recip();
                 }
             }
-            let w = newton / (1.0 - newton * s);
+            // N/(1 − N s) with N = p/p′, as one division: p/(p′ − p s).
+            let den = dp - v * s;
+            let w = v * den.conj() * den.norm_sqr().recip();
             if !w.re.is_finite() || !w.im.is_finite() {
                 // p′(z_k) = 0 or a collision: nudge and try again next sweep.
                 let nudge = Complex64::from_polar(1e-8 * (1.0 + z[k].norm()), 1.0 + k as f64);
