@@ -150,10 +150,20 @@ pub fn run(a: &MapArgs) -> Result<String, CliError> {
     let model = base.resolve()?.name();
     // Both parameters must exist for the model (checked once, up front).
     base.with(a.x, xs[0])?.with(a.y, ys[0])?;
+    let bar = crate::output::progress(xs.len() * ys.len());
     let grid: Vec<Vec<Cell>> = ys
         .par_iter()
-        .map(|&y| xs.iter().map(|&x| cell(&base, a, x, y)).collect())
+        .map(|&y| {
+            let row = xs.iter().map(|&x| cell(&base, a, x, y)).collect();
+            if let Some(b) = &bar {
+                b.inc(xs.len() as u64);
+            }
+            row
+        })
         .collect::<Result<_, _>>()?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
     let format = if a.json { TableFormat::Json } else { a.format };
     let text = match format {
         TableFormat::Csv => csv(a, &xs, &ys, &grid),

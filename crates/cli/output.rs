@@ -2,6 +2,20 @@
 //! stdout, block by block (no concatenated copy of a large table).
 
 use crate::error::CliError;
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+
+/// A progress bar on stderr for `len` steps of long work (10⁴ or more),
+/// only when stderr is a terminal.
+pub fn progress(len: usize) -> Option<ProgressBar> {
+    (std::io::stderr().is_terminal() && len >= 10_000).then(|| {
+        let b = ProgressBar::new(len as u64);
+        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
+            b.set_style(style);
+        }
+        b
+    })
+}
 
 /// Writes the blocks of `text` to `path` completely or not at all.
 pub fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {

@@ -4,13 +4,11 @@
 use crate::args::{SailArgs, SweepArgs};
 use crate::error::CliError;
 use crate::sail::{spec, Over, SailSpec};
-use indicatif::{ProgressBar, ProgressStyle};
 use num_complex::Complex64;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::approximate_roots_from;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
-use std::io::IsTerminal;
 
 /// The swept values.
 pub fn values(a: &SweepArgs) -> Result<Vec<f64>, CliError> {
@@ -78,13 +76,7 @@ pub fn sweep(
 ) -> Result<(Tracked, &'static str), CliError> {
     let base = spec(sail)?;
     let model = base.resolve()?.name();
-    let bar = (std::io::stderr().is_terminal() && values.len() >= 10_000).then(|| {
-        let b = ProgressBar::new(values.len() as u64);
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
-            b.set_style(style);
-        }
-        b
-    });
+    let bar = crate::output::progress(values.len());
     let params = AberthParams::default();
     // Along Γ the polynomial is A + ΓB (checked): one axpy per point instead
     // of resolving the model.
