@@ -78,15 +78,8 @@ pub struct MapArgs {
     /// Logarithmic spacing in y
     #[arg(long)]
     pub y_log: bool,
-    /// Output format
-    #[arg(long, value_enum, default_value = "csv")]
-    pub format: TableFormat,
-    /// JSON output (same as --format json)
-    #[arg(long)]
-    pub json: bool,
-    /// Write to FILE (completely or not at all) instead of stdout
-    #[arg(long, value_name = "FILE")]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 #[derive(Debug, Args)]
@@ -180,6 +173,31 @@ pub enum TableFormat {
     Json,
 }
 
+/// Where and how a large result is written, shared by `table` and `map`.
+#[derive(Debug, Args)]
+pub struct OutputArgs {
+    /// Output format
+    #[arg(long, value_enum, default_value = "csv")]
+    pub format: TableFormat,
+    /// JSON output (same as --format json)
+    #[arg(long)]
+    pub json: bool,
+    /// Write to FILE (completely or not at all) instead of stdout
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<String>,
+}
+
+impl OutputArgs {
+    /// The format, `--json` winning over `--format`.
+    pub fn format(&self) -> TableFormat {
+        if self.json {
+            TableFormat::Json
+        } else {
+            self.format
+        }
+    }
+}
+
 /// The swept parameter and its values, shared by `table` and `trace`.
 #[derive(Debug, Args)]
 pub struct SweepArgs {
@@ -206,15 +224,8 @@ pub struct TableArgs {
     pub sail: SailArgs,
     #[command(flatten)]
     pub sweep: SweepArgs,
-    /// Output format
-    #[arg(long, value_enum, default_value = "csv")]
-    pub format: TableFormat,
-    /// JSON output (same as --format json)
-    #[arg(long)]
-    pub json: bool,
-    /// Write to FILE (completely or not at all) instead of stdout
-    #[arg(long, value_name = "FILE")]
-    pub output: Option<String>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 #[derive(Debug, Args)]

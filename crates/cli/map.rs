@@ -164,11 +164,11 @@ pub fn run(a: &MapArgs) -> Result<String, CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let format = if a.json { TableFormat::Json } else { a.format };
+    let format = a.out.format();
     let text = match format {
         TableFormat::Csv => csv(a, &xs, &ys, &grid),
         TableFormat::Json => vec![json_doc(a, model, &xs, &ys, &grid)],
     };
-    emit(a.output.as_deref(), &text)?;
+    emit(a.out.output.as_deref(), &text)?;
     Ok(String::new())
 }

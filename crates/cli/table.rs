@@ -135,11 +135,11 @@ fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
 pub fn run(a: &TableArgs) -> Result<String, CliError> {
     let values = values(&a.sweep)?;
     let (tracked, model) = sweep(&a.sail, &a.sweep, &values)?;
-    let format = if a.json { TableFormat::Json } else { a.format };
+    let format = a.out.format();
     let text = match format {
         TableFormat::Csv => csv(&tracked, a.sweep.over.name()),
         TableFormat::Json => vec![json_doc(&tracked, a.sweep.over.name(), model)],
     };
-    emit(a.output.as_deref(), &text)?;
+    emit(a.out.output.as_deref(), &text)?;
     Ok(String::new())
 }

@@ -133,6 +133,25 @@ impl Worst {
     }
 }
 
+/// Records the largest relative difference (natural scale 1) between the
+/// right-hand sides of `engine` and `printed` at the valid states `z`.
+pub(crate) fn compare_rhs<A, B>(engine: &A, printed: &B, z: &[f64; 8], w: &mut Worst, params: &Json)
+where
+    A: sailstab_model::sail::Sail<8>,
+    B: sailstab_model::sail::Sail<8>,
+{
+    if printed.check_state(z).is_err() {
+        return;
+    }
+    let (a, b) = (engine.rhs(z), printed.rhs(z));
+    let d = a
+        .iter()
+        .zip(&b)
+        .map(|(x, y)| rel(*x, *y, 1.0))
+        .fold(0.0, f64::max);
+    w.see(d, || json!({"params": params, "state": z}));
+}
+
 /// |a − b| / max(|a|, |b|, floor).
 pub(crate) fn rel(a: f64, b: f64, floor: f64) -> f64 {
     if a == b {

@@ -1,7 +1,7 @@
 //! The MA sail (Appendix B): equations of motion, time scale, the
 //! linearisation point, Δ₁…Δ₃, the eigenvalues and the damped-modes claim.
 
-use crate::{rel, Check, Sampler, Settings, Status, Worst, AGREE_TOL};
+use crate::{compare_rhs, rel, Check, Sampler, Settings, Status, Worst, AGREE_TOL};
 use sailstab_model::dalembert::Engine;
 use sailstab_model::geometry::{MaGeometry, MaInternalGeometry};
 use sailstab_model::linearise::{char_poly_at, linearise};
@@ -23,16 +23,13 @@ fn eom(s: &Settings) -> Check {
         for _ in 0..4 {
             let mut z: [f64; 8] = std::array::from_fn(|_| u.offset(0.1));
             z[3] += p.alpha0;
-            if MaSail(p).check_state(&z).is_err() {
-                continue;
-            }
-            let (a, b) = (Engine(MaGeometry(p)).rhs(&z), MaSail(p).rhs(&z));
-            let d = a
-                .iter()
-                .zip(&b)
-                .map(|(x, y)| rel(*x, *y, 1.0))
-                .fold(0.0, f64::max);
-            w.see(d, || json!({"params": params_json(&p), "state": z}));
+            compare_rhs(
+                &Engine(MaGeometry(p)),
+                &MaSail(p),
+                &z,
+                &mut w,
+                &params_json(&p),
+            );
         }
     }
     w.into_check(

@@ -1,11 +1,10 @@
 //! The MM sail: equations of motion, Λ₀…Λ₅, k_min and φ_min.
 
-use crate::{rel, Check, Sampler, Settings, Worst, AGREE_TOL};
+use crate::{compare_rhs, rel, Check, Sampler, Settings, Worst, AGREE_TOL};
 use sailstab_model::dalembert::Engine;
 use sailstab_model::geometry::MmGeometry;
 use sailstab_model::linearise::linearise;
 use sailstab_model::mm::{self, MmParams, MmSail};
-use sailstab_model::sail::Sail;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::routh::routh;
 use serde_json::{json, Value as Json};
@@ -80,16 +79,13 @@ fn eom(s: &Settings) -> Check {
                     u.offset(0.2)
                 }
             });
-            if MmSail(p).check_state(&z).is_err() {
-                continue;
-            }
-            let (a, b) = (Engine(MmGeometry(p)).rhs(&z), MmSail(p).rhs(&z));
-            let d = a
-                .iter()
-                .zip(&b)
-                .map(|(x, y)| rel(*x, *y, 1.0))
-                .fold(0.0, f64::max);
-            w.see(d, || json!({"params": params_json(&p), "state": z}));
+            compare_rhs(
+                &Engine(MmGeometry(p)),
+                &MmSail(p),
+                &z,
+                &mut w,
+                &params_json(&p),
+            );
         }
     }
     w.into_check(

@@ -142,16 +142,30 @@ fn ma_laser<S: Scalar>(p: &MaParams, q: &[S; 4]) -> Vec<Vec2<S>> {
         .collect()
 }
 
+/// The parts the two MA descriptions share: coordinates, masses,
+/// positions, validity region and starting point.
+macro_rules! ma_common {
+    () => {
+        fn coordinate_names(&self) -> [&'static str; 4] {
+            ["x", "y", "theta", "alpha"]
+        }
+        fn masses(&self) -> Vec<f64> {
+            vec![1.0, 1.0]
+        }
+        fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
+            ma_positions(q)
+        }
+        fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
+            MaSail(self.0).check_state(&at_rest::<4, 8>(q))
+        }
+        fn start(&self) -> [f64; 4] {
+            [0.0, 0.0, 0.0, self.0.alpha0]
+        }
+    };
+}
+
 impl Geometry<4> for MaGeometry {
-    fn coordinate_names(&self) -> [&'static str; 4] {
-        ["x", "y", "theta", "alpha"]
-    }
-    fn masses(&self) -> Vec<f64> {
-        vec![1.0, 1.0]
-    }
-    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
-        ma_positions(q)
-    }
+    ma_common!();
     fn forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> Vec<Vec2<S>> {
         let p = &self.0;
         let (th, al) = (q[2], q[3]);
@@ -165,12 +179,6 @@ impl Geometry<4> for MaGeometry {
             .map(|(l, a)| add(l, [f * a[0], f * a[1]]))
             .collect()
     }
-    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
-        MaSail(self.0).check_state(&at_rest::<4, 8>(q))
-    }
-    fn start(&self) -> [f64; 4] {
-        [0.0, 0.0, 0.0, self.0.alpha0]
-    }
 }
 
 /// The MA sail with an internal torsion spring: a torque
@@ -182,27 +190,13 @@ impl Geometry<4> for MaGeometry {
 pub struct MaInternalGeometry(pub MaParams);
 
 impl Geometry<4> for MaInternalGeometry {
-    fn coordinate_names(&self) -> [&'static str; 4] {
-        ["x", "y", "theta", "alpha"]
-    }
-    fn masses(&self) -> Vec<f64> {
-        vec![1.0, 1.0]
-    }
-    fn positions<S: Scalar>(&self, q: &[S; 4]) -> Vec<Vec2<S>> {
-        ma_positions(q)
-    }
+    ma_common!();
     fn forces<S: Scalar>(&self, q: &[S; 4], _v: &[S; 4]) -> Vec<Vec2<S>> {
         ma_laser(&self.0, q)
     }
     fn generalised_forces<S: Scalar>(&self, q: &[S; 4], v: &[S; 4]) -> [S; 4] {
         let tau = (-q[3] + self.0.alpha0) * self.0.k - v[3] * self.0.gamma;
         [S::zero(), S::zero(), S::zero(), tau * 2.0]
-    }
-    fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
-        MaSail(self.0).check_state(&at_rest::<4, 8>(q))
-    }
-    fn start(&self) -> [f64; 4] {
-        [0.0, 0.0, 0.0, self.0.alpha0]
     }
 }
 

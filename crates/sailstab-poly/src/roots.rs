@@ -95,15 +95,8 @@ pub fn find_roots_from(
     start: Option<&[Complex64]>,
     params: &AberthParams,
 ) -> Result<Roots, PolyError> {
-    let c = p.coeffs();
-    let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
-    let deflated;
-    let q = if zeros == 0 {
-        p
-    } else {
-        deflated = Poly::new(&c[..c.len() - zeros])?;
-        &deflated
-    };
+    let (q, zeros) = deflate(p)?;
+    let q = q.as_ref();
     let mut out = Vec::with_capacity(q.degree() + 1);
     if zeros > 0 {
         out.push(Root {
@@ -134,6 +127,20 @@ pub fn find_roots_from(
         method,
         iterations,
     })
+}
+
+/// p without its exact zero roots (trailing zero coefficients), and how
+/// many there were.
+fn deflate(p: &Poly) -> Result<(std::borrow::Cow<'_, Poly>, usize), PolyError> {
+    let c = p.coeffs();
+    let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
+    if zeros == 0 {
+        return Ok((std::borrow::Cow::Borrowed(p), 0));
+    }
+    Ok((
+        std::borrow::Cow::Owned(Poly::new(&c[..c.len() - zeros])?),
+        zeros,
+    ))
 }
 
 /// Converged, conjugate-symmetric approximations of the roots of `q`
@@ -183,15 +190,8 @@ pub fn approximate_roots_from(
     start: Option<&[Complex64]>,
     params: &AberthParams,
 ) -> Result<Vec<Complex64>, PolyError> {
-    let c = p.coeffs();
-    let zeros = c.iter().rev().take_while(|&&x| x == 0.0).count();
-    let deflated;
-    let q = if zeros == 0 {
-        p
-    } else {
-        deflated = Poly::new(&c[..c.len() - zeros])?;
-        &deflated
-    };
+    let (q, zeros) = deflate(p)?;
+    let q = q.as_ref();
     // Warm starts cover every root, the exact zeros included: with zeros
     // split off they no longer match, so start afresh.
     let start = if zeros == 0 { start } else { None };
