@@ -16,16 +16,19 @@ fn of_kind<'a>(events: &'a [Value], kind: &str) -> Vec<&'a Value> {
     events.iter().filter(|e| e["kind"] == kind).collect()
 }
 
+/// The Fig. 3(b) column: Γ from 1e-4 to 1, logarithmic.
+const FIG3B_GAMMA_SWEEP: &[&str] = &[
+    "--preset", "fig3b", "--over", "gamma", "--from", "1e-4", "--to", "1", "--points", "300",
+    "--log",
+];
+
 fn num(v: &Value) -> f64 {
     v.as_f64().unwrap()
 }
 
 #[test]
 fn fig3b_exceptional_point_agrees_with_locate_and_is_defective() {
-    let events = trace(&[
-        "--preset", "fig3b", "--over", "gamma", "--from", "1e-4", "--to", "1", "--points", "300",
-        "--log",
-    ]);
+    let events = trace(FIG3B_GAMMA_SWEEP);
     let ep = of_kind(&events, "exceptional_point");
     assert_eq!(ep.len(), 1, "{events:?}");
     let e = ep[0];
@@ -52,10 +55,7 @@ fn fig3b_exceptional_point_agrees_with_locate_and_is_defective() {
 
 #[test]
 fn fig3b_coalescence_event_is_near_the_located_double_root() {
-    let events = trace(&[
-        "--preset", "fig3b", "--over", "gamma", "--from", "1e-4", "--to", "1", "--points", "300",
-        "--log",
-    ]);
+    let events = trace(FIG3B_GAMMA_SWEEP);
     let c = of_kind(&events, "coalescence");
     assert_eq!(c.len(), 1, "{events:?}");
     let loc = sailstab(&[

@@ -514,6 +514,17 @@ mod tests {
     use super::*;
     use crate::track::{track, TrackParams};
 
+    /// The events of the family `poly` tracked over `values`.
+    fn events(values: &[f64], poly: impl Fn(f64) -> Vec<f64> + Copy) -> Vec<Event> {
+        let tr = sweep(values, poly);
+        find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap()
+    }
+
+    /// Only the events of `kind`.
+    fn of_kind<'a>(ev: &'a [Event], kind: &str) -> Vec<&'a Event> {
+        ev.iter().filter(|e| e.kind() == kind).collect()
+    }
+
     fn sweep(values: &[f64], poly: impl Fn(f64) -> Vec<f64>) -> Tracked {
         track(
             values,
@@ -529,8 +540,7 @@ mod tests {
     fn damped_oscillator_ep_at_critical_damping() {
         let poly = |t: f64| vec![1.0, t, 1.0];
         let values: Vec<f64> = (0..=30).map(|i| 0.1 * i as f64 + 0.05).collect();
-        let tr = sweep(&values, poly);
-        let ev = find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap();
+        let ev = events(&values, poly);
         assert_eq!(ev.len(), 1, "{ev:?}");
         let e = &ev[0];
         assert_eq!(e.kind(), "exceptional_point");
@@ -554,12 +564,8 @@ mod tests {
     fn stability_change_of_a_pair_at_zero_damping() {
         let poly = |t: f64| vec![1.0, 3.0 - t, 1.0 - 3.0 * t, 3.0];
         let values: Vec<f64> = (0..=20).map(|i| -1.0 + 0.1 * i as f64 + 0.03).collect();
-        let tr = sweep(&values, poly);
-        let ev = find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap();
-        let s: Vec<_> = ev
-            .iter()
-            .filter(|e| e.kind() == "stability_change")
-            .collect();
+        let ev = events(&values, poly);
+        let s = of_kind(&ev, "stability_change");
         assert_eq!(s.len(), 1, "{ev:?}");
         assert!(s[0].value.abs() < 1e-15, "{:?}", s[0]);
         assert!((s[0].lambda.im - 1.0).abs() < 1e-14, "{:?}", s[0]);
@@ -578,12 +584,8 @@ mod tests {
     fn marginal_stretch_ends_where_the_real_pair_appears() {
         let poly = |t: f64| vec![1.0, 0.0, -t];
         let values: Vec<f64> = (0..=10).map(|i| -1.0 + 0.2 * i as f64 + 0.01).collect();
-        let tr = sweep(&values, poly);
-        let ev = find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap();
-        let s: Vec<_> = ev
-            .iter()
-            .filter(|e| e.kind() == "stability_change")
-            .collect();
+        let ev = events(&values, poly);
+        let s = of_kind(&ev, "stability_change");
         assert_eq!(s.len(), 1, "{ev:?}");
         assert!(s[0].value.abs() < 1e-13, "{:?}", s[0]);
     }
@@ -593,12 +595,8 @@ mod tests {
     fn a_sample_on_the_boundary_is_one_crossing() {
         let poly = |t: f64| vec![1.0, 2.0, -t]; // roots −1 ± √(1 + t): one crosses 0 at t = 0
         let values = [-1.0 + 1e-3, -0.5, 0.0, 0.5, 1.0];
-        let tr = sweep(&values, poly);
-        let ev = find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap();
-        let s: Vec<_> = ev
-            .iter()
-            .filter(|e| e.kind() == "stability_change")
-            .collect();
+        let ev = events(&values, poly);
+        let s = of_kind(&ev, "stability_change");
         assert_eq!(s.len(), 1, "{ev:?}");
         assert!(s[0].value.abs() < 1e-15, "{:?}", s[0]);
     }
@@ -620,8 +618,7 @@ mod tests {
             ]
         };
         let values: Vec<f64> = (0..=20).map(|i| 0.5 + 0.05 * i as f64 + 0.013).collect();
-        let tr = sweep(&values, poly);
-        let ev = find_events(&tr, |t| Ok::<_, String>(poly(t)), &EventParams::default()).unwrap();
+        let ev = events(&values, poly);
         assert_eq!(ev.len(), 1, "{ev:?}");
         assert_eq!(ev[0].kind(), "coalescence");
         assert!((ev[0].value - 1.0).abs() < 1e-7, "{:?}", ev[0]);
