@@ -179,19 +179,22 @@ pub fn to_json(checks: &[Check]) -> Json {
     })
 }
 
-/// The readable table: name, source, status, largest difference, note.
+/// The readable table: per item a line with name, source, status and the
+/// largest relative difference, then the parameter point where it was
+/// largest and the note, indented.
 pub fn to_table(checks: &[Check]) -> String {
     let mut out = format!(
-        "{:<20} {:<36} {:<10} {:>12}  note\n",
+        "{:<20} {:<42} {:<10} {:>12}\n",
         "name", "source", "status", "max_rel_diff"
     );
     for c in checks {
         out.push_str(&format!(
-            "{:<20} {:<36} {:<10} {:>12.3e}  {}\n",
+            "{:<20} {:<42} {:<10} {:>12.3e}\n    worst at: {}\n    note: {}\n",
             c.name,
             c.source,
             if c.agrees() { "agrees" } else { "disagrees" },
             c.max_rel_diff,
+            c.worst_point,
             c.note
         ));
     }

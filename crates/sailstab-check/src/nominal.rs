@@ -63,13 +63,14 @@ fn scales() -> Check {
 
 fn frequencies() -> Check {
     let s = Scales::from_inputs(&NominalInputs::default());
-    // Fig. 4 / Sec. IV parameters.
+    // Fig. 3(a), "column (a)" of Sec. IV, at Γ = 1e-3: below the λ5,6
+    // bifurcation (Γ ≈ 0.0084), so that all three pairs oscillate.
     let spec = MmSpec {
         delta0: 0.1,
         epsilon: 0.1,
         phi: Value::Ratio(1.15),
         k: Value::Ratio(1.1),
-        gamma: 0.04,
+        gamma: 1e-3,
     };
     let upper: Vec<f64> = spec
         .resolve()
@@ -102,14 +103,14 @@ fn frequencies() -> Check {
     let per_s = |w: f64| s.per_second(w);
     against_printed(
         "nominal.frequencies",
-        "sec:numerical_results",
+        "sec:stability_analysis",
         &[
             ("sec4.omega12_rad_per_s", per_s(w12)),
             ("sec4.omega34_rad_per_s", per_s(w34)),
             ("sec4.omega56_rad_per_s", per_s(w56)),
         ],
         format!(
-            "Im lambda / t_s at the Fig. 4 parameters with Appendix C's t_s = {:.3e} s: omega_12 = {:.1}, omega_34 = {:.1}, omega_56 = {:.1} rad/s (lambda_5,6 is real at Gamma = 0.04)",
+            "Im lambda / t_s at the Fig. 3(a) parameters, Gamma = 1e-3 (all pairs oscillate), with Appendix C's t_s = {:.3e} s: omega_12 = {:.1}, omega_34 = {:.1}, omega_56 = {:.1} rad/s against the printed 68, 560, 28",
             s.t_s,
             per_s(w12),
             per_s(w34),
