@@ -38,8 +38,9 @@ pub enum Command {
     /// against first principles (the d'Alembert engine, AD polynomials,
     /// boundaries located numerically) at random parameter points.
     Check(CheckArgs),
-    /// Locate exceptional points: real double roots of the characteristic
-    /// polynomial as the damping Γ varies (all of them, at once).
+    /// Locate exceptional points (real double roots of the characteristic
+    /// polynomial in Γ, all at once) and coalescence points (complex double
+    /// roots in the (k, Γ) plane, by Newton).
     #[command(subcommand)]
     Locate(LocateCommand),
 }
