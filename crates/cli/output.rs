@@ -3,7 +3,7 @@
 
 use crate::error::CliError;
 use indicatif::{ProgressBar, ProgressStyle};
-use std::io::IsTerminal;
+use std::io::{IsTerminal, Write};
 
 /// A progress bar on stderr for `len` steps of long work (10⁴ or more),
 /// only when stderr is a terminal.
@@ -17,9 +17,20 @@ pub fn progress(len: usize) -> Option<ProgressBar> {
     })
 }
 
-/// Writes the blocks of `text` to `path` completely or not at all.
-pub fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {
-    use std::io::Write;
+/// Streams what `produce` writes to `path`, completely or not at all (a
+/// temporary file beside it, renamed into place once complete), or, without
+/// a path, to stdout (a closed pipe is not an error).
+pub fn emit_with(
+    path: Option<&str>,
+    produce: impl FnOnce(&mut dyn Write) -> std::io::Result<()>,
+) -> Result<(), CliError> {
+    let Some(path) = path else {
+        let mut out = std::io::stdout().lock();
+        return match produce(&mut out).and_then(|_| out.flush()) {
+            Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
+            r => r.map_err(CliError::from),
+        };
+    };
     let target = std::path::Path::new(path);
     let tmp = target.with_file_name(format!(
         ".{}.tmp-{}",
@@ -30,10 +41,8 @@ pub fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {
         std::process::id()
     ));
     let write = || -> std::io::Result<()> {
-        let mut f = std::io::BufWriter::new(std::fs::File::create(&tmp)?);
-        for block in text {
-            f.write_all(block.as_bytes())?;
-        }
+        let mut f = std::io::BufWriter::with_capacity(1 << 20, std::fs::File::create(&tmp)?);
+        produce(&mut f)?;
         f.into_inner().map_err(|e| e.into_error())?.sync_all()?;
         std::fs::rename(&tmp, target)
     };
@@ -44,15 +53,12 @@ pub fn write_atomically(path: &str, text: &[String]) -> Result<(), CliError> {
     result.map_err(|e| CliError::Usage(format!("cannot write {path}: {e}")))
 }
 
-/// Writes `blocks` to `path` (atomically) or, without a path, to stdout.
+/// Writes `blocks` in order to `path` (atomically) or to stdout.
 pub fn emit(path: Option<&str>, blocks: &[String]) -> Result<(), CliError> {
-    match path {
-        Some(p) => write_atomically(p, blocks),
-        None => {
-            for block in blocks {
-                crate::write_stdout(block)?;
-            }
-            Ok(())
+    emit_with(path, |w| {
+        for block in blocks {
+            w.write_all(block.as_bytes())?;
         }
-    }
+        Ok(())
+    })
 }

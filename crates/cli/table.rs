@@ -13,7 +13,7 @@
 
 use crate::args::{TableArgs, TableFormat};
 use crate::error::CliError;
-use crate::output::emit;
+use crate::output::{emit, emit_with};
 use crate::sweep::{sweep, values};
 use sailstab_trace::track::Tracked;
 use serde_json::json;
@@ -69,39 +69,54 @@ impl RowFormatter {
     }
 }
 
-fn csv(t: &Tracked, over: &str) -> Vec<String> {
+/// Writes the CSV table: the header, then the rows formatted in parallel
+/// blocks and written in order, a batch of blocks at a time (the table is
+/// never held in memory whole).
+fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Result<()> {
     use rayon::prelude::*;
     let nb = t.branches.len();
-    let mut out = String::from(over);
+    let mut header = String::from(over);
     for b in 1..=nb {
-        let _ = write!(out, ",re{b},im{b}");
+        let _ = write!(header, ",re{b},im{b}");
     }
-    out.push_str(",spectral_abscissa\n");
-    // Rows are formatted in parallel blocks (shortest round-trip digits by
-    // ryu: `{:e}` formatting once took most of a large table's time).
-    let rows: Vec<usize> = (0..t.values.len()).collect();
-    let blocks: Vec<String> = rows
-        .par_chunks(4096)
-        .map(|chunk| {
-            let mut f = RowFormatter::new();
-            let mut s = String::with_capacity(chunk.len() * (2 * nb + 2) * 24);
-            for &i in chunk {
-                f.next_row();
-                f.push(&mut s, t.values[i]);
-                for b in &t.branches {
-                    s.push(',');
-                    f.push(&mut s, b[i].re);
-                    s.push(',');
-                    f.push(&mut s, b[i].im);
-                }
-                s.push(',');
-                f.push(&mut s, spectral_abscissa(t, i));
-                s.push('\n');
-            }
-            s
-        })
-        .collect();
-    std::iter::once(out).chain(blocks).collect()
+    header.push_str(",spectral_abscissa\n");
+    w.write_all(header.as_bytes())?;
+    const BLOCK: usize = 4096;
+    let n = t.values.len();
+    for batch in (0..n).step_by(16 * BLOCK) {
+        let end = (batch + 16 * BLOCK).min(n);
+        let blocks: Vec<String> = (batch..end)
+            .step_by(BLOCK)
+            .collect::<Vec<_>>()
+            .par_iter()
+            .map(|&a| format_rows(t, a, (a + BLOCK).min(end)))
+            .collect();
+        for b in &blocks {
+            w.write_all(b.as_bytes())?;
+        }
+    }
+    Ok(())
+}
+
+/// Rows `a..b` of the CSV table.
+fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
+    let nb = t.branches.len();
+    let mut f = RowFormatter::new();
+    let mut s = String::with_capacity((b - a) * (2 * nb + 2) * 24);
+    for i in a..b {
+        f.next_row();
+        f.push(&mut s, t.values[i]);
+        for br in &t.branches {
+            s.push(',');
+            f.push(&mut s, br[i].re);
+            s.push(',');
+            f.push(&mut s, br[i].im);
+        }
+        s.push(',');
+        f.push(&mut s, spectral_abscissa(t, i));
+        s.push('\n');
+    }
+    s
 }
 
 fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
@@ -136,10 +151,10 @@ pub fn run(a: &TableArgs) -> Result<String, CliError> {
     let values = values(&a.sweep)?;
     let (tracked, model) = sweep(&a.sail, &a.sweep, &values)?;
     let format = a.out.format();
-    let text = match format {
-        TableFormat::Csv => csv(&tracked, a.sweep.over.name()),
-        TableFormat::Json => vec![json_doc(&tracked, a.sweep.over.name(), model)],
-    };
-    emit(a.out.output.as_deref(), &text)?;
+    let path = a.out.output.as_deref();
+    match format {
+        TableFormat::Csv => emit_with(path, |w| write_csv(&tracked, a.sweep.over.name(), w))?,
+        TableFormat::Json => emit(path, &[json_doc(&tracked, a.sweep.over.name(), model)])?,
+    }
     Ok(String::new())
 }

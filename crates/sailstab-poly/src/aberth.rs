@@ -87,6 +87,24 @@ fn upper_hull(v: &[f64]) -> Vec<usize> {
     hull
 }
 
+/// A unit direction for separating coincident approximations, varying with
+/// `k`, from a table (a trigonometric call here was executed speculatively
+/// on every sweep by the optimiser, whether or not a nudge was needed).
+fn direction(k: usize) -> Complex64 {
+    const UNIT: [(f64, f64); 8] = [
+        (0.6, 0.8),
+        (-0.8, 0.6),
+        (0.28, -0.96),
+        (-0.96, -0.28),
+        (0.8, 0.6),
+        (-0.6, 0.8),
+        (0.96, -0.28),
+        (-0.28, -0.96),
+    ];
+    let (re, im) = UNIT[k % UNIT.len()];
+    Complex64::new(re, im)
+}
+
 /// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
 /// method. Non-convergence within `max_iterations` sweeps is an error.
 pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError> {
@@ -111,7 +129,7 @@ pub fn aberth_from(
     for k in 1..n {
         for j in 0..k {
             if z[j] == z[k] {
-                let nudge = Complex64::from_polar(1e-7 * (1.0 + z[k].norm()), 0.5 + k as f64);
+                let nudge = direction(k) * (1e-7 * (1.0 + z[k].norm()));
                 z[k] += nudge;
             }
         }
@@ -141,10 +159,13 @@ pub fn aberth_from(
                 continue;
             }
             let mut s = Complex64::new(0.0, 0.0);
+            let mut nearest = f64::INFINITY;
             for (j, &zj) in z.iter().enumerate() {
                 if j != k {
                     let d = z[k] - zj;
-                    s += d.conj() * d.norm_sqr().recip();
+                    let d2 = d.norm_sqr();
+                    nearest = nearest.min(d2);
+                    s += d.conj() * d2.recip();
                 }
             }
             // N/(1 − N s) with N = p/p′, as one division: p/(p′ − p s).
@@ -152,13 +173,21 @@ pub fn aberth_from(
             let w = v * den.conj() * den.norm_sqr().recip();
             if !w.re.is_finite() || !w.im.is_finite() {
                 // p′(z_k) = 0 or a collision: nudge and try again next sweep.
-                let nudge = Complex64::from_polar(1e-8 * (1.0 + z[k].norm()), 1.0 + k as f64);
+                let nudge = direction(k + 3) * (1e-8 * (1.0 + z[k].norm()));
                 z[k] += nudge;
                 continue;
             }
             z[k] -= w;
             // A correction at rounding level cannot be improved on either.
-            if w.norm_sqr() <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z[k].norm_sqr() {
+            // Nor, by cubic convergence, one below 1e-8 |z| at a root at least
+            // 1e-2 |z| from every other approximation: the error left is of
+            // order |w|³/min|z − z_j|² ≤ 1e-20 |z| (warm starts along a fine
+            // sweep stop after one correction instead of two).
+            let w2 = w.norm_sqr();
+            let z2 = z[k].norm_sqr();
+            if w2 <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z2
+                || (w2 <= 1e-16 * z2 && nearest >= 1e-4 * z2)
+            {
                 done[k] = true;
             }
         }

@@ -72,7 +72,13 @@ pub fn track<E>(
     let mut first = roots_at(v0, None)?;
     paper_order(&mut first);
     let n = first.len();
-    out.branches = (0..n).map(|b| vec![first[b]]).collect();
+    out.branches = (0..n)
+        .map(|b| {
+            let mut branch = Vec::with_capacity(values.len());
+            branch.push(first[b]);
+            branch
+        })
+        .collect();
     // (value, positions) of the last two accepted points, for prediction.
     let mut last = (v0, first);
     let mut before: Option<(f64, Vec<Complex64>)> = None;
@@ -198,23 +204,33 @@ fn step<E>(
 /// root is at most `ratio` times as far as the next-nearest root.
 fn assign_labels(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> (Vec<Complex64>, bool) {
     let n = pred.len();
+    // Fast path, one pass per label: its nearest and second-nearest root.
+    // When the nearest roots are distinct they are the unique optimal
+    // assignment, and the assignment is clear when each nearest is well
+    // ahead of the second.
+    let mut nearest = Vec::with_capacity(n);
+    let mut clear = true;
+    for p in pred {
+        let (mut best, mut d1, mut d2) = (0, f64::INFINITY, f64::INFINITY);
+        for (j, r) in roots.iter().enumerate() {
+            let d = (p - r).norm_sqr();
+            if d < d1 {
+                (best, d2, d1) = (j, d1, d);
+            } else if d < d2 {
+                d2 = d;
+            }
+        }
+        clear &= d1 <= ratio * ratio * d2;
+        nearest.push(best);
+    }
+    let distinct = (1..n).all(|i| !nearest[..i].contains(&nearest[i]));
+    if distinct {
+        return (nearest.iter().map(|&j| roots[j]).collect(), clear);
+    }
     let cost: Vec<f64> = (0..n * n)
         .map(|ij| (pred[ij / n] - roots[ij % n]).norm_sqr())
         .collect();
-    // Fast path: every label's nearest root is distinct and clearly nearest;
-    // then that is the unique optimal assignment and no Hungarian is needed.
-    let nearest: Vec<usize> = (0..n)
-        .map(|i| {
-            (0..n)
-                .min_by(|&a, &b| cost[i * n + a].total_cmp(&cost[i * n + b]))
-                .unwrap_or(0)
-        })
-        .collect();
-    let mut taken = vec![false; n];
-    let distinct = nearest
-        .iter()
-        .all(|&j| !std::mem::replace(&mut taken[j], true));
-    let a = if distinct { nearest } else { assign(&cost, n) };
+    let a = assign(&cost, n);
     let mut clear = true;
     for i in 0..n {
         let d = cost[i * n + a[i]];
