@@ -15,6 +15,7 @@ use crate::args::{TableArgs, TableFormat};
 use crate::error::CliError;
 use crate::output::{emit, emit_with};
 use crate::sweep::{sweep, values};
+use num_complex::Complex64;
 use sailstab_trace::track::Tracked;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -27,48 +28,6 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 }
 
 /// The CSV text in blocks (header first), to be written in order.
-/// Shortest round-trip digits (ryu) for the numbers of one row, formatting
-/// each distinct magnitude once: a conjugate pair shares its real part and
-/// the negated imaginary part, the spectral abscissa repeats a real part.
-struct RowFormatter {
-    buf: ryu::Buffer,
-    /// (|x| bits, start and end of its digits in `text`, without sign).
-    seen: Vec<(u64, usize, usize)>,
-    text: String,
-}
-
-impl RowFormatter {
-    fn new() -> Self {
-        RowFormatter {
-            buf: ryu::Buffer::new(),
-            seen: Vec::with_capacity(16),
-            text: String::with_capacity(512),
-        }
-    }
-
-    /// Appends `x` to `out`.
-    fn push(&mut self, out: &mut String, x: f64) {
-        let key = x.abs().to_bits();
-        if x.is_sign_negative() && !x.is_nan() {
-            out.push('-');
-        }
-        if let Some(&(_, a, b)) = self.seen.iter().find(|e| e.0 == key) {
-            out.push_str(&self.text[a..b]);
-            return;
-        }
-        let digits = self.buf.format(x.abs());
-        let a = self.text.len();
-        self.text.push_str(digits);
-        self.seen.push((key, a, self.text.len()));
-        out.push_str(digits);
-    }
-
-    fn next_row(&mut self) {
-        self.seen.clear();
-        self.text.clear();
-    }
-}
-
 /// Writes the CSV table: the header, then the rows formatted in parallel
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole).
@@ -98,25 +57,65 @@ fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Re
     Ok(())
 }
 
-/// Rows `a..b` of the CSV table.
+/// Appends the shortest round-trip digits (ryu) of `x`; returns their range.
+fn push_num(s: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) -> std::ops::Range<usize> {
+    let a = s.len();
+    s.extend_from_slice(buf.format(x).as_bytes());
+    a..s.len()
+}
+
+/// Rows `a..b` of the CSV table. A branch that is the exact conjugate of
+/// the one before reuses its digits (the imaginary part with the sign
+/// flipped), and the spectral abscissa reuses the largest real part's:
+/// formatting dominated large tables.
 fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
     let nb = t.branches.len();
-    let mut f = RowFormatter::new();
-    let mut s = String::with_capacity((b - a) * (2 * nb + 2) * 24);
+    let mut buf = ryu::Buffer::new();
+    let mut s: Vec<u8> = Vec::with_capacity((b - a) * (2 * nb + 2) * 24);
     for i in a..b {
-        f.next_row();
-        f.push(&mut s, t.values[i]);
+        push_num(&mut s, &mut buf, t.values[i]);
+        let mut prev: Option<(Complex64, std::ops::Range<usize>, std::ops::Range<usize>)> = None;
+        let mut top: Option<(f64, std::ops::Range<usize>)> = None;
         for br in &t.branches {
-            s.push(',');
-            f.push(&mut s, br[i].re);
-            s.push(',');
-            f.push(&mut s, br[i].im);
+            let z = br[i];
+            s.push(b',');
+            let (re, im_digits) = match &prev {
+                Some((p, re, im)) if p.re == z.re && p.im == -z.im && z.im != 0.0 => {
+                    let (re, im) = (re.clone(), im.clone());
+                    let r = s.len()..s.len() + re.len();
+                    s.extend_from_within(re);
+                    s.push(b',');
+                    if z.im < 0.0 {
+                        s.push(b'-');
+                    }
+                    let d = s.len()..s.len() + im.len();
+                    s.extend_from_within(im);
+                    (r, d)
+                }
+                _ => {
+                    let r = push_num(&mut s, &mut buf, z.re);
+                    s.push(b',');
+                    if z.im.is_sign_negative() {
+                        s.push(b'-');
+                    }
+                    (r, push_num(&mut s, &mut buf, z.im.abs()))
+                }
+            };
+            if top.as_ref().is_none_or(|(v, _)| z.re > *v) {
+                top = Some((z.re, re.clone()));
+            }
+            prev = Some((z, re, im_digits));
         }
-        s.push(',');
-        f.push(&mut s, spectral_abscissa(t, i));
-        s.push('\n');
+        s.push(b',');
+        match top {
+            Some((_, r)) => s.extend_from_within(r),
+            None => {
+                push_num(&mut s, &mut buf, spectral_abscissa(t, i));
+            }
+        }
+        s.push(b'\n');
     }
-    s
+    String::from_utf8(s).unwrap_or_default()
 }
 
 fn json_doc(t: &Tracked, over: &str, model: &str) -> String {

@@ -134,7 +134,7 @@ pub fn aberth_from(
             }
         }
     }
-    let mut done = vec![false; n];
+    let mut done: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
     for iteration in 1..=params.max_iterations {
         for k in 0..n {
             if done[k] {

@@ -252,7 +252,7 @@ const PAIR_DISTANCE: f64 = 1e-2;
 /// only shows as overlapping discs, i.e. a cluster.
 fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
-    let mut paired = vec![false; n];
+    let mut paired: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
     for k in 0..n {
         if z[k].im.abs() <= REAL_SNAP * abs(z[k]) {
             z[k].im = 0.0;
@@ -262,7 +262,7 @@ fn symmetrize(z: &mut [Complex64]) {
     // Pair closest first (an index-order greedy pairing can join an
     // approximation of a clustered real root with a distant complex root),
     // and only partners within PAIR_DISTANCE of each other's conjugate.
-    let mut candidates: Vec<(f64, usize, usize)> = Vec::new();
+    let mut candidates: smallvec::SmallVec<[(f64, usize, usize); 16]> = smallvec::SmallVec::new();
     for k in (0..n).filter(|&k| !paired[k] && z[k].im > 0.0) {
         for j in (0..n).filter(|&j| !paired[j] && z[j].im < 0.0) {
             let d = abs(z[k] - z[j].conj());
