@@ -98,9 +98,9 @@ fn csv(a: &MapArgs, xs: &[f64], ys: &[f64], grid: &[Vec<Cell>]) -> Vec<String> {
         .par_iter()
         .zip(ys)
         .map(|(row, y)| {
-            let mut buf = ryu::Buffer::new();
+            let mut buf = zmij::Buffer::new();
             let mut s = String::with_capacity(row.len() * 96);
-            let opt = |v: Option<f64>, buf: &mut ryu::Buffer| {
+            let opt = |v: Option<f64>, buf: &mut zmij::Buffer| {
                 v.map_or(String::new(), |x| buf.format(x).to_string())
             };
             for (c, x) in row.iter().zip(xs) {

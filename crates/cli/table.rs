@@ -57,8 +57,8 @@ fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Re
     Ok(())
 }
 
-/// Appends the shortest round-trip digits (ryu) of `x`; returns their range.
-fn push_num(s: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) -> std::ops::Range<usize> {
+/// Appends the shortest round-trip digits (Żmij, the `zmij` crate) of `x`; returns their range.
+fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::ops::Range<usize> {
     let a = s.len();
     s.extend_from_slice(buf.format(x).as_bytes());
     a..s.len()
@@ -70,7 +70,7 @@ fn push_num(s: &mut Vec<u8>, buf: &mut ryu::Buffer, x: f64) -> std::ops::Range<u
 /// formatting dominated large tables.
 fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
     let nb = t.branches.len();
-    let mut buf = ryu::Buffer::new();
+    let mut buf = zmij::Buffer::new();
     let mut s: Vec<u8> = Vec::with_capacity((b - a) * (2 * nb + 2) * 24);
     for i in a..b {
         push_num(&mut s, &mut buf, t.values[i]);
