@@ -25,7 +25,9 @@ pub enum Command {
     /// stability verdict with Routh–Hurwitz counts.
     Roots(RootsArgs),
     /// Eigenvalues against one swept parameter, each branch tracked
-    /// continuously (the data behind the paper's Fig. 3).
+    /// continuously (the data behind the paper's Fig. 3); the values are
+    /// converged approximations, without the radii that `eig` and `roots`
+    /// give.
     Table(TableArgs),
     /// Sweep one parameter and report the events along it, each refined to
     /// full precision: exceptional points (with splitting exponent and
