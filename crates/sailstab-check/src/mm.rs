@@ -177,6 +177,7 @@ fn k_min(s: &Settings) -> Check {
 fn phi_min(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x14);
     let mut w = Worst::new();
+    let (mut n, mut bracketed) = (0, 0);
     for _ in 0..s.samples {
         let p = u.mm();
         let printed = mm::phi_min(p.delta0, p.epsilon);
@@ -190,6 +191,8 @@ fn phi_min(s: &Settings) -> Check {
         };
         let hi = (1.3 * printed).min(std::f64::consts::FRAC_PI_2 - 1e-3);
         let located = boundary(at, 0.7 * printed, hi);
+        n += 1;
+        bracketed += usize::from(located.is_some());
         let d = located.map_or(f64::INFINITY, |x| rel(x, printed, 0.0));
         w.see(d, || json!({"params": params_json(&p), "k_ratio": k_ratio, "phi_min_printed": printed, "phi_min_located": located}));
     }
@@ -197,7 +200,7 @@ fn phi_min(s: &Settings) -> Check {
         "mm.phi_min",
         "eq:kphi_min",
         1e-10,
-        "boundary located by bisection in phi at fixed k/k_min and Gamma on the sign of the spectral abscissa of the engine's AD polynomial; independent of k/k_min and Gamma as printed".into(),
+        format!("boundary located by bisection in phi at fixed k/k_min and Gamma on the sign of the spectral abscissa of the engine's AD polynomial; unstable below and stable above (necessary and sufficient on [0.7, 1.3] phi_min) at {bracketed}/{n} points, independent of k/k_min and Gamma as printed"),
     )
 }
 
