@@ -57,10 +57,15 @@ pub fn spaced(flag: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec
 /// The characteristic polynomial with the swept parameter at `v`; a value
 /// outside the model's valid region is bad input, named with the value.
 pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliError> {
+    let at = |e: &CliError| format!("at {} = {v}: {}", a.over.name(), e.message());
     base.with(a.over, v)?
         .resolve()
-        .map_err(|e| CliError::Usage(format!("at {} = {v}: {}", a.over.name(), e.message())))?
+        .map_err(|e| CliError::Usage(at(&e)))?
         .char_poly()
+        .map_err(|e| match e {
+            CliError::Usage(_) => CliError::Usage(at(&e)),
+            _ => CliError::Numerical(at(&e)),
+        })
 }
 
 /// Runs the sweep: every branch tracked, in one piece per core stitched at
