@@ -99,7 +99,7 @@ pub fn sweep(
         if let Some(b) = &bar {
             b.inc(1);
         }
-        let poly = Poly::new(&poly_at_v(v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
+        let poly = Poly::from_vec(poly_at_v(v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
         approximate_roots_from(&poly, start, &params)
             .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))
     };

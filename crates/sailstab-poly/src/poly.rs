@@ -46,6 +46,16 @@ impl Poly {
     /// assert!(Poly::new(&[0.0, 0.0]).is_err());
     /// ```
     pub fn new(coeffs: &[f64]) -> Result<Poly, PolyError> {
+        Poly::from_vec(coeffs.to_vec())
+    }
+
+    /// [`Poly::new`] taking ownership of the coefficients (no copy).
+    ///
+    /// ```
+    /// use sailstab_poly::poly::Poly;
+    /// assert_eq!(Poly::from_vec(vec![0.0, 2.0, 1.0]).unwrap().coeffs(), &[2.0, 1.0]);
+    /// ```
+    pub fn from_vec(mut coeffs: Vec<f64>) -> Result<Poly, PolyError> {
         if coeffs.is_empty() {
             return Err(PolyError::Empty);
         }
@@ -56,9 +66,8 @@ impl Poly {
             .iter()
             .position(|&c| c != 0.0)
             .ok_or(PolyError::AllZero)?;
-        Ok(Poly {
-            coeffs: coeffs[first..].to_vec(),
-        })
+        coeffs.drain(..first);
+        Ok(Poly { coeffs })
     }
 
     /// The coefficients, descending, leading one nonzero.

@@ -189,7 +189,7 @@ fn step<E>(
 ) -> Result<(Vec<Complex64>, bool, bool), E> {
     let pred = predict(last, before, v);
     let roots = roots_at(v, Some(&pred))?;
-    let (labelled, clear) = assign_labels(&pred, &roots, params.clear_ratio);
+    let (labelled, clear) = assign_labels(&pred, roots, params.clear_ratio);
     if clear || depth == 0 {
         return Ok((labelled, false, !clear));
     }
@@ -202,14 +202,35 @@ fn step<E>(
 
 /// Assigns `roots` to the predicted positions; `clear` when every label's
 /// root is at most `ratio` times as far as the next-nearest root.
-fn assign_labels(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> (Vec<Complex64>, bool) {
+fn assign_labels(pred: &[Complex64], roots: Vec<Complex64>, ratio: f64) -> (Vec<Complex64>, bool) {
     let n = pred.len();
+    // Identity fast path: a root finder warm-started from the predictions
+    // returns root i nearest label i; then nothing moves.
+    let mut identity = true;
+    let mut clear = true;
+    for (i, p) in pred.iter().enumerate() {
+        let own = (p - roots[i]).norm_sqr();
+        let other = roots
+            .iter()
+            .enumerate()
+            .filter(|&(j, _)| j != i)
+            .map(|(_, r)| (p - r).norm_sqr())
+            .fold(f64::INFINITY, f64::min);
+        if own > other {
+            identity = false;
+            break;
+        }
+        clear &= own <= ratio * ratio * other;
+    }
+    if identity {
+        return (roots, clear);
+    }
     // Fast path, one pass per label: its nearest and second-nearest root.
     // When the nearest roots are distinct they are the unique optimal
     // assignment, and the assignment is clear when each nearest is well
     // ahead of the second.
     let mut nearest = Vec::with_capacity(n);
-    let mut clear = true;
+    clear = true;
     for p in pred {
         let (mut best, mut d1, mut d2) = (0, f64::INFINITY, f64::INFINITY);
         for (j, r) in roots.iter().enumerate() {
