@@ -231,6 +231,9 @@ fn roots_of(c: &[f64]) -> Result<Vec<Complex64>, String> {
 /// Distance between the two roots nearest `z`.
 fn split_near(c: &[f64], z: Complex64) -> Result<f64, String> {
     let mut r = roots_of(c)?;
+    if r.len() < 2 {
+        return Err("fewer than two roots to split".into());
+    }
     r.sort_by(|a, b| (a - z).norm().total_cmp(&(b - z).norm()));
     Ok((r[0] - r[1]).norm())
 }
