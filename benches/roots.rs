@@ -31,13 +31,8 @@ pub fn mm_gamma_sweep(n: usize) -> Vec<Poly> {
 /// Random monic polynomials of degree `n` with coefficients in [−1, 1]
 /// (a fixed xorshift stream, so every run sees the same inputs).
 pub fn random_polys(n: usize, count: usize) -> Vec<Poly> {
-    let mut s = 0x2545_F491_4F6C_DD1Du64;
-    let mut next = move || {
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        (s >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-    };
+    let mut s = sailstab_testkit::Stream::new(0x2545_F491_4F6C_DD1D);
+    let mut next = move || s.signed();
     (0..count)
         .map(|_| {
             let c: Vec<f64> = std::iter::once(1.0).chain((0..n).map(|_| next())).collect();

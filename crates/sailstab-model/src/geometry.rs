@@ -288,15 +288,10 @@ mod tests {
     use crate::simple::SimpleSpec;
     use sailstab_testkit::max_rel_diff;
 
-    /// A fixed xorshift stream in [0, 1).
+    /// A fixed stream in [0, 1).
     fn stream(seed: u64) -> impl FnMut() -> f64 {
-        let mut s = seed;
-        move || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        }
+        let mut s = sailstab_testkit::Stream::new(seed);
+        move || s.unit()
     }
 
     /// Random states near the beam centre (valid for φ well inside (0, π/2)).

@@ -233,13 +233,8 @@ mod tests {
 
     #[test]
     fn real_quadratic_evaluation_matches_complex_horner() {
-        let mut seed = 7u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 * 2.0 - 1.0
-        };
+        let mut s = sailstab_testkit::Stream::new(7);
+        let mut next = move || s.signed();
         for n in 1..=12 {
             let c: Vec<f64> = (0..=n).map(|_| next()).collect();
             let p = Poly::new(&c).unwrap();

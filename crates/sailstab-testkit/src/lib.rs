@@ -50,3 +50,37 @@ macro_rules! assert_close {
         );
     }};
 }
+
+/// A fixed pseudo-random stream (xorshift64) for tests and benches: the same
+/// seed gives the same inputs on every run and machine.
+///
+/// ```
+/// let mut s = sailstab_testkit::Stream::new(7);
+/// let x = s.unit();
+/// assert!((0.0..1.0).contains(&x));
+/// assert!((-1.0..1.0).contains(&s.signed()));
+/// ```
+#[derive(Debug, Clone)]
+pub struct Stream(u64);
+
+impl Stream {
+    /// A stream from a nonzero seed (used as the first state).
+    pub fn new(seed: u64) -> Self {
+        Stream(seed)
+    }
+
+    /// Uniform in [0, 1).
+    pub fn unit(&mut self) -> f64 {
+        let mut s = self.0;
+        s ^= s << 13;
+        s ^= s >> 7;
+        s ^= s << 17;
+        self.0 = s;
+        (s >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Uniform in [−1, 1).
+    pub fn signed(&mut self) -> f64 {
+        self.unit() * 2.0 - 1.0
+    }
+}

@@ -77,13 +77,8 @@ mod tests {
 
     #[test]
     fn matches_brute_force_on_small_matrices() {
-        let mut s = 0x1234_5678_9ABC_DEF1u64;
-        let mut next = || {
-            s ^= s << 13;
-            s ^= s >> 7;
-            s ^= s << 17;
-            (s >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut s = sailstab_testkit::Stream::new(0x1234_5678_9ABC_DEF1);
+        let mut next = || s.unit();
         for n in 1..=6 {
             for _ in 0..50 {
                 let cost: Vec<f64> = (0..n * n).map(|_| next()).collect();
