@@ -1,0 +1,374 @@
+//! Aberth's iteration on eight approximations at once.
+//!
+//! The approximations are stored in blocks of [`LANES`] real and imaginary
+//! parts, and each block is corrected in one pass: complex Horner for p(z_k),
+//! p′(z_k) and the running error bound, the sum s_k = Σ_{j≠k} 1/(z_k − z_j)
+//! over all approximations, and the correction w_k = p/(p′ − p s_k), each
+//! written for one lane and vectorised across the block by the compiler
+//! (one AVX-512 register, or two AVX2 registers, per block; the CPU is
+//! detected at run time by `pulp`). Within a block the corrections use the
+//! previous values of the block's approximations (the Jacobi form of the
+//! iteration), across blocks the newest ones (Gauss–Seidel): for degree ≤ 8,
+//! one block, it is the Jacobi form, which converges cubically to simple roots
+//! as the Gauss–Seidel form does (Bini 1996, §2) at a sweep or so more.
+//!
+//! Moduli are computed as √(x² + y²) here, without the overflow-safe
+//! fallback of [`crate::poly::abs`]: callers check [`in_range`] first, and an
+//! approximation that leaves the safe range ends the iteration with
+//! [`Outcome::OutOfRange`], for the scalar form to redo.
+
+use crate::poly::{gamma, UNIT_ROUNDOFF};
+use num_complex::Complex64;
+use smallvec::SmallVec;
+
+/// Approximations per block.
+pub const LANES: usize = 8;
+
+type Lane = [f64; LANES];
+type Mask = [bool; LANES];
+
+/// Squared moduli outside [`SAFE_MIN`, `SAFE_MAX`] end the lane iteration.
+const SAFE_MIN: f64 = 1e-130;
+const SAFE_MAX: f64 = 1e130;
+
+/// How the lane iteration ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Outcome {
+    /// Every approximation stopped after this many sweeps.
+    Converged(usize),
+    /// Not all stopped within the allowed sweeps.
+    NoConvergence,
+    /// An approximation or a value of p left the range where squared moduli
+    /// are safe.
+    OutOfRange,
+}
+
+/// Whether the lane iteration can start from `z` on the polynomial with
+/// descending coefficients `a`: every |z_k| within [1e-60, 1e60] and the
+/// Horner sums Σ|a_i| R^{n−i} at 4 max|z_k| below 1e140, so that the squares
+/// taken stay finite and normal while the approximations stay near their
+/// scale.
+pub fn in_range(a: &[f64], z: &[Complex64]) -> bool {
+    let mut r2_max: f64 = 0.0;
+    for zk in z {
+        let r2 = zk.norm_sqr();
+        if !(1e-120..=1e120).contains(&r2) {
+            return false;
+        }
+        r2_max = r2_max.max(r2);
+    }
+    let big = 4.0 * r2_max.sqrt().max(1.0);
+    a.iter().fold(0.0, |s, c| s * big + c.abs()) <= 1e140
+}
+
+/// Runs the iteration on `z` (one approximation per root of the polynomial
+/// with descending coefficients `a`, degree = `z.len()` ≥ 1, distinct
+/// approximations) for at most `max_sweeps` sweeps, with the same stopping
+/// rules as the scalar form: |p(z_k)| below its evaluation error bound, a
+/// correction at rounding level, or below 1e-8|z_k| at an approximation
+/// 1e-2|z_k| away from all others.
+pub fn iterate(a: &[f64], z: &mut [Complex64], max_sweeps: usize) -> Outcome {
+    pulp::Arch::new().dispatch(Iterate { a, z, max_sweeps })
+}
+
+/// The iteration as a `pulp` operation: monomorphised, and inlined, once per
+/// instruction set, so that the lane loops are vectorised for each.
+struct Iterate<'a> {
+    a: &'a [f64],
+    z: &'a mut [Complex64],
+    max_sweeps: usize,
+}
+
+impl pulp::WithSimd for Iterate<'_> {
+    type Output = Outcome;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Outcome {
+        iterate_inline(self.a, self.z, self.max_sweeps)
+    }
+}
+
+#[inline(always)]
+fn iterate_inline(a: &[f64], z: &mut [Complex64], max_sweeps: usize) -> Outcome {
+    let n = z.len();
+    let blocks = n.div_ceil(LANES);
+    let mut re: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
+    let mut im: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
+    // Unused lanes of the last block count as stopped from the start.
+    let mut done: SmallVec<[Mask; 4]> = smallvec::smallvec![[false; LANES]; blocks];
+    for k in 0..blocks * LANES {
+        if k < n {
+            re[k / LANES][k % LANES] = z[k].re;
+            im[k / LANES][k % LANES] = z[k].im;
+        } else {
+            done[k / LANES][k % LANES] = true;
+        }
+    }
+    let abs_a: SmallVec<[f64; 32]> = a.iter().map(|c| c.abs()).collect();
+    let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
+    let mut outcome = Outcome::NoConvergence;
+    for sweep in 1..=max_sweeps {
+        match correct_all(a, &abs_a, scale, n, &mut re, &mut im, &mut done) {
+            Sweep::Stopped => {
+                outcome = Outcome::Converged(sweep);
+                break;
+            }
+            Sweep::OutOfRange => {
+                outcome = Outcome::OutOfRange;
+                break;
+            }
+            Sweep::Moving => {}
+        }
+    }
+    for (k, zk) in z.iter_mut().enumerate() {
+        *zk = Complex64::new(re[k / LANES][k % LANES], im[k / LANES][k % LANES]);
+    }
+    outcome
+}
+
+enum Sweep {
+    Moving,
+    Stopped,
+    OutOfRange,
+}
+
+/// One sweep over all blocks.
+#[inline(always)]
+fn correct_all(
+    a: &[f64],
+    abs_a: &[f64],
+    scale: f64,
+    n: usize,
+    re: &mut [Lane],
+    im: &mut [Lane],
+    done: &mut [Mask],
+) -> Sweep {
+    let mut stopped = true;
+    for b in 0..re.len() {
+        if done[b].iter().all(|&d| d) {
+            continue;
+        }
+        let (zr, zi) = (re[b], im[b]);
+        let h = horner(a, abs_a, &zr, &zi);
+        let s = reciprocal_sum(re, im, n, b, &zr, &zi);
+        let c = correct(&h, &s, scale, &zr, &zi);
+        let (mut nr, mut ni, mut nd, mut unsafe_lanes) = (zr, zi, done[b], 0u32);
+        for l in 0..LANES {
+            let keep = nd[l] || c.below[l];
+            nr[l] = if keep { zr[l] } else { c.re[l] };
+            ni[l] = if keep { zi[l] } else { c.im[l] };
+            unsafe_lanes += u32::from(!(keep || c.safe[l]));
+            nd[l] = keep || c.stopped[l];
+        }
+        if unsafe_lanes > 0 {
+            return Sweep::OutOfRange;
+        }
+        (re[b], im[b], done[b]) = (nr, ni, nd);
+        stopped &= nd.iter().all(|&d| d);
+    }
+    if stopped {
+        Sweep::Stopped
+    } else {
+        Sweep::Moving
+    }
+}
+
+/// p(z), p′(z) (complex Horner, the order of [`crate::poly::Poly::eval_all`])
+/// and the bound sums Σ|a_i||z|^{n−i}, lane by lane.
+struct Horner {
+    pr: Lane,
+    pi: Lane,
+    dr: Lane,
+    di: Lane,
+    bound: Lane,
+}
+
+#[inline(always)]
+fn horner(a: &[f64], abs_a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
+    let mut h = Horner {
+        pr: [a[0]; LANES],
+        pi: [0.0; LANES],
+        dr: [0.0; LANES],
+        di: [0.0; LANES],
+        bound: [abs_a[0]; LANES],
+    };
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
+    }
+    for (&c, &ac) in a[1..].iter().zip(&abs_a[1..]) {
+        for l in 0..LANES {
+            let (x, y) = (zr[l], zi[l]);
+            let (pr, pi) = (h.pr[l], h.pi[l]);
+            let (dr, di) = (h.dr[l], h.di[l]);
+            h.dr[l] = dr * x - di * y + pr;
+            h.di[l] = dr * y + di * x + pi;
+            h.pr[l] = pr * x - pi * y + c;
+            h.pi[l] = pr * y + pi * x;
+            h.bound[l] = h.bound[l] * r[l] + ac;
+        }
+    }
+    h
+}
+
+/// Σ_{j≠k} 1/(z_k − z_j) over all n approximations for the lanes of block
+/// `b`, and the smallest squared distance to another approximation.
+struct Reciprocals {
+    sr: Lane,
+    si: Lane,
+    nearest: Lane,
+}
+
+#[inline(always)]
+fn reciprocal_sum(
+    re: &[Lane],
+    im: &[Lane],
+    n: usize,
+    b: usize,
+    zr: &Lane,
+    zi: &Lane,
+) -> Reciprocals {
+    let mut s = Reciprocals {
+        sr: [0.0; LANES],
+        si: [0.0; LANES],
+        nearest: [f64::INFINITY; LANES],
+    };
+    // Two approximations per division: 1/d₁ + 1/d₂ with one reciprocal of
+    // |d₁|²|d₂|² (safe: squared moduli stay within 1e±130 here).
+    let mut j = 0;
+    while j < n {
+        let (x1, y1) = (re[j / LANES][j % LANES], im[j / LANES][j % LANES]);
+        let pair = j + 1 < n;
+        let j2 = if pair { j + 1 } else { j };
+        let (x2, y2) = (re[j2 / LANES][j2 % LANES], im[j2 / LANES][j2 % LANES]);
+        for l in 0..LANES {
+            let k = b * LANES + l;
+            // The own lane's difference is exactly 0: give it |d|² = 1.
+            let (own1, own2) = (k == j, k == j2 || !pair);
+            let (dx1, dy1) = (zr[l] - x1, zi[l] - y1);
+            let (dx2, dy2) = (zr[l] - x2, zi[l] - y2);
+            let (dx2, dy2) = if pair { (dx2, dy2) } else { (0.0, 0.0) };
+            let d1 = dx1 * dx1 + dy1 * dy1;
+            let d2 = dx2 * dx2 + dy2 * dy2;
+            let (e1, e2) = (if own1 { 1.0 } else { d1 }, if own2 { 1.0 } else { d2 });
+            let inv = 1.0 / (e1 * e2);
+            s.sr[l] += (dx1 * e2 + dx2 * e1) * inv;
+            s.si[l] -= (dy1 * e2 + dy2 * e1) * inv;
+            let m1 = if own1 { f64::INFINITY } else { d1 };
+            let m2 = if own2 { f64::INFINITY } else { d2 };
+            let m = if m1 < m2 { m1 } else { m2 };
+            s.nearest[l] = if m < s.nearest[l] { m } else { s.nearest[l] };
+        }
+        j += 2;
+    }
+    s
+}
+
+/// The corrected approximations of a block and their stopping states.
+struct Corrected {
+    re: Lane,
+    im: Lane,
+    /// |p(z)| is below its error bound: z stays where it is.
+    below: Mask,
+    /// The correction was small enough to stop after it.
+    stopped: Mask,
+    /// The new point's squared modulus is in the safe range.
+    safe: Mask,
+}
+
+const TWO_100: f64 = 1.2676506002282294e30;
+const TWO_200: f64 = TWO_100 * TWO_100;
+
+/// Unit directions for separating colliding approximations, by lane.
+const NUDGE: [(f64, f64); LANES] = [
+    (-0.96, -0.28),
+    (0.8, 0.6),
+    (-0.6, 0.8),
+    (0.96, -0.28),
+    (-0.28, -0.96),
+    (0.6, 0.8),
+    (-0.8, 0.6),
+    (0.28, -0.96),
+];
+
+#[inline(always)]
+fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Corrected {
+    let mut c = Corrected {
+        re: [0.0; LANES],
+        im: [0.0; LANES],
+        below: [false; LANES],
+        stopped: [false; LANES],
+        safe: [false; LANES],
+    };
+    let tiny = (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON);
+    for l in 0..LANES {
+        let (pr, pi) = (h.pr[l], h.pi[l]);
+        let v2 = pr * pr + pi * pi;
+        let e = scale * h.bound[l];
+        // |p| ≤ e, without a square root where |p|² is a normal number.
+        // (Below that, both sides scaled by 2²⁰⁰: exact, and no square root.)
+        let (big, scaled) = (v2 <= e * e, v2 * TWO_200 <= (e * TWO_100) * (e * TWO_100));
+        c.below[l] = if v2 >= 1e-290 { big } else { scaled };
+        // N/(1 − N s) with N = p/p′, as one division: p/(p′ − p s).
+        let (sr, si) = (s.sr[l], s.si[l]);
+        let denr = h.dr[l] - (pr * sr - pi * si);
+        let deni = h.di[l] - (pr * si + pi * sr);
+        let inv = 1.0 / (denr * denr + deni * deni);
+        let wr = (pr * denr + pi * deni) * inv;
+        let wi = (pi * denr - pr * deni) * inv;
+        let w2 = wr * wr + wi * wi;
+        // p′(z) = p s or a collision (w not finite): nudge instead.
+        let finite = w2.is_finite();
+        let nudge = 1e-8 * (1.0 + zr[l].abs() + zi[l].abs());
+        c.re[l] = if finite {
+            zr[l] - wr
+        } else {
+            zr[l] + NUDGE[l].0 * nudge
+        };
+        c.im[l] = if finite {
+            zi[l] - wi
+        } else {
+            zi[l] + NUDGE[l].1 * nudge
+        };
+        let z2 = c.re[l] * c.re[l] + c.im[l] * c.im[l];
+        // A correction at rounding level cannot be improved on; nor, by
+        // cubic convergence, one below 1e-8|z| at a root at least 1e-2|z|
+        // from every other approximation (the error left is of order
+        // |w|³/min|z − z_j|²).
+        c.stopped[l] =
+            finite && (w2 <= tiny * z2 || (w2 <= 1e-16 * z2 && s.nearest[l] >= 1e-4 * z2));
+        c.safe[l] = (SAFE_MIN..=SAFE_MAX).contains(&z2);
+    }
+    c
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn converges_on_more_than_one_block() {
+        // z^11 − 1: eleven roots of unity over two blocks.
+        let mut a = vec![1.0];
+        a.extend(std::iter::repeat_n(0.0, 10));
+        a.push(-1.0);
+        let mut z: Vec<Complex64> = (0..11)
+            .map(|k| Complex64::from_polar(1.3, 0.7 + k as f64 * 0.57))
+            .collect();
+        assert!(in_range(&a, &z));
+        assert!(matches!(iterate(&a, &mut z, 100), Outcome::Converged(_)));
+        for zk in &z {
+            assert!((zk.powi(11) - 1.0).norm() < 1e-13, "{zk}");
+        }
+    }
+
+    #[test]
+    fn extreme_scales_are_left_to_the_scalar_form() {
+        let z = [Complex64::new(1e-100, 0.0)];
+        assert!(!in_range(&[1.0, -1e-100], &z));
+        assert!(!in_range(
+            &[1.0, 1e150, 1.0],
+            &[Complex64::new(1.0, 1.0); 2]
+        ));
+    }
+}
