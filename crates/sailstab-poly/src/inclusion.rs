@@ -17,12 +17,24 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
-use crate::poly::{abs, gamma, Poly};
+use crate::lanes::{horner, Blocks, LANES};
+use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
 /// The radii n|W_k| (rounding included) for the approximations `z`. A radius
 /// is infinite where two approximations coincide.
+///
+/// Computed eight at a time in SIMD lanes ([`crate::lanes`]), bit for bit
+/// the values of the scalar formula, which takes over where a modulus
+/// leaves the range in which √(x² + y²) is exact to 2u (there it uses
+/// `hypot`).
 pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
+    pulp::Arch::new()
+        .dispatch(Radii { a: p.coeffs(), z })
+        .unwrap_or_else(|| scalar_radii(p, z))
+}
+
+fn scalar_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
     let n = z.len();
     let a0 = p.coeffs()[0].abs();
     (0..n)
@@ -32,6 +44,76 @@ pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
         })
         .map(|r| if r.is_nan() { f64::INFINITY } else { r })
         .collect()
+}
+
+/// The radii as a `pulp` operation (inlined once per instruction set).
+struct Radii<'a> {
+    a: &'a [f64],
+    z: &'a [Complex64],
+}
+
+impl pulp::WithSimd for Radii<'_> {
+    type Output = Option<Vec<f64>>;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Option<Vec<f64>> {
+        radii_in_lanes(self.a, self.z)
+    }
+}
+
+/// [`scalar_radii`] in lanes, or `None` where a modulus or the distance
+/// product leaves the normal range.
+#[inline(always)]
+fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
+    let n = z.len();
+    let points = Blocks::new(z);
+    let abs_a: smallvec::SmallVec<[f64; 32]> = a.iter().map(|c| c.abs()).collect();
+    let (g, c) = (gamma(4 * n + 4), 1.0 + 4.0 * UNIT_ROUNDOFF);
+    let a0 = a[0].abs();
+    let (shrink, shrink1, inflate) = (1.0 - gamma(5 * n + 2), 1.0 - gamma(1), 1.0 + gamma(4));
+    let mut out = Vec::with_capacity(n);
+    for b in 0..points.re.len() {
+        let (zr, zi) = (points.re[b], points.im[b]);
+        let h = horner(a, &abs_a, &zr, &zi);
+        let mut sq = [1.0; LANES];
+        for j in 0..n {
+            let (xj, yj) = points.get(j);
+            for l in 0..LANES {
+                let (dx, dy) = (zr[l] - xj, zi[l] - yj);
+                let d2 = dx * dx + dy * dy;
+                sq[l] = if b * LANES + l == j {
+                    sq[l]
+                } else {
+                    sq[l] * d2
+                };
+            }
+        }
+        let mut r = [0.0; LANES];
+        let mut outside = 0u32;
+        for l in 0..LANES {
+            let (pr, pi) = (h.pr[l], h.pi[l]);
+            let v2 = pr * pr + pi * pi;
+            let e = g * h.bound[l] * c;
+            let z2 = zr[l] * zr[l] + zi[l] * zi[l];
+            let lower = (sq[l] * shrink).sqrt() * shrink1;
+            let radius = n as f64 * (v2.sqrt() + e) / (a0 * lower) * inflate;
+            r[l] = if radius.is_nan() {
+                f64::INFINITY
+            } else {
+                radius
+            };
+            let normal = |x: f64| (1e-290..f64::INFINITY).contains(&x);
+            let exact_zero = pr == 0.0 && pi == 0.0;
+            let used = b * LANES + l < n;
+            outside +=
+                u32::from(used && !((normal(v2) || exact_zero) && normal(z2) && normal(sq[l])));
+        }
+        if outside > 0 {
+            return None;
+        }
+        out.extend_from_slice(&r[..LANES.min(n - b * LANES)]);
+    }
+    Some(out)
 }
 
 /// A lower bound on ∏_{j≠k} |z_k − z_j|: one square root of the product of
@@ -95,6 +177,33 @@ pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lanes_give_the_scalar_radii_bit_for_bit() {
+        let mut s = sailstab_testkit::Stream::new(11);
+        for n in [1, 2, 5, 6, 8, 9, 17] {
+            let c: Vec<f64> = (0..=n).map(|_| s.signed()).collect();
+            let p = Poly::new(&c).unwrap();
+            let z: Vec<Complex64> = (0..n)
+                .map(|_| Complex64::new(s.signed(), s.signed()))
+                .collect();
+            let lanes = Radii {
+                a: p.coeffs(),
+                z: &z,
+            };
+            assert_eq!(
+                pulp::Arch::new().dispatch(lanes),
+                Some(scalar_radii(&p, &z)),
+                "n = {n}"
+            );
+        }
+        // A modulus below the normal range is left to the scalar formula.
+        let p = Poly::new(&[1.0, 1.0]).unwrap();
+        assert_eq!(
+            radii_in_lanes(p.coeffs(), &[Complex64::new(1e-160, 0.0)]),
+            None
+        );
+    }
 
     #[test]
     fn discs_contain_the_roots_of_a_perturbed_guess() {

@@ -22,6 +22,7 @@ pub mod error;
 pub mod hurwitz;
 pub mod inclusion;
 pub mod jet;
+mod lanes;
 pub mod pencil;
 pub mod poly;
 pub mod roots;

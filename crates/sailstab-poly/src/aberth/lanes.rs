@@ -17,15 +17,10 @@
 //! approximation that leaves the safe range ends the iteration with
 //! [`Outcome::OutOfRange`], for the scalar form to redo.
 
+use crate::lanes::{all, flag, horner, select, Blocks, Horner, Lane, Mask, LANES};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 use smallvec::SmallVec;
-
-/// Approximations per block.
-pub const LANES: usize = 8;
-
-type Lane = [f64; LANES];
-type Mask = [bool; LANES];
 
 /// Squared moduli outside [`SAFE_MIN`, `SAFE_MAX`] end the lane iteration.
 const SAFE_MIN: f64 = 1e-130;
@@ -91,18 +86,11 @@ impl pulp::WithSimd for Iterate<'_> {
 #[inline(always)]
 fn iterate_inline(a: &[f64], z: &mut [Complex64], max_sweeps: usize) -> Outcome {
     let n = z.len();
-    let blocks = n.div_ceil(LANES);
-    let mut re: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
-    let mut im: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
+    let Blocks { mut re, mut im } = Blocks::new(z);
     // Unused lanes of the last block count as stopped from the start.
-    let mut done: SmallVec<[Mask; 4]> = smallvec::smallvec![[false; LANES]; blocks];
-    for k in 0..blocks * LANES {
-        if k < n {
-            re[k / LANES][k % LANES] = z[k].re;
-            im[k / LANES][k % LANES] = z[k].im;
-        } else {
-            done[k / LANES][k % LANES] = true;
-        }
+    let mut done: SmallVec<[Mask; 4]> = smallvec::smallvec![[0; LANES]; re.len()];
+    for k in n..re.len() * LANES {
+        done[k / LANES][k % LANES] = u64::MAX;
     }
     let abs_a: SmallVec<[f64; 32]> = a.iter().map(|c| c.abs()).collect();
     let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
@@ -145,70 +133,33 @@ fn correct_all(
 ) -> Sweep {
     let mut stopped = true;
     for b in 0..re.len() {
-        if done[b].iter().all(|&d| d) {
+        if all(&done[b]) {
             continue;
         }
         let (zr, zi) = (re[b], im[b]);
         let h = horner(a, abs_a, &zr, &zi);
         let s = reciprocal_sum(re, im, n, b, &zr, &zi);
         let c = correct(&h, &s, scale, &zr, &zi);
-        let (mut nr, mut ni, mut nd, mut unsafe_lanes) = (zr, zi, done[b], 0u32);
+        let (mut nr, mut ni, mut nd) = (zr, zi, done[b]);
+        let mut outside = 0;
         for l in 0..LANES {
-            let keep = nd[l] || c.below[l];
-            nr[l] = if keep { zr[l] } else { c.re[l] };
-            ni[l] = if keep { zi[l] } else { c.im[l] };
-            unsafe_lanes += u32::from(!(keep || c.safe[l]));
-            nd[l] = keep || c.stopped[l];
+            let keep = nd[l] | c.below[l];
+            nr[l] = select(keep, zr[l], c.re[l]);
+            ni[l] = select(keep, zi[l], c.im[l]);
+            outside |= !(keep | c.safe[l]);
+            nd[l] = keep | c.stopped[l];
         }
-        if unsafe_lanes > 0 {
+        if outside != 0 {
             return Sweep::OutOfRange;
         }
         (re[b], im[b], done[b]) = (nr, ni, nd);
-        stopped &= nd.iter().all(|&d| d);
+        stopped &= all(&nd);
     }
     if stopped {
         Sweep::Stopped
     } else {
         Sweep::Moving
     }
-}
-
-/// p(z), p′(z) (complex Horner, the order of [`crate::poly::Poly::eval_all`])
-/// and the bound sums Σ|a_i||z|^{n−i}, lane by lane.
-struct Horner {
-    pr: Lane,
-    pi: Lane,
-    dr: Lane,
-    di: Lane,
-    bound: Lane,
-}
-
-#[inline(always)]
-fn horner(a: &[f64], abs_a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
-    let mut h = Horner {
-        pr: [a[0]; LANES],
-        pi: [0.0; LANES],
-        dr: [0.0; LANES],
-        di: [0.0; LANES],
-        bound: [abs_a[0]; LANES],
-    };
-    let mut r = [0.0; LANES];
-    for l in 0..LANES {
-        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
-    }
-    for (&c, &ac) in a[1..].iter().zip(&abs_a[1..]) {
-        for l in 0..LANES {
-            let (x, y) = (zr[l], zi[l]);
-            let (pr, pi) = (h.pr[l], h.pi[l]);
-            let (dr, di) = (h.dr[l], h.di[l]);
-            h.dr[l] = dr * x - di * y + pr;
-            h.di[l] = dr * y + di * x + pi;
-            h.pr[l] = pr * x - pi * y + c;
-            h.pi[l] = pr * y + pi * x;
-            h.bound[l] = h.bound[l] * r[l] + ac;
-        }
-    }
-    h
 }
 
 /// Σ_{j≠k} 1/(z_k − z_j) over all n approximations for the lanes of block
@@ -296,9 +247,9 @@ fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Cor
     let mut c = Corrected {
         re: [0.0; LANES],
         im: [0.0; LANES],
-        below: [false; LANES],
-        stopped: [false; LANES],
-        safe: [false; LANES],
+        below: [0; LANES],
+        stopped: [0; LANES],
+        safe: [0; LANES],
     };
     let tiny = (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON);
     for l in 0..LANES {
@@ -308,7 +259,7 @@ fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Cor
         // |p| ≤ e, without a square root where |p|² is a normal number.
         // (Below that, both sides scaled by 2²⁰⁰: exact, and no square root.)
         let (big, scaled) = (v2 <= e * e, v2 * TWO_200 <= (e * TWO_100) * (e * TWO_100));
-        c.below[l] = if v2 >= 1e-290 { big } else { scaled };
+        c.below[l] = flag(if v2 >= 1e-290 { big } else { scaled });
         // N/(1 − N s) with N = p/p′, as one division: p/(p′ − p s).
         let (sr, si) = (s.sr[l], s.si[l]);
         let denr = h.dr[l] - (pr * sr - pi * si);
@@ -320,24 +271,18 @@ fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Cor
         // p′(z) = p s or a collision (w not finite): nudge instead.
         let finite = w2.is_finite();
         let nudge = 1e-8 * (1.0 + zr[l].abs() + zi[l].abs());
-        c.re[l] = if finite {
-            zr[l] - wr
-        } else {
-            zr[l] + NUDGE[l].0 * nudge
-        };
-        c.im[l] = if finite {
-            zi[l] - wi
-        } else {
-            zi[l] + NUDGE[l].1 * nudge
-        };
+        let f = flag(finite);
+        c.re[l] = select(f, zr[l] - wr, zr[l] + NUDGE[l].0 * nudge);
+        c.im[l] = select(f, zi[l] - wi, zi[l] + NUDGE[l].1 * nudge);
         let z2 = c.re[l] * c.re[l] + c.im[l] * c.im[l];
         // A correction at rounding level cannot be improved on; nor, by
         // cubic convergence, one below 1e-8|z| at a root at least 1e-2|z|
         // from every other approximation (the error left is of order
         // |w|³/min|z − z_j|²).
-        c.stopped[l] =
-            finite && (w2 <= tiny * z2 || (w2 <= 1e-16 * z2 && s.nearest[l] >= 1e-4 * z2));
-        c.safe[l] = (SAFE_MIN..=SAFE_MAX).contains(&z2);
+        let rounding = flag(w2 <= tiny * z2);
+        let cubic = flag(w2 <= 1e-16 * z2) & flag(s.nearest[l] >= 1e-4 * z2);
+        c.stopped[l] = flag(finite) & (rounding | cubic);
+        c.safe[l] = flag(z2 >= SAFE_MIN) & flag(z2 <= SAFE_MAX);
     }
     c
 }

@@ -44,21 +44,28 @@ pub struct AberthResult {
     pub iterations: usize,
 }
 
-/// Starting points from the Newton polygon (Bini 1996, §3).
+/// Starting points from the Newton polygon (Bini 1996, §3): for each edge
+/// of the upper convex hull of (i, log|a_i|) (ascending powers) from i to j,
+/// j − i points evenly spaced on the circle of radius (|a_i|/|a_j|)^{1/(j−i)},
+/// rotated by 2πi/n + σ (σ = 0.7). The logarithms are taken to within 0.09
+/// (binary exponent plus the mantissa's linear part) and the rotations from
+/// a table: starting radii need no more, and the start costs no more than a
+/// sweep.
 pub fn initial_points(p: &Poly) -> Vec<Complex64> {
     let a = p.coeffs();
     let n = p.degree();
     // Ascending index i ↔ coefficient of z^i is a[n − i].
-    let logs: Vec<f64> = (0..=n).map(|i| a[n - i].abs().ln()).collect();
+    let logs: smallvec::SmallVec<[f64; 32]> = (0..=n).map(|i| rough_log2(a[n - i].abs())).collect();
     let hull = upper_hull(&logs);
-    let sigma = 0.7;
+    // e^{iσ}, σ = 0.7.
+    let sigma = Complex64::new(0.764_842_187_284_488_5, 0.644_217_687_237_691);
     let mut z = Vec::with_capacity(n);
     for w in hull.windows(2) {
         let (i, j) = (w[0], w[1]);
         let m = j - i;
-        let u = ((logs[i] - logs[j]) / m as f64).exp();
-        let step = Complex64::from_polar(1.0, 2.0 * PI / m as f64);
-        let mut w = Complex64::from_polar(u, 2.0 * PI * i as f64 / n as f64 + sigma);
+        let u = ((logs[i] - logs[j]) / m as f64).exp2();
+        let step = unit_root(m);
+        let mut w = sigma * unit_root(n).powu(i as u32) * u;
         for _ in 0..m {
             z.push(w);
             w *= step;
@@ -67,10 +74,34 @@ pub fn initial_points(p: &Poly) -> Vec<Complex64> {
     z
 }
 
+/// log₂ x to within 0.09 for finite x > 0 (exponent plus mantissa − 1),
+/// exact for powers of two; −∞ at 0.
+fn rough_log2(x: f64) -> f64 {
+    if x < f64::MIN_POSITIVE {
+        return x.log2();
+    }
+    let bits = x.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
+    let mantissa = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
+    exponent + (mantissa - 1.0)
+}
+
+/// e^{2πi/m}, from a table for m ≤ 64.
+fn unit_root(m: usize) -> Complex64 {
+    static TABLE: std::sync::OnceLock<[Complex64; 65]> = std::sync::OnceLock::new();
+    let table = TABLE.get_or_init(|| {
+        std::array::from_fn(|m| Complex64::from_polar(1.0, 2.0 * PI / m.max(1) as f64))
+    });
+    match table.get(m) {
+        Some(&r) => r,
+        None => Complex64::from_polar(1.0, 2.0 * PI / m as f64),
+    }
+}
+
 /// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
 /// from the first to the last (both always finite: a₀ ≠ 0 and aₙ ≠ 0 here).
-fn upper_hull(v: &[f64]) -> Vec<usize> {
-    let mut hull: Vec<usize> = Vec::new();
+fn upper_hull(v: &[f64]) -> smallvec::SmallVec<[usize; 32]> {
+    let mut hull = smallvec::SmallVec::<[usize; 32]>::new();
     for (i, &vi) in v.iter().enumerate() {
         if !vi.is_finite() {
             continue;

@@ -1,0 +1,103 @@
+//! Blocks of [`LANES`] complex points in SIMD lanes: the layout shared by
+//! Aberth's iteration ([`crate::aberth`]) and the inclusion radii
+//! ([`crate::inclusion`]). Every function here is written for one lane and
+//! `#[inline(always)]`, so that it is vectorised across the block inside the
+//! caller's `pulp` dispatch (one AVX-512 register, or two AVX2 registers,
+//! per block). No fused multiply–adds and no reassociation: each lane
+//! computes bit for bit what the scalar code computes, on every instruction
+//! set.
+
+use num_complex::Complex64;
+use smallvec::SmallVec;
+
+/// Points per block.
+pub const LANES: usize = 8;
+
+/// One value per lane.
+pub type Lane = [f64; LANES];
+/// One flag per lane, all bits set for true (the form a vector comparison
+/// produces, so that flags stay in vector registers).
+pub type Mask = [u64; LANES];
+
+/// A lane flag: all bits set for true, none for false.
+#[inline(always)]
+pub fn flag(c: bool) -> u64 {
+    u64::from(c).wrapping_neg()
+}
+
+/// `a` where the flag is set, `b` elsewhere (a blend).
+#[inline(always)]
+pub fn select(m: u64, a: f64, b: f64) -> f64 {
+    f64::from_bits((a.to_bits() & m) | (b.to_bits() & !m))
+}
+
+/// Whether every flag of the block is set.
+#[inline(always)]
+pub fn all(m: &Mask) -> bool {
+    m.iter().fold(u64::MAX, |acc, &x| acc & x) != 0
+}
+
+/// Points in blocks of real and imaginary parts; the unused lanes of the
+/// last block hold 0.
+pub struct Blocks {
+    pub re: SmallVec<[Lane; 4]>,
+    pub im: SmallVec<[Lane; 4]>,
+}
+
+impl Blocks {
+    #[inline(always)]
+    pub fn new(z: &[Complex64]) -> Blocks {
+        let blocks = z.len().div_ceil(LANES);
+        let mut re: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
+        let mut im: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
+        for (k, zk) in z.iter().enumerate() {
+            re[k / LANES][k % LANES] = zk.re;
+            im[k / LANES][k % LANES] = zk.im;
+        }
+        Blocks { re, im }
+    }
+
+    /// Point k.
+    #[inline(always)]
+    pub fn get(&self, k: usize) -> (f64, f64) {
+        (self.re[k / LANES][k % LANES], self.im[k / LANES][k % LANES])
+    }
+}
+
+/// p(z), p′(z) (complex Horner, the order of [`crate::poly::Poly::eval_all`])
+/// and the bound sums Σ|a_i||z|^{n−i}, lane by lane.
+pub struct Horner {
+    pub pr: Lane,
+    pub pi: Lane,
+    pub dr: Lane,
+    pub di: Lane,
+    pub bound: Lane,
+}
+
+#[inline(always)]
+pub fn horner(a: &[f64], abs_a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
+    let mut h = Horner {
+        pr: [a[0]; LANES],
+        pi: [0.0; LANES],
+        dr: [0.0; LANES],
+        di: [0.0; LANES],
+        bound: [abs_a[0]; LANES],
+    };
+    let mut r = [0.0; LANES];
+    for l in 0..LANES {
+        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
+    }
+    for (&c, &ac) in a[1..].iter().zip(&abs_a[1..]) {
+        for l in 0..LANES {
+            let (x, y) = (zr[l], zi[l]);
+            let (pr, pi) = (h.pr[l], h.pi[l]);
+            let (dr, di) = (h.dr[l], h.di[l]);
+            h.dr[l] = dr * x - di * y + pr;
+            h.di[l] = dr * y + di * x + pi;
+            h.pr[l] = pr * x - pi * y + c;
+            h.pi[l] = pr * y + pi * x;
+            h.bound[l] = h.bound[l] * r[l] + ac;
+        }
+    }
+    h
+}
