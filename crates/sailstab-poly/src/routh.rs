@@ -75,63 +75,56 @@ pub fn routh(a: &[f64]) -> Routh {
     let a: Vec<f64> = a[..a.len() - zeros].iter().map(|x| x * sign).collect();
     let n = a.len() - 1;
     let width = n / 2 + 1;
-    let row_of = |start: usize| -> Vec<f64> {
-        (0..width)
-            .map(|j| a.get(start + 2 * j).copied().unwrap_or(0.0))
-            .collect()
+    // The rows of the array, flat: row k is rows[k·width .. (k+1)·width].
+    let mut rows: smallvec::SmallVec<[f64; 64]> = smallvec::SmallVec::new();
+    let push_row_of = |rows: &mut smallvec::SmallVec<[f64; 64]>, start: usize| {
+        rows.extend((0..width).map(|j| a.get(start + 2 * j).copied().unwrap_or(0.0)));
     };
-    let mut rows: Vec<Vec<f64>> = vec![row_of(0)];
+    push_row_of(&mut rows, 0);
     if n >= 1 {
-        rows.push(row_of(1));
+        push_row_of(&mut rows, 1);
     }
+    let count = |rows: &smallvec::SmallVec<[f64; 64]>| rows.len() / width;
     let mut leading_zero_rows = 0;
     let mut aux: Option<(usize, usize)> = None; // (row index of A, degree of A)
                                                 // Each replacement is followed by a regular step (a replaced row has a
                                                 // nonzero leading entry), so 3n passes always suffice; the cap only
                                                 // guarantees termination on pathological floating-point input.
     let mut passes = 0;
-    while rows.len() <= n && passes < 3 * n + 3 {
+    while count(&rows) <= n && passes < 3 * n + 3 {
         passes += 1;
-        let k = rows.len() - 1;
-        let scale = rows[k]
-            .iter()
-            .chain(&rows[k - 1])
-            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let k = count(&rows) - 1;
+        let (before, cur) = rows.split_at_mut(k * width);
+        let prev = &before[(k - 1) * width..];
+        let scale = cur.iter().chain(prev).fold(0.0f64, |m, x| m.max(x.abs()));
         let tiny = |x: f64| x.abs() <= ZERO_TOL * scale;
-        if rows[k].iter().all(|&x| tiny(x)) {
+        if cur.iter().all(|&x| tiny(x)) {
             // All-zero row: replace by A′ of the previous row.
             let d = n - (k - 1);
             if aux.is_none() {
                 aux = Some((k - 1, d));
             }
-            rows[k] = (0..width)
-                .map(|j| {
-                    if d >= 2 * j {
-                        rows[k - 1][j] * (d - 2 * j) as f64
-                    } else {
-                        0.0
-                    }
-                })
-                .collect();
+            for j in 0..width {
+                cur[j] = if d >= 2 * j {
+                    prev[j] * (d - 2 * j) as f64
+                } else {
+                    0.0
+                };
+            }
             continue;
         }
-        if tiny(rows[k][0]) {
+        if tiny(cur[0]) {
             leading_zero_rows += 1;
-            let m = rows[k].iter().position(|&x| !tiny(x)).unwrap_or(0);
+            let m = cur.iter().position(|&x| !tiny(x)).unwrap_or(0);
             let s = if m % 2 == 0 { 1.0 } else { -1.0 };
-            let shifted: Vec<f64> = (0..width)
-                .map(|j| rows[k].get(j + m).copied().unwrap_or(0.0))
-                .collect();
-            let replaced: Vec<f64> = rows[k]
-                .iter()
-                .zip(&shifted)
-                .map(|(x, y)| if tiny(*x) { 0.0 } else { *x } + s * y)
-                .collect();
-            rows[k] = replaced;
+            let old: smallvec::SmallVec<[f64; 16]> = cur.iter().copied().collect();
+            for j in 0..width {
+                let shifted = old.get(j + m).copied().unwrap_or(0.0);
+                cur[j] = if tiny(old[j]) { 0.0 } else { old[j] } + s * shifted;
+            }
             continue;
         }
-        let (prev, cur) = (&rows[k - 1], &rows[k]);
-        let next: Vec<f64> = (0..width)
+        let next: smallvec::SmallVec<[f64; 16]> = (0..width)
             .map(|j| {
                 let p1 = prev.get(j + 1).copied().unwrap_or(0.0);
                 let c1 = cur.get(j + 1).copied().unwrap_or(0.0);
@@ -143,12 +136,12 @@ pub fn routh(a: &[f64]) -> Routh {
                 }
             })
             .collect();
-        rows.push(next);
+        rows.extend(next);
     }
-    while rows.len() <= n {
-        rows.push(vec![0.0; width]); // only after the cap: counts then flag nothing
+    while count(&rows) <= n {
+        rows.extend(std::iter::repeat_n(0.0, width)); // only after the cap: counts then flag nothing
     }
-    let first_column: Vec<f64> = rows.iter().map(|r| r[0]).collect();
+    let first_column: Vec<f64> = rows.iter().step_by(width).copied().collect();
     let changes = |col: &[f64]| {
         col.windows(2)
             .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
