@@ -24,7 +24,7 @@ use num_complex::Complex64;
 /// The radii n|W_k| (rounding included) for the approximations `z`. A radius
 /// is infinite where two approximations coincide.
 ///
-/// Computed eight at a time in SIMD lanes ([`crate::lanes`]), bit for bit
+/// Computed eight at a time in SIMD lanes (module `lanes`), bit for bit
 /// the values of the scalar formula, which takes over where a modulus
 /// leaves the range in which √(x² + y²) is exact to 2u (there it uses
 /// `hypot`).

@@ -4,8 +4,12 @@
 //!
 //! $$ w_k = \frac{N_k}{1 - N_k \sum_{j\ne k} (z_k - z_j)^{-1}}, \qquad N_k = p(z_k)/p'(z_k), $$
 //!
-//! applied in Gauss–Seidel order (Bini, "Numerical computation of polynomial
-//! zeros by means of Aberth's method", Numer. Algorithms 13, 1996). Starting
+//! (Bini, "Numerical computation of polynomial zeros by means of Aberth's
+//! method", Numer. Algorithms 13, 1996), in two forms: `lanes`, eight
+//! approximations corrected at once in SIMD lanes (Jacobi order within a
+//! block of eight, Gauss–Seidel across blocks), used whenever the
+//! approximations stay within 1e±60 in modulus; and `scalar`, one at a time
+//! in Gauss–Seidel order with overflow-safe moduli, for the rest. Starting
 //! points lie on circles whose radii come from the Newton polygon of the
 //! coefficient moduli (the upper convex hull of (i, log|a_i|)), so that roots
 //! of very different magnitudes start near their own scale. An approximation
