@@ -24,6 +24,10 @@ use std::f64::consts::PI;
 mod lanes;
 mod scalar;
 
+/// Sweeps of the lane form before the scalar form takes over: cold starts
+/// need 5–10, warm starts 1–3.
+const LANE_SWEEPS: usize = 50;
+
 /// Settings of the iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AberthParams {
@@ -173,22 +177,21 @@ pub fn aberth_from(
         }
     }
     if lanes::in_range(p.coeffs(), &z) {
-        match lanes::iterate(p.coeffs(), &mut z, params.max_iterations) {
+        let sweeps = params.max_iterations.min(LANE_SWEEPS);
+        match lanes::iterate(p.coeffs(), &mut z, sweeps) {
             lanes::Outcome::Converged(iterations) => {
                 return Ok(AberthResult {
                     roots: z,
                     iterations,
                 })
             }
-            lanes::Outcome::NoConvergence => {
-                return Err(PolyError::NoConvergence {
-                    method: "Aberth iteration",
-                    iterations: params.max_iterations,
-                })
+            // An approximation left the lanes' safe range, or the Jacobi
+            // order did not settle (it can cycle where Gauss–Seidel does
+            // not, e.g. at a few warm starts next to exceptional points):
+            // start again in the scalar form from the Newton polygon.
+            lanes::Outcome::NoConvergence | lanes::Outcome::OutOfRange => {
+                z = initial_points(p);
             }
-            // An approximation left the lanes' safe range: start again in
-            // the scalar form, whose moduli are overflow-safe.
-            lanes::Outcome::OutOfRange => z = initial_points(p),
         }
     }
     scalar::iterate(p, z, params)
