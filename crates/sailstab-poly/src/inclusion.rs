@@ -17,7 +17,7 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
-use crate::lanes::{horner, Blocks, LANES};
+use crate::lanes::{horner, Blocks, LANES, MAX_BLOCKS};
 use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
@@ -66,15 +66,22 @@ impl pulp::WithSimd for Radii<'_> {
 #[inline(always)]
 fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
     let n = z.len();
+    if n > MAX_BLOCKS * LANES {
+        return None;
+    }
     let points = Blocks::new(z);
-    let abs_a: smallvec::SmallVec<[f64; 32]> = a.iter().map(|c| c.abs()).collect();
+    let mut abs_a = [0.0; MAX_BLOCKS * LANES + 1];
+    for (x, c) in abs_a.iter_mut().zip(a) {
+        *x = c.abs();
+    }
+    let abs_a = &abs_a[..a.len()];
     let (g, c) = (gamma(4 * n + 4), 1.0 + 4.0 * UNIT_ROUNDOFF);
     let a0 = a[0].abs();
     let (shrink, shrink1, inflate) = (1.0 - gamma(5 * n + 2), 1.0 - gamma(1), 1.0 + gamma(4));
     let mut out = Vec::with_capacity(n);
-    for b in 0..points.re.len() {
+    for b in 0..points.count {
         let (zr, zi) = (points.re[b], points.im[b]);
-        let h = horner(a, &abs_a, &zr, &zi);
+        let h = horner(a, abs_a, &zr, &zi);
         let mut sq = [1.0; LANES];
         for j in 0..n {
             let (xj, yj) = points.get(j);

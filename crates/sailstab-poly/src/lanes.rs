@@ -8,7 +8,6 @@
 //! set.
 
 use num_complex::Complex64;
-use smallvec::SmallVec;
 
 /// Points per block.
 pub const LANES: usize = 8;
@@ -37,24 +36,33 @@ pub fn all(m: &Mask) -> bool {
     m.iter().fold(u64::MAX, |acc, &x| acc & x) != 0
 }
 
-/// Points in blocks of real and imaginary parts; the unused lanes of the
-/// last block hold 0.
+/// Most blocks: degrees above `MAX_BLOCKS · LANES` = 32 use the scalar
+/// forms.
+pub const MAX_BLOCKS: usize = 4;
+
+/// Points in blocks of real and imaginary parts, on the stack; the unused
+/// lanes hold 0.
 pub struct Blocks {
-    pub re: SmallVec<[Lane; 4]>,
-    pub im: SmallVec<[Lane; 4]>,
+    pub re: [Lane; MAX_BLOCKS],
+    pub im: [Lane; MAX_BLOCKS],
+    /// Blocks in use.
+    pub count: usize,
 }
 
 impl Blocks {
+    /// The points `z` (at most `MAX_BLOCKS · LANES` of them) in blocks.
     #[inline(always)]
     pub fn new(z: &[Complex64]) -> Blocks {
-        let blocks = z.len().div_ceil(LANES);
-        let mut re: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
-        let mut im: SmallVec<[Lane; 4]> = smallvec::smallvec![[0.0; LANES]; blocks];
-        for (k, zk) in z.iter().enumerate() {
-            re[k / LANES][k % LANES] = zk.re;
-            im[k / LANES][k % LANES] = zk.im;
+        let mut blocks = Blocks {
+            re: [[0.0; LANES]; MAX_BLOCKS],
+            im: [[0.0; LANES]; MAX_BLOCKS],
+            count: z.len().div_ceil(LANES).min(MAX_BLOCKS),
+        };
+        for (k, zk) in z.iter().enumerate().take(MAX_BLOCKS * LANES) {
+            blocks.re[k / LANES][k % LANES] = zk.re;
+            blocks.im[k / LANES][k % LANES] = zk.im;
         }
-        Blocks { re, im }
+        blocks
     }
 
     /// Point k.

@@ -253,10 +253,15 @@ const PAIR_DISTANCE: f64 = 1e-2;
 fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
     let mut paired: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
+    let (mut upper, mut lower) = (Indices::new(), Indices::new());
     for k in 0..n {
         if within(Complex64::new(0.0, z[k].im), z[k], REAL_SNAP) {
             z[k].im = 0.0;
             paired[k] = true;
+        } else if z[k].im > 0.0 {
+            upper.push(k);
+        } else {
+            lower.push(k);
         }
     }
     // Pair closest first (an index-order greedy pairing can join an
@@ -265,30 +270,34 @@ fn symmetrize(z: &mut [Complex64]) {
     // When no two upper approximations share their closest lower partner,
     // closest-first pairing pairs exactly those (the closest remaining
     // candidate is always someone's closest): no sort needed.
-    let candidates = pair_candidates(z, &paired);
     let mut closest: smallvec::SmallVec<[(f64, usize, usize); 16]> = smallvec::SmallVec::new();
-    for &(d2, k, j) in &candidates {
-        match closest.last_mut() {
-            Some(c) if c.1 == k => {
-                if d2 < c.0 {
-                    *c = (d2, k, j);
-                }
-            }
-            _ => closest.push((d2, k, j)),
+    let mut shared = false;
+    for &k in &upper {
+        let best = lower
+            .iter()
+            .filter_map(|&j| {
+                let d = z[k] - z[j].conj();
+                within(d, z[k], PAIR_DISTANCE).then(|| (d.norm_sqr(), j))
+            })
+            .min_by(|a, b| a.0.total_cmp(&b.0));
+        if let Some((d2, j)) = best {
+            shared |= closest.iter().any(|c| c.2 == j);
+            closest.push((d2, k, j));
         }
     }
-    let distinct = closest
-        .iter()
-        .enumerate()
-        .all(|(i, a)| closest[..i].iter().all(|b| b.2 != a.2));
-    let order = if distinct {
-        closest
-    } else {
-        let mut all = candidates;
-        all.sort_by(|a, b| a.0.total_cmp(&b.0));
-        all
-    };
-    for (_, k, j) in order {
+    if shared {
+        closest.clear();
+        for &k in &upper {
+            for &j in &lower {
+                let d = z[k] - z[j].conj();
+                if within(d, z[k], PAIR_DISTANCE) {
+                    closest.push((d.norm_sqr(), k, j));
+                }
+            }
+        }
+        closest.sort_by(|a, b| a.0.total_cmp(&b.0));
+    }
+    for &(_, k, j) in &closest {
         if paired[k] || paired[j] {
             continue;
         }
@@ -315,29 +324,16 @@ fn symmetrize(z: &mut [Complex64]) {
     }
 }
 
-/// (|z_k − conj z_j|², k, j) for every unpaired upper z_k and lower z_j
-/// within `PAIR_DISTANCE`, grouped by k.
-fn pair_candidates(
-    z: &[Complex64],
-    paired: &[bool],
-) -> smallvec::SmallVec<[(f64, usize, usize); 16]> {
-    let n = z.len();
-    let mut candidates = smallvec::SmallVec::new();
-    for k in (0..n).filter(|&k| !paired[k] && z[k].im > 0.0) {
-        for j in (0..n).filter(|&j| !paired[j] && z[j].im < 0.0) {
-            let d = z[k] - z[j].conj();
-            if within(d, z[k], PAIR_DISTANCE) {
-                candidates.push((d.norm_sqr(), k, j));
-            }
-        }
-    }
-    candidates
-}
+/// Approximation indices (upper or lower half-plane).
+type Indices = smallvec::SmallVec<[usize; 32]>;
 
 /// |d| ≤ rel·|z|, compared in squares where they are normal numbers (no
 /// square roots), with overflow-safe moduli otherwise.
 #[inline]
 fn within(d: Complex64, z: Complex64, rel: f64) -> bool {
+    if d.re == 0.0 && d.im == 0.0 {
+        return true;
+    }
     let (d2, z2) = (d.norm_sqr(), z.norm_sqr());
     if (1e-290..1e290).contains(&d2) && (1e-290..1e290).contains(&z2) {
         d2 <= rel * rel * z2

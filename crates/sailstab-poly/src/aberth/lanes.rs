@@ -17,10 +17,9 @@
 //! approximation that leaves the safe range ends the iteration with
 //! [`Outcome::OutOfRange`], for the scalar form to redo.
 
-use crate::lanes::{all, flag, horner, select, Blocks, Horner, Lane, Mask, LANES};
+use crate::lanes::{all, flag, horner, select, Blocks, Horner, Lane, Mask, LANES, MAX_BLOCKS};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
 use num_complex::Complex64;
-use smallvec::SmallVec;
 
 /// Squared moduli outside [`SAFE_MIN`, `SAFE_MAX`] end the lane iteration.
 const SAFE_MIN: f64 = 1e-130;
@@ -39,11 +38,14 @@ pub enum Outcome {
 }
 
 /// Whether the lane iteration can start from `z` on the polynomial with
-/// descending coefficients `a`: every |z_k| within [1e-60, 1e60] and the
+/// descending coefficients `a`: degree ≤ 32, every |z_k| within [1e-60, 1e60], the
 /// Horner sums Σ|a_i| R^{n−i} at 4 max|z_k| below 1e140, so that the squares
 /// taken stay finite and normal while the approximations stay near their
 /// scale.
 pub fn in_range(a: &[f64], z: &[Complex64]) -> bool {
+    if z.len() > MAX_BLOCKS * LANES {
+        return false;
+    }
     let mut r2_max: f64 = 0.0;
     for zk in z {
         let r2 = zk.norm_sqr();
@@ -86,17 +88,24 @@ impl pulp::WithSimd for Iterate<'_> {
 #[inline(always)]
 fn iterate_inline(a: &[f64], z: &mut [Complex64], max_sweeps: usize) -> Outcome {
     let n = z.len();
-    let Blocks { mut re, mut im } = Blocks::new(z);
+    let mut points = Blocks::new(z);
+    let blocks = points.count;
+    let (re, im) = (&mut points.re[..blocks], &mut points.im[..blocks]);
     // Unused lanes of the last block count as stopped from the start.
-    let mut done: SmallVec<[Mask; 4]> = smallvec::smallvec![[0; LANES]; re.len()];
-    for k in n..re.len() * LANES {
+    let mut done = [[0u64; LANES]; MAX_BLOCKS];
+    for k in n..blocks * LANES {
         done[k / LANES][k % LANES] = u64::MAX;
     }
-    let abs_a: SmallVec<[f64; 32]> = a.iter().map(|c| c.abs()).collect();
+    let done = &mut done[..blocks];
+    let mut abs_a = [0.0; MAX_BLOCKS * LANES + 1];
+    for (x, c) in abs_a.iter_mut().zip(a) {
+        *x = c.abs();
+    }
+    let abs_a = &abs_a[..a.len()];
     let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
     let mut outcome = Outcome::NoConvergence;
     for sweep in 1..=max_sweeps {
-        match correct_all(a, &abs_a, scale, n, &mut re, &mut im, &mut done) {
+        match correct_all(a, abs_a, scale, n, re, im, done) {
             Sweep::Stopped => {
                 outcome = Outcome::Converged(sweep);
                 break;
