@@ -144,12 +144,26 @@ fn distance_product_lower(z: &[Complex64], k: usize) -> f64 {
     (prod * (1.0 - gamma(4 * n + 2))).max(0.0)
 }
 
+/// Whether |d| ≤ r, erring towards overlap: in squares (no square root)
+/// with a margin of 8u for their rounding where they are normal numbers,
+/// with overflow-safe moduli and the same margin otherwise. A false overlap
+/// only merges two discs into a cluster; a missed one would break the count.
+fn overlap(d: Complex64, r: f64) -> bool {
+    let margin = 1.0 + 8.0 * UNIT_ROUNDOFF;
+    let (d2, r2) = (d.norm_sqr(), r * r);
+    if (1e-290..1e290).contains(&d2) && (1e-290..1e290).contains(&r2) {
+        d2 <= r2 * margin
+    } else {
+        abs(d) <= r * margin
+    }
+}
+
 /// The connected components of the union of discs (centres `z`, radii `r`):
 /// a label per disc, labels numbered 0, 1, … in order of first appearance,
 /// and the number of components.
 pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
     let n = z.len();
-    let mut parent: Vec<usize> = (0..n).collect();
+    let mut parent: smallvec::SmallVec<[usize; 32]> = (0..n).collect();
     fn find(parent: &mut [usize], i: usize) -> usize {
         let mut i = i;
         while parent[i] != i {
@@ -160,7 +174,7 @@ pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
     }
     for i in 0..n {
         for j in i + 1..n {
-            if abs(z[i] - z[j]) <= r[i] + r[j] {
+            if overlap(z[i] - z[j], r[i] + r[j]) {
                 let (a, b) = (find(&mut parent, i), find(&mut parent, j));
                 parent[a.max(b)] = a.min(b);
             }

@@ -60,11 +60,26 @@ pub struct AberthResult {
 /// a table: starting radii need no more, and the start costs no more than a
 /// sweep.
 pub fn initial_points(p: &Poly) -> Vec<Complex64> {
+    let n = p.degree();
+    // Scratch on the stack for the usual degrees.
+    if n < 32 {
+        let (mut logs, mut hull) = ([0.0; 32], [0; 32]);
+        newton_polygon_points(p, &mut logs[..=n], &mut hull[..=n])
+    } else {
+        newton_polygon_points(p, &mut vec![0.0; n + 1], &mut vec![0; n + 1])
+    }
+}
+
+/// [`initial_points`] with scratch space for n + 1 logarithms and hull
+/// indices.
+fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<Complex64> {
     let a = p.coeffs();
     let n = p.degree();
     // Ascending index i ↔ coefficient of z^i is a[n − i].
-    let logs: smallvec::SmallVec<[f64; 32]> = (0..=n).map(|i| rough_log2(a[n - i].abs())).collect();
-    let hull = upper_hull(&logs);
+    for (i, l) in logs.iter_mut().enumerate() {
+        *l = rough_log2(a[n - i].abs());
+    }
+    let hull = upper_hull(logs, hull);
     // e^{iσ}, σ = 0.7.
     let sigma = Complex64::new(0.764_842_187_284_488_5, 0.644_217_687_237_691);
     let mut z = Vec::with_capacity(n);
@@ -108,25 +123,26 @@ fn unit_root(m: usize) -> Complex64 {
 
 /// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
 /// from the first to the last (both always finite: a₀ ≠ 0 and aₙ ≠ 0 here).
-fn upper_hull(v: &[f64]) -> smallvec::SmallVec<[usize; 32]> {
-    let mut hull = smallvec::SmallVec::<[usize; 32]>::new();
+fn upper_hull<'h>(v: &[f64], hull: &'h mut [usize]) -> &'h [usize] {
+    let mut len = 0;
     for (i, &vi) in v.iter().enumerate() {
         if !vi.is_finite() {
             continue;
         }
-        while hull.len() >= 2 {
-            let (a, b) = (hull[hull.len() - 2], hull[hull.len() - 1]);
+        while len >= 2 {
+            let (a, b) = (hull[len - 2], hull[len - 1]);
             // Remove b if it lies on or below the segment a → i.
             let cross = (b - a) as f64 * (vi - v[a]) - (i - a) as f64 * (v[b] - v[a]);
             if cross >= 0.0 {
-                hull.pop();
+                len -= 1;
             } else {
                 break;
             }
         }
-        hull.push(i);
+        hull[len] = i;
+        len += 1;
     }
-    hull
+    &hull[..len]
 }
 
 /// A unit direction for separating coincident approximations, varying with
