@@ -70,18 +70,13 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
         return None;
     }
     let points = Blocks::new(z);
-    let mut abs_a = [0.0; MAX_BLOCKS * LANES + 1];
-    for (x, c) in abs_a.iter_mut().zip(a) {
-        *x = c.abs();
-    }
-    let abs_a = &abs_a[..a.len()];
     let (g, c) = (gamma(4 * n + 4), 1.0 + 4.0 * UNIT_ROUNDOFF);
     let a0 = a[0].abs();
     let (shrink, shrink1, inflate) = (1.0 - gamma(5 * n + 2), 1.0 - gamma(1), 1.0 + gamma(4));
     let mut out = Vec::with_capacity(n);
     for b in 0..points.count {
         let (zr, zi) = (points.re[b], points.im[b]);
-        let h = horner(a, abs_a, &zr, &zi);
+        let h = horner(a, &zr, &zi);
         let mut sq = [1.0; LANES];
         for j in 0..n {
             let (xj, yj) = points.get(j);

@@ -83,19 +83,20 @@ pub struct Horner {
 }
 
 #[inline(always)]
-pub fn horner(a: &[f64], abs_a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
+pub fn horner(a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
     let mut h = Horner {
         pr: [a[0]; LANES],
         pi: [0.0; LANES],
         dr: [0.0; LANES],
         di: [0.0; LANES],
-        bound: [abs_a[0]; LANES],
+        bound: [a[0].abs(); LANES],
     };
     let mut r = [0.0; LANES];
     for l in 0..LANES {
         r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
     }
-    for (&c, &ac) in a[1..].iter().zip(&abs_a[1..]) {
+    for &c in &a[1..] {
+        let ac = c.abs();
         for l in 0..LANES {
             let (x, y) = (zr[l], zi[l]);
             let (pr, pi) = (h.pr[l], h.pi[l]);

@@ -97,15 +97,10 @@ fn iterate_inline(a: &[f64], z: &mut [Complex64], max_sweeps: usize) -> Outcome 
         done[k / LANES][k % LANES] = u64::MAX;
     }
     let done = &mut done[..blocks];
-    let mut abs_a = [0.0; MAX_BLOCKS * LANES + 1];
-    for (x, c) in abs_a.iter_mut().zip(a) {
-        *x = c.abs();
-    }
-    let abs_a = &abs_a[..a.len()];
     let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
     let mut outcome = Outcome::NoConvergence;
     for sweep in 1..=max_sweeps {
-        match correct_all(a, abs_a, scale, n, re, im, done) {
+        match correct_all(a, scale, n, re, im, done) {
             Sweep::Stopped => {
                 outcome = Outcome::Converged(sweep);
                 break;
@@ -133,7 +128,6 @@ enum Sweep {
 #[inline(always)]
 fn correct_all(
     a: &[f64],
-    abs_a: &[f64],
     scale: f64,
     n: usize,
     re: &mut [Lane],
@@ -146,7 +140,7 @@ fn correct_all(
             continue;
         }
         let (zr, zi) = (re[b], im[b]);
-        let h = horner(a, abs_a, &zr, &zi);
+        let h = horner(a, &zr, &zi);
         let s = reciprocal_sum(re, im, n, b, &zr, &zi);
         let c = correct(&h, &s, scale, &zr, &zi);
         let (mut nr, mut ni, mut nd) = (zr, zi, done[b]);
@@ -239,17 +233,17 @@ struct Corrected {
 const TWO_100: f64 = 1.2676506002282294e30;
 const TWO_200: f64 = TWO_100 * TWO_100;
 
-/// Unit directions for separating colliding approximations, by lane.
-const NUDGE: [(f64, f64); LANES] = [
-    (-0.96, -0.28),
-    (0.8, 0.6),
-    (-0.6, 0.8),
-    (0.96, -0.28),
-    (-0.28, -0.96),
-    (0.6, 0.8),
-    (-0.8, 0.6),
-    (0.28, -0.96),
-];
+/// Unit directions for separating colliding approximations, by lane: the
+/// scalar form's `direction(k + 3)` for approximation k = 8b + l.
+const NUDGE: [(f64, f64); LANES] = {
+    let mut t = [(0.0, 0.0); LANES];
+    let mut l = 0;
+    while l < LANES {
+        t[l] = super::DIRECTIONS[(l + 3) % super::DIRECTIONS.len()];
+        l += 1;
+    }
+    t
+};
 
 #[inline(always)]
 fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Corrected {

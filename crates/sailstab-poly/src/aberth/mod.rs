@@ -149,19 +149,21 @@ fn upper_hull<'h>(v: &[f64], hull: &'h mut [usize]) -> &'h [usize] {
 /// `k`, from a table (a trigonometric call here was executed speculatively
 /// on every sweep by the optimiser, whether or not a nudge was needed).
 fn direction(k: usize) -> Complex64 {
-    const UNIT: [(f64, f64); 8] = [
-        (0.6, 0.8),
-        (-0.8, 0.6),
-        (0.28, -0.96),
-        (-0.96, -0.28),
-        (0.8, 0.6),
-        (-0.6, 0.8),
-        (0.96, -0.28),
-        (-0.28, -0.96),
-    ];
-    let (re, im) = UNIT[k % UNIT.len()];
+    let (re, im) = DIRECTIONS[k % DIRECTIONS.len()];
     Complex64::new(re, im)
 }
+
+/// The unit directions of [`direction`], shared with the lane form.
+const DIRECTIONS: [(f64, f64); 8] = [
+    (0.6, 0.8),
+    (-0.8, 0.6),
+    (0.28, -0.96),
+    (-0.96, -0.28),
+    (0.8, 0.6),
+    (-0.6, 0.8),
+    (0.96, -0.28),
+    (-0.28, -0.96),
+];
 
 /// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
 /// method. Non-convergence within `max_iterations` sweeps is an error.
