@@ -5,8 +5,10 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sailstab_model::mm::{descending, lambda, MmSpec};
 use sailstab_model::params::Value;
+use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::companion::companion_roots;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::find_roots_batch;
 use sailstab_poly::stability::classify;
 use std::hint::black_box;
 
@@ -41,6 +43,15 @@ pub fn random_polys(n: usize, count: usize) -> Vec<Poly> {
         .collect()
 }
 
+/// Roots with radii of all `polys` through the batched route
+/// (`find_roots_batch`: sixteen polynomials of one degree at a time).
+fn batched_root_count(polys: &[Poly]) -> usize {
+    find_roots_batch(polys, &AberthParams::default())
+        .into_iter()
+        .map(|r| r.unwrap().roots.len())
+        .sum()
+}
+
 fn bench_mm_sweep(c: &mut Criterion) {
     let polys = mm_gamma_sweep(1000);
     let mut g = c.benchmark_group("mm_gamma_sweep_degree6");
@@ -60,6 +71,9 @@ fn bench_mm_sweep(c: &mut Criterion) {
                 .map(|p| companion_roots(black_box(p)).unwrap().len())
                 .sum::<usize>()
         })
+    });
+    g.bench_function("aberth_with_radii_batched", |b| {
+        b.iter(|| batched_root_count(black_box(&polys)))
     });
     g.bench_function("aberth_with_radii_and_verdict", |b| {
         b.iter(|| {
@@ -87,6 +101,11 @@ fn bench_random(c: &mut Criterion) {
                     .sum::<usize>()
             })
         });
+        g.bench_with_input(
+            BenchmarkId::new("aberth_with_radii_batched", n),
+            &polys,
+            |b, ps| b.iter(|| batched_root_count(black_box(ps))),
+        );
         g.bench_with_input(BenchmarkId::new("companion_faer", n), &polys, |b, ps| {
             b.iter(|| {
                 ps.iter()

@@ -6,8 +6,9 @@
 //! `{"value", "radius"}`.
 
 use crate::error::CliError;
+use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::Roots;
+use sailstab_poly::roots::{find_roots_batch, Roots};
 use sailstab_poly::stability::{classify, Verdict};
 use serde_json::{json, Value as Json};
 
@@ -22,6 +23,20 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
     let roots = p.roots().map_err(|e| CliError::Numerical(e.to_string()))?;
     let verdict = classify(p, &roots);
     Ok(Analysis { roots, verdict })
+}
+
+/// [`analyse`] for many polynomials, their roots found in batches
+/// ([`find_roots_batch`]); the first failure is the error.
+pub fn analyse_all(polys: &[Poly]) -> Result<Vec<Analysis>, CliError> {
+    find_roots_batch(polys, &AberthParams::default())
+        .into_iter()
+        .zip(polys)
+        .map(|(roots, p)| {
+            let roots = roots.map_err(|e| CliError::Numerical(e.to_string()))?;
+            let verdict = classify(p, &roots);
+            Ok(Analysis { roots, verdict })
+        })
+        .collect()
 }
 
 impl Analysis {

@@ -10,7 +10,7 @@
 
 use crate::args::{RootsArgs, RootsFormat};
 use crate::error::CliError;
-use crate::report::analyse;
+use crate::report::analyse_all;
 use sailstab_poly::poly::Poly;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -74,7 +74,7 @@ fn inputs(args: &RootsArgs) -> Result<Vec<(usize, Poly)>, CliError> {
 
 /// Runs `sailstab roots`, returning what to print.
 pub fn run(args: &RootsArgs) -> Result<String, CliError> {
-    let polys = inputs(args)?;
+    let (lines, polys): (Vec<usize>, Vec<Poly>) = inputs(args)?.into_iter().unzip();
     let format = if args.json {
         RootsFormat::Json
     } else {
@@ -85,10 +85,7 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
         out.push_str("line,degree,re,im,radius,multiplicity,stability\n");
     }
     let start = std::time::Instant::now();
-    let analyses = polys
-        .iter()
-        .map(|(_, p)| analyse(p))
-        .collect::<Result<Vec<_>, _>>()?;
+    let analyses = analyse_all(&polys)?;
     if args.timing {
         let t = start.elapsed().as_secs_f64();
         eprintln!(
@@ -97,7 +94,7 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
             t / polys.len() as f64 * 1e6
         );
     }
-    for ((line, p), a) in polys.iter().zip(analyses) {
+    for ((line, p), a) in lines.iter().zip(&polys).zip(analyses) {
         match format {
             RootsFormat::Json => {
                 let doc = json!({

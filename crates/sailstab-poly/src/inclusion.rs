@@ -17,7 +17,8 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
-use crate::lanes::{horner, Blocks, LANES, MAX_BLOCKS};
+use crate::aberth::batch::{Batch, Row, RowMask, WIDTH};
+use crate::lanes::{flag, horner, Blocks, Horner, LANES, MAX_BLOCKS};
 use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
@@ -70,9 +71,8 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
         return None;
     }
     let points = Blocks::new(z);
-    let (g, c) = (gamma(4 * n + 4), 1.0 + 4.0 * UNIT_ROUNDOFF);
+    let f = Factors::new(n);
     let a0 = a[0].abs();
-    let (shrink, shrink1, inflate) = (1.0 - gamma(5 * n + 2), 1.0 - gamma(1), 1.0 + gamma(4));
     let mut out = Vec::with_capacity(n);
     for b in 0..points.count {
         let (zr, zi) = (points.re[b], points.im[b]);
@@ -93,22 +93,9 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
         let mut r = [0.0; LANES];
         let mut outside = 0u32;
         for l in 0..LANES {
-            let (pr, pi) = (h.pr[l], h.pi[l]);
-            let v2 = pr * pr + pi * pi;
-            let e = g * h.bound[l] * c;
-            let z2 = zr[l] * zr[l] + zi[l] * zi[l];
-            let lower = (sq[l] * shrink).sqrt() * shrink1;
-            let radius = n as f64 * (v2.sqrt() + e) / (a0 * lower) * inflate;
-            r[l] = if radius.is_nan() {
-                f64::INFINITY
-            } else {
-                radius
-            };
-            let normal = |x: f64| (1e-290..f64::INFINITY).contains(&x);
-            let exact_zero = pr == 0.0 && pi == 0.0;
-            let used = b * LANES + l < n;
-            outside +=
-                u32::from(used && !((normal(v2) || exact_zero) && normal(z2) && normal(sq[l])));
+            let (radius, normal) = f.radius(&h, l, a0, (zr[l], zi[l]), sq[l]);
+            r[l] = radius;
+            outside += u32::from(b * LANES + l < n && !normal);
         }
         if outside > 0 {
             return None;
@@ -116,6 +103,111 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
         out.extend_from_slice(&r[..LANES.min(n - b * LANES)]);
     }
     Some(out)
+}
+
+/// The radii of a batch of polynomials ([`crate::aberth::batch`]), bit for
+/// bit [`scalar_radii`] of each: entry k of `r` (n entries) receives n|W_k|
+/// by lane; a lane's flag in the result is clear where a modulus or a
+/// distance product of its polynomial leaves the normal range (the scalar
+/// formula must redo it).
+pub(crate) fn batch_radii(batch: &Batch, r: &mut [Row]) -> RowMask {
+    pulp::Arch::new().dispatch(BatchRadii { batch, r })
+}
+
+struct BatchRadii<'a> {
+    batch: &'a Batch,
+    r: &'a mut [Row],
+}
+
+impl pulp::WithSimd for BatchRadii<'_> {
+    type Output = RowMask;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> RowMask {
+        batch_radii_inline(self.batch, self.r)
+    }
+}
+
+#[inline(always)]
+fn batch_radii_inline(batch: &Batch, r: &mut [Row]) -> RowMask {
+    let n = batch.degree();
+    let a = batch.coefficients();
+    let (re, im) = batch.points();
+    let f = Factors::new(n);
+    let mut ok = [u64::MAX; WIDTH];
+    for (k, rk) in r.iter_mut().enumerate().take(n) {
+        let h = horner(a, &re[k], &im[k]);
+        let mut sq = [1.0; WIDTH];
+        for j in (0..n).filter(|&j| j != k) {
+            for l in 0..WIDTH {
+                let (dx, dy) = (re[k][l] - re[j][l], im[k][l] - im[j][l]);
+                sq[l] *= dx * dx + dy * dy;
+            }
+        }
+        for l in 0..WIDTH {
+            let (radius, normal) = f.radius(&h, l, a[0][l].abs(), (re[k][l], im[k][l]), sq[l]);
+            rk[l] = radius;
+            ok[l] &= flag(normal);
+        }
+    }
+    ok
+}
+
+/// The rounding factors of the radius formula at degree n.
+struct Factors {
+    n: f64,
+    /// Turns a Horner bound sum into the evaluation error bound.
+    bound: f64,
+    /// Shrink the squared distance product and its root to lower bounds.
+    shrink: f64,
+    shrink1: f64,
+    /// Inflates the quotient to cover its own rounding.
+    inflate: f64,
+}
+
+impl Factors {
+    #[inline(always)]
+    fn new(n: usize) -> Factors {
+        Factors {
+            n: n as f64,
+            bound: gamma(4 * n + 4),
+            shrink: 1.0 - gamma(5 * n + 2),
+            shrink1: 1.0 - gamma(1),
+            inflate: 1.0 + gamma(4),
+        }
+    }
+
+    /// The radius of lane `l` of `h` (at z = (x, y), leading coefficient
+    /// modulus `a0`, squared distance product `sq`), infinite for coincident
+    /// approximations, and whether every modulus it used was a normal
+    /// number (else the scalar formula must redo it).
+    #[inline(always)]
+    fn radius<const W: usize>(
+        &self,
+        h: &Horner<W>,
+        l: usize,
+        a0: f64,
+        (x, y): (f64, f64),
+        sq: f64,
+    ) -> (f64, bool) {
+        let (pr, pi) = (h.pr[l], h.pi[l]);
+        let v2 = pr * pr + pi * pi;
+        let e = self.bound * h.bound[l] * (1.0 + 4.0 * UNIT_ROUNDOFF);
+        let z2 = x * x + y * y;
+        let lower = (sq * self.shrink).sqrt() * self.shrink1;
+        let radius = self.n * (v2.sqrt() + e) / (a0 * lower) * self.inflate;
+        let normal = |x: f64| (1e-290..f64::INFINITY).contains(&x);
+        let exact_zero = pr == 0.0 && pi == 0.0;
+        let radius = if radius.is_nan() {
+            f64::INFINITY
+        } else {
+            radius
+        };
+        (
+            radius,
+            (normal(v2) || exact_zero) && normal(z2) && normal(sq),
+        )
+    }
 }
 
 /// A lower bound on ∏_{j≠k} |z_k − z_j|: one square root of the product of
@@ -156,7 +248,7 @@ fn overlap(d: Complex64, r: f64) -> bool {
 /// The connected components of the union of discs (centres `z`, radii `r`):
 /// a label per disc, labels numbered 0, 1, … in order of first appearance,
 /// and the number of components.
-pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
+pub fn components(z: &[Complex64], r: &[f64]) -> (smallvec::SmallVec<[usize; 32]>, usize) {
     let n = z.len();
     let mut parent: smallvec::SmallVec<[usize; 32]> = (0..n).collect();
     fn find(parent: &mut [usize], i: usize) -> usize {
@@ -177,7 +269,7 @@ pub fn components(z: &[Complex64], r: &[f64]) -> (Vec<usize>, usize) {
     }
     // Roots of the union-find trees are the smallest index of each component,
     // so first appearance order is index order of the roots.
-    let mut label = vec![usize::MAX; n];
+    let mut label: smallvec::SmallVec<[usize; 32]> = smallvec::smallvec![usize::MAX; n];
     let mut count = 0;
     for i in 0..n {
         let root = find(&mut parent, i);
@@ -219,6 +311,37 @@ mod tests {
             radii_in_lanes(p.coeffs(), &[Complex64::new(1e-160, 0.0)]),
             None
         );
+    }
+
+    #[test]
+    fn batches_give_the_scalar_radii_bit_for_bit() {
+        let mut s = sailstab_testkit::Stream::new(12);
+        for n in [1, 2, 6, 9] {
+            let a: Vec<Vec<f64>> = (0..5)
+                .map(|_| (0..=n).map(|_| s.signed()).collect())
+                .collect();
+            let z: Vec<Vec<Complex64>> = (0..5)
+                .map(|_| {
+                    (0..n)
+                        .map(|_| Complex64::new(s.signed(), s.signed()))
+                        .collect()
+                })
+                .collect();
+            let rows: Vec<&[f64]> = a.iter().map(|c| c.as_slice()).collect();
+            let starts: Vec<&[Complex64]> = z.iter().map(|w| w.as_slice()).collect();
+            let batch = Batch::new(&rows, &starts).unwrap();
+            let mut r = vec![[0.0; WIDTH]; n];
+            let normal = batch_radii(&batch, &mut r);
+            for l in 0..5 {
+                assert_ne!(normal[l], 0);
+                let column: Vec<f64> = r.iter().map(|rk| rk[l]).collect();
+                assert_eq!(
+                    column,
+                    scalar_radii(&Poly::new(&a[l]).unwrap(), &z[l]),
+                    "n = {n}, lane {l}"
+                );
+            }
+        }
     }
 
     #[test]

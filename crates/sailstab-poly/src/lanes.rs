@@ -32,7 +32,7 @@ pub fn select(m: u64, a: f64, b: f64) -> f64 {
 
 /// Whether every flag of the block is set.
 #[inline(always)]
-pub fn all(m: &Mask) -> bool {
+pub fn all<const W: usize>(m: &[u64; W]) -> bool {
     m.iter().fold(u64::MAX, |acc, &x| acc & x) != 0
 }
 
@@ -74,38 +74,60 @@ impl Blocks {
 
 /// p(z), p′(z) (complex Horner, the order of [`crate::poly::Poly::eval_all`])
 /// and the bound sums Σ|a_i||z|^{n−i}, lane by lane.
-pub struct Horner {
-    pub pr: Lane,
-    pub pi: Lane,
-    pub dr: Lane,
-    pub di: Lane,
-    pub bound: Lane,
+pub struct Horner<const W: usize = LANES> {
+    pub pr: [f64; W],
+    pub pi: [f64; W],
+    pub dr: [f64; W],
+    pub di: [f64; W],
+    pub bound: [f64; W],
 }
 
-#[inline(always)]
-pub fn horner(a: &[f64], zr: &Lane, zi: &Lane) -> Horner {
-    let mut h = Horner {
-        pr: [a[0]; LANES],
-        pi: [0.0; LANES],
-        dr: [0.0; LANES],
-        di: [0.0; LANES],
-        bound: [a[0].abs(); LANES],
-    };
-    let mut r = [0.0; LANES];
-    for l in 0..LANES {
-        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
+/// A coefficient as the lanes see it: one number for every lane (one
+/// polynomial at points in lanes), or one per lane (a polynomial per lane).
+pub trait Coefficient: Copy {
+    fn lane(&self, l: usize) -> f64;
+}
+
+impl Coefficient for f64 {
+    #[inline(always)]
+    fn lane(&self, _: usize) -> f64 {
+        *self
     }
-    for &c in &a[1..] {
-        let ac = c.abs();
-        for l in 0..LANES {
+}
+
+impl<const W: usize> Coefficient for [f64; W] {
+    #[inline(always)]
+    fn lane(&self, l: usize) -> f64 {
+        self[l]
+    }
+}
+
+/// [`Horner`] for the descending coefficients `a` at the points (zr, zi).
+#[inline(always)]
+pub fn horner<const W: usize, C: Coefficient>(a: &[C], zr: &[f64; W], zi: &[f64; W]) -> Horner<W> {
+    let mut h = Horner {
+        pr: [0.0; W],
+        pi: [0.0; W],
+        dr: [0.0; W],
+        di: [0.0; W],
+        bound: [0.0; W],
+    };
+    let mut r = [0.0; W];
+    for l in 0..W {
+        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
+        h.pr[l] = a[0].lane(l);
+        h.bound[l] = a[0].lane(l).abs();
+    }
+    for c in &a[1..] {
+        for l in 0..W {
             let (x, y) = (zr[l], zi[l]);
             let (pr, pi) = (h.pr[l], h.pi[l]);
             let (dr, di) = (h.dr[l], h.di[l]);
             h.dr[l] = dr * x - di * y + pr;
             h.di[l] = dr * y + di * x + pi;
-            h.pr[l] = pr * x - pi * y + c;
+            h.pr[l] = pr * x - pi * y + c.lane(l);
             h.pi[l] = pr * y + pi * x;
-            h.bound[l] = h.bound[l] * r[l] + ac;
+            h.bound[l] = h.bound[l] * r[l] + c.lane(l).abs();
         }
     }
     h

@@ -2,10 +2,11 @@
 //! exact conjugate symmetry, exactly real isolated real roots, and clusters
 //! (multiple roots) reported as one entry with their multiplicity.
 
-use crate::aberth::{aberth_from, initial_points, AberthParams};
+use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
+use crate::aberth::{aberth_from, initial_points, AberthParams, Outcome, LANE_SWEEPS};
 use crate::companion::companion_roots;
 use crate::error::PolyError;
-use crate::inclusion::{components, inclusion_radii};
+use crate::inclusion::{batch_radii, components, inclusion_radii};
 use crate::poly::{abs, Poly};
 use num_complex::Complex64;
 
@@ -97,7 +98,21 @@ pub fn find_roots_from(
 ) -> Result<Roots, PolyError> {
     let (q, zeros) = deflate(p)?;
     let q = q.as_ref();
-    let mut out = Vec::with_capacity(q.degree() + 1);
+    let (z, method, iterations) = approximations(q, start, params)?;
+    let mut r = inclusion_radii(q, &z);
+    finish(zeros, &z, &mut r, method, iterations)
+}
+
+/// The roots from `zeros` exact zero roots and the symmetric, distinct
+/// approximations `z` of the others with their radii `r`.
+fn finish(
+    zeros: usize,
+    z: &[Complex64],
+    r: &mut [f64],
+    method: Method,
+    iterations: usize,
+) -> Result<Roots, PolyError> {
+    let mut out = Vec::with_capacity(z.len() + 1);
     if zeros > 0 {
         out.push(Root {
             re: 0.0,
@@ -106,9 +121,8 @@ pub fn find_roots_from(
             multiplicity: zeros,
         });
     }
-    let (z, method, iterations) = approximations(q, start, params)?;
     if !z.is_empty() {
-        out.extend(assemble(q, &z));
+        assemble(z, r, &mut out);
         if zeros > 0 {
             merge_zero_roots(&mut out);
         }
@@ -128,6 +142,111 @@ pub fn find_roots_from(
         iterations,
     })
 }
+
+/// [`find_roots`] for many polynomials: the same guarantee and the same
+/// contract for each, computed eight polynomials at a time in SIMD lanes
+/// ([`crate::aberth::batch`], one polynomial per lane, Gauss–Seidel order)
+/// where polynomials share a degree ≤ 32, have p(0) ≠ 0 and start within
+/// the lanes' range. Any other polynomial, and any the batch does not
+/// settle, goes through [`find_roots`]. The approximations can differ from
+/// [`find_roots`]'s in the last bits (another iteration order); the discs
+/// are guaranteed either way.
+///
+/// ```
+/// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::find_roots_batch};
+/// let polys: Vec<Poly> = (1..=10)
+///     .map(|c| Poly::new(&[1.0, 0.0, c as f64]).unwrap())
+///     .collect();
+/// let roots = find_roots_batch(&polys, &AberthParams::default());
+/// // λ² + c: roots ±i√c.
+/// for (c, r) in (1..=10).zip(&roots) {
+///     let r = r.as_ref().unwrap();
+///     assert!((r.roots[0].im - (c as f64).sqrt()).abs() <= r.roots[0].radius);
+/// }
+/// ```
+pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+    let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
+    // Polynomials waiting for a full batch, by degree: index and start.
+    let mut waiting: Vec<Vec<(usize, Vec<Complex64>)>> = vec![Vec::new(); MAX_DEGREE + 1];
+    for (i, p) in polys.iter().enumerate() {
+        let n = p.degree();
+        let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
+        let start = if batchable {
+            initial_points(p)
+        } else {
+            Vec::new()
+        };
+        if !(batchable && batch::fits(p.coeffs(), &start)) {
+            out[i] = Some(find_roots(p, params));
+            continue;
+        }
+        waiting[n].push((i, start));
+        if waiting[n].len() == WIDTH {
+            solve_batch(polys, &waiting[n], params, &mut out);
+            waiting[n].clear();
+        }
+    }
+    for group in waiting.iter().filter(|g| !g.is_empty()) {
+        solve_batch(polys, group, params, &mut out);
+    }
+    // Every entry is filled by now; solving alone would be the answer anyway.
+    out.into_iter()
+        .zip(polys)
+        .map(|(r, p)| r.unwrap_or_else(|| find_roots(p, params)))
+        .collect()
+}
+
+/// Roots of the polynomials `group` (indices into `polys` of one degree,
+/// with their starts, at most [`WIDTH`]) into `out`.
+fn solve_batch(
+    polys: &[Poly],
+    group: &[(usize, Vec<Complex64>)],
+    params: &AberthParams,
+    out: &mut [Option<Result<Roots, PolyError>>],
+) {
+    let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
+        group.iter().map(|(i, _)| polys[*i].coeffs()).collect();
+    let z: smallvec::SmallVec<[&[Complex64]; WIDTH]> =
+        group.iter().map(|(_, z)| z.as_slice()).collect();
+    let Some(mut lanes) = Batch::new(&a, &z) else {
+        for (i, _) in group {
+            out[*i] = Some(find_roots(&polys[*i], params));
+        }
+        return;
+    };
+    let outcomes = batch::iterate(&mut lanes, params.max_iterations.min(LANE_SWEEPS));
+    // Lanes that converged, with their sweeps; their symmetrized
+    // approximations go back into the batch for the radii.
+    let mut settled: smallvec::SmallVec<[(usize, usize); WIDTH]> = smallvec::SmallVec::new();
+    for (l, ((i, _), outcome)) in group.iter().zip(&outcomes).enumerate() {
+        match *outcome {
+            Outcome::Converged(sweeps) => {
+                let mut z = lanes.roots(l);
+                symmetrize(&mut z);
+                lanes.set_points(l, &z);
+                settled.push((l, sweeps));
+            }
+            _ => out[*i] = Some(find_roots(&polys[*i], params)),
+        }
+    }
+    let n = lanes.degree();
+    let mut radii = [[0.0; WIDTH]; MAX_DEGREE];
+    let normal = batch_radii(&lanes, &mut radii[..n]);
+    for (l, sweeps) in settled {
+        let i = group[l].0;
+        let z = lanes.roots(l);
+        let mut r: Points<f64> = if normal[l] != 0 {
+            radii[..n].iter().map(|rk| rk[l]).collect()
+        } else {
+            inclusion_radii(&polys[i], &z).into_iter().collect()
+        };
+        out[i] = Some(finish(0, &z, &mut r, Method::Aberth, sweeps));
+    }
+}
+
+/// Per-root values of one polynomial of a batch, on the stack up to
+/// degree 8.
+pub(crate) type Points<T> = smallvec::SmallVec<[T; 8]>;
 
 /// p without its exact zero roots (trailing zero coefficients), and how
 /// many there were.
@@ -342,50 +461,64 @@ fn within(d: Complex64, z: Complex64, rel: f64) -> bool {
     }
 }
 
-/// Radii and clusters for symmetric, distinct approximations.
-fn assemble(p: &Poly, z: &[Complex64]) -> Vec<Root> {
-    let mut r = inclusion_radii(p, z);
+/// Radii and clusters for symmetric, distinct approximations `z` with the
+/// radii `r`, appended to `out`.
+fn assemble(z: &[Complex64], r: &mut [f64], out: &mut Vec<Root>) {
     // Conjugates get one radius, the larger of the two computed.
     for k in 0..z.len() {
-        if let Some(j) = (0..z.len()).find(|&j| j != k && z[j] == z[k].conj() && z[k].im != 0.0) {
-            let m = r[k].max(r[j]);
-            r[k] = m;
-            r[j] = m;
+        if z[k].im > 0.0 {
+            if let Some(j) = (0..z.len()).find(|&j| z[j] == z[k].conj()) {
+                let m = r[k].max(r[j]);
+                r[k] = m;
+                r[j] = m;
+            }
         }
     }
-    let (label, count) = components(z, &r);
-    let label = &label;
-    (0..count)
-        .map(|c| {
-            let members = || (0..z.len()).filter(move |&k| label[k] == c);
-            let m = members().count();
-            if m == 1 {
-                let k = members().next().unwrap_or(0);
-                return Root {
-                    re: z[k].re,
-                    im: z[k].im,
-                    radius: r[k],
-                    multiplicity: 1,
-                };
-            }
-            let centre = members().map(|k| z[k]).sum::<Complex64>() / m as f64;
-            let symmetric = members().all(|k| members().any(|j| z[j] == z[k].conj()));
-            let centre = if symmetric {
-                Complex64::new(centre.re, 0.0)
-            } else {
-                centre
-            };
-            let radius = members()
-                .map(|k| abs(z[k] - centre) + r[k])
-                .fold(0.0, f64::max);
-            Root {
-                re: centre.re,
-                im: centre.im,
-                radius: radius * (1.0 + 4.0 * f64::EPSILON),
-                multiplicity: m,
-            }
-        })
-        .collect()
+    let (label, count) = components(z, r);
+    if count == z.len() {
+        // No two discs meet: every root is simple.
+        out.extend(z.iter().zip(r.iter()).map(|(zk, &rk)| Root {
+            re: zk.re,
+            im: zk.im,
+            radius: rk,
+            multiplicity: 1,
+        }));
+        return;
+    }
+    for c in 0..count {
+        out.push(cluster(z, r, |k| label[k] == c));
+    }
+}
+
+/// The root or cluster formed by the approximations k with `member(k)`.
+fn cluster(z: &[Complex64], r: &[f64], member: impl Fn(usize) -> bool) -> Root {
+    let members = || (0..z.len()).filter(|&k| member(k));
+    let m = members().count();
+    if m == 1 {
+        let k = members().next().unwrap_or(0);
+        return Root {
+            re: z[k].re,
+            im: z[k].im,
+            radius: r[k],
+            multiplicity: 1,
+        };
+    }
+    let centre = members().map(|k| z[k]).sum::<Complex64>() / m as f64;
+    let symmetric = members().all(|k| members().any(|j| z[j] == z[k].conj()));
+    let centre = if symmetric {
+        Complex64::new(centre.re, 0.0)
+    } else {
+        centre
+    };
+    let radius = members()
+        .map(|k| abs(z[k] - centre) + r[k])
+        .fold(0.0, f64::max);
+    Root {
+        re: centre.re,
+        im: centre.im,
+        radius: radius * (1.0 + 4.0 * f64::EPSILON),
+        multiplicity: m,
+    }
 }
 
 #[cfg(test)]

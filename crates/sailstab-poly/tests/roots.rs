@@ -6,9 +6,10 @@
 
 use num_complex::Complex64;
 use proptest::prelude::*;
+use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::companion::companion_roots;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::Root;
+use sailstab_poly::roots::{find_roots_batch, Root};
 
 /// A factor of the constructed polynomial in w = 2z: a real root r/2
 /// (w − r) or a conjugate pair (a ± bi)/2 (w² − 2aw + a² + b²).
@@ -107,6 +108,29 @@ proptest! {
         // Non-real roots come in exact conjugate pairs.
         for x in r.roots.iter().filter(|x| x.im != 0.0) {
             prop_assert!(r.roots.iter().any(|y| y.re == x.re && y.im == -x.im && y.radius == x.radius));
+        }
+    }
+
+    #[test]
+    fn batched_roots_lie_in_their_discs(
+        sets in prop::collection::vec(prop::collection::vec(factor(), 1..7), 1..40)
+    ) {
+        let (polys, truths): (Vec<Poly>, Vec<Vec<Complex64>>) = sets
+            .iter()
+            .filter_map(|f| expand(f))
+            .map(|(c, t)| (Poly::new(&c).unwrap(), t))
+            .unzip();
+        let batched = find_roots_batch(&polys, &AberthParams::default());
+        prop_assert_eq!(batched.len(), polys.len());
+        for ((p, truth), r) in polys.iter().zip(&truths).zip(batched) {
+            let r = r.unwrap();
+            prop_assert_eq!(r.roots.iter().map(|x| x.multiplicity).sum::<usize>(), p.degree());
+            if let Err(e) = check_inclusion(&r.roots, truth) {
+                return Err(TestCaseError::fail(format!("{e}\npolynomial {p:?}")));
+            }
+            for x in r.roots.iter().filter(|x| x.im != 0.0) {
+                prop_assert!(r.roots.iter().any(|y| y.re == x.re && y.im == -x.im && y.radius == x.radius));
+            }
         }
     }
 

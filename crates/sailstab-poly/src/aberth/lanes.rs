@@ -142,7 +142,7 @@ fn correct_all(
         let (zr, zi) = (re[b], im[b]);
         let h = horner(a, &zr, &zi);
         let s = reciprocal_sum(re, im, n, b, &zr, &zi);
-        let c = correct(&h, &s, scale, &zr, &zi);
+        let c = correct(&h, &s, scale, (&zr, &zi), &NUDGE);
         let (mut nr, mut ni, mut nd) = (zr, zi, done[b]);
         let mut outside = 0;
         for l in 0..LANES {
@@ -167,10 +167,10 @@ fn correct_all(
 
 /// Σ_{j≠k} 1/(z_k − z_j) over all n approximations for the lanes of block
 /// `b`, and the smallest squared distance to another approximation.
-struct Reciprocals {
-    sr: Lane,
-    si: Lane,
-    nearest: Lane,
+pub(super) struct Reciprocals<const W: usize = LANES> {
+    pub(super) sr: [f64; W],
+    pub(super) si: [f64; W],
+    pub(super) nearest: [f64; W],
 }
 
 #[inline(always)]
@@ -219,15 +219,15 @@ fn reciprocal_sum(
 }
 
 /// The corrected approximations of a block and their stopping states.
-struct Corrected {
-    re: Lane,
-    im: Lane,
+pub(super) struct Corrected<const W: usize = LANES> {
+    pub(super) re: [f64; W],
+    pub(super) im: [f64; W],
     /// |p(z)| is below its error bound: z stays where it is.
-    below: Mask,
+    pub(super) below: [u64; W],
     /// The correction was small enough to stop after it.
-    stopped: Mask,
+    pub(super) stopped: [u64; W],
     /// The new point's squared modulus is in the safe range.
-    safe: Mask,
+    pub(super) safe: [u64; W],
 }
 
 const TWO_100: f64 = 1.2676506002282294e30;
@@ -235,27 +235,42 @@ const TWO_200: f64 = TWO_100 * TWO_100;
 
 /// Unit directions for separating colliding approximations, by lane: the
 /// scalar form's `direction(k + 3)` for approximation k = 8b + l.
-const NUDGE: [(f64, f64); LANES] = {
-    let mut t = [(0.0, 0.0); LANES];
+const NUDGE: Nudge = {
+    let mut t = ([0.0; LANES], [0.0; LANES]);
     let mut l = 0;
     while l < LANES {
-        t[l] = super::DIRECTIONS[(l + 3) % super::DIRECTIONS.len()];
+        let d = super::DIRECTIONS[(l + 3) % super::DIRECTIONS.len()];
+        (t.0[l], t.1[l]) = d;
         l += 1;
     }
     t
 };
 
+/// Unit directions (real and imaginary parts) by lane for separating
+/// colliding approximations.
+pub(super) type Nudge<const W: usize = LANES> = ([f64; W], [f64; W]);
+
+/// The Aberth corrections of the points (zr, zi), from p, p′ and the bound
+/// sums at them (`h`) and the reciprocal sums `s`; `scale` turns a bound sum
+/// into the evaluation error bound, and `nudge` says where to move a point
+/// whose correction is not finite.
 #[inline(always)]
-fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Corrected {
+pub(super) fn correct<const W: usize>(
+    h: &Horner<W>,
+    s: &Reciprocals<W>,
+    scale: f64,
+    (zr, zi): (&[f64; W], &[f64; W]),
+    nudge_to: &Nudge<W>,
+) -> Corrected<W> {
     let mut c = Corrected {
-        re: [0.0; LANES],
-        im: [0.0; LANES],
-        below: [0; LANES],
-        stopped: [0; LANES],
-        safe: [0; LANES],
+        re: [0.0; W],
+        im: [0.0; W],
+        below: [0; W],
+        stopped: [0; W],
+        safe: [0; W],
     };
     let tiny = (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON);
-    for l in 0..LANES {
+    for l in 0..W {
         let (pr, pi) = (h.pr[l], h.pi[l]);
         let v2 = pr * pr + pi * pi;
         let e = scale * h.bound[l];
@@ -275,8 +290,8 @@ fn correct(h: &Horner, s: &Reciprocals, scale: f64, zr: &Lane, zi: &Lane) -> Cor
         let finite = w2.is_finite();
         let nudge = 1e-8 * (1.0 + zr[l].abs() + zi[l].abs());
         let f = flag(finite);
-        c.re[l] = select(f, zr[l] - wr, zr[l] + NUDGE[l].0 * nudge);
-        c.im[l] = select(f, zi[l] - wi, zi[l] + NUDGE[l].1 * nudge);
+        c.re[l] = select(f, zr[l] - wr, zr[l] + nudge_to.0[l] * nudge);
+        c.im[l] = select(f, zi[l] - wi, zi[l] + nudge_to.1[l] * nudge);
         let z2 = c.re[l] * c.re[l] + c.im[l] * c.im[l];
         // A correction at rounding level cannot be improved on; nor, by
         // cubic convergence, one below 1e-8|z| at a root at least 1e-2|z|

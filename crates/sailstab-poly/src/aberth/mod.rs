@@ -21,12 +21,15 @@ use crate::poly::Poly;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
+pub mod batch;
 mod lanes;
 mod scalar;
 
+pub use lanes::Outcome;
+
 /// Sweeps of the lane form before the scalar form takes over: cold starts
 /// need 5–10, warm starts 1–3.
-const LANE_SWEEPS: usize = 50;
+pub(crate) const LANE_SWEEPS: usize = 50;
 
 /// Settings of the iteration.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -117,8 +120,16 @@ fn unit_root(m: usize) -> Complex64 {
     });
     match table.get(m) {
         Some(&r) => r,
-        None => Complex64::from_polar(1.0, 2.0 * PI / m as f64),
+        None => unit_root_beyond_table(m),
     }
+}
+
+/// e^{2πi/m} for m beyond the table. Out of line: inlined, its sine and
+/// cosine were computed speculatively on every call, table hit or not.
+#[cold]
+#[inline(never)]
+fn unit_root_beyond_table(m: usize) -> Complex64 {
+    Complex64::from_polar(1.0, 2.0 * PI / m as f64)
 }
 
 /// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
