@@ -21,11 +21,11 @@ use crate::poly::Poly;
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
-pub mod batch;
+pub(crate) mod batch;
 mod lanes;
 mod scalar;
 
-pub use lanes::Outcome;
+pub(crate) use lanes::Outcome;
 
 /// Sweeps of the lane form before the scalar form takes over: cold starts
 /// need 5–10, warm starts 1–3.
