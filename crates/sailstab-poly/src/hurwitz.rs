@@ -6,6 +6,8 @@
 //! iff Δ₁, …, Δₙ > 0 (Routh–Hurwitz; Gradshteyn & Ryzhik §15.715). Their
 //! values show the margin to the stability boundary.
 
+use crate::routh::Routh;
+
 /// Δ₁…Δₙ of the polynomial with descending coefficients `a` (a[0] leading,
 /// assumed nonzero). One LU factorisation without pivoting gives every
 /// leading minor at once (Δ_m = u₁₁⋯u_mm; this is Routh's recursion in matrix
@@ -86,9 +88,63 @@ fn determinant(mut m: Vec<Vec<f64>>) -> f64 {
     det
 }
 
+/// Δ₁…Δₙ from a regular Routh array ([`Routh::regular`]): Δ_k = c₁c₂⋯c_k,
+/// the product of the first-column entries below the leading coefficient.
+/// (The Routh recursion is Gaussian elimination on the Hurwitz matrix
+/// without pivoting, whose k-th pivot is Δ_k/Δ_{k−1}; Gantmacher,
+/// *Theory of Matrices* II, ch. XV §6.) `None` for any other array, where
+/// [`hurwitz_determinants`] must compute them.
+///
+/// ```
+/// use sailstab_poly::{hurwitz::from_routh, routh::routh};
+/// // (λ + 1)(λ + 2)(λ + 3) = λ³ + 6λ² + 11λ + 6: Δ = 6, 60, 360.
+/// let d = from_routh(&routh(&[1.0, 6.0, 11.0, 6.0])).unwrap();
+/// assert!((d[0] - 6.0).abs() < 1e-12 && (d[1] - 60.0).abs() < 1e-12 && (d[2] - 360.0).abs() < 1e-9);
+/// ```
+pub fn from_routh(table: &Routh) -> Option<Vec<f64>> {
+    if !table.regular {
+        return None;
+    }
+    let mut product = 1.0;
+    Some(
+        table.first_column[1..]
+            .iter()
+            .map(|&c| {
+                product *= c;
+                product
+            })
+            .collect(),
+    )
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn routh_products_are_the_determinants() {
+        let mut s = sailstab_testkit::Stream::new(21);
+        let mut regular = 0;
+        for n in 1..=14 {
+            for _ in 0..20 {
+                let a: Vec<f64> = std::iter::once(1.0)
+                    .chain((0..n).map(|_| s.signed()))
+                    .collect();
+                let Some(fast) = from_routh(&crate::routh::routh(&a)) else {
+                    continue;
+                };
+                regular += 1;
+                let lu = hurwitz_determinants(&a);
+                for (k, (x, y)) in fast.iter().zip(&lu).enumerate() {
+                    // Both are products of k pivots of the same elimination,
+                    // rounded differently; the scale is their size.
+                    let tol = 1e-9 * x.abs().max(y.abs()).max(1e-300);
+                    assert!((x - y).abs() <= tol, "n = {n}, Δ{}: {x} vs {y}", k + 1);
+                }
+            }
+        }
+        assert!(regular > 200, "only {regular} regular arrays");
+    }
 
     #[test]
     fn quartic_closed_form() {

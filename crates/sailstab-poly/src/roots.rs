@@ -371,52 +371,154 @@ const PAIR_DISTANCE: f64 = 1e-2;
 /// only shows as overlapping discs, i.e. a cluster.
 fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
-    let mut paired: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
-    let (mut upper, mut lower) = (Indices::new(), Indices::new());
-    for k in 0..n {
-        if within(Complex64::new(0.0, z[k].im), z[k], REAL_SNAP) {
-            z[k].im = 0.0;
-            paired[k] = true;
-        } else if z[k].im > 0.0 {
-            upper.push(k);
-        } else {
-            lower.push(k);
+    // Scratch on the stack for the usual degrees.
+    if n <= 32 {
+        let mut scratch = Scratch {
+            paired: [false; 32],
+            upper: [0; 32],
+            lower: [0; 32],
+            pairs: [(0.0, 0, 0); 32],
+        };
+        symmetrize_with(z, &mut scratch.as_slices(n));
+    } else {
+        let mut paired = vec![false; n];
+        let (mut upper, mut lower) = (vec![0; n], vec![0; n]);
+        let mut pairs = vec![(0.0, 0, 0); n];
+        symmetrize_with(
+            z,
+            &mut Slices {
+                paired: &mut paired,
+                upper: &mut upper,
+                lower: &mut lower,
+                pairs: &mut pairs,
+            },
+        );
+    }
+}
+
+/// Scratch space of [`symmetrize`] for degree ≤ 32.
+struct Scratch {
+    paired: [bool; 32],
+    upper: [usize; 32],
+    lower: [usize; 32],
+    pairs: [(f64, usize, usize); 32],
+}
+
+impl Scratch {
+    fn as_slices(&mut self, n: usize) -> Slices<'_> {
+        Slices {
+            paired: &mut self.paired[..n],
+            upper: &mut self.upper[..n],
+            lower: &mut self.lower[..n],
+            pairs: &mut self.pairs,
         }
     }
+}
+
+/// Scratch of [`symmetrize_with`]: a flag per approximation, room for the
+/// indices of each half-plane, and candidate pairs (squared distance,
+/// upper index, lower index).
+struct Slices<'s> {
+    paired: &'s mut [bool],
+    upper: &'s mut [usize],
+    lower: &'s mut [usize],
+    pairs: &'s mut [(f64, usize, usize)],
+}
+
+fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
+    let n = z.len();
+    let (mut nu, mut nl) = (0, 0);
+    for k in 0..n {
+        s.paired[k] = false;
+        if within(Complex64::new(0.0, z[k].im), z[k], REAL_SNAP) {
+            z[k].im = 0.0;
+            s.paired[k] = true;
+        } else if z[k].im > 0.0 {
+            s.upper[nu] = k;
+            nu += 1;
+        } else {
+            s.lower[nl] = k;
+            nl += 1;
+        }
+    }
+    let (upper, lower) = (&s.upper[..nu], &s.lower[..nl]);
     // Pair closest first (an index-order greedy pairing can join an
     // approximation of a clustered real root with a distant complex root),
     // and only partners within PAIR_DISTANCE of each other's conjugate.
     // When no two upper approximations share their closest lower partner,
     // closest-first pairing pairs exactly those (the closest remaining
     // candidate is always someone's closest): no sort needed.
-    let mut closest: smallvec::SmallVec<[(f64, usize, usize); 16]> = smallvec::SmallVec::new();
+    let mut count = 0;
     let mut shared = false;
-    for &k in &upper {
-        let best = lower
-            .iter()
-            .filter_map(|&j| {
-                let d = z[k] - z[j].conj();
-                within(d, z[k], PAIR_DISTANCE).then(|| (d.norm_sqr(), j))
-            })
-            .min_by(|a, b| a.0.total_cmp(&b.0));
-        if let Some((d2, j)) = best {
-            shared |= closest.iter().any(|c| c.2 == j);
-            closest.push((d2, k, j));
+    for &k in upper {
+        let mut best = (f64::INFINITY, usize::MAX);
+        for &j in lower {
+            let d = z[k] - z[j].conj();
+            let d2 = d.norm_sqr();
+            if d2 < best.0 && within(d, z[k], PAIR_DISTANCE) {
+                best = (d2, j);
+            }
+        }
+        if best.1 != usize::MAX {
+            shared |= s.pairs[..count].iter().any(|c| c.2 == best.1);
+            s.pairs[count] = (best.0, k, best.1);
+            count += 1;
         }
     }
     if shared {
-        closest.clear();
-        for &k in &upper {
-            for &j in &lower {
-                let d = z[k] - z[j].conj();
-                if within(d, z[k], PAIR_DISTANCE) {
-                    closest.push((d.norm_sqr(), k, j));
+        let all = all_pairs_closest_first(z, upper, lower);
+        pair_up(z, s.paired, &all);
+    } else {
+        pair_up(z, s.paired, &s.pairs[..count]);
+    }
+    // A non-real approximation left without a partner cannot be one of a
+    // conjugate pair of roots: make it real too.
+    for (zk, &paired) in z.iter_mut().zip(s.paired.iter()) {
+        zk.im = if paired { zk.im } else { 0.0 };
+    }
+    // Distinct centres are needed; separate exact duplicates by a few ulps
+    // (looked for without a branch per comparison: there are rarely any).
+    let mut duplicates = false;
+    for k in 1..n {
+        for j in 0..k {
+            duplicates |= z[j] == z[k];
+        }
+    }
+    if duplicates {
+        for k in 1..n {
+            for j in 0..k {
+                if z[j] == z[k] {
+                    z[k].re += 4.0 * f64::EPSILON * z[k].re.abs().max(f64::MIN_POSITIVE);
                 }
             }
         }
-        closest.sort_by(|a, b| a.0.total_cmp(&b.0));
     }
-    for &(_, k, j) in &closest {
+}
+
+/// Every candidate pair (upper k, lower j) within `PAIR_DISTANCE`, closest
+/// first.
+fn all_pairs_closest_first(
+    z: &[Complex64],
+    upper: &[usize],
+    lower: &[usize],
+) -> smallvec::SmallVec<[(f64, usize, usize); 32]> {
+    let mut all: smallvec::SmallVec<[(f64, usize, usize); 32]> = smallvec::SmallVec::new();
+    for &k in upper {
+        for &j in lower {
+            let d = z[k] - z[j].conj();
+            if within(d, z[k], PAIR_DISTANCE) {
+                all.push((d.norm_sqr(), k, j));
+            }
+        }
+    }
+    all.sort_by(|a, b| a.0.total_cmp(&b.0));
+    all
+}
+
+/// Replaces each candidate pair (_, k, j) in order whose members are both
+/// still unpaired by its average and the conjugate.
+fn pair_up(z: &mut [Complex64], paired: &mut [bool], pairs: &[(f64, usize, usize)]) {
+    for &(_, k, j) in pairs {
         if paired[k] || paired[j] {
             continue;
         }
@@ -426,25 +528,7 @@ fn symmetrize(z: &mut [Complex64]) {
         paired[k] = true;
         paired[j] = true;
     }
-    // A non-real approximation left without a partner cannot be one of a
-    // conjugate pair of roots: make it real too.
-    for k in 0..n {
-        if !paired[k] {
-            z[k].im = 0.0;
-        }
-    }
-    // Distinct centres are needed; separate exact duplicates by a few ulps.
-    for k in 0..n {
-        for j in 0..k {
-            if z[j] == z[k] {
-                z[k].re += 4.0 * f64::EPSILON * z[k].re.abs().max(f64::MIN_POSITIVE);
-            }
-        }
-    }
 }
-
-/// Approximation indices (upper or lower half-plane).
-type Indices = smallvec::SmallVec<[usize; 32]>;
 
 /// |d| ≤ rel·|z|, compared in squares where they are normal numbers (no
 /// square roots), with overflow-safe moduli otherwise.

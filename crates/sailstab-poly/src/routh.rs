@@ -50,6 +50,11 @@ pub struct Routh {
     pub leading_zero_rows: usize,
     /// Degree of the auxiliary polynomial, if an all-zero row was met.
     pub auxiliary_degree: Option<usize>,
+    /// Whether every row came from the plain recursion: no singular case,
+    /// no entry taken as zero by the tolerance, no zero roots split off.
+    /// The first column then gives the Hurwitz determinants
+    /// ([`crate::hurwitz::from_routh`]).
+    pub regular: bool,
 }
 
 /// Routh's table of the polynomial with descending coefficients `a`
@@ -72,34 +77,33 @@ pub fn routh(a: &[f64]) -> Routh {
         .count()
         .min(a.len().saturating_sub(1));
     let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-    let a: Vec<f64> = a[..a.len() - zeros].iter().map(|x| x * sign).collect();
+    let a: smallvec::SmallVec<[f64; 36]> = a[..a.len() - zeros].iter().map(|x| x * sign).collect();
     let n = a.len() - 1;
     let width = n / 2 + 1;
-    // The rows of the array, flat: row k is rows[k·width .. (k+1)·width].
-    let mut rows: smallvec::SmallVec<[f64; 64]> = smallvec::SmallVec::new();
-    let push_row_of = |rows: &mut smallvec::SmallVec<[f64; 64]>, start: usize| {
-        rows.extend((0..width).map(|j| a.get(start + 2 * j).copied().unwrap_or(0.0)));
-    };
-    push_row_of(&mut rows, 0);
-    if n >= 1 {
-        push_row_of(&mut rows, 1);
+    // All n + 1 rows, flat; rows never reached stay zero (only after the
+    // pass cap below: the counts then flag nothing).
+    let mut rows: smallvec::SmallVec<[f64; 256]> = smallvec::smallvec![0.0; (n + 1) * width];
+    for (i, &c) in a.iter().enumerate() {
+        rows[(i % 2) * width + i / 2] = c;
     }
-    let count = |rows: &smallvec::SmallVec<[f64; 64]>| rows.len() / width;
+    let mut count = if n >= 1 { 2 } else { 1 };
     let mut leading_zero_rows = 0;
     let mut aux: Option<(usize, usize)> = None; // (row index of A, degree of A)
-                                                // Each replacement is followed by a regular step (a replaced row has a
-                                                // nonzero leading entry), so 3n passes always suffice; the cap only
-                                                // guarantees termination on pathological floating-point input.
+    let mut thresholded = false;
     let mut passes = 0;
-    while count(&rows) <= n && passes < 3 * n + 3 {
+    while count <= n && passes < 3 * n + 3 {
         passes += 1;
-        let k = count(&rows) - 1;
-        let (before, cur) = rows.split_at_mut(k * width);
+        let k = count - 1;
+        let (before, rest) = rows.split_at_mut(k * width);
         let prev = &before[(k - 1) * width..];
-        let scale = cur.iter().chain(prev).fold(0.0f64, |m, x| m.max(x.abs()));
-        let tiny = |x: f64| x.abs() <= ZERO_TOL * scale;
-        if cur.iter().all(|&x| tiny(x)) {
-            // All-zero row: replace by A′ of the previous row.
+        let (cur, after) = rest.split_at_mut(width);
+        let scale = cur
+            .iter()
+            .chain(prev.iter())
+            .fold(0.0f64, |m, x| m.max(x.abs()));
+        let tol = ZERO_TOL * scale;
+        if cur.iter().all(|x| x.abs() <= tol) {
+            // An all-zero row: the derivative of the auxiliary polynomial.
             let d = n - (k - 1);
             if aux.is_none() {
                 aux = Some((k - 1, d));
@@ -113,33 +117,30 @@ pub fn routh(a: &[f64]) -> Routh {
             }
             continue;
         }
-        if tiny(cur[0]) {
+        if cur[0].abs() <= tol {
+            // A leading zero: the row plus (−1)^m times itself shifted by m.
             leading_zero_rows += 1;
-            let m = cur.iter().position(|&x| !tiny(x)).unwrap_or(0);
-            let s = if m % 2 == 0 { 1.0 } else { -1.0 };
-            let old: smallvec::SmallVec<[f64; 16]> = cur.iter().copied().collect();
+            let m = cur.iter().position(|x| x.abs() > tol).unwrap_or(0);
+            let sgn = if m % 2 == 0 { 1.0 } else { -1.0 };
+            let old: smallvec::SmallVec<[f64; 17]> = cur.iter().copied().collect();
             for j in 0..width {
                 let shifted = old.get(j + m).copied().unwrap_or(0.0);
-                cur[j] = if tiny(old[j]) { 0.0 } else { old[j] } + s * shifted;
+                cur[j] = if old[j].abs() <= tol { 0.0 } else { old[j] } + sgn * shifted;
             }
             continue;
         }
-        let next: smallvec::SmallVec<[f64; 16]> = (0..width)
-            .map(|j| {
-                let p1 = prev.get(j + 1).copied().unwrap_or(0.0);
-                let c1 = cur.get(j + 1).copied().unwrap_or(0.0);
-                let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
-                if v.abs() <= ZERO_TOL * scale {
-                    0.0
-                } else {
-                    v
-                }
-            })
-            .collect();
-        rows.extend(next);
-    }
-    while count(&rows) <= n {
-        rows.extend(std::iter::repeat_n(0.0, width)); // only after the cap: counts then flag nothing
+        for (j, next) in after[..width].iter_mut().enumerate() {
+            let (p1, c1) = if j + 1 < width {
+                (prev[j + 1], cur[j + 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
+            let tiny = v.abs() <= tol;
+            thresholded |= tiny && v != 0.0;
+            *next = if tiny { 0.0 } else { v };
+        }
+        count += 1;
     }
     let first_column: Vec<f64> = rows.iter().step_by(width).copied().collect();
     let changes = |col: &[f64]| {
@@ -161,6 +162,11 @@ pub fn routh(a: &[f64]) -> Routh {
         },
         leading_zero_rows,
         auxiliary_degree: aux.map(|(_, d)| d),
+        regular: zeros == 0
+            && leading_zero_rows == 0
+            && aux.is_none()
+            && !thresholded
+            && count == n + 1,
     }
 }
 

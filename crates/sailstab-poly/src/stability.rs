@@ -1,7 +1,7 @@
 //! Stability classification from roots with guaranteed radii, confirmed by
 //! Routh–Hurwitz.
 
-use crate::hurwitz::hurwitz_determinants;
+use crate::hurwitz::{from_routh, hurwitz_determinants};
 use crate::poly::Poly;
 use crate::roots::Roots;
 use crate::routh::{lienard_chipart_with, routh, Counts, Routh};
@@ -77,7 +77,7 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
     let positive: Vec<f64> = a.iter().map(|x| x * sign).collect();
     let rc = table.counts;
     let consistent = rc == disc;
-    let hurwitz = hurwitz_determinants(&positive);
+    let hurwitz = from_routh(&table).unwrap_or_else(|| hurwitz_determinants(&positive));
     let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 {
         Stability::Unstable
     } else if disc.imag_axis == 0 {
