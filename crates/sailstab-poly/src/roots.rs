@@ -428,12 +428,12 @@ struct Slices<'s> {
 fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
     let n = z.len();
     let (mut nu, mut nl) = (0, 0);
-    for k in 0..n {
+    for (k, zk) in z.iter_mut().enumerate() {
         s.paired[k] = false;
-        if within(Complex64::new(0.0, z[k].im), z[k], REAL_SNAP) {
-            z[k].im = 0.0;
+        if within(Complex64::new(0.0, zk.im), *zk, REAL_SNAP) {
+            zk.im = 0.0;
             s.paired[k] = true;
-        } else if z[k].im > 0.0 {
+        } else if zk.im > 0.0 {
             s.upper[nu] = k;
             nu += 1;
         } else {
