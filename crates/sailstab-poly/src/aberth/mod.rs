@@ -58,8 +58,9 @@ pub struct AberthResult {
 /// Starting points from the Newton polygon (Bini 1996, §3): for each edge
 /// of the upper convex hull of (i, log|a_i|) (ascending powers) from i to j,
 /// j − i points evenly spaced on the circle of radius (|a_i|/|a_j|)^{1/(j−i)},
-/// rotated by 2πi/n + σ (σ = 0.7). The logarithms are taken to within 0.09
-/// (binary exponent plus the mantissa's linear part) and the rotations from
+/// rotated by 2πi/n + σ (σ = 0.7). The logarithms, and the powers of two
+/// back from them, are taken to within 0.09 (binary exponent plus the
+/// mantissa's linear part) and the rotations from
 /// a table: starting radii need no more, and the start costs no more than a
 /// sweep.
 pub fn initial_points(p: &Poly) -> Vec<Complex64> {
@@ -89,7 +90,7 @@ fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<
     for w in hull.windows(2) {
         let (i, j) = (w[0], w[1]);
         let m = j - i;
-        let u = ((logs[i] - logs[j]) / m as f64).exp2();
+        let u = rough_exp2((logs[i] - logs[j]) / m as f64);
         let step = unit_root(m);
         let mut w = sigma * unit_root(n).powu(i as u32) * u;
         for _ in 0..m {
@@ -110,6 +111,18 @@ fn rough_log2(x: f64) -> f64 {
     let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
     let mantissa = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
     exponent + (mantissa - 1.0)
+}
+
+/// 2^x to within 0.09 in log₂ (the inverse of [`rough_log2`]: exponent
+/// from the integer part, mantissa 1 + the fractional part), exact at
+/// integers; 2^x by the library outside the normal range.
+fn rough_exp2(x: f64) -> f64 {
+    if !(-1020.0..1020.0).contains(&x) {
+        return x.exp2();
+    }
+    let e = x.floor();
+    let mantissa = 1.0 + (x - e);
+    f64::from_bits(mantissa.to_bits() + (((e as i64) << 52) as u64))
 }
 
 /// e^{2πi/m}, from a table for m ≤ 64.
@@ -239,6 +252,19 @@ mod tests {
         for (got, want) in r.iter().zip([1e-3, 1.0, 1e3]) {
             assert!((got / want).ln().abs() < 0.1, "{got} vs {want}");
         }
+    }
+
+    #[test]
+    fn rough_exponentials_are_within_their_bound() {
+        // Normal results only: 2^x for |x| < 1020.
+        for k in -3960..3960 {
+            let x = k as f64 * 0.2571;
+            let got = rough_exp2(x);
+            assert!((got.log2() - x).abs() <= 0.09, "{x}: {got}");
+            assert!((rough_log2(got) - x).abs() <= 1e-12, "{x}");
+        }
+        assert_eq!(rough_exp2(3.0), 8.0);
+        assert_eq!(rough_exp2(-2.0), 0.25);
     }
 
     #[test]
