@@ -245,11 +245,31 @@ fn overlap(d: Complex64, r: f64) -> bool {
     }
 }
 
+/// Whether [`overlap`] may hold: true where it holds, and wherever the
+/// squares leave the normal range (there [`overlap`] decides).
+#[inline]
+fn might_overlap(d: Complex64, r: f64) -> bool {
+    let (d2, r2) = (d.norm_sqr(), r * r);
+    let normal = (1e-290..1e290).contains(&d2) & (1e-290..1e290).contains(&r2);
+    !normal | (d2 <= r2 * (1.0 + 8.0 * UNIT_ROUNDOFF))
+}
+
 /// The connected components of the union of discs (centres `z`, radii `r`):
 /// a label per disc, labels numbered 0, 1, … in order of first appearance,
 /// and the number of components.
 pub fn components(z: &[Complex64], r: &[f64]) -> (smallvec::SmallVec<[usize; 32]>, usize) {
     let n = z.len();
+    // Usually no two discs meet: look for a pair that might, without a
+    // branch per pair, before building the union-find.
+    let mut any = false;
+    for i in 0..n {
+        for j in i + 1..n {
+            any |= might_overlap(z[i] - z[j], r[i] + r[j]);
+        }
+    }
+    if !any {
+        return ((0..n).collect(), n);
+    }
     let mut parent: smallvec::SmallVec<[usize; 32]> = (0..n).collect();
     fn find(parent: &mut [usize], i: usize) -> usize {
         let mut i = i;

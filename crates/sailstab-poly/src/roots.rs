@@ -166,8 +166,8 @@ fn finish(
 /// ```
 pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
     let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
-    // Polynomials waiting for a full batch, by degree: index and start.
-    let mut waiting: Vec<Vec<(usize, Vec<Complex64>)>> = vec![Vec::new(); MAX_DEGREE + 1];
+    // Polynomials for the lanes, by degree: index and start.
+    let mut by_degree: Vec<Vec<(usize, Vec<Complex64>)>> = vec![Vec::new(); MAX_DEGREE + 1];
     for (i, p) in polys.iter().enumerate() {
         let n = p.degree();
         let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
@@ -176,18 +176,14 @@ pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roo
         } else {
             Vec::new()
         };
-        if !(batchable && batch::fits(p.coeffs(), &start)) {
+        if batchable && batch::fits(p.coeffs(), &start) {
+            by_degree[n].push((i, start));
+        } else {
             out[i] = Some(find_roots(p, params));
-            continue;
-        }
-        waiting[n].push((i, start));
-        if waiting[n].len() == WIDTH {
-            solve_batch(polys, &waiting[n], params, &mut out);
-            waiting[n].clear();
         }
     }
-    for group in waiting.iter().filter(|g| !g.is_empty()) {
-        solve_batch(polys, group, params, &mut out);
+    for group in by_degree.iter().filter(|g| !g.is_empty()) {
+        solve_queue(polys, group, params, &mut out);
     }
     // Every entry is filled by now; solving alone would be the answer anyway.
     out.into_iter()
@@ -197,50 +193,69 @@ pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roo
 }
 
 /// Roots of the polynomials `group` (indices into `polys` of one degree,
-/// with their starts, at most [`WIDTH`]) into `out`.
-fn solve_batch(
+/// with their starts) into `out`: the lanes' iteration over the whole
+/// group, then radii for the converged ones, [`WIDTH`] at a time; the rest
+/// one by one through [`find_roots`].
+fn solve_queue(
     polys: &[Poly],
     group: &[(usize, Vec<Complex64>)],
     params: &AberthParams,
     out: &mut [Option<Result<Roots, PolyError>>],
 ) {
-    let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
-        group.iter().map(|(i, _)| polys[*i].coeffs()).collect();
-    let z: smallvec::SmallVec<[&[Complex64]; WIDTH]> =
-        group.iter().map(|(_, z)| z.as_slice()).collect();
-    let Some(mut lanes) = Batch::new(&a, &z) else {
-        for (i, _) in group {
-            out[*i] = Some(find_roots(&polys[*i], params));
-        }
-        return;
-    };
-    let outcomes = batch::iterate(&mut lanes, params.max_iterations.min(LANE_SWEEPS));
-    // Lanes that converged, with their sweeps; their symmetrized
-    // approximations go back into the batch for the radii.
-    let mut settled: smallvec::SmallVec<[(usize, usize); WIDTH]> = smallvec::SmallVec::new();
-    for (l, ((i, _), outcome)) in group.iter().zip(&outcomes).enumerate() {
-        match *outcome {
+    let a: Vec<&[f64]> = group.iter().map(|(i, _)| polys[*i].coeffs()).collect();
+    let z: Vec<&[Complex64]> = group.iter().map(|(_, z)| z.as_slice()).collect();
+    // Converged polynomials with their symmetrized approximations and
+    // sweeps; the others.
+    let mut settled: Vec<(usize, Points<Complex64>, usize)> = Vec::with_capacity(group.len());
+    let mut unsettled: Vec<usize> = Vec::new();
+    let sweeps = params.max_iterations.min(LANE_SWEEPS);
+    let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| {
+        let i = group[q].0;
+        match outcome {
             Outcome::Converged(sweeps) => {
-                let mut z = lanes.roots(l);
+                let mut z: Points<Complex64> = roots.iter().copied().collect();
                 symmetrize(&mut z);
-                lanes.set_points(l, &z);
-                settled.push((l, sweeps));
+                settled.push((i, z, sweeps));
             }
-            _ => out[*i] = Some(find_roots(&polys[*i], params)),
+            _ => unsettled.push(i),
         }
+    });
+    if ran.is_none() {
+        unsettled = group.iter().map(|(i, _)| *i).collect();
     }
-    let n = lanes.degree();
+    for i in unsettled {
+        out[i] = Some(find_roots(&polys[i], params));
+    }
+    for chunk in settled.chunks(WIDTH) {
+        radii_and_finish(polys, chunk, out);
+    }
+}
+
+/// Radii (batched) and clusters for converged polynomials (index,
+/// symmetrized approximations, sweeps; at most [`WIDTH`], one degree).
+fn radii_and_finish(
+    polys: &[Poly],
+    chunk: &[(usize, Points<Complex64>, usize)],
+    out: &mut [Option<Result<Roots, PolyError>>],
+) {
+    let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
+        chunk.iter().map(|(i, _, _)| polys[*i].coeffs()).collect();
+    let z: smallvec::SmallVec<[&[Complex64]; WIDTH]> =
+        chunk.iter().map(|(_, z, _)| z.as_slice()).collect();
+    let batch = Batch::new(&a, &z);
     let mut radii = [[0.0; WIDTH]; MAX_DEGREE];
-    let normal = batch_radii(&lanes, &mut radii[..n]);
-    for (l, sweeps) in settled {
-        let i = group[l].0;
-        let z = lanes.roots(l);
+    let n = z.first().map_or(0, |w| w.len());
+    let normal = match &batch {
+        Some(b) => batch_radii(b, &mut radii[..n]),
+        None => [0; WIDTH],
+    };
+    for (l, (i, z, sweeps)) in chunk.iter().enumerate() {
         let mut r: Points<f64> = if normal[l] != 0 {
             radii[..n].iter().map(|rk| rk[l]).collect()
         } else {
-            inclusion_radii(&polys[i], &z).into_iter().collect()
+            inclusion_radii(&polys[*i], z).into_iter().collect()
         };
-        out[i] = Some(finish(0, &z, &mut r, Method::Aberth, sweeps));
+        out[*i] = Some(finish(0, z, &mut r, Method::Aberth, *sweeps));
     }
 }
 

@@ -37,7 +37,6 @@ pub struct Batch {
     /// n of imaginary parts of the approximations.
     rows: Vec<Row>,
     n: usize,
-    used: usize,
 }
 
 impl Batch {
@@ -58,7 +57,6 @@ impl Batch {
         let mut b = Batch {
             rows: vec![[0.0; WIDTH]; 3 * n + 1],
             n,
-            used: a.len(),
         };
         for l in 0..WIDTH {
             let src = if l < a.len() { l } else { 0 };
@@ -92,6 +90,15 @@ impl Batch {
         (a, re, im)
     }
 
+    /// Puts the polynomial `a` (n + 1 coefficients) and its approximations
+    /// `z` (n) into lane `l`.
+    pub fn load(&mut self, l: usize, a: &[f64], z: &[Complex64]) {
+        for (row, &c) in self.rows.iter_mut().zip(a) {
+            row[l] = c;
+        }
+        self.set_points(l, z);
+    }
+
     /// Replaces the approximations of lane `l` by `z` (n points).
     pub fn set_points(&mut self, l: usize, z: &[Complex64]) {
         let (_, re, im) = self.parts_mut();
@@ -99,103 +106,158 @@ impl Batch {
             (re[k][l], im[k][l]) = (zk.re, zk.im);
         }
     }
-
-    /// The approximations of polynomial `l`.
-    pub fn roots(&self, l: usize) -> crate::roots::Points<Complex64> {
-        let (re, im) = self.points();
-        re.iter()
-            .zip(im)
-            .map(|(x, y)| Complex64::new(x[l], y[l]))
-            .collect()
-    }
 }
 
-/// Runs the iteration for at most `max_sweeps` sweeps; one outcome per
-/// polynomial of the batch (the first `used` lanes), with the stopping rules
-/// of the lane form. A polynomial whose approximations or values leave the
-/// safe range stops there with [`Outcome::OutOfRange`] (its approximations
-/// are then of no use); the others go on.
-pub fn iterate(batch: &mut Batch, max_sweeps: usize) -> Vec<Outcome> {
-    pulp::Arch::new().dispatch(Iterate { batch, max_sweeps })
-}
-
-struct Iterate<'a> {
-    batch: &'a mut Batch,
+/// Runs the iteration on the queue of polynomials `a[i]` (descending
+/// coefficients, one degree n ≤ [`MAX_DEGREE`] for all) from the starts
+/// `z[i]`, [`WIDTH`] at a time: whenever a lane's polynomial has finished,
+/// at the end of a sweep, the next one in the queue takes its lane. Each
+/// polynomial gets at most `max_sweeps` sweeps and the stopping rules of the
+/// lane form; `finished(i, outcome, approximations)` is called once for
+/// each. A polynomial whose approximations or values leave the safe range
+/// stops with [`Outcome::OutOfRange`] (its approximations are then of no
+/// use). `None`, and no call, if the shapes do not fit.
+pub fn iterate_queue(
+    a: &[&[f64]],
+    z: &[&[Complex64]],
     max_sweeps: usize,
+    finished: impl FnMut(usize, Outcome, &[Complex64]),
+) -> Option<()> {
+    let n = z.first()?.len();
+    let fits = (1..=MAX_DEGREE).contains(&n)
+        && a.len() == z.len()
+        && a.iter().all(|c| c.len() == n + 1)
+        && z.iter().all(|w| w.len() == n);
+    if !fits {
+        return None;
+    }
+    pulp::Arch::new().dispatch(Queue {
+        a,
+        z,
+        max_sweeps,
+        finished,
+    });
+    Some(())
 }
 
-impl pulp::WithSimd for Iterate<'_> {
-    type Output = Vec<Outcome>;
+struct Queue<'a, F> {
+    a: &'a [&'a [f64]],
+    z: &'a [&'a [Complex64]],
+    max_sweeps: usize,
+    finished: F,
+}
+
+impl<F: FnMut(usize, Outcome, &[Complex64])> pulp::WithSimd for Queue<'_, F> {
+    type Output = ();
 
     #[inline(always)]
-    fn with_simd<S: pulp::Simd>(self, _simd: S) -> Vec<Outcome> {
-        iterate_inline(self.batch, self.max_sweeps)
+    fn with_simd<S: pulp::Simd>(self, _simd: S) {
+        queue_inline(self.a, self.z, self.max_sweeps, self.finished)
     }
 }
 
-#[inline(always)]
-fn iterate_inline(batch: &mut Batch, max_sweeps: usize) -> Vec<Outcome> {
-    let (n, used) = (batch.n, batch.used);
-    let (a, re, im) = batch.parts_mut();
-    let mut outcome = [Outcome::NoConvergence; WIDTH];
-    // Rows that take no further part: unused, out of range, or converged.
-    let mut retired: RowMask = std::array::from_fn(|l| flag(l >= used));
-    let mut failed: RowMask = [0; WIDTH];
-    let mut done: [RowMask; MAX_DEGREE] = [[0; WIDTH]; MAX_DEGREE];
-    let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
-    for sweep in 1..=max_sweeps {
-        for k in 0..n {
-            let stop = or(&done[k], &retired);
-            if all(&stop) {
-                continue;
-            }
-            let (zr, zi) = (re[k], im[k]);
-            let h = horner(a, &zr, &zi);
-            let s = reciprocal_sum(re, im, k, (&zr, &zi));
-            let c = correct(&h, &s, scale, (&zr, &zi), &nudge(k));
-            for l in 0..WIDTH {
-                let keep = stop[l] | c.below[l];
-                re[k][l] = select(keep, zr[l], c.re[l]);
-                im[k][l] = select(keep, zi[l], c.im[l]);
-                failed[l] |= !(keep | c.safe[l]);
-                done[k][l] = keep | c.stopped[l];
-            }
-        }
-        retire(&mut outcome, &mut retired, &failed, &done[..n], sweep);
-        if all(&retired) {
-            break;
-        }
-    }
-    outcome[..used].to_vec()
+/// The lanes' state: which polynomial each holds, its sweeps so far, its
+/// stopping flags.
+struct Lanes {
+    owner: [usize; WIDTH],
+    sweeps: [usize; WIDTH],
+    /// Lanes with nothing (more) to do.
+    retired: RowMask,
+    failed: RowMask,
+    done: [RowMask; MAX_DEGREE],
 }
 
-/// Marks lanes whose approximations have all stopped as converged after
-/// `sweep` sweeps, and failed lanes as out of range; both retire.
 #[inline(always)]
-fn retire(
-    outcome: &mut [Outcome; WIDTH],
-    retired: &mut RowMask,
-    failed: &RowMask,
-    done: &[RowMask],
-    sweep: usize,
+fn queue_inline(
+    a: &[&[f64]],
+    z: &[&[Complex64]],
+    max_sweeps: usize,
+    mut finished: impl FnMut(usize, Outcome, &[Complex64]),
 ) {
-    let mut stopped = [u64::MAX; WIDTH];
-    for d in done {
+    let first = a.len().min(WIDTH);
+    let Some(mut batch) = Batch::new(&a[..first], &z[..first]) else {
+        return;
+    };
+    let n = batch.n;
+    let mut lanes = Lanes {
+        owner: std::array::from_fn(|l| l),
+        sweeps: [0; WIDTH],
+        retired: std::array::from_fn(|l| flag(l >= first)),
+        failed: [0; WIDTH],
+        done: [[0; WIDTH]; MAX_DEGREE],
+    };
+    let mut next = first;
+    let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
+    let mut roots: crate::roots::Points<Complex64> =
+        smallvec::smallvec![Complex64::new(0.0, 0.0); n];
+    while !all(&lanes.retired) {
+        sweep(&mut batch, &mut lanes, scale);
         for l in 0..WIDTH {
-            stopped[l] &= d[l];
+            let Some(outcome) = lane_outcome(&mut lanes, n, l, max_sweeps) else {
+                continue;
+            };
+            let (re, im) = batch.points();
+            for (k, r) in roots.iter_mut().enumerate() {
+                *r = Complex64::new(re[k][l], im[k][l]);
+            }
+            finished(lanes.owner[l], outcome, &roots);
+            if next < a.len() {
+                batch.load(l, a[next], z[next]);
+                lanes.owner[l] = next;
+                lanes.sweeps[l] = 0;
+                lanes.failed[l] = 0;
+                for d in &mut lanes.done[..n] {
+                    d[l] = 0;
+                }
+                next += 1;
+            } else {
+                lanes.retired[l] = u64::MAX;
+            }
         }
     }
-    for l in 0..WIDTH {
-        if retired[l] != 0 {
+}
+
+/// One Gauss–Seidel sweep over the root indices of every lane still at work.
+#[inline(always)]
+fn sweep(batch: &mut Batch, lanes: &mut Lanes, scale: f64) {
+    let n = batch.n;
+    let (a, re, im) = batch.parts_mut();
+    for k in 0..n {
+        let stop = or(&lanes.done[k], &lanes.retired);
+        if all(&stop) {
             continue;
         }
-        if failed[l] != 0 {
-            outcome[l] = Outcome::OutOfRange;
-            retired[l] = u64::MAX;
-        } else if stopped[l] != 0 {
-            outcome[l] = Outcome::Converged(sweep);
-            retired[l] = u64::MAX;
+        let (zr, zi) = (re[k], im[k]);
+        let h = horner(a, &zr, &zi);
+        let s = reciprocal_sum(re, im, k, (&zr, &zi));
+        let c = correct(&h, &s, scale, (&zr, &zi), &nudge(k));
+        for l in 0..WIDTH {
+            let keep = stop[l] | c.below[l];
+            re[k][l] = select(keep, zr[l], c.re[l]);
+            im[k][l] = select(keep, zi[l], c.im[l]);
+            lanes.failed[l] |= !(keep | c.safe[l]);
+            lanes.done[k][l] = keep | c.stopped[l];
         }
+    }
+}
+
+/// How lane `l`'s polynomial ended after the sweep just made, if it did:
+/// out of range, every approximation stopped, or out of sweeps.
+#[inline(always)]
+fn lane_outcome(lanes: &mut Lanes, n: usize, l: usize, max_sweeps: usize) -> Option<Outcome> {
+    if lanes.retired[l] != 0 {
+        return None;
+    }
+    lanes.sweeps[l] += 1;
+    let stopped = lanes.done[..n].iter().all(|d| d[l] != 0);
+    if lanes.failed[l] != 0 {
+        Some(Outcome::OutOfRange)
+    } else if stopped {
+        Some(Outcome::Converged(lanes.sweeps[l]))
+    } else if lanes.sweeps[l] >= max_sweeps {
+        Some(Outcome::NoConvergence)
+    } else {
+        None
     }
 }
 
@@ -279,35 +341,43 @@ mod tests {
         (a, z)
     }
 
-    #[test]
-    fn each_polynomial_gets_what_it_gets_alone() {
-        let (a, z) = random(7, WIDTH, 5);
+    /// Every finished polynomial of the queue: index, outcome, approximations.
+    fn run(a: &[Vec<f64>], z: &[Vec<Complex64>]) -> Vec<(usize, Outcome, Vec<Complex64>)> {
         let rows: Vec<&[f64]> = a.iter().map(|c| c.as_slice()).collect();
         let starts: Vec<&[Complex64]> = z.iter().map(|w| w.as_slice()).collect();
-        let mut all = Batch::new(&rows, &starts).unwrap();
-        let outcomes = iterate(&mut all, 50);
-        for l in 0..WIDTH {
-            let mut alone = Batch::new(&rows[l..=l], &starts[l..=l]).unwrap();
-            assert_eq!(iterate(&mut alone, 50), vec![outcomes[l]], "lane {l}");
-            assert_eq!(alone.roots(0), all.roots(l), "lane {l}");
+        let mut out = Vec::new();
+        iterate_queue(&rows, &starts, 50, |i, o, r| out.push((i, o, r.to_vec()))).unwrap();
+        out.sort_by_key(|x| x.0);
+        out
+    }
+
+    #[test]
+    fn each_polynomial_gets_what_it_gets_alone() {
+        // More than two batches' worth: lanes are refilled as they finish.
+        let (a, z) = random(7, 2 * WIDTH + 5, 5);
+        let all = run(&a, &z);
+        assert_eq!(
+            all.iter().map(|x| x.0).collect::<Vec<_>>(),
+            (0..a.len()).collect::<Vec<_>>()
+        );
+        for (i, got) in all.iter().enumerate() {
+            let alone = run(&a[i..=i], &z[i..=i]);
+            assert_eq!((alone[0].1, &alone[0].2), (got.1, &got.2), "polynomial {i}");
         }
     }
 
     #[test]
     fn converged_approximations_are_roots() {
         let (a, z) = random(12, 5, 9);
-        let rows: Vec<&[f64]> = a.iter().map(|c| c.as_slice()).collect();
-        let starts: Vec<&[Complex64]> = z.iter().map(|w| w.as_slice()).collect();
-        let mut b = Batch::new(&rows, &starts).unwrap();
-        for (l, outcome) in iterate(&mut b, 50).into_iter().enumerate() {
+        for (i, outcome, roots) in run(&a, &z) {
             assert!(matches!(outcome, Outcome::Converged(_)), "{outcome:?}");
-            let p = crate::poly::Poly::new(&a[l]).unwrap();
-            for zk in b.roots(l) {
+            let p = crate::poly::Poly::new(&a[i]).unwrap();
+            for zk in roots {
                 // |p(z)| within a small multiple of its evaluation error bound.
                 let (v, e) = p.eval_with_bound(zk);
                 assert!(
                     v.norm() <= 64.0 * e + f64::MIN_POSITIVE,
-                    "lane {l}: |p({zk})| = {}",
+                    "{i}: |p({zk})| = {}",
                     v.norm()
                 );
             }
@@ -321,5 +391,6 @@ mod tests {
         assert!(Batch::new(&rows, &[z[0].as_slice()]).is_none());
         assert!(Batch::new(&rows[..1], &[&z[0][..2]]).is_none());
         assert!(Batch::new(&[], &[]).is_none());
+        assert!(iterate_queue(&rows, &[z[0].as_slice()], 50, |_, _, _| {}).is_none());
     }
 }
