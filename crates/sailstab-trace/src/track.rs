@@ -11,6 +11,16 @@
 //! Labels follow the paper's convention: at the first point the roots are
 //! ordered by real part, largest (slowest decay) first, a conjugate pair with
 //! its positive imaginary part first, so λ₁,₂ is the slowest-decaying pair.
+//!
+//! At an exceptional point distance cannot decide: a conjugate pair's two
+//! predictions are exactly as far from each of the two real roots it splits
+//! into (and two real predictions from each root of the conjugate pair they
+//! merge into), so the rounding of the root finder would pick the labels.
+//! The convention there, applied at the step that crosses it: the label of
+//! the pair's upper (positive imaginary part) member takes the larger real
+//! root, and, where two real branches merge, the branch with the larger
+//! real part takes the upper root. Sweeps of any step size then label
+//! alike.
 
 use crate::hungarian::assign;
 use num_complex::Complex64;
@@ -189,7 +199,8 @@ fn step<E>(
 ) -> Result<(Vec<Complex64>, bool, bool), E> {
     let pred = predict(last, before, v);
     let roots = roots_at(v, Some(&pred))?;
-    let (labelled, clear) = assign_labels(&pred, roots, params.clear_ratio);
+    let (mut labelled, clear) = assign_labels(&pred, roots, params.clear_ratio);
+    break_exceptional_ties(&last.1, &mut labelled);
     if clear || depth == 0 {
         return Ok((labelled, false, !clear));
     }
@@ -198,6 +209,32 @@ fn step<E>(
     let mid_point = (mid, at_mid);
     let (at_v, _, unresolved) = step(roots_at, &mid_point, Some(last), v, params, depth - 1)?;
     Ok((at_v, true, unresolved || unresolved_mid))
+}
+
+/// Applies the module's convention at exceptional points to the labelled
+/// roots `z`, given each label's last accepted position `last`: two labels
+/// that were an exact conjugate pair and now hold two real roots (a split)
+/// give the larger root to the label that was the upper member; two labels
+/// that were real and now hold an exact conjugate pair (a merge) give the
+/// upper root to the label that was larger.
+fn break_exceptional_ties(last: &[Complex64], z: &mut [Complex64]) {
+    let n = last.len();
+    for i in 0..n {
+        for j in i + 1..n {
+            let split =
+                last[i].im != 0.0 && last[i] == last[j].conj() && z[i].im == 0.0 && z[j].im == 0.0;
+            let merge =
+                last[i].im == 0.0 && last[j].im == 0.0 && z[i].im != 0.0 && z[i] == z[j].conj();
+            let wrong = if split {
+                (last[i].im > 0.0) != (z[i].re > z[j].re)
+            } else {
+                merge && (last[i].re > last[j].re) != (z[i].im > 0.0)
+            };
+            if wrong {
+                z.swap(i, j);
+            }
+        }
+    }
 }
 
 /// Assigns `roots` to the predicted positions; `clear` when every label's
@@ -296,6 +333,26 @@ mod tests {
             .iter()
             .zip(&values)
             .all(|(z, v)| (z.re - (v - 0.5)).abs() < 1e-15));
+    }
+
+    #[test]
+    fn exceptional_points_follow_the_convention() {
+        let c = |re, im| Complex64::new(re, im);
+        // A pair −1 ± 0.1i splitting into −0.9 and −1.1, the roots in
+        // either order: the upper label gets −0.9.
+        for roots in [[c(-1.1, 0.0), c(-0.9, 0.0)], [c(-0.9, 0.0), c(-1.1, 0.0)]] {
+            let mut z = roots;
+            break_exceptional_ties(&[c(-1.0, -0.1), c(-1.0, 0.1)], &mut z);
+            assert_eq!(z, [c(-1.1, 0.0), c(-0.9, 0.0)]);
+        }
+        // Reals −0.9 and −1.1 merging into −1 ± 0.1i: −0.9 gets the upper.
+        let mut z = [c(-1.0, 0.1), c(-1.0, -0.1)];
+        break_exceptional_ties(&[c(-1.1, 0.0), c(-0.9, 0.0)], &mut z);
+        assert_eq!(z, [c(-1.0, -0.1), c(-1.0, 0.1)]);
+        // Anything else is left alone.
+        let mut z = [c(-1.0, 0.2), c(-2.0, 0.0)];
+        break_exceptional_ties(&[c(-1.0, 0.1), c(-2.0, 0.0)], &mut z);
+        assert_eq!(z, [c(-1.0, 0.2), c(-2.0, 0.0)]);
     }
 
     #[test]

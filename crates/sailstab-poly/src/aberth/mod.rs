@@ -122,7 +122,8 @@ fn rough_exp2(x: f64) -> f64 {
     }
     let e = x.floor();
     let mantissa = 1.0 + (x - e);
-    f64::from_bits(mantissa.to_bits() + (((e as i64) << 52) as u64))
+    // Adding e to the exponent field (two's complement: e may be negative).
+    f64::from_bits(mantissa.to_bits().wrapping_add(((e as i64) << 52) as u64))
 }
 
 /// e^{2πi/m}, from a table for m ≤ 64.
