@@ -165,6 +165,20 @@ fn finish(
 /// }
 /// ```
 pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+    // Blocks small enough for the working set (starts, approximations,
+    // results) to stay in cache.
+    let mut out = Vec::with_capacity(polys.len());
+    for block in polys.chunks(BATCH_BLOCK) {
+        out.extend(find_roots_block(block, params));
+    }
+    out
+}
+
+/// Polynomials per block of [`find_roots_batch`].
+const BATCH_BLOCK: usize = 256;
+
+/// [`find_roots_batch`] on one block.
+fn find_roots_block(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
     let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
     // Polynomials for the lanes, by degree: index and start.
     let mut by_degree: Vec<Vec<(usize, Vec<Complex64>)>> = vec![Vec::new(); MAX_DEGREE + 1];

@@ -219,6 +219,14 @@ fn step<E>(
 /// upper root to the label that was larger.
 fn break_exceptional_ties(last: &[Complex64], z: &mut [Complex64]) {
     let n = last.len();
+    // Nothing to do unless some label changed between real and non-real.
+    if last
+        .iter()
+        .zip(z.iter())
+        .all(|(a, b)| (a.im == 0.0) == (b.im == 0.0))
+    {
+        return;
+    }
     for i in 0..n {
         for j in i + 1..n {
             let split =

@@ -211,11 +211,20 @@ pub fn aberth_from(
     } else {
         initial_points(p)
     };
+    // Coincident starts are rare: look for them without a branch per pair.
+    let mut coincident = false;
     for k in 1..n {
         for j in 0..k {
-            if z[j] == z[k] {
-                let nudge = direction(k) * (1e-7 * (1.0 + z[k].norm()));
-                z[k] += nudge;
+            coincident |= z[j] == z[k];
+        }
+    }
+    if coincident {
+        for k in 1..n {
+            for j in 0..k {
+                if z[j] == z[k] {
+                    let nudge = direction(k) * (1e-7 * (1.0 + z[k].norm()));
+                    z[k] += nudge;
+                }
             }
         }
     }
