@@ -70,6 +70,78 @@ pub struct Routh {
 /// assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (0, 4, 0));
 /// ```
 pub fn routh(a: &[f64]) -> Routh {
+    regular_routh(a).unwrap_or_else(|| general_routh(a))
+}
+
+/// [`routh`] where every row comes from the plain recursion (the usual
+/// case): two rolling rows on the stack, the same arithmetic as
+/// [`general_routh`] and so the same result. `None` at the first singular
+/// case, thresholded entry or zero root, and above degree 32.
+fn regular_routh(a: &[f64]) -> Option<Routh> {
+    let n = a.len().checked_sub(1)?;
+    if n == 0 || n > 32 || a[n] == 0.0 {
+        return None;
+    }
+    let width = n / 2 + 1;
+    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+    let (mut prev, mut cur) = ([0.0; 17], [0.0; 17]);
+    for (i, &c) in a.iter().enumerate() {
+        if i % 2 == 0 {
+            prev[i / 2] = c * sign;
+        } else {
+            cur[i / 2] = c * sign;
+        }
+    }
+    let mut first_column = Vec::with_capacity(n + 1);
+    first_column.extend([prev[0], cur[0]]);
+    // Each row's largest modulus, carried along (max is exact in any order).
+    let max_abs = |row: &[f64]| row.iter().fold(0.0f64, |m, x| m.max(x.abs()));
+    let (mut prev_max, mut cur_max) = (max_abs(&prev[..width]), max_abs(&cur[..width]));
+    for _ in 2..=n {
+        let tol = ZERO_TOL * cur_max.max(prev_max);
+        if cur[0].abs() <= tol {
+            return None;
+        }
+        let mut next = [0.0; 17];
+        for j in 0..width {
+            let (p1, c1) = if j + 1 < width {
+                (prev[j + 1], cur[j + 1])
+            } else {
+                (0.0, 0.0)
+            };
+            let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
+            if v.abs() <= tol {
+                if v != 0.0 {
+                    return None;
+                }
+                next[j] = 0.0;
+            } else {
+                next[j] = v;
+            }
+        }
+        first_column.push(next[0]);
+        (prev_max, cur_max) = (cur_max, max_abs(&next[..width]));
+        (prev, cur) = (cur, next);
+    }
+    let rhp = first_column
+        .windows(2)
+        .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
+        .count();
+    Some(Routh {
+        first_column,
+        counts: Counts {
+            rhp,
+            imag_axis: 0,
+            lhp: n - rhp,
+        },
+        leading_zero_rows: 0,
+        auxiliary_degree: None,
+        regular: true,
+    })
+}
+
+/// [`routh`] with both singular cases.
+fn general_routh(a: &[f64]) -> Routh {
     let zeros = a
         .iter()
         .rev()
@@ -194,6 +266,24 @@ pub fn lienard_chipart_with(a: &[f64], d: &[f64]) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn the_regular_form_is_the_general_one() {
+        let mut s = sailstab_testkit::Stream::new(31);
+        let mut regular = 0;
+        for n in 1..=20 {
+            for _ in 0..30 {
+                let a: Vec<f64> = (0..=n).map(|_| s.signed()).collect();
+                if let Some(r) = regular_routh(&a) {
+                    regular += 1;
+                    assert_eq!(r, general_routh(&a), "{a:?}");
+                } else {
+                    assert!(!general_routh(&a).regular, "{a:?}");
+                }
+            }
+        }
+        assert!(regular > 400, "only {regular}");
+    }
 
     #[test]
     fn leading_zero_case() {
