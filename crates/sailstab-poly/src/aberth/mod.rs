@@ -86,16 +86,14 @@ fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<
     let hull = upper_hull(logs, hull);
     // e^{iσ}, σ = 0.7.
     let sigma = Complex64::new(0.764_842_187_284_488_5, 0.644_217_687_237_691);
-    let mut z = Vec::with_capacity(n);
+    let mut z = vec![Complex64::new(0.0, 0.0); n];
     for w in hull.windows(2) {
         let (i, j) = (w[0], w[1]);
         let m = j - i;
         let u = rough_exp2((logs[i] - logs[j]) / m as f64);
-        let step = unit_root(m);
-        let mut w = sigma * unit_root(n).powu(i as u32) * u;
-        for _ in 0..m {
-            z.push(w);
-            w *= step;
+        let first = sigma * unit_root(n, i) * u;
+        for (t, zt) in z[i..j].iter_mut().enumerate() {
+            *zt = first * unit_root(m, t);
         }
     }
     z
@@ -120,30 +118,37 @@ fn rough_exp2(x: f64) -> f64 {
     if !(-1020.0..1020.0).contains(&x) {
         return x.exp2();
     }
-    let e = x.floor();
+    // ⌊x⌋ without a library call (|x| < 1020 here).
+    let t = x as i64 as f64;
+    let e = if t > x { t - 1.0 } else { t };
     let mantissa = 1.0 + (x - e);
     // Adding e to the exponent field (two's complement: e may be negative).
     f64::from_bits(mantissa.to_bits().wrapping_add(((e as i64) << 52) as u64))
 }
 
-/// e^{2πi/m}, from a table for m ≤ 64.
-fn unit_root(m: usize) -> Complex64 {
-    static TABLE: std::sync::OnceLock<[Complex64; 65]> = std::sync::OnceLock::new();
+/// e^{2πik/m}, from a table for m ≤ 32 (each point is then independent of
+/// the others: no chain of rotations).
+fn unit_root(m: usize, k: usize) -> Complex64 {
+    static TABLE: std::sync::OnceLock<[[Complex64; 32]; 33]> = std::sync::OnceLock::new();
     let table = TABLE.get_or_init(|| {
-        std::array::from_fn(|m| Complex64::from_polar(1.0, 2.0 * PI / m.max(1) as f64))
+        std::array::from_fn(|m| {
+            std::array::from_fn(|k| {
+                Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m.max(1) as f64)
+            })
+        })
     });
-    match table.get(m) {
-        Some(&r) => r,
-        None => unit_root_beyond_table(m),
+    match table.get(m).and_then(|row| row.get(k)) {
+        Some(&r) if k < m => r,
+        _ => unit_root_beyond_table(m, k),
     }
 }
 
-/// e^{2πi/m} for m beyond the table. Out of line: inlined, its sine and
-/// cosine were computed speculatively on every call, table hit or not.
+/// e^{2πik/m} beyond the table. Out of line: inlined, its sine and cosine
+/// were computed speculatively on every call, table hit or not.
 #[cold]
 #[inline(never)]
-fn unit_root_beyond_table(m: usize) -> Complex64 {
-    Complex64::from_polar(1.0, 2.0 * PI / m as f64)
+fn unit_root_beyond_table(m: usize, k: usize) -> Complex64 {
+    Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m as f64)
 }
 
 /// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
