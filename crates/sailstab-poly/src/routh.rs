@@ -257,10 +257,12 @@ pub fn lienard_chipart(a: &[f64]) -> bool {
     lienard_chipart_with(&a, &crate::hurwitz::hurwitz_determinants(&a))
 }
 
-/// Liénard–Chipart with the Hurwitz determinants `d` of `a` (a₀ > 0) at hand.
+/// Liénard–Chipart with the Hurwitz determinants `d` at hand (those of `a`
+/// scaled to a₀ > 0; `a` itself may have either sign of a₀).
 pub fn lienard_chipart_with(a: &[f64], d: &[f64]) -> bool {
     let n = a.len() - 1;
-    a.iter().all(|&x| x > 0.0) && (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
+    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+    a.iter().all(|&x| x * sign > 0.0) && (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
 }
 
 #[cfg(test)]

@@ -73,11 +73,12 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
     }
     let a = p.coeffs();
     let table = routh(a);
-    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-    let positive: Vec<f64> = a.iter().map(|x| x * sign).collect();
     let rc = table.counts;
     let consistent = rc == disc;
-    let hurwitz = from_routh(&table).unwrap_or_else(|| hurwitz_determinants(&positive));
+    let hurwitz = from_routh(&table).unwrap_or_else(|| {
+        let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>())
+    });
     let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 {
         Stability::Unstable
     } else if disc.imag_axis == 0 {
@@ -91,7 +92,7 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
         stability,
         disc_counts: disc,
         routh: table,
-        lienard_chipart: lienard_chipart_with(&positive, &hurwitz),
+        lienard_chipart: lienard_chipart_with(a, &hurwitz),
         hurwitz,
         consistent,
     }
