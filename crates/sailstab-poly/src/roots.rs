@@ -3,7 +3,9 @@
 //! (multiple roots) reported as one entry with their multiplicity.
 
 use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
-use crate::aberth::{aberth_from, initial_points, AberthParams, Outcome, LANE_SWEEPS};
+use crate::aberth::{
+    aberth_from, initial_points, separate_coincident, AberthParams, Outcome, LANE_SWEEPS,
+};
 use crate::companion::companion_roots;
 use crate::error::PolyError;
 use crate::inclusion::{batch_radii, components, inclusion_radii};
@@ -455,7 +457,6 @@ struct Slices<'s> {
 }
 
 fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
-    let n = z.len();
     let (mut nu, mut nl) = (0, 0);
     for (k, zk) in z.iter_mut().enumerate() {
         s.paired[k] = false;
@@ -505,23 +506,11 @@ fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
     for (zk, &paired) in z.iter_mut().zip(s.paired.iter()) {
         zk.im = if paired { zk.im } else { 0.0 };
     }
-    // Distinct centres are needed; separate exact duplicates by a few ulps
-    // (looked for without a branch per comparison: there are rarely any).
-    let mut duplicates = false;
-    for k in 1..n {
-        for j in 0..k {
-            duplicates |= z[j] == z[k];
-        }
-    }
-    if duplicates {
-        for k in 1..n {
-            for j in 0..k {
-                if z[j] == z[k] {
-                    z[k].re += 4.0 * f64::EPSILON * z[k].re.abs().max(f64::MIN_POSITIVE);
-                }
-            }
-        }
-    }
+    // Distinct centres are needed; separate exact duplicates by a few ulps.
+    separate_coincident(z, |_, zk| {
+        let shift = 4.0 * f64::EPSILON * zk.re.abs().max(f64::MIN_POSITIVE);
+        Complex64::new(zk.re + shift, zk.im)
+    });
 }
 
 /// Every candidate pair (upper k, lower j) within `PAIR_DISTANCE`, closest

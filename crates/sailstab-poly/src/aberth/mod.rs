@@ -195,6 +195,31 @@ const DIRECTIONS: [(f64, f64); 8] = [
     (-0.28, -0.96),
 ];
 
+/// Replaces each point equal to an earlier one by `moved(k, z_k)`. There
+/// are rarely any: they are looked for first without a branch per pair.
+pub(crate) fn separate_coincident(
+    z: &mut [Complex64],
+    moved: impl Fn(usize, Complex64) -> Complex64,
+) {
+    let n = z.len();
+    let mut any = false;
+    for k in 1..n {
+        for j in 0..k {
+            any |= z[j] == z[k];
+        }
+    }
+    if !any {
+        return;
+    }
+    for k in 1..n {
+        for j in 0..k {
+            if z[j] == z[k] {
+                z[k] = moved(k, z[k]);
+            }
+        }
+    }
+}
+
 /// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
 /// method. Non-convergence within `max_iterations` sweeps is an error.
 pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError> {
@@ -216,23 +241,9 @@ pub fn aberth_from(
     } else {
         initial_points(p)
     };
-    // Coincident starts are rare: look for them without a branch per pair.
-    let mut coincident = false;
-    for k in 1..n {
-        for j in 0..k {
-            coincident |= z[j] == z[k];
-        }
-    }
-    if coincident {
-        for k in 1..n {
-            for j in 0..k {
-                if z[j] == z[k] {
-                    let nudge = direction(k) * (1e-7 * (1.0 + z[k].norm()));
-                    z[k] += nudge;
-                }
-            }
-        }
-    }
+    separate_coincident(&mut z, |k, zk| {
+        zk + direction(k) * (1e-7 * (1.0 + zk.norm()))
+    });
     if lanes::in_range(p.coeffs(), &z) {
         let sweeps = params.max_iterations.min(LANE_SWEEPS);
         match lanes::iterate(p.coeffs(), &mut z, sweeps) {
