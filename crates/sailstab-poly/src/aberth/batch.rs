@@ -1,16 +1,19 @@
-//! Aberth's iteration on eight polynomials of one degree at once.
+//! Aberth's iteration on [`WIDTH`] polynomials of one degree at once.
 //!
-//! Row l holds polynomial l: its coefficients, its n approximations and
-//! their stopping states. The approximations are corrected one root index k
-//! at a time for all eight polynomials together, in Gauss–Seidel order (the
-//! correction of z_k uses the newest z_j, as in the scalar form), with the
-//! lane form's arithmetic and stopping rules ([`super::lanes::correct`]).
-//! Every vector operation then works on eight independent polynomials: no
-//! lane idles at degree 6, no value is broadcast from one lane to the
-//! others, and the Horner chains of successive k do not wait for one
-//! another. Rows are independent: one polynomial's approximations never
-//! enter another's arithmetic, so each lane's result is what it would be in a
-//! batch of its own.
+//! Lane l of every row holds polynomial l: its coefficients, its n
+//! approximations and their stopping states. The approximations are
+//! corrected one root index k at a time for all the polynomials together,
+//! in Gauss–Seidel order (the correction of z_k uses the newest z_j, as in
+//! the scalar form), with the lane form's arithmetic and stopping rules
+//! ([`super::lanes::correct`]). Every vector operation then works on
+//! independent polynomials: no lane idles at degree 6 and no value is
+//! broadcast from one lane to the others. Lanes are independent: one
+//! polynomial's approximations never enter another's arithmetic, so each
+//! polynomial's result is what it would be alone (tested).
+//!
+//! The polynomials form a queue ([`iterate_queue`]): at the end of each
+//! sweep a lane whose polynomial has finished takes the next one, so that
+//! no lane waits for the slowest polynomial of its row.
 
 use super::lanes::{correct, Nudge, Outcome, Reciprocals};
 use crate::lanes::{all, flag, horner, select};
@@ -20,9 +23,9 @@ use num_complex::Complex64;
 /// Largest degree a batch holds.
 pub const MAX_DEGREE: usize = 32;
 
-/// Polynomials per batch: two AVX-512 registers (four AVX2) per row, so
-/// that each operation has independent chains in flight (one register's
-/// worth leaves the iteration bound by the latency of its Horner chains).
+/// Polynomials per row: two AVX-512 registers (four AVX2) per operation.
+/// (Eight measured about the same; the iteration is bound by the
+/// throughput of its divisions and Horner steps, not by their latency.)
 pub const WIDTH: usize = 16;
 
 /// One value per polynomial of a batch.

@@ -9,7 +9,9 @@
 //! approximations corrected at once in SIMD lanes (Jacobi order within a
 //! block of eight, Gauss–Seidel across blocks), used whenever the
 //! approximations stay within 1e±60 in modulus; and `scalar`, one at a time
-//! in Gauss–Seidel order with overflow-safe moduli, for the rest. Starting
+//! in Gauss–Seidel order with overflow-safe moduli, for the rest. Many
+//! polynomials of one degree go through `batch` instead: sixteen at a
+//! time, one per lane, in Gauss–Seidel order. Starting
 //! points lie on circles whose radii come from the Newton polygon of the
 //! coefficient moduli (the upper convex hull of (i, log|a_i|)), so that roots
 //! of very different magnitudes start near their own scale. An approximation
