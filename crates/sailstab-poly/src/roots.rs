@@ -402,87 +402,29 @@ const PAIR_DISTANCE: f64 = 1e-2;
 /// only shows as overlapping discs, i.e. a cluster.
 fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
-    // Scratch on the stack for the usual degrees.
-    if n <= 32 {
-        let mut scratch = Scratch {
-            paired: [false; 32],
-            upper: [0; 32],
-            lower: [0; 32],
-            pairs: [(0.0, 0, 0); 32],
-        };
-        symmetrize_with(z, &mut scratch.as_slices(n));
-    } else {
-        let mut paired = vec![false; n];
-        let (mut upper, mut lower) = (vec![0; n], vec![0; n]);
-        let mut pairs = vec![(0.0, 0, 0); n];
-        symmetrize_with(
-            z,
-            &mut Slices {
-                paired: &mut paired,
-                upper: &mut upper,
-                lower: &mut lower,
-                pairs: &mut pairs,
-            },
-        );
-    }
-}
-
-/// Scratch space of [`symmetrize`] for degree ≤ 32.
-struct Scratch {
-    paired: [bool; 32],
-    upper: [usize; 32],
-    lower: [usize; 32],
-    pairs: [(f64, usize, usize); 32],
-}
-
-impl Scratch {
-    fn as_slices(&mut self, n: usize) -> Slices<'_> {
-        Slices {
-            paired: &mut self.paired[..n],
-            upper: &mut self.upper[..n],
-            lower: &mut self.lower[..n],
-            pairs: &mut self.pairs,
-        }
-    }
-}
-
-/// Scratch of [`symmetrize_with`]: a flag per approximation, room for the
-/// indices of each half-plane, and candidate pairs (squared distance,
-/// upper index, lower index).
-struct Slices<'s> {
-    paired: &'s mut [bool],
-    upper: &'s mut [usize],
-    lower: &'s mut [usize],
-    pairs: &'s mut [(f64, usize, usize)],
-}
-
-fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
-    let (mut nu, mut nl) = (0, 0);
+    let mut paired: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
+    let (mut upper, mut lower) = (Indices::new(), Indices::new());
     for (k, zk) in z.iter_mut().enumerate() {
-        s.paired[k] = false;
         if within(Complex64::new(0.0, zk.im), *zk, REAL_SNAP) {
             zk.im = 0.0;
-            s.paired[k] = true;
+            paired[k] = true;
         } else if zk.im > 0.0 {
-            s.upper[nu] = k;
-            nu += 1;
+            upper.push(k);
         } else {
-            s.lower[nl] = k;
-            nl += 1;
+            lower.push(k);
         }
     }
-    let (upper, lower) = (&s.upper[..nu], &s.lower[..nl]);
     // Pair closest first (an index-order greedy pairing can join an
     // approximation of a clustered real root with a distant complex root),
     // and only partners within PAIR_DISTANCE of each other's conjugate.
     // When no two upper approximations share their closest lower partner,
     // closest-first pairing pairs exactly those (the closest remaining
     // candidate is always someone's closest): no sort needed.
-    let mut count = 0;
+    let mut closest: smallvec::SmallVec<[(f64, usize, usize); 16]> = smallvec::SmallVec::new();
     let mut shared = false;
-    for &k in upper {
+    for &k in &upper {
         let mut best = (f64::INFINITY, usize::MAX);
-        for &j in lower {
+        for &j in &lower {
             let d = z[k] - z[j].conj();
             let d2 = d.norm_sqr();
             if d2 < best.0 && within(d, z[k], PAIR_DISTANCE) {
@@ -490,20 +432,17 @@ fn symmetrize_with(z: &mut [Complex64], s: &mut Slices<'_>) {
             }
         }
         if best.1 != usize::MAX {
-            shared |= s.pairs[..count].iter().any(|c| c.2 == best.1);
-            s.pairs[count] = (best.0, k, best.1);
-            count += 1;
+            shared |= closest.iter().any(|c| c.2 == best.1);
+            closest.push((best.0, k, best.1));
         }
     }
     if shared {
-        let all = all_pairs_closest_first(z, upper, lower);
-        pair_up(z, s.paired, &all);
-    } else {
-        pair_up(z, s.paired, &s.pairs[..count]);
+        closest = all_pairs_closest_first(z, &upper, &lower);
     }
+    pair_up(z, &mut paired, &closest);
     // A non-real approximation left without a partner cannot be one of a
     // conjugate pair of roots: make it real too.
-    for (zk, &paired) in z.iter_mut().zip(s.paired.iter()) {
+    for (zk, &paired) in z.iter_mut().zip(paired.iter()) {
         zk.im = if paired { zk.im } else { 0.0 };
     }
     // Distinct centres are needed; separate exact duplicates by a few ulps.
@@ -519,8 +458,8 @@ fn all_pairs_closest_first(
     z: &[Complex64],
     upper: &[usize],
     lower: &[usize],
-) -> smallvec::SmallVec<[(f64, usize, usize); 32]> {
-    let mut all: smallvec::SmallVec<[(f64, usize, usize); 32]> = smallvec::SmallVec::new();
+) -> smallvec::SmallVec<[(f64, usize, usize); 16]> {
+    let mut all: smallvec::SmallVec<[(f64, usize, usize); 16]> = smallvec::SmallVec::new();
     for &k in upper {
         for &j in lower {
             let d = z[k] - z[j].conj();
@@ -547,6 +486,9 @@ fn pair_up(z: &mut [Complex64], paired: &mut [bool], pairs: &[(f64, usize, usize
         paired[j] = true;
     }
 }
+
+/// Approximation indices (upper or lower half-plane).
+type Indices = smallvec::SmallVec<[usize; 32]>;
 
 /// |d| ≤ rel·|z|, compared in squares where they are normal numbers (no
 /// square roots), with overflow-safe moduli otherwise.

@@ -103,21 +103,8 @@ fn regular_routh(a: &[f64]) -> Option<Routh> {
             return None;
         }
         let mut next = [0.0; 17];
-        for j in 0..width {
-            let (p1, c1) = if j + 1 < width {
-                (prev[j + 1], cur[j + 1])
-            } else {
-                (0.0, 0.0)
-            };
-            let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
-            if v.abs() <= tol {
-                if v != 0.0 {
-                    return None;
-                }
-                next[j] = 0.0;
-            } else {
-                next[j] = v;
-            }
+        if next_row(&prev[..width], &cur[..width], tol, &mut next[..width]) {
+            return None;
         }
         first_column.push(next[0]);
         (prev_max, cur_max) = (cur_max, max_abs(&next[..width]));
@@ -138,6 +125,26 @@ fn regular_routh(a: &[f64]) -> Option<Routh> {
         auxiliary_degree: None,
         regular: true,
     })
+}
+
+/// The plain recursion r_{k+1}[j] = (r_k[0] r_{k−1}[j+1] − r_{k−1}[0]
+/// r_k[j+1]) / r_k[0] from `prev` = r_{k−1} and `cur` = r_k into `next`,
+/// entries of modulus ≤ `tol` taken as zero; whether a nonzero one was.
+fn next_row(prev: &[f64], cur: &[f64], tol: f64, next: &mut [f64]) -> bool {
+    let width = next.len();
+    let mut thresholded = false;
+    for (j, entry) in next.iter_mut().enumerate() {
+        let (p1, c1) = if j + 1 < width {
+            (prev[j + 1], cur[j + 1])
+        } else {
+            (0.0, 0.0)
+        };
+        let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
+        let tiny = v.abs() <= tol;
+        thresholded |= tiny && v != 0.0;
+        *entry = if tiny { 0.0 } else { v };
+    }
+    thresholded
 }
 
 /// [`routh`] with both singular cases.
@@ -201,17 +208,7 @@ fn general_routh(a: &[f64]) -> Routh {
             }
             continue;
         }
-        for (j, next) in after[..width].iter_mut().enumerate() {
-            let (p1, c1) = if j + 1 < width {
-                (prev[j + 1], cur[j + 1])
-            } else {
-                (0.0, 0.0)
-            };
-            let v = (cur[0] * p1 - prev[0] * c1) / cur[0];
-            let tiny = v.abs() <= tol;
-            thresholded |= tiny && v != 0.0;
-            *next = if tiny { 0.0 } else { v };
-        }
+        thresholded |= next_row(prev, cur, tol, &mut after[..width]);
         count += 1;
     }
     let first_column: Vec<f64> = rows.iter().step_by(width).copied().collect();
