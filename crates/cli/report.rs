@@ -9,7 +9,7 @@ use crate::error::CliError;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Roots};
-use sailstab_poly::stability::{classify, Verdict};
+use sailstab_poly::stability::{classify, classify_all, Verdict};
 use serde_json::{json, Value as Json};
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
@@ -25,18 +25,20 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
     Ok(Analysis { roots, verdict })
 }
 
-/// [`analyse`] for many polynomials, their roots found in batches
-/// ([`find_roots_batch`]); the first failure is the error.
+/// [`analyse`] for many polynomials, their roots found and their verdicts
+/// reached in batches ([`find_roots_batch`], [`classify_all`]); the first
+/// failure is the error.
 pub fn analyse_all(polys: &[Poly]) -> Result<Vec<Analysis>, CliError> {
-    find_roots_batch(polys, &AberthParams::default())
+    let roots = find_roots_batch(polys, &AberthParams::default())
         .into_iter()
-        .zip(polys)
-        .map(|(roots, p)| {
-            let roots = roots.map_err(|e| CliError::Numerical(e.to_string()))?;
-            let verdict = classify(p, &roots);
-            Ok(Analysis { roots, verdict })
-        })
-        .collect()
+        .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
+        .collect::<Result<Vec<Roots>, CliError>>()?;
+    let verdicts = classify_all(polys, &roots);
+    Ok(roots
+        .into_iter()
+        .zip(verdicts)
+        .map(|(roots, verdict)| Analysis { roots, verdict })
+        .collect())
 }
 
 impl Analysis {

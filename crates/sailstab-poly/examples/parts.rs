@@ -1,6 +1,6 @@
 //! Where the time of one polynomial goes: the batched route, the
 //! one-at-a-time route, the Newton-polygon start, the verdict, the Routh
-//! array and the Hurwitz determinants (LU route), each timed over the same
+//! array, the Hurwitz determinants (LU route) and the batched verdict, each timed over the same
 //! random polynomials, best of 15 rounds (a shared machine's speed varies
 //! between rounds; the best round is the least disturbed one).
 //!
@@ -14,7 +14,7 @@ use sailstab_poly::hurwitz::hurwitz_determinants;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::find_roots_batch;
 use sailstab_poly::routh::routh;
-use sailstab_poly::stability::classify;
+use sailstab_poly::stability::{classify, classify_all};
 use std::hint::black_box;
 use std::time::Instant;
 
@@ -42,7 +42,7 @@ fn main() {
         .collect();
     let reps = 50;
     let per_poly = |t: Instant| t.elapsed().as_secs_f64() / (reps * polys.len()) as f64 * 1e6;
-    let mut best = [f64::INFINITY; 6];
+    let mut best = [f64::INFINITY; 7];
     for _ in 0..15 {
         let t = Instant::now();
         for _ in 0..reps {
@@ -87,6 +87,11 @@ fn main() {
             }
         }
         best[5] = best[5].min(per_poly(t));
+        let t = Instant::now();
+        for _ in 0..reps {
+            black_box(classify_all(black_box(&polys), black_box(&roots)));
+        }
+        best[6] = best[6].min(per_poly(t));
     }
     println!(
         "degree {n}, µs per polynomial, best of 15 rounds over {} polynomials:",
@@ -99,6 +104,7 @@ fn main() {
         "classify (verdict)",
         "Routh array",
         "Hurwitz determinants (LU)",
+        "classify_all (batched)",
     ]
     .iter()
     .zip(best)

@@ -4,6 +4,7 @@
 use crate::hurwitz::{from_routh, hurwitz_determinants};
 use crate::poly::Poly;
 use crate::roots::Roots;
+use crate::routh::batch::{regular_routh_batch, MAX_DEGREE as BATCH_DEGREE, WIDTH};
 use crate::routh::{lienard_chipart_with, routh, Counts, Routh};
 
 /// The verdict on the zero solution of a linear system with this
@@ -59,6 +60,58 @@ pub struct Verdict {
 /// assert_eq!(v.stability, Stability::MarginallyStable);
 /// ```
 pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
+    classify_with(p, roots, routh(p.coeffs()))
+}
+
+/// [`classify`] for many polynomials with their roots: the same verdicts,
+/// with the Routh tables of each [`WIDTH`] polynomials of one degree
+/// computed together in SIMD lanes ([`regular_routh_batch`]), the general
+/// form for the lanes it leaves.
+///
+/// ```
+/// use sailstab_poly::{poly::Poly, stability::{classify, classify_all}};
+/// let polys: Vec<Poly> = (1..=20)
+///     .map(|c| Poly::new(&[1.0, 3.0, c as f64, 1.0]).unwrap())
+///     .collect();
+/// let roots: Vec<_> = polys.iter().map(|p| p.roots().unwrap()).collect();
+/// let all = classify_all(&polys, &roots);
+/// for ((p, r), v) in polys.iter().zip(&roots).zip(&all) {
+///     assert_eq!(*v, classify(p, r));
+/// }
+/// ```
+pub fn classify_all(polys: &[Poly], roots: &[Roots]) -> Vec<Verdict> {
+    let mut tables: Vec<Option<Routh>> = polys.iter().map(|_| None).collect();
+    // Indices of polynomials waiting for a batch, by coefficient count.
+    let mut waiting: Vec<Vec<usize>> = vec![Vec::new(); BATCH_DEGREE + 2];
+    let run = |group: &mut Vec<usize>, tables: &mut [Option<Routh>]| {
+        let a: Vec<&[f64]> = group.iter().map(|&i| polys[i].coeffs()).collect();
+        for (&i, t) in group.iter().zip(regular_routh_batch(&a)) {
+            tables[i] = t;
+        }
+        group.clear();
+    };
+    for (i, p) in polys.iter().enumerate() {
+        let Some(group) = waiting.get_mut(p.coeffs().len()) else {
+            continue;
+        };
+        group.push(i);
+        if group.len() == WIDTH {
+            run(group, &mut tables);
+        }
+    }
+    for group in &mut waiting {
+        run(group, &mut tables);
+    }
+    polys
+        .iter()
+        .zip(roots)
+        .zip(tables)
+        .map(|((p, r), t)| classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))))
+        .collect()
+}
+
+/// [`classify`] with the Routh table of `p` at hand.
+fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     let mut disc = Counts::default();
     let mut multiple_on_axis = false;
     for r in &roots.roots {
@@ -72,7 +125,6 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
         }
     }
     let a = p.coeffs();
-    let table = routh(a);
     let rc = table.counts;
     let consistent = rc == disc;
     let hurwitz = from_routh(&table).unwrap_or_else(|| {
@@ -95,5 +147,37 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
         lienard_chipart: lienard_chipart_with(a, &hurwitz),
         hurwitz,
         consistent,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn classify_all_gives_each_polynomials_verdict() {
+        // Mixed degrees in one call, with singular tables (even polynomials:
+        // an all-zero row) and zero roots among them.
+        let mut s = sailstab_testkit::Stream::new(53);
+        let polys: Vec<Poly> = (0..300)
+            .map(|i| {
+                let n = 1 + i % 9;
+                let mut c: Vec<f64> = (0..=n).map(|_| s.signed()).collect();
+                if i % 7 == 0 {
+                    c.iter_mut().skip(1).step_by(2).for_each(|x| *x = 0.0);
+                }
+                if i % 11 == 0 {
+                    c[n] = 0.0;
+                }
+                Poly::new(&c).unwrap()
+            })
+            .collect();
+        let roots: Vec<Roots> = polys.iter().map(|p| p.roots().unwrap()).collect();
+        let all = classify_all(&polys, &roots);
+        assert_eq!(all.len(), polys.len());
+        for ((p, r), v) in polys.iter().zip(&roots).zip(&all) {
+            assert_eq!(*v, classify(p, r), "{:?}", p.coeffs());
+        }
+        assert!(all.iter().any(|v| !v.routh.regular));
     }
 }

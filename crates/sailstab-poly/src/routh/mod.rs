@@ -24,6 +24,8 @@
 //! floating-point data are detected only up to that tolerance; the root
 //! discs, not the table, carry the guarantee.
 
+pub mod batch;
+
 /// Relative size below which a computed Routh entry is taken as zero.
 pub const ZERO_TOL: f64 = 1e-9;
 
