@@ -245,11 +245,12 @@ fn overlap(d: Complex64, r: f64) -> bool {
     }
 }
 
-/// Whether [`overlap`] may hold: true where it holds, and wherever the
-/// squares leave the normal range (there [`overlap`] decides).
-#[inline]
-fn might_overlap(d: Complex64, r: f64) -> bool {
-    let (d2, r2) = (d.norm_sqr(), r * r);
+/// Whether [`overlap`] may hold for a distance of squared modulus `d2`:
+/// true where it holds, and wherever the squares leave the normal range
+/// (there [`overlap`] decides).
+#[inline(always)]
+pub(crate) fn might_overlap(d2: f64, r: f64) -> bool {
+    let r2 = r * r;
     let normal = (1e-290..1e290).contains(&d2) & (1e-290..1e290).contains(&r2);
     !normal | (d2 <= r2 * (1.0 + 8.0 * UNIT_ROUNDOFF))
 }
@@ -264,7 +265,7 @@ pub fn components(z: &[Complex64], r: &[f64]) -> (smallvec::SmallVec<[usize; 32]
     let mut any = false;
     for i in 0..n {
         for j in i + 1..n {
-            any |= might_overlap(z[i] - z[j], r[i] + r[j]);
+            any |= might_overlap((z[i] - z[j]).norm_sqr(), r[i] + r[j]);
         }
     }
     if !any {

@@ -86,6 +86,12 @@ impl Batch {
         self.rows[self.n + 1..].split_at(self.n)
     }
 
+    /// Real and imaginary parts of the approximations, to change.
+    pub fn points_mut(&mut self) -> (&mut [Row], &mut [Row]) {
+        let (_, re, im) = self.parts_mut();
+        (re, im)
+    }
+
     /// The coefficient rows, and the real and imaginary parts to change.
     fn parts_mut(&mut self) -> (&[Row], &mut [Row], &mut [Row]) {
         let (a, z) = self.rows.split_at_mut(self.n + 1);

@@ -66,19 +66,26 @@ pub struct AberthResult {
 /// a table: starting radii need no more, and the start costs no more than a
 /// sweep.
 pub fn initial_points(p: &Poly) -> Vec<Complex64> {
+    let mut z = vec![Complex64::new(0.0, 0.0); p.degree()];
+    initial_points_into(p, &mut z);
+    z
+}
+
+/// [`initial_points`] into `z` (n points).
+pub(crate) fn initial_points_into(p: &Poly, z: &mut [Complex64]) {
     let n = p.degree();
     // Scratch on the stack for the usual degrees.
     if n < 32 {
         let (mut logs, mut hull) = ([0.0; 32], [0; 32]);
-        newton_polygon_points(p, &mut logs[..=n], &mut hull[..=n])
+        newton_polygon_points(p, &mut logs[..=n], &mut hull[..=n], z)
     } else {
-        newton_polygon_points(p, &mut vec![0.0; n + 1], &mut vec![0; n + 1])
+        newton_polygon_points(p, &mut vec![0.0; n + 1], &mut vec![0; n + 1], z)
     }
 }
 
-/// [`initial_points`] with scratch space for n + 1 logarithms and hull
-/// indices.
-fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<Complex64> {
+/// [`initial_points`] into `z`, with scratch space for n + 1 logarithms and
+/// hull indices.
+fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize], z: &mut [Complex64]) {
     let a = p.coeffs();
     let n = p.degree();
     // Ascending index i ↔ coefficient of z^i is a[n − i].
@@ -88,7 +95,6 @@ fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<
     let hull = upper_hull(logs, hull);
     // e^{iσ}, σ = 0.7.
     let sigma = Complex64::new(0.764_842_187_284_488_5, 0.644_217_687_237_691);
-    let mut z = vec![Complex64::new(0.0, 0.0); n];
     for w in hull.windows(2) {
         let (i, j) = (w[0], w[1]);
         let m = j - i;
@@ -98,7 +104,6 @@ fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize]) -> Vec<
             *zt = first * unit_root(m, t);
         }
     }
-    z
 }
 
 /// log₂ x to within 0.09 for finite x > 0 (exponent plus mantissa − 1),

@@ -2,14 +2,14 @@
 //! exact conjugate symmetry, exactly real isolated real roots, and clusters
 //! (multiple roots) reported as one entry with their multiplicity.
 
-use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
-use crate::aberth::{
-    aberth_from, initial_points, separate_coincident, AberthParams, Outcome, LANE_SWEEPS,
-};
+use crate::aberth::{aberth_from, initial_points, separate_coincident, AberthParams};
 use crate::companion::companion_roots;
 use crate::error::PolyError;
-use crate::inclusion::{batch_radii, components, inclusion_radii};
+use crate::inclusion::{components, inclusion_radii};
+
+mod batch;
 use crate::poly::{abs, Poly};
+pub use batch::find_roots_batch;
 use num_complex::Complex64;
 
 /// A root, or a cluster of `multiplicity` roots, of a polynomial: the disc of
@@ -143,136 +143,6 @@ fn finish(
         method,
         iterations,
     })
-}
-
-/// [`find_roots`] for many polynomials: the same guarantee and the same
-/// contract for each, computed sixteen polynomials at a time in SIMD lanes
-/// (module `aberth::batch`, one polynomial per lane, Gauss–Seidel order)
-/// where polynomials share a degree ≤ 32, have p(0) ≠ 0 and start within
-/// the lanes' range. Any other polynomial, and any the batch does not
-/// settle, goes through [`find_roots`]. The approximations can differ from
-/// [`find_roots`]'s in the last bits (another iteration order); the discs
-/// are guaranteed either way.
-///
-/// ```
-/// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::find_roots_batch};
-/// let polys: Vec<Poly> = (1..=10)
-///     .map(|c| Poly::new(&[1.0, 0.0, c as f64]).unwrap())
-///     .collect();
-/// let roots = find_roots_batch(&polys, &AberthParams::default());
-/// // λ² + c: roots ±i√c.
-/// for (c, r) in (1..=10).zip(&roots) {
-///     let r = r.as_ref().unwrap();
-///     assert!((r.roots[0].im - (c as f64).sqrt()).abs() <= r.roots[0].radius);
-/// }
-/// ```
-pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
-    // Blocks small enough for the working set (starts, approximations,
-    // results) to stay in cache.
-    let mut out = Vec::with_capacity(polys.len());
-    for block in polys.chunks(BATCH_BLOCK) {
-        out.extend(find_roots_block(block, params));
-    }
-    out
-}
-
-/// Polynomials per block of [`find_roots_batch`].
-const BATCH_BLOCK: usize = 256;
-
-/// [`find_roots_batch`] on one block.
-fn find_roots_block(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
-    let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
-    // Polynomials for the lanes, by degree: index and start.
-    let mut by_degree: Vec<Vec<(usize, Vec<Complex64>)>> = vec![Vec::new(); MAX_DEGREE + 1];
-    for (i, p) in polys.iter().enumerate() {
-        let n = p.degree();
-        let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
-        let start = if batchable {
-            initial_points(p)
-        } else {
-            Vec::new()
-        };
-        if batchable && batch::fits(p.coeffs(), &start) {
-            by_degree[n].push((i, start));
-        } else {
-            out[i] = Some(find_roots(p, params));
-        }
-    }
-    for group in by_degree.iter().filter(|g| !g.is_empty()) {
-        solve_queue(polys, group, params, &mut out);
-    }
-    // Every entry is filled by now; solving alone would be the answer anyway.
-    out.into_iter()
-        .zip(polys)
-        .map(|(r, p)| r.unwrap_or_else(|| find_roots(p, params)))
-        .collect()
-}
-
-/// Roots of the polynomials `group` (indices into `polys` of one degree,
-/// with their starts) into `out`: the lanes' iteration over the whole
-/// group, then radii for the converged ones, [`WIDTH`] at a time; the rest
-/// one by one through [`find_roots`].
-fn solve_queue(
-    polys: &[Poly],
-    group: &[(usize, Vec<Complex64>)],
-    params: &AberthParams,
-    out: &mut [Option<Result<Roots, PolyError>>],
-) {
-    let a: Vec<&[f64]> = group.iter().map(|(i, _)| polys[*i].coeffs()).collect();
-    let z: Vec<&[Complex64]> = group.iter().map(|(_, z)| z.as_slice()).collect();
-    // Converged polynomials with their symmetrized approximations and
-    // sweeps; the others.
-    let mut settled: Vec<(usize, Points<Complex64>, usize)> = Vec::with_capacity(group.len());
-    let mut unsettled: Vec<usize> = Vec::new();
-    let sweeps = params.max_iterations.min(LANE_SWEEPS);
-    let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| {
-        let i = group[q].0;
-        match outcome {
-            Outcome::Converged(sweeps) => {
-                let mut z: Points<Complex64> = roots.iter().copied().collect();
-                symmetrize(&mut z);
-                settled.push((i, z, sweeps));
-            }
-            _ => unsettled.push(i),
-        }
-    });
-    if ran.is_none() {
-        unsettled = group.iter().map(|(i, _)| *i).collect();
-    }
-    for i in unsettled {
-        out[i] = Some(find_roots(&polys[i], params));
-    }
-    for chunk in settled.chunks(WIDTH) {
-        radii_and_finish(polys, chunk, out);
-    }
-}
-
-/// Radii (batched) and clusters for converged polynomials (index,
-/// symmetrized approximations, sweeps; at most [`WIDTH`], one degree).
-fn radii_and_finish(
-    polys: &[Poly],
-    chunk: &[(usize, Points<Complex64>, usize)],
-    out: &mut [Option<Result<Roots, PolyError>>],
-) {
-    let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
-        chunk.iter().map(|(i, _, _)| polys[*i].coeffs()).collect();
-    let z: smallvec::SmallVec<[&[Complex64]; WIDTH]> =
-        chunk.iter().map(|(_, z, _)| z.as_slice()).collect();
-    let batch = Batch::new(&a, &z);
-    let mut radii = [[0.0; WIDTH]; MAX_DEGREE];
-    let n = z.first().map_or(0, |w| w.len());
-    let normal = match &batch {
-        Some(b) => batch_radii(b, &mut radii[..n]),
-        None => [0; WIDTH],
-    };
-    for (l, (i, z, sweeps)) in chunk.iter().enumerate() {
-        let mut r: Points<f64> = if normal[l] != 0 {
-            radii[..n].iter().map(|rk| rk[l]).collect()
-        } else {
-            inclusion_radii(&polys[*i], z).into_iter().collect()
-        };
-        out[*i] = Some(finish(0, z, &mut r, Method::Aberth, *sweeps));
-    }
 }
 
 /// Per-root values of one polynomial of a batch, on the stack up to
@@ -497,12 +367,18 @@ fn within(d: Complex64, z: Complex64, rel: f64) -> bool {
     if d.re == 0.0 && d.im == 0.0 {
         return true;
     }
-    let (d2, z2) = (d.norm_sqr(), z.norm_sqr());
-    if (1e-290..1e290).contains(&d2) && (1e-290..1e290).contains(&z2) {
-        d2 <= rel * rel * z2
-    } else {
-        abs(d) <= rel * abs(z)
+    match within_in_squares(d.norm_sqr(), z.norm_sqr(), rel) {
+        (w, true) => w,
+        (_, false) => abs(d) <= rel * abs(z),
     }
+}
+
+/// [`within`] from the squared moduli d2 of d and z2 of z, and whether both
+/// are normal numbers (else the answer is void and the moduli decide).
+#[inline(always)]
+fn within_in_squares(d2: f64, z2: f64, rel: f64) -> (bool, bool) {
+    let normal = (1e-290..1e290).contains(&d2) & (1e-290..1e290).contains(&z2);
+    (d2 <= rel * rel * z2, normal)
 }
 
 /// Radii and clusters for symmetric, distinct approximations `z` with the
