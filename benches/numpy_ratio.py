@@ -3,8 +3,9 @@
 side by side in one run. Writes the polynomials to a file (17 significant
 digits, so both read identical values), times numpy.roots over them in this
 process, and runs `sailstab roots --file F --timing`, which times root finding
-(roots, guaranteed radii and the stability verdict) without parsing or
-printing. Usage: python3 benches/numpy_ratio.py [--quick]
+without parsing or printing: roots, guaranteed radii and the stability
+verdict, and roots with radii alone (what numpy.roots gives, without radii).
+The two ratios are printed in that order. Usage: python3 benches/numpy_ratio.py [--quick]
 
 Needs numpy (pip install numpy) and a release build (cargo build --release).
 OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are unset for the numpy run, as the
@@ -63,7 +64,10 @@ def main():
             print(f"{name}: sailstab failed: {r.stderr.strip()}")
             continue
         ours_us = float(re.search(r"\(([0-9.]+) us each", r.stderr).group(1))
-        print(f"{name:<22} n={len(polys):>6}  numpy.roots {numpy_us:8.2f} us  sailstab {ours_us:8.3f} us  ratio {numpy_us / ours_us:6.1f}x")
+        roots_us = float(re.search(r"roots and radii ([0-9.]+) us each", r.stderr).group(1))
+        print(f"{name:<22} n={len(polys):>6}  numpy.roots {numpy_us:8.2f} us  "
+              f"sailstab {ours_us:7.3f} us (roots+radii {roots_us:7.3f} us)  "
+              f"ratio {numpy_us / ours_us:6.1f}x ({numpy_us / roots_us:6.1f}x)")
 
 if __name__ == "__main__":
     for v in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):

@@ -39,6 +39,11 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
     (&["locate", "coalescence"], "near-k"),
+    (
+        &["roots", "1", "2", "--timing", "--timing-runs", "0"],
+        "timing-runs",
+    ),
+    (&["roots", "1", "2", "--timing-runs", "3"], "--timing"),
     (&["check", "--samples", "0"], "samples"),
     (
         &[

@@ -55,3 +55,34 @@ fn malformed_line_is_named_and_nothing_is_written() {
     run.assert_refused(2, &["roots", "--file", "-"]);
     assert!(run.stderr.contains("line 2"), "{}", run.stderr);
 }
+
+#[test]
+fn timing_reports_both_stages_and_the_same_output() {
+    let input = "1 0 -2\n1 3 3 1\n";
+    let plain = sailstab_stdin(&["roots", "--file", "-", "--json"], input);
+    let timed = sailstab_stdin(
+        &[
+            "roots",
+            "--file",
+            "-",
+            "--json",
+            "--timing",
+            "--timing-runs",
+            "3",
+        ],
+        input,
+    );
+    assert_eq!(timed.status, 0, "{}", timed.stderr);
+    assert_eq!(timed.stdout, plain.stdout);
+    let each = |tag: &str| -> f64 {
+        let at = timed.stderr.find(tag).expect("both figures");
+        let rest = &timed.stderr[..at];
+        let start = rest
+            .trim_end()
+            .rfind(|c: char| c == '(' || c == ' ')
+            .unwrap_or(0);
+        rest[start + 1..].trim().parse().expect("a number")
+    };
+    let (all, roots) = (each("us each: roots, radii, verdict"), each("us each)"));
+    assert!((0.0..=all).contains(&roots), "{}", timed.stderr);
+}

@@ -276,6 +276,10 @@ pub struct RootsArgs {
     /// excluded): for benchmarking root finding, e.g. against numpy.roots
     #[arg(long)]
     pub timing: bool,
+    /// With --timing: run root finding this many times over the input and
+    /// report the fastest run (the first touches cold memory)
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000), requires = "timing")]
+    pub timing_runs: u32,
 }
 
 /// The sail models.

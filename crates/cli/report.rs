@@ -25,20 +25,26 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
     Ok(Analysis { roots, verdict })
 }
 
-/// [`analyse`] for many polynomials, their roots found and their verdicts
-/// reached in batches ([`find_roots_batch`], [`classify_all`]); the first
-/// failure is the error.
-pub fn analyse_all(polys: &[Poly]) -> Result<Vec<Analysis>, CliError> {
-    let roots = find_roots_batch(polys, &AberthParams::default())
+/// [`analyse`] for many polynomials, in two steps (so that they can be
+/// timed apart): the roots of every polynomial in batches
+/// ([`find_roots_batch`]), the first failure being the error; then
+/// [`with_verdicts`].
+pub fn roots_all(polys: &[Poly]) -> Result<Vec<Roots>, CliError> {
+    find_roots_batch(polys, &AberthParams::default())
         .into_iter()
         .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
-        .collect::<Result<Vec<Roots>, CliError>>()?;
+        .collect()
+}
+
+/// The analyses of `polys` with their `roots`, the verdicts reached in
+/// batches ([`classify_all`]).
+pub fn with_verdicts(polys: &[Poly], roots: Vec<Roots>) -> Vec<Analysis> {
     let verdicts = classify_all(polys, &roots);
-    Ok(roots
+    roots
         .into_iter()
         .zip(verdicts)
         .map(|(roots, verdict)| Analysis { roots, verdict })
-        .collect())
+        .collect()
 }
 
 impl Analysis {

@@ -10,7 +10,7 @@
 
 use crate::args::{RootsArgs, RootsFormat};
 use crate::error::CliError;
-use crate::report::analyse_all;
+use crate::report::{roots_all, with_verdicts};
 use sailstab_poly::poly::Poly;
 use serde_json::json;
 use std::fmt::Write as _;
@@ -84,14 +84,27 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
     if format == RootsFormat::Csv {
         out.push_str("line,degree,re,im,radius,multiplicity,stability\n");
     }
-    let start = std::time::Instant::now();
-    let analyses = analyse_all(&polys)?;
-    if args.timing {
+    let (mut analyses, mut best) = (Vec::new(), (f64::INFINITY, f64::INFINITY));
+    for _ in 0..args.timing_runs {
+        drop(analyses);
+        let start = std::time::Instant::now();
+        let roots = roots_all(&polys)?;
+        let found = start.elapsed().as_secs_f64();
+        analyses = with_verdicts(&polys, roots);
         let t = start.elapsed().as_secs_f64();
+        if t < best.0 {
+            best = (t, found);
+        }
+    }
+    if args.timing {
+        let (t, found) = best;
+        let each = |t: f64| t / polys.len() as f64 * 1e6;
         eprintln!(
-            "sailstab: {} polynomials in {t:.6} s ({:.3} us each: roots, radii, verdict)",
+            "sailstab: {} polynomials in {t:.6} s ({:.3} us each: roots, radii, verdict; \
+             roots and radii {:.3} us each)",
             polys.len(),
-            t / polys.len() as f64 * 1e6
+            each(t),
+            each(found)
         );
     }
     for ((line, p), a) in lines.iter().zip(&polys).zip(analyses) {
