@@ -79,7 +79,7 @@ fn timing_reports_both_stages_and_the_same_output() {
         let rest = &timed.stderr[..at];
         let start = rest
             .trim_end()
-            .rfind(|c: char| c == '(' || c == ' ')
+            .rfind(['(', ' '])
             .unwrap_or(0);
         rest[start + 1..].trim().parse().expect("a number")
     };
