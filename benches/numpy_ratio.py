@@ -5,7 +5,8 @@ digits, so both read identical values), times numpy.roots over them in this
 process, and runs `sailstab roots --file F --timing`, which times root finding
 without parsing or printing: roots, guaranteed radii and the stability
 verdict, and roots with radii alone (what numpy.roots gives, without radii).
-The two ratios are printed in that order. Usage: python3 benches/numpy_ratio.py [--quick]
+The two ratios are printed in that order. Each side is timed over RUNS
+passes and reports its fastest. Usage: python3 benches/numpy_ratio.py [--quick]
 
 Needs numpy (pip install numpy) and a release build (cargo build --release).
 OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are unset for the numpy run, as the
@@ -15,6 +16,8 @@ import os, random, re, subprocess, sys, tempfile, time
 
 quick = "--quick" in sys.argv
 count = 2000 if quick else 20000
+# Each side takes the fastest of RUNS passes over the same polynomials.
+RUNS = 1 if quick else 5
 
 def mm_lambda(d0, e, phi, k, g):
     """First-principles MM coefficients [1, L5..L0] (crates/sailstab-model/src/mm.rs)."""
@@ -54,11 +57,14 @@ def main():
             path = f.name
         arrays = [np.array(p) for p in polys]
         env = dict(os.environ)
-        t = time.perf_counter()
-        for a in arrays:
-            np.roots(a)
-        numpy_us = (time.perf_counter() - t) / len(arrays) * 1e6
-        r = subprocess.run([exe, "roots", "--file", path, "--timing", "--json"], capture_output=True, text=True, env=env)
+        numpy_us = float("inf")
+        for _ in range(RUNS):
+            t = time.perf_counter()
+            for a in arrays:
+                np.roots(a)
+            numpy_us = min(numpy_us, (time.perf_counter() - t) / len(arrays) * 1e6)
+        r = subprocess.run([exe, "roots", "--file", path, "--timing", "--timing-runs", str(RUNS), "--json"],
+                           capture_output=True, text=True, env=env)
         os.unlink(path)
         if r.returncode != 0:
             print(f"{name}: sailstab failed: {r.stderr.strip()}")

@@ -77,10 +77,7 @@ fn timing_reports_both_stages_and_the_same_output() {
     let each = |tag: &str| -> f64 {
         let at = timed.stderr.find(tag).expect("both figures");
         let rest = &timed.stderr[..at];
-        let start = rest
-            .trim_end()
-            .rfind(['(', ' '])
-            .unwrap_or(0);
+        let start = rest.trim_end().rfind(['(', ' ']).unwrap_or(0);
         rest[start + 1..].trim().parse().expect("a number")
     };
     let (all, roots) = (each("us each: roots, radii, verdict"), each("us each)"));

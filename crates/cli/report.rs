@@ -9,7 +9,7 @@ use crate::error::CliError;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Roots};
-use sailstab_poly::stability::{classify, classify_all, Verdict};
+use sailstab_poly::stability::{classify, Verdict};
 use serde_json::{json, Value as Json};
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
@@ -25,25 +25,13 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
     Ok(Analysis { roots, verdict })
 }
 
-/// [`analyse`] for many polynomials, in two steps (so that they can be
-/// timed apart): the roots of every polynomial in batches
-/// ([`find_roots_batch`]), the first failure being the error; then
-/// [`with_verdicts`].
+/// The roots of many polynomials in batches ([`find_roots_batch`]), the
+/// first failure being the error; [`sailstab_poly::stability::classify_all`] then gives their
+/// verdicts (as [`analyse`] does for one).
 pub fn roots_all(polys: &[Poly]) -> Result<Vec<Roots>, CliError> {
     find_roots_batch(polys, &AberthParams::default())
         .into_iter()
         .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
-        .collect()
-}
-
-/// The analyses of `polys` with their `roots`, the verdicts reached in
-/// batches ([`classify_all`]).
-pub fn with_verdicts(polys: &[Poly], roots: Vec<Roots>) -> Vec<Analysis> {
-    let verdicts = classify_all(polys, &roots);
-    roots
-        .into_iter()
-        .zip(verdicts)
-        .map(|(roots, verdict)| Analysis { roots, verdict })
         .collect()
 }
 

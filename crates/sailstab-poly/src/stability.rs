@@ -80,33 +80,34 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
 /// }
 /// ```
 pub fn classify_all(polys: &[Poly], roots: &[Roots]) -> Vec<Verdict> {
-    let mut tables: Vec<Option<Routh>> = polys.iter().map(|_| None).collect();
+    let mut out: Vec<Option<Verdict>> = polys.iter().map(|_| None).collect();
     // Indices of polynomials waiting for a batch, by coefficient count.
     let mut waiting: Vec<Vec<usize>> = vec![Vec::new(); BATCH_DEGREE + 2];
-    let run = |group: &mut Vec<usize>, tables: &mut [Option<Routh>]| {
-        let a: Vec<&[f64]> = group.iter().map(|&i| polys[i].coeffs()).collect();
+    let run = |group: &mut Vec<usize>, out: &mut [Option<Verdict>]| {
+        let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
+            group.iter().map(|&i| polys[i].coeffs()).collect();
         for (&i, t) in group.iter().zip(regular_routh_batch(&a)) {
-            tables[i] = t;
+            let (p, r) = (&polys[i], &roots[i]);
+            out[i] = Some(classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))));
         }
         group.clear();
     };
-    for (i, p) in polys.iter().enumerate() {
+    for (i, p) in polys.iter().enumerate().take(roots.len()) {
         let Some(group) = waiting.get_mut(p.coeffs().len()) else {
             continue;
         };
         group.push(i);
         if group.len() == WIDTH {
-            run(group, &mut tables);
+            run(group, &mut out);
         }
     }
     for group in &mut waiting {
-        run(group, &mut tables);
+        run(group, &mut out);
     }
-    polys
-        .iter()
-        .zip(roots)
-        .zip(tables)
-        .map(|((p, r), t)| classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))))
+    // The rest (above the batched degrees) one at a time.
+    out.into_iter()
+        .zip(polys.iter().zip(roots))
+        .map(|(v, (p, r))| v.unwrap_or_else(|| classify(p, r)))
         .collect()
 }
 
