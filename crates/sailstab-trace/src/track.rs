@@ -132,39 +132,69 @@ pub fn track_parallel<E: Send>(
     let bounds: Vec<(usize, usize)> = (0..chunks)
         .map(|c| (c * (n - 1) / chunks, (c + 1) * (n - 1) / chunks))
         .collect();
-    let pieces: Vec<Result<Tracked, E>> = bounds
+    let pieces: Vec<Result<(Tracked, usize), E>> = bounds
         .par_iter()
-        .map(|&(a, b)| track(&values[a..=b], &roots_at, params))
+        .map(|&(a, b)| {
+            let from = lead_in(a);
+            track(&values[from..=b], &roots_at, params).map(|t| (t, a - from))
+        })
         .collect();
-    let mut out: Option<Tracked> = None;
-    for piece in pieces {
-        let piece = piece?;
-        out = Some(match out {
-            None => piece,
-            Some(mut acc) => {
-                let ends: Vec<Complex64> = acc.branches.iter().map(|b| b[b.len() - 1]).collect();
-                let starts: Vec<Complex64> = piece.branches.iter().map(|b| b[0]).collect();
-                let m = ends.len();
-                let cost: Vec<f64> = (0..m * m)
-                    .map(|ij| (ends[ij / m] - starts[ij % m]).norm_sqr())
-                    .collect();
-                let perm = assign(&cost, m);
-                for (branch, &j) in acc.branches.iter_mut().zip(&perm) {
-                    branch.extend_from_slice(&piece.branches[j][1..]);
-                }
-                acc.values.extend_from_slice(&piece.values[1..]);
-                acc.refined_steps += piece.refined_steps;
-                acc.unresolved_steps += piece.unresolved_steps;
-                acc
-            }
+    stitch(pieces)
+}
+
+/// Where a piece starting at index `a` begins to be tracked: one value
+/// early, except at the start of the sweep. A piece's first step has no
+/// history to predict from (every label is predicted where it was), so at
+/// a crossing between its first two values it could swap labels; the
+/// lead-in value is left out after tracking, and the stitch at the shared
+/// value `a` (where the roots are distinct) matches the labels by position
+/// whatever the first step did.
+fn lead_in(a: usize) -> usize {
+    a.saturating_sub(1)
+}
+
+/// Consecutive pieces (sharing their boundary values) into one tracking:
+/// at each shared value the later piece's labels are matched to the
+/// earlier piece's by assignment and its branches permuted accordingly.
+/// Each piece comes with its count of lead-in values to leave out
+/// ([`lead_in`]); its value shared with the piece before is the one after
+/// them.
+fn stitch<E>(pieces: Vec<Result<(Tracked, usize), E>>) -> Result<Tracked, E> {
+    let pieces: Vec<(Tracked, usize)> = pieces.into_iter().collect::<Result<_, E>>()?;
+    let total: usize = pieces.iter().map(|(t, skip)| t.values.len() - skip).sum();
+    let mut pieces = pieces.into_iter();
+    let Some((mut acc, skip)) = pieces.next() else {
+        return Ok(Tracked {
+            values: Vec::new(),
+            branches: Vec::new(),
+            refined_steps: 0,
+            unresolved_steps: 0,
         });
+    };
+    // (The first piece starts the sweep: no lead-in.)
+    acc.values.drain(..skip);
+    let more = total.saturating_sub(acc.values.len());
+    acc.values.reserve(more);
+    for b in &mut acc.branches {
+        b.drain(..skip);
+        b.reserve(more);
     }
-    Ok(out.unwrap_or(Tracked {
-        values: Vec::new(),
-        branches: Vec::new(),
-        refined_steps: 0,
-        unresolved_steps: 0,
-    }))
+    for (piece, skip) in pieces {
+        let ends: Vec<Complex64> = acc.branches.iter().map(|b| b[b.len() - 1]).collect();
+        let starts: Vec<Complex64> = piece.branches.iter().map(|b| b[skip]).collect();
+        let m = ends.len();
+        let cost: Vec<f64> = (0..m * m)
+            .map(|ij| (ends[ij / m] - starts[ij % m]).norm_sqr())
+            .collect();
+        let perm = assign(&cost, m);
+        for (branch, &j) in acc.branches.iter_mut().zip(&perm) {
+            branch.extend_from_slice(&piece.branches[j][skip + 1..]);
+        }
+        acc.values.extend_from_slice(&piece.values[skip + 1..]);
+        acc.refined_steps += piece.refined_steps;
+        acc.unresolved_steps += piece.unresolved_steps;
+    }
+    Ok(acc)
 }
 
 /// Linear prediction of every label at `v`.
@@ -361,6 +391,23 @@ mod tests {
         let mut z = [c(-1.0, 0.2), c(-2.0, 0.0)];
         break_exceptional_ties(&[c(-1.0, 0.1), c(-2.0, 0.0)], &mut z);
         assert_eq!(z, [c(-1.0, 0.2), c(-2.0, 0.0)]);
+    }
+
+    #[test]
+    fn a_crossing_next_to_a_piece_boundary_keeps_its_labels() {
+        // ±(v − 0.5) crossing between values 499 and 500 of 1000; of four
+        // pieces one starts at 499, and a piece's first step has no history.
+        let values: Vec<f64> = (0..=999).map(|i| i as f64 / 999.0).collect();
+        let at = |v: f64, _: Option<&[Complex64]>| -> Result<Vec<Complex64>, ()> {
+            Ok(vec![
+                Complex64::new(v - 0.5, 0.0),
+                Complex64::new(0.5 - v, 0.0),
+            ])
+        };
+        let serial = track(&values, at, &TrackParams::default()).unwrap();
+        let parallel = track_parallel(&values, at, &TrackParams::default(), 4).unwrap();
+        assert_eq!(serial.branches, parallel.branches);
+        assert_eq!(serial.branches[0][999].re, -0.5);
     }
 
     #[test]
