@@ -64,74 +64,104 @@ type Entry = (usize, usize);
 
 /// [`find_roots_batch`] on one block.
 fn find_roots_block(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
-    let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
-    // The starts one after another, and the polynomials for the lanes by
-    // degree.
-    let total = polys.iter().map(|p| p.degree()).sum();
-    let mut starts = vec![Complex64::new(0.0, 0.0); total];
-    let mut by_degree: Vec<Vec<Entry>> = vec![Vec::new(); MAX_DEGREE + 1];
-    let mut offset = 0;
-    for (i, p) in polys.iter().enumerate() {
-        let n = p.degree();
-        let z = &mut starts[offset..offset + n];
-        let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
-        if batchable {
-            initial_points_into(p, z);
-        }
-        if batchable && batch::fits(p.coeffs(), z) {
-            by_degree[n].push((i, offset));
-        } else {
-            out[i] = Some(find_roots(p, params));
-        }
-        offset += n;
-    }
-    for (n, group) in by_degree.iter().enumerate() {
-        if !group.is_empty() {
-            solve_queue(polys, n, group, &starts, params, &mut out);
-        }
-    }
-    // Every entry is filled by now; solving alone would be the answer anyway.
-    out.into_iter()
-        .zip(polys)
-        .map(|(r, p)| r.unwrap_or_else(|| find_roots(p, params)))
-        .collect()
+    Queues::new(polys).solve(polys, params)
 }
 
-/// Roots of the polynomials `group` (of degree n, starts in `starts`) into
-/// `out`: the lanes' iteration over the whole group, then the lanes'
-/// finish for the converged ones, [`WIDTH`] at a time; the rest one by one
-/// through [`find_roots`].
-fn solve_queue(
-    polys: &[Poly],
-    n: usize,
-    group: &[Entry],
-    starts: &[Complex64],
-    params: &AberthParams,
-    out: &mut [Option<Result<Roots, PolyError>>],
-) {
-    let a: Vec<&[f64]> = group.iter().map(|&(i, _)| polys[i].coeffs()).collect();
-    let z: Vec<&[Complex64]> = group.iter().map(|&(_, o)| &starts[o..o + n]).collect();
-    // Converged polynomials (index, sweeps) and their approximations, one
-    // after another; the others.
-    let mut settled: Vec<(usize, usize)> = Vec::with_capacity(group.len());
-    let mut approximations: Vec<Complex64> = Vec::with_capacity(group.len() * n);
-    let mut unsettled: Vec<usize> = Vec::new();
-    let sweeps = params.max_iterations.min(LANE_SWEEPS);
-    let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| match outcome {
-        Outcome::Converged(sweeps) => {
-            settled.push((group[q].0, sweeps));
-            approximations.extend_from_slice(roots);
+/// The polynomials of a block that the lanes take, by degree, with their
+/// Newton-polygon starts one after another.
+struct Queues {
+    starts: Vec<Complex64>,
+    /// (degree, its polynomials), degrees in order of first appearance
+    /// (usually one).
+    by_degree: Vec<(usize, Vec<Entry>)>,
+    /// The others.
+    alone: Vec<usize>,
+}
+
+impl Queues {
+    /// The queues of `polys`.
+    fn new(polys: &[Poly]) -> Queues {
+        let total = polys.iter().map(|p| p.degree()).sum();
+        let mut q = Queues {
+            starts: vec![Complex64::new(0.0, 0.0); total],
+            by_degree: Vec::new(),
+            alone: Vec::new(),
+        };
+        let mut offset = 0;
+        for (i, p) in polys.iter().enumerate() {
+            let n = p.degree();
+            let z = &mut q.starts[offset..offset + n];
+            let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
+            if batchable {
+                initial_points_into(p, z);
+            }
+            if batchable && batch::fits(p.coeffs(), z) {
+                match q.by_degree.iter_mut().find(|(d, _)| *d == n) {
+                    Some((_, group)) => group.push((i, offset)),
+                    None => q.by_degree.push((n, vec![(i, offset)])),
+                }
+            } else {
+                q.alone.push(i);
+            }
+            offset += n;
         }
-        _ => unsettled.push(group[q].0),
-    });
-    if ran.is_none() {
-        unsettled = group.iter().map(|&(i, _)| i).collect();
+        q
     }
-    for i in unsettled {
-        out[i] = Some(find_roots(&polys[i], params));
+
+    /// The roots of all of `polys`: through [`find_roots`] for those the
+    /// lanes do not take or do not settle, through [`finish_chunk`] for each
+    /// chunk of at most [`WIDTH`] converged ones of a degree.
+    fn solve(&self, polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+        let alone = |i: usize| find_roots(&polys[i], params);
+        let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
+        for &i in &self.alone {
+            out[i] = Some(alone(i));
+        }
+        for (n, group) in &self.by_degree {
+            let (settled, z, unsettled) = self.iterate(polys, *n, group, params);
+            for i in unsettled {
+                out[i] = Some(alone(i));
+            }
+            for (chunk, z) in settled.chunks(WIDTH).zip(z.chunks(WIDTH * *n)) {
+                finish_chunk(polys, chunk, z, &mut out);
+            }
+        }
+        // Every entry is filled by now; alone would be the answer anyway.
+        out.into_iter()
+            .enumerate()
+            .map(|(i, r)| r.unwrap_or_else(|| alone(i)))
+            .collect()
     }
-    for (chunk, z) in settled.chunks(WIDTH).zip(approximations.chunks(WIDTH * n)) {
-        finish_chunk(polys, chunk, z, out);
+
+    /// The lanes' iteration over `group` (degree n): the converged
+    /// polynomials (index, sweeps) with their approximations one after
+    /// another, and the others.
+    fn iterate(
+        &self,
+        polys: &[Poly],
+        n: usize,
+        group: &[Entry],
+        params: &AberthParams,
+    ) -> (Vec<(usize, usize)>, Vec<Complex64>, Vec<usize>) {
+        let a: Vec<&[f64]> = group.iter().map(|&(i, _)| polys[i].coeffs()).collect();
+        let z: Vec<&[Complex64]> = group.iter().map(|&(_, o)| &self.starts[o..o + n]).collect();
+        let mut settled: Vec<(usize, usize)> = Vec::with_capacity(group.len());
+        let mut approximations: Vec<Complex64> = Vec::with_capacity(group.len() * n);
+        let mut unsettled: Vec<usize> = Vec::new();
+        let sweeps = params.max_iterations.min(LANE_SWEEPS);
+        let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| match outcome {
+            Outcome::Converged(sweeps) => {
+                settled.push((group[q].0, sweeps));
+                approximations.extend_from_slice(roots);
+            }
+            _ => unsettled.push(group[q].0),
+        });
+        if ran.is_none() {
+            settled.clear();
+            approximations.clear();
+            unsettled = group.iter().map(|&(i, _)| i).collect();
+        }
+        (settled, approximations, unsettled)
     }
 }
 
