@@ -52,7 +52,7 @@ impl Analysis {
             "rhp": v.routh.counts.rhp,
             "imag_axis": v.routh.counts.imag_axis,
             "lhp": v.routh.counts.lhp,
-            "hurwitz": v.hurwitz,
+            "hurwitz": v.hurwitz.as_slice(),
             "lienard_chipart": v.lienard_chipart,
             "consistent_with_discs": v.consistent,
         })

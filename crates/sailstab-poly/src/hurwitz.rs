@@ -6,7 +6,7 @@
 //! iff Δ₁, …, Δₙ > 0 (Routh–Hurwitz; Gradshteyn & Ryzhik §15.715). Their
 //! values show the margin to the stability boundary.
 
-use crate::routh::Routh;
+use crate::routh::{Routh, Values};
 
 /// Δ₁…Δₙ of the polynomial with descending coefficients `a` (a[0] leading,
 /// assumed nonzero). One LU factorisation without pivoting gives every
@@ -101,7 +101,7 @@ fn determinant(mut m: Vec<Vec<f64>>) -> f64 {
 /// let d = from_routh(&routh(&[1.0, 6.0, 11.0, 6.0])).unwrap();
 /// assert!((d[0] - 6.0).abs() < 1e-12 && (d[1] - 60.0).abs() < 1e-12 && (d[2] - 360.0).abs() < 1e-9);
 /// ```
-pub fn from_routh(table: &Routh) -> Option<Vec<f64>> {
+pub fn from_routh(table: &Routh) -> Option<Values> {
     if !table.regular {
         return None;
     }

@@ -5,7 +5,7 @@ use crate::hurwitz::{from_routh, hurwitz_determinants};
 use crate::poly::Poly;
 use crate::roots::Roots;
 use crate::routh::batch::{regular_routh_batch, MAX_DEGREE as BATCH_DEGREE, WIDTH};
-use crate::routh::{lienard_chipart_with, routh, Counts, Routh};
+use crate::routh::{lienard_chipart_with, routh, Counts, Routh, Values};
 
 /// The verdict on the zero solution of a linear system with this
 /// characteristic polynomial.
@@ -39,7 +39,7 @@ pub struct Verdict {
     /// The Routh table.
     pub routh: Routh,
     /// Hurwitz determinants Δ₁…Δₙ (of the polynomial with a₀ > 0).
-    pub hurwitz: Vec<f64>,
+    pub hurwitz: Values,
     /// Liénard–Chipart yes/no.
     pub lienard_chipart: bool,
     /// Whether the disc counts and the Routh counts agree.
@@ -130,7 +130,7 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     let consistent = rc == disc;
     let hurwitz = from_routh(&table).unwrap_or_else(|| {
         let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>())
+        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
     });
     let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 {
         Stability::Unstable

@@ -10,7 +10,7 @@
 //! latency; across sixteen independent polynomials the same divisions
 //! overlap.
 
-use super::{Counts, Routh, ZERO_TOL};
+use super::{Counts, Routh, Values, ZERO_TOL};
 pub use crate::aberth::batch::WIDTH;
 use crate::aberth::batch::{Row, RowMask};
 use crate::lanes::{flag, select};
@@ -60,7 +60,7 @@ pub fn regular_routh_batch(a: &[&[f64]]) -> Vec<Option<Routh>> {
 
 /// The table from a regular first column.
 fn table(first: impl Iterator<Item = f64>) -> Routh {
-    let first_column: Vec<f64> = first.collect();
+    let first_column: Values = first.collect();
     let n = first_column.len() - 1;
     let rhp = first_column
         .windows(2)

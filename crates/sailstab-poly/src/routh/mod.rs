@@ -40,12 +40,16 @@ pub struct Counts {
     pub lhp: usize,
 }
 
+/// One number per row or per degree (the first column, the Hurwitz
+/// determinants), on the stack up to eight of them.
+pub type Values = smallvec::SmallVec<[f64; 8]>;
+
 /// The Routh array's first column and the counts it gives.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Routh {
     /// The first column, one entry per row (n + 1 rows for degree n after
     /// splitting off zero roots).
-    pub first_column: Vec<f64>,
+    pub first_column: Values,
     /// Half-plane root counts.
     pub counts: Counts,
     /// Whether a leading-zero row was met (Benidir–Picinbono rule used).
@@ -94,8 +98,7 @@ fn regular_routh(a: &[f64]) -> Option<Routh> {
             cur[i / 2] = c * sign;
         }
     }
-    let mut first_column = Vec::with_capacity(n + 1);
-    first_column.extend([prev[0], cur[0]]);
+    let mut first_column: Values = smallvec::smallvec![prev[0], cur[0]];
     // Each row's largest modulus, carried along (max is exact in any order).
     let max_abs = |row: &[f64]| row.iter().fold(0.0f64, |m, x| m.max(x.abs()));
     let (mut prev_max, mut cur_max) = (max_abs(&prev[..width]), max_abs(&cur[..width]));
@@ -213,7 +216,7 @@ fn general_routh(a: &[f64]) -> Routh {
         thresholded |= next_row(prev, cur, tol, &mut after[..width]);
         count += 1;
     }
-    let first_column: Vec<f64> = rows.iter().step_by(width).copied().collect();
+    let first_column: Values = rows.iter().step_by(width).copied().collect();
     let changes = |col: &[f64]| {
         col.windows(2)
             .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
