@@ -10,7 +10,7 @@
 //! latency; across sixteen independent polynomials the same divisions
 //! overlap.
 
-use super::{Counts, Routh, Values, ZERO_TOL};
+use super::{Routh, ZERO_TOL};
 pub use crate::aberth::batch::WIDTH;
 use crate::aberth::batch::{Row, RowMask};
 use crate::lanes::{flag, select};
@@ -53,30 +53,9 @@ pub fn regular_routh_batch(a: &[&[f64]]) -> Vec<Option<Routh>> {
     (0..a.len())
         .map(|l| {
             let regular = irregular[l] == 0 && a[l][n] != 0.0;
-            regular.then(|| table(column[..=n].iter().map(|c| c[l])))
+            regular.then(|| Routh::regular(column[..=n].iter().map(|c| c[l]).collect()))
         })
         .collect()
-}
-
-/// The table from a regular first column.
-fn table(first: impl Iterator<Item = f64>) -> Routh {
-    let first_column: Values = first.collect();
-    let n = first_column.len() - 1;
-    let rhp = first_column
-        .windows(2)
-        .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
-        .count();
-    Routh {
-        first_column,
-        counts: Counts {
-            rhp,
-            imag_axis: 0,
-            lhp: n - rhp,
-        },
-        leading_zero_rows: 0,
-        auxiliary_degree: None,
-        regular: true,
-    }
 }
 
 /// The first columns as a `pulp` operation (inlined once per instruction

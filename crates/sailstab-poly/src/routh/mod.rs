@@ -115,21 +115,30 @@ fn regular_routh(a: &[f64]) -> Option<Routh> {
         (prev_max, cur_max) = (cur_max, max_abs(&next[..width]));
         (prev, cur) = (cur, next);
     }
-    let rhp = first_column
-        .windows(2)
-        .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
-        .count();
-    Some(Routh {
-        first_column,
-        counts: Counts {
-            rhp,
-            imag_axis: 0,
-            lhp: n - rhp,
-        },
-        leading_zero_rows: 0,
-        auxiliary_degree: None,
-        regular: true,
-    })
+    Some(Routh::regular(first_column))
+}
+
+impl Routh {
+    /// The table of a regular first column (n + 1 entries): no root on the
+    /// axis, as many to the right as the column has sign changes.
+    fn regular(first_column: Values) -> Routh {
+        let n = first_column.len() - 1;
+        let rhp = first_column
+            .windows(2)
+            .filter(|w| (w[0] < 0.0) != (w[1] < 0.0))
+            .count();
+        Routh {
+            first_column,
+            counts: Counts {
+                rhp,
+                imag_axis: 0,
+                lhp: n - rhp,
+            },
+            leading_zero_rows: 0,
+            auxiliary_degree: None,
+            regular: true,
+        }
+    }
 }
 
 /// The plain recursion r_{k+1}[j] = (r_k[0] r_{k−1}[j+1] − r_{k−1}[0]
