@@ -8,6 +8,7 @@ use crate::error::PolyError;
 use crate::inclusion::{components, inclusion_radii};
 
 mod batch;
+mod settle;
 use crate::poly::{abs, Poly};
 pub use batch::find_roots_batch;
 use num_complex::Complex64;
