@@ -8,7 +8,7 @@
 use super::settle::{in_lane_order, settle};
 use super::{find_roots, finish, symmetrize, Method, Points, Roots};
 use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
-use crate::aberth::{initial_points_into, AberthParams, Outcome, LANE_SWEEPS};
+use crate::aberth::{initial_points_batch, AberthParams, Outcome, LANE_SWEEPS};
 use crate::error::PolyError;
 use crate::inclusion::inclusion_radii;
 use crate::poly::Poly;
@@ -80,12 +80,7 @@ impl Queues {
         let mut offset = 0;
         for (i, p) in polys.iter().enumerate() {
             let n = p.degree();
-            let z = &mut q.starts[offset..offset + n];
-            let batchable = (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0;
-            if batchable {
-                initial_points_into(p, z);
-            }
-            if batchable && batch::fits(p.coeffs(), z) {
+            if (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0 {
                 match q.by_degree.iter_mut().find(|(d, _)| *d == n) {
                     Some((_, group)) => group.push((i, offset)),
                     None => q.by_degree.push((n, vec![(i, offset)])),
@@ -95,6 +90,18 @@ impl Queues {
             }
             offset += n;
         }
+        for (n, group) in &mut q.by_degree {
+            starts_of(polys, *n, group, &mut q.starts);
+            // The lanes' range conditions; the rest go alone.
+            group.retain(|&(i, o)| {
+                let fits = batch::fits(polys[i].coeffs(), &q.starts[o..o + *n]);
+                if !fits {
+                    q.alone.push(i);
+                }
+                fits
+            });
+        }
+        q.by_degree.retain(|(_, group)| !group.is_empty());
         q
     }
 
@@ -152,6 +159,19 @@ impl Queues {
             unsettled = group.iter().map(|&(i, _)| i).collect();
         }
         (settled, approximations, unsettled)
+    }
+}
+
+/// The Newton-polygon starts of the polynomials `group` (degree n) into
+/// their places in `starts`, [`WIDTH`] at a time in lanes.
+fn starts_of(polys: &[Poly], n: usize, group: &[Entry], starts: &mut [Complex64]) {
+    let mut z = vec![Complex64::new(0.0, 0.0); WIDTH * n];
+    for chunk in group.chunks(WIDTH) {
+        let p: smallvec::SmallVec<[&Poly; WIDTH]> = chunk.iter().map(|&(i, _)| &polys[i]).collect();
+        initial_points_batch(&p, &mut z[..chunk.len() * n]);
+        for (&(_, o), z) in chunk.iter().zip(z.chunks(n)) {
+            starts[o..o + n].copy_from_slice(z);
+        }
     }
 }
 

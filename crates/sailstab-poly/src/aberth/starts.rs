@@ -1,0 +1,402 @@
+//! Starting points from the Newton polygon of the coefficient moduli, for
+//! one polynomial ([`initial_points`]) or for many of one degree in SIMD
+//! lanes ([`initial_points_batch`], bit for bit the same points).
+
+use crate::aberth::batch::{Row, RowMask, WIDTH};
+use crate::lanes::flag;
+use crate::poly::Poly;
+use num_complex::Complex64;
+use std::f64::consts::PI;
+
+/// Starting points from the Newton polygon (Bini 1996, §3): for each edge
+/// of the upper convex hull of (i, log|a_i|) (ascending powers) from i to j,
+/// j − i points evenly spaced on the circle of radius (|a_i|/|a_j|)^{1/(j−i)},
+/// rotated by 2πi/n + σ (σ = 0.7). The logarithms, and the powers of two
+/// back from them, are taken to within 0.09 (binary exponent plus the
+/// mantissa's linear part) and the rotations from
+/// a table: starting radii need no more, and the start costs no more than a
+/// sweep.
+pub fn initial_points(p: &Poly) -> Vec<Complex64> {
+    let mut z = vec![Complex64::new(0.0, 0.0); p.degree()];
+    initial_points_into(p, &mut z);
+    z
+}
+
+/// [`initial_points`] into `z` (n points).
+pub(crate) fn initial_points_into(p: &Poly, z: &mut [Complex64]) {
+    let n = p.degree();
+    // Scratch on the stack for the usual degrees.
+    if n < 32 {
+        let (mut logs, mut hull) = ([0.0; 32], [0; 32]);
+        newton_polygon_points(p, &mut logs[..=n], &mut hull[..=n], z)
+    } else {
+        newton_polygon_points(p, &mut vec![0.0; n + 1], &mut vec![0; n + 1], z)
+    }
+}
+
+/// [`initial_points`] into `z`, with scratch space for n + 1 logarithms and
+/// hull indices.
+fn newton_polygon_points(p: &Poly, logs: &mut [f64], hull: &mut [usize], z: &mut [Complex64]) {
+    let a = p.coeffs();
+    let n = p.degree();
+    // Ascending index i ↔ coefficient of z^i is a[n − i].
+    for (i, l) in logs.iter_mut().enumerate() {
+        *l = rough_log2(a[n - i].abs());
+    }
+    let hull = upper_hull(logs, hull);
+    for w in hull.windows(2) {
+        let (i, j) = (w[0], w[1]);
+        let m = j - i;
+        let u = rough_exp2((logs[i] - logs[j]) / m as f64);
+        let first = SIGMA * unit_root(n, i) * u;
+        for (t, zt) in z[i..j].iter_mut().enumerate() {
+            *zt = first * unit_root(m, t);
+        }
+    }
+}
+
+/// e^{iσ}, σ = 0.7: the rotation of the first point of every circle.
+const SIGMA: Complex64 = Complex64::new(0.764_842_187_284_488_5, 0.644_217_687_237_691);
+
+/// [`initial_points_into`] for many polynomials (coefficients `a[i]`, all
+/// of degree n ≥ 1 with nonzero leading and constant coefficients): their
+/// points one after another into `z` (n each). Sixteen at a time in SIMD
+/// lanes, with the arithmetic of the one-polynomial form, so that every
+/// point is bit for bit what [`initial_points`] gives (tested); a
+/// polynomial with a subnormal coefficient or a radius outside the normal
+/// range goes through the one-polynomial form.
+pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
+    let Some(n) = a.first().map(|p| p.degree()) else {
+        return;
+    };
+    for (chunk, z) in a.chunks(WIDTH).zip(z.chunks_mut(WIDTH * n)) {
+        let rare = if (1..LANE_DEGREES).contains(&n) && chunk.iter().all(|p| p.degree() == n) {
+            pulp::Arch::new().dispatch(Starts { a: chunk, n, z })
+        } else {
+            [u64::MAX; WIDTH]
+        };
+        for ((p, z), &rare) in chunk.iter().zip(z.chunks_mut(n)).zip(&rare) {
+            if rare != 0 {
+                initial_points_into(p, z);
+            }
+        }
+    }
+}
+
+/// Degrees below this have the lanes' form (the unit roots' table).
+const LANE_DEGREES: usize = 32;
+
+/// The lanes' starts as a `pulp` operation; the lanes left to the
+/// one-polynomial form.
+struct Starts<'a> {
+    a: &'a [&'a Poly],
+    n: usize,
+    z: &'a mut [Complex64],
+}
+
+impl pulp::WithSimd for Starts<'_> {
+    type Output = RowMask;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> RowMask {
+        let n = self.n;
+        let mut rare = [0; WIDTH];
+        let mut v = [[0.0; WIDTH]; LANE_DEGREES + 1];
+        rough_logs_in_lanes(self.a, &mut v[..=n], &mut rare);
+        let v = &v[..=n];
+        let mut vertex = [[0u64; WIDTH]; LANE_DEGREES + 1];
+        for (b, vertex) in vertex.iter_mut().enumerate().take(n + 1) {
+            let (into, out) = slopes_in_lanes(b, v);
+            for l in 0..WIDTH {
+                vertex[l] = flag(is_vertex(b, n, v[b][l], into[l], out[l]));
+            }
+        }
+        edges_in_lanes(v, &vertex[..=n], self.z, self.a.len(), &mut rare);
+        rare
+    }
+}
+
+/// [`slopes_at`] in every lane (the same arithmetic in the same order).
+#[inline(always)]
+fn slopes_in_lanes(b: usize, v: &[Row]) -> (Row, Row) {
+    let vb = v[b];
+    let end = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    let mut into = [f64::INFINITY; WIDTH];
+    for (a, va) in v.iter().enumerate().take(b) {
+        let inv = inverse(b - a);
+        for l in 0..WIDTH {
+            let slope = (vb[l] - end(va[l])) * inv;
+            into[l] = if slope < into[l] { slope } else { into[l] };
+        }
+    }
+    let mut out = [f64::NEG_INFINITY; WIDTH];
+    for (c, vc) in v.iter().enumerate().skip(b + 1) {
+        let inv = inverse(c - b);
+        for l in 0..WIDTH {
+            let slope = (end(vc[l]) - vb[l]) * inv;
+            out[l] = if slope > out[l] { slope } else { out[l] };
+        }
+    }
+    (into, out)
+}
+
+/// v[i] = [`rough_log2`] of |coefficient of z^i| in every lane (unused
+/// lanes repeat lane 0); lanes with a subnormal coefficient are flagged.
+#[inline(always)]
+fn rough_logs_in_lanes(a: &[&Poly], v: &mut [Row], rare: &mut RowMask) {
+    let n = v.len() - 1;
+    for l in 0..WIDTH {
+        let c = a[if l < a.len() { l } else { 0 }].coeffs();
+        for (i, vi) in v.iter_mut().enumerate() {
+            let x = c[n - i].abs();
+            rare[l] |= flag(x != 0.0 && x < f64::MIN_POSITIVE);
+            vi[l] = if x == 0.0 {
+                f64::NEG_INFINITY
+            } else {
+                rough_log2(x)
+            };
+        }
+    }
+}
+
+/// The points of every lane from its hull vertices: root k lies on the
+/// edge from the last vertex i ≤ k to the next vertex j > k, as in
+/// [`newton_polygon_points`]. Lanes whose radius leaves the normal range
+/// are flagged.
+#[inline(always)]
+fn edges_in_lanes(
+    v: &[Row],
+    vertex: &[RowMask],
+    z: &mut [Complex64],
+    count: usize,
+    rare: &mut RowMask,
+) {
+    let n = v.len() - 1;
+    // The next vertex after each k (and its value), from the right.
+    let (mut next, mut next_v) = (
+        [[0usize; WIDTH]; LANE_DEGREES],
+        [[0.0; WIDTH]; LANE_DEGREES],
+    );
+    let (mut j, mut vj) = ([n; WIDTH], v[n]);
+    for k in (0..n).rev() {
+        (next[k], next_v[k]) = (j, vj);
+        for l in 0..WIDTH {
+            let on = vertex[k][l] != 0;
+            j[l] = if on { k } else { j[l] };
+            vj[l] = if on { v[k][l] } else { vj[l] };
+        }
+    }
+    let roots = unit_roots();
+    let (mut i, mut vi) = ([0usize; WIDTH], v[0]);
+    for k in 0..n {
+        for l in 0..WIDTH {
+            let on = vertex[k][l] != 0;
+            i[l] = if on { k } else { i[l] };
+            vi[l] = if on { v[k][l] } else { vi[l] };
+        }
+        for l in 0..count {
+            let m = next[k][l] - i[l];
+            let x = (vi[l] - next_v[k][l]) / m as f64;
+            rare[l] |= flag(!(-1020.0..1020.0).contains(&x));
+            let u = rough_exp2(x);
+            let first = SIGMA * roots[n][i[l]] * u;
+            z[l * n + k] = first * roots[m][k - i[l]];
+        }
+    }
+}
+
+/// log₂ x to within 0.09 for finite x > 0 (exponent plus mantissa − 1),
+/// exact for powers of two; −∞ at 0.
+fn rough_log2(x: f64) -> f64 {
+    if x < f64::MIN_POSITIVE {
+        return x.log2();
+    }
+    let bits = x.to_bits();
+    let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
+    let mantissa = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
+    exponent + (mantissa - 1.0)
+}
+
+/// 2^x to within 0.09 in log₂ (the inverse of [`rough_log2`]: exponent
+/// from the integer part, mantissa 1 + the fractional part), exact at
+/// integers; 2^x by the library outside the normal range.
+fn rough_exp2(x: f64) -> f64 {
+    if !(-1020.0..1020.0).contains(&x) {
+        return x.exp2();
+    }
+    // ⌊x⌋ without a library call (|x| < 1020 here).
+    let t = x as i64 as f64;
+    let e = if t > x { t - 1.0 } else { t };
+    let mantissa = 1.0 + (x - e);
+    // Adding e to the exponent field (two's complement: e may be negative).
+    f64::from_bits(mantissa.to_bits().wrapping_add(((e as i64) << 52) as u64))
+}
+
+/// e^{2πik/m}, from a table for m ≤ 32 (each point is then independent of
+/// the others: no chain of rotations).
+fn unit_root(m: usize, k: usize) -> Complex64 {
+    match unit_roots().get(m).and_then(|row| row.get(k)) {
+        Some(&r) if k < m => r,
+        _ => unit_root_beyond_table(m, k),
+    }
+}
+
+/// The table of [`unit_root`]: entry [m][k] is e^{2πik/m} for k < m ≤ 32.
+fn unit_roots() -> &'static [[Complex64; 32]; 33] {
+    static TABLE: std::sync::OnceLock<[[Complex64; 32]; 33]> = std::sync::OnceLock::new();
+    TABLE.get_or_init(|| {
+        std::array::from_fn(|m| {
+            std::array::from_fn(|k| {
+                Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m.max(1) as f64)
+            })
+        })
+    })
+}
+
+/// e^{2πik/m} beyond the table. Out of line: inlined, its sine and cosine
+/// were computed speculatively on every call, table hit or not.
+#[cold]
+#[inline(never)]
+fn unit_root_beyond_table(m: usize, k: usize) -> Complex64 {
+    Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m as f64)
+}
+
+/// Indices of the upper convex hull of the points (i, v[i]) with finite v[i],
+/// from the first to the last (both always finite: a₀ ≠ 0 and aₙ ≠ 0 here):
+/// the b with [`is_vertex`].
+fn upper_hull<'h>(v: &[f64], hull: &'h mut [usize]) -> &'h [usize] {
+    let n = v.len() - 1;
+    let mut len = 0;
+    for b in 0..=n {
+        let (into, out) = slopes_at(b, |a| v[a], v[b], n);
+        hull[len] = b;
+        len += usize::from(is_vertex(b, n, v[b], into, out));
+    }
+    &hull[..len]
+}
+
+/// The least slope into point b from a point before it, and the greatest
+/// out of it to a point after it, of the points (i, v(i)), i ≤ n, with
+/// finite v(i) (`vb` = v(b)). The same arithmetic in every lane of
+/// [`initial_points_batch`].
+#[inline(always)]
+fn slopes_at(b: usize, v: impl Fn(usize) -> f64, vb: f64, n: usize) -> (f64, f64) {
+    // Points with v = −∞ (zero coefficients) end no chord: their slopes
+    // are NaN, which no comparison takes.
+    let end = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    let mut into = f64::INFINITY;
+    for a in 0..b {
+        let slope = (vb - end(v(a))) * inverse(b - a);
+        into = if slope < into { slope } else { into };
+    }
+    let mut out = f64::NEG_INFINITY;
+    for c in b + 1..=n {
+        let slope = (end(v(c)) - vb) * inverse(c - b);
+        out = if slope > out { slope } else { out };
+    }
+    (into, out)
+}
+
+/// Whether point b (value `vb`, slopes [`slopes_at`]) is a vertex of the
+/// upper hull: it lies strictly above every chord from a point a < b to a
+/// point c > b, i.e. slope(a, b) > slope(b, c) for all such a and c, i.e.
+/// the least slope in exceeds the greatest out. The ends are vertices.
+/// (Tested for every b without a branch on the data: a monotone chain's
+/// pops are mispredicted branches, and this form runs in SIMD lanes.)
+#[inline(always)]
+fn is_vertex(b: usize, n: usize, vb: f64, into: f64, out: f64) -> bool {
+    vb.is_finite() && (b == 0 || b == n || into > out)
+}
+
+/// 1/k, from a table for k ≤ 32.
+#[inline(always)]
+fn inverse(k: usize) -> f64 {
+    INVERSE.get(k).copied().unwrap_or(1.0 / k as f64)
+}
+
+/// 1/k for k = 1, …, 32 (entry 0 unused).
+const INVERSE: [f64; 33] = {
+    let mut t = [1.0; 33];
+    let mut k = 1;
+    while k < 33 {
+        t[k] = 1.0 / k as f64;
+        k += 1;
+    }
+    t
+};
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn lanes_give_the_one_polynomial_points() {
+        // Random coefficients over wide ranges, zero coefficients (points
+        // off the hull), a subnormal one (left to the one-polynomial form),
+        // degrees 1 to 33 (the lanes stop below 32).
+        let mut s = sailstab_testkit::Stream::new(71);
+        for n in 1..=33 {
+            let polys: Vec<Poly> = (0..37)
+                .map(|i| {
+                    let mut c: Vec<f64> = (0..=n)
+                        .map(|_| s.signed() * 10f64.powi((8.0 * s.signed()) as i32))
+                        .collect();
+                    if i % 3 == 0 && n > 2 {
+                        c[1 + i % (n - 1)] = 0.0;
+                    }
+                    if i == 5 {
+                        c[n / 2] = 1e-310;
+                    }
+                    c[0] = if c[0] == 0.0 { 1.0 } else { c[0] };
+                    c[n] = if c[n] == 0.0 { 1.0 } else { c[n] };
+                    Poly::new(&c).unwrap()
+                })
+                .collect();
+            let refs: Vec<&Poly> = polys.iter().collect();
+            let mut z = vec![Complex64::new(0.0, 0.0); polys.len() * n];
+            initial_points_batch(&refs, &mut z);
+            // Bit for bit (extreme ranges give the same NaNs in both forms).
+            let bits = |z: &[Complex64]| -> Vec<(u64, u64)> {
+                z.iter().map(|z| (z.re.to_bits(), z.im.to_bits())).collect()
+            };
+            for (p, z) in polys.iter().zip(z.chunks(n)) {
+                assert_eq!(bits(z), bits(&initial_points(p)), "{:?}", p.coeffs());
+            }
+        }
+    }
+
+    #[test]
+    fn the_hull_skips_points_below_it_and_zero_coefficients() {
+        // Ascending log-moduli: 0, −∞ (a zero), 3, 1, 2, 0.
+        let v = [0.0, f64::NEG_INFINITY, 3.0, 1.0, 2.0, 0.0];
+        let mut hull = [0; 6];
+        assert_eq!(upper_hull(&v, &mut hull), &[0, 2, 4, 5]);
+        // Collinear points are not vertices.
+        let v = [0.0, 1.0, 2.0, 3.0];
+        assert_eq!(upper_hull(&v, &mut [0; 4]), &[0, 3]);
+    }
+
+    #[test]
+    fn newton_polygon_radii_follow_the_root_magnitudes() {
+        // (z − 1e-3)(z − 1)(z − 1e3): start radii near 1e-3, 1, 1e3.
+        let p = Poly::new(&[1.0, -1001.001, 1001.001, -1.0]).unwrap();
+        let mut r: Vec<f64> = initial_points(&p).iter().map(|z| z.norm()).collect();
+        r.sort_by(f64::total_cmp);
+        for (got, want) in r.iter().zip([1e-3, 1.0, 1e3]) {
+            assert!((got / want).ln().abs() < 0.1, "{got} vs {want}");
+        }
+    }
+
+    #[test]
+    fn rough_exponentials_are_within_their_bound() {
+        // Normal results only: 2^x for |x| < 1020.
+        for k in -3960..3960 {
+            let x = k as f64 * 0.2571;
+            let got = rough_exp2(x);
+            assert!((got.log2() - x).abs() <= 0.09, "{x}: {got}");
+            assert!((rough_log2(got) - x).abs() <= 1e-12, "{x}");
+        }
+        assert_eq!(rough_exp2(3.0), 8.0);
+        assert_eq!(rough_exp2(-2.0), 0.25);
+    }
+}
