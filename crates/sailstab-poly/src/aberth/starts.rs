@@ -116,11 +116,11 @@ impl pulp::WithSimd for Starts<'_> {
     }
 }
 
-/// [`slopes_at`] in every lane (the same arithmetic in the same order).
+/// [`slopes_at`] in every lane (the same arithmetic).
 #[inline(always)]
 fn slopes_in_lanes(b: usize, v: &[Row]) -> (Row, Row) {
     let vb = v[b];
-    let end = |x: f64| if x.is_finite() { x } else { f64::NAN };
+    let end = chord_end;
     let mut into = [f64::INFINITY; WIDTH];
     for (a, va) in v.iter().enumerate().take(b) {
         let inv = inverse(b - a);
@@ -266,32 +266,52 @@ fn unit_root_beyond_table(m: usize, k: usize) -> Complex64 {
 /// the b with [`is_vertex`].
 fn upper_hull<'h>(v: &[f64], hull: &'h mut [usize]) -> &'h [usize] {
     let n = v.len() - 1;
+    // Points with v = −∞ (zero coefficients) end no chord: their slopes
+    // are NaN, which no comparison takes.
+    let mut ends = [0.0; LANE_DEGREES + 1];
+    let ends: &mut [f64] = if n <= LANE_DEGREES {
+        &mut ends[..=n]
+    } else {
+        &mut vec![0.0; n + 1]
+    };
+    for (e, &x) in ends.iter_mut().zip(v) {
+        *e = chord_end(x);
+    }
     let mut len = 0;
     for b in 0..=n {
-        let (into, out) = slopes_at(b, |a| v[a], v[b], n);
+        let (into, out) = slopes_at(b, ends, v[b]);
         hull[len] = b;
         len += usize::from(is_vertex(b, n, v[b], into, out));
     }
     &hull[..len]
 }
 
-/// The least slope into point b from a point before it, and the greatest
-/// out of it to a point after it, of the points (i, v(i)), i ≤ n, with
-/// finite v(i) (`vb` = v(b)). The same arithmetic in every lane of
-/// [`initial_points_batch`].
+/// A point's value as the end of a chord: NaN for v = −∞ (a zero
+/// coefficient), so that its slopes are NaN and no comparison takes them.
 #[inline(always)]
-fn slopes_at(b: usize, v: impl Fn(usize) -> f64, vb: f64, n: usize) -> (f64, f64) {
-    // Points with v = −∞ (zero coefficients) end no chord: their slopes
-    // are NaN, which no comparison takes.
-    let end = |x: f64| if x.is_finite() { x } else { f64::NAN };
+fn chord_end(x: f64) -> f64 {
+    if x.is_finite() {
+        x
+    } else {
+        f64::NAN
+    }
+}
+
+/// The least slope into point b from a point before it, and the greatest
+/// out of it to a point after it, of the points (i, v(i)) with chord ends
+/// `ends` ([`chord_end`]; `vb` = v(b)). Slope (a, b) is (v_b − v_a)·(1/(b −
+/// a)) with 1/k from a table, in every lane of [`initial_points_batch`]
+/// too; minimum and maximum are exact in any order.
+#[inline(always)]
+fn slopes_at(b: usize, ends: &[f64], vb: f64) -> (f64, f64) {
     let mut into = f64::INFINITY;
-    for a in 0..b {
-        let slope = (vb - end(v(a))) * inverse(b - a);
+    for (a, &va) in ends[..b].iter().enumerate() {
+        let slope = (vb - va) * inverse(b - a);
         into = if slope < into { slope } else { into };
     }
     let mut out = f64::NEG_INFINITY;
-    for c in b + 1..=n {
-        let slope = (end(v(c)) - vb) * inverse(c - b);
+    for (c, &vc) in ends.iter().enumerate().skip(b + 1) {
+        let slope = (vc - vb) * inverse(c - b);
         out = if slope > out { slope } else { out };
     }
     (into, out)
@@ -361,6 +381,47 @@ mod tests {
             };
             for (p, z) in polys.iter().zip(z.chunks(n)) {
                 assert_eq!(bits(z), bits(&initial_points(p)), "{:?}", p.coeffs());
+            }
+        }
+    }
+
+    /// The upper hull by Andrew's monotone chain (the form used before).
+    fn monotone_chain(v: &[f64]) -> Vec<usize> {
+        let mut hull: Vec<usize> = Vec::new();
+        for (i, &vi) in v.iter().enumerate().filter(|(_, x)| x.is_finite()) {
+            while let [.., a, b] = hull[..] {
+                let cross = (b - a) as f64 * (vi - v[a]) - (i - a) as f64 * (v[b] - v[a]);
+                if cross < 0.0 {
+                    break;
+                }
+                hull.pop();
+            }
+            hull.push(i);
+        }
+        hull
+    }
+
+    #[test]
+    fn the_hull_is_the_monotone_chains() {
+        let mut s = sailstab_testkit::Stream::new(73);
+        for n in 1..=40 {
+            for _ in 0..50 {
+                let v: Vec<f64> = (0..=n)
+                    .map(|i| {
+                        let x = 20.0 * s.signed();
+                        if i > 0 && i < n && x > 15.0 {
+                            f64::NEG_INFINITY
+                        } else {
+                            x
+                        }
+                    })
+                    .collect();
+                let mut hull = vec![0; n + 1];
+                assert_eq!(
+                    upper_hull(&v, &mut hull),
+                    monotone_chain(&v).as_slice(),
+                    "{v:?}"
+                );
             }
         }
     }
