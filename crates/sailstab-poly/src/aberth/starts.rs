@@ -278,10 +278,10 @@ fn upper_hull<'h>(v: &[f64], hull: &'h mut [usize]) -> &'h [usize] {
         *e = chord_end(x);
     }
     let mut len = 0;
-    for b in 0..=n {
-        let (into, out) = slopes_at(b, ends, v[b]);
+    for (b, &vb) in v.iter().enumerate() {
+        let (into, out) = slopes_at(b, ends, vb);
         hull[len] = b;
-        len += usize::from(is_vertex(b, n, v[b], into, out));
+        len += usize::from(is_vertex(b, n, vb, into, out));
     }
     &hull[..len]
 }
