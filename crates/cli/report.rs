@@ -9,7 +9,7 @@ use crate::error::CliError;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Roots};
-use sailstab_poly::stability::{classify, Verdict};
+use sailstab_poly::stability::{classify, classify_all, Verdict};
 use serde_json::{json, Value as Json};
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
@@ -25,14 +25,40 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
     Ok(Analysis { roots, verdict })
 }
 
-/// The roots of many polynomials in batches ([`find_roots_batch`]), the
-/// first failure being the error; [`sailstab_poly::stability::classify_all`] then gives their
-/// verdicts (as [`analyse`] does for one).
-pub fn roots_all(polys: &[Poly]) -> Result<Vec<Roots>, CliError> {
-    find_roots_batch(polys, &AberthParams::default())
+/// [`analyse`] for many polynomials: the roots in batches
+/// ([`find_roots_batch`]), the first failure being the error, then the
+/// verdicts in batches ([`classify_all`]). Runs `runs` (≥ 1) times and
+/// returns the last run's analyses with the fastest run's times in seconds:
+/// (roots with radii, everything).
+pub fn analyse_all(
+    polys: &[Poly],
+    runs: u32,
+) -> Result<(impl Iterator<Item = Analysis>, (f64, f64)), CliError> {
+    let (mut found, mut best) = ((Vec::new(), Vec::new()), (f64::INFINITY, f64::INFINITY));
+    for _ in 0..runs.max(1) {
+        // The previous run's results are freed first, as a single run finds them.
+        drop(std::mem::take(&mut found));
+        let start = std::time::Instant::now();
+        let roots = find_roots_batch(polys, &AberthParams::default())
+            .into_iter()
+            .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
+            .collect::<Result<Vec<Roots>, CliError>>()?;
+        let half = start.elapsed().as_secs_f64();
+        let verdicts = classify_all(polys, &roots);
+        let all = start.elapsed().as_secs_f64();
+        found = (roots, verdicts);
+        if all < best.1 {
+            best = (half, all);
+        }
+    }
+    // Paired only as they are printed (a vector of them cost a quarter of
+    // the timed time in fresh memory).
+    let analyses = found
+        .0
         .into_iter()
-        .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
-        .collect()
+        .zip(found.1)
+        .map(|(roots, verdict)| Analysis { roots, verdict });
+    Ok((analyses, best))
 }
 
 impl Analysis {

@@ -10,9 +10,8 @@
 
 use crate::args::{RootsArgs, RootsFormat};
 use crate::error::CliError;
-use crate::report::{roots_all, Analysis};
+use crate::report::analyse_all;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::stability::classify_all;
 use serde_json::json;
 use std::fmt::Write as _;
 use std::io::Read;
@@ -85,21 +84,8 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
     if format == RootsFormat::Csv {
         out.push_str("line,degree,re,im,radius,multiplicity,stability\n");
     }
-    let (mut found, mut best) = ((Vec::new(), Vec::new()), (f64::INFINITY, f64::INFINITY));
-    for _ in 0..args.timing_runs {
-        drop(found);
-        let start = std::time::Instant::now();
-        let roots = roots_all(&polys)?;
-        let half = start.elapsed().as_secs_f64();
-        let verdicts = classify_all(&polys, &roots);
-        found = (roots, verdicts);
-        let t = start.elapsed().as_secs_f64();
-        if t < best.0 {
-            best = (t, half);
-        }
-    }
+    let (analyses, (roots_t, t)) = analyse_all(&polys, args.timing_runs)?;
     if args.timing {
-        let (t, roots_t) = best;
         let each = |t: f64| t / polys.len() as f64 * 1e6;
         eprintln!(
             "sailstab: {} polynomials in {t:.6} s ({:.3} us each: roots, radii, verdict; \
@@ -109,11 +95,6 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
             each(roots_t)
         );
     }
-    let analyses = found
-        .0
-        .into_iter()
-        .zip(found.1)
-        .map(|(roots, verdict)| Analysis { roots, verdict });
     for ((line, p), a) in lines.iter().zip(&polys).zip(analyses) {
         match format {
             RootsFormat::Json => {
