@@ -27,10 +27,10 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
-/// The CSV text in blocks (header first), to be written in order.
 /// Writes the CSV table: the header, then the rows formatted in parallel
 /// blocks and written in order, a batch of blocks at a time (the table is
-/// never held in memory whole).
+/// never held in memory whole). The blocks' buffers are reused from batch
+/// to batch: fresh ones cost a page fault per 4 KiB of output.
 fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Result<()> {
     use rayon::prelude::*;
     let nb = t.branches.len();
@@ -42,16 +42,16 @@ fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Re
     w.write_all(header.as_bytes())?;
     const BLOCK: usize = 4096;
     let n = t.values.len();
-    for batch in (0..n).step_by(16 * BLOCK) {
-        let end = (batch + 16 * BLOCK).min(n);
-        let blocks: Vec<String> = (batch..end)
-            .step_by(BLOCK)
-            .collect::<Vec<_>>()
-            .par_iter()
-            .map(|&a| format_rows(t, a, (a + BLOCK).min(end)))
-            .collect();
+    const BATCH: usize = 16;
+    let mut blocks: Vec<Vec<u8>> = vec![Vec::new(); BATCH];
+    for batch in (0..n).step_by(BATCH * BLOCK) {
+        let end = (batch + BATCH * BLOCK).min(n);
+        blocks.par_iter_mut().enumerate().for_each(|(k, s)| {
+            let a = (batch + k * BLOCK).min(end);
+            format_rows(t, a, (a + BLOCK).min(end), s);
+        });
         for b in &blocks {
-            w.write_all(b.as_bytes())?;
+            w.write_all(b)?;
         }
     }
     Ok(())
@@ -67,13 +67,14 @@ fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::ops::Range<
 /// Rows `a..b` of the CSV table. A branch that is the exact conjugate of
 /// the one before reuses its digits (the imaginary part with the sign
 /// flipped), and the spectral abscissa reuses the largest real part's:
-/// formatting dominated large tables.
-fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
+/// formatting dominated large tables. The rows replace the contents of `s`.
+fn format_rows(t: &Tracked, a: usize, b: usize, s: &mut Vec<u8>) {
     let nb = t.branches.len();
     let mut buf = zmij::Buffer::new();
-    let mut s: Vec<u8> = Vec::with_capacity((b - a) * (2 * nb + 2) * 24);
+    s.clear();
+    s.reserve((b - a) * (2 * nb + 2) * 24);
     for i in a..b {
-        push_num(&mut s, &mut buf, t.values[i]);
+        push_num(s, &mut buf, t.values[i]);
         let mut prev: Option<(Complex64, std::ops::Range<usize>, std::ops::Range<usize>)> = None;
         let mut top: Option<(f64, std::ops::Range<usize>)> = None;
         for br in &t.branches {
@@ -93,12 +94,12 @@ fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
                     (r, d)
                 }
                 _ => {
-                    let r = push_num(&mut s, &mut buf, z.re);
+                    let r = push_num(s, &mut buf, z.re);
                     s.push(b',');
                     if z.im.is_sign_negative() {
                         s.push(b'-');
                     }
-                    (r, push_num(&mut s, &mut buf, z.im.abs()))
+                    (r, push_num(s, &mut buf, z.im.abs()))
                 }
             };
             if top.as_ref().is_none_or(|(v, _)| z.re > *v) {
@@ -110,12 +111,11 @@ fn format_rows(t: &Tracked, a: usize, b: usize) -> String {
         match top {
             Some((_, r)) => s.extend_from_within(r),
             None => {
-                push_num(&mut s, &mut buf, spectral_abscissa(t, i));
+                push_num(s, &mut buf, spectral_abscissa(t, i));
             }
         }
         s.push(b'\n');
     }
-    String::from_utf8(s).unwrap_or_default()
 }
 
 fn json_doc(t: &Tracked, over: &str, model: &str) -> String {

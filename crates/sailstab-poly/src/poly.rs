@@ -118,6 +118,22 @@ impl Poly {
     /// Horner pass.
     #[inline]
     pub fn eval_all(&self, z: Complex64) -> (Complex64, Complex64, f64) {
+        let (p, dp, s) = self.eval_all_scaled(z);
+        (p, dp, self.complex_bound_factor() * s)
+    }
+
+    /// The factor γ_{4n+4}(1 + 4u) of the complex evaluation error bounds
+    /// ([`Poly::eval_all`], [`Poly::eval_real_quadratic`]): they are this
+    /// times Σ |a_i||z|^{n−i}.
+    #[inline]
+    pub(crate) fn complex_bound_factor(&self) -> f64 {
+        gamma(4 * self.degree() + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF)
+    }
+
+    /// [`Poly::eval_all`] with Σ |a_i||z|^{n−i} in place of the bound (for
+    /// callers that evaluate often and hoist [`Poly::complex_bound_factor`]).
+    #[inline]
+    pub(crate) fn eval_all_scaled(&self, z: Complex64) -> (Complex64, Complex64, f64) {
         let r = abs(z);
         let mut p = Complex64::new(self.coeffs[0], 0.0);
         let mut dp = Complex64::new(0.0, 0.0);
@@ -127,11 +143,7 @@ impl Poly {
             p = p * z + c;
             s = s * r + c.abs();
         }
-        (
-            p,
-            dp,
-            gamma(4 * self.degree() + 4) * s * (1.0 + 4.0 * UNIT_ROUNDOFF),
-        )
+        (p, dp, s)
     }
 
     /// p(z), p′(z) and the error scale of [`Poly::eval_all`], from the real
@@ -155,6 +167,14 @@ impl Poly {
     /// ```
     #[inline]
     pub fn eval_real_quadratic(&self, z: Complex64) -> (Complex64, Complex64, f64) {
+        let (p, dp, s) = self.eval_real_quadratic_scaled(z);
+        (p, dp, self.complex_bound_factor() * s)
+    }
+
+    /// [`Poly::eval_real_quadratic`] with Σ |a_i||z|^{n−i} in place of the
+    /// error scale (see [`Poly::eval_all_scaled`]).
+    #[inline]
+    pub(crate) fn eval_real_quadratic_scaled(&self, z: Complex64) -> (Complex64, Complex64, f64) {
         let a = &self.coeffs;
         let n = a.len() - 1;
         let (t, s) = (2.0 * z.re, z.norm_sqr());
@@ -185,11 +205,7 @@ impl Poly {
             let q = Complex64::new(c1 - z.re * c2, z.im * c2);
             q * Complex64::new(0.0, 2.0 * z.im) + b2
         };
-        (
-            p,
-            dp,
-            gamma(4 * n + 4) * bound * (1.0 + 4.0 * UNIT_ROUNDOFF),
-        )
+        (p, dp, bound)
     }
 
     /// The derivative p′.

@@ -275,29 +275,36 @@ fn break_exceptional_ties(last: &[Complex64], z: &mut [Complex64]) {
     }
 }
 
+/// Whether each root i is the nearest root to prediction i (`None` if
+/// not), and then whether every label's root is at most `ratio` times as
+/// far as the next-nearest root. Plain loops over squared distances: this
+/// runs at every point of a sweep.
+fn identity_is_nearest(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> Option<bool> {
+    let mut clear = true;
+    for (i, p) in pred.iter().enumerate() {
+        let own = (p - roots[i]).norm_sqr();
+        let mut other = f64::INFINITY;
+        for (j, r) in roots.iter().enumerate() {
+            let d = (p - r).norm_sqr();
+            if j != i && d < other {
+                other = d;
+            }
+        }
+        if own > other || own.is_nan() {
+            return None;
+        }
+        clear &= own <= ratio * ratio * other;
+    }
+    Some(clear)
+}
+
 /// Assigns `roots` to the predicted positions; `clear` when every label's
 /// root is at most `ratio` times as far as the next-nearest root.
 fn assign_labels(pred: &[Complex64], roots: Vec<Complex64>, ratio: f64) -> (Vec<Complex64>, bool) {
     let n = pred.len();
     // Identity fast path: a root finder warm-started from the predictions
     // returns root i nearest label i; then nothing moves.
-    let mut identity = true;
-    let mut clear = true;
-    for (i, p) in pred.iter().enumerate() {
-        let own = (p - roots[i]).norm_sqr();
-        let other = roots
-            .iter()
-            .enumerate()
-            .filter(|&(j, _)| j != i)
-            .map(|(_, r)| (p - r).norm_sqr())
-            .fold(f64::INFINITY, f64::min);
-        if own > other {
-            identity = false;
-            break;
-        }
-        clear &= own <= ratio * ratio * other;
-    }
-    if identity {
+    if let Some(clear) = identity_is_nearest(pred, &roots, ratio) {
         return (roots, clear);
     }
     // Fast path, one pass per label: its nearest and second-nearest root.
@@ -305,7 +312,7 @@ fn assign_labels(pred: &[Complex64], roots: Vec<Complex64>, ratio: f64) -> (Vec<
     // assignment, and the assignment is clear when each nearest is well
     // ahead of the second.
     let mut nearest = Vec::with_capacity(n);
-    clear = true;
+    let mut clear = true;
     for p in pred {
         let (mut best, mut d1, mut d2) = (0, f64::INFINITY, f64::INFINITY);
         for (j, r) in roots.iter().enumerate() {

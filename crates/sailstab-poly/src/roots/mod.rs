@@ -8,6 +8,7 @@ use crate::error::PolyError;
 use crate::inclusion::{components, inclusion_radii};
 
 mod batch;
+mod newton;
 mod settle;
 use crate::poly::{abs, Poly};
 pub use batch::find_roots_batch;
@@ -200,6 +201,12 @@ fn approximations(
 /// back as nearby approximations (about u^{1/m} apart) rather than one
 /// cluster centre; [`find_roots_from`] is the guaranteed route.
 ///
+/// With a warm `start` (one point per root, conjugate-symmetric, as a
+/// sweep's predictions are), Newton's iteration runs on one member of each
+/// pair and on each real start alone, and its result is kept, in the order
+/// of `start`, when its inclusion discs prove it is every root once
+/// (`newton.rs`); otherwise, and without a start, Aberth's iteration runs.
+///
 /// ```
 /// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::approximate_roots_from};
 /// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &AberthParams::default()).unwrap();
@@ -216,7 +223,11 @@ pub fn approximate_roots_from(
     // Warm starts cover every root, the exact zeros included: with zeros
     // split off they no longer match, so start afresh.
     let start = if zeros == 0 { start } else { None };
-    let (mut z, _, _) = approximations(q, start, params)?;
+    let warm = start.and_then(|s| newton::newton_from(q, s));
+    let mut z = match warm {
+        Some(z) => z,
+        None => approximations(q, start, params)?.0,
+    };
     if z.iter().any(|r| !(r.re.is_finite() && r.im.is_finite())) {
         return Err(PolyError::OutOfRange);
     }

@@ -1,0 +1,301 @@
+//! Newton's iteration from warm starts along a sweep: one root of each
+//! conjugate pair and each real root, each on its own.
+//!
+//! Along a fine sweep the predicted positions are already close to the
+//! roots, and Aberth's coupling between approximations buys nothing but its
+//! cost. For a real polynomial the roots are conjugate-symmetric, so only
+//! the starts with Im z ≥ 0 need iterating: a real start stays real (real
+//! Horner), an upper start moves in the upper half-plane and its partner is
+//! its exact conjugate.
+//!
+//! The result is accepted only when it is provably all n roots: about each
+//! approximation z the disc of radius
+//!
+//! $$ r = n\,\frac{|p(z)| + e}{|p'(z)|} $$
+//!
+//! holds a root (p′/p = Σ 1/(z − ζ_j), so some |z − ζ_j| ≤ n|p|/|p′|; e
+//! bounds the rounding error of p, that of p′ is neglected), and when the n
+//! discs are pairwise disjoint each holds exactly one: no root is found
+//! twice and none is missed. Everything is done in squares, without a
+//! square root: an upper bound ρ ≥ r² per disc, and two discs apart when
+//! |z_i − z_j|² > 4 max(ρ_i, ρ_j) ≥ (r_i + r_j)². A pair's disc must also stay off the real axis
+//! (its root is then non-real and its conjugate is in the mirror disc), and
+//! a real start's disc, symmetric about the axis and holding one root, holds
+//! a real one. Anything else (no convergence in [`MAX_STEPS`], overlapping
+//! discs near a double root or an exceptional point, starts that are not
+//! conjugate-symmetric) returns `None`, and the caller runs Aberth.
+
+use super::REAL_SNAP;
+use crate::poly::{gamma, Poly};
+use num_complex::Complex64;
+
+/// Largest degree taken (larger ones go to Aberth).
+const MAX_DEGREE: usize = 32;
+
+/// Newton steps per root before giving up: warm starts along a fine sweep
+/// take one or two.
+const MAX_STEPS: usize = 8;
+
+/// Converged approximations of the roots of `q` from `start`, in the order
+/// of `start`, conjugate pairs exact and real starts real; `None` unless the
+/// inclusion discs show they are all the roots (see the module doc).
+pub(crate) fn newton_from(q: &Poly, start: &[Complex64]) -> Option<Vec<Complex64>> {
+    let n = q.degree();
+    if n == 0 || n > MAX_DEGREE || start.len() != n {
+        return None;
+    }
+    let partner = conjugate_partners(start)?;
+    let mut z = start.to_vec();
+    let mut rho = [0.0; MAX_DEGREE];
+    for k in 0..n {
+        if start[k].im < 0.0 {
+            continue;
+        }
+        if start[k].im == 0.0 {
+            let (x, r2) = real_newton(q, start[k].re)?;
+            z[k] = Complex64::new(x, 0.0);
+            rho[k] = r2;
+            continue;
+        }
+        let (w, r2) = complex_newton(q, start[k])?;
+        let im2 = w.im * w.im;
+        if !(r2 < im2 && im2 > REAL_SNAP * REAL_SNAP * w.norm_sqr()) {
+            return None;
+        }
+        let j = partner[k];
+        (z[k], z[j]) = (w, w.conj());
+        (rho[k], rho[j]) = (r2, r2);
+    }
+    disjoint(&z, &rho[..n]).then_some(z)
+}
+
+/// For each start with Im z ≠ 0, the index of its exact conjugate (each
+/// used once); `None` when one has none.
+fn conjugate_partners(start: &[Complex64]) -> Option<[usize; MAX_DEGREE]> {
+    let mut partner = [usize::MAX; MAX_DEGREE];
+    for (k, zk) in start.iter().enumerate() {
+        if zk.im > 0.0 {
+            let j =
+                (0..start.len()).find(|&j| partner[j] == usize::MAX && start[j] == zk.conj())?;
+            (partner[k], partner[j]) = (j, k);
+        }
+    }
+    let unpaired = start
+        .iter()
+        .zip(&partner)
+        .any(|(zk, &j)| zk.im != 0.0 && j == usize::MAX);
+    (!unpaired).then_some(partner)
+}
+
+/// Whether the discs about `z` of squared radii at most `rho` are
+/// pairwise disjoint: |z_k − z_j|² > 4 max(ρ_k, ρ_j) ≥ (r_k + r_j)².
+fn disjoint(z: &[Complex64], rho: &[f64]) -> bool {
+    let mut apart = true;
+    for k in 1..z.len() {
+        for j in 0..k {
+            let m = if rho[k] > rho[j] { rho[k] } else { rho[j] };
+            apart &= (z[k] - z[j]).norm_sqr() > 4.0 * m;
+        }
+    }
+    apart
+}
+
+/// p(x), p′(x) and the bound γ_{2n+2} Σ |a_i||x|^{n−i} on the rounding
+/// error of real Horner (Higham, *Accuracy and Stability*, eq. 5.3).
+fn eval_real(c: &[f64], x: f64) -> (f64, f64, f64) {
+    let ax = x.abs();
+    let (mut p, mut dp, mut s) = (c[0], 0.0, c[0].abs());
+    for &a in &c[1..] {
+        dp = dp * x + p;
+        p = p * x + a;
+        s = s * ax + a.abs();
+    }
+    (p, dp, gamma(2 * c.len()) * s)
+}
+
+/// Newton on the real axis from `x`: the root and its squared disc
+/// radius.
+fn real_newton(q: &Poly, mut x: f64) -> Option<(f64, f64)> {
+    let n = q.degree() as f64;
+    let radius = |p: f64, dp: f64, e: f64| n * (p.abs() + e) / dp.abs();
+    for _ in 0..MAX_STEPS {
+        let (p, dp, e) = eval_real(q.coeffs(), x);
+        if p.abs() <= e {
+            let r = radius(p, dp, e);
+            return finite(x, r * r);
+        }
+        let dx = p / dp;
+        x -= dx;
+        if dx.abs() <= 4.0 * f64::EPSILON * x.abs() {
+            let r = radius(p, dp, e) + dx.abs();
+            return finite(x, r * r);
+        }
+    }
+    None
+}
+
+/// Newton in the complex plane from `z`: the root and a bound ρ on its
+/// squared disc radius. Goertzel's recurrence away from the real axis,
+/// complex Horner near it (as in Aberth's scalar form). The tests are on
+/// squared moduli; an overflow or underflow on the way makes a non-finite
+/// step, and `None`.
+fn complex_newton(q: &Poly, mut z: Complex64) -> Option<(Complex64, f64)> {
+    let n2 = (q.degree() * q.degree()) as f64;
+    let factor = q.complex_bound_factor();
+    // r² = n²(|p| + e)²/|p′|² ≤ 2n²(|p|² + e²)/|p′|².
+    let rho =
+        |p: Complex64, dp: Complex64, e: f64| 2.0 * n2 * (p.norm_sqr() + e * e) / dp.norm_sqr();
+    for _ in 0..MAX_STEPS {
+        let (p, dp, scale) = if z.im.abs() >= 0.25 * z.re.abs() {
+            q.eval_real_quadratic_scaled(z)
+        } else {
+            q.eval_all_scaled(z)
+        };
+        let e = factor * scale;
+        if p.norm_sqr() <= e * e {
+            return finite(z, rho(p, dp, e));
+        }
+        let dz = p * dp.conj() * dp.norm_sqr().recip();
+        z -= dz;
+        let step2 = dz.norm_sqr();
+        if step2 <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z.norm_sqr() {
+            // (r + |dz|)² ≤ 2r² + 2|dz|².
+            return finite(z, 2.0 * (rho(p, dp, e) + step2));
+        }
+    }
+    None
+}
+
+/// `(z, ρ)` when both are finite.
+fn finite<Z: Copy>(z: Z, r: f64) -> Option<(Z, f64)>
+where
+    Complex64: From<Z>,
+{
+    let w = Complex64::from(z);
+    (w.re.is_finite() && w.im.is_finite() && r.is_finite()).then_some((z, r))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::poly::Poly;
+
+    fn product(roots: &[Complex64]) -> Poly {
+        // Real coefficients of Π (z − r) over the given roots (conjugates
+        // listed explicitly).
+        let mut c = vec![Complex64::new(1.0, 0.0)];
+        for r in roots {
+            let mut next = vec![Complex64::new(0.0, 0.0); c.len() + 1];
+            for (i, a) in c.iter().enumerate() {
+                next[i] += a;
+                next[i + 1] -= a * r;
+            }
+            c = next;
+        }
+        Poly::new(&c.iter().map(|a| a.re).collect::<Vec<_>>()).unwrap()
+    }
+
+    #[test]
+    fn converges_from_nearby_starts_in_their_order() {
+        let c = |re, im| Complex64::new(re, im);
+        let roots = [
+            c(-0.1, 2.0),
+            c(-0.1, -2.0),
+            c(-1.0, 0.0),
+            c(-0.5, 0.7),
+            c(-0.5, -0.7),
+        ];
+        let p = product(&roots);
+        let start: Vec<Complex64> = [
+            c(-0.5, -0.7),
+            c(-1.0, 0.0),
+            c(-0.1, 2.0),
+            c(-0.1, -2.0),
+            c(-0.5, 0.7),
+        ]
+        .iter()
+        .map(|z| z * (1.0 + 1e-6))
+        .collect();
+        let z = newton_from(&p, &start).unwrap();
+        for (w, s) in z.iter().zip(&start) {
+            assert!((w - s).norm() < 1e-5, "{w} from {s}");
+            let nearest = roots
+                .iter()
+                .map(|r| (w - r).norm())
+                .fold(f64::INFINITY, f64::min);
+            assert!(nearest < 1e-14, "{w}");
+        }
+        assert_eq!(z[0], z[4].conj());
+        assert_eq!(z[2], z[3].conj());
+        assert_eq!(z[1].im, 0.0);
+    }
+
+    #[test]
+    fn agrees_with_the_guaranteed_discs_on_random_root_sets() {
+        // Degrees 2–12, conjugate pairs and real roots of moduli 0.1–10 at
+        // least 5 % apart; starts 1e-7 off (a sweep's prediction error is
+        // far smaller). Each approximation must lie in the guaranteed disc
+        // of `find_roots` (the independent route) up to rounding, and every
+        // set is accepted.
+        let mut s = sailstab_testkit::Stream::new(11);
+        for _ in 0..300 {
+            let degree = 2 + (s.unit() * 11.0) as usize;
+            let mut roots: Vec<Complex64> = Vec::new();
+            while roots.len() < degree {
+                let r = 0.1 * 100f64.powf(s.unit());
+                let w = Complex64::from_polar(r, std::f64::consts::PI * s.unit());
+                let pair = roots.len() + 2 <= degree && s.unit() < 0.7;
+                let w = if pair {
+                    w
+                } else {
+                    Complex64::new(r * s.signed().signum(), 0.0)
+                };
+                let near = roots
+                    .iter()
+                    .any(|z| (z - w).norm() < 0.05 * r || (z - w.conj()).norm() < 0.05 * r);
+                if near || (pair && w.im.abs() < 0.05 * r) {
+                    continue;
+                }
+                roots.push(w);
+                if pair {
+                    roots.push(w.conj());
+                }
+            }
+            let p = product(&roots);
+            let start: Vec<Complex64> = roots
+                .iter()
+                .map(|z| {
+                    let f = 1.0 + 1e-7 * (z.re + z.im.abs()).signum();
+                    Complex64::new(z.re * f, z.im * f)
+                })
+                .collect();
+            let z = newton_from(&p, &start).expect("well-separated roots are accepted");
+            let discs =
+                crate::roots::find_roots(&p, &crate::aberth::AberthParams::default()).unwrap();
+            for w in &z {
+                let in_a_disc = discs
+                    .roots
+                    .iter()
+                    .any(|d| (w - d.value()).norm() <= d.radius + 1e-13 * d.value().norm());
+                assert!(in_a_disc, "{w} outside every disc of {:?}", discs.roots);
+            }
+        }
+    }
+
+    #[test]
+    fn refuses_what_it_cannot_prove() {
+        let c = |re, im| Complex64::new(re, im);
+        // A double root: the two discs meet.
+        let p = product(&[c(-1.0, 0.0), c(-1.0, 0.0), c(-3.0, 0.0)]);
+        assert!(newton_from(&p, &[c(-0.99, 0.0), c(-1.01, 0.0), c(-3.0, 0.0)]).is_none());
+        // Two starts drawn to one root: the second root is missed.
+        let p = product(&[c(-1.0, 0.0), c(-2.0, 0.0)]);
+        assert!(newton_from(&p, &[c(-1.01, 0.0), c(-0.99, 0.0)]).is_none());
+        // Starts that are not conjugate-symmetric.
+        let p = product(&[c(0.0, 1.0), c(0.0, -1.0)]);
+        assert!(newton_from(&p, &[c(0.0, 1.0), c(0.1, -1.0)]).is_none());
+        // A pair whose root is real: its disc meets the axis.
+        let p = product(&[c(-1.0, 0.0), c(-1.5, 0.0)]);
+        assert!(newton_from(&p, &[c(-1.0, 1e-3), c(-1.0, -1e-3)]).is_none());
+    }
+}
