@@ -277,10 +277,36 @@ fn break_exceptional_ties(last: &[Complex64], z: &mut [Complex64]) {
 
 /// Whether each root i is the nearest root to prediction i (`None` if
 /// not), and then whether every label's root is at most `ratio` times as
-/// far as the next-nearest root. Plain loops over squared distances: this
-/// runs at every point of a sweep.
+/// far as the next-nearest root. This runs at every point of a sweep, so
+/// the usual case goes first, without a branch: every prediction far
+/// closer to its root than the roots are to each other. With
+/// d = max |p_i − r_i| and s = min |r_i − r_j|, the triangle inequality
+/// gives |p_i − r_j| ≥ s − d, so d(1 + ratio) ≤ ratio·s makes every label
+/// clear, and (ratio ≤ 1) its root the nearest.
 fn identity_is_nearest(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> Option<bool> {
+    let mut d2 = 0.0f64;
+    for (p, r) in pred.iter().zip(roots) {
+        let own = (p - r).norm_sqr();
+        d2 = if own > d2 { own } else { d2 };
+    }
+    let mut s2 = f64::INFINITY;
+    for (k, r) in roots.iter().enumerate() {
+        for q in &roots[..k] {
+            let d = (r - q).norm_sqr();
+            s2 = if d < s2 { d } else { s2 };
+        }
+    }
+    if ratio <= 1.0 && d2 * (1.0 + ratio) * (1.0 + ratio) <= ratio * ratio * s2 {
+        return Some(true);
+    }
+    let r2 = ratio * ratio;
     let mut clear = true;
+    for (i, p) in pred.iter().enumerate() {
+        let own = (p - roots[i]).norm_sqr();
+        for (j, r) in roots.iter().enumerate() {
+            clear &= (j == i) | (own <= r2 * (p - r).norm_sqr());
+        }
+    }
     for (i, p) in pred.iter().enumerate() {
         let own = (p - roots[i]).norm_sqr();
         let mut other = f64::INFINITY;
@@ -293,7 +319,6 @@ fn identity_is_nearest(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> O
         if own > other || own.is_nan() {
             return None;
         }
-        clear &= own <= ratio * ratio * other;
     }
     Some(clear)
 }
