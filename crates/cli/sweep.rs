@@ -70,10 +70,11 @@ pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliEr
 
 /// Runs the sweep: every branch tracked, in one piece per core stitched at
 /// the shared end points; a progress bar on a terminal for long sweeps. The
-/// tracked values are converged Aberth approximations
-/// ([`approximate_roots_from`]): a table carries no radii, so none are
-/// computed (`eig`, `roots` and the refined `trace` events use the
-/// guaranteed route).
+/// tracked values are converged approximations
+/// ([`approximate_roots_from`]: Newton from each label's prediction where
+/// disjoint inclusion discs prove it found every root, else Aberth): a
+/// table carries no radii, so none are reported (`eig`, `roots` and the
+/// refined `trace` events use the guaranteed route).
 pub fn sweep(
     sail: &SailArgs,
     a: &SweepArgs,

@@ -1,6 +1,6 @@
 //! `sailstab table`: eigenvalues against one swept parameter, branches
-//! tracked (`sailstab-trace`). The values are converged Aberth
-//! approximations (no radii: see [`crate::sweep::sweep`]).
+//! tracked (`sailstab-trace`). The values are converged approximations
+//! (no radii: see [`crate::sweep::sweep`]).
 //!
 //! CSV: header `{over},re1,im1,…,reN,imN,spectral_abscissa`, one row per
 //! value. JSON: `{"over", "model", "values", "branches": [{"label",
