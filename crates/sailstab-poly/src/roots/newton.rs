@@ -21,12 +21,22 @@
 //! |z_i − z_j|² > 4 max(ρ_i, ρ_j) ≥ (r_i + r_j)². A pair's disc must also stay off the real axis
 //! (its root is then non-real and its conjugate is in the mirror disc), and
 //! a real start's disc, symmetric about the axis and holding one root, holds
-//! a real one. Anything else (no convergence in [`MAX_STEPS`], overlapping
-//! discs near a double root or an exceptional point, starts that are not
+//! a real one.
+//!
+//! A root stops at the first point where |p| is below its evaluation error
+//! bound e (nothing more can be learnt there), after a step at rounding
+//! level, or after a step |Δ| ≤ 1e-9 |z| if, at the end, its distance s to
+//! every other approximation has (n − 1)|Δ|² ≤ u|z|s: Newton's error after
+//! a step is about |p″/2p′| |Δ|², and at a simple root p″/2p′ is
+//! Σ_{j≠k} 1/(ζ_k − ζ_j), at most (n − 1)/s in modulus, so the error left
+//! is at rounding level u|z|. (Warm starts along a fine sweep then take one
+//! evaluation fewer.) Anything else (no convergence in [`MAX_STEPS`],
+//! overlapping discs near a double root or an exceptional point, an early
+//! stop the separations do not justify, starts that are not
 //! conjugate-symmetric) returns `None`, and the caller runs Aberth.
 
 use super::REAL_SNAP;
-use crate::poly::{gamma, Poly};
+use crate::poly::{gamma, Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
 /// Largest degree taken (larger ones go to Aberth).
@@ -35,6 +45,15 @@ const MAX_DEGREE: usize = 32;
 /// Newton steps per root before giving up: warm starts along a fine sweep
 /// take one or two.
 const MAX_STEPS: usize = 8;
+
+/// A step this small relative to |z| may end the iteration, if the
+/// separations allow (see the module doc).
+const EARLY_STEP: f64 = 1e-9;
+
+/// A root's approximation, a bound ρ on its squared disc radius, and its
+/// squared last step |Δ|² if it stopped early (else 0), for the
+/// separations to justify.
+type Newton<Z> = (Z, f64, f64);
 
 /// Converged approximations of the roots of `q` from `start`, in the order
 /// of `start`, conjugate pairs exact and real starts real; `None` unless the
@@ -47,17 +66,24 @@ pub(crate) fn newton_from(q: &Poly, start: &[Complex64]) -> Option<Vec<Complex64
     let partner = conjugate_partners(start)?;
     let mut z = start.to_vec();
     let mut rho = [0.0; MAX_DEGREE];
+    // The least squared separation each early stop needs:
+    // (n − 1)²|Δ|⁴/(u²|z|²).
+    let mut need = [0.0; MAX_DEGREE];
+    let c = ((n - 1) * (n - 1)) as f64 / (UNIT_ROUNDOFF * UNIT_ROUNDOFF);
     for k in 0..n {
         if start[k].im < 0.0 {
             continue;
         }
         if start[k].im == 0.0 {
-            let (x, r2) = real_newton(q, start[k].re)?;
+            let (x, r2, step2) = real_newton(q, start[k].re)?;
             z[k] = Complex64::new(x, 0.0);
             rho[k] = r2;
+            if step2 > 0.0 {
+                need[k] = c * step2 * (step2 / (x * x));
+            }
             continue;
         }
-        let (w, r2) = complex_newton(q, start[k])?;
+        let (w, r2, step2) = complex_newton(q, start[k])?;
         let im2 = w.im * w.im;
         if !(r2 < im2 && im2 > REAL_SNAP * REAL_SNAP * w.norm_sqr()) {
             return None;
@@ -65,8 +91,12 @@ pub(crate) fn newton_from(q: &Poly, start: &[Complex64]) -> Option<Vec<Complex64
         let j = partner[k];
         (z[k], z[j]) = (w, w.conj());
         (rho[k], rho[j]) = (r2, r2);
+        if step2 > 0.0 {
+            let m = c * step2 * (step2 / w.norm_sqr());
+            (need[k], need[j]) = (m, m);
+        }
     }
-    disjoint(&z, &rho[..n]).then_some(z)
+    disjoint(&z, &rho[..n], &need[..n]).then_some(z)
 }
 
 /// For each start with Im z ≠ 0, the index of its exact conjugate (each
@@ -88,13 +118,15 @@ fn conjugate_partners(start: &[Complex64]) -> Option<[usize; MAX_DEGREE]> {
 }
 
 /// Whether the discs about `z` of squared radii at most `rho` are
-/// pairwise disjoint: |z_k − z_j|² > 4 max(ρ_k, ρ_j) ≥ (r_k + r_j)².
-fn disjoint(z: &[Complex64], rho: &[f64]) -> bool {
+/// pairwise disjoint, |z_k − z_j|² > 4 max(ρ_k, ρ_j) ≥ (r_k + r_j)², and
+/// every squared separation is at least the `need` of both ends.
+fn disjoint(z: &[Complex64], rho: &[f64], need: &[f64]) -> bool {
     let mut apart = true;
     for k in 1..z.len() {
         for j in 0..k {
             let m = if rho[k] > rho[j] { rho[k] } else { rho[j] };
-            apart &= (z[k] - z[j]).norm_sqr() > 4.0 * m;
+            let d2 = (z[k] - z[j]).norm_sqr();
+            apart &= (d2 > 4.0 * m) & (d2 >= need[k]) & (d2 >= need[j]);
         }
     }
     apart
@@ -115,20 +147,21 @@ fn eval_real(c: &[f64], x: f64) -> (f64, f64, f64) {
 
 /// Newton on the real axis from `x`: the root and its squared disc
 /// radius.
-fn real_newton(q: &Poly, mut x: f64) -> Option<(f64, f64)> {
+fn real_newton(q: &Poly, mut x: f64) -> Option<Newton<f64>> {
     let n = q.degree() as f64;
     let radius = |p: f64, dp: f64, e: f64| n * (p.abs() + e) / dp.abs();
     for _ in 0..MAX_STEPS {
         let (p, dp, e) = eval_real(q.coeffs(), x);
         if p.abs() <= e {
             let r = radius(p, dp, e);
-            return finite(x, r * r);
+            return finite(x, r * r, 0.0);
         }
         let dx = p / dp;
         x -= dx;
-        if dx.abs() <= 4.0 * f64::EPSILON * x.abs() {
+        if dx.abs() <= EARLY_STEP * x.abs() {
             let r = radius(p, dp, e) + dx.abs();
-            return finite(x, r * r);
+            let rounding = dx.abs() <= 4.0 * f64::EPSILON * x.abs();
+            return finite(x, r * r, if rounding { 0.0 } else { dx * dx });
         }
     }
     None
@@ -139,7 +172,7 @@ fn real_newton(q: &Poly, mut x: f64) -> Option<(f64, f64)> {
 /// complex Horner near it (as in Aberth's scalar form). The tests are on
 /// squared moduli; an overflow or underflow on the way makes a non-finite
 /// step, and `None`.
-fn complex_newton(q: &Poly, mut z: Complex64) -> Option<(Complex64, f64)> {
+fn complex_newton(q: &Poly, mut z: Complex64) -> Option<Newton<Complex64>> {
     let n2 = (q.degree() * q.degree()) as f64;
     let factor = q.complex_bound_factor();
     // r² = n²(|p| + e)²/|p′|² ≤ 2n²(|p|² + e²)/|p′|².
@@ -153,26 +186,28 @@ fn complex_newton(q: &Poly, mut z: Complex64) -> Option<(Complex64, f64)> {
         };
         let e = factor * scale;
         if p.norm_sqr() <= e * e {
-            return finite(z, rho(p, dp, e));
+            return finite(z, rho(p, dp, e), 0.0);
         }
         let dz = p * dp.conj() * dp.norm_sqr().recip();
         z -= dz;
-        let step2 = dz.norm_sqr();
-        if step2 <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z.norm_sqr() {
+        let (step2, z2) = (dz.norm_sqr(), z.norm_sqr());
+        if step2 <= EARLY_STEP * EARLY_STEP * z2 {
+            let rounding = step2 <= (4.0 * f64::EPSILON) * (4.0 * f64::EPSILON) * z2;
             // (r + |dz|)² ≤ 2r² + 2|dz|².
-            return finite(z, 2.0 * (rho(p, dp, e) + step2));
+            let r2 = 2.0 * (rho(p, dp, e) + step2);
+            return finite(z, r2, if rounding { 0.0 } else { step2 });
         }
     }
     None
 }
 
-/// `(z, ρ)` when both are finite.
-fn finite<Z: Copy>(z: Z, r: f64) -> Option<(Z, f64)>
+/// `(z, ρ, early)` when z and ρ are finite.
+fn finite<Z: Copy>(z: Z, r: f64, early: f64) -> Option<Newton<Z>>
 where
     Complex64: From<Z>,
 {
     let w = Complex64::from(z);
-    (w.re.is_finite() && w.im.is_finite() && r.is_finite()).then_some((z, r))
+    (w.re.is_finite() && w.im.is_finite() && r.is_finite()).then_some((z, r, early))
 }
 
 #[cfg(test)]
@@ -233,10 +268,11 @@ mod tests {
     #[test]
     fn agrees_with_the_guaranteed_discs_on_random_root_sets() {
         // Degrees 2–12, conjugate pairs and real roots of moduli 0.1–10 at
-        // least 5 % apart; starts 1e-7 off (a sweep's prediction error is
-        // far smaller). Each approximation must lie in the guaranteed disc
-        // of `find_roots` (the independent route) up to rounding, and every
-        // set is accepted.
+        // least 5 % apart; starts 1e-7 or 1e-11 off (a fine sweep's
+        // prediction error), so that both the converged stop and the early
+        // one are taken. Each approximation must lie in the guaranteed disc
+        // of `find_roots` (the independent route), up to half its radius
+        // (the attainable accuracy) and rounding, and every set is accepted.
         let mut s = sailstab_testkit::Stream::new(11);
         for _ in 0..300 {
             let degree = 2 + (s.unit() * 11.0) as usize;
@@ -262,10 +298,11 @@ mod tests {
                 }
             }
             let p = product(&roots);
+            let off = if s.unit() < 0.5 { 1e-7 } else { 1e-11 };
             let start: Vec<Complex64> = roots
                 .iter()
                 .map(|z| {
-                    let f = 1.0 + 1e-7 * (z.re + z.im.abs()).signum();
+                    let f = 1.0 + off * (z.re + z.im.abs()).signum();
                     Complex64::new(z.re * f, z.im * f)
                 })
                 .collect();
@@ -273,10 +310,10 @@ mod tests {
             let discs =
                 crate::roots::find_roots(&p, &crate::aberth::AberthParams::default()).unwrap();
             for w in &z {
-                let in_a_disc = discs
-                    .roots
-                    .iter()
-                    .any(|d| (w - d.value()).norm() <= d.radius + 1e-13 * d.value().norm());
+                let in_a_disc = discs.roots.iter().any(|d| {
+                    let slack = 0.5 * d.radius + 4.0 * UNIT_ROUNDOFF * d.value().norm();
+                    (w - d.value()).norm() <= d.radius + slack
+                });
                 assert!(in_a_disc, "{w} outside every disc of {:?}", discs.roots);
             }
         }
