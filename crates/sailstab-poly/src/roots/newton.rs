@@ -105,8 +105,13 @@ fn conjugate_partners(start: &[Complex64]) -> Option<[usize; MAX_DEGREE]> {
     let mut partner = [usize::MAX; MAX_DEGREE];
     for (k, zk) in start.iter().enumerate() {
         if zk.im > 0.0 {
-            let j =
-                (0..start.len()).find(|&j| partner[j] == usize::MAX && start[j] == zk.conj())?;
+            // A sweep's labels keep a pair together, upper member first.
+            let free = |j: usize| partner[j] == usize::MAX && start[j] == zk.conj();
+            let j = if k + 1 < start.len() && free(k + 1) {
+                k + 1
+            } else {
+                (0..start.len()).find(|&j| free(j))?
+            };
             (partner[k], partner[j]) = (j, k);
         }
     }
