@@ -68,7 +68,7 @@ pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliEr
         })
 }
 
-/// Runs the sweep: every branch tracked, in one piece per core stitched at
+/// Runs the sweep: every branch tracked, in one piece per thread stitched at
 /// the shared end points; a progress bar on a terminal for long sweeps. The
 /// tracked values are converged approximations
 /// ([`approximate_roots_from`]: Newton from each label's prediction where
@@ -104,8 +104,10 @@ pub fn sweep(
         approximate_roots_from(&poly, start, &params)
             .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))
     };
-    let cores = std::thread::available_parallelism().map_or(1, |n| n.get());
-    let tracked = track_parallel(values, roots_at, &TrackParams::default(), cores)?;
+    // One piece per thread of the pool that runs them (RAYON_NUM_THREADS=1:
+    // one piece, nothing to stitch).
+    let pieces = rayon::current_num_threads();
+    let tracked = track_parallel(values, roots_at, &TrackParams::default(), pieces)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
