@@ -325,6 +325,71 @@ mod tests {
     }
 
     #[test]
+    fn follows_a_sail_sweep_inside_the_guaranteed_discs() {
+        // The MM sail's polynomial along Γ (Fig. 3(a) parameters) is
+        // P0 + Γ(P1 − P0), with P0, P1 its coefficients at Γ = 0 and 1 from
+        // `sailstab eig --preset fig3a --gamma 0|1 --json`. A log sweep of
+        // 2000 values from 1e-4 to 1, through the bifurcation of λ5,6, each
+        // start predicted linearly from the last two points.
+        let p0 = [
+            1.0,
+            5.135291424171799e-16,
+            3.004687279224947,
+            1.3249903334324056e-15,
+            0.7714351191545106,
+            3.0987664660822596e-16,
+            0.005005686546424776,
+        ];
+        let p1 = [
+            1.0,
+            22.222222222222225,
+            3.0046872792249677,
+            61.81053314253278,
+            0.7714351191545084,
+            14.542646244115812,
+            0.0050056865464249605,
+        ];
+        let params = crate::aberth::AberthParams::default();
+        let n = 2000;
+        let at = |i: usize| {
+            let g = (1e-4f64.ln() * (1.0 - i as f64 / (n - 1) as f64)).exp();
+            Poly::new(
+                &p0.iter()
+                    .zip(&p1)
+                    .map(|(a, b)| a + g * (b - a))
+                    .collect::<Vec<_>>(),
+            )
+            .unwrap()
+        };
+        let mut last = crate::roots::approximate_roots_from(&at(0), None, &params).unwrap();
+        let mut before = last.clone();
+        let mut refused = 0;
+        for i in 1..n {
+            let p = at(i);
+            let pred: Vec<Complex64> = last.iter().zip(&before).map(|(a, b)| a + (a - b)).collect();
+            match newton_from(&p, &pred) {
+                None => refused += 1,
+                Some(z) => {
+                    let discs = crate::roots::find_roots(&p, &params).unwrap();
+                    for w in &z {
+                        assert!(
+                            discs
+                                .roots
+                                .iter()
+                                .any(|d| (w - d.value()).norm() <= d.radius),
+                            "{w} at step {i}"
+                        );
+                    }
+                }
+            }
+            let z = crate::roots::approximate_roots_from(&p, Some(&pred), &params).unwrap();
+            before = std::mem::replace(&mut last, z);
+        }
+        // Only next to the exceptional point does Aberth take over.
+        assert!(refused <= 4, "{refused} refusals");
+    }
+
+    #[test]
     fn refuses_what_it_cannot_prove() {
         let c = |re, im| Complex64::new(re, im);
         // A double root: the two discs meet.
