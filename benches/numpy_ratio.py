@@ -5,8 +5,8 @@ digits, so both read identical values), times numpy.roots over them in this
 process, and runs `sailstab roots --file F --timing`, which times root finding
 without parsing or printing: roots, guaranteed radii and the stability
 verdict, and roots with radii alone (what numpy.roots gives, without radii).
-The two ratios are printed in that order. Each side is timed over RUNS
-passes and reports its fastest. Usage: python3 benches/numpy_ratio.py [--quick]
+The two ratios are printed in that order. Each side reports its fastest
+pass: numpy.roots over RUNS passes, sailstab over OUR_RUNS (see below). Usage: python3 benches/numpy_ratio.py [--quick]
 
 Needs numpy (pip install numpy) and a release build (cargo build --release).
 OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are unset for the numpy run, as the
@@ -16,8 +16,14 @@ import os, random, re, subprocess, sys, tempfile, time
 
 quick = "--quick" in sys.argv
 count = 2000 if quick else 20000
-# Each side takes the fastest of RUNS passes over the same polynomials.
+# Each side takes the fastest of its passes over the same polynomials:
+# RUNS for numpy.roots (each pass takes about a second), OUR_RUNS for
+# sailstab, whose passes take 10-20 ms: after an idle moment this VM's
+# processor needs longer than a few such passes to come up to speed (five
+# passes, a second apart, gave 0.83-1.36 us per polynomial on the MM sweep,
+# against 0.73 us back to back), so our side gets about as much time.
 RUNS = 1 if quick else 5
+OUR_RUNS = 1 if quick else 50
 
 def mm_lambda(d0, e, phi, k, g):
     """First-principles MM coefficients [1, L5..L0] (crates/sailstab-model/src/mm.rs)."""
@@ -63,7 +69,7 @@ def main():
             for a in arrays:
                 np.roots(a)
             numpy_us = min(numpy_us, (time.perf_counter() - t) / len(arrays) * 1e6)
-        r = subprocess.run([exe, "roots", "--file", path, "--timing", "--timing-runs", str(RUNS), "--json"],
+        r = subprocess.run([exe, "roots", "--file", path, "--timing", "--timing-runs", str(OUR_RUNS), "--json"],
                            capture_output=True, text=True, env=env)
         os.unlink(path)
         if r.returncode != 0:
