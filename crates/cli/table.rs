@@ -8,8 +8,9 @@
 //! "refined_steps", "unresolved_steps"}`. Labels: `lambda1` … in the paper's
 //! order at the first value (largest real part first, positive imaginary part
 //! first within a pair). The sweep runs in one piece per thread (one per
-//! core, or `RAYON_NUM_THREADS`), stitched at the shared end points. With `--output FILE` the file is written completely
-//! or not at all (a temporary file renamed into place).
+//! core, or `RAYON_NUM_THREADS`), stitched at the shared end points. With
+//! `--output FILE` the file is written completely or not at all (a
+//! temporary file renamed into place).
 
 use crate::args::{TableArgs, TableFormat};
 use crate::error::CliError;

@@ -406,6 +406,37 @@ mod tests {
     }
 
     #[test]
+    fn the_quick_clear_test_agrees_with_the_pairwise_one() {
+        // Random predictions near random roots, some far off: the answer
+        // must be the brute-force one (nearest for every label, and clear
+        // when every own distance is within the ratio of every other).
+        let mut s = sailstab_testkit::Stream::new(5);
+        for _ in 0..2000 {
+            let n = 1 + (s.unit() * 7.0) as usize;
+            let roots: Vec<Complex64> = (0..n)
+                .map(|_| Complex64::new(s.signed(), s.signed()))
+                .collect();
+            let off = 10f64.powf(-6.0 * s.unit());
+            let pred: Vec<Complex64> = roots
+                .iter()
+                .map(|r| r + Complex64::new(s.signed(), s.signed()) * off)
+                .collect();
+            for ratio in [0.5, 1.0, 2.0] {
+                let d = |i: usize, j: usize| (pred[i] - roots[j]).norm_sqr();
+                let nearest = (0..n).all(|i| (0..n).all(|j| d(i, i) <= d(i, j)));
+                let clear =
+                    (0..n).all(|i| (0..n).all(|j| j == i || d(i, i) <= ratio * ratio * d(i, j)));
+                let want = nearest.then_some(clear);
+                assert_eq!(
+                    identity_is_nearest(&pred, &roots, ratio),
+                    want,
+                    "{pred:?} {roots:?} {ratio}"
+                );
+            }
+        }
+    }
+
+    #[test]
     fn exceptional_points_follow_the_convention() {
         let c = |re, im| Complex64::new(re, im);
         // A pair −1 ± 0.1i splitting into −0.9 and −1.1, the roots in
