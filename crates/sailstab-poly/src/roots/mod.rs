@@ -212,6 +212,14 @@ fn approximations(
 /// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &AberthParams::default()).unwrap();
 /// assert_eq!(z.len(), 3);
 /// assert!(z.iter().any(|r| *r == num_complex::Complex64::new(0.0, 0.0)));
+///
+/// // A warm start: the roots come back in the order of the start.
+/// use num_complex::Complex64;
+/// let p = Poly::new(&[1.0, 1.0, 4.0]).unwrap(); // z² + z + 4 = 0: z = −½ ± i√15/2
+/// let start = [Complex64::new(-0.5, -1.9), Complex64::new(-0.5, 1.9)];
+/// let w = approximate_roots_from(&p, Some(&start), &AberthParams::default()).unwrap();
+/// assert_eq!(w[0], w[1].conj());
+/// assert!((w[1] - Complex64::new(-0.5, 15f64.sqrt() / 2.0)).norm() < 1e-15);
 /// ```
 pub fn approximate_roots_from(
     p: &Poly,
