@@ -18,10 +18,10 @@
 //! discs are pairwise disjoint each holds exactly one: no root is found
 //! twice and none is missed. Everything is done in squares, without a
 //! square root: an upper bound ρ ≥ r² per disc, and two discs apart when
-//! |z_i − z_j|² > 4 max(ρ_i, ρ_j) ≥ (r_i + r_j)². A pair's disc must also stay off the real axis
-//! (its root is then non-real and its conjugate is in the mirror disc), and
-//! a real start's disc, symmetric about the axis and holding one root, holds
-//! a real one.
+//! |z_i − z_j|² > 4 max(ρ_i, ρ_j) ≥ (r_i + r_j)². A pair's disc must also
+//! stay off the real axis (its root is then non-real and its conjugate is
+//! in the mirror disc), and a real start's disc, symmetric about the axis
+//! and holding one root, holds a real one.
 //!
 //! A root stops at the first point where |p| is below its evaluation error
 //! bound e (nothing more can be learnt there), after a step at rounding
