@@ -25,7 +25,7 @@ pub struct Linearisation {
 
 /// Linearises `sail` about its relative equilibrium.
 ///
-/// The columns of y and ẏ in J vanish except ∂ẏ/∂ẏ-row entry J[y][ẏ] = 1,
+/// The columns of y and ẏ in J vanish except ∂ẏ/∂ẏ-row entry `J[y][ẏ]` = 1,
 /// exactly (y is cyclic and no force depends on ẏ); after moving (y, ẏ) last,
 /// J is block lower-triangular with the nilpotent block [[0, 1], [0, 0]], so
 /// det(λI − J) = λ² det(λI − J′) with J′ the Jacobian without y and ẏ. This is

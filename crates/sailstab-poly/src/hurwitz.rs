@@ -8,7 +8,7 @@
 
 use crate::routh::{Routh, Values};
 
-/// Δ₁…Δₙ of the polynomial with descending coefficients `a` (a[0] leading,
+/// Δ₁…Δₙ of the polynomial with descending coefficients `a` (`a[0]` leading,
 /// assumed nonzero). One LU factorisation without pivoting gives every
 /// leading minor at once (Δ_m = u₁₁⋯u_mm; this is Routh's recursion in matrix
 /// form); where a pivot vanishes, the remaining minors are computed by
@@ -88,7 +88,7 @@ fn determinant(mut m: Vec<Vec<f64>>) -> f64 {
     det
 }
 
-/// Δ₁…Δₙ from a regular Routh array ([`Routh::regular`]): Δ_k = c₁c₂⋯c_k,
+/// Δ₁…Δₙ from a regular Routh array (`Routh::regular`): Δ_k = c₁c₂⋯c_k,
 /// the product of the first-column entries below the leading coefficient.
 /// (The Routh recursion is Gaussian elimination on the Hurwitz matrix
 /// without pivoting, whose k-th pivot is Δ_k/Δ_{k−1}; Gantmacher,

@@ -2,7 +2,7 @@
 //! Jonker–Volgenant as in e-maxx), for the small square cost matrices of
 //! branch tracking.
 
-/// `assignment[i]` = column given to row i, minimising Σ cost[i][assignment[i]].
+/// `assignment[i]` = column given to row i, minimising Σ `cost[i][assignment[i]]`.
 /// `cost` is row-major n × n with finite entries.
 ///
 /// ```

@@ -49,7 +49,7 @@ impl Default for TrackParams {
 pub struct Tracked {
     /// The swept values, as given.
     pub values: Vec<f64>,
-    /// `branches[b][i]`: branch b at values[i].
+    /// `branches[b][i]`: branch b at `values[i]`.
     pub branches: Vec<Vec<Complex64>>,
     /// Steps that needed refinement, and those still ambiguous at the limit
     /// (a genuine double root: an exceptional point or a coalescence).

@@ -1,4 +1,4 @@
-//! The Routh array's regular case ([`super::regular_routh`]) for up to
+//! The Routh array's regular case (`regular_routh`) for up to
 //! [`WIDTH`] polynomials of one degree at once, one polynomial per SIMD
 //! lane. Each lane does the scalar form's arithmetic in the scalar form's
 //! order (the same divisions, tolerances and sign counts), so a lane's
@@ -15,7 +15,7 @@ pub use crate::aberth::batch::WIDTH;
 use crate::aberth::batch::{Row, RowMask};
 use crate::lanes::{flag, select};
 
-/// Largest degree of the batched form (that of [`super::regular_routh`]).
+/// Largest degree of the batched form (that of `regular_routh`).
 pub const MAX_DEGREE: usize = 32;
 
 /// Entries per Routh row at [`MAX_DEGREE`].

@@ -2,7 +2,7 @@
 //! substitution, and the Liénard–Chipart test.
 //!
 //! Rows r₀ = (a₀, a₂, …), r₁ = (a₁, a₃, …), then
-//! r_{k+1}[j] = (r_k[0] r_{k−1}[j+1] − r_{k−1}[0] r_k[j+1]) / r_k[0].
+//! r_{k+1}\[j\] = (r_k\[0\] r_{k−1}\[j+1\] − r_{k−1}\[0\] r_k\[j+1\]) / r_k\[0\].
 //! The number of sign changes down the first column is the number of roots in
 //! the open right half-plane (Gantmacher, *Theory of Matrices* II, ch. XV).
 //!
@@ -11,7 +11,7 @@
 //!   Picinbono, "Extended table for eliminating the singularities in Routh's
 //!   array", IEEE Trans. Autom. Control 35, 1990), which keeps the count.
 //! - An all-zero row after row r (degree d) means the auxiliary polynomial
-//!   A(λ) = r[0]λ^d + r[1]λ^{d−2} + … divides p; its roots are symmetric about
+//!   A(λ) = r\[0\]λ^d + r\[1\]λ^{d−2} + … divides p; its roots are symmetric about
 //!   the origin. The zero row is replaced by the coefficients of A′(λ); the
 //!   sign changes from row r down count the right-half-plane roots of A, and
 //!   the rest of A's roots (d − 2·that) lie on the imaginary axis.
