@@ -28,3 +28,5 @@ pub mod poly;
 pub mod roots;
 pub mod routh;
 pub mod stability;
+#[cfg(test)]
+mod testing;

@@ -85,6 +85,21 @@ impl Poly {
         self.coeffs.iter().fold(0.0, |acc, &c| acc * x + c)
     }
 
+    /// p(x), p′(x) at a real point and the bound γ_{2n+2} Σ |a_i||x|^{n−i}
+    /// on the rounding error of p (real Horner; Higham, *Accuracy and
+    /// Stability*, eq. 5.3), in one pass.
+    pub(crate) fn eval_real_with_bound(&self, x: f64) -> (f64, f64, f64) {
+        let c = &self.coeffs;
+        let ax = x.abs();
+        let (mut p, mut dp, mut s) = (c[0], 0.0, c[0].abs());
+        for &a in &c[1..] {
+            dp = dp * x + p;
+            p = p * x + a;
+            s = s * ax + a.abs();
+        }
+        (p, dp, gamma(2 * c.len()) * s)
+    }
+
     /// p(z) and p′(z) at a complex point by Horner's rule.
     pub fn eval_with_derivative(&self, z: Complex64) -> (Complex64, Complex64) {
         let mut p = Complex64::new(self.coeffs[0], 0.0);

@@ -299,14 +299,7 @@ fn identity_is_nearest(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> O
     if ratio <= 1.0 && d2 * (1.0 + ratio) * (1.0 + ratio) <= ratio * ratio * s2 {
         return Some(true);
     }
-    let r2 = ratio * ratio;
     let mut clear = true;
-    for (i, p) in pred.iter().enumerate() {
-        let own = (p - roots[i]).norm_sqr();
-        for (j, r) in roots.iter().enumerate() {
-            clear &= (j == i) | (own <= r2 * (p - r).norm_sqr());
-        }
-    }
     for (i, p) in pred.iter().enumerate() {
         let own = (p - roots[i]).norm_sqr();
         let mut other = f64::INFINITY;
@@ -319,6 +312,7 @@ fn identity_is_nearest(pred: &[Complex64], roots: &[Complex64], ratio: f64) -> O
         if own > other || own.is_nan() {
             return None;
         }
+        clear &= own <= ratio * ratio * other;
     }
     Some(clear)
 }

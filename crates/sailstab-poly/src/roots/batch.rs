@@ -214,6 +214,7 @@ fn finish_alone(p: &Poly, z: &[Complex64], sweeps: usize) -> Result<Roots, PolyE
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::testing::from_roots;
 
     /// What the scalar forms make of each polynomial's converged iteration.
     fn scalar_finish(polys: &[Poly]) -> Vec<Option<Roots>> {
@@ -230,25 +231,6 @@ mod tests {
                 got
             })
             .collect()
-    }
-
-    /// Monic real polynomial with the real roots `x` and the conjugate
-    /// pairs `w ± conj w` (descending coefficients).
-    fn from_roots(x: &[f64], w: &[Complex64]) -> Vec<f64> {
-        let mut c = vec![1.0];
-        let mut times = |f: &[f64]| {
-            let mut next = vec![0.0; c.len() + f.len() - 1];
-            for (i, a) in c.iter().enumerate() {
-                for (j, b) in f.iter().enumerate() {
-                    next[i + j] += a * b;
-                }
-            }
-            c = next;
-        };
-        x.iter().for_each(|x| times(&[1.0, -x]));
-        w.iter()
-            .for_each(|w| times(&[1.0, -2.0 * w.re, w.norm_sqr()]));
-        c
     }
 
     /// Random polynomials, and products with double, close and near-real

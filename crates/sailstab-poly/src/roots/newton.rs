@@ -36,7 +36,7 @@
 //! conjugate-symmetric) returns `None`, and the caller runs Aberth.
 
 use super::REAL_SNAP;
-use crate::poly::{gamma, Poly, UNIT_ROUNDOFF};
+use crate::poly::{Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
 /// Largest degree taken (larger ones go to Aberth).
@@ -137,26 +137,13 @@ fn disjoint(z: &[Complex64], rho: &[f64], need: &[f64]) -> bool {
     apart
 }
 
-/// p(x), p′(x) and the bound γ_{2n+2} Σ |a_i||x|^{n−i} on the rounding
-/// error of real Horner (Higham, *Accuracy and Stability*, eq. 5.3).
-fn eval_real(c: &[f64], x: f64) -> (f64, f64, f64) {
-    let ax = x.abs();
-    let (mut p, mut dp, mut s) = (c[0], 0.0, c[0].abs());
-    for &a in &c[1..] {
-        dp = dp * x + p;
-        p = p * x + a;
-        s = s * ax + a.abs();
-    }
-    (p, dp, gamma(2 * c.len()) * s)
-}
-
 /// Newton on the real axis from `x`: the root and its squared disc
 /// radius.
 fn real_newton(q: &Poly, mut x: f64) -> Option<Newton<f64>> {
     let n = q.degree() as f64;
     let radius = |p: f64, dp: f64, e: f64| n * (p.abs() + e) / dp.abs();
     for _ in 0..MAX_STEPS {
-        let (p, dp, e) = eval_real(q.coeffs(), x);
+        let (p, dp, e) = q.eval_real_with_bound(x);
         if p.abs() <= e {
             let r = radius(p, dp, e);
             return finite(x, r * r, 0.0);
@@ -221,18 +208,7 @@ mod tests {
     use crate::poly::Poly;
 
     fn product(roots: &[Complex64]) -> Poly {
-        // Real coefficients of Π (z − r) over the given roots (conjugates
-        // listed explicitly).
-        let mut c = vec![Complex64::new(1.0, 0.0)];
-        for r in roots {
-            let mut next = vec![Complex64::new(0.0, 0.0); c.len() + 1];
-            for (i, a) in c.iter().enumerate() {
-                next[i] += a;
-                next[i + 1] -= a * r;
-            }
-            c = next;
-        }
-        Poly::new(&c.iter().map(|a| a.re).collect::<Vec<_>>()).unwrap()
+        Poly::new(&crate::testing::from_listed_roots(roots)).unwrap()
     }
 
     #[test]
