@@ -142,18 +142,26 @@ fn slopes_in_lanes(b: usize, v: &[Row]) -> (Row, Row) {
 
 /// v[i] = [`rough_log2`] of |coefficient of z^i| in every lane (unused
 /// lanes repeat lane 0); lanes with a subnormal coefficient are flagged.
+/// (The moduli are gathered into rows first, so that the logarithms are
+/// taken a row at a time.)
 #[inline(always)]
 fn rough_logs_in_lanes(a: &[&Poly], v: &mut [Row], rare: &mut RowMask) {
     let n = v.len() - 1;
     for l in 0..WIDTH {
         let c = a[if l < a.len() { l } else { 0 }].coeffs();
         for (i, vi) in v.iter_mut().enumerate() {
-            let x = c[n - i].abs();
-            rare[l] |= flag(x != 0.0 && x < f64::MIN_POSITIVE);
+            vi[l] = c[n - i].abs();
+        }
+    }
+    for vi in v.iter_mut() {
+        for l in 0..WIDTH {
+            let x = vi[l];
+            let normal = x >= f64::MIN_POSITIVE;
+            rare[l] |= flag(x != 0.0 && !normal);
             vi[l] = if x == 0.0 {
                 f64::NEG_INFINITY
             } else {
-                rough_log2(x)
+                rough_log2_normal(x)
             };
         }
     }
@@ -187,6 +195,7 @@ fn edges_in_lanes(
         }
     }
     let roots = unit_roots();
+    let (mut zr, mut zi) = ([[0.0; WIDTH]; LANE_DEGREES], [[0.0; WIDTH]; LANE_DEGREES]);
     let (mut i, mut vi) = ([0usize; WIDTH], v[0]);
     for k in 0..n {
         for l in 0..WIDTH {
@@ -194,13 +203,26 @@ fn edges_in_lanes(
             i[l] = if on { k } else { i[l] };
             vi[l] = if on { v[k][l] } else { vi[l] };
         }
-        for l in 0..count {
+        for l in 0..WIDTH {
             let m = next[k][l] - i[l];
             let x = (vi[l] - next_v[k][l]) / m as f64;
-            rare[l] |= flag(!(-1020.0..1020.0).contains(&x));
-            let u = rough_exp2(x);
-            let first = SIGMA * roots[n][i[l]] * u;
-            z[l * n + k] = first * roots[m][k - i[l]];
+            let normal = (-1020.0..1020.0).contains(&x);
+            rare[l] |= flag(!normal);
+            // (A flagged lane's value is of no use: any normal x will do.)
+            let u = rough_exp2_normal(if normal { x } else { 0.0 });
+            // SIGMA · e^{2πi·i/n} · u · e^{2πi(k − i)/m}, in the order of
+            // the one-polynomial form.
+            let (ar, ai) = roots.get(n, i[l]);
+            let (sr, si) = (SIGMA.re * ar - SIGMA.im * ai, SIGMA.re * ai + SIGMA.im * ar);
+            let (fr, fi) = (sr * u, si * u);
+            let (br, bi) = roots.get(m, k - i[l]);
+            zr[k][l] = fr * br - fi * bi;
+            zi[k][l] = fr * bi + fi * br;
+        }
+    }
+    for l in 0..count {
+        for k in 0..n {
+            z[l * n + k] = Complex64::new(zr[k][l], zi[k][l]);
         }
     }
 }
@@ -211,6 +233,12 @@ fn rough_log2(x: f64) -> f64 {
     if x < f64::MIN_POSITIVE {
         return x.log2();
     }
+    rough_log2_normal(x)
+}
+
+/// [`rough_log2`] for a normal x > 0.
+#[inline(always)]
+fn rough_log2_normal(x: f64) -> f64 {
     let bits = x.to_bits();
     let exponent = ((bits >> 52) & 0x7ff) as f64 - 1023.0;
     let mantissa = f64::from_bits((bits & ((1 << 52) - 1)) | (1023 << 52));
@@ -224,32 +252,70 @@ fn rough_exp2(x: f64) -> f64 {
     if !(-1020.0..1020.0).contains(&x) {
         return x.exp2();
     }
-    // ⌊x⌋ without a library call (|x| < 1020 here).
-    let t = x as i64 as f64;
+    rough_exp2_normal(x)
+}
+
+/// [`rough_exp2`] for |x| < 1020.
+#[inline(always)]
+fn rough_exp2_normal(x: f64) -> f64 {
+    // ⌊x⌋ without a library call or a conversion (|x| < 1020 here): x +
+    // 1.5·2⁵² is rounded to an integer, exactly, and holds it in its low
+    // bits. (Conversions to integers were not vectorised in the lanes.)
+    const MAGIC: f64 = 6_755_399_441_055_744.0;
+    let t = (x + MAGIC) - MAGIC;
     let e = if t > x { t - 1.0 } else { t };
     let mantissa = 1.0 + (x - e);
     // Adding e to the exponent field (two's complement: e may be negative).
-    f64::from_bits(mantissa.to_bits().wrapping_add(((e as i64) << 52) as u64))
+    let e_bits = (e + MAGIC).to_bits().wrapping_sub(MAGIC.to_bits());
+    f64::from_bits(mantissa.to_bits().wrapping_add(e_bits << 52))
 }
 
 /// e^{2πik/m}, from a table for m ≤ 32 (each point is then independent of
 /// the others: no chain of rotations).
 fn unit_root(m: usize, k: usize) -> Complex64 {
-    match unit_roots().get(m).and_then(|row| row.get(k)) {
-        Some(&r) if k < m => r,
-        _ => unit_root_beyond_table(m, k),
+    if m <= 32 && k < m {
+        let (re, im) = unit_roots().get(m, k);
+        Complex64::new(re, im)
+    } else {
+        unit_root_beyond_table(m, k)
     }
 }
 
-/// The table of [`unit_root`]: entry [m][k] is e^{2πik/m} for k < m ≤ 32.
-fn unit_roots() -> &'static [[Complex64; 32]; 33] {
-    static TABLE: std::sync::OnceLock<[[Complex64; 32]; 33]> = std::sync::OnceLock::new();
+/// The table of [`unit_root`]: e^{2πik/m} for k < m ≤ 32, real and
+/// imaginary parts apart at index 32m + k (a power-of-two length, so that
+/// a masked index needs no bounds check and the lanes' look-ups can be
+/// vector gathers).
+struct UnitRoots {
+    re: [f64; UNIT_ROOTS_LEN],
+    im: [f64; UNIT_ROOTS_LEN],
+}
+
+/// Length of the tables of [`UnitRoots`] (33 · 32 entries used).
+const UNIT_ROOTS_LEN: usize = 2048;
+
+impl UnitRoots {
+    /// e^{2πik/m} for m ≤ 32, k < 32 (k ≥ m: e^{2πik/m} too; m = 0: 1).
+    #[inline(always)]
+    fn get(&self, m: usize, k: usize) -> (f64, f64) {
+        let at = (32 * m + k) & (UNIT_ROOTS_LEN - 1);
+        (self.re[at], self.im[at])
+    }
+}
+
+fn unit_roots() -> &'static UnitRoots {
+    static TABLE: std::sync::OnceLock<UnitRoots> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {
-        std::array::from_fn(|m| {
-            std::array::from_fn(|k| {
-                Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m.max(1) as f64)
-            })
-        })
+        let mut t = UnitRoots {
+            re: [0.0; UNIT_ROOTS_LEN],
+            im: [0.0; UNIT_ROOTS_LEN],
+        };
+        for m in 0..=32 {
+            for k in 0..32 {
+                let r = Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m.max(1) as f64);
+                (t.re[32 * m + k], t.im[32 * m + k]) = (r.re, r.im);
+            }
+        }
+        t
     })
 }
 
