@@ -69,9 +69,15 @@ pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
     let Some(n) = a.first().map(|p| p.degree()) else {
         return;
     };
+    let mut rows = Rows::new();
     for (chunk, z) in a.chunks(WIDTH).zip(z.chunks_mut(WIDTH * n)) {
         let rare = if (1..LANE_DEGREES).contains(&n) && chunk.iter().all(|p| p.degree() == n) {
-            pulp::Arch::new().dispatch(Starts { a: chunk, n, z })
+            pulp::Arch::new().dispatch(Starts {
+                a: chunk,
+                n,
+                z,
+                rows: &mut rows,
+            })
         } else {
             [u64::MAX; WIDTH]
         };
@@ -86,12 +92,41 @@ pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
 /// Degrees below this have the lanes' form (the unit roots' table).
 const LANE_DEGREES: usize = 32;
 
+/// The lanes' working rows, for any degree below [`LANE_DEGREES`]: set up
+/// once for all the chunks of polynomials (cleared for each chunk, these
+/// arrays took a good part of the time).
+struct Rows {
+    /// The log-moduli and the hull vertex flags (n + 1 rows in use).
+    v: [Row; LANE_DEGREES + 1],
+    vertex: [RowMask; LANE_DEGREES + 1],
+    /// The next vertex after k and its value, and the points (n rows in
+    /// use).
+    next: [[usize; WIDTH]; LANE_DEGREES],
+    next_v: [Row; LANE_DEGREES],
+    re: [Row; LANE_DEGREES],
+    im: [Row; LANE_DEGREES],
+}
+
+impl Rows {
+    fn new() -> Rows {
+        Rows {
+            v: [[0.0; WIDTH]; LANE_DEGREES + 1],
+            vertex: [[0; WIDTH]; LANE_DEGREES + 1],
+            next: [[0; WIDTH]; LANE_DEGREES],
+            next_v: [[0.0; WIDTH]; LANE_DEGREES],
+            re: [[0.0; WIDTH]; LANE_DEGREES],
+            im: [[0.0; WIDTH]; LANE_DEGREES],
+        }
+    }
+}
+
 /// The lanes' starts as a `pulp` operation; the lanes left to the
 /// one-polynomial form.
 struct Starts<'a> {
     a: &'a [&'a Poly],
     n: usize,
     z: &'a mut [Complex64],
+    rows: &'a mut Rows,
 }
 
 impl pulp::WithSimd for Starts<'_> {
@@ -99,19 +134,17 @@ impl pulp::WithSimd for Starts<'_> {
 
     #[inline(always)]
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> RowMask {
-        let n = self.n;
+        let (n, rows) = (self.n, self.rows);
         let mut rare = [0; WIDTH];
-        let mut v = [[0.0; WIDTH]; LANE_DEGREES + 1];
-        rough_logs_in_lanes(self.a, &mut v[..=n], &mut rare);
-        let v = &v[..=n];
-        let mut vertex = [[0u64; WIDTH]; LANE_DEGREES + 1];
-        for (b, vertex) in vertex.iter_mut().enumerate().take(n + 1) {
+        rough_logs_in_lanes(self.a, &mut rows.v[..=n], &mut rare);
+        let v = &rows.v[..=n];
+        for (b, vertex) in rows.vertex.iter_mut().enumerate().take(n + 1) {
             let (into, out) = slopes_in_lanes(b, v);
             for l in 0..WIDTH {
                 vertex[l] = flag(is_vertex(b, n, v[b][l], into[l], out[l]));
             }
         }
-        edges_in_lanes(v, &vertex[..=n], self.z, self.a.len(), &mut rare);
+        edges_in_lanes(n, rows, self.z, self.a.len(), &mut rare);
         rare
     }
 }
@@ -173,18 +206,21 @@ fn rough_logs_in_lanes(a: &[&Poly], v: &mut [Row], rare: &mut RowMask) {
 /// are flagged.
 #[inline(always)]
 fn edges_in_lanes(
-    v: &[Row],
-    vertex: &[RowMask],
+    n: usize,
+    rows: &mut Rows,
     z: &mut [Complex64],
     count: usize,
     rare: &mut RowMask,
 ) {
-    let n = v.len() - 1;
+    let Rows {
+        v,
+        vertex,
+        next,
+        next_v,
+        re: zr,
+        im: zi,
+    } = rows;
     // The next vertex after each k (and its value), from the right.
-    let (mut next, mut next_v) = (
-        [[0usize; WIDTH]; LANE_DEGREES],
-        [[0.0; WIDTH]; LANE_DEGREES],
-    );
     let (mut j, mut vj) = ([n; WIDTH], v[n]);
     for k in (0..n).rev() {
         (next[k], next_v[k]) = (j, vj);
@@ -195,7 +231,6 @@ fn edges_in_lanes(
         }
     }
     let roots = unit_roots();
-    let (mut zr, mut zi) = ([[0.0; WIDTH]; LANE_DEGREES], [[0.0; WIDTH]; LANE_DEGREES]);
     let (mut i, mut vi) = ([0usize; WIDTH], v[0]);
     for k in 0..n {
         for l in 0..WIDTH {

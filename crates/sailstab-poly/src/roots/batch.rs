@@ -48,60 +48,54 @@ pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roo
 /// Polynomials per block of [`find_roots_batch`].
 const BATCH_BLOCK: usize = 256;
 
-/// A polynomial of a queue: its index and where its points begin in the
-/// queue's flat buffer of starts.
-type Entry = (usize, usize);
-
 /// [`find_roots_batch`] on one block.
 fn find_roots_block(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
     Queues::new(polys).solve(polys, params)
 }
 
 /// The polynomials of a block that the lanes take, by degree, with their
-/// Newton-polygon starts one after another.
+/// Newton-polygon starts.
 struct Queues {
-    starts: Vec<Complex64>,
-    /// (degree, its polynomials), degrees in order of first appearance
-    /// (usually one).
-    by_degree: Vec<(usize, Vec<Entry>)>,
+    /// Degrees in order of first appearance (usually one).
+    by_degree: Vec<Queue>,
     /// The others.
     alone: Vec<usize>,
+}
+
+/// The polynomials of one degree n that the lanes take: their indices, and
+/// their starts one after another (n each, in the same order).
+struct Queue {
+    n: usize,
+    polys: Vec<usize>,
+    starts: Vec<Complex64>,
 }
 
 impl Queues {
     /// The queues of `polys`.
     fn new(polys: &[Poly]) -> Queues {
-        let total = polys.iter().map(|p| p.degree()).sum();
         let mut q = Queues {
-            starts: vec![Complex64::new(0.0, 0.0); total],
             by_degree: Vec::new(),
             alone: Vec::new(),
         };
-        let mut offset = 0;
         for (i, p) in polys.iter().enumerate() {
             let n = p.degree();
             if (1..=MAX_DEGREE).contains(&n) && p.coeffs()[n] != 0.0 {
-                match q.by_degree.iter_mut().find(|(d, _)| *d == n) {
-                    Some((_, group)) => group.push((i, offset)),
-                    None => q.by_degree.push((n, vec![(i, offset)])),
+                match q.by_degree.iter_mut().find(|g| g.n == n) {
+                    Some(g) => g.polys.push(i),
+                    None => q.by_degree.push(Queue {
+                        n,
+                        polys: vec![i],
+                        starts: Vec::new(),
+                    }),
                 }
             } else {
                 q.alone.push(i);
             }
-            offset += n;
         }
-        for (n, group) in &mut q.by_degree {
-            starts_of(polys, *n, group, &mut q.starts);
-            // The lanes' range conditions; the rest go alone.
-            group.retain(|&(i, o)| {
-                let fits = batch::fits(polys[i].coeffs(), &q.starts[o..o + *n]);
-                if !fits {
-                    q.alone.push(i);
-                }
-                fits
-            });
+        for g in &mut q.by_degree {
+            g.start(polys, &mut q.alone);
         }
-        q.by_degree.retain(|(_, group)| !group.is_empty());
+        q.by_degree.retain(|g| !g.polys.is_empty());
         q
     }
 
@@ -114,12 +108,12 @@ impl Queues {
         for &i in &self.alone {
             out[i] = Some(alone(i));
         }
-        for (n, group) in &self.by_degree {
-            let (settled, z, unsettled) = self.iterate(polys, *n, group, params);
+        for g in &self.by_degree {
+            let (settled, z, unsettled) = g.iterate(polys, params);
             for i in unsettled {
                 out[i] = Some(alone(i));
             }
-            for (chunk, z) in settled.chunks(WIDTH).zip(z.chunks(WIDTH * *n)) {
+            for (chunk, z) in settled.chunks(WIDTH).zip(z.chunks(WIDTH * g.n)) {
                 finish_chunk(polys, chunk, z, &mut out);
             }
         }
@@ -129,49 +123,63 @@ impl Queues {
             .map(|(i, r)| r.unwrap_or_else(|| alone(i)))
             .collect()
     }
+}
 
-    /// The lanes' iteration over `group` (degree n): the converged
-    /// polynomials (index, sweeps) with their approximations one after
-    /// another, and the others.
+impl Queue {
+    /// The Newton-polygon starts, [`WIDTH`] polynomials at a time in lanes,
+    /// written in place; the polynomials outside the lanes' range conditions
+    /// leave the queue for `alone`.
+    fn start(&mut self, polys: &[Poly], alone: &mut Vec<usize>) {
+        let n = self.n;
+        let refs: Vec<&Poly> = self.polys.iter().map(|&i| &polys[i]).collect();
+        self.starts = vec![Complex64::new(0.0, 0.0); refs.len() * n];
+        initial_points_batch(&refs, &mut self.starts);
+        // Keep those that fit, moving their starts down over the others'.
+        let mut kept = 0;
+        for q in 0..self.polys.len() {
+            let i = self.polys[q];
+            if batch::fits(polys[i].coeffs(), &self.starts[q * n..(q + 1) * n]) {
+                self.polys[kept] = i;
+                if kept != q {
+                    self.starts.copy_within(q * n..(q + 1) * n, kept * n);
+                }
+                kept += 1;
+            } else {
+                alone.push(i);
+            }
+        }
+        self.polys.truncate(kept);
+        self.starts.truncate(kept * n);
+    }
+
+    /// The lanes' iteration over the queue: the converged polynomials
+    /// (index, sweeps) with their approximations one after another, and the
+    /// others.
     fn iterate(
         &self,
         polys: &[Poly],
-        n: usize,
-        group: &[Entry],
         params: &AberthParams,
     ) -> (Vec<(usize, usize)>, Vec<Complex64>, Vec<usize>) {
-        let a: Vec<&[f64]> = group.iter().map(|&(i, _)| polys[i].coeffs()).collect();
-        let z: Vec<&[Complex64]> = group.iter().map(|&(_, o)| &self.starts[o..o + n]).collect();
-        let mut settled: Vec<(usize, usize)> = Vec::with_capacity(group.len());
-        let mut approximations: Vec<Complex64> = Vec::with_capacity(group.len() * n);
+        let n = self.n;
+        let a: Vec<&[f64]> = self.polys.iter().map(|&i| polys[i].coeffs()).collect();
+        let z: Vec<&[Complex64]> = self.starts.chunks(n).collect();
+        let mut settled: Vec<(usize, usize)> = Vec::with_capacity(self.polys.len());
+        let mut approximations: Vec<Complex64> = Vec::with_capacity(self.starts.len());
         let mut unsettled: Vec<usize> = Vec::new();
         let sweeps = params.max_iterations.min(LANE_SWEEPS);
         let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| match outcome {
             Outcome::Converged(sweeps) => {
-                settled.push((group[q].0, sweeps));
+                settled.push((self.polys[q], sweeps));
                 approximations.extend_from_slice(roots);
             }
-            _ => unsettled.push(group[q].0),
+            _ => unsettled.push(self.polys[q]),
         });
         if ran.is_none() {
             settled.clear();
             approximations.clear();
-            unsettled = group.iter().map(|&(i, _)| i).collect();
+            unsettled = self.polys.clone();
         }
         (settled, approximations, unsettled)
-    }
-}
-
-/// The Newton-polygon starts of the polynomials `group` (degree n) into
-/// their places in `starts`, [`WIDTH`] at a time in lanes.
-fn starts_of(polys: &[Poly], n: usize, group: &[Entry], starts: &mut [Complex64]) {
-    let mut z = vec![Complex64::new(0.0, 0.0); WIDTH * n];
-    for chunk in group.chunks(WIDTH) {
-        let p: smallvec::SmallVec<[&Poly; WIDTH]> = chunk.iter().map(|&(i, _)| &polys[i]).collect();
-        initial_points_batch(&p, &mut z[..chunk.len() * n]);
-        for (&(_, o), z) in chunk.iter().zip(z.chunks(n)) {
-            starts[o..o + n].copy_from_slice(z);
-        }
     }
 }
 
