@@ -80,35 +80,61 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
 /// }
 /// ```
 pub fn classify_all(polys: &[Poly], roots: &[Roots]) -> Vec<Verdict> {
+    let count = polys.len().min(roots.len());
+    let (polys, roots) = (&polys[..count], &roots[..count]);
+    let Some(len) = polys.first().map(|p| p.coeffs().len()) else {
+        return Vec::new();
+    };
+    if len <= BATCH_DEGREE + 1 && polys.iter().all(|p| p.coeffs().len() == len) {
+        // One batched degree (the usual case): chunk by chunk, in order,
+        // each verdict moved once, into its place.
+        let mut out = Vec::with_capacity(count);
+        let all: Vec<usize> = (0..count).collect();
+        for chunk in all.chunks(WIDTH) {
+            batch_verdicts(polys, roots, chunk, |_, v| out.push(v));
+        }
+        return out;
+    }
     let mut out: Vec<Option<Verdict>> = polys.iter().map(|_| None).collect();
     // Indices of polynomials waiting for a batch, by coefficient count.
     let mut waiting: Vec<Vec<usize>> = vec![Vec::new(); BATCH_DEGREE + 2];
-    let run = |group: &mut Vec<usize>, out: &mut [Option<Verdict>]| {
-        let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
-            group.iter().map(|&i| polys[i].coeffs()).collect();
-        for (&i, t) in group.iter().zip(regular_routh_batch(&a)) {
-            let (p, r) = (&polys[i], &roots[i]);
-            out[i] = Some(classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))));
-        }
-        group.clear();
-    };
-    for (i, p) in polys.iter().enumerate().take(roots.len()) {
+    for (i, p) in polys.iter().enumerate() {
         let Some(group) = waiting.get_mut(p.coeffs().len()) else {
             continue;
         };
         group.push(i);
         if group.len() == WIDTH {
-            run(group, &mut out);
+            batch_verdicts(polys, roots, group, |i, v| out[i] = Some(v));
+            group.clear();
         }
     }
-    for group in &mut waiting {
-        run(group, &mut out);
+    for group in &waiting {
+        batch_verdicts(polys, roots, group, |i, v| out[i] = Some(v));
     }
     // The rest (above the batched degrees) one at a time.
     out.into_iter()
         .zip(polys.iter().zip(roots))
         .map(|(v, (p, r))| v.unwrap_or_else(|| classify(p, r)))
         .collect()
+}
+
+/// The verdicts of the polynomials `group` (at most [`WIDTH`], one degree
+/// ≤ the batched degrees), their Routh tables in lanes: `put(i, verdict)`
+/// for each, in order.
+fn batch_verdicts(
+    polys: &[Poly],
+    roots: &[Roots],
+    group: &[usize],
+    mut put: impl FnMut(usize, Verdict),
+) {
+    let a: smallvec::SmallVec<[&[f64]; WIDTH]> = group.iter().map(|&i| polys[i].coeffs()).collect();
+    for (&i, t) in group.iter().zip(regular_routh_batch(&a)) {
+        let (p, r) = (&polys[i], &roots[i]);
+        put(
+            i,
+            classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))),
+        );
+    }
 }
 
 /// [`classify`] with the Routh table of `p` at hand.
