@@ -207,4 +207,32 @@ mod tests {
         }
         assert!(all.iter().any(|v| !v.routh.regular));
     }
+
+    #[test]
+    fn one_degree_is_classified_in_order() {
+        // 100 polynomials of degree 6 (several chunks and a partial one),
+        // with singular tables and zero roots among them.
+        let mut s = sailstab_testkit::Stream::new(59);
+        let polys: Vec<Poly> = (0..100)
+            .map(|i| {
+                let mut c: Vec<f64> = (0..=6).map(|_| s.signed()).collect();
+                if i % 7 == 0 {
+                    c.iter_mut().skip(1).step_by(2).for_each(|x| *x = 0.0);
+                }
+                if i % 11 == 0 {
+                    c[6] = 0.0;
+                }
+                Poly::new(&c).unwrap()
+            })
+            .collect();
+        let roots: Vec<Roots> = polys.iter().map(|p| p.roots().unwrap()).collect();
+        let all = classify_all(&polys, &roots);
+        assert_eq!(all.len(), polys.len());
+        for ((p, r), v) in polys.iter().zip(&roots).zip(&all) {
+            assert_eq!(*v, classify(p, r), "{:?}", p.coeffs());
+        }
+        assert!(all.iter().any(|v| !v.routh.regular));
+        // Fewer roots than polynomials: a verdict for each pair.
+        assert_eq!(classify_all(&polys, &roots[..40]).len(), 40);
+    }
 }
