@@ -93,8 +93,9 @@ pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
 const LANE_DEGREES: usize = 32;
 
 /// The lanes' working rows, for any degree below [`LANE_DEGREES`]: set up
-/// once for all the chunks of polynomials (cleared for each chunk, these
-/// arrays took a good part of the time).
+/// once for all the chunks of polynomials. (Cleared for each chunk of
+/// sixteen, they took an eighth of all the instructions of
+/// `find_roots_batch` at degree 6, by callgrind.)
 struct Rows {
     /// The log-moduli and the hull vertex flags (n + 1 rows in use).
     v: [Row; LANE_DEGREES + 1],
