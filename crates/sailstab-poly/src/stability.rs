@@ -181,14 +181,13 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
 mod tests {
     use super::*;
 
-    #[test]
-    fn classify_all_gives_each_polynomials_verdict() {
-        // Mixed degrees in one call, with singular tables (even polynomials:
-        // an all-zero row) and zero roots among them.
-        let mut s = sailstab_testkit::Stream::new(53);
-        let polys: Vec<Poly> = (0..300)
+    /// Random polynomials of the degrees `degree(i)`, every seventh even
+    /// (an all-zero row in its table), every eleventh with a zero root.
+    fn with_singular_tables(count: usize, seed: u64, degree: impl Fn(usize) -> usize) -> Vec<Poly> {
+        let mut s = sailstab_testkit::Stream::new(seed);
+        (0..count)
             .map(|i| {
-                let n = 1 + i % 9;
+                let n = degree(i);
                 let mut c: Vec<f64> = (0..=n).map(|_| s.signed()).collect();
                 if i % 7 == 0 {
                     c.iter_mut().skip(1).step_by(2).for_each(|x| *x = 0.0);
@@ -198,41 +197,31 @@ mod tests {
                 }
                 Poly::new(&c).unwrap()
             })
-            .collect();
-        let roots: Vec<Roots> = polys.iter().map(|p| p.roots().unwrap()).collect();
-        let all = classify_all(&polys, &roots);
-        assert_eq!(all.len(), polys.len());
-        for ((p, r), v) in polys.iter().zip(&roots).zip(&all) {
-            assert_eq!(*v, classify(p, r), "{:?}", p.coeffs());
-        }
-        assert!(all.iter().any(|v| !v.routh.regular));
+            .collect()
     }
 
-    #[test]
-    fn one_degree_is_classified_in_order() {
-        // 100 polynomials of degree 6 (several chunks and a partial one),
-        // with singular tables and zero roots among them.
-        let mut s = sailstab_testkit::Stream::new(59);
-        let polys: Vec<Poly> = (0..100)
-            .map(|i| {
-                let mut c: Vec<f64> = (0..=6).map(|_| s.signed()).collect();
-                if i % 7 == 0 {
-                    c.iter_mut().skip(1).step_by(2).for_each(|x| *x = 0.0);
-                }
-                if i % 11 == 0 {
-                    c[6] = 0.0;
-                }
-                Poly::new(&c).unwrap()
-            })
-            .collect();
+    /// classify_all against classify, one polynomial at a time.
+    fn each_verdict_is_classifys(polys: &[Poly]) {
         let roots: Vec<Roots> = polys.iter().map(|p| p.roots().unwrap()).collect();
-        let all = classify_all(&polys, &roots);
+        let all = classify_all(polys, &roots);
         assert_eq!(all.len(), polys.len());
         for ((p, r), v) in polys.iter().zip(&roots).zip(&all) {
             assert_eq!(*v, classify(p, r), "{:?}", p.coeffs());
         }
         assert!(all.iter().any(|v| !v.routh.regular));
         // Fewer roots than polynomials: a verdict for each pair.
-        assert_eq!(classify_all(&polys, &roots[..40]).len(), 40);
+        assert_eq!(classify_all(polys, &roots[..40]).len(), 40);
+    }
+
+    #[test]
+    fn classify_all_gives_each_polynomials_verdict() {
+        // Mixed degrees in one call.
+        each_verdict_is_classifys(&with_singular_tables(300, 53, |i| 1 + i % 9));
+    }
+
+    #[test]
+    fn one_degree_is_classified_in_order() {
+        // 100 polynomials of degree 6: several chunks and a partial one.
+        each_verdict_is_classifys(&with_singular_tables(100, 59, |_| 6));
     }
 }
