@@ -325,6 +325,34 @@ mod tests {
     }
 
     #[test]
+    fn polynomials_the_lanes_refuse_leave_the_others_in_place() {
+        // Every third polynomial is out of the lanes' range (Horner sums
+        // beyond 1e140): it goes alone, and the queue's starts close up
+        // behind it. Each result is the polynomial's result on its own.
+        let polys: Vec<Poly> = mixed(120)
+            .into_iter()
+            .enumerate()
+            .map(|(i, p)| {
+                if i % 3 == 1 {
+                    let mut c = p.coeffs().to_vec();
+                    c[1] = 1e150;
+                    Poly::new(&c).unwrap()
+                } else {
+                    p
+                }
+            })
+            .collect();
+        let fits = |p: &Poly| batch::fits(p.coeffs(), &crate::aberth::initial_points(p));
+        let refused = polys.iter().filter(|p| !fits(p)).count();
+        assert!(refused >= 40 && refused < 60, "{refused}");
+        let together = find_roots_batch(&polys, &AberthParams::default());
+        for (p, got) in polys.iter().zip(&together) {
+            let alone = find_roots_batch(std::slice::from_ref(p), &AberthParams::default());
+            assert_eq!(got, &alone[0], "{:?}", p.coeffs());
+        }
+    }
+
+    #[test]
     fn the_lanes_take_the_usual_case_and_leave_the_rest() {
         let polys: Vec<Poly> = mixed(500).into_iter().filter(|p| p.degree() == 5).collect();
         let (mut usual, mut rest) = (0, 0);
