@@ -231,7 +231,7 @@ impl Converged {
         // that the scalar forms finish.
         let (re, im) = b.points();
         let unsettled: (Points<Row>, Points<Row>) =
-            (Points::from_slice(re), Points::from_slice(im));
+            (re.iter().copied().collect(), im.iter().copied().collect());
         let settled = settle(b);
         for (l, &(i, sweeps)) in self.owners.iter().enumerate() {
             out[i] = Some(if settled.usual[l] != 0 {
