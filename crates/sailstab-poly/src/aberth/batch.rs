@@ -71,15 +71,6 @@ impl Batch {
         Some(b)
     }
 
-    /// A batch of degree n (1 ≤ n ≤ [`MAX_DEGREE`]) with zeros in every
-    /// lane, to [`Batch::load`] polynomials into.
-    pub fn zeros(n: usize) -> Batch {
-        Batch {
-            rows: vec![[0.0; WIDTH]; 3 * n + 1],
-            n,
-        }
-    }
-
     /// Degree of the polynomials.
     pub fn degree(&self) -> usize {
         self.n

@@ -7,7 +7,7 @@
 
 use super::settle::{in_lane_order, settle};
 use super::{find_roots, finish, symmetrize, Method, Points, Roots};
-use crate::aberth::batch::{self, Batch, Row, MAX_DEGREE, WIDTH};
+use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
 use crate::aberth::{initial_points_batch, AberthParams, Outcome, LANE_SWEEPS};
 use crate::error::PolyError;
 use crate::inclusion::inclusion_radii;
@@ -100,8 +100,8 @@ impl Queues {
     }
 
     /// The roots of all of `polys`: through [`find_roots`] for those the
-    /// lanes do not take or do not settle, through [`Converged`] for the
-    /// others.
+    /// lanes do not take or do not settle, through [`finish_chunk`] for each
+    /// chunk of at most [`WIDTH`] converged ones of a degree.
     fn solve(&self, polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
         let alone = |i: usize| find_roots(&polys[i], params);
         let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
@@ -109,8 +109,12 @@ impl Queues {
             out[i] = Some(alone(i));
         }
         for g in &self.by_degree {
-            for i in g.iterate(polys, params, &mut out) {
+            let (settled, z, unsettled) = g.iterate(polys, params);
+            for i in unsettled {
                 out[i] = Some(alone(i));
+            }
+            for (chunk, z) in settled.chunks(WIDTH).zip(z.chunks(WIDTH * g.n)) {
+                finish_chunk(polys, chunk, z, &mut out);
             }
         }
         // Every entry is filled by now; alone would be the answer anyway.
@@ -149,108 +153,60 @@ impl Queue {
     }
 
     /// The lanes' iteration over the queue: the converged polynomials
-    /// finished into `out` ([`Converged`]), the others returned.
+    /// (index, sweeps) with their approximations one after another, and the
+    /// others.
     fn iterate(
         &self,
         polys: &[Poly],
         params: &AberthParams,
-        out: &mut [Option<Result<Roots, PolyError>>],
-    ) -> Vec<usize> {
+    ) -> (Vec<(usize, usize)>, Vec<Complex64>, Vec<usize>) {
         let n = self.n;
         let a: Vec<&[f64]> = self.polys.iter().map(|&i| polys[i].coeffs()).collect();
         let z: Vec<&[Complex64]> = self.starts.chunks(n).collect();
-        let mut converged = Converged::new(n);
+        let mut settled: Vec<(usize, usize)> = Vec::with_capacity(self.polys.len());
+        let mut approximations: Vec<Complex64> = Vec::with_capacity(self.starts.len());
         let mut unsettled: Vec<usize> = Vec::new();
         let sweeps = params.max_iterations.min(LANE_SWEEPS);
         let ran = batch::iterate_queue(&a, &z, sweeps, |q, outcome, roots| match outcome {
-            Outcome::Converged(sweeps) => converged.add(polys, self.polys[q], sweeps, roots, out),
+            Outcome::Converged(sweeps) => {
+                settled.push((self.polys[q], sweeps));
+                approximations.extend_from_slice(roots);
+            }
             _ => unsettled.push(self.polys[q]),
         });
-        converged.finish(polys, out);
         if ran.is_none() {
-            // (No polynomial was iterated, none finished.)
+            settled.clear();
+            approximations.clear();
             unsettled = self.polys.clone();
         }
-        unsettled
+        (settled, approximations, unsettled)
     }
 }
 
-/// Converged polynomials of one degree gathered into a batch's lanes as
-/// they come, and finished [`WIDTH`] at a time: in lanes where the usual
-/// case holds, by the scalar forms elsewhere.
-struct Converged {
-    batch: Batch,
-    /// The lanes' polynomials: index and sweeps.
-    owners: smallvec::SmallVec<[(usize, usize); WIDTH]>,
-}
-
-impl Converged {
-    fn new(n: usize) -> Converged {
-        Converged {
-            batch: Batch::zeros(n),
-            owners: smallvec::SmallVec::new(),
-        }
-    }
-
-    /// Polynomial i with its approximations `z` after `sweeps` sweeps; a
-    /// full batch is finished into `out`.
-    fn add(
-        &mut self,
-        polys: &[Poly],
-        i: usize,
-        sweeps: usize,
-        z: &[Complex64],
-        out: &mut [Option<Result<Roots, PolyError>>],
-    ) {
-        self.batch.load(self.owners.len(), polys[i].coeffs(), z);
-        self.owners.push((i, sweeps));
-        if self.owners.len() == WIDTH {
-            self.finish(polys, out);
-        }
-    }
-
-    /// The roots of the gathered polynomials into `out`.
-    fn finish(&mut self, polys: &[Poly], out: &mut [Option<Result<Roots, PolyError>>]) {
-        let Some(&(first, _)) = self.owners.first() else {
-            return;
-        };
-        let b = &mut self.batch;
-        // Unused lanes repeat the first polynomial.
-        if self.owners.len() < WIDTH {
-            let (re, im) = b.points();
-            let z: Points<Complex64> = re
-                .iter()
-                .zip(im)
-                .map(|(x, y)| Complex64::new(x[0], y[0]))
-                .collect();
-            for l in self.owners.len()..WIDTH {
-                b.load(l, polys[first].coeffs(), &z);
-            }
-        }
-        // The approximations as the iteration left them, for the lanes
-        // that the scalar forms finish.
-        let (re, im) = b.points();
-        let unsettled: (Points<Row>, Points<Row>) =
-            (re.iter().copied().collect(), im.iter().copied().collect());
-        let settled = settle(b);
-        for (l, &(i, sweeps)) in self.owners.iter().enumerate() {
-            out[i] = Some(if settled.usual[l] != 0 {
-                Ok(Roots {
-                    roots: in_lane_order(b, &settled, l),
-                    method: Method::Aberth,
-                    iterations: sweeps,
-                })
-            } else {
-                let (re, im) = &unsettled;
-                let z: Points<Complex64> = re
-                    .iter()
-                    .zip(im)
-                    .map(|(x, y)| Complex64::new(x[l], y[l]))
-                    .collect();
-                finish_alone(&polys[i], &z, sweeps)
-            });
-        }
-        self.owners.clear();
+/// The finished roots of converged polynomials (index, sweeps; at most
+/// [`WIDTH`], degree n) from their approximations `z` (n each, one after
+/// another): in lanes where the usual case holds, by the scalar forms
+/// elsewhere.
+fn finish_chunk(
+    polys: &[Poly],
+    chunk: &[(usize, usize)],
+    z: &[Complex64],
+    out: &mut [Option<Result<Roots, PolyError>>],
+) {
+    let n = z.len() / chunk.len();
+    let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
+        chunk.iter().map(|&(i, _)| polys[i].coeffs()).collect();
+    let zs: smallvec::SmallVec<[&[Complex64]; WIDTH]> = z.chunks(n).collect();
+    let finished = Batch::new(&a, &zs).map(|mut b| (settle(&mut b), b));
+    for (l, &(i, sweeps)) in chunk.iter().enumerate() {
+        out[i] = Some(match &finished {
+            Some((settled, b)) if settled.usual[l] != 0 => Ok(Roots {
+                roots: in_lane_order(b, settled, l),
+                method: Method::Aberth,
+                iterations: sweeps,
+            }),
+            _ => finish_alone(&polys[i], zs[l], sweeps),
+        });
     }
 }
 
