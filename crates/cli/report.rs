@@ -4,13 +4,18 @@
 //! `"routh_hurwitz"`: `{"rhp", "imag_axis", "lhp", "hurwitz": [Δ1…Δn],
 //! "lienard_chipart", "consistent_with_discs"}`, `"spectral_abscissa"`:
 //! `{"value", "radius"}`.
+//!
+//! They are written through typed views (serde's derive), not built as
+//! `serde_json::Value` maps: a map per root cost `sailstab roots --json`
+//! most of its time. Fields are declared in alphabetical order, the order
+//! the maps wrote them in, so that the output is unchanged.
 
 use crate::error::CliError;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Roots};
 use sailstab_poly::stability::{classify, classify_all, Verdict};
-use serde_json::{json, Value as Json};
+use serde::Serialize;
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
 pub struct Analysis {
@@ -61,35 +66,65 @@ pub fn analyse_all(
     Ok((analyses, best))
 }
 
+/// A root as JSON: `{"im", "multiplicity", "radius", "re"}`.
+#[derive(Serialize)]
+pub struct RootJson {
+    im: f64,
+    multiplicity: usize,
+    radius: f64,
+    re: f64,
+}
+
+/// The Routh–Hurwitz part of a verdict as JSON.
+#[derive(Serialize)]
+pub struct RouthHurwitzJson<'a> {
+    consistent_with_discs: bool,
+    hurwitz: &'a [f64],
+    imag_axis: usize,
+    lhp: usize,
+    lienard_chipart: bool,
+    rhp: usize,
+}
+
+/// The spectral abscissa with its radius as JSON.
+#[derive(Serialize)]
+pub struct SpectralAbscissaJson {
+    radius: f64,
+    value: f64,
+}
+
 impl Analysis {
-    pub fn roots_json(&self) -> Json {
-        Json::Array(
-            self.roots
-                .roots
-                .iter()
-                .map(|r| json!({"re": r.re, "im": r.im, "radius": r.radius, "multiplicity": r.multiplicity}))
-                .collect(),
-        )
+    pub fn roots_json(&self) -> Vec<RootJson> {
+        self.roots
+            .roots
+            .iter()
+            .map(|r| RootJson {
+                im: r.im,
+                multiplicity: r.multiplicity,
+                radius: r.radius,
+                re: r.re,
+            })
+            .collect()
     }
 
-    pub fn routh_hurwitz_json(&self) -> Json {
+    pub fn routh_hurwitz_json(&self) -> RouthHurwitzJson<'_> {
         let v = &self.verdict;
-        json!({
-            "rhp": v.routh.counts.rhp,
-            "imag_axis": v.routh.counts.imag_axis,
-            "lhp": v.routh.counts.lhp,
-            "hurwitz": v.hurwitz.as_slice(),
-            "lienard_chipart": v.lienard_chipart,
-            "consistent_with_discs": v.consistent,
-        })
+        RouthHurwitzJson {
+            consistent_with_discs: v.consistent,
+            hurwitz: v.hurwitz.as_slice(),
+            imag_axis: v.routh.counts.imag_axis,
+            lhp: v.routh.counts.lhp,
+            lienard_chipart: v.lienard_chipart,
+            rhp: v.routh.counts.rhp,
+        }
     }
 
     pub fn stability(&self) -> &'static str {
         self.verdict.stability.as_str()
     }
 
-    pub fn spectral_abscissa_json(&self) -> Json {
+    pub fn spectral_abscissa_json(&self) -> SpectralAbscissaJson {
         let (value, radius) = self.roots.spectral_abscissa();
-        json!({"value": value, "radius": radius})
+        SpectralAbscissaJson { radius, value }
     }
 }

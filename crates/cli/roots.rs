@@ -10,11 +10,23 @@
 
 use crate::args::{RootsArgs, RootsFormat};
 use crate::error::CliError;
-use crate::report::analyse_all;
+use crate::report::{analyse_all, RootJson, RouthHurwitzJson, SpectralAbscissaJson};
 use sailstab_poly::poly::Poly;
-use serde_json::json;
+use serde::Serialize;
 use std::fmt::Write as _;
 use std::io::Read;
+
+/// One polynomial's JSON line (fields in alphabetical order, see
+/// `report.rs`).
+#[derive(Serialize)]
+struct RootsLine<'a> {
+    degree: usize,
+    line: usize,
+    roots: Vec<RootJson>,
+    routh_hurwitz: RouthHurwitzJson<'a>,
+    spectral_abscissa: SpectralAbscissaJson,
+    stability: &'static str,
+}
 
 /// Parses one line of coefficients (whitespace or comma separated).
 fn parse_line(line: &str, number: usize) -> Result<Poly, CliError> {
@@ -98,15 +110,18 @@ pub fn run(args: &RootsArgs) -> Result<String, CliError> {
     for ((line, p), a) in lines.iter().zip(&polys).zip(analyses) {
         match format {
             RootsFormat::Json => {
-                let doc = json!({
-                    "line": line,
-                    "degree": p.degree(),
-                    "roots": a.roots_json(),
-                    "stability": a.stability(),
-                    "routh_hurwitz": a.routh_hurwitz_json(),
-                    "spectral_abscissa": a.spectral_abscissa_json(),
-                });
-                let _ = writeln!(out, "{doc}");
+                let doc = RootsLine {
+                    degree: p.degree(),
+                    line: *line,
+                    roots: a.roots_json(),
+                    routh_hurwitz: a.routh_hurwitz_json(),
+                    spectral_abscissa: a.spectral_abscissa_json(),
+                    stability: a.stability(),
+                };
+                let text = serde_json::to_string(&doc)
+                    .map_err(|e| CliError::Numerical(format!("cannot write JSON: {e}")))?;
+                out.push_str(&text);
+                out.push('\n');
             }
             RootsFormat::Csv => {
                 for r in &a.roots.roots {

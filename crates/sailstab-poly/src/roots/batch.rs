@@ -300,7 +300,7 @@ mod tests {
             .collect();
         let fits = |p: &Poly| batch::fits(p.coeffs(), &crate::aberth::initial_points(p));
         let refused = polys.iter().filter(|p| !fits(p)).count();
-        assert!(refused >= 40 && refused < 60, "{refused}");
+        assert!((40..60).contains(&refused), "{refused}");
         let together = find_roots_batch(&polys, &AberthParams::default());
         for (p, got) in polys.iter().zip(&together) {
             let alone = find_roots_batch(std::slice::from_ref(p), &AberthParams::default());
