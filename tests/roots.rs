@@ -33,6 +33,58 @@ fn json_per_line_reads_back() {
 }
 
 #[test]
+fn json_lines_keep_the_sorted_key_order() {
+    // The lines are written through typed views, with their keys in the
+    // sorted order that serde_json's maps wrote before. (Reading a line
+    // back and writing it again is no check: serde_json's default float
+    // parser can be one unit in the last place off.)
+    let run = sailstab_stdin(
+        &["roots", "--file", "-", "--json"],
+        "1 0 -2\n1, 2, 5\n1 0 5 0 4\n1 -2 1\n",
+    );
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    // Each object, after the key that holds it ("" for the line itself).
+    let objects: [(&str, &[&str]); 4] = [
+        (
+            "",
+            &[
+                "degree",
+                "line",
+                "roots",
+                "routh_hurwitz",
+                "spectral_abscissa",
+                "stability",
+            ],
+        ),
+        ("\"roots\":", &["im", "multiplicity", "radius", "re"]),
+        (
+            "\"routh_hurwitz\":",
+            &[
+                "consistent_with_discs",
+                "hurwitz",
+                "imag_axis",
+                "lhp",
+                "lienard_chipart",
+                "rhp",
+            ],
+        ),
+        ("\"spectral_abscissa\":", &["radius", "value"]),
+    ];
+    for line in run.stdout.lines() {
+        for (holder, keys) in objects {
+            assert!(keys.windows(2).all(|w| w[0] < w[1]));
+            // Each key's first place, after the previous key's.
+            let mut at = line.find(holder).unwrap_or(0);
+            for k in keys {
+                let found = line[at..].find(&format!("\"{k}\":"));
+                assert!(found.is_some(), "{k} after byte {at} in {line}");
+                at += found.unwrap_or(0);
+            }
+        }
+    }
+}
+
+#[test]
 fn csv_has_a_row_per_root() {
     let run = sailstab(&["roots", "1", "-3", "2", "--format", "csv"]);
     assert_eq!(run.status, 0);
