@@ -3,9 +3,10 @@
 //! ([`crate::inclusion`]). Every function here is written for one lane and
 //! `#[inline(always)]`, so that it is vectorised across the block inside the
 //! caller's `pulp` dispatch (one AVX-512 register, or two AVX2 registers,
-//! per block). No fused multiply–adds and no reassociation: each lane
-//! computes bit for bit what the scalar code computes, on every instruction
-//! set.
+//! per block). No reassociation, and no fused multiply–adds except in
+//! [`horner_fused`] (Aberth's iteration): each lane computes the same bits on
+//! every instruction set, and [`horner`] (the radii's evaluation) the bits
+//! of the scalar code.
 
 use num_complex::Complex64;
 
@@ -128,6 +129,48 @@ pub fn horner<const W: usize, C: Coefficient>(a: &[C], zr: &[f64; W], zi: &[f64;
             h.pr[l] = pr * x - pi * y + c.lane(l);
             h.pi[l] = pr * y + pi * x;
             h.bound[l] = h.bound[l] * r[l] + c.lane(l).abs();
+        }
+    }
+    h
+}
+
+/// [`horner`] with fused multiply–adds (`f64::mul_add`, one rounding each),
+/// for Aberth's iteration: about half the operations of each Horner step.
+/// Every lane still computes the same bits on every instruction set (a
+/// fused multiply–add is exactly specified; without FMA hardware it is a
+/// slower library call), but not the bits of [`horner`] or of
+/// [`crate::poly::Poly::eval_all`]. The stopping test's error bound
+/// ([`crate::poly::gamma`]`(4n + 4)` times the bound sum) covers it: a
+/// fused step rounds at most as often as the unfused one.
+#[inline(always)]
+pub fn horner_fused<const W: usize, C: Coefficient>(
+    a: &[C],
+    zr: &[f64; W],
+    zi: &[f64; W],
+) -> Horner<W> {
+    let mut h = Horner {
+        pr: [0.0; W],
+        pi: [0.0; W],
+        dr: [0.0; W],
+        di: [0.0; W],
+        bound: [0.0; W],
+    };
+    let mut r = [0.0; W];
+    for l in 0..W {
+        r[l] = zr[l].mul_add(zr[l], zi[l] * zi[l]).sqrt();
+        h.pr[l] = a[0].lane(l);
+        h.bound[l] = a[0].lane(l).abs();
+    }
+    for c in &a[1..] {
+        for l in 0..W {
+            let (x, y) = (zr[l], zi[l]);
+            let (pr, pi) = (h.pr[l], h.pi[l]);
+            let (dr, di) = (h.dr[l], h.di[l]);
+            h.dr[l] = dr.mul_add(x, (-di).mul_add(y, pr));
+            h.di[l] = dr.mul_add(y, di.mul_add(x, pi));
+            h.pr[l] = pr.mul_add(x, (-pi).mul_add(y, c.lane(l)));
+            h.pi[l] = pr.mul_add(y, pi * x);
+            h.bound[l] = h.bound[l].mul_add(r[l], c.lane(l).abs());
         }
     }
     h

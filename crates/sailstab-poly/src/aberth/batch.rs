@@ -16,7 +16,7 @@
 //! no lane waits for the slowest polynomial of its row.
 
 use super::lanes::{correct, Nudge, Outcome, Reciprocals};
-use crate::lanes::{all, flag, horner, select};
+use crate::lanes::{all, flag, horner_fused, select};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
@@ -237,7 +237,7 @@ fn sweep(batch: &mut Batch, lanes: &mut Lanes, scale: f64) {
             continue;
         }
         let (zr, zi) = (re[k], im[k]);
-        let h = horner(a, &zr, &zi);
+        let h = horner_fused(a, &zr, &zi);
         let s = reciprocal_sum(re, im, k, (&zr, &zi));
         let c = correct(&h, &s, scale, (&zr, &zi), &nudge(k));
         for l in 0..WIDTH {
@@ -301,11 +301,11 @@ fn reciprocal_sum(re: &[Row], im: &[Row], k: usize, (zr, zi): (&Row, &Row)) -> R
         for l in 0..WIDTH {
             let (dx1, dy1) = (zr[l] - re[j1][l], zi[l] - im[j1][l]);
             let (dx2, dy2) = (zr[l] - re[j2][l], zi[l] - im[j2][l]);
-            let d1 = dx1 * dx1 + dy1 * dy1;
-            let d2 = dx2 * dx2 + dy2 * dy2;
+            let d1 = dx1.mul_add(dx1, dy1 * dy1);
+            let d2 = dx2.mul_add(dx2, dy2 * dy2);
             let inv = 1.0 / (d1 * d2);
-            s.sr[l] += (dx1 * d2 + dx2 * d1) * inv;
-            s.si[l] -= (dy1 * d2 + dy2 * d1) * inv;
+            s.sr[l] = dx1.mul_add(d2, dx2 * d1).mul_add(inv, s.sr[l]);
+            s.si[l] = (-dy1.mul_add(d2, dy2 * d1)).mul_add(inv, s.si[l]);
             let m = if d1 < d2 { d1 } else { d2 };
             s.nearest[l] = if m < s.nearest[l] { m } else { s.nearest[l] };
         }
@@ -330,6 +330,81 @@ fn reciprocal_sum(re: &[Row], im: &[Row], k: usize, (zr, zi): (&Row, &Row)) -> R
 /// [`MAX_DEGREE`].
 pub fn fits(a: &[f64], z: &[Complex64]) -> bool {
     z.len() <= MAX_DEGREE && super::lanes::in_range(a, z)
+}
+
+/// [`fits`] for polynomials `a[i]` of one degree n ≤ [`MAX_DEGREE`] with
+/// their starts one after another in `z` (n each), [`WIDTH`] at a time in
+/// lanes with the arithmetic of [`super::lanes::in_range`], so that each
+/// answer is [`fits`]'s (tested). (One at a time, it was a twentieth of
+/// the batched route's time at degree 6: a chain of dependent
+/// multiply–adds per polynomial.)
+pub fn fits_all(a: &[&[f64]], z: &[Complex64]) -> Vec<bool> {
+    let n = z.len() / a.len().max(1);
+    let fits_shape = (1..=MAX_DEGREE).contains(&n)
+        && z.len() == n * a.len()
+        && a.iter().all(|c| c.len() == n + 1);
+    if !fits_shape {
+        return a
+            .iter()
+            .zip(z.chunks(n.max(1)))
+            .map(|(c, w)| fits(c, w))
+            .collect();
+    }
+    let mut out = Vec::with_capacity(a.len());
+    for (a, z) in a.chunks(WIDTH).zip(z.chunks(WIDTH * n)) {
+        let ok = pulp::Arch::new().dispatch(InRange { a, z, n });
+        out.extend(ok[..a.len()].iter().map(|&m| m != 0));
+    }
+    out
+}
+
+/// [`super::lanes::in_range`] on up to [`WIDTH`] polynomials of degree n
+/// in lanes, as a `pulp` operation.
+struct InRange<'a> {
+    a: &'a [&'a [f64]],
+    z: &'a [Complex64],
+    n: usize,
+}
+
+impl pulp::WithSimd for InRange<'_> {
+    type Output = RowMask;
+
+    #[inline(always)]
+    fn with_simd<S: pulp::Simd>(self, _simd: S) -> RowMask {
+        let (a, z, n) = (self.a, self.z, self.n);
+        // Lane l holds polynomial l (unused lanes repeat polynomial 0).
+        let src = |l: usize| if l < a.len() { l } else { 0 };
+        let mut ok = [u64::MAX; WIDTH];
+        let mut r2_max = [0.0; WIDTH];
+        for k in 0..n {
+            let zk: Row = std::array::from_fn(|l| z[src(l) * n + k].re);
+            let wk: Row = std::array::from_fn(|l| z[src(l) * n + k].im);
+            for l in 0..WIDTH {
+                let r2 = zk[l] * zk[l] + wk[l] * wk[l];
+                ok[l] &= flag((1e-120..=1e120).contains(&r2));
+                // (A NaN r2 has failed the range already.)
+                r2_max[l] = if r2 > r2_max[l] { r2 } else { r2_max[l] };
+            }
+        }
+        let mut big = [0.0; WIDTH];
+        for l in 0..WIDTH {
+            let r = r2_max[l].sqrt();
+            big[l] = 4.0 * if r > 1.0 { r } else { 1.0 };
+        }
+        // Coefficient i (descending) by lane.
+        let coefficient = |i: usize| -> Row { std::array::from_fn(|l| a[src(l)][i]) };
+        let mut sum = [0.0; WIDTH];
+        for i in 0..=n {
+            let c = coefficient(i);
+            for l in 0..WIDTH {
+                sum[l] = sum[l] * big[l] + c[l].abs();
+            }
+        }
+        for l in 0..WIDTH {
+            ok[l] &= flag(sum[l] <= 1e140);
+        }
+        ok
+    }
 }
 
 #[cfg(test)]
@@ -391,6 +466,28 @@ mod tests {
                 );
             }
         }
+    }
+
+    #[test]
+    fn fits_all_answers_as_fits_does() {
+        // Starts in and out of range, and Horner sums on either side of
+        // 1e140, over more than one chunk of lanes.
+        let (mut a, mut z) = random(5, 3 * WIDTH + 3, 17);
+        for (i, (c, w)) in a.iter_mut().zip(&mut z).enumerate() {
+            match i % 5 {
+                1 => c[1] = 1e150,
+                2 => w[3] = Complex64::new(1e-70, 0.0),
+                3 => w[0] = Complex64::new(0.0, 2e60),
+                4 => w[2] = Complex64::new(f64::NAN, 0.0),
+                _ => {}
+            }
+        }
+        let rows: Vec<&[f64]> = a.iter().map(|c| c.as_slice()).collect();
+        let flat: Vec<Complex64> = z.concat();
+        let each: Vec<bool> = a.iter().zip(&z).map(|(c, w)| fits(c, w)).collect();
+        assert_eq!(fits_all(&rows, &flat), each);
+        // Only the unchanged fifth fits.
+        assert_eq!(each.iter().filter(|&&f| f).count(), a.len().div_ceil(5));
     }
 
     #[test]

@@ -12,12 +12,19 @@
 //! one block, it is the Jacobi form, which converges cubically to simple roots
 //! as the Gauss–Seidel form does (Bini 1996, §2) at a sweep or so more.
 //!
+//! The arithmetic uses fused multiply–adds ([`crate::lanes::horner_fused`]),
+//! so the approximations are the same bits on every instruction set but
+//! not the unfused scalar form's; nothing is guaranteed by them (the radii
+//! are computed afterwards, unfused, in [`crate::inclusion`]).
+//!
 //! Moduli are computed as √(x² + y²) here, without the overflow-safe
 //! fallback of [`crate::poly::abs`]: callers check [`in_range`] first, and an
 //! approximation that leaves the safe range ends the iteration with
 //! [`Outcome::OutOfRange`], for the scalar form to redo.
 
-use crate::lanes::{all, flag, horner, select, Blocks, Horner, Lane, Mask, LANES, MAX_BLOCKS};
+use crate::lanes::{
+    all, flag, horner_fused, select, Blocks, Horner, Lane, Mask, LANES, MAX_BLOCKS,
+};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
@@ -140,7 +147,7 @@ fn correct_all(
             continue;
         }
         let (zr, zi) = (re[b], im[b]);
-        let h = horner(a, &zr, &zi);
+        let h = horner_fused(a, &zr, &zi);
         let s = reciprocal_sum(re, im, n, b, &zr, &zi);
         let c = correct(&h, &s, scale, (&zr, &zi), &NUDGE);
         let (mut nr, mut ni, mut nd) = (zr, zi, done[b]);
@@ -202,12 +209,12 @@ fn reciprocal_sum(
             let (dx1, dy1) = (zr[l] - x1, zi[l] - y1);
             let (dx2, dy2) = (zr[l] - x2, zi[l] - y2);
             let (dx2, dy2) = if pair { (dx2, dy2) } else { (0.0, 0.0) };
-            let d1 = dx1 * dx1 + dy1 * dy1;
-            let d2 = dx2 * dx2 + dy2 * dy2;
+            let d1 = dx1.mul_add(dx1, dy1 * dy1);
+            let d2 = dx2.mul_add(dx2, dy2 * dy2);
             let (e1, e2) = (if own1 { 1.0 } else { d1 }, if own2 { 1.0 } else { d2 });
             let inv = 1.0 / (e1 * e2);
-            s.sr[l] += (dx1 * e2 + dx2 * e1) * inv;
-            s.si[l] -= (dy1 * e2 + dy2 * e1) * inv;
+            s.sr[l] = dx1.mul_add(e2, dx2 * e1).mul_add(inv, s.sr[l]);
+            s.si[l] = (-dy1.mul_add(e2, dy2 * e1)).mul_add(inv, s.si[l]);
             let m1 = if own1 { f64::INFINITY } else { d1 };
             let m2 = if own2 { f64::INFINITY } else { d2 };
             let m = if m1 < m2 { m1 } else { m2 };
@@ -280,12 +287,12 @@ pub(super) fn correct<const W: usize>(
         c.below[l] = flag(if v2 >= 1e-290 { big } else { scaled });
         // N/(1 − N s) with N = p/p′, as one division: p/(p′ − p s).
         let (sr, si) = (s.sr[l], s.si[l]);
-        let denr = h.dr[l] - (pr * sr - pi * si);
-        let deni = h.di[l] - (pr * si + pi * sr);
-        let inv = 1.0 / (denr * denr + deni * deni);
-        let wr = (pr * denr + pi * deni) * inv;
-        let wi = (pi * denr - pr * deni) * inv;
-        let w2 = wr * wr + wi * wi;
+        let denr = (-pr).mul_add(sr, pi.mul_add(si, h.dr[l]));
+        let deni = (-pr).mul_add(si, (-pi).mul_add(sr, h.di[l]));
+        let inv = 1.0 / denr.mul_add(denr, deni * deni);
+        let wr = pr.mul_add(denr, pi * deni) * inv;
+        let wi = pi.mul_add(denr, -(pr * deni)) * inv;
+        let w2 = wr.mul_add(wr, wi * wi);
         // p′(z) = p s or a collision (w not finite): nudge instead.
         let finite = w2.is_finite();
         let nudge = 1e-8 * (1.0 + zr[l].abs() + zi[l].abs());

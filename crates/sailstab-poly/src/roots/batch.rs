@@ -134,11 +134,13 @@ impl Queue {
         let refs: Vec<&Poly> = self.polys.iter().map(|&i| &polys[i]).collect();
         self.starts = vec![Complex64::new(0.0, 0.0); refs.len() * n];
         initial_points_batch(&refs, &mut self.starts);
+        let a: Vec<&[f64]> = refs.iter().map(|p| p.coeffs()).collect();
+        let fits = batch::fits_all(&a, &self.starts);
         // Keep those that fit, moving their starts down over the others'.
         let mut kept = 0;
-        for q in 0..self.polys.len() {
+        for (q, &fits) in fits.iter().enumerate() {
             let i = self.polys[q];
-            if batch::fits(polys[i].coeffs(), &self.starts[q * n..(q + 1) * n]) {
+            if fits {
                 self.polys[kept] = i;
                 if kept != q {
                     self.starts.copy_within(q * n..(q + 1) * n, kept * n);

@@ -85,11 +85,19 @@ impl pulp::WithSimd for Symmetrize<'_> {
     fn with_simd<S: pulp::Simd>(self, _simd: S) -> RowMask {
         let n = self.re.len();
         let mut rare = [0; WIDTH];
-        let mut flags: Points<RowMask> = smallvec::smallvec![[0; WIDTH]; 2 * n];
-        let (upper, complex) = flags.split_at_mut(n);
+        // (Separate rows of flags: on the stack up to degree 8.)
+        let mut upper: Points<RowMask> = smallvec::smallvec![[0; WIDTH]; n];
+        let mut complex: Points<RowMask> = smallvec::smallvec![[0; WIDTH]; n];
         let mut partner: Points<[u64; WIDTH]> = smallvec::smallvec![[NONE; WIDTH]; n];
-        snap_real(self.re, self.im, upper, complex, &mut rare);
-        pair_conjugates(self.re, self.im, upper, complex, &mut partner, &mut rare);
+        snap_real(self.re, self.im, &mut upper, &mut complex, &mut rare);
+        pair_conjugates(
+            self.re,
+            self.im,
+            &upper,
+            &mut complex,
+            &mut partner,
+            &mut rare,
+        );
         flag_coincident(self.re, self.im, &mut rare);
         rare
     }
