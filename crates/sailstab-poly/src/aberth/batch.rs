@@ -49,26 +49,31 @@ impl Batch {
     /// [`WIDTH`] polynomials.
     pub fn new(a: &[&[f64]], z: &[&[Complex64]]) -> Option<Batch> {
         let n = z.first()?.len();
-        let fits = (1..=MAX_DEGREE).contains(&n)
-            && a.len() == z.len()
-            && a.len() <= WIDTH
-            && a.iter().all(|c| c.len() == n + 1)
-            && z.iter().all(|w| w.len() == n);
-        if !fits {
-            return None;
-        }
         let mut b = Batch {
             rows: vec![[0.0; WIDTH]; 3 * n + 1],
             n,
         };
-        for l in 0..WIDTH {
-            let src = if l < a.len() { l } else { 0 };
-            for (i, &c) in a[src].iter().enumerate() {
-                b.rows[i][l] = c;
+        b.refill(a, z).then_some(b)
+    }
+
+    /// Replaces every lane as [`Batch::new`] would fill it, keeping the
+    /// rows (no allocation); false, and the batch unchanged, unless the
+    /// polynomials have this batch's degree and [`Batch::new`]'s shapes.
+    pub fn refill(&mut self, a: &[&[f64]], z: &[&[Complex64]]) -> bool {
+        let n = self.n;
+        let fits = (1..=MAX_DEGREE).contains(&n)
+            && !a.is_empty()
+            && a.len() == z.len()
+            && a.len() <= WIDTH
+            && a.iter().all(|c| c.len() == n + 1)
+            && z.iter().all(|w| w.len() == n);
+        if fits {
+            for l in 0..WIDTH {
+                let src = if l < a.len() { l } else { 0 };
+                self.load(l, a[src], z[src]);
             }
-            b.set_points(l, z[src]);
         }
-        Some(b)
+        fits
     }
 
     /// Degree of the polynomials.
@@ -488,6 +493,22 @@ mod tests {
         assert_eq!(fits_all(&rows, &flat), each);
         // Only the unchanged fifth fits.
         assert_eq!(each.iter().filter(|&&f| f).count(), a.len().div_ceil(5));
+    }
+
+    #[test]
+    fn a_refilled_batch_is_a_new_one() {
+        let (a, z) = random(4, WIDTH + 3, 21);
+        let rows: Vec<&[f64]> = a.iter().map(|c| c.as_slice()).collect();
+        let starts: Vec<&[Complex64]> = z.iter().map(|w| w.as_slice()).collect();
+        let mut b = Batch::new(&rows[..WIDTH], &starts[..WIDTH]).unwrap();
+        assert!(b.refill(&rows[WIDTH..], &starts[WIDTH..]));
+        let fresh = Batch::new(&rows[WIDTH..], &starts[WIDTH..]).unwrap();
+        assert_eq!(b.rows, fresh.rows);
+        // Another degree, or nothing, leaves the batch as it is.
+        let (a5, z5) = random(5, 2, 22);
+        assert!(!b.refill(&[a5[0].as_slice()], &[z5[0].as_slice()]));
+        assert!(!b.refill(&[], &[]));
+        assert_eq!(b.rows, fresh.rows);
     }
 
     #[test]

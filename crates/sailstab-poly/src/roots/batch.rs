@@ -113,8 +113,10 @@ impl Queues {
             for i in unsettled {
                 out[i] = Some(alone(i));
             }
+            // One batch for all the chunks, refilled for each.
+            let mut b = None;
             for (chunk, z) in settled.chunks(WIDTH).zip(z.chunks(WIDTH * g.n)) {
-                finish_chunk(polys, chunk, z, &mut out);
+                finish_chunk(polys, chunk, z, &mut b, &mut out);
             }
         }
         // Every entry is filled by now; alone would be the answer anyway.
@@ -188,18 +190,27 @@ impl Queue {
 /// The finished roots of converged polynomials (index, sweeps; at most
 /// [`WIDTH`], degree n) from their approximations `z` (n each, one after
 /// another): in lanes where the usual case holds, by the scalar forms
-/// elsewhere.
+/// elsewhere. `batch` holds the lanes (made at the first chunk, refilled
+/// at the others).
 fn finish_chunk(
     polys: &[Poly],
     chunk: &[(usize, usize)],
     z: &[Complex64],
+    batch: &mut Option<Batch>,
     out: &mut [Option<Result<Roots, PolyError>>],
 ) {
     let n = z.len() / chunk.len();
     let a: smallvec::SmallVec<[&[f64]; WIDTH]> =
         chunk.iter().map(|&(i, _)| polys[i].coeffs()).collect();
     let zs: smallvec::SmallVec<[&[Complex64]; WIDTH]> = z.chunks(n).collect();
-    let finished = Batch::new(&a, &zs).map(|mut b| (settle(&mut b), b));
+    let filled = match batch {
+        Some(b) => b.refill(&a, &zs),
+        None => {
+            *batch = Batch::new(&a, &zs);
+            batch.is_some()
+        }
+    };
+    let finished = batch.as_mut().filter(|_| filled).map(|b| (settle(b), &*b));
     for (l, &(i, sweeps)) in chunk.iter().enumerate() {
         out[i] = Some(match &finished {
             Some((settled, b)) if settled.usual[l] != 0 => Ok(Roots {
