@@ -18,7 +18,7 @@
 //! inflated by γ_{4}.
 
 use crate::aberth::batch::{Batch, Row, RowMask, WIDTH};
-use crate::lanes::{flag, horner, Blocks, Horner, LANES, MAX_BLOCKS};
+use crate::lanes::{flag, horner_value, Blocks, Horner, LANES, MAX_BLOCKS};
 use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
@@ -76,7 +76,7 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
     let mut out = Vec::with_capacity(n);
     for b in 0..points.count {
         let (zr, zi) = (points.re[b], points.im[b]);
-        let h = horner(a, &zr, &zi);
+        let h = horner_value(a, &zr, &zi);
         let mut sq = [1.0; LANES];
         for j in 0..n {
             let (xj, yj) = points.get(j);
@@ -136,7 +136,7 @@ fn batch_radii_inline(batch: &Batch, r: &mut [Row]) -> RowMask {
     let f = Factors::new(n);
     let mut ok = [u64::MAX; WIDTH];
     for (k, rk) in r.iter_mut().enumerate().take(n) {
-        let h = horner(a, &re[k], &im[k]);
+        let h = horner_value(a, &re[k], &im[k]);
         let mut sq = [1.0; WIDTH];
         for j in (0..n).filter(|&j| j != k) {
             for l in 0..WIDTH {

@@ -5,8 +5,8 @@
 //! caller's `pulp` dispatch (one AVX-512 register, or two AVX2 registers,
 //! per block). No reassociation, and no fused multiply–adds except in
 //! [`horner_fused`] (Aberth's iteration): each lane computes the same bits on
-//! every instruction set, and [`horner`] (the radii's evaluation) the bits
-//! of the scalar code.
+//! every instruction set, and [`horner_value`] (the radii's evaluation) the
+//! bits of the scalar code.
 
 use num_complex::Complex64;
 
@@ -73,8 +73,8 @@ impl Blocks {
     }
 }
 
-/// p(z), p′(z) (complex Horner, the order of [`crate::poly::Poly::eval_all`])
-/// and the bound sums Σ|a_i||z|^{n−i}, lane by lane.
+/// p(z), p′(z) (complex Horner) and the bound sums Σ|a_i||z|^{n−i}, lane
+/// by lane.
 pub struct Horner<const W: usize = LANES> {
     pub pr: [f64; W],
     pub pi: [f64; W],
@@ -103,9 +103,16 @@ impl<const W: usize> Coefficient for [f64; W] {
     }
 }
 
-/// [`Horner`] for the descending coefficients `a` at the points (zr, zi).
+/// [`Horner`] without the derivative (`dr`, `di` stay 0) for the
+/// descending coefficients `a` at the points (zr, zi): p(z) and the bound
+/// sums, unfused, bit for bit [`crate::poly::Poly::eval_with_bound`]'s
+/// (the radii's evaluation).
 #[inline(always)]
-pub fn horner<const W: usize, C: Coefficient>(a: &[C], zr: &[f64; W], zi: &[f64; W]) -> Horner<W> {
+pub fn horner_value<const W: usize, C: Coefficient>(
+    a: &[C],
+    zr: &[f64; W],
+    zi: &[f64; W],
+) -> Horner<W> {
     let mut h = Horner {
         pr: [0.0; W],
         pi: [0.0; W],
@@ -123,9 +130,6 @@ pub fn horner<const W: usize, C: Coefficient>(a: &[C], zr: &[f64; W], zi: &[f64;
         for l in 0..W {
             let (x, y) = (zr[l], zi[l]);
             let (pr, pi) = (h.pr[l], h.pi[l]);
-            let (dr, di) = (h.dr[l], h.di[l]);
-            h.dr[l] = dr * x - di * y + pr;
-            h.di[l] = dr * y + di * x + pi;
             h.pr[l] = pr * x - pi * y + c.lane(l);
             h.pi[l] = pr * y + pi * x;
             h.bound[l] = h.bound[l] * r[l] + c.lane(l).abs();
@@ -134,12 +138,12 @@ pub fn horner<const W: usize, C: Coefficient>(a: &[C], zr: &[f64; W], zi: &[f64;
     h
 }
 
-/// [`horner`] with fused multiply–adds (`f64::mul_add`, one rounding each),
-/// for Aberth's iteration: about half the operations of each Horner step.
-/// Every lane still computes the same bits on every instruction set (a
-/// fused multiply–add is exactly specified; without FMA hardware it is a
-/// slower library call), but not the bits of [`horner`] or of
-/// [`crate::poly::Poly::eval_all`]. The stopping test's error bound
+/// [`Horner`] (p, p′ and the bound sums) for Aberth's iteration, with
+/// fused multiply–adds (`f64::mul_add`, one rounding each): about half the
+/// operations of an unfused Horner step. Every lane still computes the same
+/// bits on every instruction set (a fused multiply–add is exactly
+/// specified; without FMA hardware it is a slower library call), but not
+/// the bits of [`crate::poly::Poly::eval_all`]. The stopping test's error bound
 /// ([`crate::poly::gamma`]`(4n + 4)` times the bound sum) covers it: a
 /// fused step rounds at most as often as the unfused one.
 #[inline(always)]
