@@ -37,6 +37,12 @@ pub fn all<const W: usize>(m: &[u64; W]) -> bool {
     m.iter().fold(u64::MAX, |acc, &x| acc & x) != 0
 }
 
+/// Whether any flag of the block is set.
+#[inline(always)]
+pub fn any<const W: usize>(m: &[u64; W]) -> bool {
+    m.iter().fold(0, |acc, &x| acc | x) != 0
+}
+
 /// Most blocks: degrees above `MAX_BLOCKS · LANES` = 32 use the scalar
 /// forms.
 pub const MAX_BLOCKS: usize = 4;

@@ -17,7 +17,7 @@
 use super::{within_in_squares, Points, Root, PAIR_DISTANCE, REAL_SNAP};
 use crate::aberth::batch::{Batch, Row, RowMask, WIDTH};
 use crate::inclusion::{batch_radii, might_overlap};
-use crate::lanes::{flag, select};
+use crate::lanes::{any, flag, select};
 
 /// The lanes' finish: radii and the position of each root in the sorted
 /// output by lane, and the lanes where all of it holds (the usual case).
@@ -147,13 +147,23 @@ fn pair_conjugates(
     // (Rows are copied into locals around each lane loop: with slices
     // indexed inside it, the loop was not vectorised.)
     let mut flagged = *rare;
+    // Bit k: some lane has a partner for approximation k (the rows without
+    // are skipped below: nothing in them would change).
+    let mut paired = 0u64;
     for k in 0..n {
         let (xk, yk, uk) = (re[k], im[k], upper[k]);
+        if !any(&uk) {
+            continue;
+        }
         let (mut best, mut pk) = ([f64::INFINITY; WIDTH], partner[k]);
         for j in 0..n {
             let (xj, yj, cj, uj) = (re[j], im[j], unpaired[j], upper[j]);
+            let candidates: RowMask = std::array::from_fn(|l| uk[l] & cj[l] & !uj[l]);
+            if !any(&candidates) {
+                continue;
+            }
             for l in 0..WIDTH {
-                let candidate = uk[l] & cj[l] & !uj[l];
+                let candidate = candidates[l];
                 let (dx, dy) = (xk[l] - xj[l], yk[l] - -yj[l]);
                 let d2 = dx * dx + dy * dy;
                 let z2 = xk[l] * xk[l] + yk[l] * yk[l];
@@ -166,9 +176,14 @@ fn pair_conjugates(
             }
         }
         partner[k] = pk;
+        paired |= u64::from(pk.iter().any(|&p| p != NONE)) << k;
     }
     *rare = flagged;
+    let unpaired_row = |k: usize| paired & (1 << k) == 0;
     for k in 0..n {
+        if unpaired_row(k) {
+            continue;
+        }
         for j in 0..k {
             for l in 0..WIDTH {
                 rare[l] |= flag((partner[k][l] != NONE) & (partner[k][l] == partner[j][l]));
@@ -178,6 +193,9 @@ fn pair_conjugates(
     // Pairs are disjoint where no lane is flagged: each point changes at
     // most once, so the values read are the original ones.
     for k in 0..n {
+        if unpaired_row(k) {
+            continue;
+        }
         for j in 0..n {
             let (mut zk, mut zj) = ((re[k], im[k]), (re[j], im[j]));
             let (mut uk, mut uj) = (unpaired[k], unpaired[j]);
