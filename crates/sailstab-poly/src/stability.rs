@@ -4,7 +4,7 @@
 use crate::hurwitz::{from_routh, hurwitz_determinants};
 use crate::poly::Poly;
 use crate::roots::Roots;
-use crate::routh::batch::{regular_routh_batch, MAX_DEGREE as BATCH_DEGREE, WIDTH};
+use crate::routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
 use crate::routh::{lienard_chipart_with, routh, Counts, Routh, Values};
 
 /// The verdict on the zero solution of a linear system with this
@@ -65,7 +65,7 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
 
 /// [`classify`] for many polynomials with their roots: the same verdicts,
 /// with the Routh tables of each [`WIDTH`] polynomials of one degree
-/// computed together in SIMD lanes ([`regular_routh_batch`]), the general
+/// computed together in SIMD lanes ([`RegularTables`]), the general
 /// form for the lanes it leaves.
 ///
 /// ```
@@ -128,12 +128,11 @@ fn batch_verdicts(
     mut put: impl FnMut(usize, Verdict),
 ) {
     let a: smallvec::SmallVec<[&[f64]; WIDTH]> = group.iter().map(|&i| polys[i].coeffs()).collect();
-    for (&i, t) in group.iter().zip(regular_routh_batch(&a)) {
+    let tables = RegularTables::new(&a);
+    for (l, &i) in group.iter().enumerate() {
         let (p, r) = (&polys[i], &roots[i]);
-        put(
-            i,
-            classify_with(p, r, t.unwrap_or_else(|| routh(p.coeffs()))),
-        );
+        let table = tables.table(l).unwrap_or_else(|| routh(p.coeffs()));
+        put(i, classify_with(p, r, table));
     }
 }
 

@@ -36,26 +36,53 @@ const MAX_WIDTH: usize = MAX_DEGREE / 2 + 1;
 /// assert!(t[1].is_none()); // (λ+1)(λ²+4): an all-zero row
 /// ```
 pub fn regular_routh_batch(a: &[&[f64]]) -> Vec<Option<Routh>> {
-    let Some(n) = a.first().map(|c| c.len().wrapping_sub(1)) else {
-        return Vec::new();
-    };
-    let fits =
-        (1..=MAX_DEGREE).contains(&n) && a.len() <= WIDTH && a.iter().all(|c| c.len() == n + 1);
-    if !fits {
-        return a.iter().map(|_| None).collect();
+    let tables = RegularTables::new(a);
+    (0..a.len()).map(|l| tables.table(l)).collect()
+}
+
+/// The first columns of the regular Routh tables of up to [`WIDTH`]
+/// polynomials of one degree, by lane: what [`regular_routh_batch`]
+/// returns, each table built only when asked for ([`RegularTables::table`]).
+pub struct RegularTables {
+    /// n + 1 rows of first-column entries by lane (none if the shapes do
+    /// not fit).
+    column: smallvec::SmallVec<[Row; 8]>,
+    regular: [bool; WIDTH],
+}
+
+impl RegularTables {
+    /// The tables of the polynomials with descending coefficients `a[l]`,
+    /// with the shapes of [`regular_routh_batch`].
+    pub fn new(a: &[&[f64]]) -> RegularTables {
+        let mut t = RegularTables {
+            column: smallvec::SmallVec::new(),
+            regular: [false; WIDTH],
+        };
+        let Some(n) = a.first().map(|c| c.len().wrapping_sub(1)) else {
+            return t;
+        };
+        let fits =
+            (1..=MAX_DEGREE).contains(&n) && a.len() <= WIDTH && a.iter().all(|c| c.len() == n + 1);
+        if !fits {
+            return t;
+        }
+        t.column = smallvec::smallvec![[0.0; WIDTH]; n + 1];
+        let irregular = pulp::Arch::new().dispatch(Table {
+            a,
+            column: &mut t.column,
+        });
+        // A zero root (a_n = 0) is split off by the general form.
+        for (l, c) in a.iter().enumerate() {
+            t.regular[l] = irregular[l] == 0 && c[n] != 0.0;
+        }
+        t
     }
-    let mut column = [[0.0; WIDTH]; MAX_DEGREE + 1];
-    let irregular = pulp::Arch::new().dispatch(Table {
-        a,
-        column: &mut column[..=n],
-    });
-    // A zero root (a_n = 0) is split off by the general form.
-    (0..a.len())
-        .map(|l| {
-            let regular = irregular[l] == 0 && a[l][n] != 0.0;
-            regular.then(|| Routh::regular(column[..=n].iter().map(|c| c[l]).collect()))
-        })
-        .collect()
+
+    /// Lane `l`'s table, `None` where it is not regular.
+    pub fn table(&self, l: usize) -> Option<Routh> {
+        let regular = self.regular.get(l).copied().unwrap_or(false);
+        regular.then(|| Routh::regular(self.column.iter().map(|c| c[l]).collect()))
+    }
 }
 
 /// The first columns as a `pulp` operation (inlined once per instruction
