@@ -109,6 +109,25 @@ impl<const W: usize> Coefficient for [f64; W] {
     }
 }
 
+/// Horner's recurrence before its first step (p = a₀, p′ = 0, the bound
+/// sum |a₀|), and |z| by lane as `modulus` computes it.
+#[inline(always)]
+fn horner_start<const W: usize, C: Coefficient>(
+    a0: &C,
+    zr: &[f64; W],
+    zi: &[f64; W],
+    modulus: impl Fn(f64, f64) -> f64,
+) -> (Horner<W>, [f64; W]) {
+    let h = Horner {
+        pr: std::array::from_fn(|l| a0.lane(l)),
+        pi: [0.0; W],
+        dr: [0.0; W],
+        di: [0.0; W],
+        bound: std::array::from_fn(|l| a0.lane(l).abs()),
+    };
+    (h, std::array::from_fn(|l| modulus(zr[l], zi[l])))
+}
+
 /// [`Horner`] without the derivative (`dr`, `di` stay 0) for the
 /// descending coefficients `a` at the points (zr, zi): p(z) and the bound
 /// sums, unfused, bit for bit [`crate::poly::Poly::eval_with_bound`]'s
@@ -119,19 +138,7 @@ pub fn horner_value<const W: usize, C: Coefficient>(
     zr: &[f64; W],
     zi: &[f64; W],
 ) -> Horner<W> {
-    let mut h = Horner {
-        pr: [0.0; W],
-        pi: [0.0; W],
-        dr: [0.0; W],
-        di: [0.0; W],
-        bound: [0.0; W],
-    };
-    let mut r = [0.0; W];
-    for l in 0..W {
-        r[l] = (zr[l] * zr[l] + zi[l] * zi[l]).sqrt();
-        h.pr[l] = a[0].lane(l);
-        h.bound[l] = a[0].lane(l).abs();
-    }
+    let (mut h, r) = horner_start(&a[0], zr, zi, |x, y| (x * x + y * y).sqrt());
     for c in &a[1..] {
         for l in 0..W {
             let (x, y) = (zr[l], zi[l]);
@@ -158,19 +165,7 @@ pub fn horner_fused<const W: usize, C: Coefficient>(
     zr: &[f64; W],
     zi: &[f64; W],
 ) -> Horner<W> {
-    let mut h = Horner {
-        pr: [0.0; W],
-        pi: [0.0; W],
-        dr: [0.0; W],
-        di: [0.0; W],
-        bound: [0.0; W],
-    };
-    let mut r = [0.0; W];
-    for l in 0..W {
-        r[l] = zr[l].mul_add(zr[l], zi[l] * zi[l]).sqrt();
-        h.pr[l] = a[0].lane(l);
-        h.bound[l] = a[0].lane(l).abs();
-    }
+    let (mut h, r) = horner_start(&a[0], zr, zi, |x, y| x.mul_add(x, y * y).sqrt());
     for c in &a[1..] {
         for l in 0..W {
             let (x, y) = (zr[l], zi[l]);
