@@ -340,8 +340,8 @@ pub fn fits(a: &[f64], z: &[Complex64]) -> bool {
 /// [`fits`] for polynomials `a[i]` of one degree n ≤ [`MAX_DEGREE`] with
 /// their starts one after another in `z` (n each), [`WIDTH`] at a time in
 /// lanes with the arithmetic of [`super::lanes::in_range`], so that each
-/// answer is [`fits`]'s (tested). (One at a time, it was a twentieth of
-/// the batched route's time at degree 6: a chain of dependent
+/// answer is [`fits`]'s (tested). (One at a time, it was about 4 % of the
+/// batched route's time at degree 6 by perf: a chain of dependent
 /// multiply–adds per polynomial.)
 pub fn fits_all(a: &[&[f64]], z: &[Complex64]) -> Vec<bool> {
     let n = z.len() / a.len().max(1);
