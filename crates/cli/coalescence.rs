@@ -14,17 +14,20 @@
 
 use crate::args::CoalescenceArgs;
 use crate::error::CliError;
-use crate::sail::{spec, AnySail};
-use num_complex::Complex64;
+use crate::output::{emit_checked, Report};
+use crate::report::RootJson;
+use crate::sail::spec;
+use crate::trace::LambdaJson;
+use sailstab_model::any::ParamValues;
 use sailstab_model::error::ModelError;
-use sailstab_model::mm;
 use sailstab_model::parametric::KGammaFamily;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Root;
 use sailstab_trace::coalescence::{
     closest_upper_pair, locate, scan_start, Coalescence, CoalescenceError, CoalescenceParams, Start,
 };
-use serde_json::{json, Value as Json};
+use serde::Serialize;
+use std::fmt;
 
 /// Γ grid of the automatic start: 241 points, logarithmic on [1e-4, 10].
 fn gamma_grid() -> Vec<f64> {
@@ -33,34 +36,25 @@ fn gamma_grid() -> Vec<f64> {
         .collect()
 }
 
-/// The sail as a (k, Γ) family, and its k_min where the model defines one.
-fn family(sail: &AnySail) -> Result<(&dyn KGammaFamily, Option<f64>), CliError> {
-    match sail {
-        AnySail::Mm(s) => {
-            let p = &s.0;
-            Ok((p, Some(mm::k_min(p.delta0, p.epsilon, p.phi))))
-        }
-        AnySail::Ma(s) => Ok((&s.0, None)),
-        AnySail::Simple(_) => Err(CliError::Usage(
-            "the simple sail has no spring constant or damping to solve for".into(),
-        )),
-    }
-}
-
-/// The starting k from --near-k or --near-k-ratio.
-fn start_k(a: &CoalescenceArgs, k_min: Option<f64>) -> Result<f64, CliError> {
+/// The starting k from --near-k or --near-k-ratio (which needs a k_min).
+fn start_k(a: &CoalescenceArgs, model: &str, k_min: Option<f64>) -> Result<f64, CliError> {
     let k = match (a.near_k, a.near_k_ratio, k_min) {
         (Some(k), _, _) => k,
         (None, Some(r), Some(k_min)) => r * k_min,
         (None, Some(_), None) => {
-            return Err(CliError::Usage(
-                "--near-k-ratio needs k_min, which only the mm model defines; use --near-k".into(),
-            ))
+            return Err(CliError::Usage(format!(
+                "--near-k-ratio needs k_min, which the {model} model does not define; use --near-k"
+            )))
         }
-        (None, None, _) => {
+        (None, None, Some(_)) => {
             return Err(CliError::Usage(
                 "give a start: --near-k-ratio or --near-k".into(),
             ))
+        }
+        (None, None, None) => {
+            return Err(CliError::Usage(format!(
+                "give a start: --near-k (the {model} model has no k_min for --near-k-ratio)"
+            )))
         }
     };
     if !(k.is_finite() && k > 0.0) {
@@ -105,20 +99,12 @@ fn start(f: &dyn KGammaFamily, a: &CoalescenceArgs, k: f64) -> Result<Start, Cli
     }
 }
 
-/// The cluster the root finder reports nearest `lambda` at the point.
+/// The cluster the root finder reports nearest the located λ.
 fn cluster_at(f: &dyn KGammaFamily, c: &Coalescence) -> Result<Root, CliError> {
-    let j = f.jet(c.k, c.gamma)?;
-    let roots = Poly::new(&j.p)
-        .and_then(|p| p.roots())
-        .map_err(|e| CliError::Numerical(e.to_string()))?;
+    let roots = Poly::new(&f.jet(c.k, c.gamma)?.p)?.roots()?;
     roots
-        .roots
-        .into_iter()
-        .min_by(|x, y| {
-            (x.value() - c.lambda)
-                .norm()
-                .total_cmp(&(y.value() - c.lambda).norm())
-        })
+        .nearest(c.lambda)
+        .copied()
         .ok_or_else(|| CliError::Numerical("the polynomial has no roots".into()))
 }
 
@@ -131,45 +117,83 @@ fn newton_error(e: CoalescenceError<ModelError>) -> CliError {
     }
 }
 
-fn lambda_json(z: Complex64) -> Json {
-    json!({"re": z.re, "im": z.im})
+/// Where Newton started.
+#[derive(Debug, Clone, Serialize)]
+pub struct StartJson {
+    pub gamma: f64,
+    pub k: f64,
+    pub lambda: LambdaJson,
 }
 
-/// Runs `sailstab locate coalescence`.
-pub fn run(a: &CoalescenceArgs) -> Result<String, CliError> {
-    let sail = spec(&a.sail)?.resolve()?;
-    let (f, k_min) = family(&sail)?;
-    let s = start(f, a, start_k(a, k_min)?)?;
-    let c = locate(|k, g| f.jet(k, g), s, &CoalescenceParams::default()).map_err(newton_error)?;
-    let cluster = cluster_at(f, &c)?;
-    let confirmed =
-        cluster.multiplicity == 2 && (cluster.value() - c.lambda).norm() <= cluster.radius;
-    let k_ratio = k_min.map(|m| c.k / m);
-    if a.json {
-        let doc = json!({
-            "model": sail.name(), "params": sail.params_json(),
-            "k_ratio": k_ratio, "k": c.k, "gamma": c.gamma, "lambda": lambda_json(c.lambda),
-            "residual": c.residual, "iterations": c.iterations,
-            "start": {"k": s.k, "gamma": s.gamma, "lambda": lambda_json(s.lambda)},
-            "cluster": {"re": cluster.re, "im": cluster.im, "radius": cluster.radius, "multiplicity": cluster.multiplicity},
-            "double_root_confirmed": confirmed,
-        });
-        return Ok(format!("{doc}\n"));
+/// The report of `locate coalescence`.
+#[derive(Debug, Clone, Serialize)]
+pub struct CoalescenceReport {
+    pub cluster: RootJson,
+    pub double_root_confirmed: bool,
+    pub gamma: f64,
+    pub iterations: usize,
+    pub k: f64,
+    pub k_ratio: Option<f64>,
+    pub lambda: LambdaJson,
+    pub model: &'static str,
+    pub params: ParamValues,
+    pub residual: f64,
+    pub start: StartJson,
+}
+
+impl fmt::Display for CoalescenceReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let ratio = self.k_ratio.map_or("-".to_string(), |r| format!("{r:.15}"));
+        let c = &self.cluster;
+        write!(
+            f,
+            "coalescence ({} model), {} Newton steps from k = {:.6e}, gamma = {:.6e}\n  k_ratio  {ratio}\n  k        {:.16e}\n  gamma    {:.16e}\n  lambda   {:.16e} {:+.16e}i (and its conjugate), each a double root\n  residual {:.2e}\n  root finder at this point: multiplicity {}, radius {:.2e} ({})\n",
+            self.model,
+            self.iterations,
+            self.start.k,
+            self.start.gamma,
+            self.k,
+            self.gamma,
+            self.lambda.re,
+            self.lambda.im,
+            self.residual,
+            c.multiplicity,
+            c.radius,
+            if self.double_root_confirmed { "confirmed" } else { "NOT confirmed" }
+        )
     }
-    let ratio = k_ratio.map_or("-".to_string(), |r| format!("{r:.15}"));
-    Ok(format!(
-        "coalescence ({} model), {} Newton steps from k = {:.6e}, gamma = {:.6e}\n  k_ratio  {ratio}\n  k        {:.16e}\n  gamma    {:.16e}\n  lambda   {:.16e} {:+.16e}i (and its conjugate), each a double root\n  residual {:.2e}\n  root finder at this point: multiplicity {}, radius {:.2e} ({})\n",
-        sail.name(),
-        c.iterations,
-        s.k,
-        s.gamma,
-        c.k,
-        c.gamma,
-        c.lambda.re,
-        c.lambda.im,
-        c.residual,
-        cluster.multiplicity,
-        cluster.radius,
-        if confirmed { "confirmed" } else { "NOT confirmed" }
-    ))
+}
+
+impl Report for CoalescenceReport {}
+
+/// Runs `sailstab locate coalescence`.
+pub fn run(a: &CoalescenceArgs) -> Result<(), CliError> {
+    emit_checked("locate coalescence", &a.out, || {
+        let sail = spec(&a.sail)?.resolve()?;
+        let f = sail.k_gamma_family()?;
+        let k_min = sail.k_min();
+        let s = start(f, a, start_k(a, sail.name(), k_min)?)?;
+        let c =
+            locate(|k, g| f.jet(k, g), s, &CoalescenceParams::default()).map_err(newton_error)?;
+        let cluster = cluster_at(f, &c)?;
+        let confirmed =
+            cluster.multiplicity == 2 && (cluster.value() - c.lambda).norm() <= cluster.radius;
+        Ok(CoalescenceReport {
+            cluster: RootJson::from(&cluster),
+            double_root_confirmed: confirmed,
+            gamma: c.gamma,
+            iterations: c.iterations,
+            k: c.k,
+            k_ratio: k_min.map(|m| c.k / m),
+            lambda: c.lambda.into(),
+            model: sail.name(),
+            params: sail.values(),
+            residual: c.residual,
+            start: StartJson {
+                gamma: s.gamma,
+                k: s.k,
+                lambda: s.lambda.into(),
+            },
+        })
+    })
 }

@@ -1,7 +1,9 @@
 //! The CLI's error type and its exit statuses: 2 for bad input, 1 for a
-//! numerical failure.
+//! numerical failure or a failed write, with `From` conversions for the
+//! libraries' errors.
 
 use sailstab_model::error::{ModelError, ParamError};
+use sailstab_poly::error::PolyError;
 use std::process::ExitCode;
 
 #[derive(Debug)]
@@ -10,7 +12,8 @@ pub enum CliError {
     Usage(String),
     /// A computation failed on valid input: exit status 1.
     Numerical(String),
-    /// Writing the output failed (other than a closed pipe): exit status 1.
+    /// Writing the output failed once begun (other than a closed pipe), to
+    /// stdout or to `--output`: exit status 1.
     Io(std::io::Error),
 }
 
@@ -26,13 +29,22 @@ impl CliError {
     pub fn message(&self) -> String {
         let m = match self {
             CliError::Usage(m) | CliError::Numerical(m) => m.clone(),
-            CliError::Io(e) => format!("cannot write output: {e}"),
+            CliError::Io(e) => e.to_string(),
         };
         m.lines()
             .map(str::trim)
             .filter(|l| !l.is_empty())
             .collect::<Vec<_>>()
             .join("; ")
+    }
+
+    /// The same error with `context` (where it happened) before its message.
+    pub fn at(self, context: &str) -> CliError {
+        match self {
+            CliError::Usage(m) => CliError::Usage(format!("{context}: {m}")),
+            CliError::Numerical(m) => CliError::Numerical(format!("{context}: {m}")),
+            io => io,
+        }
     }
 }
 
@@ -57,8 +69,27 @@ impl From<ModelError> for CliError {
     }
 }
 
+impl From<PolyError> for CliError {
+    /// A polynomial the root finder cannot handle is a numerical failure:
+    /// the polynomials come from the model (`roots` maps its own input's
+    /// errors to bad input).
+    fn from(e: PolyError) -> Self {
+        match e {
+            PolyError::OutOfRange => CliError::Numerical(
+                "the characteristic polynomial's coefficients or roots are out of double \
+                 precision's range here (evaluation overflows)"
+                    .into(),
+            ),
+            e => CliError::Numerical(e.to_string()),
+        }
+    }
+}
+
 impl From<std::io::Error> for CliError {
     fn from(e: std::io::Error) -> Self {
-        CliError::Io(e)
+        CliError::Io(std::io::Error::new(
+            e.kind(),
+            format!("cannot write to standard output: {e}"),
+        ))
     }
 }

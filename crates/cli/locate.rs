@@ -7,35 +7,46 @@
 //! `ep` JSON: `{"model", "params", "points": [{"gamma", "lambda": {"re", "im"},
 //! "radius", "kind", "residual"}]}`; `kind` is `complex_to_real` (a pair
 //! turns real as Γ grows), `real_to_complex`, or `double_real_root`.
-//! `ep-curve` JSON: `{"model", "points": [{"k_ratio", "k", "gamma",
-//! "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind"}]}`.
+//! `ep-curve` JSON: `{"model", "x", "points": [{X, "k", "k_ratio", "gamma",
+//! "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind"}]}` with X the swept
+//! parameter's value under its name, and `k`, `k_ratio`,
+//! `gamma_over_sqrt_k_ratio` where the model has k and k_min.
 
 use crate::args::{EpArgs, EpCurveArgs, LocateCommand};
 use crate::error::CliError;
-use crate::sail::{spec, Over, SailSpec};
+use crate::output::{count, emit, emit_checked, Report};
+use crate::sail::spec;
+use crate::sweep::AxisFlags;
+use crate::trace::LambdaJson;
+use num_complex::Complex64;
+use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_poly::pencil::real_double_roots;
 use sailstab_poly::poly::Poly;
-use serde_json::{json, Value as Json};
-use std::fmt::Write as _;
+use serde::ser::{Serialize, SerializeMap, Serializer};
+use std::fmt;
 
 /// A located exceptional point.
-struct Ep {
-    gamma: f64,
-    lambda: f64,
-    radius: f64,
-    kind: &'static str,
-    residual: f64,
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct Ep {
+    pub gamma: f64,
+    pub kind: &'static str,
+    pub lambda: LambdaJson,
+    pub radius: f64,
+    pub residual: f64,
 }
 
 /// The characteristic polynomial at damping Γ.
-fn poly_at(s: &SailSpec, gamma: f64) -> Result<Vec<f64>, CliError> {
-    s.with(Over::Gamma, gamma)?.resolve()?.char_poly()
+fn poly_at(s: &SailSpec, gamma: f64) -> Result<Poly, CliError> {
+    let p = s
+        .with("gamma", gamma)?
+        .resolve()?
+        .char_poly(CharPolyRoute::Default)?;
+    Ok(Poly::new(&p)?)
 }
 
 /// Whether λ's two nearest roots at Γ are real.
 fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, CliError> {
-    let p = Poly::new(&poly_at(s, gamma)?).map_err(|e| CliError::Numerical(e.to_string()))?;
-    let r = p.roots().map_err(|e| CliError::Numerical(e.to_string()))?;
+    let r = poly_at(s, gamma)?.roots()?;
     let mut near: Vec<(f64, f64)> = r
         .roots
         .iter()
@@ -45,20 +56,15 @@ fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, CliE
     Ok(near.iter().take(2).all(|z| z.1 == 0.0))
 }
 
-/// All exceptional points in Γ > 0 for the sail `s`.
+/// All exceptional points in Γ > 0 for the sail `s`, by Γ.
 fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
-    if matches!(s, SailSpec::Simple(_)) {
-        return Err(CliError::Usage(
-            "the simple sail has no damping, so no exceptional points in gamma".into(),
-        ));
-    }
     let (p0, b) = s.gamma_pencil()?;
-    let roots = real_double_roots(&p0, &b).map_err(|e| CliError::Numerical(e.to_string()))?;
+    let roots = real_double_roots(&p0, &b)?;
     let mut out = Vec::new();
     for d in roots.into_iter().filter(|d| d.t > 0.0) {
         let (g, l) = (d.t, d.lambda.re);
-        let p = Poly::new(&poly_at(s, g)?).map_err(|e| CliError::Numerical(e.to_string()))?;
-        let (v, dv) = p.eval_with_derivative(num_complex::Complex64::new(l, 0.0));
+        let p = poly_at(s, g)?;
+        let (v, dv) = p.eval_with_derivative(Complex64::new(l, 0.0));
         let scale: f64 = p
             .coeffs()
             .iter()
@@ -78,9 +84,9 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
         };
         out.push(Ep {
             gamma: g,
-            lambda: l,
-            radius: d.lambda.radius,
             kind,
+            lambda: LambdaJson { im: 0.0, re: l },
+            radius: d.lambda.radius,
             residual,
         });
     }
@@ -88,98 +94,181 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
     Ok(out)
 }
 
-fn ep_json(e: &Ep) -> Json {
-    json!({"gamma": e.gamma, "lambda": {"re": e.lambda, "im": 0.0}, "radius": e.radius, "kind": e.kind, "residual": e.residual})
+/// The report of `locate ep`.
+#[derive(Debug, Clone, serde::Serialize)]
+pub struct EpReport {
+    pub model: &'static str,
+    pub params: ParamValues,
+    pub points: Vec<Ep>,
 }
 
-fn run_ep(a: &EpArgs) -> Result<String, CliError> {
-    let s = spec(&a.sail)?;
-    let sail = s.resolve()?;
-    let eps = exceptional_points(&s)?;
-    if a.json {
-        let doc = json!({"model": sail.name(), "params": sail.params_json(), "points": eps.iter().map(ep_json).collect::<Vec<_>>()});
-        return Ok(format!("{doc}\n"));
+impl fmt::Display for EpReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "exceptional points in gamma > 0 ({} model): {}",
+            self.model,
+            self.points.len()
+        )?;
+        writeln!(
+            f,
+            "  {:>24} {:>24} {:>10} {:>10}  kind",
+            "gamma", "lambda", "radius", "residual"
+        )?;
+        for e in &self.points {
+            writeln!(
+                f,
+                "  {:>24.16e} {:>24.16e} {:>10.2e} {:>10.2e}  {}",
+                e.gamma, e.lambda.re, e.radius, e.residual, e.kind
+            )?;
+        }
+        Ok(())
     }
-    let mut out = format!(
-        "exceptional points in gamma > 0 ({} model): {}\n",
-        sail.name(),
-        eps.len()
-    );
-    let _ = writeln!(
-        out,
-        "  {:>24} {:>24} {:>10} {:>10}  kind",
-        "gamma", "lambda", "radius", "residual"
-    );
-    for e in &eps {
-        let _ = writeln!(
-            out,
-            "  {:>24.16e} {:>24.16e} {:>10.2e} {:>10.2e}  {}",
-            e.gamma, e.lambda, e.radius, e.residual, e.kind
-        );
-    }
-    Ok(out)
 }
 
-fn run_curve(a: &EpCurveArgs) -> Result<String, CliError> {
-    if a.points == 0 {
-        return Err(CliError::Usage("--points must be at least 1".into()));
+impl Report for EpReport {}
+
+fn run_ep(a: &EpArgs) -> Result<(), CliError> {
+    emit_checked("locate ep", &a.out, || {
+        let s = spec(&a.sail)?;
+        let sail = s.resolve()?;
+        Ok(EpReport {
+            model: sail.name(),
+            params: sail.values(),
+            points: exceptional_points(&s)?,
+        })
+    })
+}
+
+/// One exceptional point on the curve.
+#[derive(Debug, Clone)]
+pub struct CurvePoint {
+    pub x: f64,
+    pub k: Option<f64>,
+    pub k_ratio: Option<f64>,
+    pub ep: Ep,
+}
+
+/// The report of `locate ep-curve`.
+#[derive(Debug, Clone)]
+pub struct CurveReport {
+    pub model: &'static str,
+    pub x: String,
+    pub points: Vec<CurvePoint>,
+}
+
+/// A curve point as a JSON object, the swept value under its name.
+struct PointJson<'a>(&'a str, &'a CurvePoint);
+
+impl Serialize for PointJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (name, p) = (self.0, self.1);
+        let mut m = s.serialize_map(None)?;
+        m.serialize_entry("gamma", &p.ep.gamma)?;
+        if let Some(kr) = p.k_ratio {
+            m.serialize_entry("gamma_over_sqrt_k_ratio", &(p.ep.gamma / kr.sqrt()))?;
+        }
+        if let Some(k) = p.k.filter(|_| name != "k") {
+            m.serialize_entry("k", &k)?;
+        }
+        if let Some(kr) = p.k_ratio.filter(|_| name != "k_ratio") {
+            m.serialize_entry("k_ratio", &kr)?;
+        }
+        m.serialize_entry("kind", p.ep.kind)?;
+        m.serialize_entry("lambda", &p.ep.lambda)?;
+        m.serialize_entry(name, &p.x)?;
+        m.end()
     }
-    if !(a.k_ratio_from.is_finite() && a.k_ratio_to.is_finite())
-        || a.k_ratio_from < 0.0
-        || a.k_ratio_to < 0.0
-    {
-        return Err(CliError::Usage(format!(
-            "--k-ratio-from {} and --k-ratio-to {} must be finite and non-negative",
-            a.k_ratio_from, a.k_ratio_to
-        )));
+}
+
+impl Serialize for CurveReport {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let points: Vec<PointJson> = self.points.iter().map(|p| PointJson(&self.x, p)).collect();
+        let mut m = s.serialize_map(Some(3))?;
+        m.serialize_entry("model", self.model)?;
+        m.serialize_entry("points", &points)?;
+        m.serialize_entry("x", &self.x)?;
+        m.end()
     }
+}
+
+impl fmt::Display for CurveReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "exceptional points in gamma against {} ({} model): {}",
+            self.x,
+            self.model,
+            count(self.points.len(), "point")
+        )?;
+        writeln!(
+            f,
+            "  {:>12} {:>22} {:>22} {:>12}  kind",
+            self.x, "gamma", "lambda", "g/sqrt(kr)"
+        )?;
+        for p in &self.points {
+            let law = p.k_ratio.map_or_else(
+                || "-".to_string(),
+                |kr| format!("{:.6}", p.ep.gamma / kr.sqrt()),
+            );
+            writeln!(
+                f,
+                "  {:>12.6e} {:>22.15e} {:>22.15e} {:>12}  {}",
+                p.x, p.ep.gamma, p.ep.lambda.re, law, p.ep.kind
+            )?;
+        }
+        Ok(())
+    }
+}
+
+impl Report for CurveReport {}
+
+fn run_curve(a: &EpCurveArgs) -> Result<(), CliError> {
+    let (format, sink) = a.out.prepare::<CurveReport>("locate ep-curve")?;
     let base = spec(&a.sail)?;
-    if !matches!(base, SailSpec::Mm(_)) {
+    let axis = AxisFlags {
+        prefix: "x",
+        name: &a.name,
+        from: a.from,
+        to: a.to,
+        points: a.points,
+        log: a.log,
+    }
+    .resolve(&base, &a.sail)?;
+    if axis.name == "gamma" {
         return Err(CliError::Usage(
-            "ep-curve sweeps k/k_min, which only the mm model defines".into(),
+            "--x gamma: the curve gives gamma at each x; choose another parameter".into(),
         ));
     }
-    let mut rows = Vec::new();
-    for i in 0..a.points {
-        let t = if a.points == 1 {
-            0.0
-        } else {
-            i as f64 / (a.points - 1) as f64
-        };
-        let kr = a.k_ratio_from + t * (a.k_ratio_to - a.k_ratio_from);
-        let s = base.with(Over::KRatio, kr)?;
-        let k = s.resolve()?.params_json()["k"].as_f64().unwrap_or(f64::NAN);
-        for e in exceptional_points(&s)? {
-            rows.push((kr, k, e));
+    base.gamma_pencil()?; // a sail without Γ is bad input before the sweep
+    let mut points = Vec::new();
+    for &x in &axis.values {
+        let s = base.with(&axis.name, x)?;
+        let sail = s.resolve()?;
+        let (k, k_min) = (sail.values().get("k"), sail.k_min());
+        for ep in exceptional_points(&s)? {
+            points.push(CurvePoint {
+                x,
+                k,
+                // The swept ratio itself where it is swept (no rounding).
+                k_ratio: match axis.name.as_str() {
+                    "k_ratio" => Some(x),
+                    _ => k.zip(k_min).map(|(k, m)| k / m),
+                },
+                ep,
+            });
         }
     }
-    if a.json {
-        let pts: Vec<Json> = rows
-            .iter()
-            .map(|(kr, k, e)| json!({"k_ratio": kr, "k": k, "gamma": e.gamma, "gamma_over_sqrt_k_ratio": e.gamma / kr.sqrt(), "lambda": {"re": e.lambda, "im": 0.0}, "kind": e.kind}))
-            .collect();
-        return Ok(format!("{}\n", json!({"model": "mm", "points": pts})));
-    }
-    let mut out = format!(
-        "  {:>10} {:>22} {:>22} {:>12}  kind\n",
-        "k_ratio", "gamma", "lambda", "g/sqrt(kr)"
-    );
-    for (kr, _, e) in &rows {
-        let _ = writeln!(
-            out,
-            "  {:>10.4} {:>22.15e} {:>22.15e} {:>12.6}  {}",
-            kr,
-            e.gamma,
-            e.lambda,
-            e.gamma / kr.sqrt(),
-            e.kind
-        );
-    }
-    Ok(out)
+    let report = CurveReport {
+        model: base.model().name(),
+        x: axis.name,
+        points,
+    };
+    emit(&report, format, sink)
 }
 
 /// Runs `sailstab locate …`.
-pub fn run(c: &LocateCommand) -> Result<String, CliError> {
+pub fn run(c: &LocateCommand) -> Result<(), CliError> {
     match c {
         LocateCommand::Ep(a) => run_ep(a),
         LocateCommand::EpCurve(a) => run_curve(a),

@@ -1,7 +1,8 @@
 //! `sailstab`: the command-line tool. Thin: parse, call the libraries, print.
 //!
-//! Exit status: 0 success, 1 numerical failure, 2 bad input. Diagnostics go to
-//! stderr as one line prefixed `sailstab: `; a closed stdout pipe is success.
+//! Exit status: 0 success, 1 numerical failure or a failed write, 2 bad
+//! input, 130 interrupted. Diagnostics go to stderr as one line prefixed
+//! `sailstab: `; a closed stdout pipe is success.
 
 mod args;
 mod check;
@@ -22,7 +23,6 @@ use args::{Cli, Command};
 use clap::error::ErrorKind;
 use clap::Parser;
 use error::CliError;
-use std::io::Write;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -39,13 +39,13 @@ fn main() -> ExitCode {
         }
         Err(e) => return fail(&CliError::Usage(first_line(&e.to_string()))),
     };
-    match run(&cli).and_then(|out| write_stdout(&out)) {
+    match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(&e),
     }
 }
 
-fn run(cli: &Cli) -> Result<String, CliError> {
+fn run(cli: &Cli) -> Result<(), CliError> {
     match &cli.command {
         Command::Eig(a) => eig::run(a),
         Command::Roots(a) => roots::run(a),
@@ -54,15 +54,6 @@ fn run(cli: &Cli) -> Result<String, CliError> {
         Command::Check(a) => check::run(a),
         Command::Map(a) => map::run(a),
         Command::Locate(c) => locate::run(c),
-    }
-}
-
-/// Writes to stdout; a closed pipe (`| head`) is not an error.
-fn write_stdout(s: &str) -> Result<(), CliError> {
-    let mut out = std::io::stdout().lock();
-    match out.write_all(s.as_bytes()).and_then(|_| out.flush()) {
-        Err(e) if e.kind() == std::io::ErrorKind::BrokenPipe => Ok(()),
-        r => r.map_err(CliError::from),
     }
 }
 

@@ -13,15 +13,17 @@
 //! "spectral_abscissa", "unstable_roots", "axis_roots", "phi_min_printed",
 //! "k_min_printed"}`, each grid a list of rows (one per y value).
 
-use crate::args::{MapArgs, TableFormat};
+use crate::args::MapArgs;
 use crate::error::CliError;
-use crate::output::emit;
-use crate::sail::{spec, AnySail, SailSpec};
-use crate::sweep::spaced;
+use crate::output::{emit, Format, Report};
+use crate::sail::spec;
+use crate::sweep::{Axis, AxisFlags};
 use rayon::prelude::*;
-use sailstab_model::{mm, simple};
+use sailstab_model::any::{CharPolyRoute, SailSpec};
 use sailstab_poly::poly::Poly;
-use serde_json::json;
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+use std::fmt;
+use std::io::Write;
 
 /// One grid point's results.
 #[derive(Debug, Clone, Copy)]
@@ -33,43 +35,15 @@ struct Cell {
     k_min: Option<f64>,
 }
 
-/// The printed boundaries at the resolved sail.
-fn printed_boundaries(sail: &AnySail) -> (Option<f64>, Option<f64>) {
-    match sail {
-        AnySail::Mm(s) => {
-            let p = s.0;
-            (
-                Some(mm::phi_min(p.delta0, p.epsilon)),
-                Some(mm::k_min(p.delta0, p.epsilon, p.phi)),
-            )
-        }
-        AnySail::Simple(s) => (Some(simple::phi_min_printed(s.0.delta0)), None),
-        AnySail::Ma(_) => (None, None),
-    }
-}
-
-fn cell(base: &SailSpec, a: &MapArgs, x: f64, y: f64) -> Result<Cell, CliError> {
-    let at = |e: CliError| {
-        CliError::Usage(format!(
-            "at {} = {x}, {} = {y}: {}",
-            a.x.name(),
-            a.y.name(),
-            e.message()
-        ))
-    };
+fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, CliError> {
+    let at = format!("at {} = {}, {} = {}", x.0, x.1, y.0, y.1);
     let sail = base
-        .with(a.x, x)
-        .and_then(|s| s.with(a.y, y))
+        .with(x.0, x.1)
+        .and_then(|s| s.with(y.0, y.1))
         .and_then(|s| s.resolve())
-        .map_err(at)?;
-    let poly = Poly::new(&sail.char_poly()?).map_err(|e| CliError::Numerical(e.to_string()))?;
-    let roots = poly.roots().map_err(|e| {
-        CliError::Numerical(format!(
-            "at {} = {x}, {} = {y}: {e}",
-            a.x.name(),
-            a.y.name()
-        ))
-    })?;
+        .map_err(|e| CliError::Usage(format!("{at}: {e}")))?;
+    let poly = Poly::new(&sail.char_poly(CharPolyRoute::Default)?)?;
+    let roots = poly.roots().map_err(|e| CliError::from(e).at(&at))?;
     let (mut unstable, mut axis) = (0, 0);
     for r in &roots.roots {
         if r.re - r.radius > 0.0 {
@@ -78,85 +52,157 @@ fn cell(base: &SailSpec, a: &MapArgs, x: f64, y: f64) -> Result<Cell, CliError> 
             axis += r.multiplicity;
         }
     }
-    let (phi_min, k_min) = printed_boundaries(&sail);
+    let printed = sail.printed_boundaries();
     Ok(Cell {
         abscissa: roots.spectral_abscissa().0,
         unstable,
         axis,
-        phi_min,
-        k_min,
+        phi_min: printed.phi_min,
+        k_min: printed.k_min,
     })
 }
 
-fn csv(a: &MapArgs, xs: &[f64], ys: &[f64], grid: &[Vec<Cell>]) -> Vec<String> {
-    let header = format!(
-        "{},{},spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed\n",
-        a.x.name(),
-        a.y.name()
-    );
-    let rows: Vec<String> = grid
-        .par_iter()
-        .zip(ys)
-        .map(|(row, y)| {
-            let mut buf = zmij::Buffer::new();
-            let mut s = String::with_capacity(row.len() * 96);
-            let opt = |v: Option<f64>, buf: &mut zmij::Buffer| {
-                v.map_or(String::new(), |x| buf.format(x).to_string())
-            };
-            for (c, x) in row.iter().zip(xs) {
-                s.push_str(buf.format(*x));
-                s.push(',');
-                s.push_str(buf.format(*y));
-                s.push(',');
-                s.push_str(buf.format(c.abscissa));
-                s.push_str(&format!(",{},{},", c.unstable, c.axis));
-                s.push_str(&opt(c.phi_min, &mut buf));
-                s.push(',');
-                s.push_str(&opt(c.k_min, &mut buf));
-                s.push('\n');
-            }
-            s
-        })
-        .collect();
-    std::iter::once(header).chain(rows).collect()
+/// The report of `sailstab map`.
+pub struct MapReport {
+    model: &'static str,
+    x: Axis,
+    y: Axis,
+    /// One row per y value.
+    grid: Vec<Vec<Cell>>,
 }
 
-fn json_doc(a: &MapArgs, model: &str, xs: &[f64], ys: &[f64], grid: &[Vec<Cell>]) -> String {
-    let field = |f: &dyn Fn(&Cell) -> serde_json::Value| -> Vec<Vec<serde_json::Value>> {
-        grid.iter().map(|row| row.iter().map(f).collect()).collect()
-    };
-    let doc = json!({
-        "model": model, "x": a.x.name(), "y": a.y.name(), "x_values": xs, "y_values": ys,
-        "spectral_abscissa": field(&|c| json!(c.abscissa)),
-        "unstable_roots": field(&|c| json!(c.unstable)),
-        "axis_roots": field(&|c| json!(c.axis)),
-        "phi_min_printed": field(&|c| json!(c.phi_min)),
-        "k_min_printed": field(&|c| json!(c.k_min)),
-    });
-    format!("{doc}\n")
+impl MapReport {
+    fn column<T: Serialize>(&self, f: impl Fn(&Cell) -> T) -> Vec<Vec<T>> {
+        self.grid
+            .iter()
+            .map(|row| row.iter().map(&f).collect())
+            .collect()
+    }
+}
+
+impl Serialize for MapReport {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut doc = s.serialize_struct("MapReport", 10)?;
+        doc.serialize_field("axis_roots", &self.column(|c| c.axis))?;
+        doc.serialize_field("k_min_printed", &self.column(|c| c.k_min))?;
+        doc.serialize_field("model", self.model)?;
+        doc.serialize_field("phi_min_printed", &self.column(|c| c.phi_min))?;
+        doc.serialize_field("spectral_abscissa", &self.column(|c| c.abscissa))?;
+        doc.serialize_field("unstable_roots", &self.column(|c| c.unstable))?;
+        doc.serialize_field("x", &self.x.name)?;
+        doc.serialize_field("x_values", &self.x.values)?;
+        doc.serialize_field("y", &self.y.name)?;
+        doc.serialize_field("y_values", &self.y.values)?;
+        doc.end()
+    }
+}
+
+/// Aligned columns, as the CSV rows.
+impl fmt::Display for MapReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "stability map ({} model, non-dimensional, Appendix C scales)",
+            self.model
+        )?;
+        writeln!(
+            f,
+            "{:>14} {:>14} {:>14} {:>8} {:>6} {:>14} {:>14}",
+            self.x.name,
+            self.y.name,
+            "abscissa",
+            "unstable",
+            "axis",
+            "phi_min_print",
+            "k_min_print"
+        )?;
+        let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.6e}"));
+        for (row, y) in self.grid.iter().zip(&self.y.values) {
+            for (c, x) in row.iter().zip(&self.x.values) {
+                writeln!(
+                    f,
+                    "{x:>14.6e} {y:>14.6e} {:>14.6e} {:>8} {:>6} {:>14} {:>14}",
+                    c.abscissa,
+                    c.unstable,
+                    c.axis,
+                    opt(c.phi_min),
+                    opt(c.k_min)
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Report for MapReport {
+    const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
+
+    fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "{},{},spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed",
+            self.x.name, self.y.name
+        )?;
+        let rows: Vec<String> = self
+            .grid
+            .par_iter()
+            .zip(&self.y.values)
+            .map(|(row, y)| {
+                let mut buf = zmij::Buffer::new();
+                let mut s = String::with_capacity(row.len() * 96);
+                let opt = |v: Option<f64>, buf: &mut zmij::Buffer| {
+                    v.map_or(String::new(), |x| buf.format(x).to_string())
+                };
+                for (c, x) in row.iter().zip(&self.x.values) {
+                    s.push_str(buf.format(*x));
+                    s.push(',');
+                    s.push_str(buf.format(*y));
+                    s.push(',');
+                    s.push_str(buf.format(c.abscissa));
+                    s.push_str(&format!(",{},{},", c.unstable, c.axis));
+                    s.push_str(&opt(c.phi_min, &mut buf));
+                    s.push(',');
+                    s.push_str(&opt(c.k_min, &mut buf));
+                    s.push('\n');
+                }
+                s
+            })
+            .collect();
+        for r in rows {
+            w.write_all(r.as_bytes())?;
+        }
+        Ok(())
+    }
 }
 
 /// Runs `sailstab map`.
-pub fn run(a: &MapArgs) -> Result<String, CliError> {
-    if a.x == a.y {
-        return Err(CliError::Usage(format!(
-            "--x and --y are both {}: a map needs two parameters",
-            a.x.name()
-        )));
-    }
-    let xs = spaced("x-", a.x_from, a.x_to, a.x_points, a.x_log)?;
-    let ys = spaced("y-", a.y_from, a.y_to, a.y_points, a.y_log)?;
+pub fn run(a: &MapArgs) -> Result<(), CliError> {
+    let (format, sink) = a.out.prepare::<MapReport>("map")?;
     let base = spec(&a.sail)?;
     let model = base.resolve()?.name();
-    // Both parameters must exist for the model (checked once, up front).
-    base.with(a.x, xs[0])?.with(a.y, ys[0])?;
-    let bar = crate::output::progress(xs.len() * ys.len());
-    let grid: Vec<Vec<Cell>> = ys
+    let x = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
+    let y = AxisFlags::from(&a.y).resolve(&base, &a.sail)?;
+    let same = x.name == y.name
+        || base.param(&x.name).and_then(|p| p.ratio_of) == Some(&y.name)
+        || base.param(&y.name).and_then(|p| p.ratio_of) == Some(&x.name);
+    if same {
+        return Err(CliError::Usage(format!(
+            "--x {} and --y {} set the same parameter: a map needs two",
+            x.name, y.name
+        )));
+    }
+    let bar = crate::output::progress(x.values.len() * y.values.len());
+    let grid: Vec<Vec<Cell>> = y
+        .values
         .par_iter()
-        .map(|&y| {
-            let row = xs.iter().map(|&x| cell(&base, a, x, y)).collect();
+        .map(|&yv| {
+            let row = x
+                .values
+                .iter()
+                .map(|&xv| cell(&base, (&x.name, xv), (&y.name, yv)))
+                .collect();
             if let Some(b) = &bar {
-                b.inc(xs.len() as u64);
+                b.inc(x.values.len() as u64);
             }
             row
         })
@@ -164,11 +210,5 @@ pub fn run(a: &MapArgs) -> Result<String, CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let format = a.out.format();
-    let text = match format {
-        TableFormat::Csv => csv(a, &xs, &ys, &grid),
-        TableFormat::Json => vec![json_doc(a, model, &xs, &ys, &grid)],
-    };
-    emit(a.out.output.as_deref(), &text)?;
-    Ok(String::new())
+    emit(&MapReport { model, x, y, grid }, format, sink)
 }

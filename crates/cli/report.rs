@@ -5,17 +5,17 @@
 //! "lienard_chipart", "consistent_with_discs"}`, `"spectral_abscissa"`:
 //! `{"value", "radius"}`.
 //!
-//! They are written through typed views (serde's derive), not built as
-//! `serde_json::Value` maps: a map per root cost `sailstab roots --json`
-//! most of its time. Fields are declared in alphabetical order, the order
-//! the maps wrote them in, so that the output is unchanged.
+//! Fields are declared in alphabetical order, as every JSON object of the
+//! tool writes its keys. The readable root rows are here too ([`root_rows`]).
 
 use crate::error::CliError;
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::{find_roots_batch, Roots};
+use sailstab_poly::roots::{find_roots_batch, Root, Roots};
 use sailstab_poly::stability::{classify, classify_all, Verdict};
 use serde::Serialize;
+use std::borrow::Cow;
+use std::fmt;
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
 pub struct Analysis {
@@ -25,7 +25,7 @@ pub struct Analysis {
 
 /// Finds the roots of `p` and classifies it; non-convergence is exit status 1.
 pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
-    let roots = p.roots().map_err(|e| CliError::Numerical(e.to_string()))?;
+    let roots = p.roots()?;
     let verdict = classify(p, &roots);
     Ok(Analysis { roots, verdict })
 }
@@ -67,51 +67,67 @@ pub fn analyse_all(
 }
 
 /// A root as JSON: `{"im", "multiplicity", "radius", "re"}`.
-#[derive(Serialize)]
+#[derive(Debug, Clone, Serialize)]
 pub struct RootJson {
-    im: f64,
-    multiplicity: usize,
-    radius: f64,
-    re: f64,
+    pub im: f64,
+    pub multiplicity: usize,
+    pub radius: f64,
+    pub re: f64,
+}
+
+impl From<&Root> for RootJson {
+    fn from(r: &Root) -> Self {
+        RootJson {
+            im: r.im,
+            multiplicity: r.multiplicity,
+            radius: r.radius,
+            re: r.re,
+        }
+    }
 }
 
 /// The Routh–Hurwitz part of a verdict as JSON.
 #[derive(Serialize)]
 pub struct RouthHurwitzJson<'a> {
-    consistent_with_discs: bool,
-    hurwitz: &'a [f64],
-    imag_axis: usize,
-    lhp: usize,
-    lienard_chipart: bool,
-    rhp: usize,
+    pub consistent_with_discs: bool,
+    pub hurwitz: Cow<'a, [f64]>,
+    pub imag_axis: usize,
+    pub lhp: usize,
+    pub lienard_chipart: bool,
+    pub rhp: usize,
+}
+
+impl RouthHurwitzJson<'_> {
+    /// The same view owning its determinants.
+    pub fn into_owned(self) -> RouthHurwitzJson<'static> {
+        RouthHurwitzJson {
+            consistent_with_discs: self.consistent_with_discs,
+            hurwitz: Cow::Owned(self.hurwitz.into_owned()),
+            imag_axis: self.imag_axis,
+            lhp: self.lhp,
+            lienard_chipart: self.lienard_chipart,
+            rhp: self.rhp,
+        }
+    }
 }
 
 /// The spectral abscissa with its radius as JSON.
 #[derive(Serialize)]
 pub struct SpectralAbscissaJson {
-    radius: f64,
-    value: f64,
+    pub radius: f64,
+    pub value: f64,
 }
 
 impl Analysis {
     pub fn roots_json(&self) -> Vec<RootJson> {
-        self.roots
-            .roots
-            .iter()
-            .map(|r| RootJson {
-                im: r.im,
-                multiplicity: r.multiplicity,
-                radius: r.radius,
-                re: r.re,
-            })
-            .collect()
+        self.roots.roots.iter().map(RootJson::from).collect()
     }
 
     pub fn routh_hurwitz_json(&self) -> RouthHurwitzJson<'_> {
         let v = &self.verdict;
         RouthHurwitzJson {
             consistent_with_discs: v.consistent,
-            hurwitz: v.hurwitz.as_slice(),
+            hurwitz: Cow::Borrowed(v.hurwitz.as_slice()),
             imag_axis: v.routh.counts.imag_axis,
             lhp: v.routh.counts.lhp,
             lienard_chipart: v.lienard_chipart,
@@ -127,4 +143,21 @@ impl Analysis {
         let (value, radius) = self.roots.spectral_abscissa();
         SpectralAbscissaJson { radius, value }
     }
+}
+
+/// The readable rows of `roots`: a header and one line per root or cluster.
+pub fn root_rows(f: &mut dyn fmt::Write, roots: &Roots) -> fmt::Result {
+    writeln!(
+        f,
+        "  {:>24} {:>24} {:>10} {:>4}",
+        "re", "im", "radius", "mult"
+    )?;
+    for r in &roots.roots {
+        writeln!(
+            f,
+            "  {:>24.16e} {:>24.16e} {:>10.2e} {:>4}",
+            r.re, r.im, r.radius, r.multiplicity
+        )?;
+    }
+    Ok(())
 }

@@ -1,24 +1,27 @@
 //! `sailstab roots`: roots of real polynomials given on the command line or
 //! one per line in a file.
 //!
-//! JSON (`--json`): one object per polynomial and line,
-//! `{"line", "degree", "roots": [...], "stability", "routh_hurwitz": {...},
-//! "spectral_abscissa"}` (see `report.rs`). CSV (`--format csv`): one row per
-//! root, `line,degree,re,im,radius,multiplicity,stability`.
-//! All input is parsed before anything is written: a malformed line is an
-//! error naming its number (exit status 2) and no output is produced.
+//! JSON: one object per polynomial and line, `{"line", "degree", "roots":
+//! [...], "stability", "routh_hurwitz": {...}, "spectral_abscissa"}` (see
+//! `report.rs`). CSV: one row per root,
+//! `line,degree,re,im,radius,multiplicity,stability`. All input is parsed
+//! before anything is written: a malformed line is an error naming its
+//! number (exit status 2) and no output is produced.
 
-use crate::args::{RootsArgs, RootsFormat};
+use crate::args::RootsArgs;
 use crate::error::CliError;
-use crate::report::{analyse_all, RootJson, RouthHurwitzJson, SpectralAbscissaJson};
+use crate::output::{count, emit, Format, Report};
+use crate::report::{
+    analyse_all, root_rows, Analysis, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
+};
 use sailstab_poly::poly::Poly;
-use serde::Serialize;
-use std::fmt::Write as _;
-use std::io::Read;
+use serde::ser::{Serialize, SerializeSeq, Serializer};
+use std::cell::RefCell;
+use std::fmt;
+use std::io::{Read, Write};
 
-/// One polynomial's JSON line (fields in alphabetical order, see
-/// `report.rs`).
-#[derive(Serialize)]
+/// One polynomial's JSON line (fields in alphabetical order).
+#[derive(serde::Serialize)]
 struct RootsLine<'a> {
     degree: usize,
     line: usize,
@@ -26,6 +29,118 @@ struct RootsLine<'a> {
     routh_hurwitz: RouthHurwitzJson<'a>,
     spectral_abscissa: SpectralAbscissaJson,
     stability: &'static str,
+}
+
+impl<'a> RootsLine<'a> {
+    fn new(line: usize, p: &Poly, a: &'a Analysis) -> Self {
+        RootsLine {
+            degree: p.degree(),
+            line,
+            roots: a.roots_json(),
+            routh_hurwitz: a.routh_hurwitz_json(),
+            spectral_abscissa: a.spectral_abscissa_json(),
+            stability: a.stability(),
+        }
+    }
+}
+
+/// The report of `sailstab roots`: each polynomial with its line number and
+/// analysis. The analyses are made as they are written (a vector of them
+/// cost a quarter of the root finding's time in fresh memory), so the
+/// report is written once.
+pub struct RootsReport<I> {
+    lines: Vec<usize>,
+    polys: Vec<Poly>,
+    analyses: RefCell<Option<I>>,
+}
+
+impl<I: Iterator<Item = Analysis>> RootsReport<I> {
+    /// Each polynomial with its analysis, in input order.
+    fn each(
+        &self,
+        mut f: impl FnMut(usize, &Poly, &Analysis) -> std::io::Result<()>,
+    ) -> std::io::Result<()> {
+        let analyses = self
+            .analyses
+            .borrow_mut()
+            .take()
+            .ok_or_else(|| std::io::Error::other("the roots report is written once"))?;
+        for ((line, p), a) in self.lines.iter().zip(&self.polys).zip(analyses) {
+            f(*line, p, &a)?;
+        }
+        Ok(())
+    }
+}
+
+/// JSON as one array of the lines' objects (the CLI writes JSON lines).
+impl<I: Iterator<Item = Analysis>> Serialize for RootsReport<I> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut seq = s.serialize_seq(Some(self.lines.len()))?;
+        let mut err = None;
+        let _ = self.each(|line, p, a| {
+            if let Err(e) = seq.serialize_element(&RootsLine::new(line, p, a)) {
+                err = Some(e);
+                return Err(std::io::Error::other("serialisation failed"));
+            }
+            Ok(())
+        });
+        match err {
+            Some(e) => Err(e),
+            None => seq.end(),
+        }
+    }
+}
+
+impl<I: Iterator<Item = Analysis>> fmt::Display for RootsReport<I> {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let mut result = Ok(());
+        let _ = self.each(|line, p, a| {
+            let c = a.verdict.routh.counts;
+            result = writeln!(
+                f,
+                "line {line}: degree {}, {} (Routh-Hurwitz: {} right, {} on the axis, {} left)",
+                p.degree(),
+                a.stability(),
+                c.rhp,
+                c.imag_axis,
+                c.lhp
+            )
+            .and_then(|_| root_rows(f, &a.roots));
+            result.map_err(|_| std::io::Error::other("format failed"))
+        });
+        result
+    }
+}
+
+impl<I: Iterator<Item = Analysis>> Report for RootsReport<I> {
+    const FORMATS: &'static [Format] = &[Format::Text, Format::Json, Format::Csv];
+
+    /// One object per polynomial and line.
+    fn write_json(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        self.each(|line, p, a| {
+            serde_json::to_writer(&mut *w, &RootsLine::new(line, p, a))?;
+            w.write_all(b"\n")
+        })
+    }
+
+    fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        w.write_all(b"line,degree,re,im,radius,multiplicity,stability\n")?;
+        self.each(|line, p, a| {
+            for r in &a.roots.roots {
+                writeln!(
+                    w,
+                    "{line},{},{:e},{:e},{:e},{},{}",
+                    p.degree(),
+                    r.re,
+                    r.im,
+                    r.radius,
+                    r.multiplicity,
+                    a.stability()
+                )?;
+            }
+            Ok(())
+        })
+    }
 }
 
 /// Parses one line of coefficients (whitespace or comma separated).
@@ -84,84 +199,26 @@ fn inputs(args: &RootsArgs) -> Result<Vec<(usize, Poly)>, CliError> {
     }
 }
 
-/// Runs `sailstab roots`, returning what to print.
-pub fn run(args: &RootsArgs) -> Result<String, CliError> {
+/// Runs `sailstab roots`.
+pub fn run(args: &RootsArgs) -> Result<(), CliError> {
+    type Any = std::iter::Empty<Analysis>;
+    let (format, sink) = args.out.prepare::<RootsReport<Any>>("roots")?;
     let (lines, polys): (Vec<usize>, Vec<Poly>) = inputs(args)?.into_iter().unzip();
-    let format = if args.json {
-        RootsFormat::Json
-    } else {
-        args.format
-    };
-    let mut out = String::new();
-    if format == RootsFormat::Csv {
-        out.push_str("line,degree,re,im,radius,multiplicity,stability\n");
-    }
     let (analyses, (roots_t, t)) = analyse_all(&polys, args.timing_runs)?;
     if args.timing {
         let each = |t: f64| t / polys.len() as f64 * 1e6;
         eprintln!(
-            "sailstab: {} polynomials in {t:.6} s ({:.3} us each: roots, radii, verdict; \
+            "sailstab: {} in {t:.6} s ({:.3} us each: roots, radii, verdict; \
              roots and radii {:.3} us each)",
-            polys.len(),
+            count(polys.len(), "polynomial"),
             each(t),
             each(roots_t)
         );
     }
-    for ((line, p), a) in lines.iter().zip(&polys).zip(analyses) {
-        match format {
-            RootsFormat::Json => {
-                let doc = RootsLine {
-                    degree: p.degree(),
-                    line: *line,
-                    roots: a.roots_json(),
-                    routh_hurwitz: a.routh_hurwitz_json(),
-                    spectral_abscissa: a.spectral_abscissa_json(),
-                    stability: a.stability(),
-                };
-                let text = serde_json::to_string(&doc)
-                    .map_err(|e| CliError::Numerical(format!("cannot write JSON: {e}")))?;
-                out.push_str(&text);
-                out.push('\n');
-            }
-            RootsFormat::Csv => {
-                for r in &a.roots.roots {
-                    let _ = writeln!(
-                        out,
-                        "{line},{},{:e},{:e},{:e},{},{}",
-                        p.degree(),
-                        r.re,
-                        r.im,
-                        r.radius,
-                        r.multiplicity,
-                        a.stability()
-                    );
-                }
-            }
-            RootsFormat::Table => {
-                let c = a.verdict.routh.counts;
-                let _ = writeln!(
-                    out,
-                    "line {line}: degree {}, {} (Routh-Hurwitz: {} right, {} on the axis, {} left)",
-                    p.degree(),
-                    a.stability(),
-                    c.rhp,
-                    c.imag_axis,
-                    c.lhp
-                );
-                let _ = writeln!(
-                    out,
-                    "  {:>24} {:>24} {:>10} {:>4}",
-                    "re", "im", "radius", "mult"
-                );
-                for r in &a.roots.roots {
-                    let _ = writeln!(
-                        out,
-                        "  {:>24.16e} {:>24.16e} {:>10.2e} {:>4}",
-                        r.re, r.im, r.radius, r.multiplicity
-                    );
-                }
-            }
-        }
-    }
-    Ok(out)
+    let report = RootsReport {
+        lines,
+        polys,
+        analyses: RefCell::new(Some(analyses)),
+    };
+    emit(&report, format, sink)
 }

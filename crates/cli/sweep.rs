@@ -1,41 +1,111 @@
-//! One swept parameter: its values, and the tracked roots along them
-//! (`sailstab-trace`), shared by `table` and `trace`.
+//! Swept parameters: their values, checked against the sail's parameters
+//! and flags, and the tracked roots along one (`sailstab-trace`), shared by
+//! `table`, `trace`, `map` and `locate ep-curve`.
 
-use crate::args::{SailArgs, SweepArgs};
+use crate::args::{SailArgs, XAxis, YAxis};
 use crate::error::CliError;
-use crate::sail::{spec, Over, SailSpec};
+use crate::sail::flag;
 use num_complex::Complex64;
+use sailstab_model::any::{canonical_name, CharPolyRoute, SailSpec};
 use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::approximate_roots_from;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 
-/// The swept values.
-pub fn values(a: &SweepArgs) -> Result<Vec<f64>, CliError> {
-    spaced("", a.from, a.to, a.points, a.log)
+/// A swept parameter (its one spelling) and its values.
+#[derive(Debug, Clone)]
+pub struct Axis {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+/// The raw flags of one axis: its flag prefix (`x-`), name and spacing.
+pub struct AxisFlags<'a> {
+    pub prefix: &'a str,
+    pub name: &'a str,
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+    pub log: bool,
+}
+
+impl<'a> From<&'a XAxis> for AxisFlags<'a> {
+    fn from(a: &'a XAxis) -> Self {
+        AxisFlags {
+            prefix: "x",
+            name: &a.name,
+            from: a.from,
+            to: a.to,
+            points: a.points,
+            log: a.log,
+        }
+    }
+}
+
+impl<'a> From<&'a YAxis> for AxisFlags<'a> {
+    fn from(a: &'a YAxis) -> Self {
+        AxisFlags {
+            prefix: "y",
+            name: &a.name,
+            from: a.from,
+            to: a.to,
+            points: a.points,
+            log: a.log,
+        }
+    }
+}
+
+impl AxisFlags<'_> {
+    /// The axis, checked: the sail must have the parameter, no flag may set
+    /// it (or its other form: `phi` and `phi_ratio`), and the spacing must
+    /// make sense.
+    pub fn resolve(&self, spec: &SailSpec, sail: &SailArgs) -> Result<Axis, CliError> {
+        let p = self.prefix;
+        let name = canonical_name(self.name);
+        let info = spec.param(&name).ok_or_else(|| {
+            let known: Vec<&str> = spec.params().iter().map(|q| q.name).collect();
+            CliError::Usage(format!(
+                "--{p} {}: the {} model has no such parameter (its parameters: {})",
+                self.name,
+                spec.model().name(),
+                known.join(", ")
+            ))
+        })?;
+        for (given, _) in sail.given() {
+            let related = given == info.name
+                || info.ratio_of == Some(given)
+                || spec.param(given).and_then(|g| g.ratio_of) == Some(info.name);
+            if related {
+                return Err(CliError::Usage(format!(
+                    "--{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
+                    flag(given)
+                )));
+            }
+        }
+        let values = spaced(p, self.from, self.to, self.points, self.log)?;
+        Ok(Axis { name, values })
+    }
 }
 
 /// `n` values from `from` to `to`, ends included, linear or logarithmic;
-/// `flag` prefixes the option names in messages (`x-` for `--x-from`).
-pub fn spaced(flag: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>, CliError> {
+/// `p` is the flags' prefix in messages (`x` for `--x-from`).
+pub fn spaced(p: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>, CliError> {
     if n == 0 {
-        return Err(CliError::Usage(format!(
-            "--{flag}points must be at least 1"
-        )));
+        return Err(CliError::Usage(format!("--{p}-points must be at least 1")));
     }
     if !from.is_finite() || !to.is_finite() {
         return Err(CliError::Usage(format!(
-            "--{flag}from {from} and --{flag}to {to} must be finite"
+            "--{p}-from {from} and --{p}-to {to} must be finite"
         )));
     }
     if log && (from <= 0.0 || to <= 0.0) {
         return Err(CliError::Usage(format!(
-            "--{flag}log needs positive bounds, got --{flag}from {from} --{flag}to {to}"
+            "--{p}-log needs positive bounds, got --{p}-from {from} --{p}-to {to}"
         )));
     }
     if n > 1 && from == to {
         return Err(CliError::Usage(format!(
-            "--{flag}from and --{flag}to are both {from}: nothing to sweep"
+            "--{p}-from and --{p}-to are both {from}: nothing to sweep"
         )));
     }
     Ok((0..n)
@@ -54,18 +124,16 @@ pub fn spaced(flag: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec
         .collect())
 }
 
-/// The characteristic polynomial with the swept parameter at `v`; a value
+/// The characteristic polynomial with parameter `name` at `v`; a value
 /// outside the model's valid region is bad input, named with the value.
-pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliError> {
-    let at = |e: &CliError| format!("at {} = {v}: {}", a.over.name(), e.message());
-    base.with(a.over, v)?
-        .resolve()
-        .map_err(|e| CliError::Usage(at(&e)))?
-        .char_poly()
-        .map_err(|e| match e {
-            CliError::Usage(_) => CliError::Usage(at(&e)),
-            _ => CliError::Numerical(at(&e)),
-        })
+pub fn poly_at(base: &SailSpec, name: &str, v: f64) -> Result<Vec<f64>, CliError> {
+    let at = format!("at {name} = {v}");
+    let sail = base
+        .with(name, v)
+        .and_then(|s| s.resolve())
+        .map_err(|e| CliError::from(e).at(&at))?;
+    sail.char_poly(CharPolyRoute::Default)
+        .map_err(|e| CliError::from(e).at(&at))
 }
 
 /// Runs the sweep: every branch tracked, in one piece per thread stitched at
@@ -75,41 +143,36 @@ pub fn poly_at(base: &SailSpec, a: &SweepArgs, v: f64) -> Result<Vec<f64>, CliEr
 /// disjoint inclusion discs prove it found every root, else Aberth): a
 /// table carries no radii, so none are reported (`eig`, `roots` and the
 /// refined `trace` events use the guaranteed route).
-pub fn sweep(
-    sail: &SailArgs,
-    a: &SweepArgs,
-    values: &[f64],
-) -> Result<(Tracked, &'static str), CliError> {
-    let base = spec(sail)?;
-    let model = base.resolve()?.name();
-    let bar = crate::output::progress(values.len());
+pub fn sweep(base: &SailSpec, axis: &Axis) -> Result<Tracked, CliError> {
+    let bar = crate::output::progress(axis.values.len());
     let params = AberthParams::default();
+    let name = axis.name.as_str();
     // Along Γ the polynomial is A + ΓB (checked): one axpy per point instead
     // of resolving the model.
-    let pencil = match (a.over, &base) {
-        (Over::Gamma, SailSpec::Mm(_) | SailSpec::Ma(_)) => Some(base.gamma_pencil()?),
+    let pencil = match name {
+        "gamma" => Some(base.gamma_pencil()?),
         _ => None,
     };
     let poly_at_v = |v: f64| -> Result<Vec<f64>, CliError> {
         match &pencil {
             Some((p0, b)) if v >= 0.0 => Ok(p0.iter().zip(b).map(|(x, y)| x + v * y).collect()),
-            _ => poly_at(&base, a, v),
+            _ => poly_at(base, name, v),
         }
     };
     let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, CliError> {
         if let Some(b) = &bar {
             b.inc(1);
         }
-        let poly = Poly::from_vec(poly_at_v(v)?).map_err(|e| CliError::Numerical(e.to_string()))?;
+        let poly = Poly::from_vec(poly_at_v(v)?)?;
         approximate_roots_from(&poly, start, &params)
-            .map_err(|e| CliError::Numerical(format!("at {} = {v}: {e}", a.over.name())))
+            .map_err(|e| CliError::from(e).at(&format!("at {name} = {v}")))
     };
     // One piece per thread of the pool that runs them (RAYON_NUM_THREADS=1:
     // one piece, nothing to stitch).
     let pieces = rayon::current_num_threads();
-    let tracked = track_parallel(values, roots_at, &TrackParams::default(), pieces)?;
+    let tracked = track_parallel(&axis.values, roots_at, &TrackParams::default(), pieces)?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    Ok((tracked, model))
+    Ok(tracked)
 }

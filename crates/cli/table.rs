@@ -8,18 +8,18 @@
 //! "refined_steps", "unresolved_steps"}`. Labels: `lambda1` … in the paper's
 //! order at the first value (largest real part first, positive imaginary part
 //! first within a pair). The sweep runs in one piece per thread (one per
-//! core, or `RAYON_NUM_THREADS`), stitched at the shared end points. With
-//! `--output FILE` the file is written completely or not at all (a
-//! temporary file renamed into place).
+//! core, or `RAYON_NUM_THREADS`), stitched at the shared end points.
 
-use crate::args::{TableArgs, TableFormat};
+use crate::args::TableArgs;
 use crate::error::CliError;
-use crate::output::{emit, emit_with};
-use crate::sweep::{sweep, values};
+use crate::output::{emit, Format, Report};
+use crate::sail::spec;
+use crate::sweep::{sweep, AxisFlags};
 use num_complex::Complex64;
 use sailstab_trace::track::Tracked;
-use serde_json::json;
-use std::fmt::Write as _;
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+use std::fmt::{self, Write as _};
+use std::io::Write;
 
 fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
     t.branches
@@ -32,7 +32,7 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole). The blocks' buffers are reused from batch
 /// to batch: fresh ones cost a page fault per 4 KiB of output.
-fn write_csv(t: &Tracked, over: &str, w: &mut dyn std::io::Write) -> std::io::Result<()> {
+fn write_csv(t: &Tracked, over: &str, w: &mut dyn Write) -> std::io::Result<()> {
     use rayon::prelude::*;
     let nb = t.branches.len();
     let mut header = String::from(over);
@@ -119,42 +119,101 @@ fn format_rows(t: &Tracked, a: usize, b: usize, s: &mut Vec<u8>) {
     }
 }
 
-fn json_doc(t: &Tracked, over: &str, model: &str) -> String {
-    let branches: Vec<_> = t
-        .branches
-        .iter()
-        .enumerate()
-        .map(|(b, z)| {
-            json!({
-                "label": format!("lambda{}", b + 1),
-                "points": t.values.iter().zip(z).map(|(v, z)| [*v, z.re, z.im]).collect::<Vec<_>>(),
+/// The report of `sailstab table`: the tracked branches along the axis.
+pub struct TableReport {
+    pub over: String,
+    pub model: &'static str,
+    pub tracked: Tracked,
+}
+
+/// A sequence serialised from an iterator's items, made as it is written.
+struct Items<F>(F);
+
+impl<F, I, T> Serialize for Items<F>
+where
+    F: Fn() -> I,
+    I: Iterator<Item = T>,
+    T: Serialize,
+{
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        s.collect_seq((self.0)())
+    }
+}
+
+/// `{"label", "points": [[value, re, im], …]}`.
+#[derive(serde::Serialize)]
+struct Branch<P: Serialize> {
+    label: String,
+    points: P,
+}
+
+impl Serialize for TableReport {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let t = &self.tracked;
+        let mut doc = s.serialize_struct("TableReport", 7)?;
+        let branches = Items(|| {
+            t.branches.iter().enumerate().map(|(b, z)| Branch {
+                label: format!("lambda{}", b + 1),
+                points: Items(move || t.values.iter().zip(z).map(|(v, z)| [*v, z.re, z.im])),
             })
-        })
-        .collect();
-    let sa: Vec<[f64; 2]> = (0..t.values.len())
-        .map(|i| [t.values[i], spectral_abscissa(t, i)])
-        .collect();
-    let doc = json!({
-        "over": over,
-        "model": model,
-        "values": t.values,
-        "branches": branches,
-        "spectral_abscissa": sa,
-        "refined_steps": t.refined_steps,
-        "unresolved_steps": t.unresolved_steps,
-    });
-    format!("{doc}\n")
+        });
+        doc.serialize_field("branches", &branches)?;
+        doc.serialize_field("model", self.model)?;
+        doc.serialize_field("over", &self.over)?;
+        doc.serialize_field("refined_steps", &t.refined_steps)?;
+        let sa = Items(|| (0..t.values.len()).map(|i| [t.values[i], spectral_abscissa(t, i)]));
+        doc.serialize_field("spectral_abscissa", &sa)?;
+        doc.serialize_field("unresolved_steps", &t.unresolved_steps)?;
+        doc.serialize_field("values", &t.values)?;
+        doc.end()
+    }
+}
+
+/// Aligned columns: the swept value, each branch's real and imaginary
+/// parts, the spectral abscissa.
+impl fmt::Display for TableReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let t = &self.tracked;
+        writeln!(
+            f,
+            "eigenvalues against {} ({} model, non-dimensional, Appendix C scales)",
+            self.over, self.model
+        )?;
+        write!(f, "{:>14}", self.over)?;
+        for b in 1..=t.branches.len() {
+            write!(f, " {:>23}", format!("lambda{b}"))?;
+        }
+        writeln!(f, " {:>11}", "abscissa")?;
+        for (i, v) in t.values.iter().enumerate() {
+            write!(f, "{v:>14.6e}")?;
+            for br in &t.branches {
+                write!(f, " {:>11.4e}{:>+11.4e}i", br[i].re + 0.0, br[i].im + 0.0)?;
+            }
+            writeln!(f, " {:>11.4e}", spectral_abscissa(t, i))?;
+        }
+        Ok(())
+    }
+}
+
+impl Report for TableReport {
+    const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
+
+    fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        write_csv(&self.tracked, &self.over, w)
+    }
 }
 
 /// Runs `sailstab table`.
-pub fn run(a: &TableArgs) -> Result<String, CliError> {
-    let values = values(&a.sweep)?;
-    let (tracked, model) = sweep(&a.sail, &a.sweep, &values)?;
-    let format = a.out.format();
-    let path = a.out.output.as_deref();
-    match format {
-        TableFormat::Csv => emit_with(path, |w| write_csv(&tracked, a.sweep.over.name(), w))?,
-        TableFormat::Json => emit(path, &[json_doc(&tracked, a.sweep.over.name(), model)])?,
-    }
-    Ok(String::new())
+pub fn run(a: &TableArgs) -> Result<(), CliError> {
+    let (format, sink) = a.out.prepare::<TableReport>("table")?;
+    let base = spec(&a.sail)?;
+    let model = base.resolve()?.name();
+    let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
+    let tracked = sweep(&base, &axis)?;
+    let report = TableReport {
+        over: axis.name,
+        model,
+        tracked,
+    };
+    emit(&report, format, sink)
 }

@@ -21,175 +21,244 @@
 
 use crate::args::TraceArgs;
 use crate::error::CliError;
-use crate::sail::{spec, SailSpec};
-use crate::sweep::{poly_at, sweep, values};
+use crate::output::{count, emit, Report};
+use crate::sail::spec;
+use crate::sweep::{poly_at, sweep, AxisFlags};
 use num_complex::Complex64;
+use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::modes::petermann_factor;
 use sailstab_poly::poly::Poly;
 use sailstab_trace::events::{find_events, Detail, Event, EventError, EventParams};
-use serde_json::{json, Value as Json};
-use std::fmt::Write as _;
+use serde::Serialize;
+use std::fmt;
 
 /// Relative offsets from t_EP at which the Petermann factor is measured.
 const OFFSETS: [f64; 2] = [1e-4, 1e-6];
 
-/// The Petermann factor at parameter `v` of the eigenvalue nearest `lambda`.
-fn petermann_at(
-    base: &SailSpec,
-    a: &TraceArgs,
-    v: f64,
-    lambda: Complex64,
-) -> Result<f64, CliError> {
-    let sail = base.with(a.sweep.over, v)?.resolve()?;
-    let p = Poly::new(&sail.char_poly()?).map_err(|e| CliError::Numerical(e.to_string()))?;
-    let roots = p.roots().map_err(|e| CliError::Numerical(e.to_string()))?;
+/// λ as JSON.
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct LambdaJson {
+    pub im: f64,
+    pub re: f64,
+}
+
+impl From<Complex64> for LambdaJson {
+    fn from(z: Complex64) -> Self {
+        LambdaJson { im: z.im, re: z.re }
+    }
+}
+
+/// Petermann factors either side of an EP and their scaling exponents.
+#[derive(Debug, Clone, Serialize)]
+pub struct Petermann {
+    pub above: [f64; 2],
+    pub below: [f64; 2],
+    pub exponent_above: f64,
+    pub exponent_below: f64,
+    pub offsets: [f64; 2],
+}
+
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct BelowAbove {
+    pub above: f64,
+    pub below: f64,
+}
+
+/// The fields of one kind of event.
+#[derive(Debug, Clone, Serialize)]
+#[serde(untagged)]
+pub enum EventDetail {
+    ExceptionalPoint {
+        direction: &'static str,
+        petermann: Petermann,
+        splitting_exponent: BelowAbove,
+    },
+    Coalescence {
+        distance: f64,
+        relative_distance: f64,
+    },
+    StabilityChange {
+        direction: &'static str,
+        marginal_side: bool,
+    },
+}
+
+/// One event as reported.
+#[derive(Debug, Clone, Serialize)]
+pub struct EventJson {
+    pub branches: Vec<String>,
+    pub kind: &'static str,
+    pub lambda: LambdaJson,
+    pub parameter: String,
+    pub residual: f64,
+    pub value: f64,
+    #[serde(flatten)]
+    pub detail: EventDetail,
+}
+
+/// The report of `sailstab trace`.
+#[derive(Debug, Clone, Serialize)]
+pub struct TraceReport {
+    pub events: Vec<EventJson>,
+    pub from: f64,
+    pub model: &'static str,
+    pub over: String,
+    pub params: ParamValues,
+    pub points: usize,
+    pub to: f64,
+}
+
+/// The Petermann factor at `over` = `v` of the eigenvalue nearest `lambda`.
+fn petermann_at(base: &SailSpec, over: &str, v: f64, lambda: Complex64) -> Result<f64, CliError> {
+    let sail = base.with(over, v)?.resolve()?;
+    let roots = Poly::new(&sail.char_poly(CharPolyRoute::Default)?)?.roots()?;
     let nearest = roots
-        .roots
-        .iter()
-        .map(|r| r.value())
-        .min_by(|x, y| (x - lambda).norm().total_cmp(&(y - lambda).norm()))
+        .nearest(lambda)
         .ok_or_else(|| CliError::Numerical("no eigenvalues".into()))?;
-    petermann_factor(&sail.jacobian()?, nearest).ok_or_else(|| {
-        CliError::Numerical(format!("no eigenvectors at {} = {v}", a.sweep.over.name()))
-    })
+    petermann_factor(&sail.jacobian()?, nearest.value())
+        .ok_or_else(|| CliError::Numerical(format!("no eigenvectors at {over} = {v}")))
 }
 
 /// Petermann factors either side of an EP, and their scaling exponents.
-fn petermann(base: &SailSpec, a: &TraceArgs, e: &Event) -> Result<Json, CliError> {
+fn petermann(base: &SailSpec, over: &str, e: &Event) -> Result<Petermann, CliError> {
     let at = |dir: f64, h: f64| {
-        petermann_at(
-            base,
-            a,
-            e.value + dir * h * e.value.abs().max(f64::MIN_POSITIVE),
-            e.lambda,
-        )
+        let v = e.value + dir * h * e.value.abs().max(f64::MIN_POSITIVE);
+        petermann_at(base, over, v, e.lambda)
     };
     let side = |dir: f64| -> Result<[f64; 2], CliError> {
         Ok([at(dir, OFFSETS[0])?, at(dir, OFFSETS[1])?])
     };
     let (below, above) = (side(-1.0)?, side(1.0)?);
     let exponent = |k: [f64; 2]| (k[0] / k[1]).ln() / (OFFSETS[0] / OFFSETS[1]).ln();
-    Ok(json!({
-        "offsets": OFFSETS, "below": below, "above": above,
-        "exponent_below": exponent(below), "exponent_above": exponent(above),
-    }))
+    Ok(Petermann {
+        above,
+        below,
+        exponent_above: exponent(above),
+        exponent_below: exponent(below),
+        offsets: OFFSETS,
+    })
 }
 
-fn event_json(base: &SailSpec, a: &TraceArgs, e: &Event) -> Result<Json, CliError> {
-    let mut doc = json!({
-        "kind": e.kind(),
-        "parameter": a.sweep.over.name(),
-        "value": e.value,
-        "lambda": {"re": e.lambda.re, "im": e.lambda.im},
-        "branches": e.branches.iter().map(|b| format!("lambda{}", b + 1)).collect::<Vec<_>>(),
-        "residual": e.residual,
-    });
-    let extra = match e.detail {
+fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliError> {
+    let detail = match e.detail {
         Detail::ExceptionalPoint {
             to_real,
             splitting_exponent: [below, above],
-        } => json!({
-            "direction": if to_real { "complex_to_real" } else { "real_to_complex" },
-            "splitting_exponent": {"below": below, "above": above},
-            "petermann": petermann(base, a, e)?,
-        }),
-        Detail::Coalescence { distance, relative } => {
-            json!({"distance": distance, "relative_distance": relative})
-        }
+        } => EventDetail::ExceptionalPoint {
+            direction: if to_real {
+                "complex_to_real"
+            } else {
+                "real_to_complex"
+            },
+            petermann: petermann(base, over, e)?,
+            splitting_exponent: BelowAbove { above, below },
+        },
+        Detail::Coalescence { distance, relative } => EventDetail::Coalescence {
+            distance,
+            relative_distance: relative,
+        },
         Detail::StabilityChange {
             destabilising,
             marginal,
-        } => json!({
-            "direction": if destabilising { "destabilising" } else { "stabilising" },
-            "marginal_side": marginal,
-        }),
+        } => EventDetail::StabilityChange {
+            direction: if destabilising {
+                "destabilising"
+            } else {
+                "stabilising"
+            },
+            marginal_side: marginal,
+        },
     };
-    if let (Some(d), Some(x)) = (doc.as_object_mut(), extra.as_object()) {
-        d.extend(x.clone());
-    }
-    Ok(doc)
+    Ok(EventJson {
+        branches: e
+            .branches
+            .iter()
+            .map(|b| format!("lambda{}", b + 1))
+            .collect(),
+        kind: e.kind(),
+        lambda: e.lambda.into(),
+        parameter: over.to_string(),
+        residual: e.residual,
+        value: e.value,
+        detail,
+    })
 }
 
-fn readable(events: &[Json], over: &str) -> String {
-    let mut out = format!("{} events along {over}\n", events.len());
-    for e in events {
-        let num = |k: &str| e[k].as_f64().unwrap_or(f64::NAN);
-        let _ = write!(
-            out,
-            "  {:<18} {over} = {:.16e}  lambda = {:.12e} {:+.12e}i  {}  residual {:.1e}",
-            e["kind"].as_str().unwrap_or(""),
-            num("value"),
-            e["lambda"]["re"].as_f64().unwrap_or(f64::NAN),
-            e["lambda"]["im"].as_f64().unwrap_or(f64::NAN),
-            e["branches"]
-                .as_array()
-                .map(|b| b
-                    .iter()
-                    .filter_map(|x| x.as_str())
-                    .collect::<Vec<_>>()
-                    .join(","))
-                .unwrap_or_default(),
-            num("residual"),
-        );
-        if let Some(d) = e["direction"].as_str() {
-            let _ = write!(out, "  {d}");
+impl fmt::Display for TraceReport {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let over = &self.over;
+        writeln!(f, "{} along {over}", count(self.events.len(), "event"))?;
+        for e in &self.events {
+            write!(
+                f,
+                "  {:<18} {over} = {:.16e}  lambda = {:.12e} {:+.12e}i  {}  residual {:.1e}",
+                e.kind,
+                e.value,
+                e.lambda.re,
+                e.lambda.im,
+                e.branches.join(","),
+                e.residual,
+            )?;
+            match &e.detail {
+                EventDetail::ExceptionalPoint {
+                    direction,
+                    petermann,
+                    splitting_exponent,
+                } => write!(
+                    f,
+                    "  {direction}  splitting exponent {:.4}/{:.4}, Petermann exponent {:.3}/{:.3}",
+                    splitting_exponent.below,
+                    splitting_exponent.above,
+                    petermann.exponent_below,
+                    petermann.exponent_above,
+                )?,
+                EventDetail::Coalescence { distance, .. } => {
+                    write!(f, "  distance {distance:.3e}")?
+                }
+                EventDetail::StabilityChange { direction, .. } => write!(f, "  {direction}")?,
+            }
+            writeln!(f)?;
         }
-        if e["splitting_exponent"].is_object() {
-            let _ = write!(
-                out,
-                "  splitting exponent {:.4}/{:.4}, Petermann exponent {:.3}/{:.3}",
-                e["splitting_exponent"]["below"]
-                    .as_f64()
-                    .unwrap_or(f64::NAN),
-                e["splitting_exponent"]["above"]
-                    .as_f64()
-                    .unwrap_or(f64::NAN),
-                e["petermann"]["exponent_below"]
-                    .as_f64()
-                    .unwrap_or(f64::NAN),
-                e["petermann"]["exponent_above"]
-                    .as_f64()
-                    .unwrap_or(f64::NAN),
-            );
-        }
-        if e["distance"].is_number() {
-            let _ = write!(out, "  distance {:.3e}", num("distance"));
-        }
-        out.push('\n');
+        Ok(())
     }
-    out
 }
+
+impl Report for TraceReport {}
 
 /// Runs `sailstab trace`.
-pub fn run(a: &TraceArgs) -> Result<String, CliError> {
+pub fn run(a: &TraceArgs) -> Result<(), CliError> {
+    let (format, sink) = a.out.prepare::<TraceReport>("trace")?;
     let d = a.coalescence_distance;
     if !(d.is_finite() && d > 0.0) {
         return Err(CliError::Usage(format!(
             "--coalescence-distance {d} must be finite and positive"
         )));
     }
-    let values = values(&a.sweep)?;
     let base = spec(&a.sail)?;
     let sail = base.resolve()?;
-    let (tracked, model) = sweep(&a.sail, &a.sweep, &values)?;
+    let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
+    let tracked = sweep(&base, &axis)?;
     let params = EventParams {
         coalescence_distance: d,
     };
+    let over = axis.name.as_str();
     let events =
-        find_events(&tracked, |v| poly_at(&base, &a.sweep, v), &params).map_err(|e| match e {
+        find_events(&tracked, |v| poly_at(&base, over, v), &params).map_err(|e| match e {
             EventError::Family(c) => c,
             other => CliError::Numerical(other.to_string()),
         })?;
-    let docs = events
+    let events = events
         .iter()
-        .map(|e| event_json(&base, a, e))
+        .map(|e| event_json(&base, over, e))
         .collect::<Result<Vec<_>, _>>()?;
-    if a.json {
-        let doc = json!({
-            "model": model, "params": sail.params_json(), "over": a.sweep.over.name(),
-            "from": a.sweep.from, "to": a.sweep.to, "points": a.sweep.points, "events": docs,
-        });
-        return Ok(format!("{doc}\n"));
-    }
-    Ok(readable(&docs, a.sweep.over.name()))
+    let report = TraceReport {
+        events,
+        from: a.x.from,
+        model: sail.name(),
+        over: axis.name.clone(),
+        params: sail.values(),
+        points: a.x.points,
+        to: a.x.to,
+    };
+    emit(&report, format, sink)
 }

@@ -25,6 +25,19 @@ pub enum ParamError {
         model: &'static str,
         why: &'static str,
     },
+    /// A parameter name the model does not have.
+    #[error("{name} does not apply to the {model} model (its parameters: {known})")]
+    NotAParameter {
+        name: String,
+        model: &'static str,
+        known: String,
+    },
+    /// A model name the library does not have.
+    #[error("unknown model '{0}' (known: {1})")]
+    UnknownModel(String, String),
+    /// A question the model cannot answer (no damping, no spring constant).
+    #[error("{0}")]
+    NotApplicable(String),
     /// A preset name that `data/presets.json` does not hold.
     #[error("unknown preset '{0}' (known: {1})")]
     UnknownPreset(String, String),
@@ -71,6 +84,10 @@ pub enum ModelError {
         "the Jacobian does not decouple the cyclic coordinate y (entry ({row}, {col}) = {value:e})"
     )]
     NotCyclic { row: usize, col: usize, value: f64 },
+    /// The characteristic polynomial is not affine in a parameter where
+    /// the method relies on it.
+    #[error("the characteristic polynomial is not affine in {0} here")]
+    NotAffine(&'static str),
     /// Something evaluated to NaN or infinity.
     #[error("{what} is not finite")]
     NonFinite { what: &'static str },

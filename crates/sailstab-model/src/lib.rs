@@ -22,6 +22,7 @@
 //! # Ok::<(), sailstab_model::error::ModelError>(())
 //! ```
 
+pub mod any;
 pub mod charpoly;
 pub mod dalembert;
 pub mod equilibrium;

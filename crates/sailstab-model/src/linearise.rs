@@ -104,3 +104,32 @@ fn check_cyclic<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Resul
     }
     Ok(())
 }
+
+/// Largest relative difference between two routes' coefficients (the AD
+/// route `ad` and a closed form `closed`), relative where the closed form is
+/// nonzero, else against the natural scale C(n,k)‖J‖_F^k of the Jacobian
+/// `j`. Near 1e-15 at the paper's parameters; large values flag a badly
+/// graded Jacobian (ε ≲ 10⁻⁶, say) where Hessenberg + La Budde loses the
+/// small coefficients, or a coefficient near a cancellation (k ≈ k_min).
+pub fn routes_max_rel_diff(ad: &[f64], closed: &[f64], j: &[Vec<f64>]) -> f64 {
+    let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+    let n = ad.len().saturating_sub(1);
+    let binom = |k: usize| (0..k).fold(1.0, |acc, i| acc * (n - i) as f64 / (i + 1) as f64);
+    ad.iter()
+        .zip(closed)
+        .enumerate()
+        .map(|(k, (&a, &c))| {
+            // An exact zero (Γ = 0) is measured against the natural scale.
+            let scale = if c == 0.0 {
+                binom(k) * norm.powi(k as i32)
+            } else {
+                a.abs().max(c.abs())
+            };
+            if a == c {
+                0.0
+            } else {
+                (a - c).abs() / scale
+            }
+        })
+        .fold(0.0, f64::max)
+}

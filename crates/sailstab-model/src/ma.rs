@@ -39,6 +39,45 @@ pub const DEFAULT: MaParams = MaParams {
     alpha0: 1.0,
 };
 
+/// MA parameters as a user states them (validated by [`MaSpec::resolve`]).
+/// The paper derives no φ_min or k_min for the MA sail, so every value is
+/// absolute.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct MaSpec {
+    pub delta0: f64,
+    pub phi: f64,
+    pub k: f64,
+    pub gamma: f64,
+    pub alpha0: f64,
+}
+
+impl Default for MaSpec {
+    /// [`DEFAULT`].
+    fn default() -> Self {
+        let MaParams {
+            delta0,
+            phi,
+            k,
+            gamma,
+            alpha0,
+        } = DEFAULT;
+        MaSpec {
+            delta0,
+            phi,
+            k,
+            gamma,
+            alpha0,
+        }
+    }
+}
+
+impl MaSpec {
+    /// Validates every value ([`MaParams::new`]).
+    pub fn resolve(&self) -> Result<MaParams, ParamError> {
+        MaParams::new(self.delta0, self.phi, self.k, self.gamma, self.alpha0)
+    }
+}
+
 /// How close to π/2 the rest angle α₀ may come.
 const SINGULAR_MARGIN: f64 = 1e-9;
 

@@ -67,6 +67,14 @@ impl Roots {
             .map(|r| (r.re, r.radius))
             .unwrap_or((f64::NEG_INFINITY, 0.0))
     }
+
+    /// The root or cluster whose centre is nearest `z` (`None` only for no
+    /// roots).
+    pub fn nearest(&self, z: Complex64) -> Option<&Root> {
+        self.roots
+            .iter()
+            .min_by(|a, b| (a.value() - z).norm().total_cmp(&(b.value() - z).norm()))
+    }
 }
 
 impl Poly {

@@ -1,0 +1,636 @@
+//! Any sail: the models behind one type, so that a caller never asks which
+//! model it holds.
+//!
+//! - [`Model`] names a model and lists its parameters ([`ParamInfo`]).
+//! - [`SailSpec`] holds a model's parameters as a user states them (named
+//!   values, absolute or relative to the paper's minima, over the model's
+//!   defaults or a preset), so that a sweep can vary one by name.
+//! - [`AnySail`] is a validated sail: its resolved parameters, state names,
+//!   equilibrium, exact (AD) Jacobian, characteristic polynomial by a route
+//!   the caller chooses ([`CharPolyRoute`]), printed stability boundaries,
+//!   the (k, Γ) family for Newton on double roots, and the equations of
+//!   motion, on slices of any length ([`AnySail::rhs`]) or monomorphised
+//!   for one model at a time ([`AnySail::visit`]).
+//!
+//! Every answer is sized at run time (vectors, not arrays), so a sail whose
+//! number of coordinates is known only when it is read from a file joins as
+//! one more variant without changing a caller.
+//!
+//! ```
+//! use sailstab_model::any::{CharPolyRoute, SailSpec};
+//! let mut spec = SailSpec::preset("fig3b")?;
+//! spec.set("gamma", 0.02)?;
+//! let sail = spec.resolve()?;
+//! assert_eq!(sail.name(), "mm");
+//! assert_eq!(sail.state_names()[3], "xi");
+//! let p = sail.char_poly(CharPolyRoute::ClosedForm)?;
+//! assert_eq!(p.len(), 7);
+//! # Ok::<(), sailstab_model::error::ModelError>(())
+//! ```
+
+use crate::equilibrium::{solve, Equilibrium, NewtonParams};
+use crate::error::{ModelError, ParamError, StateError};
+use crate::linearise::{linearise, Linearisation};
+use crate::ma::{self, MaSail, MaSpec};
+use crate::mm::{self, MmSail, MmSpec};
+use crate::parametric::KGammaFamily;
+use crate::params::Value;
+use crate::presets::{preset, Preset};
+use crate::sail::Sail;
+use crate::simple::{self, SimpleSail, SimpleSpec};
+use serde::Serialize;
+use std::collections::BTreeMap;
+
+/// The sail models of the library; the default is the paper's main one,
+/// the MM sail.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Model {
+    /// Moveable Mass sail (Sec. III, Fig. 2b).
+    #[default]
+    Mm,
+    /// Moving Arms sail (Appendix B, Fig. 2c).
+    Ma,
+    /// Simple rigid sail (Appendix A, Fig. 2a).
+    Simple,
+}
+
+/// One parameter of a model, as a user names it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct ParamInfo {
+    /// The one spelling used in flags (`--phi-ratio` is `phi_ratio` with
+    /// dashes), CSV headers and JSON keys.
+    pub name: &'static str,
+    /// The paper's symbol.
+    pub symbol: &'static str,
+    /// The allowed values (non-dimensional, Appendix C scales).
+    pub range: &'static str,
+    /// For a parameter given relative to the paper's minimum, the absolute
+    /// one it sets (`phi` for `phi_ratio`); the two exclude each other.
+    pub ratio_of: Option<&'static str>,
+}
+
+const fn param(name: &'static str, symbol: &'static str, range: &'static str) -> ParamInfo {
+    ParamInfo {
+        name,
+        symbol,
+        range,
+        ratio_of: None,
+    }
+}
+
+const fn ratio(name: &'static str, symbol: &'static str, of: &'static str) -> ParamInfo {
+    ParamInfo {
+        name,
+        symbol,
+        range: "(0, inf)",
+        ratio_of: Some(of),
+    }
+}
+
+const DELTA0: ParamInfo = param("delta0", "δ₀", "[0, inf)");
+const PHI: ParamInfo = param("phi", "φ", "(0, pi/2)");
+const PHI_RATIO: ParamInfo = ratio("phi_ratio", "φ/φ_min", "phi");
+const K: ParamInfo = param("k", "k", "[0, inf)");
+const GAMMA: ParamInfo = param("gamma", "Γ", "[0, inf)");
+
+const MM_PARAMS: [ParamInfo; 7] = [
+    DELTA0,
+    param("epsilon", "ε", "(0, 1)"),
+    PHI,
+    PHI_RATIO,
+    K,
+    ratio("k_ratio", "k/k_min", "k"),
+    GAMMA,
+];
+const MA_PARAMS: [ParamInfo; 5] = [
+    DELTA0,
+    PHI,
+    K,
+    GAMMA,
+    param("alpha0", "α₀", "(0, pi/2) or (pi/2, pi)"),
+];
+const SIMPLE_PARAMS: [ParamInfo; 3] = [DELTA0, PHI, PHI_RATIO];
+
+impl Model {
+    /// Every model, in the order the command line lists them.
+    pub const ALL: [Model; 3] = [Model::Mm, Model::Ma, Model::Simple];
+
+    /// The short name (`mm`, `ma`, `simple`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Model::Mm => MmSail::NAME,
+            Model::Ma => MaSail::NAME,
+            Model::Simple => SimpleSail::NAME,
+        }
+    }
+
+    /// The model called `name`.
+    pub fn from_name(name: &str) -> Result<Model, ParamError> {
+        Model::ALL
+            .into_iter()
+            .find(|m| m.name().eq_ignore_ascii_case(name))
+            .ok_or_else(|| {
+                let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
+                ParamError::UnknownModel(name.to_string(), known.join(", "))
+            })
+    }
+
+    /// The parameters a [`SailSpec`] of this model takes.
+    pub fn params(self) -> &'static [ParamInfo] {
+        match self {
+            Model::Mm => &MM_PARAMS,
+            Model::Ma => &MA_PARAMS,
+            Model::Simple => &SIMPLE_PARAMS,
+        }
+    }
+
+    /// Why a relative parameter this model does not define is missing.
+    fn no_relative_form(self, name: &str) -> Option<ParamError> {
+        let (name, why) = match (self, name) {
+            (Model::Ma, "phi_ratio") => ("phi_ratio", "the paper gives no phi_min for it; use phi"),
+            (Model::Ma, "k_ratio") => ("k_ratio", "the paper gives no k_min for it; use k"),
+            _ => return None,
+        };
+        Some(ParamError::NoRelativeForm {
+            name,
+            model: self.name(),
+            why,
+        })
+    }
+}
+
+/// A parameter name in its one spelling: `phi-ratio` and `phi_ratio` are
+/// both `phi_ratio`.
+pub fn canonical_name(name: &str) -> String {
+    name.replace('-', "_")
+}
+
+/// A model's parameters as a user states them, before validation.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SailSpec(Spec);
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Spec {
+    Mm(MmSpec),
+    Ma(MaSpec),
+    Simple(SimpleSpec),
+}
+
+impl SailSpec {
+    /// The model's defaults (MM and simple: the paper's Sec. VI set; MA:
+    /// [`ma::DEFAULT`]).
+    pub fn new(model: Model) -> SailSpec {
+        SailSpec(match model {
+            Model::Mm => Spec::Mm(MmSpec::default()),
+            Model::Ma => Spec::Ma(MaSpec::default()),
+            Model::Simple => Spec::Simple(SimpleSpec::default()),
+        })
+    }
+
+    /// The preset called `name` (`data/presets.json`) over its model's
+    /// defaults.
+    pub fn preset(name: &str) -> Result<SailSpec, ParamError> {
+        SailSpec::from_preset(&preset(name)?)
+    }
+
+    /// `p`'s values over its model's defaults.
+    pub fn from_preset(p: &Preset) -> Result<SailSpec, ParamError> {
+        let mut spec = SailSpec::new(Model::from_name(&p.model)?);
+        for (name, v) in p.values() {
+            spec.set(name, v)?;
+        }
+        Ok(spec)
+    }
+
+    /// The model.
+    pub fn model(&self) -> Model {
+        match self.0 {
+            Spec::Mm(_) => Model::Mm,
+            Spec::Ma(_) => Model::Ma,
+            Spec::Simple(_) => Model::Simple,
+        }
+    }
+
+    /// The parameters [`SailSpec::set`] takes.
+    pub fn params(&self) -> &'static [ParamInfo] {
+        self.model().params()
+    }
+
+    /// The parameter called `name` (either spelling), if the model has it.
+    pub fn param(&self, name: &str) -> Option<&'static ParamInfo> {
+        let name = canonical_name(name);
+        self.params().iter().find(|p| p.name == name)
+    }
+
+    /// Sets parameter `name` (either spelling) to `v`; a relative value
+    /// replaces its absolute one and the other way round. Values are
+    /// validated by [`SailSpec::resolve`]; a name the model does not have is
+    /// an error that lists the names it has.
+    pub fn set(&mut self, name: &str, v: f64) -> Result<(), ParamError> {
+        let name = canonical_name(name);
+        let model = self.model();
+        match (&mut self.0, name.as_str()) {
+            (Spec::Mm(s), "delta0") => s.delta0 = v,
+            (Spec::Mm(s), "epsilon") => s.epsilon = v,
+            (Spec::Mm(s), "phi") => s.phi = Value::Absolute(v),
+            (Spec::Mm(s), "phi_ratio") => s.phi = Value::Ratio(v),
+            (Spec::Mm(s), "k") => s.k = Value::Absolute(v),
+            (Spec::Mm(s), "k_ratio") => s.k = Value::Ratio(v),
+            (Spec::Mm(s), "gamma") => s.gamma = v,
+            (Spec::Ma(s), "delta0") => s.delta0 = v,
+            (Spec::Ma(s), "phi") => s.phi = v,
+            (Spec::Ma(s), "k") => s.k = v,
+            (Spec::Ma(s), "gamma") => s.gamma = v,
+            (Spec::Ma(s), "alpha0") => s.alpha0 = v,
+            (Spec::Simple(s), "delta0") => s.delta0 = v,
+            (Spec::Simple(s), "phi") => s.phi = Value::Absolute(v),
+            (Spec::Simple(s), "phi_ratio") => s.phi = Value::Ratio(v),
+            _ => {
+                return Err(model.no_relative_form(&name).unwrap_or_else(|| {
+                    let known: Vec<&str> = model.params().iter().map(|p| p.name).collect();
+                    ParamError::NotAParameter {
+                        name,
+                        model: model.name(),
+                        known: known.join(", "),
+                    }
+                }))
+            }
+        }
+        Ok(())
+    }
+
+    /// The same spec with parameter `name` set to `v`.
+    pub fn with(&self, name: &str, v: f64) -> Result<SailSpec, ParamError> {
+        let mut s = *self;
+        s.set(name, v)?;
+        Ok(s)
+    }
+
+    /// The validated sail (relative values resolved against the minima).
+    pub fn resolve(&self) -> Result<AnySail, ParamError> {
+        Ok(match self.0 {
+            Spec::Mm(s) => AnySail::Mm(MmSail(s.resolve()?)),
+            Spec::Ma(s) => AnySail::Ma(MaSail(s.resolve()?)),
+            Spec::Simple(s) => AnySail::Simple(SimpleSail(s.resolve()?)),
+        })
+    }
+
+    /// P = A + ΓB: the characteristic polynomial's ([`CharPolyRoute::Default`])
+    /// two parts in the damping Γ, from P at Γ = 0 and 1, checked at Γ = 2
+    /// (to 1e-10 relative to the terms' sizes). An error if the model has no
+    /// Γ, or P is not affine in it.
+    pub fn gamma_pencil(&self) -> Result<(Vec<f64>, Vec<f64>), ModelError> {
+        if self.param("gamma").is_none() {
+            return Err(ParamError::NotApplicable(format!(
+                "the {} sail has no damping gamma",
+                self.model().name()
+            ))
+            .into());
+        }
+        let at = |g: f64| {
+            self.with("gamma", g)?
+                .resolve()?
+                .char_poly(CharPolyRoute::Default)
+        };
+        let (p0, p1, p2) = (at(0.0)?, at(1.0)?, at(2.0)?);
+        let b: Vec<f64> = p1.iter().zip(&p0).map(|(x, y)| x - y).collect();
+        for ((a, bb), c) in p0.iter().zip(&b).zip(&p2) {
+            let scale = a.abs() + 2.0 * bb.abs() + c.abs();
+            if (a + 2.0 * bb - c).abs() > 1e-10 * scale.max(1e-300) {
+                return Err(ModelError::NotAffine("gamma"));
+            }
+        }
+        Ok((p0, b))
+    }
+}
+
+impl Preset {
+    /// The values the preset sets, by parameter name.
+    pub fn values(&self) -> impl Iterator<Item = (&'static str, f64)> {
+        [
+            ("delta0", self.delta0),
+            ("epsilon", self.epsilon),
+            ("phi", self.phi),
+            ("phi_ratio", self.phi_ratio),
+            ("k", self.k),
+            ("k_ratio", self.k_ratio),
+            ("gamma", self.gamma),
+            ("alpha0", self.alpha0),
+        ]
+        .into_iter()
+        .filter_map(|(name, v)| v.map(|v| (name, v)))
+    }
+}
+
+/// How [`AnySail::char_poly`] computes the monic non-trivial factor of the
+/// characteristic polynomial.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum CharPolyRoute {
+    /// Hessenberg reduction and La Budde's recursion on the exact (AD)
+    /// Jacobian at the solved equilibrium ([`linearise`]).
+    Ad,
+    /// The first-principles closed form: Λ₀…Λ₅ (MM, Eq.
+    /// `eq:app:eom_coefficiences_mm` with Λ₅ corrected), Λ₄ and Λ₂ (simple,
+    /// Appendix A), the two factors of Eq. `eq:app:characteristic_ma` at the
+    /// solved equilibrium α* (MA).
+    ClosedForm,
+    /// What the commands use: the closed form where it is explicit in the
+    /// parameters (MM, simple), the AD route where it needs the solved
+    /// equilibrium (MA).
+    #[default]
+    Default,
+}
+
+/// Resolved parameters by name, with the minima the paper defines for the
+/// model (`null` where it defines none): MM `delta0, epsilon, phi, k, gamma,
+/// phi_min, k_min`; MA `delta0, phi, k, gamma, alpha0, phi_min, k_min`;
+/// simple `delta0, phi, phi_min, phi_min_printed, k_min`. Serialised as a
+/// JSON object with the keys in alphabetical order.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(transparent)]
+pub struct ParamValues(pub BTreeMap<&'static str, Option<f64>>);
+
+impl ParamValues {
+    /// The value called `name`, if the sail has one.
+    pub fn get(&self, name: &str) -> Option<f64> {
+        self.0.get(name).copied().flatten()
+    }
+}
+
+/// The stability boundaries as the paper prints them, where it prints one
+/// for the model: MM φ_min and k_min (Eq. `eq:kphi_min`), simple φ_min
+/// (Appendix A, misprinted: see `docs/errata.md`), none for MA.
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+pub struct PrintedBoundaries {
+    pub phi_min: Option<f64>,
+    pub k_min: Option<f64>,
+}
+
+/// Code generic over one model's state dimension, run by [`AnySail::visit`]
+/// monomorphised for the model it holds (the time integrator's route to
+/// states on the stack).
+pub trait SailVisitor {
+    type Output;
+    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output;
+}
+
+/// A validated sail of any model.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum AnySail {
+    Mm(MmSail),
+    Ma(MaSail),
+    Simple(SimpleSail),
+}
+
+/// Runs `$body` with `$s` bound to the model's [`Sail`] implementation.
+macro_rules! each {
+    ($sail:expr, $s:ident => $body:expr) => {
+        match $sail {
+            AnySail::Mm($s) => $body,
+            AnySail::Ma($s) => $body,
+            AnySail::Simple($s) => $body,
+        }
+    };
+}
+
+impl AnySail {
+    /// The model.
+    pub fn model(&self) -> Model {
+        match self {
+            AnySail::Mm(_) => Model::Mm,
+            AnySail::Ma(_) => Model::Ma,
+            AnySail::Simple(_) => Model::Simple,
+        }
+    }
+
+    /// The model's short name.
+    pub fn name(&self) -> &'static str {
+        self.model().name()
+    }
+
+    /// Runs `v` on the model's own [`Sail`] implementation.
+    pub fn visit<V: SailVisitor>(&self, v: V) -> V::Output {
+        each!(self, s => v.visit(s))
+    }
+
+    /// The state dimension (coordinates and their velocities).
+    pub fn dim(&self) -> usize {
+        self.state_names().len()
+    }
+
+    /// Names of the state components (coordinates, then velocities `vx`, …).
+    pub fn state_names(&self) -> Vec<&'static str> {
+        each!(self, s => s.state_names().to_vec())
+    }
+
+    /// The right-hand side f(z) of the equations of motion dz/dt = f(z) at a
+    /// state in the model's validity region.
+    ///
+    /// # Panics
+    /// If `z` is not [`AnySail::dim`] long (a caller's contract).
+    #[track_caller]
+    pub fn rhs(&self, z: &[f64]) -> Result<Vec<f64>, StateError> {
+        each!(self, s => {
+            let z = z.try_into().expect("a state of the sail's dimension");
+            s.check_state(z)?;
+            Ok(s.rhs(z).to_vec())
+        })
+    }
+
+    /// The resolved parameters with the paper's minima ([`ParamValues`]).
+    pub fn values(&self) -> ParamValues {
+        let entries: Vec<(&'static str, Option<f64>)> = match self {
+            AnySail::Mm(s) => {
+                let p = s.0;
+                vec![
+                    ("delta0", Some(p.delta0)),
+                    ("epsilon", Some(p.epsilon)),
+                    ("phi", Some(p.phi)),
+                    ("k", Some(p.k)),
+                    ("gamma", Some(p.gamma)),
+                    ("phi_min", Some(mm::phi_min(p.delta0, p.epsilon))),
+                    ("k_min", Some(mm::k_min(p.delta0, p.epsilon, p.phi))),
+                ]
+            }
+            AnySail::Ma(s) => {
+                let p = s.0;
+                vec![
+                    ("delta0", Some(p.delta0)),
+                    ("phi", Some(p.phi)),
+                    ("k", Some(p.k)),
+                    ("gamma", Some(p.gamma)),
+                    ("alpha0", Some(p.alpha0)),
+                    ("phi_min", None),
+                    ("k_min", None),
+                ]
+            }
+            AnySail::Simple(s) => {
+                let p = s.0;
+                vec![
+                    ("delta0", Some(p.delta0)),
+                    ("phi", Some(p.phi)),
+                    ("phi_min", Some(simple::phi_min(p.delta0))),
+                    ("phi_min_printed", Some(simple::phi_min_printed(p.delta0))),
+                    ("k_min", None),
+                ]
+            }
+        };
+        ParamValues(entries.into_iter().collect())
+    }
+
+    /// The minimum spring constant, where the model defines one (MM,
+    /// Eq. `eq:kphi_min`; it is the root of Λ₀).
+    pub fn k_min(&self) -> Option<f64> {
+        self.values().get("k_min")
+    }
+
+    /// The boundaries as printed ([`PrintedBoundaries`]).
+    pub fn printed_boundaries(&self) -> PrintedBoundaries {
+        match self {
+            AnySail::Mm(s) => {
+                let p = s.0;
+                PrintedBoundaries {
+                    phi_min: Some(mm::phi_min(p.delta0, p.epsilon)),
+                    k_min: Some(mm::k_min(p.delta0, p.epsilon, p.phi)),
+                }
+            }
+            AnySail::Simple(s) => PrintedBoundaries {
+                phi_min: Some(simple::phi_min_printed(s.0.delta0)),
+                k_min: None,
+            },
+            AnySail::Ma(_) => PrintedBoundaries::default(),
+        }
+    }
+
+    /// The relative equilibrium, by Newton from the paper's point
+    /// ([`solve`]).
+    pub fn equilibrium(&self) -> Result<Equilibrium, ModelError> {
+        each!(self, s => solve(s, &NewtonParams::default()))
+    }
+
+    /// The linearisation about the equilibrium: exact Jacobian and the AD
+    /// route's characteristic polynomial ([`linearise`]).
+    pub fn linearise(&self) -> Result<Linearisation, ModelError> {
+        each!(self, s => linearise(s))
+    }
+
+    /// The exact (AD) Jacobian at the equilibrium, rows as vectors.
+    pub fn jacobian(&self) -> Result<Vec<Vec<f64>>, ModelError> {
+        Ok(self.linearise()?.jacobian)
+    }
+
+    /// The monic non-trivial factor of the characteristic polynomial,
+    /// descending powers, by `route`.
+    pub fn char_poly(&self, route: CharPolyRoute) -> Result<Vec<f64>, ModelError> {
+        match (route, self) {
+            (CharPolyRoute::Ad, _) | (CharPolyRoute::Default, AnySail::Ma(_)) => {
+                Ok(self.linearise()?.char_poly)
+            }
+            (_, AnySail::Mm(s)) => Ok(s.closed_form_char_poly()),
+            (_, AnySail::Simple(s)) => Ok(s.closed_form_char_poly()),
+            (CharPolyRoute::ClosedForm, AnySail::Ma(s)) => {
+                let alpha = self.equilibrium()?.state[3];
+                Ok(ma::factors(&s.0, alpha).descending())
+            }
+        }
+    }
+
+    /// The characteristic polynomial as a function of k and Γ with exact
+    /// parameter derivatives (Newton on double roots); an error for a model
+    /// without both.
+    pub fn k_gamma_family(&self) -> Result<&dyn KGammaFamily, ParamError> {
+        match self {
+            AnySail::Mm(s) => Ok(&s.0),
+            AnySail::Ma(s) => Ok(&s.0),
+            AnySail::Simple(_) => Err(ParamError::NotApplicable(
+                "the simple sail has no spring constant or damping to solve for".into(),
+            )),
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn every_listed_parameter_can_be_set_and_no_other() {
+        for model in Model::ALL {
+            let spec = SailSpec::new(model);
+            for p in model.params() {
+                assert!(
+                    spec.with(p.name, 0.3).is_ok(),
+                    "{} {}",
+                    model.name(),
+                    p.name
+                );
+                let dashed = p.name.replace('_', "-");
+                assert_eq!(spec.with(&dashed, 0.3), spec.with(p.name, 0.3));
+            }
+            let e = spec.with("gammma", 1.0).unwrap_err().to_string();
+            assert!(e.contains("gammma") && e.contains("delta0, "), "{e}");
+        }
+        let e = SailSpec::new(Model::Ma).with("k-ratio", 2.0).unwrap_err();
+        assert!(e.to_string().contains("no k_min"), "{e}");
+    }
+
+    #[test]
+    fn presets_resolve_and_name_their_model() {
+        for (name, p) in crate::presets::presets() {
+            let sail = SailSpec::preset(&name).unwrap().resolve().unwrap();
+            assert_eq!(sail.name(), p.model, "{name}");
+        }
+        let fig3b = SailSpec::preset("fig3b").unwrap().resolve().unwrap();
+        let v = fig3b.values();
+        let k_ratio = v.get("k").unwrap() / v.get("k_min").unwrap();
+        assert!((k_ratio - 4.6869).abs() < 1e-12, "{k_ratio}");
+    }
+
+    #[test]
+    fn routes_agree_and_default_is_the_documented_one() {
+        for model in Model::ALL {
+            let sail = SailSpec::new(model).resolve().unwrap();
+            let ad = sail.char_poly(CharPolyRoute::Ad).unwrap();
+            let closed = sail.char_poly(CharPolyRoute::ClosedForm).unwrap();
+            let default = sail.char_poly(CharPolyRoute::Default).unwrap();
+            assert!(
+                sailstab_testkit::max_rel_diff(&ad, &closed, 1.0) < 1e-12,
+                "{model:?}: {ad:?} {closed:?}"
+            );
+            let expect = if model == Model::Ma { &ad } else { &closed };
+            assert_eq!(&default, expect, "{model:?}");
+        }
+    }
+
+    #[test]
+    fn the_visitor_sees_the_models_dimension_and_rhs() {
+        struct Dim;
+        impl SailVisitor for Dim {
+            type Output = usize;
+            fn visit<S: Sail<N>, const N: usize>(self, _: &S) -> usize {
+                N
+            }
+        }
+        for model in Model::ALL {
+            let sail = SailSpec::new(model).resolve().unwrap();
+            assert_eq!(sail.visit(Dim), sail.dim());
+            let eq = sail.equilibrium().unwrap();
+            let f = sail.rhs(&eq.state).unwrap();
+            assert_eq!(f.len(), sail.dim());
+        }
+    }
+
+    #[test]
+    fn gamma_pencil_reproduces_the_polynomial() {
+        let spec = SailSpec::preset("fig3a").unwrap();
+        let (a, b) = spec.gamma_pencil().unwrap();
+        let g = 0.37;
+        let direct = spec.with("gamma", g).unwrap().resolve().unwrap();
+        let p = direct.char_poly(CharPolyRoute::Default).unwrap();
+        let affine: Vec<f64> = a.iter().zip(&b).map(|(x, y)| x + g * y).collect();
+        assert!(sailstab_testkit::max_rel_diff(&p, &affine, 1e-15) < 1e-13);
+        let e = SailSpec::new(Model::Simple).gamma_pencil().unwrap_err();
+        assert!(e.to_string().contains("no damping"), "{e}");
+    }
+}
