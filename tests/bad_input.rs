@@ -38,6 +38,74 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "simple", "--k", "0.1"], "k"),
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
+    (&["eig", "--format", "csv"], "text, json"),
+    (&["roots", "1", "2", "--json", "--format", "csv"], "--json"),
+    (
+        &[
+            "table", "--over", "gamma", "--gamma", "0.3", "--from", "0.1", "--to", "1",
+        ],
+        "--gamma conflicts",
+    ),
+    (
+        &[
+            "table",
+            "--over",
+            "phi",
+            "--phi-ratio",
+            "1.1",
+            "--from",
+            "0.8",
+            "--to",
+            "1",
+        ],
+        "--phi-ratio conflicts",
+    ),
+    (
+        &[
+            "map",
+            "--x",
+            "phi-ratio",
+            "--phi-ratio",
+            "2",
+            "--x-from",
+            "0.9",
+            "--x-to",
+            "1.1",
+            "--y",
+            "k",
+            "--y-from",
+            "0",
+            "--y-to",
+            "1",
+        ],
+        "--phi-ratio conflicts",
+    ),
+    (
+        &[
+            "map",
+            "--x",
+            "phi",
+            "--y",
+            "phi-ratio",
+            "--x-from",
+            "0.9",
+            "--x-to",
+            "1.1",
+            "--y-from",
+            "0.9",
+            "--y-to",
+            "1.1",
+        ],
+        "same parameter",
+    ),
+    (
+        &["table", "--over", "gammma", "--from", "0.1", "--to", "1"],
+        "delta0, epsilon, phi, phi_ratio, k, k_ratio, gamma",
+    ),
+    (
+        &["locate", "coalescence", "--preset", "ma-default"],
+        "--near-k (the ma model",
+    ),
     (&["locate", "coalescence"], "near-k"),
     (
         &["roots", "1", "2", "--timing", "--timing-runs", "0"],
@@ -188,6 +256,19 @@ fn every_bad_input_is_refused_cleanly() {
             run.stderr
         );
     }
+}
+
+#[test]
+fn a_polynomial_out_of_range_is_a_numerical_failure_named_as_such() {
+    let args = ["eig", "--k-ratio", "1e300"];
+    let run = sailstab(&args);
+    run.assert_refused(1, &args);
+    assert!(
+        run.stderr.contains("out of double precision's range"),
+        "{}",
+        run.stderr
+    );
+    assert!(!run.stderr.contains("rescale"), "{}", run.stderr);
 }
 
 #[test]

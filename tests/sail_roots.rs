@@ -3,39 +3,52 @@
 //! eigensolver), which never form the characteristic polynomial.
 
 use faer::Mat;
+use num_complex::Complex64;
 use proptest::prelude::*;
 use sailstab_model::linearise::linearise;
 use sailstab_model::ma::{MaParams, MaSail};
 use sailstab_model::mm::{MmParams, MmSail};
+use sailstab_model::modes::petermann_factor;
 use sailstab_model::sail::Sail;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Roots;
 
-/// Eigenvalues of the Jacobian without the cyclic y, ẏ rows and columns.
-fn jacobian_eigenvalues(j: &[Vec<f64>], y: usize, vy: usize) -> Vec<(f64, f64)> {
+/// The Jacobian without the cyclic y, ẏ rows and columns.
+fn reduced(j: &[Vec<f64>], y: usize, vy: usize) -> Vec<Vec<f64>> {
     let keep: Vec<usize> = (0..j.len()).filter(|&i| i != y && i != vy).collect();
-    let m = Mat::<f64>::from_fn(keep.len(), keep.len(), |r, c| j[keep[r]][keep[c]]);
-    m.eigenvalues()
-        .unwrap()
-        .into_iter()
-        .map(|z| (z.re, z.im))
+    keep.iter()
+        .map(|&r| keep.iter().map(|&c| j[r][c]).collect())
         .collect()
 }
 
-/// Every Jacobian eigenvalue lies in a reported disc, up to the eigensolver's
-/// own backward error (‖J‖·1e-12 here; larger only near multiple roots,
-/// where it is ~√(u)‖J‖).
-fn check(roots: &Roots, ev: &[(f64, f64)], j: &[Vec<f64>]) -> Result<(), String> {
+/// Eigenvalues of `j` (faer's dense eigensolver).
+fn eigenvalues(j: &[Vec<f64>]) -> Vec<Complex64> {
+    let m = Mat::<f64>::from_fn(j.len(), j.len(), |r, c| j[r][c]);
+    m.eigenvalues()
+        .unwrap()
+        .into_iter()
+        .map(|z| Complex64::new(z.re, z.im))
+        .collect()
+}
+
+/// Every eigenvalue of the reduced Jacobian `j` lies in a reported disc, up
+/// to the eigensolver's own error: a backward error of ‖E‖ ≤ 1e-13‖J‖_F
+/// (n·u with room) moves a simple eigenvalue by at most √K‖E‖ to first
+/// order, K its Petermann factor (the squared condition number,
+/// [`petermann_factor`]).
+fn check(roots: &Roots, j: &[Vec<f64>]) -> Result<(), String> {
     let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
-    for &(re, im) in ev {
+    for z in eigenvalues(j) {
         let d = roots
             .roots
             .iter()
-            .map(|r| ((r.re - re).powi(2) + (r.im - im).powi(2)).sqrt() - r.radius)
+            .map(|r| (r.value() - z).norm() - r.radius)
             .fold(f64::INFINITY, f64::min);
-        if d > 1e-7 * norm.max(1.0) {
+        let k = petermann_factor(j, z).ok_or("no eigenvectors")?;
+        let allowed = 1e-13 * norm.max(1.0) * k.sqrt();
+        if d > allowed {
             return Err(format!(
-                "eigenvalue {re} + {im}i is {d:e} outside every disc: {:?}",
+                "eigenvalue {z} is {d:e} outside every disc (allowed {allowed:e}, K = {k:e}): {:?}",
                 roots.roots
             ));
         }
@@ -55,8 +68,8 @@ proptest! {
         let poly = Poly::new(&lin.char_poly).unwrap();
         let roots = poly.roots().unwrap();
         prop_assert_eq!(roots.roots.iter().map(|r| r.multiplicity).sum::<usize>(), 6);
-        let ev = jacobian_eigenvalues(&lin.jacobian, <MmSail as Sail<8>>::Y, <MmSail as Sail<8>>::VY);
-        if let Err(msg) = check(&roots, &ev, &lin.jacobian) {
+        let j = reduced(&lin.jacobian, <MmSail as Sail<8>>::Y, <MmSail as Sail<8>>::VY);
+        if let Err(msg) = check(&roots, &j) {
             return Err(TestCaseError::fail(msg));
         }
     }
@@ -68,8 +81,8 @@ proptest! {
         let sail = MaSail(MaParams::new(d, phi, k, g, a0).unwrap());
         let lin = linearise(&sail).unwrap();
         let roots = Poly::new(&lin.char_poly).unwrap().roots().unwrap();
-        let ev = jacobian_eigenvalues(&lin.jacobian, <MaSail as Sail<8>>::Y, <MaSail as Sail<8>>::VY);
-        if let Err(msg) = check(&roots, &ev, &lin.jacobian) {
+        let j = reduced(&lin.jacobian, <MaSail as Sail<8>>::Y, <MaSail as Sail<8>>::VY);
+        if let Err(msg) = check(&roots, &j) {
             return Err(TestCaseError::fail(msg));
         }
     }

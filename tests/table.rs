@@ -36,6 +36,69 @@ fn header_and_rows() {
 }
 
 #[test]
+fn every_value_lies_in_a_disc_that_eig_reports_at_its_point() {
+    // The table's converged approximations against the guaranteed route of
+    // `eig`, run at the swept value as printed (shortest round-trip digits).
+    let run = sailstab(&[
+        "table",
+        "--preset",
+        "fig3b",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-3",
+        "--x-to",
+        "1",
+        "--x-points",
+        "7",
+        "--x-log",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let (values, branches) = parse(&run.stdout);
+    let cells: Vec<&str> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    for (i, gamma) in cells.iter().enumerate() {
+        assert_eq!(gamma.parse::<f64>().unwrap(), values[i]);
+        let eig = sailstab(&["eig", "--preset", "fig3b", "--gamma", gamma, "--json"]).json();
+        let discs = eig["eigenvalues"].as_array().unwrap();
+        for b in &branches {
+            let (re, im) = b[i];
+            let inside = discs.iter().any(|d| {
+                let (dr, di, r) = (
+                    d["re"].as_f64().unwrap(),
+                    d["im"].as_f64().unwrap(),
+                    d["radius"].as_f64().unwrap(),
+                );
+                (dr - re).hypot(di - im) <= r + 1e-13 * re.hypot(im).max(1.0)
+            });
+            assert!(
+                inside,
+                "gamma = {gamma}: {re} + {im}i in no disc of {discs:?}"
+            );
+        }
+        let abscissa: f64 = run
+            .stdout
+            .lines()
+            .nth(i + 1)
+            .unwrap()
+            .rsplit(',')
+            .next()
+            .unwrap()
+            .parse()
+            .unwrap();
+        let top = branches
+            .iter()
+            .map(|b| b[i].0)
+            .fold(f64::NEG_INFINITY, f64::max);
+        assert_eq!(abscissa, top);
+    }
+}
+
+#[test]
 fn labels_agree_with_a_fine_reference_sweep_through_the_bifurcation() {
     // Fig. 3(b): λ5,6 turns real near Γ ≈ 0.05 (an exceptional point) and
     // λ1,2 meets λ5,6 (a near-coalescence). A coarse sweep must label every

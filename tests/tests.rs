@@ -8,6 +8,7 @@ mod check;
 mod eig;
 mod locate;
 mod map;
+mod output;
 mod roots;
 mod sail_roots;
 mod table;

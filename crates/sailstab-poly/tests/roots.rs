@@ -98,7 +98,9 @@ proptest! {
 
     #[test]
     fn constructed_roots_lie_in_their_discs(factors in prop::collection::vec(factor(), 1..12)) {
-        let Some((coeffs, truth)) = expand(&factors) else { return Ok(()) };
+        let Some((coeffs, truth)) = expand(&factors) else {
+            return Err(TestCaseError::reject("coefficients not exact in f64"));
+        };
         let p = Poly::new(&coeffs).unwrap();
         let r = p.roots().unwrap();
         prop_assert_eq!(r.roots.iter().map(|x| x.multiplicity).sum::<usize>(), p.degree());
@@ -136,7 +138,9 @@ proptest! {
 
     #[test]
     fn companion_route_agrees(factors in prop::collection::vec(factor(), 1..10)) {
-        let Some((coeffs, _)) = expand(&factors) else { return Ok(()) };
+        let Some((coeffs, _)) = expand(&factors) else {
+            return Err(TestCaseError::reject("coefficients not exact in f64"));
+        };
         let p = Poly::new(&coeffs).unwrap();
         let r = p.roots().unwrap();
         for z in companion_roots(&p).unwrap() {
@@ -245,7 +249,9 @@ mod routh_against_roots {
         /// (at degree 14 it miscounts well-separated roots), which is why the
         /// verdict rests on the discs and Routh is the cross-check.
         fn counts_agree(factors in prop::collection::vec(factor(), 1..6)) {
-            let Some((coeffs, truth)) = expand(&factors) else { return Ok(()) };
+            let Some((coeffs, truth)) = expand(&factors) else {
+            return Err(TestCaseError::reject("coefficients not exact in f64"));
+        };
             let p = Poly::new(&coeffs).unwrap();
             let r = p.roots().unwrap();
             let t = routh(&coeffs).counts;
