@@ -5,11 +5,11 @@
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use sailstab_model::mm::{descending, lambda, MmSpec};
 use sailstab_model::params::Value;
-use sailstab_poly::aberth::AberthParams;
-use sailstab_poly::companion::companion_roots;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::aberth::AberthParams;
+use sailstab_poly::roots::companion::companion_roots;
 use sailstab_poly::roots::find_roots_batch;
-use sailstab_poly::stability::classify;
+use sailstab_poly::verdict::classify;
 use std::hint::black_box;
 
 /// Degree-6 MM polynomials (first-principles closed form) over a log Γ sweep

@@ -9,10 +9,10 @@
 //! tool writes its keys. The readable root rows are here too ([`root_rows`]).
 
 use crate::error::CliError;
-use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::aberth::AberthParams;
 use sailstab_poly::roots::{find_roots_batch, Root, Roots};
-use sailstab_poly::stability::{classify, classify_all, Verdict};
+use sailstab_poly::verdict::{classify, classify_all, Verdict};
 use serde::Serialize;
 use std::borrow::Cow;
 use std::fmt;

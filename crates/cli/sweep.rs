@@ -7,8 +7,8 @@ use crate::error::CliError;
 use crate::sail::flag;
 use num_complex::Complex64;
 use sailstab_model::any::{canonical_name, CharPolyRoute, SailSpec};
-use sailstab_poly::aberth::AberthParams;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::aberth::AberthParams;
 use sailstab_poly::roots::approximate_roots_from;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 

@@ -6,7 +6,7 @@ use sailstab_model::geometry::MmGeometry;
 use sailstab_model::linearise::linearise;
 use sailstab_model::mm::{self, MmParams, MmSail};
 use sailstab_poly::poly::Poly;
-use sailstab_poly::routh::routh;
+use sailstab_poly::verdict::routh::routh;
 use serde_json::{json, Value as Json};
 
 pub(crate) fn params_json(p: &MmParams) -> Json {

@@ -10,7 +10,7 @@ use sailstab_model::ma::DEFAULT;
 use sailstab_model::mm::MmSpec;
 use sailstab_model::sail::Sail;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::stability::classify;
+use sailstab_poly::verdict::classify;
 
 fn report<S: Sail<8>>(name: &str, sail: &S) -> Result<(), Box<dyn std::error::Error>> {
     let lin = linearise(sail)?;

@@ -39,10 +39,10 @@ where
     let by_gamma = f(Dual64::from(k), Dual64::new(gamma, 1.0))?;
     let jet = PolyJet {
         p: by_k.iter().map(|c| c.re).collect(),
-        dp_dk: by_k.iter().map(|c| c.eps).collect(),
-        dp_dgamma: by_gamma.iter().map(|c| c.eps).collect(),
+        dp_ds: by_k.iter().map(|c| c.eps).collect(),
+        dp_dt: by_gamma.iter().map(|c| c.eps).collect(),
     };
-    let all = jet.p.iter().chain(&jet.dp_dk).chain(&jet.dp_dgamma);
+    let all = jet.p.iter().chain(&jet.dp_ds).chain(&jet.dp_dt);
     if all.into_iter().any(|c| !c.is_finite()) {
         return Err(ModelError::NonFinite {
             what: "the characteristic polynomial or its parameter derivatives",
@@ -63,7 +63,7 @@ impl KGammaFamily for MmParams {
     /// let p = MmSpec::default().resolve().unwrap();
     /// let jet = p.jet(p.k, p.gamma).unwrap();
     /// assert_eq!(jet.p[6], lambda(&p)[0]);
-    /// assert!(jet.dp_dgamma[0] == 0.0 && jet.dp_dgamma[2] == 0.0); // Λ₄ has no Γ
+    /// assert!(jet.dp_dt[0] == 0.0 && jet.dp_dt[2] == 0.0); // Λ₄ has no Γ
     /// ```
     fn jet(&self, k: f64, gamma: f64) -> Result<PolyJet, ModelError> {
         MmParams::new(self.delta0, self.epsilon, self.phi, k, gamma)?;
@@ -149,9 +149,9 @@ mod tests {
         for i in 1..7 {
             let slope = (hi[i] - lo[i]) / (2.0 * h);
             assert!(
-                (slope - jet.dp_dk[i]).abs() < 1e-6 * (1.0 + slope.abs()),
+                (slope - jet.dp_ds[i]).abs() < 1e-6 * (1.0 + slope.abs()),
                 "coefficient {i}: {slope} vs {}",
-                jet.dp_dk[i]
+                jet.dp_ds[i]
             );
         }
     }
@@ -167,11 +167,8 @@ mod tests {
         for i in 0..7 {
             let dk = step_k.p[i] - jet.p[i];
             let dg = step_g.p[i] - jet.p[i];
-            assert!((dk - jet.dp_dk[i]).abs() <= 1e-12 * (1.0 + dk.abs()), "{i}");
-            assert!(
-                (dg - jet.dp_dgamma[i]).abs() <= 1e-12 * (1.0 + dg.abs()),
-                "{i}"
-            );
+            assert!((dk - jet.dp_ds[i]).abs() <= 1e-12 * (1.0 + dk.abs()), "{i}");
+            assert!((dg - jet.dp_dt[i]).abs() <= 1e-12 * (1.0 + dg.abs()), "{i}");
         }
     }
 

@@ -10,7 +10,7 @@ use sailstab_model::ma::{self, MaParams, MaSail, DEFAULT};
 use sailstab_model::mm::{self, MmParams, MmSail};
 use sailstab_model::sail::Sail;
 use sailstab_model::simple::{self, SimpleParams, SimpleSail};
-use sailstab_poly::hurwitz::hurwitz_determinants;
+use sailstab_poly::verdict::hurwitz::hurwitz_determinants;
 use sailstab_testkit::rel_diff;
 
 /// The AD polynomial of the MM sail.

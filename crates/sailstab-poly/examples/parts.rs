@@ -9,12 +9,12 @@
 //! The argument is the degree (default 6); the polynomials are monic with
 //! coefficients in [−1, 1] from a fixed stream, as in `benches/roots.rs`.
 
-use sailstab_poly::aberth::{initial_points, AberthParams};
-use sailstab_poly::hurwitz::hurwitz_determinants;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::aberth::{initial_points, AberthParams};
 use sailstab_poly::roots::find_roots_batch;
-use sailstab_poly::routh::routh;
-use sailstab_poly::stability::{classify, classify_all};
+use sailstab_poly::verdict::hurwitz::hurwitz_determinants;
+use sailstab_poly::verdict::routh::routh;
+use sailstab_poly::verdict::{classify, classify_all};
 use std::hint::black_box;
 use std::time::Instant;
 

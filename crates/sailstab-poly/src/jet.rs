@@ -1,21 +1,21 @@
-//! A polynomial family P(λ; k, Γ) at one parameter point: the coefficients
-//! and their first derivatives in two parameters, as automatic
+//! A polynomial family P(λ; s, t) at one parameter point: the coefficients
+//! and their first derivatives in two parameters s and t, as automatic
 //! differentiation delivers them. Evaluation gives everything Newton's method
-//! on P = P′ = 0 in (k, Γ, λ) needs.
+//! on P = P′ = 0 in (s, t, λ) needs.
 
 use num_complex::Complex64;
 
-/// P, ∂P/∂k and ∂P/∂Γ at one parameter point; each is a coefficient vector
+/// P, ∂P/∂s and ∂P/∂t at one parameter point; each is a coefficient vector
 /// in descending powers, all of the same length (leading zeros allowed in the
 /// derivatives).
 #[derive(Debug, Clone, PartialEq)]
 pub struct PolyJet {
     pub p: Vec<f64>,
-    pub dp_dk: Vec<f64>,
-    pub dp_dgamma: Vec<f64>,
+    pub dp_ds: Vec<f64>,
+    pub dp_dt: Vec<f64>,
 }
 
-/// Values at a complex λ: P, P′, P″, ∂P/∂k, ∂P′/∂k, ∂P/∂Γ, ∂P′/∂Γ, and the
+/// Values at a complex λ: P, P′, P″, ∂P/∂s, ∂P′/∂s, ∂P/∂t, ∂P′/∂t, and the
 /// scales Σ|c_j||λ|^j of P and Σ j|c_j||λ|^(j−1) of P′ (for relative
 /// residuals).
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -23,10 +23,10 @@ pub struct JetValues {
     pub p: Complex64,
     pub dp: Complex64,
     pub d2p: Complex64,
-    pub p_k: Complex64,
-    pub dp_k: Complex64,
-    pub p_gamma: Complex64,
-    pub dp_gamma: Complex64,
+    pub p_s: Complex64,
+    pub dp_s: Complex64,
+    pub p_t: Complex64,
+    pub dp_t: Complex64,
     pub scale_p: f64,
     pub scale_dp: f64,
 }
@@ -50,8 +50,8 @@ impl PolyJet {
     /// Everything at λ = `z`.
     pub fn at(&self, z: Complex64) -> JetValues {
         let (p, dp, d2p) = horner2(&self.p, z);
-        let (p_k, dp_k, _) = horner2(&self.dp_dk, z);
-        let (p_gamma, dp_gamma, _) = horner2(&self.dp_dgamma, z);
+        let (p_s, dp_s, _) = horner2(&self.dp_ds, z);
+        let (p_t, dp_t, _) = horner2(&self.dp_dt, z);
         let r = z.norm();
         let n = self.p.len();
         let abs: Vec<f64> = self.p.iter().map(|c| c.abs()).collect();
@@ -69,10 +69,10 @@ impl PolyJet {
             p,
             dp,
             d2p,
-            p_k,
-            dp_k,
-            p_gamma,
-            dp_gamma,
+            p_s,
+            dp_s,
+            p_t,
+            dp_t,
             scale_p,
             scale_dp,
         }

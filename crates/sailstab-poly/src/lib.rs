@@ -15,18 +15,13 @@
 //! # Ok::<(), sailstab_poly::error::PolyError>(())
 //! ```
 
-pub mod aberth;
 pub mod balance;
-pub mod companion;
 pub mod error;
-pub mod hurwitz;
-pub mod inclusion;
 pub mod jet;
-mod lanes;
 pub mod pencil;
 pub mod poly;
 pub mod roots;
-pub mod routh;
-pub mod stability;
+mod simd;
 #[cfg(test)]
 mod testing;
+pub mod verdict;

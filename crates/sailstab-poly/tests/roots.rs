@@ -6,9 +6,9 @@
 
 use num_complex::Complex64;
 use proptest::prelude::*;
-use sailstab_poly::aberth::AberthParams;
-use sailstab_poly::companion::companion_roots;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::aberth::AberthParams;
+use sailstab_poly::roots::companion::companion_roots;
 use sailstab_poly::roots::{find_roots_batch, Root};
 
 /// A factor of the constructed polynomial in w = 2z: a real root r/2
@@ -232,8 +232,8 @@ fn degree_twenty_with_zero_roots() {
 
 mod routh_against_roots {
     use super::*;
-    use sailstab_poly::routh::routh;
-    use sailstab_poly::stability::{classify, Stability};
+    use sailstab_poly::verdict::routh::routh;
+    use sailstab_poly::verdict::{classify, Stability};
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(500))]

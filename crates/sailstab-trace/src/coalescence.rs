@@ -94,8 +94,8 @@ fn jacobian(v: &JetValues) -> Matrix4<f64> {
             [f.re, f.im, 0.0, 0.0],
         ]
     };
-    let a = rows(v.p, v.p_k, v.p_gamma, v.dp, sp);
-    let b = rows(v.dp, v.dp_k, v.dp_gamma, v.d2p, sd);
+    let a = rows(v.p, v.p_s, v.p_t, v.dp, sp);
+    let b = rows(v.dp, v.dp_s, v.dp_t, v.d2p, sd);
     Matrix4::from_rows(&[a[0].into(), a[1].into(), b[0].into(), b[1].into()])
 }
 
@@ -130,8 +130,8 @@ fn relative_step(u: &Vector4<f64>, d: &Vector4<f64>) -> f64 {
 /// let family = |k: f64, g: f64| -> Result<PolyJet, String> {
 ///     Ok(PolyJet {
 ///         p: vec![1.0, 2.0, 3.0, 1.0 + g, k],
-///         dp_dk: vec![0.0, 0.0, 0.0, 0.0, 1.0],
-///         dp_dgamma: vec![0.0, 0.0, 0.0, 1.0, 0.0],
+///         dp_ds: vec![0.0, 0.0, 0.0, 0.0, 1.0],
+///         dp_dt: vec![0.0, 0.0, 0.0, 1.0, 0.0],
 ///     })
 /// };
 /// let start = Start { k: 1.2, gamma: 0.8, lambda: Complex64::new(-0.4, 0.9) };
@@ -298,8 +298,8 @@ mod tests {
         }
         Ok(PolyJet {
             p: vec![1.0, 2.0, 3.0, 1.0 + g, k],
-            dp_dk: vec![0.0, 0.0, 0.0, 0.0, 1.0],
-            dp_dgamma: vec![0.0, 0.0, 0.0, 1.0, 0.0],
+            dp_ds: vec![0.0, 0.0, 0.0, 0.0, 1.0],
+            dp_dt: vec![0.0, 0.0, 0.0, 1.0, 0.0],
         })
     }
 
@@ -313,8 +313,8 @@ mod tests {
             // (λ² + gλ + 1)(λ² + λ + k)
             Ok(PolyJet {
                 p: vec![1.0, 1.0 + g, k + g + 1.0, g * k + 1.0, k],
-                dp_dk: vec![0.0, 0.0, 1.0, g, 1.0],
-                dp_dgamma: vec![0.0, 1.0, 1.0, k, 0.0],
+                dp_ds: vec![0.0, 0.0, 1.0, g, 1.0],
+                dp_dt: vec![0.0, 1.0, 1.0, k, 0.0],
             })
         };
         let start = Start {

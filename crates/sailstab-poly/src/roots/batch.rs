@@ -1,17 +1,18 @@
 //! [`find_roots_batch`]: the roots of many polynomials, sixteen of one
 //! degree at a time in SIMD lanes. The input goes in blocks; a block's
-//! polynomials form queues by degree ([`crate::aberth::batch`] iterates
+//! polynomials form queues by degree ([`crate::roots::aberth::batch`] iterates
 //! each queue, refilling lanes as polynomials finish), and the converged
 //! ones are finished sixteen at a time in the lanes too (module
 //! `settle`). Anything else goes one at a time through [`find_roots`].
 
+use super::aberth::batch;
 use super::settle::{in_lane_order, settle};
-use super::{find_roots, finish, symmetrize, Method, Points, Roots};
-use crate::aberth::batch::{self, Batch, MAX_DEGREE, WIDTH};
-use crate::aberth::{initial_points_batch, AberthParams, Outcome, LANE_SWEEPS};
+use super::{find_roots, finish, symmetrize, Method, Roots};
 use crate::error::PolyError;
-use crate::inclusion::inclusion_radii;
 use crate::poly::Poly;
+use crate::roots::aberth::{initial_points_batch, AberthParams, Outcome, LANE_SWEEPS};
+use crate::roots::inclusion::inclusion_radii;
+use crate::simd::{Batch, Points, MAX_DEGREE, WIDTH};
 use num_complex::Complex64;
 
 /// [`find_roots`] for many polynomials: the same guarantee and the same
@@ -24,7 +25,7 @@ use num_complex::Complex64;
 /// are guaranteed either way.
 ///
 /// ```
-/// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::find_roots_batch};
+/// use sailstab_poly::{poly::Poly, roots::{aberth::AberthParams, find_roots_batch}};
 /// let polys: Vec<Poly> = (1..=10)
 ///     .map(|c| Poly::new(&[1.0, 0.0, c as f64]).unwrap())
 ///     .collect();
@@ -242,7 +243,7 @@ mod tests {
         polys
             .iter()
             .map(|p| {
-                let z = crate::aberth::initial_points(p);
+                let z = crate::roots::aberth::initial_points(p);
                 let mut got = None;
                 batch::iterate_queue(&[p.coeffs()], &[&z], LANE_SWEEPS, |_, o, roots| {
                     if let Outcome::Converged(s) = o {
@@ -311,7 +312,7 @@ mod tests {
                 }
             })
             .collect();
-        let fits = |p: &Poly| batch::fits(p.coeffs(), &crate::aberth::initial_points(p));
+        let fits = |p: &Poly| batch::fits(p.coeffs(), &crate::roots::aberth::initial_points(p));
         let refused = polys.iter().filter(|p| !fits(p)).count();
         assert!((40..60).contains(&refused), "{refused}");
         let together = find_roots_batch(&polys, &AberthParams::default());
@@ -327,8 +328,10 @@ mod tests {
         let (mut usual, mut rest) = (0, 0);
         for chunk in polys.chunks(WIDTH) {
             let a: Vec<&[f64]> = chunk.iter().map(|p| p.coeffs()).collect();
-            let starts: Vec<Vec<Complex64>> =
-                chunk.iter().map(crate::aberth::initial_points).collect();
+            let starts: Vec<Vec<Complex64>> = chunk
+                .iter()
+                .map(crate::roots::aberth::initial_points)
+                .collect();
             let z: Vec<&[Complex64]> = starts.iter().map(|z| z.as_slice()).collect();
             let mut approximations = vec![Vec::new(); chunk.len()];
             batch::iterate_queue(&a, &z, LANE_SWEEPS, |q, _, r| {

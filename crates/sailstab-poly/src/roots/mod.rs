@@ -2,14 +2,18 @@
 //! exact conjugate symmetry, exactly real isolated real roots, and clusters
 //! (multiple roots) reported as one entry with their multiplicity.
 
-use crate::aberth::{aberth_from, initial_points, separate_coincident, AberthParams};
-use crate::companion::companion_roots;
 use crate::error::PolyError;
-use crate::inclusion::{components, inclusion_radii};
+use aberth::{aberth_from, initial_points, separate_coincident, AberthParams};
+use companion::companion_roots;
+use inclusion::{components, inclusion_radii};
 
+pub mod aberth;
 mod batch;
+pub mod companion;
+pub mod inclusion;
 mod newton;
 mod settle;
+mod starts;
 use crate::poly::{abs, Poly};
 pub use batch::find_roots_batch;
 use num_complex::Complex64;
@@ -155,10 +159,6 @@ fn finish(
     })
 }
 
-/// Per-root values of one polynomial of a batch, on the stack up to
-/// degree 8.
-pub(crate) type Points<T> = smallvec::SmallVec<[T; 8]>;
-
 /// p without its exact zero roots (trailing zero coefficients), and how
 /// many there were.
 fn deflate(p: &Poly) -> Result<(std::borrow::Cow<'_, Poly>, usize), PolyError> {
@@ -216,7 +216,7 @@ fn approximations(
 /// (`newton.rs`); otherwise, and without a start, Aberth's iteration runs.
 ///
 /// ```
-/// use sailstab_poly::{aberth::AberthParams, poly::Poly, roots::approximate_roots_from};
+/// use sailstab_poly::{poly::Poly, roots::{aberth::AberthParams, approximate_roots_from}};
 /// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &AberthParams::default()).unwrap();
 /// assert_eq!(z.len(), 3);
 /// assert!(z.iter().any(|r| *r == num_complex::Complex64::new(0.0, 0.0)));
@@ -300,7 +300,8 @@ const PAIR_DISTANCE: f64 = 1e-2;
 /// only shows as overlapping discs, i.e. a cluster.
 fn symmetrize(z: &mut [Complex64]) {
     let n = z.len();
-    let mut paired: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
+    let mut paired: smallvec::SmallVec<[bool; crate::simd::MAX_DEGREE]> =
+        smallvec::smallvec![false; n];
     let (mut upper, mut lower) = (Indices::new(), Indices::new());
     for (k, zk) in z.iter_mut().enumerate() {
         if within(Complex64::new(0.0, zk.im), *zk, REAL_SNAP) {
@@ -386,7 +387,7 @@ fn pair_up(z: &mut [Complex64], paired: &mut [bool], pairs: &[(f64, usize, usize
 }
 
 /// Approximation indices (upper or lower half-plane).
-type Indices = smallvec::SmallVec<[usize; 32]>;
+type Indices = smallvec::SmallVec<[usize; crate::simd::MAX_DEGREE]>;
 
 /// |d| ≤ rel·|z|, compared in squares where they are normal numbers (no
 /// square roots), with overflow-safe moduli otherwise.

@@ -40,7 +40,7 @@ use crate::poly::{Poly, UNIT_ROUNDOFF};
 use num_complex::Complex64;
 
 /// Largest degree taken (larger ones go to Aberth).
-const MAX_DEGREE: usize = 32;
+use crate::simd::MAX_DEGREE;
 
 /// Newton steps per root before giving up: warm starts along a fine sweep
 /// take one or two.
@@ -289,7 +289,8 @@ mod tests {
                 .collect();
             let z = newton_from(&p, &start).expect("well-separated roots are accepted");
             let discs =
-                crate::roots::find_roots(&p, &crate::aberth::AberthParams::default()).unwrap();
+                crate::roots::find_roots(&p, &crate::roots::aberth::AberthParams::default())
+                    .unwrap();
             for w in &z {
                 let in_a_disc = discs.roots.iter().any(|d| {
                     let slack = 0.5 * d.radius + 4.0 * UNIT_ROUNDOFF * d.value().norm();
@@ -325,7 +326,7 @@ mod tests {
             14.542646244115812,
             0.0050056865464249605,
         ];
-        let params = crate::aberth::AberthParams::default();
+        let params = crate::roots::aberth::AberthParams::default();
         let n = 2000;
         let at = |i: usize| {
             let g = (1e-4f64.ln() * (1.0 - i as f64 / (n - 1) as f64)).exp();

@@ -1,7 +1,7 @@
 //! The lanes' finish of the batched route ([`super::batch`]): after the
 //! iteration, the approximations of sixteen polynomials stay in their SIMD
 //! rows, and symmetrization ([`super::symmetrize`]), the radii
-//! ([`crate::inclusion`]), the shared radius of a conjugate pair, the
+//! ([`crate::roots::inclusion`]), the shared radius of a conjugate pair, the
 //! check that no two discs meet, and the output order ([`super::finish`])
 //! are computed lane by lane with the scalar forms' arithmetic. Every lane
 //! gets bit for bit what the scalar forms give (tested in `batch`); a lane
@@ -14,10 +14,11 @@
 //! indexed inside it, `f64::max` or `&&`, LLVM did not vectorise the loops,
 //! and they were slower than the scalar code.)
 
-use super::{within_in_squares, Points, Root, PAIR_DISTANCE, REAL_SNAP};
-use crate::aberth::batch::{Batch, Row, RowMask, WIDTH};
-use crate::inclusion::{batch_radii, might_overlap};
-use crate::lanes::{any, flag, select};
+use super::{within_in_squares, Root, PAIR_DISTANCE, REAL_SNAP};
+use crate::roots::inclusion::{batch_radii, might_overlap};
+use crate::simd::Points;
+use crate::simd::{any, flag, select};
+use crate::simd::{Batch, Row, RowMask, WIDTH};
 
 /// The lanes' finish: radii and the position of each root in the sorted
 /// output by lane, and the lanes where all of it holds (the usual case).

@@ -16,7 +16,8 @@ pub fn iterate(
     params: &AberthParams,
 ) -> Result<AberthResult, PolyError> {
     let n = z.len();
-    let mut done: smallvec::SmallVec<[bool; 32]> = smallvec::smallvec![false; n];
+    let mut done: smallvec::SmallVec<[bool; crate::simd::MAX_DEGREE]> =
+        smallvec::smallvec![false; n];
     for iteration in 1..=params.max_iterations {
         for k in 0..n {
             if done[k] {

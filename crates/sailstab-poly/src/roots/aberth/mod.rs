@@ -25,10 +25,9 @@ use num_complex::Complex64;
 pub(crate) mod batch;
 mod lanes;
 mod scalar;
-mod starts;
 
-pub use starts::initial_points;
-pub(crate) use starts::initial_points_batch;
+pub use crate::roots::starts::initial_points;
+pub(crate) use crate::roots::starts::initial_points_batch;
 
 pub(crate) use lanes::Outcome;
 

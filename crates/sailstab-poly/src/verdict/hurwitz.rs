@@ -6,7 +6,7 @@
 //! iff Δ₁, …, Δₙ > 0 (Routh–Hurwitz; Gradshteyn & Ryzhik §15.715). Their
 //! values show the margin to the stability boundary.
 
-use crate::routh::{Routh, Values};
+use crate::verdict::routh::{Routh, Values};
 
 /// Δ₁…Δₙ of the polynomial with descending coefficients `a` (`a[0]` leading,
 /// assumed nonzero). One LU factorisation without pivoting gives every
@@ -15,7 +15,7 @@ use crate::routh::{Routh, Values};
 /// Gaussian elimination with partial pivoting on each leading block.
 ///
 /// ```
-/// use sailstab_poly::hurwitz::hurwitz_determinants;
+/// use sailstab_poly::verdict::hurwitz::hurwitz_determinants;
 /// // (λ + 1)(λ + 2)(λ + 3) = λ³ + 6λ² + 11λ + 6: Δ = 6, 6·11 − 6 = 60, 6·60 = 360.
 /// let d = hurwitz_determinants(&[1.0, 6.0, 11.0, 6.0]);
 /// assert!((d[0] - 6.0).abs() < 1e-12 && (d[1] - 60.0).abs() < 1e-12 && (d[2] - 360.0).abs() < 1e-9);
@@ -96,7 +96,7 @@ fn determinant(mut m: Vec<Vec<f64>>) -> f64 {
 /// [`hurwitz_determinants`] must compute them.
 ///
 /// ```
-/// use sailstab_poly::{hurwitz::from_routh, routh::routh};
+/// use sailstab_poly::verdict::{hurwitz::from_routh, routh::routh};
 /// // (λ + 1)(λ + 2)(λ + 3) = λ³ + 6λ² + 11λ + 6: Δ = 6, 60, 360.
 /// let d = from_routh(&routh(&[1.0, 6.0, 11.0, 6.0])).unwrap();
 /// assert!((d[0] - 6.0).abs() < 1e-12 && (d[1] - 60.0).abs() < 1e-12 && (d[2] - 360.0).abs() < 1e-9);
@@ -130,7 +130,7 @@ mod tests {
                 let a: Vec<f64> = std::iter::once(1.0)
                     .chain((0..n).map(|_| s.signed()))
                     .collect();
-                let Some(fast) = from_routh(&crate::routh::routh(&a)) else {
+                let Some(fast) = from_routh(&crate::verdict::routh::routh(&a)) else {
                     continue;
                 };
                 regular += 1;

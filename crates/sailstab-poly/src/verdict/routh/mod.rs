@@ -59,7 +59,7 @@ pub struct Routh {
     /// Whether every row came from the plain recursion: no singular case,
     /// no entry taken as zero by the tolerance, no zero roots split off.
     /// The first column then gives the Hurwitz determinants
-    /// ([`crate::hurwitz::from_routh`]).
+    /// ([`crate::verdict::hurwitz::from_routh`]).
     pub regular: bool,
 }
 
@@ -67,7 +67,7 @@ pub struct Routh {
 /// (leading coefficient nonzero).
 ///
 /// ```
-/// use sailstab_poly::routh::routh;
+/// use sailstab_poly::verdict::routh::routh;
 /// // (λ − 1)(λ + 2)(λ + 3) = λ³ + 4λ² + λ − 6: one root to the right.
 /// let r = routh(&[1.0, 4.0, 1.0, -6.0]);
 /// assert_eq!((r.counts.rhp, r.counts.imag_axis, r.counts.lhp), (1, 0, 2));
@@ -85,7 +85,7 @@ pub fn routh(a: &[f64]) -> Routh {
 /// case, thresholded entry or zero root, and above degree 32.
 fn regular_routh(a: &[f64]) -> Option<Routh> {
     let n = a.len().checked_sub(1)?;
-    if n == 0 || n > 32 || a[n] == 0.0 {
+    if n == 0 || n > crate::simd::MAX_DEGREE || a[n] == 0.0 {
         return None;
     }
     let width = n / 2 + 1;
@@ -251,29 +251,6 @@ fn general_routh(a: &[f64]) -> Routh {
             && !thresholded
             && count == n + 1,
     }
-}
-
-/// Liénard–Chipart: for a₀ > 0, all roots lie in the open left half-plane iff
-/// every aᵢ > 0 and Δ_{n−1}, Δ_{n−3}, … > 0 (Hurwitz determinants). The
-/// cheap yes/no test.
-///
-/// ```
-/// use sailstab_poly::routh::lienard_chipart;
-/// assert!(lienard_chipart(&[1.0, 6.0, 11.0, 6.0]));
-/// assert!(!lienard_chipart(&[1.0, 4.0, 1.0, -6.0]));
-/// ```
-pub fn lienard_chipart(a: &[f64]) -> bool {
-    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-    let a: Vec<f64> = a.iter().map(|x| x * sign).collect();
-    lienard_chipart_with(&a, &crate::hurwitz::hurwitz_determinants(&a))
-}
-
-/// Liénard–Chipart with the Hurwitz determinants `d` at hand (those of `a`
-/// scaled to a₀ > 0; `a` itself may have either sign of a₀).
-pub fn lienard_chipart_with(a: &[f64], d: &[f64]) -> bool {
-    let n = a.len() - 1;
-    let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-    a.iter().all(|&x| x * sign > 0.0) && (1..n).rev().step_by(2).all(|m| d[m - 1] > 0.0)
 }
 
 #[cfg(test)]

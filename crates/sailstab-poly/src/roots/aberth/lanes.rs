@@ -12,20 +12,18 @@
 //! one block, it is the Jacobi form, which converges cubically to simple roots
 //! as the Gauss–Seidel form does (Bini 1996, §2) at a sweep or so more.
 //!
-//! The arithmetic uses fused multiply–adds ([`crate::lanes::horner_fused`]),
+//! The arithmetic uses fused multiply–adds ([`crate::simd::horner_fused`]),
 //! so the approximations are the same bits on every instruction set but
 //! not the unfused scalar form's; nothing is guaranteed by them (the radii
-//! are computed afterwards, unfused, in [`crate::inclusion`]).
+//! are computed afterwards, unfused, in [`crate::roots::inclusion`]).
 //!
 //! Moduli are computed as √(x² + y²) here, without the overflow-safe
 //! fallback of [`crate::poly::abs`]: callers check [`in_range`] first, and an
 //! approximation that leaves the safe range ends the iteration with
 //! [`Outcome::OutOfRange`], for the scalar form to redo.
 
-use crate::lanes::{
-    all, flag, horner_fused, select, Blocks, Horner, Lane, Mask, LANES, MAX_BLOCKS,
-};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
+use crate::simd::{all, flag, horner_fused, select, Blocks, Horner, Lane, Mask, LANES, MAX_BLOCKS};
 use num_complex::Complex64;
 
 /// Squared moduli outside [`SAFE_MIN`, `SAFE_MAX`] end the lane iteration.

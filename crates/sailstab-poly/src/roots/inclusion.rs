@@ -17,9 +17,9 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
-use crate::aberth::batch::{Batch, Row, RowMask, WIDTH};
-use crate::lanes::{flag, horner_value, Blocks, Horner, LANES, MAX_BLOCKS};
 use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
+use crate::simd::{flag, horner_value, Blocks, Horner, LANES, MAX_BLOCKS};
+use crate::simd::{Batch, Row, RowMask, MAX_DEGREE, WIDTH};
 use num_complex::Complex64;
 
 /// The radii n|W_k| (rounding included) for the approximations `z`. A radius
@@ -105,7 +105,7 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
     Some(out)
 }
 
-/// The radii of a batch of polynomials ([`crate::aberth::batch`]), bit for
+/// The radii of a batch of polynomials ([`crate::roots::aberth::batch`]), bit for
 /// bit [`scalar_radii`] of each: entry k of `r` (n entries) receives n|W_k|
 /// by lane; a lane's flag in the result is clear where a modulus or a
 /// distance product of its polynomial leaves the normal range (the scalar
@@ -258,7 +258,7 @@ pub(crate) fn might_overlap(d2: f64, r: f64) -> bool {
 /// The connected components of the union of discs (centres `z`, radii `r`):
 /// a label per disc, labels numbered 0, 1, … in order of first appearance,
 /// and the number of components.
-pub fn components(z: &[Complex64], r: &[f64]) -> (smallvec::SmallVec<[usize; 32]>, usize) {
+pub fn components(z: &[Complex64], r: &[f64]) -> (smallvec::SmallVec<[usize; MAX_DEGREE]>, usize) {
     let n = z.len();
     // Usually no two discs meet: look for a pair that might, without a
     // branch per pair, before building the union-find.

@@ -1,11 +1,16 @@
 //! Stability classification from roots with guaranteed radii, confirmed by
 //! Routh–Hurwitz.
 
-use crate::hurwitz::{from_routh, hurwitz_determinants};
 use crate::poly::Poly;
 use crate::roots::Roots;
-use crate::routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
-use crate::routh::{lienard_chipart_with, routh, Counts, Routh, Values};
+use hurwitz::{from_routh, hurwitz_determinants};
+use lienard_chipart::lienard_chipart_with;
+use routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
+use routh::{routh, Counts, Routh, Values};
+
+pub mod hurwitz;
+pub mod lienard_chipart;
+pub mod routh;
 
 /// The verdict on the zero solution of a linear system with this
 /// characteristic polynomial.
@@ -54,7 +59,7 @@ pub struct Verdict {
 /// stability and instability.
 ///
 /// ```
-/// use sailstab_poly::{poly::Poly, stability::{classify, Stability}};
+/// use sailstab_poly::{poly::Poly, verdict::{classify, Stability}};
 /// let p = Poly::new(&[1.0, 0.0, 5.0, 0.0, 4.0]).unwrap(); // (λ² + 1)(λ² + 4)
 /// let v = classify(&p, &p.roots().unwrap());
 /// assert_eq!(v.stability, Stability::MarginallyStable);
@@ -69,7 +74,7 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
 /// form for the lanes it leaves.
 ///
 /// ```
-/// use sailstab_poly::{poly::Poly, stability::{classify, classify_all}};
+/// use sailstab_poly::{poly::Poly, verdict::{classify, classify_all}};
 /// let polys: Vec<Poly> = (1..=20)
 ///     .map(|c| Poly::new(&[1.0, 3.0, c as f64, 1.0]).unwrap())
 ///     .collect();

@@ -16,111 +16,11 @@
 //! no lane waits for the slowest polynomial of its row.
 
 use super::lanes::{correct, Nudge, Outcome, Reciprocals};
-use crate::lanes::{all, flag, horner_fused, select};
 use crate::poly::{gamma, UNIT_ROUNDOFF};
+use crate::simd::{
+    all, flag, horner_fused, select, Batch, Points, Row, RowMask, MAX_DEGREE, WIDTH,
+};
 use num_complex::Complex64;
-
-/// Largest degree a batch holds.
-pub const MAX_DEGREE: usize = 32;
-
-/// Polynomials per row: two AVX-512 registers (four AVX2) per operation.
-/// (Eight measured about the same; the iteration is bound by the
-/// throughput of its divisions and Horner steps, not by their latency.)
-pub const WIDTH: usize = 16;
-
-/// One value per polynomial of a batch.
-pub type Row = [f64; WIDTH];
-/// One flag per polynomial of a batch (all bits set for true).
-pub type RowMask = [u64; WIDTH];
-
-/// Up to [`WIDTH`] polynomials of one degree n and their approximations,
-/// lane by lane; unused lanes repeat lane 0 and are never reported.
-pub struct Batch {
-    /// n + 1 coefficient rows (descending powers), then n rows of real and
-    /// n of imaginary parts of the approximations.
-    rows: Vec<Row>,
-    n: usize,
-}
-
-impl Batch {
-    /// The batch of the polynomials with descending coefficients `a[l]`
-    /// (each of length n + 1, 1 ≤ n ≤ [`MAX_DEGREE`]) and the starting
-    /// points `z[l]` (n each); `None` for any other shape or more than
-    /// [`WIDTH`] polynomials.
-    pub fn new(a: &[&[f64]], z: &[&[Complex64]]) -> Option<Batch> {
-        let n = z.first()?.len();
-        let mut b = Batch {
-            rows: vec![[0.0; WIDTH]; 3 * n + 1],
-            n,
-        };
-        b.refill(a, z).then_some(b)
-    }
-
-    /// Replaces every lane as [`Batch::new`] would fill it, keeping the
-    /// rows (no allocation); false, and the batch unchanged, unless the
-    /// polynomials have this batch's degree and [`Batch::new`]'s shapes.
-    pub fn refill(&mut self, a: &[&[f64]], z: &[&[Complex64]]) -> bool {
-        let n = self.n;
-        let fits = (1..=MAX_DEGREE).contains(&n)
-            && !a.is_empty()
-            && a.len() == z.len()
-            && a.len() <= WIDTH
-            && a.iter().all(|c| c.len() == n + 1)
-            && z.iter().all(|w| w.len() == n);
-        if fits {
-            for l in 0..WIDTH {
-                let src = if l < a.len() { l } else { 0 };
-                self.load(l, a[src], z[src]);
-            }
-        }
-        fits
-    }
-
-    /// Degree of the polynomials.
-    pub fn degree(&self) -> usize {
-        self.n
-    }
-
-    /// Coefficient rows: entry i holds the coefficient of z^{n−i} by lane.
-    pub fn coefficients(&self) -> &[Row] {
-        &self.rows[..=self.n]
-    }
-
-    /// Real and imaginary parts of approximation k by lane, for k < n.
-    pub fn points(&self) -> (&[Row], &[Row]) {
-        self.rows[self.n + 1..].split_at(self.n)
-    }
-
-    /// Real and imaginary parts of the approximations, to change.
-    pub fn points_mut(&mut self) -> (&mut [Row], &mut [Row]) {
-        let (_, re, im) = self.parts_mut();
-        (re, im)
-    }
-
-    /// The coefficient rows, and the real and imaginary parts to change.
-    fn parts_mut(&mut self) -> (&[Row], &mut [Row], &mut [Row]) {
-        let (a, z) = self.rows.split_at_mut(self.n + 1);
-        let (re, im) = z.split_at_mut(self.n);
-        (a, re, im)
-    }
-
-    /// Puts the polynomial `a` (n + 1 coefficients) and its approximations
-    /// `z` (n) into lane `l`.
-    pub fn load(&mut self, l: usize, a: &[f64], z: &[Complex64]) {
-        for (row, &c) in self.rows.iter_mut().zip(a) {
-            row[l] = c;
-        }
-        self.set_points(l, z);
-    }
-
-    /// Replaces the approximations of lane `l` by `z` (n points).
-    pub fn set_points(&mut self, l: usize, z: &[Complex64]) {
-        let (_, re, im) = self.parts_mut();
-        for (k, zk) in z.iter().enumerate().take(re.len()) {
-            (re[k][l], im[k][l]) = (zk.re, zk.im);
-        }
-    }
-}
 
 /// Runs the iteration on the queue of polynomials `a[i]` (descending
 /// coefficients, one degree n ≤ [`MAX_DEGREE`] for all) from the starts
@@ -192,7 +92,7 @@ fn queue_inline(
     let Some(mut batch) = Batch::new(&a[..first], &z[..first]) else {
         return;
     };
-    let n = batch.n;
+    let n = batch.degree();
     let mut lanes = Lanes {
         owner: std::array::from_fn(|l| l),
         sweeps: [0; WIDTH],
@@ -202,8 +102,7 @@ fn queue_inline(
     };
     let mut next = first;
     let scale = gamma(4 * n + 4) * (1.0 + 4.0 * UNIT_ROUNDOFF);
-    let mut roots: crate::roots::Points<Complex64> =
-        smallvec::smallvec![Complex64::new(0.0, 0.0); n];
+    let mut roots: Points<Complex64> = smallvec::smallvec![Complex64::new(0.0, 0.0); n];
     while !all(&lanes.retired) {
         sweep(&mut batch, &mut lanes, scale);
         for l in 0..WIDTH {
@@ -234,7 +133,7 @@ fn queue_inline(
 /// One Gauss–Seidel sweep over the root indices of every lane still at work.
 #[inline(always)]
 fn sweep(batch: &mut Batch, lanes: &mut Lanes, scale: f64) {
-    let n = batch.n;
+    let n = batch.degree();
     let (a, re, im) = batch.parts_mut();
     for k in 0..n {
         let stop = or(&lanes.done[k], &lanes.retired);
@@ -503,12 +402,18 @@ mod tests {
         let mut b = Batch::new(&rows[..WIDTH], &starts[..WIDTH]).unwrap();
         assert!(b.refill(&rows[WIDTH..], &starts[WIDTH..]));
         let fresh = Batch::new(&rows[WIDTH..], &starts[WIDTH..]).unwrap();
-        assert_eq!(b.rows, fresh.rows);
+        assert_eq!(
+            (b.coefficients(), b.points()),
+            (fresh.coefficients(), fresh.points())
+        );
         // Another degree, or nothing, leaves the batch as it is.
         let (a5, z5) = random(5, 2, 22);
         assert!(!b.refill(&[a5[0].as_slice()], &[z5[0].as_slice()]));
         assert!(!b.refill(&[], &[]));
-        assert_eq!(b.rows, fresh.rows);
+        assert_eq!(
+            (b.coefficients(), b.points()),
+            (fresh.coefficients(), fresh.points())
+        );
     }
 
     #[test]

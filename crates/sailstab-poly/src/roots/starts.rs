@@ -2,9 +2,9 @@
 //! one polynomial ([`initial_points`]) or for many of one degree in SIMD
 //! lanes ([`initial_points_batch`], bit for bit the same points).
 
-use crate::aberth::batch::{Row, RowMask, WIDTH};
-use crate::lanes::flag;
 use crate::poly::Poly;
+use crate::simd::flag;
+use crate::simd::{Row, RowMask, WIDTH};
 use num_complex::Complex64;
 use std::f64::consts::PI;
 
@@ -26,8 +26,8 @@ pub fn initial_points(p: &Poly) -> Vec<Complex64> {
 pub(crate) fn initial_points_into(p: &Poly, z: &mut [Complex64]) {
     let n = p.degree();
     // Scratch on the stack for the usual degrees.
-    if n < 32 {
-        let (mut logs, mut hull) = ([0.0; 32], [0; 32]);
+    if n < LANE_DEGREES {
+        let (mut logs, mut hull) = ([0.0; LANE_DEGREES], [0; LANE_DEGREES]);
         newton_polygon_points(p, &mut logs[..=n], &mut hull[..=n], z)
     } else {
         newton_polygon_points(p, &mut vec![0.0; n + 1], &mut vec![0; n + 1], z)
@@ -90,7 +90,7 @@ pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
 }
 
 /// Degrees below this have the lanes' form (the unit roots' table).
-const LANE_DEGREES: usize = 32;
+const LANE_DEGREES: usize = crate::simd::MAX_DEGREE;
 
 /// The lanes' working rows, for any degree below [`LANE_DEGREES`]: set up
 /// once for all the chunks of polynomials. (Cleared for each chunk of
@@ -309,7 +309,7 @@ fn rough_exp2_normal(x: f64) -> f64 {
 /// e^{2πik/m}, from a table for m ≤ 32 (each point is then independent of
 /// the others: no chain of rotations).
 fn unit_root(m: usize, k: usize) -> Complex64 {
-    if m <= 32 && k < m {
+    if m <= LANE_DEGREES && k < m {
         let (re, im) = unit_roots().get(m, k);
         Complex64::new(re, im)
     } else {
@@ -327,13 +327,13 @@ struct UnitRoots {
 }
 
 /// Length of the tables of [`UnitRoots`] (33 · 32 entries used).
-const UNIT_ROOTS_LEN: usize = 2048;
+const UNIT_ROOTS_LEN: usize = ((LANE_DEGREES + 1) * LANE_DEGREES).next_power_of_two();
 
 impl UnitRoots {
     /// e^{2πik/m} for m ≤ 32, k < 32 (k ≥ m: e^{2πik/m} too; m = 0: 1).
     #[inline(always)]
     fn get(&self, m: usize, k: usize) -> (f64, f64) {
-        let at = (32 * m + k) & (UNIT_ROOTS_LEN - 1);
+        let at = (LANE_DEGREES * m + k) & (UNIT_ROOTS_LEN - 1);
         (self.re[at], self.im[at])
     }
 }
@@ -345,8 +345,8 @@ fn unit_roots() -> &'static UnitRoots {
             re: [0.0; UNIT_ROOTS_LEN],
             im: [0.0; UNIT_ROOTS_LEN],
         };
-        for m in 0..=32 {
-            for k in 0..32 {
+        for m in 0..=LANE_DEGREES {
+            for k in 0..LANE_DEGREES {
                 let r = Complex64::from_polar(1.0, 2.0 * PI * k as f64 / m.max(1) as f64);
                 (t.re[32 * m + k], t.im[32 * m + k]) = (r.re, r.im);
             }

@@ -11,12 +11,12 @@
 //! overlap.
 
 use super::{Routh, ZERO_TOL};
-pub use crate::aberth::batch::WIDTH;
-use crate::aberth::batch::{Row, RowMask};
-use crate::lanes::{flag, select};
+pub use crate::simd::WIDTH;
+use crate::simd::{flag, select};
+use crate::simd::{Row, RowMask};
 
 /// Largest degree of the batched form (that of `regular_routh`).
-pub const MAX_DEGREE: usize = 32;
+pub use crate::simd::MAX_DEGREE;
 
 /// Entries per Routh row at [`MAX_DEGREE`].
 const MAX_WIDTH: usize = MAX_DEGREE / 2 + 1;
@@ -29,7 +29,7 @@ const MAX_WIDTH: usize = MAX_DEGREE / 2 + 1;
 /// not fit.
 ///
 /// ```
-/// use sailstab_poly::routh::{batch::regular_routh_batch, routh};
+/// use sailstab_poly::verdict::routh::{batch::regular_routh_batch, routh};
 /// let a: [&[f64]; 2] = [&[1.0, 6.0, 11.0, 6.0], &[1.0, 1.0, 4.0, 4.0]];
 /// let t = regular_routh_batch(&a);
 /// assert_eq!(t[0].as_ref(), Some(&routh(a[0]))); // (λ+1)(λ+2)(λ+3)
@@ -170,7 +170,7 @@ fn row_max(row: &[Row]) -> Row {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::routh::routh;
+    use crate::verdict::routh::routh;
 
     #[test]
     fn each_lane_is_the_scalar_table() {

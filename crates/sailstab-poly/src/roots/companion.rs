@@ -12,7 +12,7 @@ use num_complex::Complex64;
 /// C = [[−a₁/a₀, …, −aₙ/a₀], [1, 0, …], …, [0, …, 1, 0]].
 ///
 /// ```
-/// use sailstab_poly::{companion::companion_roots, poly::Poly};
+/// use sailstab_poly::{poly::Poly, roots::companion::companion_roots};
 /// let r = companion_roots(&Poly::new(&[1.0, 0.0, -4.0]).unwrap()).unwrap();
 /// let mut re: Vec<f64> = r.iter().map(|z| z.re).collect();
 /// re.sort_by(f64::total_cmp);

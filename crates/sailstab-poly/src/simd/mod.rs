@@ -1,6 +1,10 @@
-//! Blocks of [`LANES`] complex points in SIMD lanes: the layout shared by
-//! Aberth's iteration ([`crate::aberth`]) and the inclusion radii
-//! ([`crate::inclusion`]). Every function here is written for one lane and
+//! The SIMD layer every fast kernel goes through: the one degree cap
+//! [`MAX_DEGREE`] of the lane forms, rows of [`WIDTH`] polynomials
+//! ([`Batch`], one polynomial per lane), and blocks of [`LANES`] complex
+//! points of one polynomial ([`Blocks`]), shared by Aberth's iteration
+//! ([`crate::roots::aberth`]), the inclusion radii
+//! ([`crate::roots::inclusion`]) and the Routh tables
+//! ([`crate::verdict::routh`]). Every function here is written for one lane and
 //! `#[inline(always)]`, so that it is vectorised across the block inside the
 //! caller's `pulp` dispatch (one AVX-512 register, or two AVX2 registers,
 //! per block). No reassociation, and no fused multiply–adds except in
@@ -9,6 +13,25 @@
 //! bits of the scalar code.
 
 use num_complex::Complex64;
+
+mod batch;
+pub use batch::Batch;
+
+/// Largest degree a batch holds.
+pub const MAX_DEGREE: usize = 32;
+
+/// Polynomials per row: two AVX-512 registers (four AVX2) per operation.
+/// (Eight measured about the same; the iteration is bound by the
+/// throughput of its divisions and Horner steps, not by their latency.)
+pub const WIDTH: usize = 16;
+
+/// One value per polynomial of a batch.
+pub type Row = [f64; WIDTH];
+/// One flag per polynomial of a batch (all bits set for true).
+pub type RowMask = [u64; WIDTH];
+
+/// Per-root values of one polynomial, on the stack up to degree 8.
+pub type Points<T> = smallvec::SmallVec<[T; 8]>;
 
 /// Points per block.
 pub const LANES: usize = 8;
@@ -43,9 +66,10 @@ pub fn any<const W: usize>(m: &[u64; W]) -> bool {
     m.iter().fold(0, |acc, &x| acc | x) != 0
 }
 
-/// Most blocks: degrees above `MAX_BLOCKS · LANES` = 32 use the scalar
-/// forms.
-pub const MAX_BLOCKS: usize = 4;
+/// Most blocks: degrees above `MAX_BLOCKS · LANES` = [`MAX_DEGREE`] use the
+/// scalar forms.
+pub const MAX_BLOCKS: usize = MAX_DEGREE / LANES;
+const _: () = assert!(MAX_BLOCKS * LANES == MAX_DEGREE);
 
 /// Points in blocks of real and imaginary parts, on the stack; the unused
 /// lanes hold 0.
