@@ -6,9 +6,9 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use sailstab_model::mm::{descending, lambda, MmSpec};
 use sailstab_model::params::Value;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::aberth::AberthParams;
 use sailstab_poly::roots::companion::companion_roots;
 use sailstab_poly::roots::find_roots_batch;
+use sailstab_poly::roots::RootParams;
 use sailstab_poly::verdict::classify;
 use std::hint::black_box;
 
@@ -46,7 +46,7 @@ pub fn random_polys(n: usize, count: usize) -> Vec<Poly> {
 /// Roots with radii of all `polys` through the batched route
 /// (`find_roots_batch`: sixteen polynomials of one degree at a time).
 fn batched_root_count(polys: &[Poly]) -> usize {
-    find_roots_batch(polys, &AberthParams::default())
+    find_roots_batch(polys, &RootParams::default())
         .into_iter()
         .map(|r| r.unwrap().roots.len())
         .sum()

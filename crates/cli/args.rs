@@ -212,8 +212,28 @@ pub struct RootsArgs {
     /// report the fastest run (the first touches cold memory)
     #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000), requires = "timing")]
     pub timing_runs: u32,
+    /// The implementation: the fast SIMD kernels, or the plain scalar
+    /// reference route (for cross-checks; the same guarantees)
+    #[arg(long, value_enum, default_value = "auto")]
+    pub kernel: KernelArg,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// `--kernel` of `sailstab roots`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum KernelArg {
+    Auto,
+    Reference,
+}
+
+impl From<KernelArg> for sailstab_poly::roots::Kernel {
+    fn from(k: KernelArg) -> Self {
+        match k {
+            KernelArg::Auto => sailstab_poly::roots::Kernel::Auto,
+            KernelArg::Reference => sailstab_poly::roots::Kernel::Reference,
+        }
+    }
 }
 
 #[derive(Debug, Args)]

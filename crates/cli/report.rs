@@ -10,9 +10,9 @@
 
 use crate::error::CliError;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::aberth::AberthParams;
-use sailstab_poly::roots::{find_roots_batch, Root, Roots};
-use sailstab_poly::verdict::{classify, classify_all, Verdict};
+use sailstab_poly::roots::RootParams;
+use sailstab_poly::roots::{find_roots_batch, Kernel, Root, Roots};
+use sailstab_poly::verdict::{classify, classify_all_with, Verdict};
 use serde::Serialize;
 use std::borrow::Cow;
 use std::fmt;
@@ -32,24 +32,29 @@ pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
 
 /// [`analyse`] for many polynomials: the roots in batches
 /// ([`find_roots_batch`]), the first failure being the error, then the
-/// verdicts in batches ([`classify_all`]). Runs `runs` (≥ 1) times and
+/// verdicts in batches ([`classify_all_with`]), by `kernel`. Runs `runs` (≥ 1) times and
 /// returns the last run's analyses with the fastest run's times in seconds:
 /// (roots with radii, everything).
 pub fn analyse_all(
     polys: &[Poly],
     runs: u32,
+    kernel: Kernel,
 ) -> Result<(impl Iterator<Item = Analysis>, (f64, f64)), CliError> {
     let (mut found, mut best) = ((Vec::new(), Vec::new()), (f64::INFINITY, f64::INFINITY));
     for _ in 0..runs.max(1) {
         // The previous run's results are freed first, as a single run finds them.
         drop(std::mem::take(&mut found));
         let start = std::time::Instant::now();
-        let roots = find_roots_batch(polys, &AberthParams::default())
+        let params = RootParams {
+            kernel,
+            ..RootParams::default()
+        };
+        let roots = find_roots_batch(polys, &params)
             .into_iter()
             .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
             .collect::<Result<Vec<Roots>, CliError>>()?;
         let half = start.elapsed().as_secs_f64();
-        let verdicts = classify_all(polys, &roots);
+        let verdicts = classify_all_with(polys, &roots, kernel);
         let all = start.elapsed().as_secs_f64();
         found = (roots, verdicts);
         if all < best.1 {

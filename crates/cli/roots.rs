@@ -204,7 +204,7 @@ pub fn run(args: &RootsArgs) -> Result<(), CliError> {
     type Any = std::iter::Empty<Analysis>;
     let (format, sink) = args.out.prepare::<RootsReport<Any>>("roots")?;
     let (lines, polys): (Vec<usize>, Vec<Poly>) = inputs(args)?.into_iter().unzip();
-    let (analyses, (roots_t, t)) = analyse_all(&polys, args.timing_runs)?;
+    let (analyses, (roots_t, t)) = analyse_all(&polys, args.timing_runs, args.kernel.into())?;
     if args.timing {
         let each = |t: f64| t / polys.len() as f64 * 1e6;
         eprintln!(

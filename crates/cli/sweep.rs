@@ -8,8 +8,8 @@ use crate::sail::flag;
 use num_complex::Complex64;
 use sailstab_model::any::{canonical_name, CharPolyRoute, SailSpec};
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::aberth::AberthParams;
 use sailstab_poly::roots::approximate_roots_from;
+use sailstab_poly::roots::RootParams;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 
 /// A swept parameter (its one spelling) and its values.
@@ -145,7 +145,7 @@ pub fn poly_at(base: &SailSpec, name: &str, v: f64) -> Result<Vec<f64>, CliError
 /// refined `trace` events use the guaranteed route).
 pub fn sweep(base: &SailSpec, axis: &Axis) -> Result<Tracked, CliError> {
     let bar = crate::output::progress(axis.values.len());
-    let params = AberthParams::default();
+    let params = RootParams::default();
     let name = axis.name.as_str();
     // Along Γ the polynomial is A + ΓB (checked): one axpy per point instead
     // of resolving the model.

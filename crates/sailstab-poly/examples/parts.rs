@@ -10,8 +10,9 @@
 //! coefficients in [−1, 1] from a fixed stream, as in `benches/roots.rs`.
 
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::aberth::{initial_points, AberthParams};
+use sailstab_poly::roots::aberth::initial_points;
 use sailstab_poly::roots::find_roots_batch;
+use sailstab_poly::roots::RootParams;
 use sailstab_poly::verdict::hurwitz::hurwitz_determinants;
 use sailstab_poly::verdict::routh::routh;
 use sailstab_poly::verdict::{classify, classify_all};
@@ -46,10 +47,7 @@ fn main() {
     for _ in 0..15 {
         let t = Instant::now();
         for _ in 0..reps {
-            black_box(find_roots_batch(
-                black_box(&polys),
-                &AberthParams::default(),
-            ));
+            black_box(find_roots_batch(black_box(&polys), &RootParams::default()));
         }
         best[0] = best[0].min(per_poly(t));
         let t = Instant::now();

@@ -1,6 +1,15 @@
 //! Real polynomials: roots with guaranteed inclusion radii, Routh–Hurwitz and
 //! stability classification. Knows nothing about sails.
 //!
+//! - [`roots`]: every root with a guaranteed radius, by a readable
+//!   reference route or the fast kernels ([`roots::RootParams`]).
+//! - [`verdict`]: stability from the discs, confirmed by Routh's table,
+//!   the Hurwitz determinants and Liénard–Chipart.
+//! - `simd` (private): the lane layout and the degree cap the fast kernels
+//!   share.
+//! - [`pencil`], [`jet`]: double roots of affine families and polynomials
+//!   with parameter derivatives; [`balance`]: matrix balancing.
+//!
 //! Coefficient order, everywhere in this crate: descending powers, leading
 //! coefficient first (`[1, 0, -2]` is λ² − 2).
 //!

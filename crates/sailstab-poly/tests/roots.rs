@@ -7,8 +7,8 @@
 use num_complex::Complex64;
 use proptest::prelude::*;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::aberth::AberthParams;
 use sailstab_poly::roots::companion::companion_roots;
+use sailstab_poly::roots::RootParams;
 use sailstab_poly::roots::{find_roots_batch, Root};
 
 /// A factor of the constructed polynomial in w = 2z: a real root r/2
@@ -122,7 +122,7 @@ proptest! {
             .filter_map(|f| expand(f))
             .map(|(c, t)| (Poly::new(&c).unwrap(), t))
             .unzip();
-        let batched = find_roots_batch(&polys, &AberthParams::default());
+        let batched = find_roots_batch(&polys, &RootParams::default());
         prop_assert_eq!(batched.len(), polys.len());
         for ((p, truth), r) in polys.iter().zip(&truths).zip(batched) {
             let r = r.unwrap();
@@ -292,4 +292,109 @@ fn extreme_ranges_are_refused_or_bounded_never_falsely() {
         &[Complex64::new(0.0, 0.0), Complex64::new(-1e-200, 0.0)],
     )
     .unwrap();
+}
+
+/// The reference and the fast kernel hold each other: every disc of one
+/// meets a disc of the other (both hold the true roots), and the verdicts
+/// and their counts are the same.
+fn kernels_agree(p: &Poly) -> Result<(), String> {
+    use sailstab_poly::roots::find_roots;
+    use sailstab_poly::verdict::{classify, classify_reference};
+    let fast = find_roots(p, &RootParams::default()).map_err(|e| e.to_string())?;
+    let slow = find_roots(p, &RootParams::reference()).map_err(|e| e.to_string())?;
+    for (a, b) in [(&fast, &slow), (&slow, &fast)] {
+        for r in &a.roots {
+            let meets = b
+                .roots
+                .iter()
+                .any(|s| (r.value() - s.value()).norm() <= r.radius + s.radius);
+            if !meets {
+                return Err(format!("{r:?} meets no disc of {:?}", b.roots));
+            }
+        }
+    }
+    let (v, w) = (classify(p, &fast), classify_reference(p, &slow));
+    if v.stability != w.stability || v.routh.counts != w.routh.counts {
+        return Err(format!("verdicts differ: {v:?} and {w:?}"));
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    #[test]
+    fn the_reference_kernel_holds_the_fast_one_on_constructed_roots(
+        factors in prop::collection::vec(factor(), 1..12),
+    ) {
+        let Some((coeffs, _)) = expand(&factors) else {
+            return Err(TestCaseError::reject("coefficients not exact in f64"));
+        };
+        kernels_agree(&Poly::new(&coeffs).unwrap()).map_err(TestCaseError::fail)?;
+    }
+
+    #[test]
+    fn the_reference_kernel_holds_the_fast_one_on_random_coefficients(
+        coeffs in prop::collection::vec(-1.0..1.0f64, 2..22),
+        scale in -30i32..30,
+    ) {
+        // Coefficients spread over many magnitudes, as the sails' are.
+        let a: Vec<f64> = coeffs
+            .iter()
+            .enumerate()
+            .map(|(i, c)| c * 2f64.powi(scale * i as i32 / 8))
+            .collect();
+        prop_assume!(a[0] != 0.0);
+        kernels_agree(&Poly::new(&a).unwrap()).map_err(TestCaseError::fail)?;
+    }
+}
+
+#[test]
+fn the_batched_route_and_verdicts_agree_with_the_reference() {
+    use sailstab_poly::roots::Kernel;
+    use sailstab_poly::verdict::{classify_all, classify_all_with};
+    let mut s = sailstab_testkit::Stream::new(99);
+    // The kernels are different code: their approximations differ in the
+    // last bits somewhere (else the switch would select nothing).
+    let mut differing = 0;
+    for degree in [3, 6, 6, 10, 20] {
+        let polys: Vec<Poly> = (0..200)
+            .map(|_| {
+                let a: Vec<f64> = std::iter::once(1.0)
+                    .chain((0..degree).map(|_| s.signed()))
+                    .collect();
+                Poly::new(&a).unwrap()
+            })
+            .collect();
+        let fast: Vec<_> = find_roots_batch(&polys, &RootParams::default())
+            .into_iter()
+            .map(Result::unwrap)
+            .collect();
+        let slow: Vec<_> = find_roots_batch(&polys, &RootParams::reference())
+            .into_iter()
+            .map(Result::unwrap)
+            .collect();
+        let v = classify_all(&polys, &fast);
+        let w = classify_all_with(&polys, &slow, Kernel::Reference);
+        for (i, p) in polys.iter().enumerate() {
+            differing += usize::from(fast[i].roots != slow[i].roots);
+            kernels_agree(p).unwrap();
+            assert_eq!(
+                fast[i].roots.iter().map(|r| r.multiplicity).sum::<usize>(),
+                degree
+            );
+            assert_eq!(v[i].stability, w[i].stability, "{p:?}");
+            assert_eq!(v[i].routh.counts, w[i].routh.counts, "{p:?}");
+            for r in &slow[i].roots {
+                assert!(
+                    fast[i]
+                        .roots
+                        .iter()
+                        .any(|f| (r.value() - f.value()).norm() <= r.radius + f.radius),
+                    "{p:?}: {r:?}"
+                );
+            }
+        }
+    }
+    assert!(differing > 100, "only {differing} of 1000 differ");
 }

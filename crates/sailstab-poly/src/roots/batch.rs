@@ -7,11 +7,12 @@
 
 use super::aberth::batch;
 use super::settle::{in_lane_order, settle};
-use super::{find_roots, finish, symmetrize, Method, Roots};
+use super::{find_roots, finish, symmetrize, Kernel, Method, Roots};
 use crate::error::PolyError;
 use crate::poly::Poly;
-use crate::roots::aberth::{initial_points_batch, AberthParams, Outcome, LANE_SWEEPS};
+use crate::roots::aberth::{initial_points_batch, Outcome, LANE_SWEEPS};
 use crate::roots::inclusion::inclusion_radii;
+use crate::roots::RootParams;
 use crate::simd::{Batch, Points, MAX_DEGREE, WIDTH};
 use num_complex::Complex64;
 
@@ -25,18 +26,21 @@ use num_complex::Complex64;
 /// are guaranteed either way.
 ///
 /// ```
-/// use sailstab_poly::{poly::Poly, roots::{aberth::AberthParams, find_roots_batch}};
+/// use sailstab_poly::{poly::Poly, roots::{RootParams, find_roots_batch}};
 /// let polys: Vec<Poly> = (1..=10)
 ///     .map(|c| Poly::new(&[1.0, 0.0, c as f64]).unwrap())
 ///     .collect();
-/// let roots = find_roots_batch(&polys, &AberthParams::default());
+/// let roots = find_roots_batch(&polys, &RootParams::default());
 /// // λ² + c: roots ±i√c.
 /// for (c, r) in (1..=10).zip(&roots) {
 ///     let r = r.as_ref().unwrap();
 ///     assert!((r.roots[0].im - (c as f64).sqrt()).abs() <= r.roots[0].radius);
 /// }
 /// ```
-pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+pub fn find_roots_batch(polys: &[Poly], params: &RootParams) -> Vec<Result<Roots, PolyError>> {
+    if params.kernel == Kernel::Reference {
+        return polys.iter().map(|p| find_roots(p, params)).collect();
+    }
     // Blocks small enough for the working set (starts, approximations,
     // results) to stay in cache.
     let mut out = Vec::with_capacity(polys.len());
@@ -50,7 +54,7 @@ pub fn find_roots_batch(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roo
 const BATCH_BLOCK: usize = 256;
 
 /// [`find_roots_batch`] on one block.
-fn find_roots_block(polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+fn find_roots_block(polys: &[Poly], params: &RootParams) -> Vec<Result<Roots, PolyError>> {
     Queues::new(polys).solve(polys, params)
 }
 
@@ -103,7 +107,7 @@ impl Queues {
     /// The roots of all of `polys`: through [`find_roots`] for those the
     /// lanes do not take or do not settle, through [`finish_chunk`] for each
     /// chunk of at most [`WIDTH`] converged ones of a degree.
-    fn solve(&self, polys: &[Poly], params: &AberthParams) -> Vec<Result<Roots, PolyError>> {
+    fn solve(&self, polys: &[Poly], params: &RootParams) -> Vec<Result<Roots, PolyError>> {
         let alone = |i: usize| find_roots(&polys[i], params);
         let mut out: Vec<Option<Result<Roots, PolyError>>> = polys.iter().map(|_| None).collect();
         for &i in &self.alone {
@@ -163,7 +167,7 @@ impl Queue {
     fn iterate(
         &self,
         polys: &[Poly],
-        params: &AberthParams,
+        params: &RootParams,
     ) -> (Vec<(usize, usize)>, Vec<Complex64>, Vec<usize>) {
         let n = self.n;
         let a: Vec<&[f64]> = self.polys.iter().map(|&i| polys[i].coeffs()).collect();
@@ -283,7 +287,7 @@ mod tests {
     fn each_lane_finishes_as_the_scalar_forms_do() {
         let polys = mixed(500);
         let want = scalar_finish(&polys);
-        let got = find_roots_batch(&polys, &AberthParams::default());
+        let got = find_roots_batch(&polys, &RootParams::default());
         let mut compared = 0;
         for ((p, w), g) in polys.iter().zip(&want).zip(&got) {
             if let Some(w) = w {
@@ -315,9 +319,9 @@ mod tests {
         let fits = |p: &Poly| batch::fits(p.coeffs(), &crate::roots::aberth::initial_points(p));
         let refused = polys.iter().filter(|p| !fits(p)).count();
         assert!((40..60).contains(&refused), "{refused}");
-        let together = find_roots_batch(&polys, &AberthParams::default());
+        let together = find_roots_batch(&polys, &RootParams::default());
         for (p, got) in polys.iter().zip(&together) {
-            let alone = find_roots_batch(std::slice::from_ref(p), &AberthParams::default());
+            let alone = find_roots_batch(std::slice::from_ref(p), &RootParams::default());
             assert_eq!(got, &alone[0], "{:?}", p.coeffs());
         }
     }

@@ -32,10 +32,12 @@ use num_complex::Complex64;
 pub fn inclusion_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
     pulp::Arch::new()
         .dispatch(Radii { a: p.coeffs(), z })
-        .unwrap_or_else(|| scalar_radii(p, z))
+        .unwrap_or_else(|| reference_radii(p, z))
 }
 
-fn scalar_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
+/// [`inclusion_radii`] by the scalar formula, one root at a time: the
+/// reference the lanes reproduce bit for bit.
+pub fn reference_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
     let n = z.len();
     let a0 = p.coeffs()[0].abs();
     (0..n)
@@ -62,7 +64,7 @@ impl pulp::WithSimd for Radii<'_> {
     }
 }
 
-/// [`scalar_radii`] in lanes, or `None` where a modulus or the distance
+/// [`reference_radii`] in lanes, or `None` where a modulus or the distance
 /// product leaves the normal range.
 #[inline(always)]
 fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
@@ -106,7 +108,7 @@ fn radii_in_lanes(a: &[f64], z: &[Complex64]) -> Option<Vec<f64>> {
 }
 
 /// The radii of a batch of polynomials ([`crate::roots::aberth::batch`]), bit for
-/// bit [`scalar_radii`] of each: entry k of `r` (n entries) receives n|W_k|
+/// bit [`reference_radii`] of each: entry k of `r` (n entries) receives n|W_k|
 /// by lane; a lane's flag in the result is clear where a modulus or a
 /// distance product of its polynomial leaves the normal range (the scalar
 /// formula must redo it).
@@ -322,7 +324,7 @@ mod tests {
             };
             assert_eq!(
                 pulp::Arch::new().dispatch(lanes),
-                Some(scalar_radii(&p, &z)),
+                Some(reference_radii(&p, &z)),
                 "n = {n}"
             );
         }
@@ -358,7 +360,7 @@ mod tests {
                 let column: Vec<f64> = r.iter().map(|rk| rk[l]).collect();
                 assert_eq!(
                     column,
-                    scalar_radii(&Poly::new(&a[l]).unwrap(), &z[l]),
+                    reference_radii(&Poly::new(&a[l]).unwrap(), &z[l]),
                     "n = {n}, lane {l}"
                 );
             }

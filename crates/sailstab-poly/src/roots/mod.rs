@@ -1,9 +1,29 @@
 //! All roots of a real polynomial, each with a guaranteed inclusion radius,
 //! exact conjugate symmetry, exactly real isolated real roots, and clusters
 //! (multiple roots) reported as one entry with their multiplicity.
+//!
+//! The route, as [`find_roots`] takes it with [`Kernel::Reference`] (read
+//! it first; [`RootParams`] selects it):
+//! 1. exact zero roots split off, then starting points on circles from the
+//!    Newton polygon of the coefficient moduli (`starts.rs`);
+//! 2. Aberth's iteration, one approximation at a time in Gauss–Seidel
+//!    order (`aberth/scalar.rs`; [`aberth`] has the correction's formula),
+//!    with the companion matrix's eigenvalues as the fallback
+//!    ([`companion`]);
+//! 3. conjugate symmetry made exact, Weierstrass–Gerschgorin radii
+//!    ([`inclusion::reference_radii`]), overlapping discs merged into
+//!    clusters, and the check that each disc is isolated (`finish`).
+//!
+//! [`Kernel::Auto`] (the default) runs steps 2 and 3 in SIMD lanes where
+//! they apply (`aberth/lanes.rs`, [`inclusion::inclusion_radii`]), and
+//! [`find_roots_batch`] sixteen polynomials of one degree at a time
+//! (`batch.rs`, `aberth/batch.rs`, `settle.rs`). [`approximate_roots_from`]
+//! gives approximations without radii from warm starts (`newton.rs`). The
+//! kernels' roots hold each other's discs and give the same verdicts on
+//! every test polynomial (`tests/roots.rs`).
 
 use crate::error::PolyError;
-use aberth::{aberth_from, initial_points, separate_coincident, AberthParams};
+use aberth::{aberth_from, initial_points, separate_coincident};
 use companion::companion_roots;
 use inclusion::{components, inclusion_radii};
 
@@ -12,11 +32,13 @@ mod batch;
 pub mod companion;
 pub mod inclusion;
 mod newton;
+mod params;
 mod settle;
 mod starts;
 use crate::poly::{abs, Poly};
 pub use batch::find_roots_batch;
 use num_complex::Complex64;
+pub use params::{Kernel, RootParams};
 
 /// A root, or a cluster of `multiplicity` roots, of a polynomial: the disc of
 /// `radius` about (re, im) holds exactly `multiplicity` roots (guaranteed).
@@ -93,13 +115,13 @@ impl Poly {
     /// assert!((r.roots[0].re + 1.0).abs() <= r.roots[0].radius.max(1e-15));
     /// ```
     pub fn roots(&self) -> Result<Roots, PolyError> {
-        find_roots(self, &AberthParams::default())
+        find_roots(self, &RootParams::default())
     }
 }
 
 /// All roots of `p`. Exact zero roots (trailing zero coefficients) are split
 /// off first and reported with radius 0.
-pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
+pub fn find_roots(p: &Poly, params: &RootParams) -> Result<Roots, PolyError> {
     find_roots_from(p, None, params)
 }
 
@@ -110,12 +132,15 @@ pub fn find_roots(p: &Poly, params: &AberthParams) -> Result<Roots, PolyError> {
 pub fn find_roots_from(
     p: &Poly,
     start: Option<&[Complex64]>,
-    params: &AberthParams,
+    params: &RootParams,
 ) -> Result<Roots, PolyError> {
     let (q, zeros) = deflate(p)?;
     let q = q.as_ref();
     let (z, method, iterations) = approximations(q, start, params)?;
-    let mut r = inclusion_radii(q, &z);
+    let mut r = match params.kernel {
+        Kernel::Reference => inclusion::reference_radii(q, &z),
+        Kernel::Auto => inclusion_radii(q, &z),
+    };
     finish(zeros, &z, &mut r, method, iterations)
 }
 
@@ -179,7 +204,7 @@ fn deflate(p: &Poly) -> Result<(std::borrow::Cow<'_, Poly>, usize), PolyError> {
 fn approximations(
     q: &Poly,
     start: Option<&[Complex64]>,
-    params: &AberthParams,
+    params: &RootParams,
 ) -> Result<(Vec<Complex64>, Method, usize), PolyError> {
     if q.degree() == 0 {
         return Ok((Vec::new(), Method::Aberth, 0));
@@ -216,8 +241,8 @@ fn approximations(
 /// (`newton.rs`); otherwise, and without a start, Aberth's iteration runs.
 ///
 /// ```
-/// use sailstab_poly::{poly::Poly, roots::{aberth::AberthParams, approximate_roots_from}};
-/// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &AberthParams::default()).unwrap();
+/// use sailstab_poly::{poly::Poly, roots::{RootParams, approximate_roots_from}};
+/// let z = approximate_roots_from(&Poly::new(&[1.0, 0.0, 4.0, 0.0]).unwrap(), None, &RootParams::default()).unwrap();
 /// assert_eq!(z.len(), 3);
 /// assert!(z.iter().any(|r| *r == num_complex::Complex64::new(0.0, 0.0)));
 ///
@@ -225,14 +250,14 @@ fn approximations(
 /// use num_complex::Complex64;
 /// let p = Poly::new(&[1.0, 1.0, 4.0]).unwrap(); // z² + z + 4 = 0: z = −½ ± i√15/2
 /// let start = [Complex64::new(-0.5, -1.9), Complex64::new(-0.5, 1.9)];
-/// let w = approximate_roots_from(&p, Some(&start), &AberthParams::default()).unwrap();
+/// let w = approximate_roots_from(&p, Some(&start), &RootParams::default()).unwrap();
 /// assert_eq!(w[0], w[1].conj());
 /// assert!((w[1] - Complex64::new(-0.5, 15f64.sqrt() / 2.0)).norm() < 1e-15);
 /// ```
 pub fn approximate_roots_from(
     p: &Poly,
     start: Option<&[Complex64]>,
-    params: &AberthParams,
+    params: &RootParams,
 ) -> Result<Vec<Complex64>, PolyError> {
     let (q, zeros) = deflate(p)?;
     let q = q.as_ref();

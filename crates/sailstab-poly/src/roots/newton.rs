@@ -288,9 +288,7 @@ mod tests {
                 })
                 .collect();
             let z = newton_from(&p, &start).expect("well-separated roots are accepted");
-            let discs =
-                crate::roots::find_roots(&p, &crate::roots::aberth::AberthParams::default())
-                    .unwrap();
+            let discs = crate::roots::find_roots(&p, &crate::roots::RootParams::default()).unwrap();
             for w in &z {
                 let in_a_disc = discs.roots.iter().any(|d| {
                     let slack = 0.5 * d.radius + 4.0 * UNIT_ROUNDOFF * d.value().norm();
@@ -326,7 +324,7 @@ mod tests {
             14.542646244115812,
             0.0050056865464249605,
         ];
-        let params = crate::roots::aberth::AberthParams::default();
+        let params = crate::roots::RootParams::default();
         let n = 2000;
         let at = |i: usize| {
             let g = (1e-4f64.ln() * (1.0 - i as f64 / (n - 1) as f64)).exp();

@@ -2,7 +2,7 @@
 //! Routh–Hurwitz.
 
 use crate::poly::Poly;
-use crate::roots::Roots;
+use crate::roots::{Kernel, Roots};
 use hurwitz::{from_routh, hurwitz_determinants};
 use lienard_chipart::lienard_chipart_with;
 use routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
@@ -68,6 +68,12 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
     classify_with(p, roots, routh(p.coeffs()))
 }
 
+/// [`classify`] from the general Routh table, without the regular case's
+/// fast path: the reference.
+pub fn classify_reference(p: &Poly, roots: &Roots) -> Verdict {
+    classify_with(p, roots, routh::general_routh(p.coeffs()))
+}
+
 /// [`classify`] for many polynomials with their roots: the same verdicts,
 /// with the Routh tables of each [`WIDTH`] polynomials of one degree
 /// computed together in SIMD lanes ([`RegularTables`]), the general
@@ -85,6 +91,21 @@ pub fn classify(p: &Poly, roots: &Roots) -> Verdict {
 /// }
 /// ```
 pub fn classify_all(polys: &[Poly], roots: &[Roots]) -> Vec<Verdict> {
+    classify_all_with(polys, roots, Kernel::Auto)
+}
+
+/// [`classify_all`] by the kernel `kernel`: [`Kernel::Reference`] classifies
+/// one polynomial at a time from its general Routh table
+/// ([`classify_reference`]); [`Kernel::Auto`] as [`classify_all`]. The
+/// verdicts are the same (tested).
+pub fn classify_all_with(polys: &[Poly], roots: &[Roots], kernel: Kernel) -> Vec<Verdict> {
+    if kernel == Kernel::Reference {
+        return polys
+            .iter()
+            .zip(roots)
+            .map(|(p, r)| classify_reference(p, r))
+            .collect();
+    }
     let count = polys.len().min(roots.len());
     let (polys, roots) = (&polys[..count], &roots[..count]);
     let Some(len) = polys.first().map(|p| p.coeffs().len()) else {

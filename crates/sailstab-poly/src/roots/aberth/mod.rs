@@ -20,6 +20,7 @@
 
 use crate::error::PolyError;
 use crate::poly::Poly;
+use crate::roots::params::{Kernel, RootParams};
 use num_complex::Complex64;
 
 pub(crate) mod batch;
@@ -34,21 +35,6 @@ pub(crate) use lanes::Outcome;
 /// Sweeps of the lane form before the scalar form takes over: cold starts
 /// need 5–10, warm starts 1–3.
 pub(crate) const LANE_SWEEPS: usize = 50;
-
-/// Settings of the iteration.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct AberthParams {
-    /// Largest number of sweeps over all approximations.
-    pub max_iterations: usize,
-}
-
-impl Default for AberthParams {
-    fn default() -> Self {
-        AberthParams {
-            max_iterations: 200,
-        }
-    }
-}
 
 /// How the iteration ended, and with what.
 #[derive(Debug, Clone, PartialEq)]
@@ -106,7 +92,7 @@ pub(crate) fn separate_coincident(
 
 /// All roots of `p` (which must have p(0) ≠ 0 and degree ≥ 1) by Aberth's
 /// method. Non-convergence within `max_iterations` sweeps is an error.
-pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError> {
+pub fn aberth(p: &Poly, params: &RootParams) -> Result<AberthResult, PolyError> {
     aberth_from(p, initial_points(p), params)
 }
 
@@ -117,7 +103,7 @@ pub fn aberth(p: &Poly, params: &AberthParams) -> Result<AberthResult, PolyError
 pub fn aberth_from(
     p: &Poly,
     start: Vec<Complex64>,
-    params: &AberthParams,
+    params: &RootParams,
 ) -> Result<AberthResult, PolyError> {
     let n = p.degree();
     let mut z = if start.len() == n {
@@ -128,7 +114,7 @@ pub fn aberth_from(
     separate_coincident(&mut z, |k, zk| {
         zk + direction(k) * (1e-7 * (1.0 + zk.norm()))
     });
-    if lanes::in_range(p.coeffs(), &z) {
+    if params.kernel == Kernel::Auto && lanes::in_range(p.coeffs(), &z) {
         let sweeps = params.max_iterations.min(LANE_SWEEPS);
         match lanes::iterate(p.coeffs(), &mut z, sweeps) {
             lanes::Outcome::Converged(iterations) => {
@@ -156,7 +142,7 @@ mod tests {
     #[test]
     fn converges_on_a_quadratic() {
         let p = Poly::new(&[1.0, 0.0, 1.0]).unwrap();
-        let r = aberth(&p, &AberthParams::default()).unwrap();
+        let r = aberth(&p, &RootParams::default()).unwrap();
         for z in r.roots {
             assert!(((z * z) + 1.0).norm() < 1e-15);
         }

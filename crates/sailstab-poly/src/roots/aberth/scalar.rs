@@ -2,9 +2,10 @@
 //! with overflow-safe moduli: for polynomials whose roots or values leave
 //! the range of the lane form ([`super::lanes`]).
 
-use super::{direction, AberthParams, AberthResult};
+use super::{direction, AberthResult};
 use crate::error::PolyError;
 use crate::poly::Poly;
+use crate::roots::RootParams;
 use num_complex::Complex64;
 
 /// Aberth's iteration from the distinct approximations `z`: each z_k moves
@@ -13,7 +14,7 @@ use num_complex::Complex64;
 pub fn iterate(
     p: &Poly,
     mut z: Vec<Complex64>,
-    params: &AberthParams,
+    params: &RootParams,
 ) -> Result<AberthResult, PolyError> {
     let n = z.len();
     let mut done: smallvec::SmallVec<[bool; crate::simd::MAX_DEGREE]> =

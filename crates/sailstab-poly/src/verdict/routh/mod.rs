@@ -162,7 +162,7 @@ fn next_row(prev: &[f64], cur: &[f64], tol: f64, next: &mut [f64]) -> bool {
 }
 
 /// [`routh`] with both singular cases.
-fn general_routh(a: &[f64]) -> Routh {
+pub(crate) fn general_routh(a: &[f64]) -> Routh {
     let zeros = a
         .iter()
         .rev()

@@ -1,0 +1,50 @@
+//! Settings of root finding, as faer's `EvdParams` are for its
+//! eigensolvers: the kernel and the iteration's limit.
+
+/// Which implementation finds the roots. Both give roots with guaranteed
+/// radii and the same verdicts (tested on every test polynomial); the
+/// approximations differ in their last bits.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Kernel {
+    /// The plain route a reader meets first: Aberth's iteration one
+    /// approximation at a time in Gauss–Seidel order
+    /// (`roots/aberth/scalar.rs`), the Weierstrass–Gerschgorin radii by
+    /// their scalar formula ([`crate::roots::inclusion`]), one polynomial at
+    /// a time, and the verdict from the general Routh table.
+    Reference,
+    /// The fast kernels where they apply: the SIMD lane forms of Aberth's
+    /// iteration, of the radii and of the Routh tables, sixteen polynomials
+    /// of one degree at a time in the batched route; the reference forms for
+    /// the rest.
+    #[default]
+    Auto,
+}
+
+/// Settings of root finding.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RootParams {
+    /// Largest number of sweeps of Aberth's iteration over all
+    /// approximations.
+    pub max_iterations: usize,
+    /// The implementation.
+    pub kernel: Kernel,
+}
+
+impl Default for RootParams {
+    fn default() -> Self {
+        RootParams {
+            max_iterations: 200,
+            kernel: Kernel::Auto,
+        }
+    }
+}
+
+impl RootParams {
+    /// The default settings with the reference kernel.
+    pub fn reference() -> Self {
+        RootParams {
+            kernel: Kernel::Reference,
+            ..RootParams::default()
+        }
+    }
+}
