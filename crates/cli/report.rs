@@ -61,8 +61,7 @@ pub fn analyse_all(
             best = (half, all);
         }
     }
-    // Paired only as they are printed (a vector of them cost a quarter of
-    // the timed time in fresh memory).
+    // Paired only as they are printed, without a vector of them.
     let analyses = found
         .0
         .into_iter()

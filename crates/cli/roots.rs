@@ -45,9 +45,8 @@ impl<'a> RootsLine<'a> {
 }
 
 /// The report of `sailstab roots`: each polynomial with its line number and
-/// analysis. The analyses are made as they are written (a vector of them
-/// cost a quarter of the root finding's time in fresh memory), so the
-/// report is written once.
+/// analysis. The analyses are paired as they are written, without a vector
+/// of them, so the report is written once.
 pub struct RootsReport<I> {
     lines: Vec<usize>,
     polys: Vec<Poly>,

@@ -31,7 +31,7 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 /// Writes the CSV table: the header, then the rows formatted in parallel
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole). The blocks' buffers are reused from batch
-/// to batch: fresh ones cost a page fault per 4 KiB of output.
+/// to batch.
 fn write_csv(t: &Tracked, over: &str, w: &mut dyn Write) -> std::io::Result<()> {
     use rayon::prelude::*;
     let nb = t.branches.len();

@@ -19,7 +19,7 @@ use num_complex::Complex64;
 /// [`find_roots`] for many polynomials: the same guarantee and the same
 /// contract for each, computed sixteen polynomials at a time in SIMD lanes
 /// (module `aberth::batch`, one polynomial per lane, Gauss–Seidel order)
-/// where polynomials share a degree ≤ 32, have p(0) ≠ 0 and start within
+/// where polynomials share a degree ≤ [`MAX_DEGREE`], have p(0) ≠ 0 and start within
 /// the lanes' range. Any other polynomial, and any the batch does not
 /// settle, goes through [`find_roots`]. The approximations can differ from
 /// [`find_roots`]'s in the last bits (another iteration order); the discs

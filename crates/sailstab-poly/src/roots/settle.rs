@@ -10,9 +10,8 @@
 //! out of the normal range, discs that meet, a non-finite value) is
 //! flagged, and the caller finishes it by the scalar forms.
 //!
-//! (Rows are copied into locals around each lane loop: with rows of slices
-//! indexed inside it, `f64::max` or `&&`, LLVM did not vectorise the loops,
-//! and they were slower than the scalar code.)
+//! Rows are copied into locals around each lane loop, in the form the
+//! compiler vectorises (no slices of rows indexed inside the loop).
 
 use super::{within_in_squares, Root, PAIR_DISTANCE, REAL_SNAP};
 use crate::roots::inclusion::{batch_radii, might_overlap};

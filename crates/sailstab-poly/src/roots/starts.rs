@@ -93,9 +93,7 @@ pub(crate) fn initial_points_batch(a: &[&Poly], z: &mut [Complex64]) {
 const LANE_DEGREES: usize = crate::simd::MAX_DEGREE;
 
 /// The lanes' working rows, for any degree below [`LANE_DEGREES`]: set up
-/// once for all the chunks of polynomials. (Cleared for each chunk of
-/// sixteen, they took an eighth of all the instructions of
-/// `find_roots_batch` at degree 6, by callgrind.)
+/// once for all the chunks of polynomials, not cleared between chunks.
 struct Rows {
     /// The log-moduli and the hull vertex flags (n + 1 rows in use).
     v: [Row; LANE_DEGREES + 1],
@@ -355,8 +353,8 @@ fn unit_roots() -> &'static UnitRoots {
     })
 }
 
-/// e^{2πik/m} beyond the table. Out of line: inlined, its sine and cosine
-/// were computed speculatively on every call, table hit or not.
+/// e^{2πik/m} beyond the table, kept out of line so that the table's
+/// callers carry no trigonometric call.
 #[cold]
 #[inline(never)]
 fn unit_root_beyond_table(m: usize, k: usize) -> Complex64 {

@@ -21,8 +21,6 @@ pub use batch::Batch;
 pub const MAX_DEGREE: usize = 32;
 
 /// Polynomials per row: two AVX-512 registers (four AVX2) per operation.
-/// (Eight measured about the same; the iteration is bound by the
-/// throughput of its divisions and Horner steps, not by their latency.)
 pub const WIDTH: usize = 16;
 
 /// One value per polynomial of a batch.

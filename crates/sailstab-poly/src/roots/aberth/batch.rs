@@ -239,9 +239,7 @@ pub fn fits(a: &[f64], z: &[Complex64]) -> bool {
 /// [`fits`] for polynomials `a[i]` of one degree n ≤ [`MAX_DEGREE`] with
 /// their starts one after another in `z` (n each), [`WIDTH`] at a time in
 /// lanes with the arithmetic of [`super::lanes::in_range`], so that each
-/// answer is [`fits`]'s (tested). (One at a time, it was about 4 % of the
-/// batched route's time at degree 6 by perf: a chain of dependent
-/// multiply–adds per polynomial.)
+/// answer is [`fits`]'s (tested).
 pub fn fits_all(a: &[&[f64]], z: &[Complex64]) -> Vec<bool> {
     let n = z.len() / a.len().max(1);
     let fits_shape = (1..=MAX_DEGREE).contains(&n)

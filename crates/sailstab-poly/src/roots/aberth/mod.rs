@@ -46,8 +46,7 @@ pub struct AberthResult {
 }
 
 /// A unit direction for separating coincident approximations, varying with
-/// `k`, from a table (a trigonometric call here was executed speculatively
-/// on every sweep by the optimiser, whether or not a nudge was needed).
+/// `k`, from a table (no trigonometric call in the iteration).
 fn direction(k: usize) -> Complex64 {
     let (re, im) = DIRECTIONS[k % DIRECTIONS.len()];
     Complex64::new(re, im)
