@@ -6,7 +6,10 @@ process, and runs `sailstab roots --file F --timing`, which times root finding
 without parsing or printing: roots, guaranteed radii and the stability
 verdict, and roots with radii alone (what numpy.roots gives, without radii).
 The two ratios are printed in that order. Each side reports its fastest
-pass: numpy.roots over RUNS passes, sailstab over OUR_RUNS (see below). Usage: python3 benches/numpy_ratio.py [--quick]
+pass: numpy.roots over RUNS passes, sailstab over OUR_RUNS (see below). Usage:
+python3 benches/numpy_ratio.py [--quick], or python3 benches/numpy_ratio.py
+--write-sets DIR to write the three sets to DIR/NAME.txt (one polynomial per
+line, for benches/side_by_side.sh) without timing anything.
 
 Needs numpy (pip install numpy) and a release build (cargo build --release).
 OPENBLAS_CORETYPE / OPENBLAS_L2_SIZE are unset for the numpy run, as the
@@ -81,7 +84,18 @@ def main():
               f"sailstab {ours_us:7.3f} us (roots+radii {roots_us:7.3f} us)  "
               f"ratio {numpy_us / ours_us:6.1f}x ({numpy_us / roots_us:6.1f}x)")
 
+def write_sets(d):
+    os.makedirs(d, exist_ok=True)
+    for name, polys in sets().items():
+        with open(os.path.join(d, name + ".txt"), "w") as f:
+            for p in polys:
+                f.write(" ".join(repr(c) for c in p) + "\n")
+        print(os.path.join(d, name + ".txt"))
+
 if __name__ == "__main__":
+    if "--write-sets" in sys.argv:
+        write_sets(sys.argv[sys.argv.index("--write-sets") + 1])
+        sys.exit(0)
     for v in ("OPENBLAS_CORETYPE", "OPENBLAS_L2_SIZE"):
         os.environ.pop(v, None)
     main()
