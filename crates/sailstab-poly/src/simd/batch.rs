@@ -48,27 +48,32 @@ impl Batch {
     }
 
     /// Degree of the polynomials.
+    #[inline]
     pub fn degree(&self) -> usize {
         self.n
     }
 
     /// Coefficient rows: entry i holds the coefficient of z^{n−i} by lane.
+    #[inline]
     pub fn coefficients(&self) -> &[Row] {
         &self.rows[..=self.n]
     }
 
     /// Real and imaginary parts of approximation k by lane, for k < n.
+    #[inline]
     pub fn points(&self) -> (&[Row], &[Row]) {
         self.rows[self.n + 1..].split_at(self.n)
     }
 
     /// Real and imaginary parts of the approximations, to change.
+    #[inline]
     pub fn points_mut(&mut self) -> (&mut [Row], &mut [Row]) {
         let (_, re, im) = self.parts_mut();
         (re, im)
     }
 
     /// The coefficient rows, and the real and imaginary parts to change.
+    #[inline]
     pub fn parts_mut(&mut self) -> (&[Row], &mut [Row], &mut [Row]) {
         let (a, z) = self.rows.split_at_mut(self.n + 1);
         let (re, im) = z.split_at_mut(self.n);
@@ -77,6 +82,7 @@ impl Batch {
 
     /// Puts the polynomial `a` (n + 1 coefficients) and its approximations
     /// `z` (n) into lane `l`.
+    #[inline]
     pub fn load(&mut self, l: usize, a: &[f64], z: &[Complex64]) {
         for (row, &c) in self.rows.iter_mut().zip(a) {
             row[l] = c;
@@ -85,6 +91,7 @@ impl Batch {
     }
 
     /// Replaces the approximations of lane `l` by `z` (n points).
+    #[inline]
     pub fn set_points(&mut self, l: usize, z: &[Complex64]) {
         let (_, re, im) = self.parts_mut();
         for (k, zk) in z.iter().enumerate().take(re.len()) {

@@ -20,6 +20,7 @@ pub fn lienard_chipart(a: &[f64]) -> bool {
 
 /// Liénard–Chipart with the Hurwitz determinants `d` at hand (those of `a`
 /// scaled to a₀ > 0; `a` itself may have either sign of a₀).
+#[inline]
 pub fn lienard_chipart_with(a: &[f64], d: &[f64]) -> bool {
     let n = a.len() - 1;
     let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
