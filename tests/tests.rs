@@ -13,3 +13,4 @@ mod roots;
 mod sail_roots;
 mod table;
 mod trace;
+mod units;

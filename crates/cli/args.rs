@@ -191,6 +191,10 @@ pub struct YAxis {
 pub struct EigArgs {
     #[command(flatten)]
     pub sail: SailArgs,
+    /// Also in SI units: rates in 1/s, frequencies in rad/s, k and Γ in
+    /// their units, from Appendix C's nominal sail (t_s ≈ 2.92 ms for MM)
+    #[arg(long)]
+    pub dimensional: bool,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -242,6 +246,10 @@ pub struct TableArgs {
     pub sail: SailArgs,
     #[command(flatten)]
     pub x: XAxis,
+    /// In SI units instead: rates in 1/s, frequencies in rad/s, a swept k or Γ in
+    /// its unit, from Appendix C's nominal sail (t_s ≈ 2.92 ms for MM)
+    #[arg(long)]
+    pub dimensional: bool,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -256,6 +264,10 @@ pub struct TraceArgs {
     /// to their size, has a local minimum below this
     #[arg(long, default_value_t = 0.05)]
     pub coalescence_distance: f64,
+    /// In SI units instead: rates in 1/s, frequencies in rad/s, a swept k or Γ in
+    /// its unit, from Appendix C's nominal sail (t_s ≈ 2.92 ms for MM)
+    #[arg(long)]
+    pub dimensional: bool,
     #[command(flatten)]
     pub out: OutputArgs,
 }

@@ -15,7 +15,7 @@ use crate::error::CliError;
 use crate::output::{emit_checked, Report};
 use crate::report::{analyse, root_rows, RootJson, RouthHurwitzJson, SpectralAbscissaJson};
 use crate::sail::build;
-use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues};
+use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SiScales};
 use sailstab_model::equilibrium::Equilibrium;
 use sailstab_model::linearise::{routes_max_rel_diff, Linearisation};
 use sailstab_poly::poly::Poly;
@@ -29,6 +29,48 @@ pub struct EquilibriumJson {
     #[serde(flatten)]
     pub equilibrium: Equilibrium,
     pub state_names: Vec<&'static str>,
+}
+
+/// A root in SI units.
+#[derive(Serialize)]
+pub struct SiRoot {
+    pub im_rad_per_s: f64,
+    pub multiplicity: usize,
+    pub radius_per_s: f64,
+    pub re_per_s: f64,
+}
+
+/// `eig --dimensional`: the eigenvalues, k and Γ in SI units.
+#[derive(Serialize)]
+pub struct Dimensional {
+    pub eigenvalues: Vec<SiRoot>,
+    pub gamma: Option<f64>,
+    pub k: Option<f64>,
+    pub scales: SiScales,
+    pub spectral_abscissa_per_s: f64,
+}
+
+impl Dimensional {
+    fn new(sail: &AnySail, roots: &Roots) -> Dimensional {
+        let s = sail.si_scales();
+        let v = sail.values();
+        Dimensional {
+            eigenvalues: roots
+                .roots
+                .iter()
+                .map(|r| SiRoot {
+                    im_rad_per_s: r.im / s.t_s,
+                    multiplicity: r.multiplicity,
+                    radius_per_s: r.radius / s.t_s,
+                    re_per_s: r.re / s.t_s,
+                })
+                .collect(),
+            gamma: v.get("gamma").map(|g| g * s.gamma_s),
+            k: v.get("k").map(|k| k * s.k_s),
+            spectral_abscissa_per_s: roots.spectral_abscissa().0 / s.t_s,
+            scales: s,
+        }
+    }
 }
 
 /// The report of `sailstab eig`.
@@ -46,12 +88,14 @@ pub struct EigReport {
     pub spectral_abscissa: SpectralAbscissaJson,
     pub stability: &'static str,
     pub trivial_zero_roots: usize,
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub dimensional: Option<Dimensional>,
     #[serde(skip)]
     roots: Roots,
 }
 
 /// Linearises the sail and analyses its non-trivial factor.
-pub fn report(sail: &AnySail) -> Result<EigReport, CliError> {
+pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> {
     let Linearisation {
         equilibrium,
         jacobian,
@@ -76,6 +120,7 @@ pub fn report(sail: &AnySail) -> Result<EigReport, CliError> {
         spectral_abscissa: analysis.spectral_abscissa_json(),
         stability: analysis.stability(),
         trivial_zero_roots,
+        dimensional: dimensional.then(|| Dimensional::new(sail, &analysis.roots)),
         roots: analysis.roots,
     })
 }
@@ -84,7 +129,9 @@ impl Report for EigReport {}
 
 /// Runs `sailstab eig`.
 pub fn run(args: &EigArgs) -> Result<(), CliError> {
-    emit_checked("eig", &args.out, || report(&build(&args.sail)?))
+    emit_checked("eig", &args.out, || {
+        report(&build(&args.sail)?, args.dimensional)
+    })
 }
 
 /// `x` in scientific notation, `-` for none.
@@ -156,6 +203,33 @@ impl fmt::Display for EigReport {
             self.stability, rh.rhp, rh.imag_axis, rh.lhp, rh.lienard_chipart
         )?;
         let cells: Vec<String> = rh.hurwitz.iter().map(|v| format!("{v:.4e}")).collect();
-        writeln!(f, "Hurwitz determinants: {}", cells.join(" "))
+        writeln!(f, "Hurwitz determinants: {}", cells.join(" "))?;
+        if let Some(d) = &self.dimensional {
+            let s = &d.scales;
+            writeln!(
+                f,
+                "in SI units (Appendix C's nominal sail, t_s = {:.4e} s):",
+                s.t_s
+            )?;
+            if let Some(k) = d.k {
+                writeln!(f, "  {:<16} {k:.6e} {}", "k", s.k_unit)?;
+            }
+            if let Some(g) = d.gamma {
+                writeln!(f, "  {:<16} {g:.6e} {}", "gamma", s.gamma_unit)?;
+            }
+            writeln!(
+                f,
+                "  {:>24} {:>24} {:>10} {:>4}",
+                "re [1/s]", "im [rad/s]", "radius", "mult"
+            )?;
+            for r in &d.eigenvalues {
+                writeln!(
+                    f,
+                    "  {:>24.16e} {:>24.16e} {:>10.2e} {:>4}",
+                    r.re_per_s, r.im_rad_per_s, r.radius_per_s, r.multiplicity
+                )?;
+            }
+        }
+        Ok(())
     }
 }

@@ -16,6 +16,7 @@ use crate::output::{emit, Format, Report};
 use crate::sail::spec;
 use crate::sweep::{sweep, AxisFlags};
 use num_complex::Complex64;
+use sailstab_model::any::AnySail;
 use sailstab_trace::track::Tracked;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 use std::fmt::{self, Write as _};
@@ -32,14 +33,8 @@ fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole). The blocks' buffers are reused from batch
 /// to batch.
-fn write_csv(t: &Tracked, over: &str, w: &mut dyn Write) -> std::io::Result<()> {
+fn write_csv(t: &Tracked, header: &str, w: &mut dyn Write) -> std::io::Result<()> {
     use rayon::prelude::*;
-    let nb = t.branches.len();
-    let mut header = String::from(over);
-    for b in 1..=nb {
-        let _ = write!(header, ",re{b},im{b}");
-    }
-    header.push_str(",spectral_abscissa\n");
     w.write_all(header.as_bytes())?;
     const BLOCK: usize = 4096;
     let n = t.values.len();
@@ -124,6 +119,72 @@ pub struct TableReport {
     pub over: String,
     pub model: &'static str,
     pub tracked: Tracked,
+    /// With `--dimensional`: the values are in SI units.
+    pub units: Option<Units>,
+}
+
+/// The SI units of a `--dimensional` table.
+#[derive(serde::Serialize)]
+pub struct Units {
+    /// Real parts in 1/s, imaginary parts in rad/s.
+    pub lambda: &'static str,
+    /// The time unit t_s, s, that divides the eigenvalues.
+    pub t_s: f64,
+    /// The swept parameter's unit (k or Γ), none for a dimensionless one.
+    pub x: Option<&'static str>,
+}
+
+impl Units {
+    /// Converts `t` into SI units: eigenvalues divided by t_s, a swept k or
+    /// Γ multiplied by its unit.
+    fn new(sail: &AnySail, over: &str, t: &mut Tracked) -> Units {
+        let s = sail.si_scales();
+        let (x, factor) = match over {
+            "k" => (Some(s.k_unit), s.k_s),
+            "gamma" => (Some(s.gamma_unit), s.gamma_s),
+            _ => (None, 1.0),
+        };
+        for v in &mut t.values {
+            *v *= factor;
+        }
+        for z in t.branches.iter_mut().flatten() {
+            *z /= s.t_s;
+        }
+        Units {
+            lambda: "1/s (real parts), rad/s (imaginary parts)",
+            t_s: s.t_s,
+            x,
+        }
+    }
+}
+
+/// A unit as a header suffix: `kg/s^2` is `kg_per_s2`, `N s` is `N_s`.
+fn ascii_unit(unit: &str) -> String {
+    unit.replace('/', "_per_")
+        .replace('^', "")
+        .replace(' ', "_")
+}
+
+impl TableReport {
+    /// The CSV header: `{over},re1,im1,…,spectral_abscissa`, with unit
+    /// suffixes in SI (`gamma_kg_per_s`, `re1_per_s`, `im1_rad_per_s`).
+    fn header(&self) -> String {
+        let (x, re, im, sa) = match &self.units {
+            None => (String::new(), "", "", ""),
+            Some(u) => (
+                u.x.map_or(String::new(), |x| format!("_{}", ascii_unit(x))),
+                "_per_s",
+                "_rad_per_s",
+                "_per_s",
+            ),
+        };
+        let mut h = format!("{}{x}", self.over);
+        for b in 1..=self.tracked.branches.len() {
+            let _ = write!(h, ",re{b}{re},im{b}{im}");
+        }
+        let _ = writeln!(h, ",spectral_abscissa{sa}");
+        h
+    }
 }
 
 /// A sequence serialised from an iterator's items, made as it is written.
@@ -163,6 +224,9 @@ impl Serialize for TableReport {
         doc.serialize_field("refined_steps", &t.refined_steps)?;
         let sa = Items(|| (0..t.values.len()).map(|i| [t.values[i], spectral_abscissa(t, i)]));
         doc.serialize_field("spectral_abscissa", &sa)?;
+        if let Some(u) = &self.units {
+            doc.serialize_field("units", u)?;
+        }
         doc.serialize_field("unresolved_steps", &t.unresolved_steps)?;
         doc.serialize_field("values", &t.values)?;
         doc.end()
@@ -174,9 +238,17 @@ impl Serialize for TableReport {
 impl fmt::Display for TableReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let t = &self.tracked;
+        let units = match &self.units {
+            None => "non-dimensional, Appendix C scales".to_string(),
+            Some(u) => format!(
+                "SI: {}{}",
+                u.lambda,
+                u.x.map_or(String::new(), |x| format!(", {} in {x}", self.over))
+            ),
+        };
         writeln!(
             f,
-            "eigenvalues against {} ({} model, non-dimensional, Appendix C scales)",
+            "eigenvalues against {} ({} model, {units})",
             self.over, self.model
         )?;
         write!(f, "{:>14}", self.over)?;
@@ -199,7 +271,7 @@ impl Report for TableReport {
     const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
 
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        write_csv(&self.tracked, &self.over, w)
+        write_csv(&self.tracked, &self.header(), w)
     }
 }
 
@@ -207,13 +279,17 @@ impl Report for TableReport {
 pub fn run(a: &TableArgs) -> Result<(), CliError> {
     let (format, sink) = a.out.prepare::<TableReport>("table")?;
     let base = spec(&a.sail)?;
-    let model = base.resolve()?.name();
+    let sail = base.resolve()?;
     let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
-    let tracked = sweep(&base, &axis)?;
+    let mut tracked = sweep(&base, &axis)?;
+    let units = a
+        .dimensional
+        .then(|| Units::new(&sail, &axis.name, &mut tracked));
     let report = TableReport {
         over: axis.name,
-        model,
+        model: sail.name(),
         tracked,
+        units,
     };
     emit(&report, format, sink)
 }

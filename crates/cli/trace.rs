@@ -25,7 +25,7 @@ use crate::output::{count, emit, Report};
 use crate::sail::spec;
 use crate::sweep::{poly_at, sweep, AxisFlags};
 use num_complex::Complex64;
-use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
+use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::modes::petermann_factor;
 use sailstab_poly::poly::Poly;
 use sailstab_trace::events::{find_events, Detail, Event, EventError, EventParams};
@@ -100,12 +100,54 @@ pub struct EventJson {
 #[derive(Debug, Clone, Serialize)]
 pub struct TraceReport {
     pub events: Vec<EventJson>,
+    /// With `--dimensional`: `value`, `lambda` and `distance` are in SI
+    /// units.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub units: Option<Units>,
     pub from: f64,
     pub model: &'static str,
     pub over: String,
     pub params: ParamValues,
     pub points: usize,
     pub to: f64,
+}
+
+/// The SI units of a `--dimensional` trace.
+#[derive(Debug, Clone, Serialize)]
+pub struct Units {
+    /// `lambda` and `distance`: real parts in 1/s, imaginary in rad/s.
+    pub lambda: &'static str,
+    /// The time unit t_s, s, that divides them.
+    pub t_s: f64,
+    /// The unit of `value` (k or Γ), none for a dimensionless parameter.
+    pub value: Option<&'static str>,
+}
+
+impl Units {
+    /// Converts the events into SI units.
+    fn new(sail: &AnySail, over: &str, events: &mut [EventJson]) -> Units {
+        let s = sail.si_scales();
+        let (value, factor) = match over {
+            "k" => (Some(s.k_unit), s.k_s),
+            "gamma" => (Some(s.gamma_unit), s.gamma_s),
+            _ => (None, 1.0),
+        };
+        for e in events {
+            e.value *= factor;
+            e.lambda = LambdaJson {
+                im: e.lambda.im / s.t_s,
+                re: e.lambda.re / s.t_s,
+            };
+            if let EventDetail::Coalescence { distance, .. } = &mut e.detail {
+                *distance /= s.t_s;
+            }
+        }
+        Units {
+            lambda: "1/s (real part), rad/s (imaginary part)",
+            t_s: s.t_s,
+            value,
+        }
+    }
 }
 
 /// The Petermann factor at `over` = `v` of the eigenvalue nearest `lambda`.
@@ -187,7 +229,20 @@ fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliEr
 impl fmt::Display for TraceReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let over = &self.over;
-        writeln!(f, "{} along {over}", count(self.events.len(), "event"))?;
+        let units = match &self.units {
+            None => "non-dimensional, Appendix C scales".to_string(),
+            Some(u) => format!(
+                "SI: lambda in {}{}",
+                u.lambda,
+                u.value
+                    .map_or(String::new(), |x| format!(", {over} in {x}"))
+            ),
+        };
+        writeln!(
+            f,
+            "{} along {over} ({units})",
+            count(self.events.len(), "event")
+        )?;
         for e in &self.events {
             write!(
                 f,
@@ -247,12 +302,14 @@ pub fn run(a: &TraceArgs) -> Result<(), CliError> {
             EventError::Family(c) => c,
             other => CliError::Numerical(other.to_string()),
         })?;
-    let events = events
+    let mut events = events
         .iter()
         .map(|e| event_json(&base, over, e))
         .collect::<Result<Vec<_>, _>>()?;
+    let units = a.dimensional.then(|| Units::new(&sail, over, &mut events));
     let report = TraceReport {
         events,
+        units,
         from: a.x.from,
         model: sail.name(),
         over: axis.name.clone(),

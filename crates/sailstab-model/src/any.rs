@@ -33,6 +33,7 @@ use crate::error::{ModelError, ParamError, StateError};
 use crate::linearise::{linearise, Linearisation};
 use crate::ma::{self, MaSail, MaSpec};
 use crate::mm::{self, MmSail, MmSpec};
+use crate::nominal::{ma_time_scale, NominalInputs, Scales, C};
 use crate::parametric::KGammaFamily;
 use crate::params::Value;
 use crate::presets::{preset, Preset};
@@ -367,6 +368,27 @@ pub struct PrintedBoundaries {
     pub k_min: Option<f64>,
 }
 
+/// The SI values of the non-dimensional units, from Appendix C's nominal
+/// sail (δ₀ = 0.1, ε = 0.1, φ/φ_min = 1.15, mirrors of A = 10⁻² m² at
+/// L = 1 m, accelerated as the 1 g, 10 m² reference sail to 0.2c in
+/// 15 min), as the paper gives its dimensional results ("Henceforth, our
+/// dimensional results are obtained in terms of these nominal values").
+/// MM: t_s = √(MLc/2I₀A), k_s = M/t_s², Γ_s = M/t_s (Eq.
+/// `eq:MLT_scale_factors`); simple: the same with M = 2m₁; MA:
+/// t_s = √(m₁Lc/I₀A) (the first-principles scale, `docs/errata.md` E3),
+/// k_s = m₁L/t_s², Γ_s = m₁L/t_s (Appendix B).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct SiScales {
+    /// The time unit, s (a rate λ is λ/t_s in 1/s, rad/s).
+    pub t_s: f64,
+    /// The unit of k, in `k_unit`.
+    pub k_s: f64,
+    pub k_unit: &'static str,
+    /// The unit of Γ, in `gamma_unit`.
+    pub gamma_s: f64,
+    pub gamma_unit: &'static str,
+}
+
 /// Code generic over one model's state dimension, run by [`AnySail::visit`]
 /// monomorphised for the model it holds (the time integrator's route to
 /// states on the stack).
@@ -536,6 +558,32 @@ impl AnySail {
         }
     }
 
+    /// The SI scales of the nominal sail ([`SiScales`]).
+    pub fn si_scales(&self) -> SiScales {
+        let inputs = NominalInputs::default();
+        let mm = Scales::from_inputs(&inputs);
+        let (l, area) = (inputs.l, inputs.area);
+        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit| SiScales {
+            t_s,
+            k_s: m * len / (t_s * t_s),
+            k_unit,
+            gamma_s: m * len / t_s,
+            gamma_unit,
+        };
+        match self {
+            AnySail::Mm(_) => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s"),
+            AnySail::Simple(_) => {
+                let m = 2.0 * mm.m1;
+                let t_s = (m * l * C / (2.0 * mm.i0 * area)).sqrt();
+                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s")
+            }
+            AnySail::Ma(_) => {
+                let t_s = ma_time_scale(mm.m1, l, mm.i0, area);
+                of_mass(mm.m1, t_s, l, "N", "N s")
+            }
+        }
+    }
+
     /// The characteristic polynomial as a function of k and Γ with exact
     /// parameter derivatives (Newton on double roots); an error for a model
     /// without both.
@@ -619,6 +667,23 @@ mod tests {
             let f = sail.rhs(&eq.state).unwrap();
             assert_eq!(f.len(), sail.dim());
         }
+    }
+
+    #[test]
+    fn si_scales_are_appendix_cs() {
+        // Appendix C: t_s ≈ 2.92 × 10⁻³ s, k_s ≈ 0.260 kg/s², Γ_s ≈ 7.6 × 10⁻⁴ kg/s.
+        let s = SailSpec::new(Model::Mm).resolve().unwrap().si_scales();
+        assert!((s.t_s - 2.92e-3).abs() < 5e-6, "{s:?}");
+        assert!((s.k_s - 0.260).abs() < 5e-4 && (s.gamma_s - 7.6e-4).abs() < 5e-6);
+        // MA's t_s² = m₁Lc/(I₀A) against MM's MLc/(2I₀A): their ratio is
+        // √(2m₁/M), M = 2m₁/(1 − ε), with m₁ = Aρ = 10⁻² · 10⁻³/10 kg.
+        let ma = SailSpec::new(Model::Ma).resolve().unwrap().si_scales();
+        let m1: f64 = 1e-2 * 1e-3 / 10.0;
+        let m = 2.0 * m1 / 0.9;
+        assert!(
+            (ma.t_s / s.t_s - (2.0 * m1 / m).sqrt()).abs() < 1e-12,
+            "{ma:?}"
+        );
     }
 
     #[test]

@@ -1,0 +1,122 @@
+//! `--dimensional`: the same results in SI units, from Appendix C's nominal
+//! scales (t_s ≈ 2.92 × 10⁻³ s, k_s ≈ 0.260 kg/s², Γ_s ≈ 7.6 × 10⁻⁴ kg/s).
+
+use crate::util::sailstab;
+use sailstab_testkit::rel_diff;
+
+/// Equal to a few ulps (serde_json may read a float back an ulp off).
+fn close(a: f64, b: f64) -> bool {
+    rel_diff(a, b, f64::MIN_POSITIVE) < 1e-15
+}
+
+#[test]
+fn eig_gives_each_eigenvalue_over_t_s_and_k_gamma_in_their_units() {
+    let plain = sailstab(&["eig", "--preset", "fig4", "--json"]).json();
+    let si = sailstab(&["eig", "--preset", "fig4", "--json", "--dimensional"]).json();
+    let d = &si["dimensional"];
+    let t_s = d["scales"]["t_s"].as_f64().unwrap();
+    assert!((t_s - 2.92e-3).abs() < 5e-6, "{t_s}");
+    let (k_s, g_s) = (
+        d["scales"]["k_s"].as_f64().unwrap(),
+        d["scales"]["gamma_s"].as_f64().unwrap(),
+    );
+    assert!((k_s - 0.260).abs() < 5e-4 && (g_s - 7.6e-4).abs() < 5e-6);
+    assert_eq!(d["scales"]["k_unit"], "kg/s^2");
+    let k = plain["params"]["k"].as_f64().unwrap();
+    assert!(close(d["k"].as_f64().unwrap(), k * k_s));
+    assert!(close(d["gamma"].as_f64().unwrap(), 0.04 * g_s));
+    let (ev, ev_si) = (
+        plain["eigenvalues"].as_array().unwrap(),
+        d["eigenvalues"].as_array().unwrap(),
+    );
+    assert_eq!(ev.len(), ev_si.len());
+    for (a, b) in ev.iter().zip(ev_si) {
+        assert_eq!(
+            b["re_per_s"].as_f64().unwrap(),
+            a["re"].as_f64().unwrap() / t_s
+        );
+        assert_eq!(
+            b["im_rad_per_s"].as_f64().unwrap(),
+            a["im"].as_f64().unwrap() / t_s
+        );
+    }
+    // The plain document has no SI block, and the text form names the units.
+    assert!(plain.get("dimensional").is_none());
+    let text = sailstab(&["eig", "--preset", "fig4", "--dimensional"]);
+    assert!(
+        text.stdout.contains("re [1/s]") && text.stdout.contains("kg/s^2"),
+        "{}",
+        text.stdout
+    );
+}
+
+#[test]
+fn table_and_trace_convert_their_values() {
+    let args = [
+        "table",
+        "--preset",
+        "fig3a",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-3",
+        "--x-to",
+        "1",
+        "--x-points",
+        "5",
+        "--x-log",
+    ];
+    let plain = sailstab(&args);
+    let mut a = args.to_vec();
+    a.push("--dimensional");
+    let si = sailstab(&a);
+    assert_eq!(si.status, 0, "{}", si.stderr);
+    let header = si.stdout.lines().next().unwrap();
+    assert!(
+        header.starts_with("gamma_kg_per_s,re1_per_s,im1_rad_per_s,"),
+        "{header}"
+    );
+    assert!(header.ends_with(",spectral_abscissa_per_s"), "{header}");
+    let eig = sailstab(&["eig", "--json", "--dimensional"]).json();
+    let (t_s, g_s) = (
+        eig["dimensional"]["scales"]["t_s"].as_f64().unwrap(),
+        eig["dimensional"]["scales"]["gamma_s"].as_f64().unwrap(),
+    );
+    for (p, s) in plain.stdout.lines().zip(si.stdout.lines()).skip(1) {
+        let p: Vec<f64> = p.split(',').map(|x| x.parse().unwrap()).collect();
+        let s: Vec<f64> = s.split(',').map(|x| x.parse().unwrap()).collect();
+        assert!(close(s[0], p[0] * g_s), "{} {}", s[0], p[0] * g_s);
+        for (x, y) in p[1..].iter().zip(&s[1..]) {
+            assert!(close(*y, x / t_s), "{y} {}", x / t_s);
+        }
+    }
+    let trace = |extra: &[&str]| {
+        let mut a = vec![
+            "trace",
+            "--preset",
+            "fig3b",
+            "--x",
+            "gamma",
+            "--x-from",
+            "0.01",
+            "--x-to",
+            "0.1",
+            "--x-points",
+            "30",
+            "--json",
+        ];
+        a.extend(extra);
+        sailstab(&a).json()
+    };
+    let (p, s) = (trace(&[]), trace(&["--dimensional"]));
+    let (pe, se) = (&p["events"][0], &s["events"][0]);
+    assert_eq!(s["units"]["value"], "kg/s");
+    assert_eq!(
+        se["value"].as_f64().unwrap(),
+        pe["value"].as_f64().unwrap() * g_s
+    );
+    assert!(close(
+        se["lambda"]["re"].as_f64().unwrap(),
+        pe["lambda"]["re"].as_f64().unwrap() / t_s
+    ));
+}
