@@ -76,13 +76,13 @@ pub struct SailArgs {
     #[arg(long, allow_negative_numbers = true, conflicts_with = "phi_ratio")]
     pub phi: Option<f64>,
     /// Mirror angle as φ/φ_min (MM, simple) [default: 1.05]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, alias = "phi_ratio", allow_negative_numbers = true)]
     pub phi_ratio: Option<f64>,
     /// Spring constant k ≥ 0 (MM, MA) [default: MA 1]
     #[arg(long, allow_negative_numbers = true, conflicts_with = "k_ratio")]
     pub k: Option<f64>,
     /// Spring constant as k/k_min (MM) [default: 1.1]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, alias = "k_ratio", allow_negative_numbers = true)]
     pub k_ratio: Option<f64>,
     /// Damping coefficient Γ ≥ 0 (MM, MA) [default: 0.01; MA 0.1]
     #[arg(long, allow_negative_numbers = true)]
