@@ -1,0 +1,461 @@
+//! DOP853: the explicit Runge–Kutta pair of order 8(5,3) of Dormand and
+//! Prince with its degree-7 dense output, after Hairer's `dop853.f`
+//! (Hairer, Nørsett, Wanner, *Solving Ordinary Differential Equations I*,
+//! 2nd ed., Springer 1993, Sec. II.10; the coefficients in [`tableau`]).
+//!
+//! One step from (t, y) with step h takes the stages
+//! $$ k_i = f\Big(t + c_i h,\; y + h\sum_{j<i} a_{ij} k_j\Big),\quad i = 1…12, $$
+//! the 8th-order solution $y_1 = y + h\sum b_i k_i$, and the error estimate
+//! of Hairer's code, which blends the 5th- and 3rd-order embedded
+//! solutions:
+//! $$ \mathrm{err} = |h|\,\frac{e_5}{\sqrt{n\,(e_5 + 0.01\,e_3)}},\qquad
+//!    e_p = \sum_i \Big(\frac{\sum_j E^{(p)}_j k_{j,i}}{\mathrm{sc}_i}\Big)^2,\quad
+//!    \mathrm{sc}_i = \mathrm{atol} + \mathrm{rtol}\max(|y_i|, |y_{1,i}|). $$
+//!
+//! **Step-size control: Hairer's**, as `dop853.f` does it with its
+//! defaults (safety 0.9, the step at most 6 times larger and 3 times
+//! smaller per step, no increase right after a rejection, exponent 1/8, no
+//! Lund stabilisation), and his initial step (`HINIT`). Hairer's rather
+//! than SciPy's (safety 0.9, factors 0.2–10) because the published runs
+//! to test against are his: with the same control the step and
+//! function-call counts of his van der Pol run are reproduced (tested),
+//! which they would not be with another.
+//!
+//! The run never ends silently ([`Outcome`]): it completes, or the state
+//! leaves the problem's validity region (located on the dense output to
+//! [`EVENT_TOLERANCE`] in t), or becomes non-finite, or the step size falls
+//! below the rounding of t, or the step limit is reached.
+//!
+//! ```
+//! use sailstab_sim::dop853::{integrate, Dop853Params, Outcome};
+//! // y' = −y from y(0) = 1: y(1) = 1/e.
+//! let run = integrate(&|_t: f64, y: &[f64; 1]| [-y[0]], 0.0, [1.0], 1.0, &Dop853Params::default(), |_| {});
+//! assert_eq!(run.outcome, Outcome::Completed);
+//! assert!((run.y[0] - (-1f64).exp()).abs() < 1e-11);
+//! ```
+
+pub mod tableau;
+
+use tableau::{A, B, C, D, E3, E5, STAGES, STAGES_EXTENDED};
+
+/// Events and the validity boundary are located to this in t (absolute,
+/// relative to the step's length at most 1).
+pub const EVENT_TOLERANCE: f64 = 1e-12;
+
+/// A system y′ = f(t, y) of dimension N with the region where it holds.
+pub trait Problem<const N: usize> {
+    /// The right-hand side f(t, y).
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+
+    /// `Err(condition)` where the equations no longer hold (the whole
+    /// space by default).
+    fn check(&self, _y: &[f64; N]) -> Result<(), String> {
+        Ok(())
+    }
+}
+
+impl<const N: usize, F: Fn(f64, &[f64; N]) -> [f64; N]> Problem<N> for F {
+    fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self(t, y)
+    }
+}
+
+/// Settings of a run.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Dop853Params {
+    /// Relative tolerance of the local error.
+    pub rtol: f64,
+    /// Absolute tolerance of the local error.
+    pub atol: f64,
+    /// Largest number of steps, accepted and rejected.
+    pub max_steps: usize,
+    /// Largest step size (None: the whole interval).
+    pub max_step: Option<f64>,
+    /// The first step size (None: Hairer's `HINIT` chooses).
+    pub first_step: Option<f64>,
+    /// Whether the dense output is built for every accepted step (three
+    /// more right-hand sides per step).
+    pub dense: bool,
+}
+
+impl Default for Dop853Params {
+    /// rtol = 1e-10, atol = 1e-12, 10⁶ steps, dense output.
+    fn default() -> Self {
+        Dop853Params {
+            rtol: 1e-10,
+            atol: 1e-12,
+            max_steps: 1_000_000,
+            max_step: None,
+            first_step: None,
+            dense: true,
+        }
+    }
+}
+
+/// How a run ended. Every end but [`Outcome::Completed`] is before t_end,
+/// at the run's `t`.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Outcome {
+    /// t_end reached.
+    Completed,
+    /// The state left the problem's validity region: `condition` fails
+    /// from `t` on (located on the dense output); the run's state is the
+    /// last valid one, at `t`.
+    LeftValidRegion { t: f64, condition: String },
+    /// A stage or the new state was not finite.
+    Diverged { t: f64 },
+    /// The step size fell below the rounding of t (a singularity, or a
+    /// tolerance too strict for double precision).
+    StepSizeTooSmall { t: f64, h: f64 },
+    /// [`Dop853Params::max_steps`] steps were taken.
+    MaxStepsReached { t: f64 },
+}
+
+impl Outcome {
+    /// The snake-case name (`completed`, `left_valid_region`, …).
+    pub fn name(&self) -> &'static str {
+        match self {
+            Outcome::Completed => "completed",
+            Outcome::LeftValidRegion { .. } => "left_valid_region",
+            Outcome::Diverged { .. } => "diverged",
+            Outcome::StepSizeTooSmall { .. } => "step_size_too_small",
+            Outcome::MaxStepsReached { .. } => "max_steps_reached",
+        }
+    }
+}
+
+/// The work a run took, counted as Hairer's code counts it.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Stats {
+    /// Steps attempted, accepted and rejected.
+    pub steps: usize,
+    pub accepted: usize,
+    /// Rejected steps after the first accepted one (as `dop853.f` counts).
+    pub rejected: usize,
+    /// Right-hand side evaluations.
+    pub rhs_evaluations: usize,
+}
+
+/// The end of a run.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Run<const N: usize> {
+    pub outcome: Outcome,
+    /// Where the run ended and its state there.
+    pub t: f64,
+    pub y: [f64; N],
+    pub stats: Stats,
+}
+
+/// One accepted step with its continuous extension: y(t) for t in
+/// [t_old, t_new] by Hairer's `CONTD8`,
+/// $$ y(t_{old} + \theta h) = y_{old} + \theta\big(r_1 + (1-\theta)(r_2 + \theta(r_3 + (1-\theta)(r_4 + \theta(r_5 + (1-\theta)(r_6 + \theta r_7)))))\big). $$
+#[derive(Debug, Clone, PartialEq)]
+pub struct DenseStep<const N: usize> {
+    pub t_old: f64,
+    /// The end of the step (of its valid part, where the run left the
+    /// validity region within it).
+    pub t_new: f64,
+    /// The step's length h (the interpolant's scale).
+    h: f64,
+    pub y_old: [f64; N],
+    pub y_new: [f64; N],
+    /// r₁…r₇ (all zero without [`Dop853Params::dense`]: then only the ends
+    /// are known).
+    r: [[f64; N]; 7],
+}
+
+impl<const N: usize> DenseStep<N> {
+    /// y at `t` in [t_old, t_new] from the interpolant (degree 7, error of
+    /// the order of the step's).
+    pub fn eval(&self, t: f64) -> [f64; N] {
+        let x = if self.h == 0.0 {
+            1.0
+        } else {
+            (t - self.t_old) / self.h
+        };
+        let x1 = 1.0 - x;
+        std::array::from_fn(|i| {
+            let r = |k: usize| self.r[k][i];
+            let p = r(5) + x * r(6);
+            let p = r(4) + x1 * p;
+            let p = r(3) + x * p;
+            let p = r(2) + x1 * p;
+            let p = r(1) + x * p;
+            let p = r(0) + x1 * p;
+            self.y_old[i] + x * p
+        })
+    }
+}
+
+/// Integrates `problem` from (t0, y0) to t_end (> t0), calling `on_step`
+/// with each accepted step (its dense output, see [`DenseStep`]).
+pub fn integrate<P: Problem<N> + ?Sized, const N: usize>(
+    problem: &P,
+    t0: f64,
+    y0: [f64; N],
+    t_end: f64,
+    params: &Dop853Params,
+    mut on_step: impl FnMut(&DenseStep<N>),
+) -> Run<N> {
+    let mut stats = Stats::default();
+    let end = |outcome, t, y, stats| Run {
+        outcome,
+        t,
+        y,
+        stats,
+    };
+    if let Err(condition) = problem.check(&y0) {
+        return end(Outcome::LeftValidRegion { t: t0, condition }, t0, y0, stats);
+    }
+    let mut f = |t: f64, y: &[f64; N], stats: &mut Stats| {
+        stats.rhs_evaluations += 1;
+        problem.rhs(t, y)
+    };
+    let h_max = params.max_step.unwrap_or(t_end - t0).abs();
+    let (mut t, mut y) = (t0, y0);
+    let mut k1 = f(t, &y, &mut stats);
+    if !finite(&k1) {
+        return end(Outcome::Diverged { t }, t, y, stats);
+    }
+    let mut h = match params.first_step {
+        Some(h) => h.min(h_max),
+        None => initial_step(&mut f, &mut stats, t, &y, &k1, h_max, params),
+    };
+    let (mut reject, mut last) = (false, false);
+    let mut k = [[0.0; N]; STAGES_EXTENDED];
+    loop {
+        if stats.steps >= params.max_steps {
+            return end(Outcome::MaxStepsReached { t }, t, y, stats);
+        }
+        if 0.1 * h.abs() <= t.abs() * UROUND {
+            return end(Outcome::StepSizeTooSmall { t, h }, t, y, stats);
+        }
+        if t + 1.01 * h - t_end > 0.0 {
+            h = t_end - t;
+            last = true;
+        }
+        stats.steps += 1;
+        k[0] = k1;
+        for s in 1..STAGES {
+            let ys = combine(&y, h, &k, &A[s], s);
+            k[s] = f(t + C[s] * h, &ys, &mut stats);
+        }
+        let y_new = combine(&y, h, &k, &B, STAGES);
+        if !finite(&y_new) {
+            return end(Outcome::Diverged { t }, t, y, stats);
+        }
+        let err = error_norm(&k, h, &y, &y_new, params);
+        // Hairer's control: fac = err^{1/8}/safe, clamped to [1/6, 3].
+        let fac11 = err.powf(0.125);
+        let fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
+        let mut h_new = h / fac;
+        if err <= 1.0 {
+            stats.accepted += 1;
+            let t_new = t + h;
+            let k13 = f(t_new, &y_new, &mut stats);
+            if !finite(&k13) {
+                return end(Outcome::Diverged { t }, t, y, stats);
+            }
+            let mut step = DenseStep {
+                t_old: t,
+                t_new,
+                h,
+                y_old: y,
+                y_new,
+                r: [[0.0; N]; 7],
+            };
+            if params.dense {
+                k[STAGES] = k13;
+                step.r = dense_coefficients(&mut f, &mut stats, &mut k, t, h, &y, &y_new);
+            }
+            if let Err(condition) = problem.check(&y_new) {
+                let (t_exit, y_exit) = locate_exit(problem, &step);
+                on_step(&DenseStep {
+                    t_new: t_exit,
+                    y_new: y_exit,
+                    ..step
+                });
+                return end(
+                    Outcome::LeftValidRegion {
+                        t: t_exit,
+                        condition,
+                    },
+                    t_exit,
+                    y_exit,
+                    stats,
+                );
+            }
+            on_step(&step);
+            (t, y, k1) = (t_new, y_new, k13);
+            if last {
+                return end(Outcome::Completed, t, y, stats);
+            }
+            h_new = h_new.min(h_max);
+            if reject {
+                h_new = h_new.min(h);
+            }
+            reject = false;
+        } else {
+            h_new = h / (1.0 / FAC_MIN).min(fac11 / SAFE);
+            reject = true;
+            if stats.accepted >= 1 {
+                stats.rejected += 1;
+            }
+            last = false;
+        }
+        h = h_new;
+    }
+}
+
+/// Hairer's rounding unit (`UROUND`).
+const UROUND: f64 = 2.3e-16;
+/// Safety factor.
+const SAFE: f64 = 0.9;
+/// Hairer's FAC1 and FAC2: a new step is between FAC_MIN·h and FAC_MAX·h.
+const FAC_MIN: f64 = 0.333;
+const FAC_MAX: f64 = 6.0;
+
+fn finite<const N: usize>(y: &[f64; N]) -> bool {
+    y.iter().all(|v| v.is_finite())
+}
+
+/// y + h Σ_{j<s} w_j k_j.
+#[inline(always)]
+fn combine<const N: usize>(
+    y: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; STAGES_EXTENDED],
+    w: &[f64],
+    s: usize,
+) -> [f64; N] {
+    std::array::from_fn(|i| {
+        let mut acc = 0.0;
+        for j in 0..s {
+            acc += w[j] * k[j][i];
+        }
+        y[i] + h * acc
+    })
+}
+
+/// Hairer's error norm of the step (≤ 1: accepted).
+fn error_norm<const N: usize>(
+    k: &[[f64; N]; STAGES_EXTENDED],
+    h: f64,
+    y: &[f64; N],
+    y_new: &[f64; N],
+    params: &Dop853Params,
+) -> f64 {
+    let (mut e5, mut e3) = (0.0, 0.0);
+    for i in 0..N {
+        let sc = params.atol + params.rtol * y[i].abs().max(y_new[i].abs());
+        let (mut a, mut b) = (0.0, 0.0);
+        for j in 0..STAGES {
+            a += E5[j] * k[j][i];
+            b += E3[j] * k[j][i];
+        }
+        e5 += (a / sc).powi(2);
+        e3 += (b / sc).powi(2);
+    }
+    let mut deno = e5 + 0.01 * e3;
+    if deno <= 0.0 {
+        deno = 1.0;
+    }
+    h.abs() * e5 * (1.0 / (N as f64 * deno)).sqrt()
+}
+
+/// Hairer's `HINIT`: a first step from an explicit Euler step's estimate of
+/// the second derivative, for order 8.
+fn initial_step<const N: usize>(
+    f: &mut impl FnMut(f64, &[f64; N], &mut Stats) -> [f64; N],
+    stats: &mut Stats,
+    t: f64,
+    y: &[f64; N],
+    f0: &[f64; N],
+    h_max: f64,
+    params: &Dop853Params,
+) -> f64 {
+    let sc: [f64; N] = std::array::from_fn(|i| params.atol + params.rtol * y[i].abs());
+    let (mut dnf, mut dny) = (0.0, 0.0);
+    for i in 0..N {
+        dnf += (f0[i] / sc[i]).powi(2);
+        dny += (y[i] / sc[i]).powi(2);
+    }
+    let mut h = if dnf <= 1e-10 || dny <= 1e-10 {
+        1e-6
+    } else {
+        (dny / dnf).sqrt() * 0.01
+    };
+    h = h.min(h_max);
+    let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
+    let f1 = f(t + h, &y1, stats);
+    let mut der2 = 0.0;
+    for i in 0..N {
+        der2 += ((f1[i] - f0[i]) / sc[i]).powi(2);
+    }
+    let der2 = der2.sqrt() / h;
+    let der12 = der2.abs().max(dnf.sqrt());
+    let h1 = if der12 <= 1e-15 {
+        1e-6f64.max(h.abs() * 1e-3)
+    } else {
+        (0.01 / der12).powf(1.0 / 8.0)
+    };
+    (100.0 * h.abs()).min(h1).min(h_max)
+}
+
+/// Hairer's `CONTD8` coefficients r₁…r₇ from the step's stages, with the
+/// three extra stages of the dense output (k[13..16]).
+fn dense_coefficients<const N: usize>(
+    f: &mut impl FnMut(f64, &[f64; N], &mut Stats) -> [f64; N],
+    stats: &mut Stats,
+    k: &mut [[f64; N]; STAGES_EXTENDED],
+    t: f64,
+    h: f64,
+    y: &[f64; N],
+    y_new: &[f64; N],
+) -> [[f64; N]; 7] {
+    for s in STAGES + 1..STAGES_EXTENDED {
+        let ys = combine(y, h, k, &A[s], s);
+        k[s] = f(t + C[s] * h, &ys, stats);
+    }
+    let mut r = [[0.0; N]; 7];
+    for i in 0..N {
+        let dy = y_new[i] - y[i];
+        let bspl = h * k[0][i] - dy;
+        r[0][i] = dy;
+        r[1][i] = bspl;
+        r[2][i] = dy - h * k[STAGES][i] - bspl;
+        for (d, row) in D.iter().enumerate() {
+            let mut acc = 0.0;
+            for (j, kj) in k.iter().enumerate() {
+                acc += row[j] * kj[i];
+            }
+            r[3 + d][i] = h * acc;
+        }
+    }
+    r
+}
+
+/// The first time in the step where the state leaves the validity region,
+/// by bisection on the dense output to [`EVENT_TOLERANCE`], and the last
+/// valid state before it.
+fn locate_exit<P: Problem<N> + ?Sized, const N: usize>(
+    problem: &P,
+    step: &DenseStep<N>,
+) -> (f64, [f64; N]) {
+    let (mut lo, mut hi) = (step.t_old, step.t_new);
+    while hi - lo > EVENT_TOLERANCE * (1.0f64).max(hi.abs()) {
+        let mid = 0.5 * (lo + hi);
+        if mid <= lo || mid >= hi {
+            break;
+        }
+        if problem.check(&step.eval(mid)).is_ok() {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    (lo, step.eval(lo))
+}
+
+#[cfg(test)]
+mod tests;
