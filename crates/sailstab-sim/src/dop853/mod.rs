@@ -42,10 +42,18 @@ use tableau::{A, B, C, D, E3, E5, STAGES, STAGES_EXTENDED};
 /// relative to the step's length at most 1).
 pub const EVENT_TOLERANCE: f64 = 1e-12;
 
-/// A system y′ = f(t, y) of dimension N with the region where it holds.
-pub trait Problem<const N: usize> {
+/// A system y′ = f(t, y) of dimension N, with Q quadratures
+/// w′ = q(t, y) carried along (integrals of the solution such as a
+/// dissipated energy: the stages and the error control treat (y, w) as one
+/// system of dimension N + Q), and the region where it holds.
+pub trait Problem<const N: usize, const Q: usize = 0> {
     /// The right-hand side f(t, y).
     fn rhs(&self, t: f64, y: &[f64; N]) -> [f64; N];
+
+    /// The quadratures' integrands q(t, y) (none by default).
+    fn quadrature(&self, _t: f64, _y: &[f64; N]) -> [f64; Q] {
+        [0.0; Q]
+    }
 
     /// `Err(condition)` where the equations no longer hold (the whole
     /// space by default).
@@ -132,25 +140,27 @@ pub struct Stats {
     pub accepted: usize,
     /// Rejected steps after the first accepted one (as `dop853.f` counts).
     pub rejected: usize,
-    /// Right-hand side evaluations.
+    /// Right-hand side evaluations (f and q together count once).
     pub rhs_evaluations: usize,
 }
 
 /// The end of a run.
 #[derive(Debug, Clone, PartialEq)]
-pub struct Run<const N: usize> {
+pub struct Run<const N: usize, const Q: usize = 0> {
     pub outcome: Outcome,
-    /// Where the run ended and its state there.
+    /// Where the run ended, its state and its quadratures there (from 0).
     pub t: f64,
     pub y: [f64; N],
+    pub w: [f64; Q],
     pub stats: Stats,
 }
 
 /// One accepted step with its continuous extension: y(t) for t in
 /// [t_old, t_new] by Hairer's `CONTD8`,
-/// $$ y(t_{old} + \theta h) = y_{old} + \theta\big(r_1 + (1-\theta)(r_2 + \theta(r_3 + (1-\theta)(r_4 + \theta(r_5 + (1-\theta)(r_6 + \theta r_7)))))\big). $$
+/// $$ y(t_{old} + \theta h) = y_{old} + \theta\big(r_1 + (1-\theta)(r_2 + \theta(r_3 + (1-\theta)(r_4 + \theta(r_5 + (1-\theta)(r_6 + \theta r_7)))))\big), $$
+/// and the quadratures w(t) alike.
 #[derive(Debug, Clone, PartialEq)]
-pub struct DenseStep<const N: usize> {
+pub struct DenseStep<const N: usize, const Q: usize = 0> {
     pub t_old: f64,
     /// The end of the step (of its valid part, where the run left the
     /// validity region within it).
@@ -159,92 +169,122 @@ pub struct DenseStep<const N: usize> {
     h: f64,
     pub y_old: [f64; N],
     pub y_new: [f64; N],
-    /// r₁…r₇ (all zero without [`Dop853Params::dense`]: then only the ends
-    /// are known).
+    pub w_old: [f64; Q],
+    pub w_new: [f64; Q],
+    /// r₁…r₇ of y and of w (all zero without [`Dop853Params::dense`]: then
+    /// only the ends are known).
     r: [[f64; N]; 7],
+    rq: [[f64; Q]; 7],
 }
 
-impl<const N: usize> DenseStep<N> {
+impl<const N: usize, const Q: usize> DenseStep<N, Q> {
     /// y at `t` in [t_old, t_new] from the interpolant (degree 7, error of
     /// the order of the step's).
     pub fn eval(&self, t: f64) -> [f64; N] {
-        let x = if self.h == 0.0 {
+        contd8(&self.y_old, &self.r, self.theta(t))
+    }
+
+    /// The quadratures w at `t`, from their interpolant.
+    pub fn eval_quadratures(&self, t: f64) -> [f64; Q] {
+        contd8(&self.w_old, &self.rq, self.theta(t))
+    }
+
+    fn theta(&self, t: f64) -> f64 {
+        if self.h == 0.0 {
             1.0
         } else {
             (t - self.t_old) / self.h
-        };
-        let x1 = 1.0 - x;
-        std::array::from_fn(|i| {
-            let r = |k: usize| self.r[k][i];
-            let p = r(5) + x * r(6);
-            let p = r(4) + x1 * p;
-            let p = r(3) + x * p;
-            let p = r(2) + x1 * p;
-            let p = r(1) + x * p;
-            let p = r(0) + x1 * p;
-            self.y_old[i] + x * p
-        })
+        }
     }
 }
 
-/// Integrates `problem` from (t0, y0) to t_end (> t0), calling `on_step`
-/// with each accepted step (its dense output, see [`DenseStep`]).
-pub fn integrate<P: Problem<N> + ?Sized, const N: usize>(
+/// Hairer's `CONTD8` at θ for components of length L.
+fn contd8<const L: usize>(y_old: &[f64; L], r: &[[f64; L]; 7], x: f64) -> [f64; L] {
+    let x1 = 1.0 - x;
+    std::array::from_fn(|i| {
+        let c = |k: usize| r[k][i];
+        let p = c(5) + x * c(6);
+        let p = c(4) + x1 * p;
+        let p = c(3) + x * p;
+        let p = c(2) + x1 * p;
+        let p = c(1) + x * p;
+        let p = c(0) + x1 * p;
+        y_old[i] + x * p
+    })
+}
+
+/// The stages of a step: f and q at each stage point.
+struct Stages<const N: usize, const Q: usize> {
+    k: [[f64; N]; STAGES_EXTENDED],
+    kq: [[f64; Q]; STAGES_EXTENDED],
+}
+
+/// Integrates `problem` from (t0, y0) to t_end (> t0), its quadratures
+/// from 0, calling `on_step` with each accepted step (its dense output,
+/// see [`DenseStep`]).
+pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
     problem: &P,
     t0: f64,
     y0: [f64; N],
     t_end: f64,
     params: &Dop853Params,
-    mut on_step: impl FnMut(&DenseStep<N>),
-) -> Run<N> {
+    mut on_step: impl FnMut(&DenseStep<N, Q>),
+) -> Run<N, Q> {
     let mut stats = Stats::default();
-    let end = |outcome, t, y, stats| Run {
+    let end = |outcome, t, y, w, stats| Run {
         outcome,
         t,
         y,
+        w,
         stats,
     };
+    let mut w = [0.0; Q];
     if let Err(condition) = problem.check(&y0) {
-        return end(Outcome::LeftValidRegion { t: t0, condition }, t0, y0, stats);
+        let outcome = Outcome::LeftValidRegion { t: t0, condition };
+        return end(outcome, t0, y0, w, stats);
     }
     let mut f = |t: f64, y: &[f64; N], stats: &mut Stats| {
         stats.rhs_evaluations += 1;
-        problem.rhs(t, y)
+        (problem.rhs(t, y), problem.quadrature(t, y))
     };
     let h_max = params.max_step.unwrap_or(t_end - t0).abs();
     let (mut t, mut y) = (t0, y0);
     let mut k1 = f(t, &y, &mut stats);
-    if !finite(&k1) {
-        return end(Outcome::Diverged { t }, t, y, stats);
+    if !finite(&k1.0) || !finite(&k1.1) {
+        return end(Outcome::Diverged { t }, t, y, w, stats);
     }
     let mut h = match params.first_step {
         Some(h) => h.min(h_max),
-        None => initial_step(&mut f, &mut stats, t, &y, &k1, h_max, params),
+        None => initial_step(&mut f, &mut stats, t, &y, &k1.0, h_max, params),
     };
     let (mut reject, mut last) = (false, false);
-    let mut k = [[0.0; N]; STAGES_EXTENDED];
+    let mut st = Stages {
+        k: [[0.0; N]; STAGES_EXTENDED],
+        kq: [[0.0; Q]; STAGES_EXTENDED],
+    };
     loop {
         if stats.steps >= params.max_steps {
-            return end(Outcome::MaxStepsReached { t }, t, y, stats);
+            return end(Outcome::MaxStepsReached { t }, t, y, w, stats);
         }
         if 0.1 * h.abs() <= t.abs() * UROUND {
-            return end(Outcome::StepSizeTooSmall { t, h }, t, y, stats);
+            return end(Outcome::StepSizeTooSmall { t, h }, t, y, w, stats);
         }
         if t + 1.01 * h - t_end > 0.0 {
             h = t_end - t;
             last = true;
         }
         stats.steps += 1;
-        k[0] = k1;
+        (st.k[0], st.kq[0]) = k1;
         for s in 1..STAGES {
-            let ys = combine(&y, h, &k, &A[s], s);
-            k[s] = f(t + C[s] * h, &ys, &mut stats);
+            let ys = combine(&y, h, &st.k, &A[s], s);
+            (st.k[s], st.kq[s]) = f(t + C[s] * h, &ys, &mut stats);
         }
-        let y_new = combine(&y, h, &k, &B, STAGES);
-        if !finite(&y_new) {
-            return end(Outcome::Diverged { t }, t, y, stats);
+        let y_new = combine(&y, h, &st.k, &B, STAGES);
+        let w_new = combine(&w, h, &st.kq, &B, STAGES);
+        if !finite(&y_new) || !finite(&w_new) {
+            return end(Outcome::Diverged { t }, t, y, w, stats);
         }
-        let err = error_norm(&k, h, &y, &y_new, params);
+        let err = error_norm(&st, h, (&y, &y_new), (&w, &w_new), params);
         // Hairer's control: fac = err^{1/8}/safe, clamped to [1/6, 3].
         let fac11 = err.powf(0.125);
         let fac = (fac11 / SAFE).clamp(1.0 / FAC_MAX, 1.0 / FAC_MIN);
@@ -253,8 +293,8 @@ pub fn integrate<P: Problem<N> + ?Sized, const N: usize>(
             stats.accepted += 1;
             let t_new = t + h;
             let k13 = f(t_new, &y_new, &mut stats);
-            if !finite(&k13) {
-                return end(Outcome::Diverged { t }, t, y, stats);
+            if !finite(&k13.0) || !finite(&k13.1) {
+                return end(Outcome::Diverged { t }, t, y, w, stats);
             }
             let mut step = DenseStep {
                 t_old: t,
@@ -262,33 +302,39 @@ pub fn integrate<P: Problem<N> + ?Sized, const N: usize>(
                 h,
                 y_old: y,
                 y_new,
+                w_old: w,
+                w_new,
                 r: [[0.0; N]; 7],
+                rq: [[0.0; Q]; 7],
             };
             if params.dense {
-                k[STAGES] = k13;
-                step.r = dense_coefficients(&mut f, &mut stats, &mut k, t, h, &y, &y_new);
+                (st.k[STAGES], st.kq[STAGES]) = k13;
+                for s in STAGES + 1..STAGES_EXTENDED {
+                    let ys = combine(&y, h, &st.k, &A[s], s);
+                    (st.k[s], st.kq[s]) = f(t + C[s] * h, &ys, &mut stats);
+                }
+                step.r = dense_coefficients(&st.k, h, &y, &y_new);
+                step.rq = dense_coefficients(&st.kq, h, &w, &w_new);
             }
             if let Err(condition) = problem.check(&y_new) {
-                let (t_exit, y_exit) = locate_exit(problem, &step);
-                on_step(&DenseStep {
+                let t_exit = locate_exit(problem, &step);
+                let exit = DenseStep {
                     t_new: t_exit,
-                    y_new: y_exit,
+                    y_new: step.eval(t_exit),
+                    w_new: step.eval_quadratures(t_exit),
                     ..step
-                });
-                return end(
-                    Outcome::LeftValidRegion {
-                        t: t_exit,
-                        condition,
-                    },
-                    t_exit,
-                    y_exit,
-                    stats,
-                );
+                };
+                on_step(&exit);
+                let outcome = Outcome::LeftValidRegion {
+                    t: t_exit,
+                    condition,
+                };
+                return end(outcome, t_exit, exit.y_new, exit.w_new, stats);
             }
             on_step(&step);
-            (t, y, k1) = (t_new, y_new, k13);
+            (t, y, w, k1) = (t_new, y_new, w_new, k13);
             if last {
-                return end(Outcome::Completed, t, y, stats);
+                return end(Outcome::Completed, t, y, w, stats);
             }
             h_new = h_new.min(h_max);
             if reject {
@@ -315,19 +361,19 @@ const SAFE: f64 = 0.9;
 const FAC_MIN: f64 = 0.333;
 const FAC_MAX: f64 = 6.0;
 
-fn finite<const N: usize>(y: &[f64; N]) -> bool {
+fn finite<const L: usize>(y: &[f64; L]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
 /// y + h Σ_{j<s} w_j k_j.
 #[inline(always)]
-fn combine<const N: usize>(
-    y: &[f64; N],
+fn combine<const L: usize>(
+    y: &[f64; L],
     h: f64,
-    k: &[[f64; N]; STAGES_EXTENDED],
+    k: &[[f64; L]; STAGES_EXTENDED],
     w: &[f64],
     s: usize,
-) -> [f64; N] {
+) -> [f64; L] {
     std::array::from_fn(|i| {
         let mut acc = 0.0;
         for j in 0..s {
@@ -337,16 +383,16 @@ fn combine<const N: usize>(
     })
 }
 
-/// Hairer's error norm of the step (≤ 1: accepted).
-fn error_norm<const N: usize>(
-    k: &[[f64; N]; STAGES_EXTENDED],
-    h: f64,
-    y: &[f64; N],
-    y_new: &[f64; N],
+/// The two sums of Hairer's error norm over components of length L:
+/// Σ (E5·k / sc)² and Σ (E3·k / sc)².
+fn error_sums<const L: usize>(
+    k: &[[f64; L]; STAGES_EXTENDED],
+    y: &[f64; L],
+    y_new: &[f64; L],
     params: &Dop853Params,
-) -> f64 {
+) -> (f64, f64) {
     let (mut e5, mut e3) = (0.0, 0.0);
-    for i in 0..N {
+    for i in 0..L {
         let sc = params.atol + params.rtol * y[i].abs().max(y_new[i].abs());
         let (mut a, mut b) = (0.0, 0.0);
         for j in 0..STAGES {
@@ -356,17 +402,33 @@ fn error_norm<const N: usize>(
         e5 += (a / sc).powi(2);
         e3 += (b / sc).powi(2);
     }
+    (e5, e3)
+}
+
+/// Hairer's error norm of the step over the N + Q components (≤ 1:
+/// accepted).
+fn error_norm<const N: usize, const Q: usize>(
+    st: &Stages<N, Q>,
+    h: f64,
+    (y, y_new): (&[f64; N], &[f64; N]),
+    (w, w_new): (&[f64; Q], &[f64; Q]),
+    params: &Dop853Params,
+) -> f64 {
+    let (a5, a3) = error_sums(&st.k, y, y_new, params);
+    let (b5, b3) = error_sums(&st.kq, w, w_new, params);
+    let (e5, e3) = (a5 + b5, a3 + b3);
     let mut deno = e5 + 0.01 * e3;
     if deno <= 0.0 {
         deno = 1.0;
     }
-    h.abs() * e5 * (1.0 / (N as f64 * deno)).sqrt()
+    h.abs() * e5 * (1.0 / ((N + Q) as f64 * deno)).sqrt()
 }
 
 /// Hairer's `HINIT`: a first step from an explicit Euler step's estimate of
-/// the second derivative, for order 8.
-fn initial_step<const N: usize>(
-    f: &mut impl FnMut(f64, &[f64; N], &mut Stats) -> [f64; N],
+/// the second derivative, for order 8 (from the state y; the quadratures
+/// start at 0 and do not feed back).
+fn initial_step<const N: usize, const Q: usize>(
+    f: &mut impl FnMut(f64, &[f64; N], &mut Stats) -> ([f64; N], [f64; Q]),
     stats: &mut Stats,
     t: f64,
     y: &[f64; N],
@@ -387,7 +449,7 @@ fn initial_step<const N: usize>(
     };
     h = h.min(h_max);
     let y1: [f64; N] = std::array::from_fn(|i| y[i] + h * f0[i]);
-    let f1 = f(t + h, &y1, stats);
+    let (f1, _) = f(t + h, &y1, stats);
     let mut der2 = 0.0;
     for i in 0..N {
         der2 += ((f1[i] - f0[i]) / sc[i]).powi(2);
@@ -402,23 +464,17 @@ fn initial_step<const N: usize>(
     (100.0 * h.abs()).min(h1).min(h_max)
 }
 
-/// Hairer's `CONTD8` coefficients r₁…r₇ from the step's stages, with the
-/// three extra stages of the dense output (k[13..16]).
-fn dense_coefficients<const N: usize>(
-    f: &mut impl FnMut(f64, &[f64; N], &mut Stats) -> [f64; N],
-    stats: &mut Stats,
-    k: &mut [[f64; N]; STAGES_EXTENDED],
-    t: f64,
+/// Hairer's `CONTD8` coefficients r₁…r₇ of components of length L from the
+/// step's 16 stages (k[12] = f at the new point, k[13..16] the dense
+/// output's three).
+fn dense_coefficients<const L: usize>(
+    k: &[[f64; L]; STAGES_EXTENDED],
     h: f64,
-    y: &[f64; N],
-    y_new: &[f64; N],
-) -> [[f64; N]; 7] {
-    for s in STAGES + 1..STAGES_EXTENDED {
-        let ys = combine(y, h, k, &A[s], s);
-        k[s] = f(t + C[s] * h, &ys, stats);
-    }
-    let mut r = [[0.0; N]; 7];
-    for i in 0..N {
+    y: &[f64; L],
+    y_new: &[f64; L],
+) -> [[f64; L]; 7] {
+    let mut r = [[0.0; L]; 7];
+    for i in 0..L {
         let dy = y_new[i] - y[i];
         let bspl = h * k[0][i] - dy;
         r[0][i] = dy;
@@ -436,12 +492,12 @@ fn dense_coefficients<const N: usize>(
 }
 
 /// The first time in the step where the state leaves the validity region,
-/// by bisection on the dense output to [`EVENT_TOLERANCE`], and the last
-/// valid state before it.
-fn locate_exit<P: Problem<N> + ?Sized, const N: usize>(
+/// by bisection on the dense output to [`EVENT_TOLERANCE`]: the last valid
+/// time found.
+fn locate_exit<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
     problem: &P,
-    step: &DenseStep<N>,
-) -> (f64, [f64; N]) {
+    step: &DenseStep<N, Q>,
+) -> f64 {
     let (mut lo, mut hi) = (step.t_old, step.t_new);
     while hi - lo > EVENT_TOLERANCE * (1.0f64).max(hi.abs()) {
         let mid = 0.5 * (lo + hi);
@@ -454,7 +510,7 @@ fn locate_exit<P: Problem<N> + ?Sized, const N: usize>(
             hi = mid;
         }
     }
-    (lo, step.eval(lo))
+    lo
 }
 
 #[cfg(test)]

@@ -238,3 +238,38 @@ fn a_blow_up_ends_as_diverged_or_too_small_a_step_never_quietly() {
     );
     assert_eq!(run.stats.steps, 3);
 }
+
+/// Quadratures ride along: for y″ = −y from (1, 0), w′ = ẏ² = sin²t gives
+/// w(T) = T/2 − sin(2T)/4, at the end and on the dense output.
+#[test]
+fn quadratures_are_integrated_with_the_state() {
+    struct Oscillator;
+    impl Problem<2, 1> for Oscillator {
+        fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            [y[1], -y[0]]
+        }
+        fn quadrature(&self, _t: f64, y: &[f64; 2]) -> [f64; 1] {
+            [y[1] * y[1]]
+        }
+    }
+    let exact = |t: f64| t / 2.0 - (2.0 * t).sin() / 4.0;
+    let mut worst = 0.0f64;
+    let run = integrate(
+        &Oscillator,
+        0.0,
+        [1.0, 0.0],
+        20.0,
+        &Dop853Params::default(),
+        |s| {
+            let t = 0.5 * (s.t_old + s.t_new);
+            worst = worst.max((s.eval_quadratures(t)[0] - exact(t)).abs());
+        },
+    );
+    assert_eq!(run.outcome, Outcome::Completed);
+    assert!(
+        (run.w[0] - exact(20.0)).abs() < 1e-9,
+        "{}",
+        run.w[0] - exact(20.0)
+    );
+    assert!(worst < 1e-9, "{worst:e}");
+}
