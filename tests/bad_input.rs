@@ -39,6 +39,21 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
     (&["eig", "--format", "csv"], "text, json"),
+    (
+        &[
+            "table",
+            "--x",
+            "gamma",
+            "--x-from",
+            "1e-3",
+            "--x-to",
+            "1",
+            "--x-points",
+            "-5",
+        ],
+        "must be a positive whole number, got -5",
+    ),
+    (&["check", "--samples", "2.5"], "positive whole number"),
     (&["roots", "1", "2", "--json", "--format", "csv"], "--json"),
     (
         &[

@@ -135,3 +135,28 @@ fn timing_reports_both_stages_and_the_same_output() {
     let (all, roots) = (each("us each: roots, radii, verdict"), each("us each)"));
     assert!((0.0..=all).contains(&roots), "{}", timed.stderr);
 }
+
+/// Numbers as people write them, a leading minus included, wherever a
+/// number is expected.
+#[test]
+fn negative_numbers_in_every_spelling_are_numbers() {
+    for c in ["-1e-3", "-1E-3", "-0.001", "-.001", "-1e-3"] {
+        let doc = sailstab(&["roots", "1", c, "1", "--json"]).json();
+        // λ² − 0.001λ + 1: a pair with Re λ = 0.0005 to the right.
+        assert_eq!(doc["stability"], "unstable", "{c}");
+        let re = doc["roots"][0]["re"].as_f64().unwrap();
+        assert!((re - 0.0005).abs() < 1e-15, "{c}: {re}");
+    }
+    let run = sailstab(&[
+        "table",
+        "--x",
+        "delta0",
+        "--x-from",
+        "-0.0",
+        "--x-to",
+        "0.1",
+        "--x-points",
+        "2",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+}

@@ -4,6 +4,19 @@
 use crate::output::OutputArgs;
 use clap::{Args, Parser, Subcommand};
 
+/// A count of points or samples: a whole number of at least 1 (a sign or a
+/// fraction is named as such).
+fn count(s: &str) -> Result<usize, String> {
+    match s.parse::<usize>() {
+        Ok(0) => Err("must be at least 1".into()),
+        Ok(n) => Ok(n),
+        Err(_) if s.parse::<f64>().is_ok() => {
+            Err(format!("must be a positive whole number, got {s}"))
+        }
+        Err(_) => Err(format!("'{s}' is not a number")),
+    }
+}
+
 /// Linear stability analysis of laser-driven light sails with damped internal
 /// degrees of freedom (Rafat et al., "Self-stabilization of light sails by
 /// damped internal degrees of freedom").
@@ -67,28 +80,28 @@ pub struct SailArgs {
     #[arg(long, value_name = "NAME")]
     pub preset: Option<String>,
     /// Minimum beam intensity δ₀ ≥ 0 [default: 0; MA 0.1]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub delta0: Option<f64>,
     /// Mass ratio ε ∈ (0, 1), MM only [default: 0.1]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub epsilon: Option<f64>,
     /// Mirror angle φ in radians, (0, π/2) [default: MA 0.2]
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "phi_ratio")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "phi_ratio")]
     pub phi: Option<f64>,
     /// Mirror angle as φ/φ_min (MM, simple) [default: 1.05]
-    #[arg(long, alias = "phi_ratio", allow_negative_numbers = true)]
+    #[arg(long, alias = "phi_ratio", allow_hyphen_values = true)]
     pub phi_ratio: Option<f64>,
     /// Spring constant k ≥ 0 (MM, MA) [default: MA 1]
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "k_ratio")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "k_ratio")]
     pub k: Option<f64>,
     /// Spring constant as k/k_min (MM) [default: 1.1]
-    #[arg(long, alias = "k_ratio", allow_negative_numbers = true)]
+    #[arg(long, alias = "k_ratio", allow_hyphen_values = true)]
     pub k_ratio: Option<f64>,
     /// Damping coefficient Γ ≥ 0 (MM, MA) [default: 0.01; MA 0.1]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub gamma: Option<f64>,
     /// Rest half-angle α₀ of the MA hinge, (0, π) without π/2 [default: 1]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub alpha0: Option<f64>,
 }
 
@@ -125,7 +138,7 @@ pub struct XAxis {
         id = "x_from",
         long = "x-from",
         alias = "from",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "A"
     )]
     pub from: f64,
@@ -134,7 +147,7 @@ pub struct XAxis {
         id = "x_to",
         long = "x-to",
         alias = "to",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "B"
     )]
     pub to: f64,
@@ -144,7 +157,9 @@ pub struct XAxis {
         long = "x-points",
         alias = "points",
         default_value_t = 101,
-        value_name = "N"
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = count
     )]
     pub points: usize,
     /// Logarithmic spacing in x (both ends positive)
@@ -162,7 +177,7 @@ pub struct YAxis {
     #[arg(
         id = "y_from",
         long = "y-from",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "A"
     )]
     pub from: f64,
@@ -170,7 +185,7 @@ pub struct YAxis {
     #[arg(
         id = "y_to",
         long = "y-to",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "B"
     )]
     pub to: f64,
@@ -179,7 +194,9 @@ pub struct YAxis {
         id = "y_points",
         long = "y-points",
         default_value_t = 101,
-        value_name = "N"
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = count
     )]
     pub points: usize,
     /// Logarithmic spacing in y (both ends positive)
@@ -287,7 +304,7 @@ pub struct MapArgs {
 #[derive(Debug, Args)]
 pub struct CheckArgs {
     /// Random parameter points per item
-    #[arg(long, default_value_t = 12)]
+    #[arg(long, default_value_t = 12, allow_hyphen_values = true, value_parser = count)]
     pub samples: usize,
     /// Seed of the sampling
     #[arg(long, default_value_t = 20261213)]
@@ -342,7 +359,7 @@ pub struct EpCurveArgs {
         id = "x_from",
         long = "x-from",
         alias = "k-ratio-from",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "A"
     )]
     pub from: f64,
@@ -351,7 +368,7 @@ pub struct EpCurveArgs {
         id = "x_to",
         long = "x-to",
         alias = "k-ratio-to",
-        allow_negative_numbers = true,
+        allow_hyphen_values = true,
         value_name = "B"
     )]
     pub to: f64,
@@ -361,7 +378,9 @@ pub struct EpCurveArgs {
         long = "x-points",
         alias = "points",
         default_value_t = 21,
-        value_name = "N"
+        value_name = "N",
+        allow_hyphen_values = true,
+        value_parser = count
     )]
     pub points: usize,
     /// Logarithmic spacing in x (both ends positive)
@@ -376,14 +395,14 @@ pub struct CoalescenceArgs {
     #[command(flatten)]
     pub sail: SailArgs,
     /// Start Newton at this k/k_min (models with a k_min: MM)
-    #[arg(long, allow_negative_numbers = true, conflicts_with = "near_k")]
+    #[arg(long, allow_hyphen_values = true, conflicts_with = "near_k")]
     pub near_k_ratio: Option<f64>,
     /// Start Newton at this spring constant k (any model with k)
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub near_k: Option<f64>,
     /// Start Newton at this Γ [default: where two complex roots come closest
     /// on a log grid Γ ∈ [1e-4, 10] at the starting k]
-    #[arg(long, allow_negative_numbers = true)]
+    #[arg(long, allow_hyphen_values = true)]
     pub near_gamma: Option<f64>,
     #[command(flatten)]
     pub out: OutputArgs,

@@ -26,7 +26,7 @@ use error::CliError;
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
-    let cli = match Cli::try_parse() {
+    let cli = match Cli::try_parse_from(plain_negative_numbers(std::env::args_os())) {
         Ok(cli) => cli,
         Err(e) if matches!(e.kind(), ErrorKind::DisplayHelp | ErrorKind::DisplayVersion) => {
             let _ = e.print();
@@ -60,6 +60,35 @@ fn run(cli: &Cli) -> Result<(), CliError> {
 fn fail(e: &CliError) -> ExitCode {
     eprintln!("sailstab: {}", e.message());
     e.exit_code()
+}
+
+/// Negative numbers in spellings clap would take for a flag (`-1e-3`,
+/// `-.5`: clap takes a leading `-` for a flag unless an integer or a plain
+/// decimal follows) rewritten as their plain decimal digits, which Rust
+/// prints exactly (the same f64); names (after `--output`, `--file`,
+/// `--preset`, `--model`, `--x`, `--y`) and every other argument as they
+/// are.
+fn plain_negative_numbers(
+    args: impl Iterator<Item = std::ffi::OsString>,
+) -> Vec<std::ffi::OsString> {
+    const NAMES: [&str; 7] = [
+        "--output", "--file", "--preset", "--model", "--x", "--y", "--over",
+    ];
+    let mut out: Vec<std::ffi::OsString> = Vec::new();
+    for arg in args {
+        let after_name = out
+            .last()
+            .and_then(|a| a.to_str())
+            .is_some_and(|a| NAMES.contains(&a));
+        let number = match arg.to_str() {
+            Some(s) if !after_name && s.starts_with('-') && !s.starts_with("--") => {
+                s.parse::<f64>().ok().filter(|v| v.is_finite())
+            }
+            _ => None,
+        };
+        out.push(number.map_or(arg, |v| format!("{v}").into()));
+    }
+    out
 }
 
 /// clap's message on one line, without its `error: ` prefix: the first line,
