@@ -165,3 +165,62 @@ fn output_file_is_complete_or_absent() {
     );
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn log_sweeps_keep_their_ends_and_decades_exact() {
+    let run = sailstab(&[
+        "table",
+        "--preset",
+        "fig3a",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-4",
+        "--x-to",
+        "1",
+        "--x-points",
+        "401",
+        "--x-log",
+    ]);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let first: Vec<&str> = run
+        .stdout
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').next().unwrap())
+        .collect();
+    assert_eq!(first.len(), 401);
+    for (i, decade) in [
+        (0, "0.0001"),
+        (100, "0.001"),
+        (200, "0.01"),
+        (300, "0.1"),
+        (400, "1.0"),
+    ] {
+        assert_eq!(first[i], decade, "row {i}");
+    }
+    // Linear sweeps end exactly at --x-to too.
+    let run = sailstab(&[
+        "table",
+        "--preset",
+        "fig3a",
+        "--x",
+        "k_ratio",
+        "--x-from",
+        "0.1",
+        "--x-to",
+        "0.7",
+        "--x-points",
+        "7",
+    ]);
+    let last = run
+        .stdout
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .next()
+        .unwrap()
+        .to_string();
+    assert_eq!(last, "0.7");
+}

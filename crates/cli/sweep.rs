@@ -87,8 +87,10 @@ impl AxisFlags<'_> {
     }
 }
 
-/// `n` values from `from` to `to`, ends included, linear or logarithmic;
-/// `p` is the flags' prefix in messages (`x` for `--x-from`).
+/// `n` values from `from` to `to`, linear or logarithmic, the ends exactly
+/// as given and, on a logarithmic grid between powers of ten, the points
+/// that fall on a decade exactly 10^k; `p` is the flags' prefix in
+/// messages (`x` for `--x-from`).
 pub fn spaced(p: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f64>, CliError> {
     if n == 0 {
         return Err(CliError::Usage(format!("--{p}-points must be at least 1")));
@@ -108,13 +110,27 @@ pub fn spaced(p: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f6
             "--{p}-from and --{p}-to are both {from}: nothing to sweep"
         )));
     }
+    // Between two powers of ten, the points the grid puts on a decade in
+    // exact arithmetic: index i is on one when (q − p)·i/(n − 1) is whole.
+    let decades = match (log, power_of_ten(from), power_of_ten(to)) {
+        (true, Some(p), Some(q)) => Some((p, q)),
+        _ => None,
+    };
     Ok((0..n)
         .map(|i| {
-            let t = if n == 1 {
-                0.0
-            } else {
-                i as f64 / (n - 1) as f64
-            };
+            if i == 0 {
+                return from;
+            }
+            if i == n - 1 {
+                return to;
+            }
+            let t = i as f64 / (n - 1) as f64;
+            if let Some((p, q)) = decades {
+                let (num, den) = ((q - p) as i64 * i as i64, (n - 1) as i64);
+                if num % den == 0 {
+                    return exact_power_of_ten(p + (num / den) as i32);
+                }
+            }
             if log {
                 (from.ln() + t * (to.ln() - from.ln())).exp()
             } else {
@@ -122,6 +138,17 @@ pub fn spaced(p: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vec<f6
             }
         })
         .collect())
+}
+
+/// 10^k correctly rounded (the value of the literal `1e{k}`).
+fn exact_power_of_ten(k: i32) -> f64 {
+    format!("1e{k}").parse().unwrap_or(f64::NAN)
+}
+
+/// k where `x` is 10^k as the literal `1e{k}` reads, if it is one.
+fn power_of_ten(x: f64) -> Option<i32> {
+    let k = x.log10().round();
+    (k.is_finite() && k.abs() < 400.0 && exact_power_of_ten(k as i32) == x).then_some(k as i32)
 }
 
 /// The characteristic polynomial with parameter `name` at `v`; a value
