@@ -106,3 +106,26 @@ fn errata_document_matches_the_checker() {
         "docs/errata.md is out of date: regenerate the block with `sailstab check --markdown`"
     );
 }
+
+/// The verdicts do not depend on how many points are sampled: at 1000
+/// points every item has the status it has at the default 12 (the located
+/// boundaries are held to their own conditioning, not to a fixed 1e-10 a
+/// badly conditioned point cannot reach).
+#[test]
+fn statuses_do_not_change_with_the_number_of_samples() {
+    let statuses = |samples: &str| -> Vec<(String, String)> {
+        let doc = sailstab(&["check", "--json", "--samples", samples]).json();
+        doc["checks"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .map(|c| {
+                (
+                    c["name"].as_str().unwrap().into(),
+                    c["status"].as_str().unwrap().into(),
+                )
+            })
+            .collect()
+    };
+    assert_eq!(statuses("1000"), statuses("12"));
+}

@@ -133,6 +133,68 @@ impl Worst {
     }
 }
 
+/// The largest difference seen relative to what each point allows, for
+/// items whose attainable accuracy varies from point to point (a boundary
+/// located numerically is only as sharp as its conditioning).
+#[derive(Debug, Clone)]
+pub(crate) struct WorstAgainst {
+    /// Largest diff/allowed, and that point's diff and allowance.
+    ratio: f64,
+    diff: f64,
+    allowed: f64,
+    point: Json,
+}
+
+impl WorstAgainst {
+    pub fn new() -> Self {
+        WorstAgainst {
+            ratio: 0.0,
+            diff: 0.0,
+            allowed: 0.0,
+            point: Json::Null,
+        }
+    }
+
+    /// Records `diff` against the point's `allowed` (NaN counts as
+    /// infinitely large).
+    pub fn see(&mut self, diff: f64, allowed: f64, point: impl FnOnce() -> Json) {
+        let d = if diff.is_nan() { f64::INFINITY } else { diff };
+        let ratio = d / allowed;
+        if ratio > self.ratio || self.point.is_null() {
+            (self.ratio, self.diff, self.allowed) = (ratio, d, allowed);
+            self.point = point();
+        }
+    }
+
+    /// The check, agreeing when every point's difference is within its
+    /// allowance; `criterion` says how the allowance is made.
+    pub fn into_check(
+        self,
+        name: &'static str,
+        source: &'static str,
+        criterion: String,
+        note: String,
+    ) -> Check {
+        let mut point = self.point;
+        if let Some(o) = point.as_object_mut() {
+            o.insert("allowed_rel_diff".into(), json!(self.allowed));
+        }
+        Check {
+            name,
+            source,
+            status: if self.ratio <= 1.0 {
+                Status::Agrees
+            } else {
+                Status::Disagrees
+            },
+            max_rel_diff: self.diff,
+            worst_point: point,
+            criterion,
+            note,
+        }
+    }
+}
+
 /// Records the largest relative difference (natural scale 1) between the
 /// right-hand sides of `engine` and `printed` at the valid states `z`.
 pub(crate) fn compare_rhs<A, B>(engine: &A, printed: &B, z: &[f64; 8], w: &mut Worst, params: &Json)
@@ -189,11 +251,12 @@ pub fn to_table(checks: &[Check]) -> String {
     );
     for c in checks {
         out.push_str(&format!(
-            "{:<20} {:<42} {:<10} {:>12.3e}\n    worst at: {}\n    note: {}\n",
+            "{:<20} {:<42} {:<10} {:>12.3e}\n    criterion: {}\n    worst at: {}\n    note: {}\n",
             c.name,
             c.source,
             if c.agrees() { "agrees" } else { "disagrees" },
             c.max_rel_diff,
+            c.criterion,
             c.worst_point,
             c.note
         ));

@@ -1,6 +1,6 @@
 //! The MM sail: equations of motion, Λ₀…Λ₅, k_min and φ_min.
 
-use crate::{compare_rhs, rel, Check, Sampler, Settings, Worst, AGREE_TOL};
+use crate::{compare_rhs, rel, Check, Sampler, Settings, Worst, WorstAgainst, AGREE_TOL};
 use sailstab_model::dalembert::Engine;
 use sailstab_model::geometry::MmGeometry;
 use sailstab_model::linearise::linearise;
@@ -60,6 +60,39 @@ pub(crate) fn boundary(unstable_at: impl Fn(f64) -> Option<bool>, lo: f64, hi: f
         }
     }
     Some(0.5 * (a + b))
+}
+
+/// The spectral abscissa max Re λ and its guaranteed radius.
+pub(crate) fn abscissa(poly: &[f64]) -> Option<(f64, f64)> {
+    Poly::new(poly)
+        .and_then(|p| p.roots())
+        .ok()
+        .map(|r| r.spectral_abscissa())
+}
+
+/// How sharply a boundary located at `x` by the sign of the spectral
+/// abscissa is determined: the abscissa is known to its radius r, and moves
+/// with slope s across the boundary, so the sign is undetermined within
+/// r/|s| of it. Returned relative to |x|, or `None` if the slope cannot be
+/// measured (`abscissa_at` failing nearby).
+pub(crate) fn boundary_uncertainty(
+    abscissa_at: impl Fn(f64) -> Option<(f64, f64)>,
+    x: f64,
+) -> Option<f64> {
+    let h = 1e-6 * x.abs();
+    let (lo, hi, at) = (abscissa_at(x - h)?, abscissa_at(x + h)?, abscissa_at(x)?);
+    let slope = (hi.0 - lo.0) / (2.0 * h);
+    let radius = at.1.max(lo.1).max(hi.1);
+    Some(radius / (slope.abs() * x.abs()))
+}
+
+/// A located boundary agrees with the printed formula within 1e-10 relative
+/// or within twice its own uncertainty where that is larger.
+pub(crate) const BOUNDARY_TOL: f64 = 1e-10;
+
+/// The criterion text of a located boundary.
+pub(crate) fn boundary_criterion() -> String {
+    format!("rel. diff ≤ {BOUNDARY_TOL:.0e}, or twice the located boundary's own uncertainty (the abscissa radius over its slope) where larger, at every point")
 }
 
 fn with_k(p: &MmParams, k: f64) -> Option<MmParams> {
@@ -144,23 +177,29 @@ fn lambdas(s: &Settings) -> Vec<Check> {
 }
 
 fn k_min(s: &Settings) -> Check {
+    k_min_against(s, mm::k_min)
+}
+
+/// The k_min check of `formula` (the printed Eq. `eq:kphi_min` in
+/// [`checks`]; a wrong one in the tests).
+pub(crate) fn k_min_against(s: &Settings, formula: fn(f64, f64, f64) -> f64) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x13);
-    let mut w = Worst::new();
+    let mut w = WorstAgainst::new();
     let mut undamped_at_zero = 0;
     let (mut n, mut bracketed) = (0, 0);
     for _ in 0..s.samples {
         let p = u.mm();
-        let printed = mm::k_min(p.delta0, p.epsilon, p.phi);
-        let at = |k: f64| {
-            with_k(&p, k)
-                .and_then(|q| engine_poly(&q))
-                .map(|c| unstable(&c))
-        };
+        let printed = formula(p.delta0, p.epsilon, p.phi);
+        let poly = |k: f64| with_k(&p, k).and_then(|q| engine_poly(&q));
+        let at = |k: f64| poly(k).map(|c| unstable(&c));
         let located = boundary(at, 0.5 * printed, 1.5 * printed);
         n += 1;
         bracketed += usize::from(located.is_some());
         let d = located.map_or(f64::INFINITY, |k| rel(k, printed, 0.0));
-        w.see(d, || json!({"params": params_json(&p), "k_min_printed": printed, "k_min_located": located}));
+        let u = located
+            .and_then(|k| boundary_uncertainty(|k| poly(k).and_then(|c| abscissa(&c)), k))
+            .unwrap_or(0.0);
+        w.see(d, BOUNDARY_TOL.max(2.0 * u), || json!({"params": params_json(&p), "k_min_printed": printed, "k_min_located": located, "uncertainty": u}));
         // Γ = 0: never asymptotically stable (roots stay on the axis or cross it).
         let undamped = MmParams::new(p.delta0, p.epsilon, p.phi, 2.0 * printed, 0.0)
             .ok()
@@ -171,35 +210,44 @@ fn k_min(s: &Settings) -> Check {
     let note = format!(
         "boundary located by bisection in k on the sign of the spectral abscissa of the engine's AD polynomial; unstable below and stable above (necessary and sufficient on [k_min/2, 3k_min/2]) at {bracketed}/{n} points; with Gamma = 0 not asymptotically stable (Routh-Hurwitz) at {undamped_at_zero}/{n} points"
     );
-    w.into_check("mm.k_min", "eq:kphi_min", 1e-10, note)
+    w.into_check("mm.k_min", "eq:kphi_min", boundary_criterion(), note)
 }
 
 fn phi_min(s: &Settings) -> Check {
+    phi_min_against(s, mm::phi_min)
+}
+
+/// The φ_min check of `formula` (the printed Eq. `eq:kphi_min` in
+/// [`checks`]; a wrong one in the tests).
+pub(crate) fn phi_min_against(s: &Settings, formula: fn(f64, f64) -> f64) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x14);
-    let mut w = Worst::new();
+    let mut w = WorstAgainst::new();
     let (mut n, mut bracketed) = (0, 0);
     for _ in 0..s.samples {
         let p = u.mm();
-        let printed = mm::phi_min(p.delta0, p.epsilon);
+        let printed = formula(p.delta0, p.epsilon);
         let k_ratio = p.k / mm::k_min(p.delta0, p.epsilon, p.phi);
-        let at = |phi: f64| {
+        let poly = |phi: f64| {
             let k = k_ratio * mm::k_min(p.delta0, p.epsilon, phi);
             MmParams::new(p.delta0, p.epsilon, phi, k, p.gamma)
                 .ok()
                 .and_then(|q| engine_poly(&q))
-                .map(|c| unstable(&c))
         };
+        let at = |phi: f64| poly(phi).map(|c| unstable(&c));
         let hi = (1.3 * printed).min(std::f64::consts::FRAC_PI_2 - 1e-3);
         let located = boundary(at, 0.7 * printed, hi);
         n += 1;
         bracketed += usize::from(located.is_some());
         let d = located.map_or(f64::INFINITY, |x| rel(x, printed, 0.0));
-        w.see(d, || json!({"params": params_json(&p), "k_ratio": k_ratio, "phi_min_printed": printed, "phi_min_located": located}));
+        let u = located
+            .and_then(|x| boundary_uncertainty(|x| poly(x).and_then(|c| abscissa(&c)), x))
+            .unwrap_or(0.0);
+        w.see(d, BOUNDARY_TOL.max(2.0 * u), || json!({"params": params_json(&p), "k_ratio": k_ratio, "phi_min_printed": printed, "phi_min_located": located, "uncertainty": u}));
     }
     w.into_check(
         "mm.phi_min",
         "eq:kphi_min",
-        1e-10,
+        boundary_criterion(),
         format!("boundary located by bisection in phi at fixed k/k_min and Gamma on the sign of the spectral abscissa of the engine's AD polynomial; unstable below and stable above (necessary and sufficient on [0.7, 1.3] phi_min) at {bracketed}/{n} points, independent of k/k_min and Gamma as printed"),
     )
 }
@@ -210,4 +258,25 @@ pub(crate) fn checks(s: &Settings) -> Vec<Check> {
     out.push(k_min(s));
     out.push(phi_min(s));
     out
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The located boundaries agree with the printed formulas at many
+    /// points, and a formula wrong by 1e-7 (relative) is caught.
+    #[test]
+    fn boundaries_agree_and_a_wrong_formula_does_not() {
+        let s = Settings {
+            samples: 200,
+            seed: 7,
+        };
+        assert!(phi_min_against(&s, mm::phi_min).agrees());
+        assert!(k_min_against(&s, mm::k_min).agrees());
+        let off = phi_min_against(&s, |d, e| mm::phi_min(d, e) * (1.0 + 1e-7));
+        assert!(!off.agrees(), "{off:?}");
+        let off = k_min_against(&s, |d, e, p| mm::k_min(d, e, p) * (1.0 + 1e-7));
+        assert!(!off.agrees(), "{off:?}");
+    }
 }
