@@ -224,3 +224,58 @@ fn log_sweeps_keep_their_ends_and_decades_exact() {
         .to_string();
     assert_eq!(last, "0.7");
 }
+
+/// The same bytes whatever the number of threads: the sweep runs in pieces
+/// of a fixed size (three of them here), not one per thread.
+#[test]
+fn the_output_does_not_depend_on_the_thread_count() {
+    let run = |threads: &str, args: &[&str]| {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_sailstab"))
+            .args(args)
+            .env("RAYON_NUM_THREADS", threads)
+            .output()
+            .unwrap();
+        assert!(
+            out.status.success(),
+            "{}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+        out.stdout
+    };
+    let table = [
+        "table",
+        "--preset",
+        "fig3a",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-4",
+        "--x-to",
+        "1",
+        "--x-points",
+        "300000",
+        "--x-log",
+    ];
+    let trace = [
+        "trace",
+        "--preset",
+        "fig3b",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-4",
+        "--x-to",
+        "1",
+        "--x-points",
+        "300000",
+        "--x-log",
+        "--json",
+    ];
+    for args in [&table[..], &trace[..]] {
+        let one = run("1", args);
+        assert!(one.len() > 1000);
+        for threads in ["2", "3"] {
+            assert!(run(threads, args) == one, "{threads} threads: {args:?}");
+        }
+    }
+}

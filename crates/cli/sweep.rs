@@ -12,6 +12,11 @@ use sailstab_poly::roots::approximate_roots_from;
 use sailstab_poly::roots::RootParams;
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 
+/// Values per piece of a sweep: each piece is tracked on its own, from a
+/// cold start at its first value, and the pieces are stitched at shared end
+/// points.
+const PIECE: usize = 1 << 17;
+
 /// A swept parameter (its one spelling) and its values.
 #[derive(Debug, Clone)]
 pub struct Axis {
@@ -163,8 +168,8 @@ pub fn poly_at(base: &SailSpec, name: &str, v: f64) -> Result<Vec<f64>, CliError
         .map_err(|e| CliError::from(e).at(&at))
 }
 
-/// Runs the sweep: every branch tracked, in one piece per thread stitched at
-/// the shared end points; a progress bar on a terminal for long sweeps. The
+/// Runs the sweep: every branch tracked, in pieces of [`PIECE`] values run
+/// in parallel and stitched at the shared end points; a progress bar on a terminal for long sweeps. The
 /// tracked values are converged approximations
 /// ([`approximate_roots_from`]: Newton from each label's prediction where
 /// disjoint inclusion discs prove it found every root, else Aberth): a
@@ -194,9 +199,9 @@ pub fn sweep(base: &SailSpec, axis: &Axis) -> Result<Tracked, CliError> {
         approximate_roots_from(&poly, start, &params)
             .map_err(|e| CliError::from(e).at(&format!("at {name} = {v}")))
     };
-    // One piece per thread of the pool that runs them (RAYON_NUM_THREADS=1:
-    // one piece, nothing to stitch).
-    let pieces = rayon::current_num_threads();
+    // Pieces of a fixed size, whatever the number of threads that runs them,
+    // so that the output is the same for any RAYON_NUM_THREADS.
+    let pieces = axis.values.len().div_ceil(PIECE);
     let tracked = track_parallel(&axis.values, roots_at, &TrackParams::default(), pieces)?;
     if let Some(b) = bar {
         b.finish_and_clear();
