@@ -166,3 +166,48 @@ fn a_coalescence_that_newton_cannot_reach_is_a_numerical_failure() {
     let run = sailstab(&["locate", "coalescence", "--model", "ma", "--near-k", "1"]);
     run.assert_refused(1, &["ma"]);
 }
+
+/// Every requested value gets a row, with a note where it has no
+/// exceptional point (k below k_min: the pair never turns real).
+#[test]
+fn ep_curve_reports_every_requested_value() {
+    let doc = sailstab(&[
+        "locate",
+        "ep-curve",
+        "--x-from",
+        "0.5",
+        "--x-to",
+        "2",
+        "--x-points",
+        "3",
+        "--json",
+    ])
+    .json();
+    let curve = doc["curve"].as_array().unwrap();
+    assert_eq!(curve.len(), 3);
+    let ratios: Vec<f64> = curve
+        .iter()
+        .map(|r| r["k_ratio"].as_f64().unwrap())
+        .collect();
+    assert_eq!(ratios, [0.5, 1.25, 2.0]);
+    assert_eq!(curve[0]["points"].as_array().unwrap().len(), 0);
+    assert_eq!(curve[0]["note"], "no exceptional point in gamma > 0");
+    for row in &curve[1..] {
+        assert_eq!(row["points"].as_array().unwrap().len(), 1, "{row}");
+        assert!(row["note"].is_null());
+    }
+    // The flat list holds the same points.
+    assert_eq!(doc["points"].as_array().unwrap().len(), 2);
+    let text = sailstab(&[
+        "locate",
+        "ep-curve",
+        "--x-from",
+        "0.5",
+        "--x-to",
+        "2",
+        "--x-points",
+        "3",
+    ]);
+    assert_eq!(text.stdout.lines().count(), 5, "{}", text.stdout);
+    assert!(text.stdout.contains("no exceptional point"));
+}

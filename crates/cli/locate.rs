@@ -7,10 +7,14 @@
 //! `ep` JSON: `{"model", "params", "points": [{"gamma", "lambda": {"re", "im"},
 //! "radius", "kind", "residual"}]}`; `kind` is `complex_to_real` (a pair
 //! turns real as Γ grows), `real_to_complex`, or `double_real_root`.
-//! `ep-curve` JSON: `{"model", "x", "points": [{X, "k", "k_ratio", "gamma",
-//! "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind"}]}` with X the swept
+//! `ep-curve` JSON: `{"model", "x", "curve": [{X, "k", "k_ratio", "points":
+//! [{"gamma", "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind"}], "note"}],
+//! "points": [{X, "k", "k_ratio", "gamma", "gamma_over_sqrt_k_ratio",
+//! "lambda", "kind"}]}`: `curve` has a row for every requested value (its
+//! `points` empty and a `note` where there is no exceptional point),
+//! `points` every exceptional point with its row's values; X is the swept
 //! parameter's value under its name, and `k`, `k_ratio`,
-//! `gamma_over_sqrt_k_ratio` where the model has k and k_min.
+//! `gamma_over_sqrt_k_ratio` appear where the model has k and k_min.
 
 use crate::args::{EpArgs, EpCurveArgs, LocateCommand};
 use crate::error::CliError;
@@ -140,51 +144,112 @@ fn run_ep(a: &EpArgs) -> Result<(), CliError> {
     })
 }
 
-/// One exceptional point on the curve.
+/// One requested point of the curve and the exceptional points there
+/// (none, one or more).
 #[derive(Debug, Clone)]
 pub struct CurvePoint {
     pub x: f64,
     pub k: Option<f64>,
     pub k_ratio: Option<f64>,
-    pub ep: Ep,
+    pub eps: Vec<Ep>,
 }
 
-/// The report of `locate ep-curve`.
+/// The report of `locate ep-curve`: a row for every requested value.
 #[derive(Debug, Clone)]
 pub struct CurveReport {
     pub model: &'static str,
     pub x: String,
-    pub points: Vec<CurvePoint>,
+    pub rows: Vec<CurvePoint>,
 }
 
-/// A curve point as a JSON object, the swept value under its name.
-struct PointJson<'a>(&'a str, &'a CurvePoint);
+/// Why a requested value has no exceptional point.
+const NO_EP: &str = "no exceptional point in gamma > 0";
+
+/// An exceptional point of the curve as a JSON object; with `row`, its
+/// row's values too (the flat `points` list).
+struct PointJson<'a> {
+    name: &'a str,
+    row: Option<&'a CurvePoint>,
+    k_ratio: Option<f64>,
+    ep: &'a Ep,
+}
 
 impl Serialize for PointJson<'_> {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let (name, p) = (self.0, self.1);
+        let (name, ep) = (self.name, self.ep);
         let mut m = s.serialize_map(None)?;
-        m.serialize_entry("gamma", &p.ep.gamma)?;
-        if let Some(kr) = p.k_ratio {
-            m.serialize_entry("gamma_over_sqrt_k_ratio", &(p.ep.gamma / kr.sqrt()))?;
+        m.serialize_entry("gamma", &ep.gamma)?;
+        if let Some(kr) = self.k_ratio {
+            m.serialize_entry("gamma_over_sqrt_k_ratio", &(ep.gamma / kr.sqrt()))?;
         }
+        if let Some(p) = self.row {
+            if let Some(k) = p.k.filter(|_| name != "k") {
+                m.serialize_entry("k", &k)?;
+            }
+            if let Some(kr) = p.k_ratio.filter(|_| name != "k_ratio") {
+                m.serialize_entry("k_ratio", &kr)?;
+            }
+        }
+        m.serialize_entry("kind", ep.kind)?;
+        m.serialize_entry("lambda", &ep.lambda)?;
+        if let Some(p) = self.row {
+            m.serialize_entry(name, &p.x)?;
+        }
+        m.end()
+    }
+}
+
+/// A requested value with its exceptional points (the `curve` list).
+struct RowJson<'a>(&'a str, &'a CurvePoint);
+
+impl Serialize for RowJson<'_> {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let (name, p) = (self.0, self.1);
+        let eps: Vec<PointJson> = p
+            .eps
+            .iter()
+            .map(|ep| PointJson {
+                name,
+                row: None,
+                k_ratio: p.k_ratio,
+                ep,
+            })
+            .collect();
+        let mut m = s.serialize_map(None)?;
         if let Some(k) = p.k.filter(|_| name != "k") {
             m.serialize_entry("k", &k)?;
         }
         if let Some(kr) = p.k_ratio.filter(|_| name != "k_ratio") {
             m.serialize_entry("k_ratio", &kr)?;
         }
-        m.serialize_entry("kind", p.ep.kind)?;
-        m.serialize_entry("lambda", &p.ep.lambda)?;
+        m.serialize_entry("note", &eps.is_empty().then_some(NO_EP))?;
+        m.serialize_entry("points", &eps)?;
         m.serialize_entry(name, &p.x)?;
         m.end()
     }
 }
 
+/// JSON: `{"model", "x", "curve": [a row per requested value, its
+/// exceptional points under "points", "note" where there are none],
+/// "points": [every exceptional point with its row's values]}`.
 impl Serialize for CurveReport {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let points: Vec<PointJson> = self.points.iter().map(|p| PointJson(&self.x, p)).collect();
-        let mut m = s.serialize_map(Some(3))?;
+        let name = self.x.as_str();
+        let curve: Vec<RowJson> = self.rows.iter().map(|p| RowJson(name, p)).collect();
+        let points: Vec<PointJson> = self
+            .rows
+            .iter()
+            .flat_map(|p| {
+                p.eps.iter().map(move |ep| PointJson {
+                    name,
+                    row: Some(p),
+                    k_ratio: p.k_ratio,
+                    ep,
+                })
+            })
+            .collect();
+        let mut m = s.serialize_map(Some(4))?;
+        m.serialize_entry("curve", &curve)?;
         m.serialize_entry("model", self.model)?;
         m.serialize_entry("points", &points)?;
         m.serialize_entry("x", &self.x)?;
@@ -194,28 +259,39 @@ impl Serialize for CurveReport {
 
 impl fmt::Display for CurveReport {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        let found: usize = self.rows.iter().map(|p| p.eps.len()).sum();
         writeln!(
             f,
-            "exceptional points in gamma against {} ({} model): {}",
+            "exceptional points in gamma against {} ({} model): {} at {}",
             self.x,
             self.model,
-            count(self.points.len(), "point")
+            count(found, "point"),
+            count(self.rows.len(), "value")
         )?;
         writeln!(
             f,
             "  {:>12} {:>22} {:>22} {:>12}  kind",
             self.x, "gamma", "lambda", "g/sqrt(kr)"
         )?;
-        for p in &self.points {
-            let law = p.k_ratio.map_or_else(
-                || "-".to_string(),
-                |kr| format!("{:.6}", p.ep.gamma / kr.sqrt()),
-            );
-            writeln!(
-                f,
-                "  {:>12.6e} {:>22.15e} {:>22.15e} {:>12}  {}",
-                p.x, p.ep.gamma, p.ep.lambda.re, law, p.ep.kind
-            )?;
+        for p in &self.rows {
+            if p.eps.is_empty() {
+                writeln!(
+                    f,
+                    "  {:>12.6e} {:>22} {:>22} {:>12}  {NO_EP}",
+                    p.x, "-", "-", "-"
+                )?;
+            }
+            for ep in &p.eps {
+                let law = p.k_ratio.map_or_else(
+                    || "-".to_string(),
+                    |kr| format!("{:.6}", ep.gamma / kr.sqrt()),
+                );
+                writeln!(
+                    f,
+                    "  {:>12.6e} {:>22.15e} {:>22.15e} {:>12}  {}",
+                    p.x, ep.gamma, ep.lambda.re, law, ep.kind
+                )?;
+            }
         }
         Ok(())
     }
@@ -241,28 +317,26 @@ fn run_curve(a: &EpCurveArgs) -> Result<(), CliError> {
         ));
     }
     base.gamma_pencil()?; // a sail without Γ is bad input before the sweep
-    let mut points = Vec::new();
+    let mut rows = Vec::new();
     for &x in &axis.values {
         let s = base.with(&axis.name, x)?;
         let sail = s.resolve()?;
         let (k, k_min) = (sail.values().get("k"), sail.k_min());
-        for ep in exceptional_points(&s)? {
-            points.push(CurvePoint {
-                x,
-                k,
-                // The swept ratio itself where it is swept (no rounding).
-                k_ratio: match axis.name.as_str() {
-                    "k_ratio" => Some(x),
-                    _ => k.zip(k_min).map(|(k, m)| k / m),
-                },
-                ep,
-            });
-        }
+        rows.push(CurvePoint {
+            x,
+            k,
+            // The swept ratio itself where it is swept (no rounding).
+            k_ratio: match axis.name.as_str() {
+                "k_ratio" => Some(x),
+                _ => k.zip(k_min).map(|(k, m)| k / m),
+            },
+            eps: exceptional_points(&s)?,
+        });
     }
     let report = CurveReport {
         model: base.model().name(),
         x: axis.name,
-        points,
+        rows,
     };
     emit(&report, format, sink)
 }
