@@ -398,3 +398,35 @@ fn the_batched_route_and_verdicts_agree_with_the_reference() {
     }
     assert!(differing > 100, "only {differing} of 1000 differ");
 }
+
+/// A multiple root's cluster is centred on the root to rounding (its
+/// approximations scatter by u^{1/m}), and its disc still holds it.
+#[test]
+fn clusters_are_centred_on_their_multiple_roots() {
+    let cases: [(&[f64], Complex64, usize); 5] = [
+        (&[1.0, 2.0, 1.0], Complex64::new(-1.0, 0.0), 2),
+        (&[1.0, -3.0, 3.0, -1.0], Complex64::new(1.0, 0.0), 3),
+        (&[1.0, 0.0, 2.0, 0.0, 1.0], Complex64::new(0.0, 1.0), 2),
+        // (z − 1/2)²(z + 2) = z³ + z² − 1.75z + 0.5
+        (&[1.0, 1.0, -1.75, 0.5], Complex64::new(0.5, 0.0), 2),
+        // (z + 3)⁴
+        (
+            &[1.0, 12.0, 54.0, 108.0, 81.0],
+            Complex64::new(-3.0, 0.0),
+            4,
+        ),
+    ];
+    for (coeffs, root, m) in cases {
+        let r = Poly::new(coeffs).unwrap().roots().unwrap();
+        let c = r
+            .roots
+            .iter()
+            .find(|x| x.multiplicity == m)
+            .unwrap_or_else(|| panic!("{coeffs:?}: no cluster of {m}: {:?}", r.roots));
+        assert!(
+            (c.value() - root).norm() <= 4e-15 * root.norm().max(1.0),
+            "{coeffs:?}: {c:?}"
+        );
+        assert!((c.value() - root).norm() <= c.radius, "{coeffs:?}: {c:?}");
+    }
+}

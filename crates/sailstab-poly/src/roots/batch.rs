@@ -234,7 +234,7 @@ fn finish_alone(p: &Poly, z: &[Complex64], sweeps: usize) -> Result<Roots, PolyE
     let mut z: Points<Complex64> = z.iter().copied().collect();
     symmetrize(&mut z);
     let mut r: Points<f64> = inclusion_radii(p, &z).into_iter().collect();
-    finish(0, &z, &mut r, Method::Aberth, sweeps)
+    finish(p, 0, &z, &mut r, Method::Aberth, sweeps)
 }
 
 #[cfg(test)]

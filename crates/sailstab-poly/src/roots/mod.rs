@@ -141,12 +141,13 @@ pub fn find_roots_from(
         Kernel::Reference => inclusion::reference_radii(q, &z),
         Kernel::Auto => inclusion_radii(q, &z),
     };
-    finish(zeros, &z, &mut r, method, iterations)
+    finish(q, zeros, &z, &mut r, method, iterations)
 }
 
 /// The roots from `zeros` exact zero roots and the symmetric, distinct
 /// approximations `z` of the others with their radii `r`.
 fn finish(
+    p: &Poly,
     zeros: usize,
     z: &[Complex64],
     r: &mut [f64],
@@ -163,7 +164,7 @@ fn finish(
         });
     }
     if !z.is_empty() {
-        assemble(z, r, &mut out);
+        assemble(p, z, r, &mut out);
         if zeros > 0 {
             merge_zero_roots(&mut out);
         }
@@ -437,7 +438,7 @@ fn within_in_squares(d2: f64, z2: f64, rel: f64) -> (bool, bool) {
 
 /// Radii and clusters for symmetric, distinct approximations `z` with the
 /// radii `r`, appended to `out`.
-fn assemble(z: &[Complex64], r: &mut [f64], out: &mut Vec<Root>) {
+fn assemble(p: &Poly, z: &[Complex64], r: &mut [f64], out: &mut Vec<Root>) {
     // Conjugates get one radius, the larger of the two computed.
     for k in 0..z.len() {
         if z[k].im > 0.0 {
@@ -460,12 +461,15 @@ fn assemble(z: &[Complex64], r: &mut [f64], out: &mut Vec<Root>) {
         return;
     }
     for c in 0..count {
-        out.push(cluster(z, r, |k| label[k] == c));
+        out.push(cluster(p, z, r, |k| label[k] == c));
     }
 }
 
-/// The root or cluster formed by the approximations k with `member(k)`.
-fn cluster(z: &[Complex64], r: &[f64], member: impl Fn(usize) -> bool) -> Root {
+/// The root or cluster formed by the approximations k with `member(k)`:
+/// a cluster of m is centred where p^{(m−1)} vanishes nearest the mean of
+/// its approximations ([`cluster_centre`]), its radius the smallest about
+/// that centre that holds every member's disc (so it holds the m roots).
+fn cluster(p: &Poly, z: &[Complex64], r: &[f64], member: impl Fn(usize) -> bool) -> Root {
     let members = || (0..z.len()).filter(|&k| member(k));
     let m = members().count();
     if m == 1 {
@@ -484,6 +488,10 @@ fn cluster(z: &[Complex64], r: &[f64], member: impl Fn(usize) -> bool) -> Root {
     } else {
         centre
     };
+    let reach = members()
+        .map(|k| abs(z[k] - centre) + r[k])
+        .fold(0.0, f64::max);
+    let centre = cluster_centre(p, m, centre, reach);
     let radius = members()
         .map(|k| abs(z[k] - centre) + r[k])
         .fold(0.0, f64::max);
@@ -493,6 +501,45 @@ fn cluster(z: &[Complex64], r: &[f64], member: impl Fn(usize) -> bool) -> Root {
         radius: radius * (1.0 + 4.0 * f64::EPSILON),
         multiplicity: m,
     }
+}
+
+/// The centre of a cluster of m approximations: at an m-fold root of p the
+/// (m−1)-th derivative has a simple root, which Newton's method finds to
+/// rounding from the approximations' mean (they scatter about the root by
+/// about u^{1/m}). The mean itself where Newton leaves the cluster's disc
+/// (`reach` about the mean) or does not settle; a real mean stays real.
+fn cluster_centre(p: &Poly, m: usize, mean: Complex64, reach: f64) -> Complex64 {
+    let a = p.coeffs();
+    let n = a.len() - 1;
+    // Descending coefficients of p^{(m−1)}: a_i (n−i)!/(n−i−m+1)!.
+    let d: Vec<f64> = a[..=n + 1 - m]
+        .iter()
+        .enumerate()
+        .map(|(i, &c)| ((n + 2 - m - i)..=(n - i)).fold(c, |acc, f| acc * f as f64))
+        .collect();
+    let real = mean.im == 0.0;
+    let mut c = mean;
+    for _ in 0..50 {
+        let (v, dv) = d.iter().fold(
+            (Complex64::new(0.0, 0.0), Complex64::new(0.0, 0.0)),
+            |(v, dv), &x| (v * c + x, dv * c + v),
+        );
+        if dv == Complex64::new(0.0, 0.0) || !dv.is_finite() {
+            return mean;
+        }
+        let step = v / dv;
+        c -= step;
+        if real {
+            c.im = 0.0;
+        }
+        if !(abs(c - mean) <= reach) {
+            return mean;
+        }
+        if abs(step) <= 4.0 * f64::EPSILON * abs(c) {
+            return c;
+        }
+    }
+    mean
 }
 
 #[cfg(test)]
