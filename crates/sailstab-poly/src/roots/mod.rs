@@ -532,7 +532,8 @@ fn cluster_centre(p: &Poly, m: usize, mean: Complex64, reach: f64) -> Complex64 
         if real {
             c.im = 0.0;
         }
-        if !(abs(c - mean) <= reach) {
+        let off = abs(c - mean);
+        if off.is_nan() || off > reach {
             return mean;
         }
         if abs(step) <= 4.0 * f64::EPSILON * abs(c) {
