@@ -160,3 +160,66 @@ fn negative_numbers_in_every_spelling_are_numbers() {
     ]);
     assert_eq!(run.status, 0, "{}", run.stderr);
 }
+
+/// Verdicts that agree with their own counts, decided exactly where the
+/// discs meet the axis or the floating table cannot be trusted.
+#[test]
+fn verdicts_near_the_axis_are_exact_and_say_so() {
+    for (coeffs, stability, counts, basis) in [
+        (
+            &["1", "1e-12", "1"][..],
+            "asymptotically_stable",
+            [0, 0, 2],
+            None,
+        ),
+        (
+            &["1e20", "1", "1"],
+            "asymptotically_stable",
+            [0, 0, 2],
+            None,
+        ),
+        (
+            &["1", "1e-17", "1"],
+            "asymptotically_stable",
+            [0, 0, 2],
+            Some("exact"),
+        ),
+        (
+            &["1", "1", "1e300"],
+            "asymptotically_stable",
+            [0, 0, 2],
+            Some("exact"),
+        ),
+        (
+            &["1", "0", "1"],
+            "marginally_stable",
+            [0, 2, 0],
+            Some("exact"),
+        ),
+        (
+            &["1", "0", "2", "0", "1"],
+            "unstable",
+            [0, 4, 0],
+            Some("exact"),
+        ),
+        (
+            &["1", "3", "2"],
+            "asymptotically_stable",
+            [0, 0, 2],
+            Some("discs"),
+        ),
+    ] {
+        let mut args = vec!["roots"];
+        args.extend(coeffs);
+        args.push("--json");
+        let doc = sailstab(&args).json();
+        assert_eq!(doc["stability"], stability, "{coeffs:?}");
+        let rh = &doc["routh_hurwitz"];
+        let got = [&rh["rhp"], &rh["imag_axis"], &rh["lhp"]].map(|v| v.as_u64().unwrap() as usize);
+        assert_eq!(got, counts, "{coeffs:?}");
+        assert_eq!(rh["consistent_with_discs"], true, "{coeffs:?}");
+        if let Some(b) = basis {
+            assert_eq!(doc["verdict_basis"], b, "{coeffs:?}");
+        }
+    }
+}

@@ -6,9 +6,11 @@
 //! "paper_point_residual", "paper_point_is_equilibrium"}, "jacobian": [rows],
 //! "char_poly": [1, …] (monic non-trivial factor, descending powers),
 //! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2,
-//! "eigenvalues", "stability", "routh_hurwitz", "spectral_abscissa"}` (the last
-//! four as specified in `report.rs`, for the non-trivial factor; the trivial
-//! zero roots are the separate count).
+//! "eigenvalues", "eigenvalues_of", "stability", "verdict_basis",
+//! "routh_hurwitz", "spectral_abscissa"}` (as specified in `report.rs`, for
+//! the non-trivial factor named by `eigenvalues_of`: the closed form where it
+//! is explicit in the parameters, MM and simple, the AD route's for MA; the
+//! trivial zero roots are the separate count).
 
 use crate::args::EigArgs;
 use crate::error::CliError;
@@ -79,6 +81,8 @@ pub struct EigReport {
     pub char_poly: Vec<f64>,
     pub char_poly_closed_form: Vec<f64>,
     pub eigenvalues: Vec<RootJson>,
+    /// Which polynomial the eigenvalues and the verdict are of.
+    pub eigenvalues_of: &'static str,
     pub equilibrium: EquilibriumJson,
     pub jacobian: Vec<Vec<f64>>,
     pub model: &'static str,
@@ -88,6 +92,7 @@ pub struct EigReport {
     pub spectral_abscissa: SpectralAbscissaJson,
     pub stability: &'static str,
     pub trivial_zero_roots: usize,
+    pub verdict_basis: &'static str,
     #[serde(skip_serializing_if = "Option::is_none")]
     pub dimensional: Option<Dimensional>,
     #[serde(skip)]
@@ -103,12 +108,21 @@ pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> 
         trivial_zero_roots,
     } = sail.linearise()?;
     let closed = sail.char_poly(CharPolyRoute::ClosedForm)?;
-    let analysis = analyse(&Poly::new(&char_poly)?)?;
+    // The eigenvalues and the verdict are those of the polynomial every
+    // command uses: the closed form where it is explicit in the parameters
+    // (its structural zeros exact: the simple sail's odd coefficients), the
+    // AD route's where it needs the solved equilibrium (MA).
+    let (analysed, eigenvalues_of) = match sail.default_route() {
+        CharPolyRoute::Ad => (&char_poly, "char_poly"),
+        _ => (&closed, "char_poly_closed_form"),
+    };
+    let analysis = analyse(&Poly::new(analysed)?)?;
     Ok(EigReport {
         routes_max_rel_diff: routes_max_rel_diff(&char_poly, &closed, &jacobian),
         char_poly,
         char_poly_closed_form: closed,
         eigenvalues: analysis.roots_json(),
+        eigenvalues_of,
         equilibrium: EquilibriumJson {
             equilibrium,
             state_names: sail.state_names(),
@@ -120,6 +134,7 @@ pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> 
         spectral_abscissa: analysis.spectral_abscissa_json(),
         stability: analysis.stability(),
         trivial_zero_roots,
+        verdict_basis: analysis.verdict_basis(),
         dimensional: dimensional.then(|| Dimensional::new(sail, &analysis.roots)),
         roots: analysis.roots,
     })
@@ -190,17 +205,26 @@ impl fmt::Display for EigReport {
                 num(Some(*c))
             )?;
         }
+        let of = match self.eigenvalues_of {
+            "char_poly" => "AD route",
+            _ => "closed form",
+        };
         writeln!(
             f,
-            "eigenvalues of the non-trivial factor (plus {} trivial zeros):",
+            "eigenvalues of the non-trivial factor ({of}; plus {} trivial zeros):",
             self.trivial_zero_roots
         )?;
         root_rows(f, &self.roots)?;
         let rh = &self.routh_hurwitz;
         writeln!(
             f,
-            "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {})",
-            self.stability, rh.rhp, rh.imag_axis, rh.lhp, rh.lienard_chipart
+            "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {}; decided by the {})",
+            self.stability,
+            rh.rhp,
+            rh.imag_axis,
+            rh.lhp,
+            rh.lienard_chipart,
+            crate::roots::basis_words(self.verdict_basis)
         )?;
         let cells: Vec<String> = rh.hurwitz.iter().map(|v| format!("{v:.4e}")).collect();
         writeln!(f, "Hurwitz determinants: {}", cells.join(" "))?;

@@ -143,6 +143,11 @@ impl Analysis {
         self.verdict.stability.as_str()
     }
 
+    /// `discs` or `exact`: what decided the verdict.
+    pub fn verdict_basis(&self) -> &'static str {
+        self.verdict.basis.as_str()
+    }
+
     pub fn spectral_abscissa_json(&self) -> SpectralAbscissaJson {
         let (value, radius) = self.roots.spectral_abscissa();
         SpectralAbscissaJson { radius, value }

@@ -29,6 +29,7 @@ struct RootsLine<'a> {
     routh_hurwitz: RouthHurwitzJson<'a>,
     spectral_abscissa: SpectralAbscissaJson,
     stability: &'static str,
+    verdict_basis: &'static str,
 }
 
 impl<'a> RootsLine<'a> {
@@ -40,6 +41,7 @@ impl<'a> RootsLine<'a> {
             routh_hurwitz: a.routh_hurwitz_json(),
             spectral_abscissa: a.spectral_abscissa_json(),
             stability: a.stability(),
+            verdict_basis: a.verdict_basis(),
         }
     }
 }
@@ -97,12 +99,13 @@ impl<I: Iterator<Item = Analysis>> fmt::Display for RootsReport<I> {
             let c = a.verdict.routh.counts;
             result = writeln!(
                 f,
-                "line {line}: degree {}, {} (Routh-Hurwitz: {} right, {} on the axis, {} left)",
+                "line {line}: degree {}, {} (Routh-Hurwitz: {} right, {} on the axis, {} left; decided by the {})",
                 p.degree(),
                 a.stability(),
                 c.rhp,
                 c.imag_axis,
-                c.lhp
+                c.lhp,
+                basis_words(a.verdict_basis())
             )
             .and_then(|_| root_rows(f, &a.roots));
             result.map_err(|_| std::io::Error::other("format failed"))
@@ -139,6 +142,14 @@ impl<I: Iterator<Item = Analysis>> Report for RootsReport<I> {
             }
             Ok(())
         })
+    }
+}
+
+/// How the readable output names a verdict's basis.
+pub fn basis_words(basis: &str) -> &'static str {
+    match basis {
+        "exact" => "exact counts",
+        _ => "root discs",
     }
 }
 

@@ -542,6 +542,14 @@ impl AnySail {
         Ok(self.linearise()?.jacobian)
     }
 
+    /// The route [`CharPolyRoute::Default`] takes for this model.
+    pub fn default_route(&self) -> CharPolyRoute {
+        match self {
+            AnySail::Ma(_) => CharPolyRoute::Ad,
+            AnySail::Mm(_) | AnySail::Simple(_) => CharPolyRoute::ClosedForm,
+        }
+    }
+
     /// The monic non-trivial factor of the characteristic polynomial,
     /// descending powers, by `route`.
     pub fn char_poly(&self, route: CharPolyRoute) -> Result<Vec<f64>, ModelError> {

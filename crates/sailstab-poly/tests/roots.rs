@@ -430,3 +430,96 @@ fn clusters_are_centred_on_their_multiple_roots() {
         assert!((c.value() - root).norm() <= c.radius, "{coeffs:?}: {c:?}");
     }
 }
+
+proptest! {
+    #![proptest_config(ProptestConfig::with_cases(300))]
+
+    /// The exact counts and verdict against the constructed roots, which
+    /// are exact: roots on the axis (a = 0), at zero, repeated, mirrored.
+    #[test]
+    fn exact_counts_are_the_constructed_roots_counts(
+        factors in prop::collection::vec(factor(), 1..10),
+    ) {
+        use sailstab_poly::verdict::{exact::exact_counts, Stability};
+        let Some((coeffs, truth)) = expand(&factors) else {
+            return Err(TestCaseError::reject("coefficients not exact in f64"));
+        };
+        let (c, s) = exact_counts(&coeffs).unwrap();
+        let rhp = truth.iter().filter(|z| z.re > 0.0).count();
+        let axis = truth.iter().filter(|z| z.re == 0.0).count();
+        prop_assert_eq!((c.rhp, c.imag_axis, c.lhp), (rhp, axis, truth.len() - rhp - axis));
+        let repeated_on_axis = truth
+            .iter()
+            .enumerate()
+            .any(|(i, z)| z.re == 0.0 && truth[..i].contains(z));
+        let want = if rhp > 0 || repeated_on_axis {
+            Stability::Unstable
+        } else if axis == 0 {
+            Stability::AsymptoticallyStable
+        } else {
+            Stability::MarginallyStable
+        };
+        prop_assert_eq!(s, want, "{:?}", truth);
+    }
+}
+
+/// Where the floating verdict claims certainty (every disc off the axis,
+/// the Routh table regular and agreeing), the exact counts say the same;
+/// elsewhere the verdict is the exact one.
+#[test]
+fn floating_verdicts_claim_certainty_only_where_the_exact_counts_agree() {
+    use sailstab_poly::verdict::{classify, exact::exact_counts, Basis};
+    let mut s = sailstab_testkit::Stream::new(5);
+    let mut exact_used = 0;
+    for i in 0..600 {
+        let degree = 1 + i % 20;
+        // Every third polynomial even in s (its roots mirrored: Routh's
+        // zero rows), every fifth with an exact zero root.
+        let mut a: Vec<f64> = (0..=degree).map(|_| s.signed()).collect();
+        if i % 3 == 0 {
+            for (j, c) in a.iter_mut().enumerate() {
+                if (degree - j) % 2 == 1 {
+                    *c = 0.0;
+                }
+            }
+        }
+        if i % 5 == 0 {
+            *a.last_mut().unwrap() = 0.0;
+        }
+        if a[0] == 0.0 {
+            continue;
+        }
+        let p = Poly::new(&a).unwrap();
+        let v = classify(&p, &p.roots().unwrap());
+        let (counts, stability) = exact_counts(&a).unwrap();
+        assert_eq!(v.stability, stability, "{a:?} ({:?})", v.basis);
+        assert_eq!(v.routh.counts, counts, "{a:?} ({:?})", v.basis);
+        assert!(v.consistent, "{a:?}");
+        exact_used += usize::from(v.basis == Basis::Exact);
+    }
+    assert!(
+        exact_used > 100,
+        "only {exact_used} needed the exact counts"
+    );
+}
+
+/// Quadratics s² − 2as + 1 with a = ±1e-300 … ±1e-8: their roots have real
+/// part a exactly, so the verdict is exact: unstable for a > 0, stable for
+/// a < 0, however close to the axis.
+#[test]
+fn roots_a_hair_from_the_axis_get_their_exact_verdict() {
+    use sailstab_poly::verdict::{classify, Stability};
+    for e in [-300, -200, -100, -50, -20, -8] {
+        for sign in [1.0, -1.0] {
+            let a = sign * 10f64.powi(e);
+            let p = Poly::new(&[1.0, -2.0 * a, 1.0]).unwrap();
+            let v = classify(&p, &p.roots().unwrap());
+            let want = if a > 0.0 {
+                Stability::Unstable
+            } else {
+                Stability::AsymptoticallyStable
+            };
+            assert_eq!(v.stability, want, "a = {a:e}");
+        }
+    }
+}

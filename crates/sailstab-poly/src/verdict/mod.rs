@@ -3,11 +3,13 @@
 
 use crate::poly::Poly;
 use crate::roots::{Kernel, Roots};
+use exact::exact_counts;
 use hurwitz::{from_routh, hurwitz_determinants};
 use lienard_chipart::lienard_chipart_with;
 use routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
 use routh::{routh, Counts, Routh, Values};
 
+pub mod exact;
 pub mod hurwitz;
 pub mod lienard_chipart;
 pub mod routh;
@@ -47,8 +49,33 @@ pub struct Verdict {
     pub hurwitz: Values,
     /// Liénard–Chipart yes/no.
     pub lienard_chipart: bool,
-    /// Whether the disc counts and the Routh counts agree.
+    /// Whether the disc counts and the Routh counts agree (with the exact
+    /// counts: whether those hold every disc off the axis).
     pub consistent: bool,
+    /// What decided the verdict.
+    pub basis: Basis,
+}
+
+/// What decided a verdict.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Basis {
+    /// The guaranteed root discs, every one off the imaginary axis, with
+    /// the floating Routh counts agreeing.
+    Discs,
+    /// The exact Routh–Hurwitz counts in rational arithmetic ([`exact`]),
+    /// where the discs or the floating table could not decide; the counts
+    /// in [`Verdict::routh`] are then the exact ones.
+    Exact,
+}
+
+impl Basis {
+    /// The word used in JSON output.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Basis::Discs => "discs",
+            Basis::Exact => "exact",
+        }
+    }
 }
 
 /// Classifies `p` with its `roots`.
@@ -183,22 +210,62 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
         let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
         hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
     });
-    let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 {
-        Stability::Unstable
-    } else if disc.imag_axis == 0 {
-        Stability::AsymptoticallyStable
-    } else if multiple_on_axis {
-        Stability::Unstable
-    } else {
-        Stability::MarginallyStable
+    let lienard_chipart = lienard_chipart_with(a, &hurwitz);
+    // Certain from the discs alone: every disc off the axis, and the
+    // floating Routh table regular and agreeing with them.
+    if disc.imag_axis == 0 && consistent && table.regular {
+        let stability = if disc.rhp > 0 {
+            Stability::Unstable
+        } else {
+            Stability::AsymptoticallyStable
+        };
+        return Verdict {
+            stability,
+            disc_counts: disc,
+            routh: table,
+            lienard_chipart,
+            hurwitz,
+            consistent,
+            basis: Basis::Discs,
+        };
+    }
+    // Otherwise the exact counts decide (a disc meets the axis, a pivot was
+    // tiny or zero, or the floating counts disagree with the discs).
+    let Some((exact, stability)) = exact_counts(a) else {
+        let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 || multiple_on_axis {
+            Stability::Unstable
+        } else if disc.imag_axis == 0 {
+            Stability::AsymptoticallyStable
+        } else {
+            Stability::MarginallyStable
+        };
+        return Verdict {
+            stability,
+            disc_counts: disc,
+            routh: table,
+            lienard_chipart,
+            hurwitz,
+            consistent,
+            basis: Basis::Discs,
+        };
     };
+    // The discs are certain of their left and right counts; the exact counts
+    // must hold them, and place the uncertain ones.
+    let consistent = exact.rhp >= disc.rhp
+        && exact.lhp >= disc.lhp
+        && exact.rhp <= disc.rhp + disc.imag_axis
+        && exact.lhp <= disc.lhp + disc.imag_axis;
     Verdict {
         stability,
         disc_counts: disc,
-        routh: table,
-        lienard_chipart: lienard_chipart_with(a, &hurwitz),
+        routh: Routh {
+            counts: exact,
+            ..table
+        },
+        lienard_chipart: stability == Stability::AsymptoticallyStable,
         hurwitz,
         consistent,
+        basis: Basis::Exact,
     }
 }
 
