@@ -211,3 +211,24 @@ fn ep_curve_reports_every_requested_value() {
     assert_eq!(text.stdout.lines().count(), 5, "{}", text.stdout);
     assert!(text.stdout.contains("no exceptional point"));
 }
+
+/// The MA sail's quartic factor does not depend on Γ: where the quadratic
+/// factor's real root passes one of its roots the two branches cross (no
+/// exceptional point), and the crossing is refined to rounding.
+#[test]
+fn a_crossing_is_reported_as_a_crossing_not_as_an_ep() {
+    let doc = sailstab(&["locate", "ep", "--preset", "ma-default", "--json"]).json();
+    let points = doc["points"].as_array().unwrap();
+    assert!(
+        points
+            .iter()
+            .all(|p| p["kind"] != "crossing" && p["kind"] != "double_real_root"),
+        "{points:?}"
+    );
+    let crossings = doc["crossings"].as_array().unwrap();
+    assert_eq!(crossings.len(), 1, "{crossings:?}");
+    let c = &crossings[0];
+    assert_eq!(c["kind"], "crossing");
+    assert!((c["gamma"].as_f64().unwrap() - 17.066).abs() < 1e-3, "{c}");
+    assert!(c["residual"].as_f64().unwrap() < 1e-13, "{c}");
+}

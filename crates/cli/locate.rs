@@ -24,7 +24,7 @@ use crate::sweep::AxisFlags;
 use crate::trace::LambdaJson;
 use num_complex::Complex64;
 use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
-use sailstab_poly::pencil::real_double_roots;
+use sailstab_poly::pencil::{real_double_roots, Meeting};
 use sailstab_poly::poly::Poly;
 use serde::ser::{Serialize, SerializeMap, Serializer};
 use std::fmt;
@@ -62,9 +62,17 @@ fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, CliE
 
 /// All exceptional points in Γ > 0 for the sail `s`, by Γ.
 fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
+    Ok(double_roots(s)?.0)
+}
+
+/// The real double roots in Γ > 0, by Γ: the exceptional points (two roots
+/// parting like √|Γ − Γ₀|), and the crossings (a root that does not move
+/// with Γ met by one that does: two branches crossing, no exceptional
+/// point; kind `crossing`).
+fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), CliError> {
     let (p0, b) = s.gamma_pencil()?;
     let roots = real_double_roots(&p0, &b)?;
-    let mut out = Vec::new();
+    let (mut eps, mut crossings) = (Vec::new(), Vec::new());
     for d in roots.into_iter().filter(|d| d.t > 0.0) {
         let (g, l) = (d.t, d.lambda.re);
         let p = poly_at(s, g)?;
@@ -77,30 +85,41 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
             .map(|(i, c)| c.abs() * l.abs().powi(i as i32))
             .sum();
         let residual = v.norm().max(dv.norm() * l.abs().max(1.0)) / scale.max(f64::MIN_POSITIVE);
-        let (before, after) = (
-            near_pair_is_real(s, g * (1.0 - 1e-6), l)?,
-            near_pair_is_real(s, g * (1.0 + 1e-6), l)?,
-        );
-        let kind = match (before, after) {
-            (false, true) => "complex_to_real",
-            (true, false) => "real_to_complex",
-            _ => "double_real_root",
+        let kind = if d.meeting == Meeting::Crossing {
+            "crossing"
+        } else {
+            let (before, after) = (
+                near_pair_is_real(s, g * (1.0 - 1e-6), l)?,
+                near_pair_is_real(s, g * (1.0 + 1e-6), l)?,
+            );
+            match (before, after) {
+                (false, true) => "complex_to_real",
+                (true, false) => "real_to_complex",
+                _ => "double_real_root",
+            }
         };
-        out.push(Ep {
+        let ep = Ep {
             gamma: g,
             kind,
             lambda: LambdaJson { im: 0.0, re: l },
             radius: d.lambda.radius,
             residual,
-        });
+        };
+        match d.meeting {
+            Meeting::Branch => eps.push(ep),
+            Meeting::Crossing => crossings.push(ep),
+        }
     }
-    out.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
-    Ok(out)
+    eps.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+    crossings.sort_by(|a, b| a.gamma.total_cmp(&b.gamma));
+    Ok((eps, crossings))
 }
 
-/// The report of `locate ep`.
+/// The report of `locate ep`: the exceptional points, and apart from them
+/// the crossings of two branches (double roots that are not exceptional).
 #[derive(Debug, Clone, serde::Serialize)]
 pub struct EpReport {
+    pub crossings: Vec<Ep>,
     pub model: &'static str,
     pub params: ParamValues,
     pub points: Vec<Ep>,
@@ -119,11 +138,18 @@ impl fmt::Display for EpReport {
             "  {:>24} {:>24} {:>10} {:>10}  kind",
             "gamma", "lambda", "radius", "residual"
         )?;
-        for e in &self.points {
+        for e in self.points.iter().chain(&self.crossings) {
             writeln!(
                 f,
                 "  {:>24.16e} {:>24.16e} {:>10.2e} {:>10.2e}  {}",
                 e.gamma, e.lambda.re, e.radius, e.residual, e.kind
+            )?;
+        }
+        if !self.crossings.is_empty() {
+            writeln!(
+                f,
+                "({}: a root that does not move with gamma met by one that does, no exceptional point)",
+                count(self.crossings.len(), "crossing")
             )?;
         }
         Ok(())
@@ -136,10 +162,12 @@ fn run_ep(a: &EpArgs) -> Result<(), CliError> {
     emit_checked("locate ep", &a.out, || {
         let s = spec(&a.sail)?;
         let sail = s.resolve()?;
+        let (points, crossings) = double_roots(&s)?;
         Ok(EpReport {
+            crossings,
             model: sail.name(),
             params: sail.values(),
-            points: exceptional_points(&s)?,
+            points,
         })
     })
 }
