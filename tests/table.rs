@@ -226,7 +226,8 @@ fn log_sweeps_keep_their_ends_and_decades_exact() {
 }
 
 /// The same bytes whatever the number of threads: the sweep runs in pieces
-/// of a fixed size (three of them here), not one per thread.
+/// of a fixed size (three of them here), not one per thread, and every map
+/// cell on its own.
 #[test]
 fn the_output_does_not_depend_on_the_thread_count() {
     let run = |threads: &str, args: &[&str]| {
@@ -271,7 +272,26 @@ fn the_output_does_not_depend_on_the_thread_count() {
         "--x-log",
         "--json",
     ];
-    for args in [&table[..], &trace[..]] {
+    let map = [
+        "map",
+        "--x",
+        "phi_ratio",
+        "--x-from",
+        "0.9",
+        "--x-to",
+        "1.3",
+        "--x-points",
+        "40",
+        "--y",
+        "k_ratio",
+        "--y-from",
+        "0.5",
+        "--y-to",
+        "5",
+        "--y-points",
+        "30",
+    ];
+    for args in [&table[..], &trace[..], &map[..]] {
         let one = run("1", args);
         assert!(one.len() > 1000);
         for threads in ["2", "3"] {
