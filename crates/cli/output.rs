@@ -207,7 +207,8 @@ impl Sink {
     ) -> Result<(), CliError> {
         match self {
             Sink::Stdout => {
-                let mut out = io::stdout().lock();
+                // Block-buffered: stdout's own buffer flushes at every line.
+                let mut out = io::BufWriter::with_capacity(1 << 16, io::stdout().lock());
                 match produce(&mut out).and_then(|_| out.flush()) {
                     Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
                     r => r.map_err(CliError::from),
