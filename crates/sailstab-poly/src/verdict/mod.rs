@@ -212,26 +212,13 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     });
     let lienard_chipart = lienard_chipart_with(a, &hurwitz);
     // Certain from the discs alone: every disc off the axis, and the
-    // floating Routh table regular and agreeing with them.
-    if disc.imag_axis == 0 && consistent && table.regular {
-        let stability = if disc.rhp > 0 {
-            Stability::Unstable
-        } else {
-            Stability::AsymptoticallyStable
-        };
-        return Verdict {
-            stability,
-            disc_counts: disc,
-            routh: table,
-            lienard_chipart,
-            hurwitz,
-            consistent,
-            basis: Basis::Discs,
-        };
-    }
-    // Otherwise the exact counts decide (a disc meets the axis, a pivot was
-    // tiny or zero, or the floating counts disagree with the discs).
-    let Some((exact, stability)) = exact_counts(a) else {
+    // floating Routh table regular and agreeing with them. Otherwise the
+    // exact counts decide (a disc meets the axis, a pivot was tiny or zero,
+    // or the floating counts disagree with the discs); they are always
+    // available for a polynomial's finite coefficients.
+    let certain = disc.imag_axis == 0 && consistent && table.regular;
+    let exact = if certain { None } else { exact_counts(a) };
+    let Some((exact, stability)) = exact else {
         let stability = if disc.rhp > 0 || rc.rhp > 0 && disc.imag_axis > 0 || multiple_on_axis {
             Stability::Unstable
         } else if disc.imag_axis == 0 {
