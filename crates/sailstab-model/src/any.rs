@@ -387,6 +387,12 @@ pub struct SiScales {
     /// The unit of Γ, in `gamma_unit`.
     pub gamma_s: f64,
     pub gamma_unit: &'static str,
+    /// The factor of Eq. `eq:energy_absorbed` that turns the integral of
+    /// the intercepted power ([`AnySail::intercepted_power`]) into the
+    /// incident laser energy E_L in the model's energy unit: c t_s/(2L) in
+    /// the MM and simple units (energy unit 2I₀AL/c), c t_s/L in the MA
+    /// units (I₀AL/c).
+    pub laser_energy: f64,
 }
 
 /// Code generic over one model's state dimension, run by [`AnySail::visit`]
@@ -458,6 +464,29 @@ impl AnySail {
             s.check_state(z)?;
             Ok(s.rhs(z).to_vec())
         })
+    }
+
+    /// The power the damper dissipates at the state `z`, where the model
+    /// defines it (MM: 2Γξ̇², Eq. `eq:heat_generated`; simple: 0; not yet
+    /// the MA sail, whose printed spring forces do not sum to zero,
+    /// `docs/errata.md` E6).
+    ///
+    /// # Panics
+    /// If `z` is not [`AnySail::dim`] long (a caller's contract).
+    #[track_caller]
+    pub fn dissipated_power(&self, z: &[f64]) -> Option<f64> {
+        each!(self, s => s.dissipated_power(z.try_into().expect("a state of the sail's dimension")))
+    }
+
+    /// The laser power the mirrors intercept at `z` per I₀A (Eq.
+    /// `eq:energy_absorbed`'s integrand), where the model defines it (MM,
+    /// simple).
+    ///
+    /// # Panics
+    /// If `z` is not [`AnySail::dim`] long (a caller's contract).
+    #[track_caller]
+    pub fn intercepted_power(&self, z: &[f64]) -> Option<f64> {
+        each!(self, s => s.intercepted_power(z.try_into().expect("a state of the sail's dimension")))
     }
 
     /// The resolved parameters with the paper's minima ([`ParamValues`]).
@@ -571,23 +600,24 @@ impl AnySail {
         let inputs = NominalInputs::default();
         let mm = Scales::from_inputs(&inputs);
         let (l, area) = (inputs.l, inputs.area);
-        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit| SiScales {
+        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit, halves: f64| SiScales {
             t_s,
             k_s: m * len / (t_s * t_s),
             k_unit,
             gamma_s: m * len / t_s,
             gamma_unit,
+            laser_energy: C * t_s / (halves * l),
         };
         match self {
-            AnySail::Mm(_) => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s"),
+            AnySail::Mm(_) => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s", 2.0),
             AnySail::Simple(_) => {
                 let m = 2.0 * mm.m1;
                 let t_s = (m * l * C / (2.0 * mm.i0 * area)).sqrt();
-                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s")
+                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s", 2.0)
             }
             AnySail::Ma(_) => {
                 let t_s = ma_time_scale(mm.m1, l, mm.i0, area);
-                of_mass(mm.m1, t_s, l, "N", "N s")
+                of_mass(mm.m1, t_s, l, "N", "N s", 1.0)
             }
         }
     }
@@ -692,6 +722,26 @@ mod tests {
             (ma.t_s / s.t_s - (2.0 * m1 / m).sqrt()).abs() < 1e-12,
             "{ma:?}"
         );
+    }
+
+    #[test]
+    fn power_flows_where_the_models_define_them() {
+        let z8 = [0.1, 0.0, 0.02, 0.3, 0.0, 0.0, 0.1, 0.2];
+        let mm = SailSpec::new(Model::Mm).resolve().unwrap();
+        let g = mm.values().get("gamma").unwrap();
+        assert_eq!(mm.dissipated_power(&z8), Some(2.0 * g * 0.04));
+        assert!(mm.intercepted_power(&z8).unwrap() > 0.0);
+        let simple = SailSpec::new(Model::Simple).resolve().unwrap();
+        assert_eq!(
+            simple.dissipated_power(&[0.1, 0.0, 0.02, 0.0, 0.0, 0.1]),
+            Some(0.0)
+        );
+        let ma = SailSpec::new(Model::Ma).resolve().unwrap();
+        let z = ma.equilibrium().unwrap().state;
+        assert_eq!(ma.dissipated_power(&z), None);
+        // c t_s/(2L) with t_s ≈ 2.92 ms: ≈ 4.38 × 10⁵.
+        let f = mm.si_scales().laser_energy;
+        assert!((f / 4.38e5 - 1.0).abs() < 2e-3, "{f}");
     }
 
     #[test]

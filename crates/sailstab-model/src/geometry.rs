@@ -500,3 +500,84 @@ mod tests {
         assert!(max_rel_diff(&a, &b, 1.0) < 1e-12, "{a:?}\n{b:?}");
     }
 }
+
+#[cfg(test)]
+mod energy_tests {
+    use super::*;
+    use crate::dalembert::Geometry;
+    use crate::mm::MmSpec;
+    use num_dual::Dual64;
+
+    /// Σ_i F_i·ẋ_i: the power of every non-constraint force of `g` at
+    /// (q, v), the velocities ẋ_i from dual numbers along v.
+    fn power<G: Geometry<4>>(g: &G, q: &[f64; 4], v: &[f64; 4]) -> f64 {
+        let along: [Dual64; 4] = std::array::from_fn(|j| Dual64::new(q[j], v[j]));
+        let velocities: Vec<[f64; 2]> = g
+            .positions(&along)
+            .iter()
+            .map(|x| [x[0].eps, x[1].eps])
+            .collect();
+        g.forces(q, v)
+            .iter()
+            .zip(&velocities)
+            .map(|(f, u)| f[0] * u[0] + f[1] * u[1])
+            .sum()
+    }
+
+    /// The MM sail's dissipated power and intercepted laser power against
+    /// the d'Alembert engine's geometry: the internal forces' power is
+    /// −d(kξ²)/dt − 2Γξ̇² (the laser's taken out by the same geometry with
+    /// k = Γ = 0), and each mirror's laser force −Ī(n̂·ŷ)²n̂ gives
+    /// −n̂·ŷ = (F_y/Ī)^{1/3}.
+    #[test]
+    fn mm_power_flows_agree_with_the_geometry() {
+        let mut s = sailstab_testkit::Stream::new(17);
+        for _ in 0..200 {
+            let spec = MmSpec {
+                delta0: 0.3 * s.unit(),
+                epsilon: 0.05 + 0.4 * s.unit(),
+                phi: crate::params::Value::Ratio(1.0 + 0.3 * s.unit()),
+                k: crate::params::Value::Ratio(1.0 + 5.0 * s.unit()),
+                gamma: 0.1 * s.unit(),
+            };
+            let p = spec.resolve().unwrap();
+            let q = [0.2 * s.signed(), 0.0, 0.05 * s.signed(), 0.3 * s.signed()];
+            let v = [
+                0.2 * s.signed(),
+                0.1 * s.signed(),
+                0.2 * s.signed(),
+                0.3 * s.signed(),
+            ];
+            let z = [q[0], q[1], q[2], q[3], v[0], v[1], v[2], v[3]];
+            let sail = MmSail(p);
+            if sail.check_state(&z).is_err() {
+                continue;
+            }
+            let laser_only = MmGeometry(MmParams {
+                k: 0.0,
+                gamma: 0.0,
+                ..p
+            });
+            let internal = power(&MmGeometry(p), &q, &v) - power(&laser_only, &q, &v);
+            let dissipated = -internal - 2.0 * p.k * q[3] * v[3];
+            let d = sail.dissipated_power(&z).unwrap();
+            assert!(
+                (d - dissipated).abs() <= 1e-12 * (1.0 + d.abs()),
+                "{d} against {dissipated}"
+            );
+            let x = laser_only.positions(&q);
+            let f = laser_only.forces(&q, &v);
+            let intercepted: f64 = (0..2)
+                .map(|i| {
+                    let ibar = p.delta0 + x[i][0] * x[i][0];
+                    ibar * (f[i][1] / ibar).cbrt()
+                })
+                .sum();
+            let got = sail.intercepted_power(&z).unwrap();
+            assert!(
+                (got - intercepted).abs() <= 1e-12 * got.abs(),
+                "{got} against {intercepted}"
+            );
+        }
+    }
+}

@@ -278,6 +278,21 @@ impl Sail<8> for MmSail {
     fn closed_form_char_poly(&self) -> Vec<f64> {
         descending(&lambda(&self.0))
     }
+
+    /// Eq. `eq:heat_generated`: the damped springs dissipate 2Γξ̇² (the
+    /// generalised force on ξ is −2(kξ + Γξ̇)).
+    fn dissipated_power(&self, z: &[f64; 8]) -> Option<f64> {
+        Some(2.0 * self.0.gamma * z[7] * z[7])
+    }
+
+    /// Ī_L cos(θ − φ) + Ī_R cos(θ + φ): −n̂·ŷ = cos(θ ∓ φ) for the normals of
+    /// Eq. `eq:normals_mirrors`.
+    fn intercepted_power(&self, z: &[f64; 8]) -> Option<f64> {
+        let p = &self.0;
+        let exi = p.epsilon * z[3];
+        let (il, ir) = intensities(p.delta0, z[0], 1.0 + exi, 1.0 - exi, z[2].cos());
+        Some(il * (z[2] - p.phi).cos() + ir * (z[2] + p.phi).cos())
+    }
 }
 
 #[cfg(test)]

@@ -38,6 +38,20 @@ pub trait Sail<const N: usize> {
     /// The monic non-trivial factor of the characteristic polynomial from the
     /// first-principles closed form, in descending powers (leading 1 first).
     fn closed_form_char_poly(&self) -> Vec<f64>;
+
+    /// The power the damper dissipates at `z` (non-dimensional), where the
+    /// model defines it: the integrand of the heat W_Γ of
+    /// Eq. `eq:heat_generated`. `None` where it is not defined yet.
+    fn dissipated_power(&self, _z: &[f64; N]) -> Option<f64> {
+        None
+    }
+
+    /// The laser power the mirrors intercept at `z` per I₀A,
+    /// Σ_i Ī(x_i)(−n̂_i·ŷ) (the integrand of Eq. `eq:energy_absorbed`
+    /// without its factor c t_s/2L), where the model defines it.
+    fn intercepted_power(&self, _z: &[f64; N]) -> Option<f64> {
+        None
+    }
 }
 
 /// Checks every component of `z` for finiteness.

@@ -141,6 +141,20 @@ impl Sail<6> for SimpleSail {
     fn closed_form_char_poly(&self) -> Vec<f64> {
         vec![1.0, 0.0, lambda4(&self.0), 0.0, lambda2(&self.0)]
     }
+
+    /// No damper: nothing is dissipated.
+    fn dissipated_power(&self, _z: &[f64; 6]) -> Option<f64> {
+        Some(0.0)
+    }
+
+    /// Ī_L cos(θ − φ) + Ī_R cos(θ + φ), as for the MM sail at ε = 0.
+    fn intercepted_power(&self, z: &[f64; 6]) -> Option<f64> {
+        let p = &self.0;
+        let cos_t = z[2].cos();
+        let (xl, xr) = (z[0] - cos_t, z[0] + cos_t);
+        let (il, ir) = (xl * xl + p.delta0, xr * xr + p.delta0);
+        Some(il * (z[2] - p.phi).cos() + ir * (z[2] + p.phi).cos())
+    }
 }
 
 #[cfg(test)]
