@@ -2,6 +2,8 @@
 //! [`dop853`], Dormand and Prince's 8(5,3) pair with Hairer's step-size
 //! control and degree-7 dense output, on states of a fixed size on the
 //! stack with the right-hand side monomorphised, and runs that never end
-//! silently ([`dop853::Outcome`]). Knows no command line.
+//! silently ([`dop853::Outcome`]); [`sail::simulate`] runs any sail of
+//! the model crate through it. Knows no command line.
 
 pub mod dop853;
+pub mod sail;

@@ -1,0 +1,252 @@
+//! A sail's nonlinear equations of motion through [`dop853`] (paper
+//! Sec. IV–V): from its solved equilibrium plus offsets, the heat
+//! W_Γ = ∫P_Γ dt (Eq. `eq:heat_generated`) and the incident laser energy
+//! E_L = (c t_s/2L)∫Σ Ī(x_i)(−n̂_i·ŷ) dt (Eq. `eq:energy_absorbed`) carried as
+//! quadratures, and the run stopped where the model's equations stop
+//! holding. Any model, through [`AnySail::visit`]: the state on the stack,
+//! the right-hand side monomorphised.
+
+use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
+use sailstab_model::any::{AnySail, SailVisitor};
+use sailstab_model::error::ModelError;
+use sailstab_model::sail::Sail;
+use thiserror::Error;
+
+/// Why a run could not start.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum SimError {
+    /// The equilibrium to start from could not be solved.
+    #[error(transparent)]
+    Model(#[from] ModelError),
+    /// The offsets are not one per state component.
+    #[error("{given} offsets for a state of {dim} components")]
+    Offsets { given: usize, dim: usize },
+    /// The time span or the samples do not make a run.
+    #[error("{0}")]
+    Settings(String),
+}
+
+/// A run of a sail: samples of the state and of the two energies on evenly
+/// spaced times from the dense output, and how the run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Trajectory {
+    /// The state components' names.
+    pub names: Vec<&'static str>,
+    /// The equilibrium the offsets were added to.
+    pub equilibrium: Vec<f64>,
+    pub outcome: Outcome,
+    pub stats: Stats,
+    /// Where the run ended (t_end unless the outcome says otherwise).
+    pub t: f64,
+    /// The sample times (those up to where the run ended), the states
+    /// there, W_Γ and E_L there.
+    pub times: Vec<f64>,
+    pub states: Vec<Vec<f64>>,
+    pub heat: Vec<f64>,
+    pub laser_energy: Vec<f64>,
+    /// Whether the model defines its dissipated power (else the heat is
+    /// all zeros and not to be read: [`AnySail::dissipated_power`]).
+    pub heat_defined: bool,
+}
+
+/// Integrates `sail` from its equilibrium plus `offsets` (one per state
+/// component) over [0, t_end], sampled at `samples` ≥ 2 evenly spaced times.
+pub fn simulate(
+    sail: &AnySail,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    samples: usize,
+) -> Result<Trajectory, SimError> {
+    if !(t_end.is_finite() && t_end > 0.0) {
+        return Err(SimError::Settings(format!(
+            "t_end = {t_end} must be finite and positive"
+        )));
+    }
+    if samples < 2 {
+        return Err(SimError::Settings(format!(
+            "{samples} samples: at least 2 are needed"
+        )));
+    }
+    let equilibrium = sail.equilibrium()?.state;
+    if offsets.len() != equilibrium.len() {
+        return Err(SimError::Offsets {
+            given: offsets.len(),
+            dim: equilibrium.len(),
+        });
+    }
+    let z0: Vec<f64> = equilibrium
+        .iter()
+        .zip(offsets)
+        .map(|(e, o)| e + o)
+        .collect();
+    let heat_defined = sail.dissipated_power(&z0).is_some();
+    let laser_factor = sail.si_scales().laser_energy;
+    let run = sail.visit(Runner {
+        z0: &z0,
+        t_end,
+        params,
+        samples,
+        laser_factor,
+    });
+    Ok(Trajectory {
+        names: sail.state_names(),
+        equilibrium,
+        heat_defined,
+        ..run
+    })
+}
+
+/// A sail as a [`Problem`] with the two quadratures [W_Γ, E_L].
+struct SailProblem<'a, S> {
+    sail: &'a S,
+    laser_factor: f64,
+}
+
+impl<S: Sail<N>, const N: usize> Problem<N, 2> for SailProblem<'_, S> {
+    fn rhs(&self, _t: f64, y: &[f64; N]) -> [f64; N] {
+        self.sail.rhs(y)
+    }
+
+    fn quadrature(&self, _t: f64, y: &[f64; N]) -> [f64; 2] {
+        [
+            self.sail.dissipated_power(y).unwrap_or(0.0),
+            self.laser_factor * self.sail.intercepted_power(y).unwrap_or(0.0),
+        ]
+    }
+
+    fn check(&self, y: &[f64; N]) -> Result<(), String> {
+        self.sail.check_state(y).map_err(|e| e.to_string())
+    }
+}
+
+struct Runner<'a> {
+    z0: &'a [f64],
+    t_end: f64,
+    params: &'a Dop853Params,
+    samples: usize,
+    laser_factor: f64,
+}
+
+impl SailVisitor for Runner<'_> {
+    type Output = Trajectory;
+
+    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Trajectory {
+        let z0: [f64; N] = std::array::from_fn(|i| self.z0[i]);
+        let problem = SailProblem {
+            sail,
+            laser_factor: self.laser_factor,
+        };
+        let n = self.samples;
+        let at = |k: usize| self.t_end * k as f64 / (n - 1) as f64;
+        let (mut times, mut states, mut heat, mut laser) =
+            (vec![0.0], vec![z0.to_vec()], vec![0.0], vec![0.0]);
+        let mut next = 1;
+        let run = integrate(
+            &problem,
+            0.0,
+            z0,
+            self.t_end,
+            self.params,
+            |step: &dop853::DenseStep<N, 2>| {
+                while next < n && at(next) <= step.t_new {
+                    let t = at(next);
+                    let (y, w) = if t == step.t_new {
+                        (step.y_new, step.w_new)
+                    } else {
+                        (step.eval(t), step.eval_quadratures(t))
+                    };
+                    times.push(t);
+                    states.push(y.to_vec());
+                    heat.push(w[0]);
+                    laser.push(w[1]);
+                    next += 1;
+                }
+            },
+        );
+        Trajectory {
+            names: Vec::new(),
+            equilibrium: Vec::new(),
+            outcome: run.outcome,
+            stats: run.stats,
+            t: run.t,
+            times,
+            states,
+            heat,
+            laser_energy: laser,
+            heat_defined: false,
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sailstab_model::any::{CharPolyRoute, SailSpec};
+    use sailstab_poly::poly::Poly;
+
+    /// A small perturbation of the Fig. 4 sail decays at the rate of its
+    /// slowest eigenvalue (the linearisation's spectral abscissa): the
+    /// largest |x| over one slow period early and one late fall by
+    /// e^{Re λ₁ Δt}.
+    #[test]
+    fn small_oscillations_decay_at_the_slowest_eigenvalue_rate() {
+        let sail = SailSpec::preset("fig4").unwrap().resolve().unwrap();
+        let poly = Poly::new(&sail.char_poly(CharPolyRoute::Default).unwrap()).unwrap();
+        let (abscissa, _) = poly.roots().unwrap().spectral_abscissa();
+        let mut offsets = vec![0.0; sail.dim()];
+        offsets[0] = 1e-6;
+        let run = simulate(&sail, &offsets, 400.0, &Dop853Params::default(), 40001).unwrap();
+        assert_eq!(run.outcome, Outcome::Completed);
+        assert_eq!(run.times.len(), 40001);
+        let window = |from: f64, to: f64| {
+            run.times
+                .iter()
+                .zip(&run.states)
+                .filter(|(t, _)| **t >= from && **t < to)
+                .map(|(_, z)| z[0].abs())
+                .fold(0.0, f64::max)
+        };
+        // Im λ₁ ≈ 0.52 (Sec. IV): one slow period.
+        let period = 2.0 * std::f64::consts::PI / 0.52;
+        let (t1, t2) = (200.0, 400.0 - period);
+        let rate = (window(t2, t2 + period) / window(t1, t1 + period)).ln() / (t2 - t1);
+        assert!(
+            (rate / abscissa - 1.0).abs() < 0.05,
+            "decay rate {rate} against Re λ₁ = {abscissa}"
+        );
+        // The heat grows and is a tiny share of the laser energy.
+        assert!(run.heat_defined);
+        let (w, e) = (*run.heat.last().unwrap(), *run.laser_energy.last().unwrap());
+        assert!(w > 0.0 && e > 0.0 && w < 1e-6 * e, "{w} {e}");
+    }
+
+    #[test]
+    fn bad_settings_are_errors_not_runs() {
+        let sail = SailSpec::preset("fig4").unwrap().resolve().unwrap();
+        let p = Dop853Params::default();
+        assert!(matches!(
+            simulate(&sail, &[0.0; 3], 1.0, &p, 10),
+            Err(SimError::Offsets { .. })
+        ));
+        assert!(simulate(&sail, &[0.0; 8], -1.0, &p, 10).is_err());
+        assert!(simulate(&sail, &[0.0; 8], 1.0, &p, 1).is_err());
+    }
+
+    /// Turned far enough that a mirror faces away from the beam, the run
+    /// stops where the MM sail's equations stop holding (0 < φ − θ).
+    #[test]
+    fn leaving_the_valid_region_ends_the_run_there() {
+        let sail = SailSpec::preset("fig4").unwrap().resolve().unwrap();
+        let mut offsets = vec![0.0; sail.dim()];
+        offsets[6] = 3.0; // a hard spin: θ̇ = 3
+        let run = simulate(&sail, &offsets, 100.0, &Dop853Params::default(), 101).unwrap();
+        let Outcome::LeftValidRegion { t, condition } = &run.outcome else {
+            panic!("{:?}", run.outcome)
+        };
+        assert!(condition.contains("eq:angle_restriction_mm"), "{condition}");
+        assert!(*t > 0.0 && *t < 100.0 && run.t == *t);
+        assert!(run.times.iter().all(|s| s <= t));
+    }
+}
