@@ -249,4 +249,52 @@ mod tests {
         assert!(*t > 0.0 && *t < 100.0 && run.t == *t);
         assert!(run.times.iter().all(|s| s <= t));
     }
+
+    /// The paper's Sec. IV–V case (Fig. 4 parameters; x₀ = 0.5, θ₀ = 0.35,
+    /// ẋ₀ = θ̇₀ = 0.15) to t = 1000, the horizon at which the printed heat
+    /// and energy ratio come out: W_Γ, E_L/W_Γ, the peak of r_H = W_Γ/E_L
+    /// and the peak times of θ, ẋ, θ̇, each within half a unit of the
+    /// printed last digit (`data/paper_values.json`). (x's peak, at
+    /// t = 6.04 against the printed 6.1, is left to the errata.)
+    #[test]
+    fn the_sec4_case_reproduces_the_printed_heat_and_peaks() {
+        use sailstab_model::presets::paper_value;
+        let sail = SailSpec::preset("fig4").unwrap().resolve().unwrap();
+        let mut offsets = vec![0.0; sail.dim()];
+        (offsets[0], offsets[2], offsets[4], offsets[6]) = (0.5, 0.35, 0.15, 0.15);
+        let run = simulate(&sail, &offsets, 1000.0, &Dop853Params::default(), 100_001).unwrap();
+        assert_eq!(run.outcome, Outcome::Completed);
+        let within = |name: &str, ours: f64| {
+            let p = paper_value(name).unwrap();
+            assert!(
+                (ours - p.value).abs() <= p.half_width,
+                "{name}: {ours} against {}",
+                p.value
+            );
+        };
+        let (w, e) = (*run.heat.last().unwrap(), *run.laser_energy.last().unwrap());
+        within("sec5.total_heat", w);
+        within("sec5.laser_to_heat_ratio", e / w);
+        let r_h_max = run
+            .heat
+            .iter()
+            .zip(&run.laser_energy)
+            .skip(1)
+            .map(|(w, e)| w / e)
+            .fold(0.0, f64::max);
+        within("sec5.peak_absorption_equivalent", r_h_max);
+        let peak_time = |k: usize| {
+            let (mut best, mut at) = (0.0, 0.0);
+            for (t, z) in run.times.iter().zip(&run.states) {
+                let v = (z[k] - run.equilibrium[k]).abs();
+                if v > best {
+                    (best, at) = (v, *t);
+                }
+            }
+            at
+        };
+        within("sec4.t_max_theta", peak_time(2));
+        within("sec4.t_max_vx", peak_time(4));
+        within("sec4.t_max_vtheta", peak_time(6));
+    }
 }
