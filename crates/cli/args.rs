@@ -108,18 +108,16 @@ pub struct SailArgs {
 impl SailArgs {
     /// The parameters given as flags, by name.
     pub fn given(&self) -> Vec<(&'static str, f64)> {
-        [
-            ("delta0", self.delta0),
-            ("epsilon", self.epsilon),
-            ("phi", self.phi),
-            ("phi_ratio", self.phi_ratio),
-            ("k", self.k),
-            ("k_ratio", self.k_ratio),
-            ("gamma", self.gamma),
-            ("alpha0", self.alpha0),
-        ]
-        .into_iter()
-        .filter_map(|(name, v)| v.map(|v| (name, v)))
+        sailstab_model::any::given_values([
+            self.delta0,
+            self.epsilon,
+            self.phi,
+            self.phi_ratio,
+            self.k,
+            self.k_ratio,
+            self.gamma,
+            self.alpha0,
+        ])
         .collect()
     }
 }

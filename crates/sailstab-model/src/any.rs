@@ -306,21 +306,41 @@ impl SailSpec {
     }
 }
 
+/// The parameters of the built-in models, in the order presets and flags
+/// list them.
+pub const BUILT_IN_PARAMS: [&str; 8] = [
+    "delta0",
+    "epsilon",
+    "phi",
+    "phi_ratio",
+    "k",
+    "k_ratio",
+    "gamma",
+    "alpha0",
+];
+
+/// The values given among `values` (in the order of [`BUILT_IN_PARAMS`]),
+/// by name.
+pub fn given_values(values: [Option<f64>; 8]) -> impl Iterator<Item = (&'static str, f64)> {
+    BUILT_IN_PARAMS
+        .into_iter()
+        .zip(values)
+        .filter_map(|(name, v)| v.map(|v| (name, v)))
+}
+
 impl Preset {
     /// The values the preset sets, by parameter name.
     pub fn values(&self) -> impl Iterator<Item = (&'static str, f64)> {
-        [
-            ("delta0", self.delta0),
-            ("epsilon", self.epsilon),
-            ("phi", self.phi),
-            ("phi_ratio", self.phi_ratio),
-            ("k", self.k),
-            ("k_ratio", self.k_ratio),
-            ("gamma", self.gamma),
-            ("alpha0", self.alpha0),
-        ]
-        .into_iter()
-        .filter_map(|(name, v)| v.map(|v| (name, v)))
+        given_values([
+            self.delta0,
+            self.epsilon,
+            self.phi,
+            self.phi_ratio,
+            self.k,
+            self.k_ratio,
+            self.gamma,
+            self.alpha0,
+        ])
     }
 }
 
