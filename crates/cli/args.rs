@@ -64,6 +64,12 @@ pub enum Command {
     /// roots in the (k, Γ) plane, by Newton).
     #[command(subcommand)]
     Locate(LocateCommand),
+    /// Integrate the full nonlinear equations of motion from the
+    /// equilibrium plus offsets (DOP853, the paper's Sec. IV–V): peaks,
+    /// damping times and the damper's heat, and the time series with
+    /// --output (defaults: the paper's Fig. 4 case needs
+    /// `--preset fig4 --init x=0.5 --init theta=0.35 --init vx=0.15 --init vtheta=0.15`).
+    Simulate(SimulateArgs),
 }
 
 /// Sail parameters, shared by every command that takes a sail. Names as in
@@ -212,6 +218,57 @@ pub struct EigArgs {
     pub dimensional: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+/// The integrator's settings, shared by `simulate` and `ensemble`.
+#[derive(Debug, Clone, Args)]
+pub struct IntegratorArgs {
+    /// Relative tolerance of DOP853's local error
+    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    pub rtol: f64,
+    /// Absolute tolerance of DOP853's local error
+    #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
+    pub atol: f64,
+    /// Largest number of steps per trajectory (a run that needs more ends
+    /// as max_steps_reached)
+    #[arg(long, default_value_t = 1_000_000, value_parser = count)]
+    pub max_steps: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// Start offset from the solved equilibrium, NAME=VALUE (repeatable);
+    /// names as `eig` prints them (x, y, theta, xi, vx, vy, vtheta, vxi;
+    /// MA alpha, valpha); unnamed components start at the equilibrium
+    #[arg(long = "init", value_name = "NAME=VALUE", allow_hyphen_values = true)]
+    pub init: Vec<String>,
+    /// The horizon: integrate over [0, T] (non-dimensional time)
+    #[arg(
+        long,
+        default_value_t = 1000.0,
+        allow_hyphen_values = true,
+        value_name = "T"
+    )]
+    pub t_end: f64,
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+    /// Samples of the time series, evenly spaced over [0, T] from the
+    /// dense output, ends included
+    #[arg(long, default_value_t = 10_001, value_parser = count, allow_hyphen_values = true)]
+    pub samples: usize,
+    /// Summary format on stdout: text, json; or csv to print the time series
+    /// there instead
+    #[arg(long, value_enum)]
+    pub format: Option<crate::output::Format>,
+    /// Same as --format json
+    #[arg(long, conflicts_with = "format")]
+    pub json: bool,
+    /// Write the time series to FILE (CSV: `t,` every state name,
+    /// `W_gamma,E_L,r_H`; JSON if FILE ends in .json), completely or not at all
+    #[arg(long, value_name = "FILE")]
+    pub output: Option<std::path::PathBuf>,
 }
 
 #[derive(Debug, Args)]

@@ -15,6 +15,7 @@ mod output;
 mod report;
 mod roots;
 mod sail;
+mod simulate;
 mod sweep;
 mod table;
 mod trace;
@@ -54,6 +55,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Check(a) => check::run(a),
         Command::Map(a) => map::run(a),
         Command::Locate(c) => locate::run(c),
+        Command::Simulate(a) => simulate::run(a),
     }
 }
 

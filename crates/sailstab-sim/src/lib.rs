@@ -5,5 +5,7 @@
 //! silently ([`dop853::Outcome`]); [`sail::simulate`] runs any sail of
 //! the model crate through it. Knows no command line.
 
+pub mod damping;
+pub mod dense;
 pub mod dop853;
 pub mod sail;

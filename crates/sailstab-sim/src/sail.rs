@@ -6,6 +6,8 @@
 //! holding. Any model, through [`AnySail::visit`]: the state on the stack,
 //! the right-hand side monomorphised.
 
+use crate::damping::{analyse, Decay};
+use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
 use sailstab_model::any::{AnySail, SailVisitor};
 use sailstab_model::error::ModelError;
@@ -48,6 +50,131 @@ pub struct Trajectory {
     /// Whether the model defines its dissipated power (else the heat is
     /// all zeros and not to be read: [`AnySail::dissipated_power`]).
     pub heat_defined: bool,
+    /// Peaks, damping times and heat, from the dense output.
+    pub summary: Summary,
+}
+
+/// What a run says about the decay of its perturbation (paper Sec. IV–V),
+/// located on the dense output.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Summary {
+    /// The peak and damping times of |q − q_eq| for every state component
+    /// but y and ẏ (which do not decay: the sail accelerates along the
+    /// beam), in the state's order, then of r_H = W_Γ/E_L where the model
+    /// defines its heat.
+    pub decays: Vec<(&'static str, Decay)>,
+    /// The energies where the model defines its heat.
+    pub heat: Option<Heat>,
+}
+
+/// The damper's heat and the laser's energy at the run's end, and the
+/// largest ratio (paper Sec. V).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Heat {
+    pub w_gamma: f64,
+    pub e_l: f64,
+    pub r_h_final: f64,
+    pub r_h_max: f64,
+    pub r_h_max_t: f64,
+}
+
+/// Grid points per step at which the quantities are scanned for their
+/// extrema and crossings (then refined on the interpolant).
+const GRID_PER_STEP: usize = 4;
+
+/// The components whose decay a summary reports: all but y and ẏ.
+pub fn decaying_components(names: &[&'static str]) -> Vec<usize> {
+    (0..names.len())
+        .filter(|&i| names[i] != "y" && names[i] != "vy")
+        .collect()
+}
+
+/// The summary of a run from its dense solution (state components, then
+/// W_Γ and E_L).
+fn summarise(
+    sol: &DenseSolution,
+    names: &[&'static str],
+    equilibrium: &[f64],
+    t_end: f64,
+    completed: bool,
+    heat_defined: bool,
+) -> Summary {
+    let dim = sol.dim();
+    let n = names.len();
+    let (mut grid, mut rows) = (Vec::new(), Vec::new());
+    let mut z = vec![0.0; dim];
+    for s in 0..sol.steps() {
+        let (a, b) = sol.step_interval(s);
+        let points = if s + 1 == sol.steps() {
+            GRID_PER_STEP + 1
+        } else {
+            GRID_PER_STEP
+        };
+        for j in 0..points {
+            let t = a + (b - a) * j as f64 / GRID_PER_STEP as f64;
+            sol.eval_all_in(s, t, &mut z);
+            grid.push(t);
+            rows.push(z.clone());
+        }
+    }
+    let r_h = |w: f64, e: f64| if e > 0.0 { w / e } else { 0.0 };
+    let mut decays = Vec::new();
+    if grid.is_empty() {
+        return Summary { decays, heat: None };
+    }
+    for i in decaying_components(names) {
+        let g = |t: f64| {
+            let s = sol.step_of(t);
+            (sol.eval_in(s, i, t) - equilibrium[i]).abs()
+        };
+        let values: Vec<f64> = rows.iter().map(|z| (z[i] - equilibrium[i]).abs()).collect();
+        decays.push((names[i], analyse(g, &grid, &values, t_end, completed)));
+    }
+    let heat = heat_defined.then(|| {
+        let g = |t: f64| {
+            let s = sol.step_of(t);
+            r_h(sol.eval_in(s, n, t), sol.eval_in(s, n + 1, t))
+        };
+        let values: Vec<f64> = rows.iter().map(|z| r_h(z[n], z[n + 1])).collect();
+        let d = analyse(g, &grid, &values, t_end, completed);
+        decays.push(("r_H", d));
+        let end = &rows[rows.len() - 1];
+        Heat {
+            w_gamma: end[n],
+            e_l: end[n + 1],
+            r_h_final: r_h(end[n], end[n + 1]),
+            r_h_max: d.peak.value,
+            r_h_max_t: d.peak.t,
+        }
+    });
+    Summary { decays, heat }
+}
+
+/// The offsets vector from `NAME=VALUE` pairs over the sail's state names
+/// (unnamed components 0). An unknown or repeated name is an error that
+/// lists the valid names.
+pub fn offsets_by_name(
+    names: &[&'static str],
+    given: &[(String, f64)],
+) -> Result<Vec<f64>, SimError> {
+    let mut offsets = vec![0.0; names.len()];
+    let mut seen = vec![false; names.len()];
+    for (name, v) in given {
+        let Some(i) = names.iter().position(|n| n == name) else {
+            return Err(SimError::Settings(format!(
+                "'{name}' is not a state component of this sail (it has {})",
+                names.join(", ")
+            )));
+        };
+        if seen[i] {
+            return Err(SimError::Settings(format!("'{name}' is given twice")));
+        }
+        if !v.is_finite() {
+            return Err(SimError::Settings(format!("{name} = {v} is not finite")));
+        }
+        (offsets[i], seen[i]) = (*v, true);
+    }
+    Ok(offsets)
 }
 
 /// Integrates `sail` from its equilibrium plus `offsets` (one per state
@@ -64,6 +191,7 @@ pub fn simulate(
             "t_end = {t_end} must be finite and positive"
         )));
     }
+    params.validate().map_err(SimError::Settings)?;
     if samples < 2 {
         return Err(SimError::Settings(format!(
             "{samples} samples: at least 2 are needed"
@@ -90,10 +218,21 @@ pub fn simulate(
         samples,
         laser_factor,
     });
+    let (run, sol) = run;
+    let names = sail.state_names();
+    let summary = summarise(
+        &sol,
+        &names,
+        &equilibrium,
+        t_end,
+        run.outcome == Outcome::Completed,
+        heat_defined,
+    );
     Ok(Trajectory {
-        names: sail.state_names(),
+        names,
         equilibrium,
         heat_defined,
+        summary,
         ..run
     })
 }
@@ -130,9 +269,9 @@ struct Runner<'a> {
 }
 
 impl SailVisitor for Runner<'_> {
-    type Output = Trajectory;
+    type Output = (Trajectory, DenseSolution);
 
-    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Trajectory {
+    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> (Trajectory, DenseSolution) {
         let z0: [f64; N] = std::array::from_fn(|i| self.z0[i]);
         let problem = SailProblem {
             sail,
@@ -143,6 +282,7 @@ impl SailVisitor for Runner<'_> {
         let (mut times, mut states, mut heat, mut laser) =
             (vec![0.0], vec![z0.to_vec()], vec![0.0], vec![0.0]);
         let mut next = 1;
+        let mut sol = DenseSolution::new(N + 2);
         let run = integrate(
             &problem,
             0.0,
@@ -150,6 +290,7 @@ impl SailVisitor for Runner<'_> {
             self.t_end,
             self.params,
             |step: &dop853::DenseStep<N, 2>| {
+                sol.push(step);
                 while next < n && at(next) <= step.t_new {
                     let t = at(next);
                     let (y, w) = if t == step.t_new {
@@ -165,7 +306,7 @@ impl SailVisitor for Runner<'_> {
                 }
             },
         );
-        Trajectory {
+        let trajectory = Trajectory {
             names: Vec::new(),
             equilibrium: Vec::new(),
             outcome: run.outcome,
@@ -176,7 +317,12 @@ impl SailVisitor for Runner<'_> {
             heat,
             laser_energy: laser,
             heat_defined: false,
-        }
+            summary: Summary {
+                decays: Vec::new(),
+                heat: None,
+            },
+        };
+        (trajectory, sol)
     }
 }
 

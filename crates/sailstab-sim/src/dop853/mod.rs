@@ -100,6 +100,32 @@ impl Default for Dop853Params {
     }
 }
 
+impl Dop853Params {
+    /// Checks the settings: positive finite tolerances (rtol at least
+    /// 10 ε, as `dop853.f` requires), at least one step, a positive step
+    /// bound. The message names the setting.
+    pub fn validate(&self) -> Result<(), String> {
+        if !(self.rtol.is_finite() && self.rtol >= 10.0 * f64::EPSILON) {
+            return Err(format!(
+                "rtol = {} must be finite and at least 10 ε ≈ 2.2e-15",
+                self.rtol
+            ));
+        }
+        if !(self.atol.is_finite() && self.atol > 0.0) {
+            return Err(format!("atol = {} must be finite and positive", self.atol));
+        }
+        if self.max_steps == 0 {
+            return Err("max_steps must be at least 1".into());
+        }
+        for (name, v) in [("max_step", self.max_step), ("first_step", self.first_step)] {
+            if let Some(v) = v.filter(|v| !(v.is_finite() && *v > 0.0)) {
+                return Err(format!("{name} = {v} must be finite and positive"));
+            }
+        }
+        Ok(())
+    }
+}
+
 /// How a run ended. Every end but [`Outcome::Completed`] is before t_end,
 /// at the run's `t`.
 #[derive(Debug, Clone, PartialEq)]
@@ -187,6 +213,17 @@ impl<const N: usize, const Q: usize> DenseStep<N, Q> {
     /// The quadratures w at `t`, from their interpolant.
     pub fn eval_quadratures(&self, t: f64) -> [f64; Q] {
         contd8(&self.w_old, &self.rq, self.theta(t))
+    }
+
+    /// The step's length h (the interpolant's scale; t_new − t_old
+    /// unless the run left the validity region within the step).
+    pub fn h(&self) -> f64 {
+        self.h
+    }
+
+    /// The interpolant's coefficients r₁…r₇ of y and of w.
+    pub fn coefficients(&self) -> (&[[f64; N]; 7], &[[f64; Q]; 7]) {
+        (&self.r, &self.rq)
     }
 
     fn theta(&self, t: f64) -> f64 {

@@ -1,0 +1,350 @@
+//! Peaks and damping times of a decaying quantity (paper Sec. IV,
+//! `sec:stability_analysis`: "reduce to 1/e of their maximum values after
+//! the damping time Δt_{1/e}"), from a continuous g(t) = |q(t)| on a grid
+//! fine enough to resolve its extrema (a run's dense output, several points
+//! per step):
+//!
+//! - the **peak** (t_p, g_p): the largest value on the grid, refined by
+//!   golden-section search on g between the neighbouring grid points;
+//! - **last crossing**: Δt = t_c − t_p with t_c the last time g = g_p/e,
+//!   located by bisection on g to [`CROSSING_TOLERANCE`] between the last
+//!   grid point at or above g_p/e and the next;
+//! - **envelope fit**: Δt = −1/s with s the least-squares slope of
+//!   ln g through the successive local maxima of g after the peak (each
+//!   refined like the peak): the paper's "fitting a curve to the
+//!   envelope of the absolute values", with the envelope taken as one
+//!   exponential over the whole run after the peak.
+//!
+//! The flags say when a number is not to be read as a damping time.
+
+use serde::Serialize;
+
+/// Crossings are located to this in t.
+pub const CROSSING_TOLERANCE: f64 = 1e-12;
+
+/// A peak at or below this is no perturbation (the state started at the
+/// equilibrium, up to its rounding).
+pub const NO_PERTURBATION: f64 = 1e-12;
+
+/// The share of the run at its end in which g still above g_p/e means the
+/// horizon was too short for the damping time.
+pub const HORIZON_TAIL: f64 = 0.2;
+
+/// Why a damping time is not to be read as one.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Flag {
+    /// The peak is zero (at most [`NO_PERTURBATION`]).
+    NoPerturbation,
+    /// g exceeds g_p/e somewhere in the last [`HORIZON_TAIL`] of the run.
+    HorizonTooShort,
+    /// The run ended before its horizon (left the valid region, diverged,
+    /// …): what it saw is not the decay.
+    RunEndedEarly,
+}
+
+impl Flag {
+    pub fn name(self) -> &'static str {
+        match self {
+            Flag::NoPerturbation => "no_perturbation",
+            Flag::HorizonTooShort => "horizon_too_short",
+            Flag::RunEndedEarly => "run_ended_early",
+        }
+    }
+}
+
+/// The peak of g.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Peak {
+    pub t: f64,
+    pub value: f64,
+}
+
+/// The two damping-time estimates of g and the flag that qualifies them
+/// (None where an estimate does not exist: g never fell below g_p/e, or
+/// fewer than two maxima followed the peak, or their fit does not decay).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct DampingTime {
+    pub last_crossing: Option<f64>,
+    pub envelope_fit: Option<f64>,
+    pub envelope_crossing: Option<f64>,
+    pub flag: Option<Flag>,
+}
+
+/// The peak and damping times of g.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Decay {
+    pub peak: Peak,
+    pub damping_time: DampingTime,
+}
+
+/// Analyses g ≥ 0 on the increasing `grid` (its values there in `values`),
+/// for a run over [grid₀, t_horizon] that `completed` or not.
+pub fn analyse(
+    g: impl Fn(f64) -> f64,
+    grid: &[f64],
+    values: &[f64],
+    t_horizon: f64,
+    completed: bool,
+) -> Decay {
+    assert_eq!(grid.len(), values.len());
+    let last = grid.len() - 1;
+    let bracket = |j: usize| (grid[j.saturating_sub(1)], grid[(j + 1).min(last)]);
+    let mut j_peak = 0;
+    for (j, v) in values.iter().enumerate() {
+        if *v > values[j_peak] {
+            j_peak = j;
+        }
+    }
+    let peak = {
+        let (a, b) = bracket(j_peak);
+        let (t, value) = maximise(&g, a, b);
+        if value >= values[j_peak] {
+            Peak { t, value }
+        } else {
+            Peak {
+                t: grid[j_peak],
+                value: values[j_peak],
+            }
+        }
+    };
+    if peak.value <= NO_PERTURBATION {
+        return Decay {
+            peak,
+            damping_time: DampingTime {
+                last_crossing: None,
+                envelope_fit: None,
+                envelope_crossing: None,
+                flag: Some(Flag::NoPerturbation),
+            },
+        };
+    }
+    let threshold = peak.value / std::f64::consts::E;
+    let j_last = (j_peak..=last)
+        .rev()
+        .find(|&j| values[j] >= threshold)
+        .unwrap_or(j_peak);
+    let t_crossing = (j_last < last).then(|| {
+        let (mut lo, mut hi) = (grid[j_last].max(peak.t), grid[j_last + 1]);
+        while hi - lo > CROSSING_TOLERANCE {
+            let mid = 0.5 * (lo + hi);
+            if mid <= lo || mid >= hi {
+                break;
+            }
+            if g(mid) >= threshold {
+                lo = mid;
+            } else {
+                hi = mid;
+            }
+        }
+        0.5 * (lo + hi)
+    });
+    let t0 = grid[0];
+    let tail_start = t_horizon - HORIZON_TAIL * (t_horizon - t0);
+    let flag = if !completed {
+        Some(Flag::RunEndedEarly)
+    } else if t_crossing.is_none_or(|t| t > tail_start) {
+        Some(Flag::HorizonTooShort)
+    } else {
+        None
+    };
+    let mut maxima: Vec<(f64, f64)> = Vec::new();
+    for j in j_peak + 1..last {
+        if values[j] > values[j - 1] && values[j] >= values[j + 1] {
+            let (a, b) = bracket(j);
+            let (t, v) = maximise(&g, a, b);
+            let (t, v) = if v >= values[j] {
+                (t, v)
+            } else {
+                (grid[j], values[j])
+            };
+            if v > 0.0 && t > maxima.last().map_or(peak.t, |m| m.0) {
+                maxima.push((t, v));
+            }
+        }
+    }
+    Decay {
+        peak,
+        damping_time: DampingTime {
+            last_crossing: t_crossing.map(|t| t - peak.t),
+            envelope_fit: envelope_time(&maxima),
+            envelope_crossing: envelope_crossing(peak, &maxima, threshold),
+            flag,
+        },
+    }
+}
+
+/// The time after the peak at which the envelope, the maxima joined by
+/// straight lines in ln g, falls to `threshold` for the last time.
+fn envelope_crossing(peak: Peak, maxima: &[(f64, f64)], threshold: f64) -> Option<f64> {
+    let points: Vec<(f64, f64)> = std::iter::once((peak.t, peak.value))
+        .chain(maxima.iter().copied())
+        .collect();
+    let i = points.iter().rposition(|p| p.1 >= threshold)?;
+    let (a, b) = (points[i], *points.get(i + 1)?);
+    let s = (threshold.ln() - a.1.ln()) / (b.1.ln() - a.1.ln());
+    Some(a.0 + s * (b.0 - a.0) - peak.t)
+}
+
+/// −1/slope of the least-squares line through (t, ln v), if there are at
+/// least three points and the line falls.
+pub fn envelope_time(maxima: &[(f64, f64)]) -> Option<f64> {
+    if maxima.len() < 3 {
+        return None;
+    }
+    let n = maxima.len() as f64;
+    let (mt, ml) = maxima
+        .iter()
+        .fold((0.0, 0.0), |(a, b), (t, v)| (a + t / n, b + v.ln() / n));
+    let (mut stl, mut stt) = (0.0, 0.0);
+    for (t, v) in maxima {
+        stl += (t - mt) * (v.ln() - ml);
+        stt += (t - mt) * (t - mt);
+    }
+    let slope = stl / stt;
+    (slope < 0.0 && slope.is_finite()).then(|| -1.0 / slope)
+}
+
+/// The maximum of g on [a, b] (g unimodal there) by Brent's method:
+/// parabolic steps through the three best points, golden-section steps
+/// where those fail (R. P. Brent, *Algorithms for Minimization without
+/// Derivatives*, 1973, Ch. 5, procedure `localmin`), to a relative
+/// tolerance in t of 1e-9: the value to rounding.
+fn maximise(g: &impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> (f64, f64) {
+    const GOLD: f64 = 0.381_966_011_250_105_1; // (3 − √5)/2
+    const TOL: f64 = 1e-9;
+    let f = |t: f64| -g(t);
+    let mut x = a + GOLD * (b - a);
+    let (mut w, mut v) = (x, x);
+    let mut fx = f(x);
+    let (mut fw, mut fv) = (fx, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    for _ in 0..100 {
+        let m = 0.5 * (a + b);
+        let tol = TOL * x.abs() + 1e-300;
+        let t2 = 2.0 * tol;
+        if (x - m).abs() <= t2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol {
+            // A parabola through x, w, v.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let r = e;
+            e = d;
+            if p.abs() < (0.5 * q * r).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < t2 || b - u < t2 {
+                    d = if x < m { tol } else { -tol };
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x < m { b - x } else { a - x };
+            d = GOLD * e;
+        }
+        let u = if d.abs() >= tol {
+            x + d
+        } else if d > 0.0 {
+            x + tol
+        } else {
+            x - tol
+        };
+        let fu = f(u);
+        if fu <= fx {
+            if u < x {
+                b = x;
+            } else {
+                a = x;
+            }
+            (v, fv, w, fw, x, fx) = (w, fw, x, fx, u, fu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, -fx)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sailstab_testkit::rel_diff;
+
+    fn grid(t_end: f64, n: usize) -> Vec<f64> {
+        (0..=n).map(|k| t_end * k as f64 / n as f64).collect()
+    }
+
+    /// g = e^{−t/τ}|cos ωt| from its peak at t = 0: the maxima after it,
+    /// at ωt = nπ − atan(1/(ωτ)), are e^{−t/τ} times one constant, so
+    /// their line has the slope −1/τ exactly; the last
+    /// crossing of 1/e is the last t with e^{−t/τ}|cos ωt| = 1/e, found here
+    /// by a fine independent scan.
+    #[test]
+    fn a_damped_cosine_gives_its_decay_time() {
+        let (tau, omega) = (50.0, 1.3);
+        let g = |t: f64| (-t / tau).exp() * (omega * t).cos().abs();
+        let ts = grid(400.0, 4000);
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        let d = analyse(g, &ts, &vs, 400.0, true);
+        assert!(d.peak.t.abs() < 1e-8 && rel_diff(d.peak.value, 1.0, 0.0) < 1e-14);
+        let fit = d.damping_time.envelope_fit.unwrap();
+        assert!(rel_diff(fit, tau, 0.0) < 1e-9, "{fit}");
+        // The independent route: scan from the end for the last g ≥ 1/e.
+        let fine = grid(400.0, 40_000_000);
+        let t_c = *fine.iter().rev().find(|&&t| g(t) >= (-1f64).exp()).unwrap();
+        let lc = d.damping_time.last_crossing.unwrap();
+        assert!((lc - t_c).abs() < 1e-5, "{lc} against {t_c}");
+        assert_eq!(d.damping_time.flag, None);
+    }
+
+    #[test]
+    fn flags_say_when_a_time_is_not_one() {
+        let ts = grid(100.0, 1000);
+        // No perturbation.
+        let zero = |_t: f64| 0.0;
+        let d = analyse(zero, &ts, &vec![0.0; ts.len()], 100.0, true);
+        assert_eq!(d.damping_time.flag, Some(Flag::NoPerturbation));
+        // Too slow a decay for the horizon: never below 1/e.
+        let slow = |t: f64| (-t / 500.0).exp() * (t).cos().abs();
+        let vs: Vec<f64> = ts.iter().map(|&t| slow(t)).collect();
+        let d = analyse(slow, &ts, &vs, 100.0, true);
+        assert_eq!(d.damping_time.flag, Some(Flag::HorizonTooShort));
+        assert_eq!(d.damping_time.last_crossing, None);
+        // Crossing inside the last 20 %.
+        let late = |t: f64| (-t / 85.0).exp();
+        let vs: Vec<f64> = ts.iter().map(|&t| late(t)).collect();
+        let d = analyse(late, &ts, &vs, 100.0, true);
+        assert_eq!(d.damping_time.flag, Some(Flag::HorizonTooShort));
+        assert!(rel_diff(d.damping_time.last_crossing.unwrap(), 85.0, 0.0) < 1e-12);
+        // A run that ended early.
+        let d = analyse(late, &ts, &vs, 100.0, false);
+        assert_eq!(d.damping_time.flag, Some(Flag::RunEndedEarly));
+    }
+
+    #[test]
+    fn the_peak_is_refined_between_grid_points() {
+        let g = |t: f64| (-(t - 3.3) * (t - 3.3)).exp();
+        let ts = grid(10.0, 10);
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        let d = analyse(g, &ts, &vs, 10.0, true);
+        assert!((d.peak.t - 3.3).abs() < 1e-6, "{:?}", d.peak);
+    }
+}
