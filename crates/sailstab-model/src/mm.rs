@@ -234,22 +234,24 @@ impl Sail<8> for MmSail {
         let p = &self.0;
         let (e, phi) = (p.epsilon, p.phi);
         let [x, _y, th, xi, vx, vy, vth, vxi] = *z;
-        let cos_t = th.cos();
+        // θ ∓ φ by the angle-addition formulas: one sine and cosine of θ.
+        let (sin_t, cos_t) = th.sin_cos();
+        let (sin_p, cos_p) = phi.sin_cos();
         let one = c::<D>(1.0);
         let exi = xi * e;
         let (il, ir) = intensities(p.delta0, x, one + exi, one - exi, cos_t);
-        let (sl, cl) = (th - phi).sin_cos();
-        let (sr, cr) = (th + phi).sin_cos();
+        let (sl, cl) = (sin_t * cos_p - cos_t * sin_p, cos_t * cos_p + sin_t * sin_p);
+        let (sr, cr) = (sin_t * cos_p + cos_t * sin_p, cos_t * cos_p - sin_t * sin_p);
         let fl = il * cl * cl;
         let fr = ir * cr * cr;
         let ax = -(fl * sl) - fr * sr;
         let ay = fl * cl + fr * cr;
         let inertia = one + exi * xi;
         let ath = -(exi * vxi * vth * 2.0) / inertia
-            - ((one + exi) * fl - (one - exi) * fr) * phi.cos() / (inertia * (1.0 - e));
+            - ((one + exi) * fl - (one - exi) * fr) * cos_p / (inertia * (1.0 - e));
         let axi = xi * vth * vth
             - (xi * (2.0 * p.k) + vxi * (2.0 * p.gamma)) / (e * (1.0 - e))
-            - (fl - fr) * (phi.sin() / (1.0 - e));
+            - (fl - fr) * (sin_p / (1.0 - e));
         [vx, vy, vth, vxi, ax, ay, ath, axi]
     }
 
@@ -290,8 +292,11 @@ impl Sail<8> for MmSail {
     fn intercepted_power(&self, z: &[f64; 8]) -> Option<f64> {
         let p = &self.0;
         let exi = p.epsilon * z[3];
-        let (il, ir) = intensities(p.delta0, z[0], 1.0 + exi, 1.0 - exi, z[2].cos());
-        Some(il * (z[2] - p.phi).cos() + ir * (z[2] + p.phi).cos())
+        let (sin_t, cos_t) = z[2].sin_cos();
+        let (sin_p, cos_p) = p.phi.sin_cos();
+        let (il, ir) = intensities(p.delta0, z[0], 1.0 + exi, 1.0 - exi, cos_t);
+        // cos(θ ∓ φ) by the angle-addition formulas.
+        Some(il * (cos_t * cos_p + sin_t * sin_p) + ir * (cos_t * cos_p - sin_t * sin_p))
     }
 }
 

@@ -9,3 +9,4 @@ pub mod damping;
 pub mod dense;
 pub mod dop853;
 pub mod sail;
+pub mod ensemble;

@@ -101,6 +101,7 @@ fn summarise(
 ) -> Summary {
     let dim = sol.dim();
     let n = names.len();
+    // The grid and every component there, row after row (dim per point).
     let (mut grid, mut rows) = (Vec::new(), Vec::new());
     let mut z = vec![0.0; dim];
     for s in 0..sol.steps() {
@@ -114,7 +115,7 @@ fn summarise(
             let t = a + (b - a) * j as f64 / GRID_PER_STEP as f64;
             sol.eval_all_in(s, t, &mut z);
             grid.push(t);
-            rows.push(z.clone());
+            rows.extend_from_slice(&z);
         }
     }
     let r_h = |w: f64, e: f64| if e > 0.0 { w / e } else { 0.0 };
@@ -127,7 +128,10 @@ fn summarise(
             let s = sol.step_of(t);
             (sol.eval_in(s, i, t) - equilibrium[i]).abs()
         };
-        let values: Vec<f64> = rows.iter().map(|z| (z[i] - equilibrium[i]).abs()).collect();
+        let values: Vec<f64> = rows
+            .chunks_exact(dim)
+            .map(|z| (z[i] - equilibrium[i]).abs())
+            .collect();
         decays.push((names[i], analyse(g, &grid, &values, t_end, completed)));
     }
     let heat = heat_defined.then(|| {
@@ -135,10 +139,13 @@ fn summarise(
             let s = sol.step_of(t);
             r_h(sol.eval_in(s, n, t), sol.eval_in(s, n + 1, t))
         };
-        let values: Vec<f64> = rows.iter().map(|z| r_h(z[n], z[n + 1])).collect();
+        let values: Vec<f64> = rows
+            .chunks_exact(dim)
+            .map(|z| r_h(z[n], z[n + 1]))
+            .collect();
         let d = analyse(g, &grid, &values, t_end, completed);
         decays.push(("r_H", d));
-        let end = &rows[rows.len() - 1];
+        let end = &rows[rows.len() - dim..];
         Heat {
             w_gamma: end[n],
             e_l: end[n + 1],

@@ -1,0 +1,497 @@
+//! Ensembles of trajectories (paper Sec. VI, Figs. 6–7): one parameter
+//! varied at a time over N values about a base point, and for each value a
+//! grid of initial offsets; each trajectory summarised by its damping times,
+//! peak r_H and heat, and each group by the percentiles of those.
+//!
+//! The work is a list of jobs numbered 0… in a fixed order (groups in the
+//! order of the varied parameters then their index, initial conditions in
+//! the grid's order, its first component slowest); a job's [`Record`]
+//! depends on nothing but the plan and its number, so the records can be
+//! computed in any order, on any number of threads or machines, and put
+//! together ([`statistics`]) into the same result.
+
+use crate::damping::Flag;
+use crate::dop853::{Dop853Params, Outcome};
+use crate::sail::{simulate, SimError};
+use rayon::prelude::*;
+use sailstab_model::any::{canonical_name, AnySail, SailSpec};
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// The quantities each trajectory gives, in the order records and
+/// statistics list them: the last-crossing damping times (`dt_…`), the
+/// envelope-fit ones (`dt_…_envelope`), the peak r_H, r_H at the horizon
+/// and W_Γ there.
+pub const QUANTITIES: [&str; 13] = [
+    "dt_x",
+    "dt_vx",
+    "dt_theta",
+    "dt_vtheta",
+    "dt_r_H",
+    "dt_x_envelope",
+    "dt_vx_envelope",
+    "dt_theta_envelope",
+    "dt_vtheta_envelope",
+    "dt_r_H_envelope",
+    "r_H_max",
+    "r_H_final",
+    "W_gamma",
+];
+
+/// The state components whose damping times the quantities name.
+const DECAYING: [&str; 5] = ["x", "vx", "theta", "vtheta", "r_H"];
+
+/// One varied parameter: its name and the values it takes.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Vary {
+    pub name: String,
+    pub values: Vec<f64>,
+}
+
+impl Vary {
+    /// `n` values from `from` to `to`, evenly spaced or (`log`) evenly in
+    /// the logarithm; the ends exact.
+    pub fn spaced(name: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vary, SimError> {
+        let bad = |why: String| Err(SimError::Settings(format!("range of {name}: {why}")));
+        if n == 0 {
+            return bad("at least one value is needed".into());
+        }
+        if !(from.is_finite() && to.is_finite()) {
+            return bad(format!("{from}:{to} is not finite"));
+        }
+        if n > 1 && from >= to {
+            return bad(format!("{from}:{to} is empty or inverted"));
+        }
+        if log && from <= 0.0 {
+            return bad(format!("a logarithmic range needs positive ends, got {from}"));
+        }
+        let at = |k: usize| {
+            if k == 0 {
+                return from;
+            }
+            if k + 1 == n {
+                return to;
+            }
+            let s = if n == 1 {
+                0.0
+            } else {
+                k as f64 / (n - 1) as f64
+            };
+            if log {
+                (from.ln() + s * (to.ln() - from.ln())).exp()
+            } else {
+                from + s * (to - from)
+            }
+        };
+        Ok(Vary {
+            name: canonical_name(name),
+            values: (0..n).map(at).collect(),
+        })
+    }
+}
+
+/// The paper's Sec. VI ranges: (name, from, to, logarithmic).
+pub const PAPER_RANGES: [(&str, f64, f64, bool); 5] = [
+    ("delta0", 0.0, 0.3, false),
+    ("epsilon", 0.1, 0.4, false),
+    ("phi_ratio", 1.05, 1.2, false),
+    ("k_ratio", 1.1, 5.6, false),
+    ("gamma", 0.01, 0.1, true),
+];
+
+/// Everything that decides an ensemble's result.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Plan {
+    /// The base point (each group changes one parameter of it).
+    pub base: SailSpec,
+    pub vary: Vec<Vary>,
+    /// The initial offsets' components (by state name) and the grid of
+    /// `ic_points` values from −ic_max to ic_max in each.
+    pub ic_names: Vec<String>,
+    pub ic_points: usize,
+    pub ic_max: f64,
+    pub t_end: f64,
+    pub params: Dop853Params,
+}
+
+/// One group: a varied parameter at one of its values.
+#[derive(Debug, Clone)]
+pub struct Group {
+    pub vary: String,
+    /// 1…N.
+    pub index: usize,
+    pub value: f64,
+    pub sail: AnySail,
+}
+
+impl Plan {
+    /// The groups, each resolved (an invalid point is an error naming it).
+    pub fn groups(&self) -> Result<Vec<Group>, SimError> {
+        let mut groups = Vec::new();
+        for v in &self.vary {
+            for (k, &value) in v.values.iter().enumerate() {
+                let sail = self
+                    .base
+                    .with(&v.name, value)
+                    .and_then(|s| s.resolve())
+                    .map_err(|e| {
+                        SimError::Settings(format!("{} = {value} (index {}): {e}", v.name, k + 1))
+                    })?;
+                groups.push(Group {
+                    vary: v.name.clone(),
+                    index: k + 1,
+                    value,
+                    sail,
+                });
+            }
+        }
+        Ok(groups)
+    }
+
+    /// Initial conditions per group: ic_points to the power of the number of
+    /// components.
+    pub fn ics_per_group(&self) -> usize {
+        self.ic_points.pow(self.ic_names.len() as u32)
+    }
+
+    /// The number of jobs.
+    pub fn jobs(&self) -> usize {
+        self.vary.iter().map(|v| v.values.len()).sum::<usize>() * self.ics_per_group()
+    }
+
+    /// The grid's values in one component: −A…A in ic_points steps (0 alone
+    /// for one point).
+    pub fn ic_values(&self) -> Vec<f64> {
+        let n = self.ic_points;
+        (0..n)
+            .map(|k| {
+                if n == 1 {
+                    0.0
+                } else {
+                    self.ic_max * (2.0 * k as f64 / (n - 1) as f64 - 1.0)
+                }
+            })
+            .collect()
+    }
+
+    /// Initial condition `ic` of a group: one value per component of
+    /// [`Plan::ic_names`], the first slowest.
+    pub fn ic(&self, ic: usize) -> Vec<f64> {
+        let values = self.ic_values();
+        let n = self.ic_points;
+        let d = self.ic_names.len();
+        (0..d)
+            .map(|c| values[(ic / n.pow((d - 1 - c) as u32)) % n])
+            .collect()
+    }
+
+    /// Checks the plan: at least one group and one initial condition, the
+    /// components named once and present in every group's state, a positive
+    /// finite horizon and amplitude, valid integrator settings.
+    pub fn validate(&self, groups: &[Group]) -> Result<(), SimError> {
+        let bad = |m: String| Err(SimError::Settings(m));
+        if self.vary.is_empty() {
+            return bad("nothing to vary".into());
+        }
+        if self.ic_points == 0 {
+            return bad("at least one initial-condition point is needed".into());
+        }
+        if !(self.ic_max.is_finite() && self.ic_max >= 0.0) {
+            return bad(format!("ic_max = {} must be finite and ≥ 0", self.ic_max));
+        }
+        if !(self.t_end.is_finite() && self.t_end > 0.0) {
+            return bad(format!("t_end = {} must be finite and positive", self.t_end));
+        }
+        self.params.validate().map_err(SimError::Settings)?;
+        for (i, n) in self.ic_names.iter().enumerate() {
+            if self.ic_names[..i].contains(n) {
+                return bad(format!("initial-condition component '{n}' is named twice"));
+            }
+        }
+        for g in groups {
+            let names = g.sail.state_names();
+            for n in &self.ic_names {
+                if !names.contains(&n.as_str()) {
+                    return bad(format!(
+                        "'{n}' is not a state component of the {} sail (it has {})",
+                        g.sail.name(),
+                        names.join(", ")
+                    ));
+                }
+            }
+        }
+        Ok(())
+    }
+}
+
+/// One finished trajectory.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Record {
+    /// The job's number, its group's position and its initial condition's.
+    pub job: usize,
+    pub group: usize,
+    pub ic: usize,
+    /// The initial offsets, in the plan's components.
+    pub init: Vec<f64>,
+    pub outcome: String,
+    pub steps: usize,
+    pub rhs_evaluations: usize,
+    /// The [`QUANTITIES`] in order (None where undefined).
+    pub values: Vec<Option<f64>>,
+    /// Their flags (`Flag::name`), None where the value is to be read.
+    pub flags: Vec<Option<String>>,
+}
+
+/// Runs job `job` of `plan` on `groups` ([`Plan::groups`]).
+pub fn run_job(plan: &Plan, groups: &[Group], job: usize) -> Result<Record, SimError> {
+    let per = plan.ics_per_group();
+    let (group, ic) = (job / per, job % per);
+    let g = &groups[group];
+    let names = g.sail.state_names();
+    let init = plan.ic(ic);
+    let mut offsets = vec![0.0; names.len()];
+    for (n, v) in plan.ic_names.iter().zip(&init) {
+        if let Some(i) = names.iter().position(|m| m == n) {
+            offsets[i] = *v;
+        }
+    }
+    let run = simulate(&g.sail, &offsets, plan.t_end, &plan.params, 2)?;
+    let completed = run.outcome == Outcome::Completed;
+    let decay = |name: &str| run.summary.decays.iter().find(|(n, _)| *n == name);
+    let mut values = Vec::with_capacity(QUANTITIES.len());
+    let mut flags = Vec::with_capacity(QUANTITIES.len());
+    for envelope in [false, true] {
+        for name in DECAYING {
+            match decay(name) {
+                Some((_, d)) => {
+                    let t = &d.damping_time;
+                    values.push(if envelope {
+                        t.envelope_fit
+                    } else {
+                        t.last_crossing
+                    });
+                    flags.push(t.flag.map(|f| f.name().to_string()));
+                }
+                None => {
+                    values.push(None);
+                    flags.push(None);
+                }
+            }
+        }
+    }
+    let early = (!completed).then(|| Flag::RunEndedEarly.name().to_string());
+    let heat = run.summary.heat;
+    values.push(heat.map(|h| h.r_h_max));
+    flags.push(early.clone());
+    values.push(heat.map(|h| h.r_h_final));
+    flags.push(early.clone());
+    values.push(heat.map(|h| h.w_gamma));
+    flags.push(early);
+    Ok(Record {
+        job,
+        group,
+        ic,
+        init,
+        outcome: run.outcome.name().to_string(),
+        steps: run.stats.steps,
+        rhs_evaluations: run.stats.rhs_evaluations,
+        values,
+        flags,
+    })
+}
+
+/// Runs `jobs` in parallel (rayon's pool), handing each record to
+/// `on_record` as it finishes (from the worker threads); the first error
+/// stops the rest.
+pub fn run_jobs(
+    plan: &Plan,
+    groups: &[Group],
+    jobs: &[usize],
+    on_record: impl Fn(Record) -> Result<(), SimError> + Sync,
+) -> Result<(), SimError> {
+    jobs.par_iter()
+        .with_max_len(1)
+        .try_for_each(|&j| on_record(run_job(plan, groups, j)?))
+}
+
+/// Percentiles of one quantity over a group's unflagged values.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Stat {
+    pub p5: Option<f64>,
+    pub p25: Option<f64>,
+    pub p50: Option<f64>,
+    pub p75: Option<f64>,
+    pub p95: Option<f64>,
+    /// Values used.
+    pub count: usize,
+    /// Values left out for a flag.
+    pub flagged: usize,
+    /// Values left out as undefined without a flag (no envelope to fit, no
+    /// heat in the model).
+    pub undefined: usize,
+}
+
+/// A group's statistics.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct GroupStats {
+    pub vary: String,
+    pub index: usize,
+    pub value: f64,
+    pub params: BTreeMap<&'static str, Option<f64>>,
+    pub trajectories: usize,
+    pub outcomes: BTreeMap<String, usize>,
+    /// Flags by name, over every quantity.
+    pub flags: BTreeMap<String, usize>,
+    pub rhs_evaluations: usize,
+    pub stats: BTreeMap<&'static str, Stat>,
+}
+
+/// The percentile `p` (0–100) of sorted `v` by linear interpolation between
+/// order statistics (numpy's default, `method="linear"`).
+pub fn percentile(v: &[f64], p: f64) -> Option<f64> {
+    if v.is_empty() {
+        return None;
+    }
+    let pos = p / 100.0 * (v.len() - 1) as f64;
+    let lo = pos.floor() as usize;
+    let hi = (lo + 1).min(v.len() - 1);
+    let frac = pos - lo as f64;
+    Some(v[lo] + frac * (v[hi] - v[lo]))
+}
+
+/// Every group's statistics from the records of all jobs (each exactly
+/// once, in any order).
+pub fn statistics(groups: &[Group], records: &[Record]) -> Vec<GroupStats> {
+    let mut by_group: Vec<Vec<&Record>> = vec![Vec::new(); groups.len()];
+    for r in records {
+        by_group[r.group].push(r);
+    }
+    groups
+        .iter()
+        .zip(by_group)
+        .map(|(g, mut rs)| {
+            rs.sort_by_key(|r| r.job);
+            let mut outcomes = BTreeMap::new();
+            let mut flags = BTreeMap::new();
+            for r in &rs {
+                *outcomes.entry(r.outcome.clone()).or_insert(0) += 1;
+                for f in r.flags.iter().flatten() {
+                    *flags.entry(f.clone()).or_insert(0) += 1;
+                }
+            }
+            let stats = QUANTITIES
+                .iter()
+                .enumerate()
+                .map(|(q, name)| {
+                    let mut v: Vec<f64> = Vec::new();
+                    let (mut flagged, mut undefined) = (0, 0);
+                    for r in &rs {
+                        match (&r.flags[q], r.values[q]) {
+                            (Some(_), _) => flagged += 1,
+                            (None, Some(x)) => v.push(x),
+                            (None, None) => undefined += 1,
+                        }
+                    }
+                    v.sort_by(f64::total_cmp);
+                    let p = |p: f64| percentile(&v, p);
+                    let stat = Stat {
+                        p5: p(5.0),
+                        p25: p(25.0),
+                        p50: p(50.0),
+                        p75: p(75.0),
+                        p95: p(95.0),
+                        count: v.len(),
+                        flagged,
+                        undefined,
+                    };
+                    (*name, stat)
+                })
+                .collect();
+            GroupStats {
+                vary: g.vary.clone(),
+                index: g.index,
+                value: g.value,
+                params: g.sail.values().0,
+                trajectories: rs.len(),
+                outcomes,
+                flags,
+                rhs_evaluations: rs.iter().map(|r| r.rhs_evaluations).sum(),
+                stats,
+            }
+        })
+        .collect()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sailstab_model::any::Model;
+
+    /// numpy.percentile(v, p) (method "linear") on v = [1, 2, 4, 8, 16]:
+    /// 5 → 1.2, 25 → 2, 50 → 4, 75 → 8, 95 → 14.4.
+    #[test]
+    fn percentiles_interpolate_as_numpy_does() {
+        let v = [1.0, 2.0, 4.0, 8.0, 16.0];
+        let want = [(5.0, 1.2), (25.0, 2.0), (50.0, 4.0), (75.0, 8.0), (95.0, 14.4)];
+        for (p, w) in want {
+            let got = percentile(&v, p).unwrap();
+            assert!((got - w).abs() < 1e-12, "p{p}: {got} against {w}");
+        }
+        assert_eq!(percentile(&[], 50.0), None);
+        assert_eq!(percentile(&[3.0], 95.0), Some(3.0));
+    }
+
+    fn small_plan() -> Plan {
+        Plan {
+            base: SailSpec::new(Model::Mm),
+            vary: vec![Vary::spaced("gamma", 0.01, 0.1, 2, true).unwrap()],
+            ic_names: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
+            ic_points: 3,
+            ic_max: 0.15,
+            t_end: 200.0,
+            params: Dop853Params::default(),
+        }
+    }
+
+    #[test]
+    fn the_grid_and_the_jobs_are_numbered_as_documented() {
+        let plan = small_plan();
+        assert_eq!(plan.ics_per_group(), 81);
+        assert_eq!(plan.jobs(), 162);
+        assert_eq!(plan.ic(0), vec![-0.15; 4]);
+        assert_eq!(plan.ic(1), vec![-0.15, -0.15, -0.15, 0.0]);
+        assert_eq!(plan.ic(27), vec![0.0, -0.15, -0.15, -0.15]);
+        assert_eq!(plan.ic(40), vec![0.0; 4]);
+        let v = Vary::spaced("gamma", 0.01, 0.1, 7, true).unwrap();
+        assert_eq!((v.values[0], v.values[6]), (0.01, 0.1));
+        assert!((v.values[3] - 0.1f64.sqrt() * 0.1).abs() < 1e-15);
+        assert!(Vary::spaced("k", 1.0, 1.0, 2, false).is_err());
+        assert!(Vary::spaced("k", 2.0, 1.0, 2, false).is_err());
+        assert!(Vary::spaced("k", 0.0, 1.0, 2, true).is_err());
+        assert!(Vary::spaced("k", 0.0, 1.0, 0, false).is_err());
+    }
+
+    /// Records computed in any order give the same statistics; the centre
+    /// of the grid (no offset) is flagged, not counted.
+    #[test]
+    fn statistics_do_not_depend_on_the_order_of_the_records() {
+        let plan = small_plan();
+        let groups = plan.groups().unwrap();
+        plan.validate(&groups).unwrap();
+        let jobs: Vec<usize> = (0..plan.jobs()).step_by(7).chain([40]).collect();
+        let out = std::sync::Mutex::new(Vec::new());
+        run_jobs(&plan, &groups, &jobs, |r| {
+            out.lock().unwrap().push(r);
+            Ok(())
+        })
+        .unwrap();
+        let mut records = out.into_inner().unwrap();
+        let forward = statistics(&groups, &records);
+        records.reverse();
+        assert_eq!(statistics(&groups, &records), forward);
+        let centre = records.iter().find(|r| r.job == 40).unwrap();
+        assert_eq!(centre.init, vec![0.0; 4]);
+        assert_eq!(centre.flags[0].as_deref(), Some("no_perturbation"));
+        assert!(forward[0].stats["dt_x"].count > 0);
+    }
+}
