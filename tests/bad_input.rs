@@ -38,6 +38,46 @@ const CASES: &[(&[&str], &str)] = &[
     (&["eig", "--model", "simple", "--k", "0.1"], "k"),
     (&["eig", "--model", "mm", "--alpha0", "1"], "alpha0"),
     (&["eig", "--preset", "nope"], "nope"),
+    (
+        &["simulate", "--init", "q=1"],
+        "x, y, theta, xi, vx, vy, vtheta, vxi",
+    ),
+    (&["simulate", "--init", "x"], "NAME=VALUE"),
+    (&["simulate", "--init", "x=abc"], "abc"),
+    (&["simulate", "--init", "x=1", "--init", "x=2"], "twice"),
+    (&["simulate", "--t-end", "-5"], "--t-end"),
+    (&["simulate", "--rtol", "-1e-3"], "rtol"),
+    (&["simulate", "--atol", "0"], "atol"),
+    (&["simulate", "--samples", "1"], "samples"),
+    (&["simulate", "--format", "markdown"], "markdown"),
+    (&["ensemble", "--values", "0"], "--values"),
+    (&["ensemble", "--shard", "3/2"], "--shard 3/2"),
+    (&["ensemble", "--shard", "x"], "I/N"),
+    (&["ensemble", "--vary", "foo"], "'foo' is not a parameter"),
+    (
+        &["ensemble", "--vary", "gamma", "--range", "gamma=0.1:0.01"],
+        "inverted",
+    ),
+    (
+        &["ensemble", "--vary", "gamma", "--range", "gamma=0.1:0.1"],
+        "empty",
+    ),
+    (
+        &["ensemble", "--vary", "gamma", "--range", "gamma=0:0.1:log"],
+        "positive",
+    ),
+    (
+        &["ensemble", "--vary", "gamma", "--range", "k=1:2"],
+        "not among --vary",
+    ),
+    (&["ensemble", "--atol", "-1"], "atol"),
+    (&["ensemble", "--resume"], "--trajectories"),
+    (
+        &["ensemble", "--trajectories", "Cargo.toml", "--resume"],
+        "not a sailstab trajectories file",
+    ),
+    (&["merge", "Cargo.toml"], "not a sailstab shard file"),
+    (&["merge"], "SHARD"),
     (&["eig", "--format", "csv"], "text, json"),
     (
         &[

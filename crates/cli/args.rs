@@ -70,6 +70,16 @@ pub enum Command {
     /// --output (defaults: the paper's Fig. 4 case needs
     /// `--preset fig4 --init x=0.5 --init theta=0.35 --init vx=0.15 --init vtheta=0.15`).
     Simulate(SimulateArgs),
+    /// Run the paper's Sec. VI ensemble (Figs. 6–7): one parameter varied
+    /// at a time about a base point, a grid of initial offsets for each
+    /// value, damping times and heat summarised as percentiles per group;
+    /// parallel, resumable (--trajectories, --resume), and shardable over
+    /// machines (--shard I/N, then `merge`).
+    Ensemble(EnsembleArgs),
+    /// Put the shard files of `ensemble --shard I/N` together into the
+    /// result the unsharded run gives (refusing shards of other settings,
+    /// duplicates and missing ones).
+    Merge(MergeArgs),
 }
 
 /// Sail parameters, shared by every command that takes a sail. Names as in
@@ -265,10 +275,90 @@ pub struct SimulateArgs {
     /// Same as --format json
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
+    /// Print on stderr how long the run took in the process (integration,
+    /// sampling and summary; start-up and output excluded): for
+    /// benchmarking, e.g. against SciPy's solve_ivp
+    #[arg(long)]
+    pub timing: bool,
+    /// With --timing: run this many times and report the fastest
+    #[arg(long, default_value_t = 1, value_parser = clap::value_parser!(u32).range(1..=1000), requires = "timing")]
+    pub timing_runs: u32,
     /// Write the time series to FILE (CSV: `t,` every state name,
     /// `W_gamma,E_L,r_H`; JSON if FILE ends in .json), completely or not at all
     #[arg(long, value_name = "FILE")]
     pub output: Option<std::path::PathBuf>,
+}
+
+#[derive(Debug, Args)]
+pub struct EnsembleArgs {
+    /// The base point (default: the paper's Sec. VI set δ₀ = 0, ε = 0.1,
+    /// φ/φ_min = 1.05, k/k_min = 1.1, Γ = 0.01)
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// The parameters varied, one at a time, comma-separated
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "delta0,epsilon,phi_ratio,k_ratio,gamma",
+        value_name = "LIST"
+    )]
+    pub vary: Vec<String>,
+    /// Values per varied parameter, ends of its range included
+    #[arg(long, default_value_t = 7, value_parser = count, allow_hyphen_values = true)]
+    pub values: usize,
+    /// The range of a varied parameter, NAME=FROM:TO or NAME=FROM:TO:log
+    /// (repeatable) [default: the paper's: 0 ≤ δ₀ ≤ 0.3, 0.1 ≤ ε ≤ 0.4,
+    /// 1.05 ≤ φ/φ_min ≤ 1.2, 1.1 ≤ k/k_min ≤ 5.6, 0.01 ≤ Γ ≤ 0.1 (log)]
+    #[arg(
+        long = "range",
+        value_name = "NAME=FROM:TO[:log]",
+        allow_hyphen_values = true
+    )]
+    pub ranges: Vec<String>,
+    /// Initial-condition values per component (x, θ, ẋ, θ̇), from −A to A
+    #[arg(long, default_value_t = 7, value_parser = count, allow_hyphen_values = true)]
+    pub ic_points: usize,
+    /// The initial offsets' amplitude A
+    #[arg(
+        long,
+        default_value_t = 0.15,
+        allow_hyphen_values = true,
+        value_name = "A"
+    )]
+    pub ic_max: f64,
+    /// The horizon of every trajectory (non-dimensional time)
+    #[arg(
+        long,
+        default_value_t = 1000.0,
+        allow_hyphen_values = true,
+        value_name = "T"
+    )]
+    pub t_end: f64,
+    #[command(flatten)]
+    pub integrator: IntegratorArgs,
+    /// Append every finished trajectory to FILE as one JSON line (flushed
+    /// at once), so that an interrupted run can be resumed
+    #[arg(long, value_name = "FILE")]
+    pub trajectories: Option<std::path::PathBuf>,
+    /// Continue the run recorded in --trajectories FILE: only the missing
+    /// trajectories are computed (the settings must be the same)
+    #[arg(long, requires = "trajectories")]
+    pub resume: bool,
+    /// Run only shard I of N (the trajectories j with j mod N = I − 1) and
+    /// write a shard file for `sailstab merge` instead of the result
+    #[arg(long, value_name = "I/N")]
+    pub shard: Option<String>,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct MergeArgs {
+    /// The shard files of one ensemble, one per shard, in any order
+    #[arg(required = true, value_name = "SHARD")]
+    pub shards: Vec<std::path::PathBuf>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 #[derive(Debug, Args)]

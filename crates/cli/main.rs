@@ -8,6 +8,7 @@ mod args;
 mod check;
 mod coalescence;
 mod eig;
+mod ensemble;
 mod error;
 mod locate;
 mod map;
@@ -56,6 +57,8 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Map(a) => map::run(a),
         Command::Locate(c) => locate::run(c),
         Command::Simulate(a) => simulate::run(a),
+        Command::Ensemble(a) => ensemble::run(a),
+        Command::Merge(a) => ensemble::merge(a),
     }
 }
 
@@ -73,8 +76,15 @@ fn fail(e: &CliError) -> ExitCode {
 fn plain_negative_numbers(
     args: impl Iterator<Item = std::ffi::OsString>,
 ) -> Vec<std::ffi::OsString> {
-    const NAMES: [&str; 7] = [
-        "--output", "--file", "--preset", "--model", "--x", "--y", "--over",
+    const NAMES: [&str; 8] = [
+        "--output",
+        "--file",
+        "--preset",
+        "--model",
+        "--x",
+        "--y",
+        "--over",
+        "--trajectories",
     ];
     let mut out: Vec<std::ffi::OsString> = Vec::new();
     for arg in args {

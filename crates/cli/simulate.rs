@@ -2,8 +2,9 @@
 //! ([`sailstab_sim::sail::simulate`]).
 //!
 //! JSON summary (one object): `{"model", "params", "init" {NAME: offset},
-//! "equilibrium" {NAME: value}, "settings" {"t_end", "rtol", "atol",
-//! "max_steps", "samples"}, "outcome", "outcome_detail" {"t", "condition"}
+//! "equilibrium" {NAME: value}, "settings" {"scales" (Appendix C's, with
+//! E_L's factor `laser_energy`), "t_end", "rtol", "atol", "max_steps",
+//! "samples"}, "outcome", "outcome_detail" {"t", "condition"}
 //! (null when completed), "t_end" (where the run ended), "steps",
 //! "accepted", "rejected", "rhs_evaluations", "peaks" {NAME: {"t",
 //! "value"}}, "damping_time" {NAME: {"last_crossing", "envelope_fit",
@@ -71,6 +72,8 @@ pub fn dop853_params(a: &crate::args::IntegratorArgs) -> Result<Dop853Params, Cl
 
 #[derive(Serialize)]
 struct Settings {
+    /// The nominal scales (Appendix C), E_L's factor among them.
+    scales: sailstab_model::any::SiScales,
     t_end: f64,
     rtol: f64,
     atol: f64,
@@ -396,8 +399,23 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     if a.samples < 2 {
         return Err(CliError::Usage("--samples must be at least 2".into()));
     }
-    let run = simulate(&sail, &offsets, a.t_end, &params, a.samples)?;
+    let mut best = f64::INFINITY;
+    let mut run = None;
+    for _ in 0..if a.timing { a.timing_runs } else { 1 } {
+        let start = std::time::Instant::now();
+        run = Some(simulate(&sail, &offsets, a.t_end, &params, a.samples)?);
+        best = best.min(start.elapsed().as_secs_f64());
+    }
+    let run = run.ok_or_else(|| CliError::Numerical("no run".into()))?;
+    if a.timing {
+        eprintln!(
+            "sailstab: simulate took {:.3} ms (best of {})",
+            best * 1e3,
+            a.timing_runs
+        );
+    }
     let settings = Settings {
+        scales: sail.si_scales(),
         t_end: a.t_end,
         rtol: params.rtol,
         atol: params.atol,

@@ -211,6 +211,60 @@ fn intensities<D: Scalar>(delta0: f64, x: D, reach_l: D, reach_r: D, cos_t: D) -
     (xl * xl + delta0, xr * xr + delta0)
 }
 
+/// The laser's terms at a state: the intensities Ī_{L,R} at the mirrors and
+/// the sines and cosines of θ ∓ φ.
+struct Mirrors<D> {
+    il: D,
+    ir: D,
+    sl: D,
+    cl: D,
+    sr: D,
+    cr: D,
+}
+
+/// [`Mirrors`] at `z`, with θ ∓ φ by the angle-addition formulas (one sine
+/// and cosine of θ; those of φ given).
+fn mirrors<D: Scalar>(p: &MmParams, z: &[D; 8], sin_p: f64, cos_p: f64) -> Mirrors<D> {
+    let (x, th, xi) = (z[0], z[2], z[3]);
+    let (sin_t, cos_t) = th.sin_cos();
+    let one = c::<D>(1.0);
+    let exi = xi * p.epsilon;
+    let (il, ir) = intensities(p.delta0, x, one + exi, one - exi, cos_t);
+    Mirrors {
+        il,
+        ir,
+        sl: sin_t * cos_p - cos_t * sin_p,
+        cl: cos_t * cos_p + sin_t * sin_p,
+        sr: sin_t * cos_p + cos_t * sin_p,
+        cr: cos_t * cos_p - sin_t * sin_p,
+    }
+}
+
+/// Eq. `eq:equations_of_motion_mm` from the mirrors' terms.
+fn accelerations<D: Scalar>(
+    p: &MmParams,
+    z: &[D; 8],
+    m: &Mirrors<D>,
+    sin_p: f64,
+    cos_p: f64,
+) -> [D; 8] {
+    let e = p.epsilon;
+    let [_x, _y, _th, xi, vx, vy, vth, vxi] = *z;
+    let one = c::<D>(1.0);
+    let exi = xi * e;
+    let fl = m.il * m.cl * m.cl;
+    let fr = m.ir * m.cr * m.cr;
+    let ax = -(fl * m.sl) - fr * m.sr;
+    let ay = fl * m.cl + fr * m.cr;
+    let inertia = one + exi * xi;
+    let ath = -(exi * vxi * vth * 2.0) / inertia
+        - ((one + exi) * fl - (one - exi) * fr) * cos_p / (inertia * (1.0 - e));
+    let axi = xi * vth * vth
+        - (xi * (2.0 * p.k) + vxi * (2.0 * p.gamma)) / (e * (1.0 - e))
+        - (fl - fr) * (sin_p / (1.0 - e));
+    [vx, vy, vth, vxi, ax, ay, ath, axi]
+}
+
 impl Sail<8> for MmSail {
     const NAME: &'static str = "mm";
 
@@ -231,28 +285,21 @@ impl Sail<8> for MmSail {
     ///
     /// with Ī_{L,R} = δ₀ + (x ∓ (1 ± εξ) cos θ)².
     fn rhs<D: Scalar>(&self, z: &[D; 8]) -> [D; 8] {
-        let p = &self.0;
-        let (e, phi) = (p.epsilon, p.phi);
-        let [x, _y, th, xi, vx, vy, vth, vxi] = *z;
-        // θ ∓ φ by the angle-addition formulas: one sine and cosine of θ.
-        let (sin_t, cos_t) = th.sin_cos();
-        let (sin_p, cos_p) = phi.sin_cos();
-        let one = c::<D>(1.0);
-        let exi = xi * e;
-        let (il, ir) = intensities(p.delta0, x, one + exi, one - exi, cos_t);
-        let (sl, cl) = (sin_t * cos_p - cos_t * sin_p, cos_t * cos_p + sin_t * sin_p);
-        let (sr, cr) = (sin_t * cos_p + cos_t * sin_p, cos_t * cos_p - sin_t * sin_p);
-        let fl = il * cl * cl;
-        let fr = ir * cr * cr;
-        let ax = -(fl * sl) - fr * sr;
-        let ay = fl * cl + fr * cr;
-        let inertia = one + exi * xi;
-        let ath = -(exi * vxi * vth * 2.0) / inertia
-            - ((one + exi) * fl - (one - exi) * fr) * cos_p / (inertia * (1.0 - e));
-        let axi = xi * vth * vth
-            - (xi * (2.0 * p.k) + vxi * (2.0 * p.gamma)) / (e * (1.0 - e))
-            - (fl - fr) * (sin_p / (1.0 - e));
-        [vx, vy, vth, vxi, ax, ay, ath, axi]
+        let (sin_p, cos_p) = self.0.phi.sin_cos();
+        let m = mirrors(&self.0, z, sin_p, cos_p);
+        accelerations(&self.0, z, &m, sin_p, cos_p)
+    }
+
+    /// The right-hand side and both powers from one evaluation of the
+    /// mirrors' terms.
+    fn rhs_and_powers(&self, z: &[f64; 8]) -> ([f64; 8], Option<f64>, Option<f64>) {
+        let (sin_p, cos_p) = self.0.phi.sin_cos();
+        let m = mirrors(&self.0, z, sin_p, cos_p);
+        (
+            accelerations(&self.0, z, &m, sin_p, cos_p),
+            Some(2.0 * self.0.gamma * z[7] * z[7]),
+            Some(m.il * m.cl + m.ir * m.cr),
+        )
     }
 
     /// Eq. `eq:angle_restriction_mm`: 0 < φ ± θ < π/2.
@@ -290,19 +337,30 @@ impl Sail<8> for MmSail {
     /// Ī_L cos(θ − φ) + Ī_R cos(θ + φ): −n̂·ŷ = cos(θ ∓ φ) for the normals of
     /// Eq. `eq:normals_mirrors`.
     fn intercepted_power(&self, z: &[f64; 8]) -> Option<f64> {
-        let p = &self.0;
-        let exi = p.epsilon * z[3];
-        let (sin_t, cos_t) = z[2].sin_cos();
-        let (sin_p, cos_p) = p.phi.sin_cos();
-        let (il, ir) = intensities(p.delta0, z[0], 1.0 + exi, 1.0 - exi, cos_t);
-        // cos(θ ∓ φ) by the angle-addition formulas.
-        Some(il * (cos_t * cos_p + sin_t * sin_p) + ir * (cos_t * cos_p - sin_t * sin_p))
+        let (sin_p, cos_p) = self.0.phi.sin_cos();
+        let m = mirrors(&self.0, z, sin_p, cos_p);
+        Some(m.il * m.cl + m.ir * m.cr)
     }
 }
 
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The integrator's shared route gives what the three methods give, to
+    /// the bit, at random states.
+    #[test]
+    fn the_shared_route_equals_the_three_methods() {
+        let sail = MmSail(MmSpec::default().resolve().unwrap());
+        let mut s = sailstab_testkit::Stream::new(29);
+        for _ in 0..200 {
+            let z: [f64; 8] = std::array::from_fn(|_| 0.5 * s.signed());
+            let (f, w, e) = sail.rhs_and_powers(&z);
+            assert_eq!(f, sail.rhs(&z));
+            assert_eq!(w, sail.dissipated_power(&z));
+            assert_eq!(e, sail.intercepted_power(&z));
+        }
+    }
 
     #[test]
     fn sec6_defaults_reproduce_printed_minima() {

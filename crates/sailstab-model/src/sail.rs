@@ -52,6 +52,18 @@ pub trait Sail<const N: usize> {
     fn intercepted_power(&self, _z: &[f64; N]) -> Option<f64> {
         None
     }
+
+    /// The right-hand side, [`Sail::dissipated_power`] and
+    /// [`Sail::intercepted_power`] at `z` together: the integrator's call,
+    /// which a model may answer from shared terms (the three methods by
+    /// default; tests hold the two routes together).
+    fn rhs_and_powers(&self, z: &[f64; N]) -> ([f64; N], Option<f64>, Option<f64>) {
+        (
+            self.rhs(z),
+            self.dissipated_power(z),
+            self.intercepted_power(z),
+        )
+    }
 }
 
 /// Checks every component of `z` for finiteness.

@@ -14,7 +14,7 @@ use crate::damping::Flag;
 use crate::dop853::{Dop853Params, Outcome};
 use crate::sail::{simulate, SimError};
 use rayon::prelude::*;
-use sailstab_model::any::{canonical_name, AnySail, SailSpec};
+use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 
@@ -63,7 +63,9 @@ impl Vary {
             return bad(format!("{from}:{to} is empty or inverted"));
         }
         if log && from <= 0.0 {
-            return bad(format!("a logarithmic range needs positive ends, got {from}"));
+            return bad(format!(
+                "a logarithmic range needs positive ends, got {from}"
+            ));
         }
         let at = |k: usize| {
             if k == 0 {
@@ -102,8 +104,13 @@ pub const PAPER_RANGES: [(&str, f64, f64, bool); 5] = [
 /// Everything that decides an ensemble's result.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
-    /// The base point (each group changes one parameter of it).
-    pub base: SailSpec,
+    /// The base point (each group changes one parameter of it): the
+    /// model, and the parameters set over its defaults, in order, as
+    /// [`SailSpec::set`] takes them (a preset's values, then the flags'), so
+    /// that a value given relative to a minimum stays relative as the
+    /// minimum moves with the varied parameter.
+    pub model: Model,
+    pub base: Vec<(String, f64)>,
     pub vary: Vec<Vary>,
     /// The initial offsets' components (by state name) and the grid of
     /// `ic_points` values from −ic_max to ic_max in each.
@@ -125,13 +132,86 @@ pub struct Group {
 }
 
 impl Plan {
+    /// The base point's spec.
+    pub fn base_spec(&self) -> Result<SailSpec, SimError> {
+        let mut spec = SailSpec::new(self.model);
+        for (name, v) in &self.base {
+            spec.set(name, *v)
+                .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
+        }
+        Ok(spec)
+    }
+
+    /// The plan that [`Plan::settings`] describes (for `merge`, which has
+    /// only the shards' settings).
+    pub fn from_settings(v: &serde_json::Value) -> Result<Plan, SimError> {
+        let bad = |what: &str| SimError::Settings(format!("settings: {what} missing or malformed"));
+        let model = v["model"]
+            .as_str()
+            .and_then(|m| Model::from_name(m).ok())
+            .ok_or_else(|| bad("model"))?;
+        let pairs = |key: &str| -> Result<Vec<(String, f64)>, SimError> {
+            v[key]
+                .as_array()
+                .ok_or_else(|| bad(key))?
+                .iter()
+                .map(|p| {
+                    let name = p[0].as_str().ok_or_else(|| bad(key))?;
+                    let value = p[1].as_f64().ok_or_else(|| bad(key))?;
+                    Ok((name.to_string(), value))
+                })
+                .collect()
+        };
+        let vary = v["vary"]
+            .as_array()
+            .ok_or_else(|| bad("vary"))?
+            .iter()
+            .map(|g| {
+                let name = g["name"].as_str().ok_or_else(|| bad("vary"))?;
+                let values = g["values"]
+                    .as_array()
+                    .ok_or_else(|| bad("vary"))?
+                    .iter()
+                    .map(|x| x.as_f64().ok_or_else(|| bad("vary")))
+                    .collect::<Result<Vec<f64>, SimError>>()?;
+                Ok(Vary {
+                    name: name.to_string(),
+                    values,
+                })
+            })
+            .collect::<Result<Vec<Vary>, SimError>>()?;
+        let f = |key: &str| v[key].as_f64().ok_or_else(|| bad(key));
+        let u = |key: &str| v[key].as_u64().map(|x| x as usize).ok_or_else(|| bad(key));
+        let ic_names = v["ic_names"]
+            .as_array()
+            .ok_or_else(|| bad("ic_names"))?
+            .iter()
+            .map(|n| n.as_str().map(String::from).ok_or_else(|| bad("ic_names")))
+            .collect::<Result<Vec<String>, SimError>>()?;
+        Ok(Plan {
+            model,
+            base: pairs("base_given")?,
+            vary,
+            ic_names,
+            ic_points: u("ic_points")?,
+            ic_max: f("ic_max")?,
+            t_end: f("t_end")?,
+            params: Dop853Params {
+                rtol: f("rtol")?,
+                atol: f("atol")?,
+                max_steps: u("max_steps")?,
+                ..Dop853Params::default()
+            },
+        })
+    }
+
     /// The groups, each resolved (an invalid point is an error naming it).
     pub fn groups(&self) -> Result<Vec<Group>, SimError> {
         let mut groups = Vec::new();
         for v in &self.vary {
+            let base = self.base_spec()?;
             for (k, &value) in v.values.iter().enumerate() {
-                let sail = self
-                    .base
+                let sail = base
                     .with(&v.name, value)
                     .and_then(|s| s.resolve())
                     .map_err(|e| {
@@ -185,6 +265,33 @@ impl Plan {
             .collect()
     }
 
+    /// Every setting that decides the result, resolved, as JSON (keys
+    /// sorted): the base point's model and parameters, the varied
+    /// parameters and their values, the initial-condition grid, the horizon
+    /// and the integrator's settings. Its hash identifies journals and
+    /// shards.
+    pub fn settings(&self) -> Result<serde_json::Value, SimError> {
+        let base = self
+            .base_spec()?
+            .resolve()
+            .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
+        Ok(serde_json::json!({
+            "model": base.name(),
+            "base_given": self.base,
+            "base": base.values().0,
+            "vary": self.vary,
+            "ic_names": self.ic_names,
+            "ic_points": self.ic_points,
+            "ic_max": self.ic_max,
+            "ic_values": self.ic_values(),
+            "trajectories": self.jobs(),
+            "t_end": self.t_end,
+            "rtol": self.params.rtol,
+            "atol": self.params.atol,
+            "max_steps": self.params.max_steps,
+        }))
+    }
+
     /// Checks the plan: at least one group and one initial condition, the
     /// components named once and present in every group's state, a positive
     /// finite horizon and amplitude, valid integrator settings.
@@ -200,7 +307,10 @@ impl Plan {
             return bad(format!("ic_max = {} must be finite and ≥ 0", self.ic_max));
         }
         if !(self.t_end.is_finite() && self.t_end > 0.0) {
-            return bad(format!("t_end = {} must be finite and positive", self.t_end));
+            return bad(format!(
+                "t_end = {} must be finite and positive",
+                self.t_end
+            ));
         }
         self.params.validate().map_err(SimError::Settings)?;
         for (i, n) in self.ic_names.iter().enumerate() {
@@ -314,6 +424,13 @@ pub fn run_jobs(
         .try_for_each(|&j| on_record(run_job(plan, groups, j)?))
 }
 
+/// The result of an ensemble: `{"settings", "groups"}`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct EnsembleResult {
+    pub settings: serde_json::Value,
+    pub groups: Vec<GroupStats>,
+}
+
 /// Percentiles of one quantity over a group's unflagged values.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Stat {
@@ -425,14 +542,19 @@ pub fn statistics(groups: &[Group], records: &[Record]) -> Vec<GroupStats> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sailstab_model::any::Model;
 
     /// numpy.percentile(v, p) (method "linear") on v = [1, 2, 4, 8, 16]:
     /// 5 → 1.2, 25 → 2, 50 → 4, 75 → 8, 95 → 14.4.
     #[test]
     fn percentiles_interpolate_as_numpy_does() {
         let v = [1.0, 2.0, 4.0, 8.0, 16.0];
-        let want = [(5.0, 1.2), (25.0, 2.0), (50.0, 4.0), (75.0, 8.0), (95.0, 14.4)];
+        let want = [
+            (5.0, 1.2),
+            (25.0, 2.0),
+            (50.0, 4.0),
+            (75.0, 8.0),
+            (95.0, 14.4),
+        ];
         for (p, w) in want {
             let got = percentile(&v, p).unwrap();
             assert!((got - w).abs() < 1e-12, "p{p}: {got} against {w}");
@@ -443,7 +565,8 @@ mod tests {
 
     fn small_plan() -> Plan {
         Plan {
-            base: SailSpec::new(Model::Mm),
+            model: Model::Mm,
+            base: Vec::new(),
             vary: vec![Vary::spaced("gamma", 0.01, 0.1, 2, true).unwrap()],
             ic_names: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
             ic_points: 3,
@@ -493,5 +616,25 @@ mod tests {
         assert_eq!(centre.init, vec![0.0; 4]);
         assert_eq!(centre.flags[0].as_deref(), Some("no_perturbation"));
         assert!(forward[0].stats["dt_x"].count > 0);
+    }
+
+    /// The settings describe the plan: rebuilt from them, it has the same
+    /// settings (so the same hash), a base given relative to a minimum
+    /// included.
+    #[test]
+    fn a_plan_round_trips_through_its_settings() {
+        let mut plan = small_plan();
+        plan.base = vec![("phi_ratio".into(), 1.1), ("gamma".into(), 0.02)];
+        plan.vary
+            .push(Vary::spaced("epsilon", 0.1, 0.4, 3, false).unwrap());
+        let s = plan.settings().unwrap();
+        let back = Plan::from_settings(&s).unwrap();
+        assert_eq!(back, plan);
+        assert_eq!(back.settings().unwrap(), s);
+        let groups = plan.groups().unwrap();
+        let phi = |g: &Group| g.sail.values().get("phi").unwrap();
+        let phi_min = |g: &Group| g.sail.values().get("phi_min").unwrap();
+        let last = &groups[groups.len() - 1];
+        assert!((phi(last) / phi_min(last) - 1.1).abs() < 1e-14);
     }
 }

@@ -8,5 +8,6 @@
 pub mod damping;
 pub mod dense;
 pub mod dop853;
-pub mod sail;
 pub mod ensemble;
+pub mod journal;
+pub mod sail;

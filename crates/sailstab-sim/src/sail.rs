@@ -262,6 +262,17 @@ impl<S: Sail<N>, const N: usize> Problem<N, 2> for SailProblem<'_, S> {
         ]
     }
 
+    fn rhs_and_quadrature(&self, _t: f64, y: &[f64; N]) -> ([f64; N], [f64; 2]) {
+        let (f, dissipated, intercepted) = self.sail.rhs_and_powers(y);
+        (
+            f,
+            [
+                dissipated.unwrap_or(0.0),
+                self.laser_factor * intercepted.unwrap_or(0.0),
+            ],
+        )
+    }
+
     fn check(&self, y: &[f64; N]) -> Result<(), String> {
         self.sail.check_state(y).map_err(|e| e.to_string())
     }

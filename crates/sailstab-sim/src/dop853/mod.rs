@@ -55,6 +55,12 @@ pub trait Problem<const N: usize, const Q: usize = 0> {
         [0.0; Q]
     }
 
+    /// f and q together: the integrator's call, for problems whose two
+    /// share terms (the two methods by default).
+    fn rhs_and_quadrature(&self, t: f64, y: &[f64; N]) -> ([f64; N], [f64; Q]) {
+        (self.rhs(t, y), self.quadrature(t, y))
+    }
+
     /// `Err(condition)` where the equations no longer hold (the whole
     /// space by default).
     fn check(&self, _y: &[f64; N]) -> Result<(), String> {
@@ -282,7 +288,7 @@ pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
     }
     let mut f = |t: f64, y: &[f64; N], stats: &mut Stats| {
         stats.rhs_evaluations += 1;
-        (problem.rhs(t, y), problem.quadrature(t, y))
+        problem.rhs_and_quadrature(t, y)
     };
     let h_max = params.max_step.unwrap_or(t_end - t0).abs();
     let (mut t, mut y) = (t0, y0);
@@ -402,7 +408,8 @@ fn finite<const L: usize>(y: &[f64; L]) -> bool {
     y.iter().all(|v| v.is_finite())
 }
 
-/// y + h Σ_{j<s} w_j k_j.
+/// y + h Σ_{j<s} w_j k_j, accumulated stage by stage over the components
+/// (contiguous, so the loop vectorises), skipping the tableau's zeros.
 #[inline(always)]
 fn combine<const L: usize>(
     y: &[f64; L],
@@ -411,13 +418,16 @@ fn combine<const L: usize>(
     w: &[f64],
     s: usize,
 ) -> [f64; L] {
-    std::array::from_fn(|i| {
-        let mut acc = 0.0;
-        for j in 0..s {
-            acc += w[j] * k[j][i];
+    let mut acc = [0.0; L];
+    for j in 0..s {
+        if w[j] != 0.0 {
+            let c = w[j];
+            for i in 0..L {
+                acc[i] += c * k[j][i];
+            }
         }
-        y[i] + h * acc
-    })
+    }
+    std::array::from_fn(|i| y[i] + h * acc[i])
 }
 
 /// The two sums of Hairer's error norm over components of length L:
@@ -428,16 +438,18 @@ fn error_sums<const L: usize>(
     y_new: &[f64; L],
     params: &Dop853Params,
 ) -> (f64, f64) {
+    let (mut a, mut b) = ([0.0; L], [0.0; L]);
+    for j in 0..STAGES {
+        for i in 0..L {
+            a[i] += E5[j] * k[j][i];
+            b[i] += E3[j] * k[j][i];
+        }
+    }
     let (mut e5, mut e3) = (0.0, 0.0);
     for i in 0..L {
         let sc = params.atol + params.rtol * y[i].abs().max(y_new[i].abs());
-        let (mut a, mut b) = (0.0, 0.0);
-        for j in 0..STAGES {
-            a += E5[j] * k[j][i];
-            b += E3[j] * k[j][i];
-        }
-        e5 += (a / sc).powi(2);
-        e3 += (b / sc).powi(2);
+        e5 += (a[i] / sc).powi(2);
+        e3 += (b[i] / sc).powi(2);
     }
     (e5, e3)
 }
@@ -517,12 +529,18 @@ fn dense_coefficients<const L: usize>(
         r[0][i] = dy;
         r[1][i] = bspl;
         r[2][i] = dy - h * k[STAGES][i] - bspl;
-        for (d, row) in D.iter().enumerate() {
-            let mut acc = 0.0;
-            for (j, kj) in k.iter().enumerate() {
-                acc += row[j] * kj[i];
+    }
+    for (d, row) in D.iter().enumerate() {
+        let mut acc = [0.0; L];
+        for (j, kj) in k.iter().enumerate() {
+            if row[j] != 0.0 {
+                for i in 0..L {
+                    acc[i] += row[j] * kj[i];
+                }
             }
-            r[3 + d][i] = h * acc;
+        }
+        for i in 0..L {
+            r[3 + d][i] = h * acc[i];
         }
     }
     r
