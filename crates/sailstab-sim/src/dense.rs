@@ -27,6 +27,16 @@ impl DenseSolution {
         }
     }
 
+    /// Empties the solution for a run of `dim` components, keeping its
+    /// memory for reuse.
+    pub fn reset(&mut self, dim: usize) {
+        self.dim = dim;
+        self.t_old.clear();
+        self.t_new.clear();
+        self.h.clear();
+        self.coef.clear();
+    }
+
     /// Appends an accepted step (its state's N components, then its Q
     /// quadratures).
     pub fn push<const N: usize, const Q: usize>(&mut self, step: &DenseStep<N, Q>) {

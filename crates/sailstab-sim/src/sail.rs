@@ -91,8 +91,22 @@ pub fn decaying_components(names: &[&'static str]) -> Vec<usize> {
 
 /// The summary of a run from its dense solution (state components, then
 /// W_Γ and E_L).
+/// A thread's buffers for runs, reused from run to run (an ensemble's runs
+/// would otherwise map and unmap megabytes each).
+#[derive(Default)]
+struct Scratch {
+    sol: DenseSolution,
+    grid: Vec<f64>,
+    rows: Vec<f64>,
+}
+
+thread_local! {
+    static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
+}
+
 fn summarise(
     sol: &DenseSolution,
+    (grid, rows): (&mut Vec<f64>, &mut Vec<f64>),
     names: &[&'static str],
     equilibrium: &[f64],
     t_end: f64,
@@ -102,7 +116,8 @@ fn summarise(
     let dim = sol.dim();
     let n = names.len();
     // The grid and every component there, row after row (dim per point).
-    let (mut grid, mut rows) = (Vec::new(), Vec::new());
+    grid.clear();
+    rows.clear();
     let mut z = vec![0.0; dim];
     for s in 0..sol.steps() {
         let (a, b) = sol.step_interval(s);
@@ -132,7 +147,7 @@ fn summarise(
             .chunks_exact(dim)
             .map(|z| (z[i] - equilibrium[i]).abs())
             .collect();
-        decays.push((names[i], analyse(g, &grid, &values, t_end, completed)));
+        decays.push((names[i], analyse(g, grid, &values, t_end, completed)));
     }
     let heat = heat_defined.then(|| {
         let g = |t: f64| {
@@ -143,7 +158,7 @@ fn summarise(
             .chunks_exact(dim)
             .map(|z| r_h(z[n], z[n + 1]))
             .collect();
-        let d = analyse(g, &grid, &values, t_end, completed);
+        let d = analyse(g, grid, &values, t_end, completed);
         decays.push(("r_H", d));
         let end = &rows[rows.len() - dim..];
         Heat {
@@ -218,23 +233,29 @@ pub fn simulate(
         .collect();
     let heat_defined = sail.dissipated_power(&z0).is_some();
     let laser_factor = sail.si_scales().laser_energy;
-    let run = sail.visit(Runner {
-        z0: &z0,
-        t_end,
-        params,
-        samples,
-        laser_factor,
-    });
-    let (run, sol) = run;
     let names = sail.state_names();
-    let summary = summarise(
-        &sol,
-        &names,
-        &equilibrium,
-        t_end,
-        run.outcome == Outcome::Completed,
-        heat_defined,
-    );
+    let (run, summary) = SCRATCH.with(|scratch| {
+        let mut scratch = scratch.borrow_mut();
+        let Scratch { sol, grid, rows } = &mut *scratch;
+        let run = sail.visit(Runner {
+            z0: &z0,
+            t_end,
+            params,
+            samples,
+            laser_factor,
+            sol,
+        });
+        let summary = summarise(
+            sol,
+            (grid, rows),
+            &names,
+            &equilibrium,
+            t_end,
+            run.outcome == Outcome::Completed,
+            heat_defined,
+        );
+        (run, summary)
+    });
     Ok(Trajectory {
         names,
         equilibrium,
@@ -284,12 +305,14 @@ struct Runner<'a> {
     params: &'a Dop853Params,
     samples: usize,
     laser_factor: f64,
+    /// Where the steps' interpolants go.
+    sol: &'a mut DenseSolution,
 }
 
 impl SailVisitor for Runner<'_> {
-    type Output = (Trajectory, DenseSolution);
+    type Output = Trajectory;
 
-    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> (Trajectory, DenseSolution) {
+    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Trajectory {
         let z0: [f64; N] = std::array::from_fn(|i| self.z0[i]);
         let problem = SailProblem {
             sail,
@@ -300,7 +323,8 @@ impl SailVisitor for Runner<'_> {
         let (mut times, mut states, mut heat, mut laser) =
             (vec![0.0], vec![z0.to_vec()], vec![0.0], vec![0.0]);
         let mut next = 1;
-        let mut sol = DenseSolution::new(N + 2);
+        let sol = self.sol;
+        sol.reset(N + 2);
         let run = integrate(
             &problem,
             0.0,
@@ -340,7 +364,7 @@ impl SailVisitor for Runner<'_> {
                 heat: None,
             },
         };
-        (trajectory, sol)
+        trajectory
     }
 }
 
