@@ -348,7 +348,7 @@ impl SailVisitor for Runner<'_> {
                 }
             },
         );
-        let trajectory = Trajectory {
+        Trajectory {
             names: Vec::new(),
             equilibrium: Vec::new(),
             outcome: run.outcome,
@@ -363,8 +363,7 @@ impl SailVisitor for Runner<'_> {
                 decays: Vec::new(),
                 heat: None,
             },
-        };
-        trajectory
+        }
     }
 }
 
