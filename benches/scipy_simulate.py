@@ -14,9 +14,16 @@ Checks (exit status 1 if one fails):
   - the states agree at t = 100 to 1e-8 (absolute), and at every sample
     to 1e-6;
   - W_Γ and E_L agree at the horizon to 1e-8 relative.
-Measures: wall time of SciPy's solve_ivp and of the whole `sailstab
-simulate` process (start-up, equilibrium, summary and CSV output
-included), best of --repeat runs each, and their ratio.
+With --write-reference FILE, also the peaks and last-crossing damping times
+of SciPy's solution, from its own dense output (the peak of |q − q_eq| by a
+scan at Δt = 1e-3 refined with scipy.optimize.minimize_scalar, the last
+time |q − q_eq| = peak/e by scipy.optimize.brentq), and W_Γ, E_L at the
+horizon: the reference tests/dynamics.rs holds sailstab to.
+Measures, best of --repeat runs each: SciPy's solve_ivp in this process,
+and sailstab's run in its process (`simulate --timing`: integration,
+dense-output summary and samples; start-up and output excluded), their
+ratio (the benchmark's figure), and the whole `sailstab simulate` process
+for comparison.
 
 Usage: python3 benches/scipy_simulate.py [--binary target/release/sailstab]
        [--t-end 1000] [--repeat 3]
@@ -33,7 +40,9 @@ import sys
 import time
 
 import numpy as np
+import scipy
 from scipy.integrate import solve_ivp
+from scipy.optimize import brentq, minimize_scalar
 
 INIT = {"x": 0.5, "theta": 0.35, "vx": 0.15, "vtheta": 0.15}
 NAMES = ["x", "y", "theta", "xi", "vx", "vy", "vtheta", "vxi"]
@@ -83,17 +92,62 @@ def run_sailstab(binary, t_end, samples):
     return json.loads(summary), rows, wall
 
 
+def write_reference(a, p, z0, eq):
+    sol = solve_ivp(mm_rhs(p), (0.0, a.t_end), z0, method="DOP853",
+                    rtol=1e-10, atol=1e-12, dense_output=True)
+    ts = np.arange(0.0, a.t_end + 1e-9, 1e-3)
+    ys = sol.sol(ts)
+    ref = {}
+    for i, n in enumerate(NAMES):
+        if n in ("y", "vy"):
+            continue
+        g = np.abs(ys[i] - eq[n])
+        j = int(np.argmax(g))
+        lo, hi = ts[max(j - 1, 0)], ts[min(j + 1, len(ts) - 1)]
+        r = minimize_scalar(lambda t: -abs(sol.sol(t)[i] - eq[n]), bounds=(lo, hi),
+                            method="bounded", options={"xatol": 1e-10})
+        t_p, peak = float(r.x), float(-r.fun)
+        thr = peak / math.e
+        above = np.nonzero(g >= thr)[0]
+        k = int(above[-1])
+        f = lambda t: abs(sol.sol(t)[i] - eq[n]) - thr
+        t_c = brentq(f, ts[k], ts[k + 1], xtol=1e-12)
+        ref[n] = {"peak_t": t_p, "peak": peak, "last_crossing": t_c - t_p}
+    doc = {
+        "about": "The Sec. IV case (fig4 preset; x0 = 0.5, theta0 = 0.35, vx0 = vtheta0 = 0.15) "
+                 "to t = %g by SciPy's solve_ivp(method='DOP853', rtol=1e-10, atol=1e-12) on "
+                 "the MM equations transcribed independently from the paper; written by "
+                 "`python3 benches/scipy_simulate.py --write-reference %s` with SciPy %s, "
+                 "NumPy %s." % (a.t_end, a.write_reference, scipy.__version__, np.__version__),
+        "t_end": a.t_end,
+        "W_gamma": float(sol.y[8, -1]),
+        "E_L": float(sol.y[9, -1]),
+        "quantities": ref,
+    }
+    with open(a.write_reference, "w") as fh:
+        json.dump(doc, fh, indent=1, sort_keys=True)
+        fh.write("\n")
+    print(f"wrote {a.write_reference}")
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--binary", default="target/release/sailstab")
     ap.add_argument("--t-end", type=float, default=1000.0)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--write-reference", metavar="FILE")
     a = ap.parse_args()
     samples = int(a.t_end) + 1  # one per unit of time: t = 100 is a sample
     best_ours = math.inf
     for _ in range(a.repeat):
         summary, rows, wall = run_sailstab(a.binary, a.t_end, samples)
         best_ours = min(best_ours, wall)
+    timing = [a.binary, "simulate", "--preset", "fig4", "--t-end", str(a.t_end),
+              "--samples", str(samples), "--timing", "--timing-runs", str(20 * a.repeat)]
+    for n, v in INIT.items():
+        timing += ["--init", f"{n}={v}"]
+    err = subprocess.run(timing, check=True, capture_output=True, text=True).stderr
+    in_process = float(err.split("took ")[1].split(" ms")[0]) * 1e-3
     p = dict(summary["params"])
     p["laser_energy"] = summary["settings"]["scales"]["laser_energy"]
     eq = summary["equilibrium"]
@@ -124,9 +178,12 @@ def main():
     print("max |difference| over the samples: "
           + ", ".join(f"{n} {w:.2e}" for n, w in zip(NAMES, worst)))
     print(f"W_gamma relative difference at the horizon {w_rel:.2e}, E_L {e_rel:.2e}")
-    print(f"wall time: SciPy solve_ivp {best_scipy:.3f} s, sailstab simulate "
-          f"(whole process) {best_ours * 1e3:.1f} ms, ratio {best_scipy / best_ours:.0f}x "
-          f"(best of {a.repeat})")
+    print(f"SciPy solve_ivp {best_scipy:.3f} s (best of {a.repeat}); sailstab in process "
+          f"{in_process * 1e3:.2f} ms (best of {20 * a.repeat}): ratio "
+          f"{best_scipy / in_process:.0f}x; the whole sailstab process {best_ours * 1e3:.1f} ms "
+          f"(ratio {best_scipy / best_ours:.0f}x)")
+    if a.write_reference:
+        write_reference(a, p, z0, eq)
     ok = at100 < 1e-8 and diff.max() < 1e-6 and w_rel < 1e-8 and e_rel < 1e-8
     print("agree" if ok else "DISAGREE")
     return 0 if ok else 1

@@ -42,6 +42,17 @@ const TABLE: &[&str] = &[
 /// Every command, quick.
 const COMMANDS: &[&[&str]] = &[
     &["eig"],
+    &[
+        "ensemble",
+        "--vary",
+        "gamma",
+        "--values",
+        "2",
+        "--ic-points",
+        "2",
+        "--t-end",
+        "50",
+    ],
     &["roots", "1", "3", "2"],
     TABLE,
     &[
