@@ -86,6 +86,18 @@ impl DenseSolution {
         s.min(self.steps().saturating_sub(1))
     }
 
+    /// The step that holds `t`, trying `hint` and its neighbours first (a
+    /// search that moves little between calls, as a refinement does).
+    pub fn step_near(&self, t: f64, hint: usize) -> usize {
+        let n = self.steps();
+        for s in [hint, hint + 1, hint.wrapping_sub(1)] {
+            if s < n && self.t_old[s] <= t && t <= self.t_new[s] {
+                return s;
+            }
+        }
+        self.step_of(t)
+    }
+
     /// Component `i` at `t` in step `s`'s interval.
     pub fn eval_in(&self, s: usize, i: usize, t: f64) -> f64 {
         let h = self.h[s];

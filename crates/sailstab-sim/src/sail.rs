@@ -139,8 +139,10 @@ fn summarise(
         return Summary { decays, heat: None };
     }
     for i in decaying_components(names) {
+        let hint = std::cell::Cell::new(0);
         let g = |t: f64| {
-            let s = sol.step_of(t);
+            let s = sol.step_near(t, hint.get());
+            hint.set(s);
             (sol.eval_in(s, i, t) - equilibrium[i]).abs()
         };
         let values: Vec<f64> = rows
@@ -150,8 +152,10 @@ fn summarise(
         decays.push((names[i], analyse(g, grid, &values, t_end, completed)));
     }
     let heat = heat_defined.then(|| {
+        let hint = std::cell::Cell::new(0);
         let g = |t: f64| {
-            let s = sol.step_of(t);
+            let s = sol.step_near(t, hint.get());
+            hint.set(s);
             r_h(sol.eval_in(s, n, t), sol.eval_in(s, n + 1, t))
         };
         let values: Vec<f64> = rows
