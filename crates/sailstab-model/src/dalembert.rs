@@ -53,6 +53,25 @@ pub trait Geometry<const Q: usize> {
     fn start(&self) -> [f64; Q] {
         [0.0; Q]
     }
+
+    /// The power the dampers dissipate at (q, v), the integrand of the heat
+    /// W_Γ (Eq. `eq:heat_generated`), where the design defines it.
+    fn dissipated_power(&self, _q: &[f64; Q], _v: &[f64; Q]) -> Option<f64> {
+        None
+    }
+
+    /// The laser power the mirrors intercept at q per I₀A,
+    /// Σ_i Ī(x_i)(−n̂_i·ŷ) (the integrand of Eq. `eq:energy_absorbed`;
+    /// [`intercepted`] for one mirror), where the design defines it.
+    fn intercepted_power(&self, _q: &[f64; Q]) -> Option<f64> {
+        None
+    }
+}
+
+/// The laser power a point mirror with unit normal `n` at `x` intercepts,
+/// per I₀A: Ī(x)(−n̂·ŷ) with Ī = δ₀ + x² (Eq. `eq:beam_profile`).
+pub fn intercepted(delta0: f64, x: &Vec2<f64>, n: &Vec2<f64>) -> f64 {
+    (delta0 + x[0] * x[0]) * (-n[1])
 }
 
 /// The laser force on a point mirror with unit normal `n` at `x`
@@ -202,6 +221,17 @@ macro_rules! engine_sail {
                 $crate::sail::check_finite(&self.state_names(), z)?;
                 let q: [f64; $q] = std::array::from_fn(|i| z[i]);
                 $crate::dalembert::Geometry::check(&self.0, &q)
+            }
+
+            fn dissipated_power(&self, z: &[f64; $n]) -> Option<f64> {
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                let v: [f64; $q] = std::array::from_fn(|i| z[$q + i]);
+                $crate::dalembert::Geometry::dissipated_power(&self.0, &q, &v)
+            }
+
+            fn intercepted_power(&self, z: &[f64; $n]) -> Option<f64> {
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                $crate::dalembert::Geometry::intercepted_power(&self.0, &q)
             }
 
             fn paper_point(&self) -> [f64; $n] {

@@ -5,7 +5,7 @@
 //! Eq. `eq:MLT_scale_factors_ma` with m_s = m₁ (MA; see `docs/errata.md`, E3).
 //! The validity regions are those of the hand-typed models.
 
-use crate::dalembert::{engine_sail, laser_force, one, Geometry, Vec2};
+use crate::dalembert::{engine_sail, intercepted, laser_force, one, Geometry, Vec2};
 use crate::error::StateError;
 use crate::ma::{MaParams, MaSail};
 use crate::mm::{MmParams, MmSail};
@@ -66,6 +66,19 @@ impl Geometry<3> for SimpleGeometry {
     fn check(&self, q: &[f64; 3]) -> Result<(), StateError> {
         SimpleSail(self.0).check_state(&at_rest::<3, 6>(q))
     }
+    /// No damper: nothing is dissipated.
+    fn dissipated_power(&self, _q: &[f64; 3], _v: &[f64; 3]) -> Option<f64> {
+        Some(0.0)
+    }
+    fn intercepted_power(&self, q: &[f64; 3]) -> Option<f64> {
+        let x = self.positions(q);
+        let n = rod_mirror_normals(q[2], self.0.phi);
+        Some(
+            (0..2)
+                .map(|i| intercepted(self.0.delta0, &x[i], &n[i]))
+                .sum(),
+        )
+    }
 }
 
 /// The MM sail (Fig. 2(b), Eq. `eq:positions_mm`): mirrors of mass (1 − ε)/2
@@ -109,6 +122,46 @@ impl Geometry<4> for MmGeometry {
     fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
         MmSail(self.0).check_state(&at_rest::<4, 8>(q))
     }
+    /// Minus the power of the dampers' forces (Γξ̇ r̂ on each mirror,
+    /// −2Γξ̇ r̂ on the mass, Eq. `eq:spring_force_mm`), from the masses'
+    /// velocities (dual numbers along q̇), not from the closed form 2Γξ̇².
+    fn dissipated_power(&self, q: &[f64; 4], v: &[f64; 4]) -> Option<f64> {
+        let (r, _) = axes(q[2]);
+        let damper = v[3] * self.0.gamma;
+        Some(-damper_power(self, q, v, |i| {
+            let s = if i == 2 { -2.0 } else { 1.0 };
+            [s * damper * r[0], s * damper * r[1]]
+        }))
+    }
+    fn intercepted_power(&self, q: &[f64; 4]) -> Option<f64> {
+        let x = self.positions(q);
+        let n = rod_mirror_normals(q[2], self.0.phi);
+        Some(
+            (0..2)
+                .map(|i| intercepted(self.0.delta0, &x[i], &n[i]))
+                .sum(),
+        )
+    }
+}
+
+/// The power Σ_i F_i·ẋ_i of forces `f(i)` on the masses of `g` at (q, v),
+/// with ẋ_i = J_i q̇ from dual numbers along q̇.
+fn damper_power<G: Geometry<Q>, const Q: usize>(
+    g: &G,
+    q: &[f64; Q],
+    v: &[f64; Q],
+    f: impl Fn(usize) -> Vec2<f64>,
+) -> f64 {
+    use num_dual::Dual64;
+    let along_v: [Dual64; Q] = std::array::from_fn(|j| Dual64::new(q[j], v[j]));
+    g.positions(&along_v)
+        .iter()
+        .enumerate()
+        .map(|(i, x)| {
+            let fi = f(i);
+            fi[0] * x[0].eps + fi[1] * x[1].eps
+        })
+        .sum()
 }
 
 /// The MA sail (Fig. 2(c), Eq. `eq:app:positions_ma`): mirrors of mass 1 at
@@ -198,6 +251,24 @@ impl Geometry<4> for MaInternalGeometry {
         let tau = (-q[3] + self.0.alpha0) * self.0.k - v[3] * self.0.gamma;
         [S::zero(), S::zero(), S::zero(), tau * 2.0]
     }
+    /// The damping torque −Γα̇ does work −Γα̇ · 2α̇ per unit time: 2Γα̇².
+    fn dissipated_power(&self, _q: &[f64; 4], v: &[f64; 4]) -> Option<f64> {
+        Some(2.0 * self.0.gamma * v[3] * v[3])
+    }
+    fn intercepted_power(&self, q: &[f64; 4]) -> Option<f64> {
+        Some(ma_intercepted(&self.0, q))
+    }
+}
+
+/// The MA mirrors' intercepted power (normals of Eq.
+/// `eq:app:normals_mirrors`, as in [`ma_laser`]).
+fn ma_intercepted(p: &MaParams, q: &[f64; 4]) -> f64 {
+    let x = ma_positions(q);
+    let (th, al) = (q[2], q[3]);
+    let (sl, cl) = (al + th - p.phi).sin_cos();
+    let (sr, cr) = (al - th - p.phi).sin_cos();
+    let n = [[-cl, -sl], [cr, -sr]];
+    (0..2).map(|i| intercepted(p.delta0, &x[i], &n[i])).sum()
 }
 
 /// A design of our own (not in the paper): the MM sail with its moveable
@@ -246,6 +317,25 @@ impl Geometry<4> for CrossMassGeometry {
     }
     fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
         MmSail(self.0).check_state(&at_rest::<4, 8>(q))
+    }
+    /// Minus the power of the dampers' forces (Γη̇ n̂ on each mirror,
+    /// −2Γη̇ n̂ on the mass), from the masses' velocities.
+    fn dissipated_power(&self, q: &[f64; 4], v: &[f64; 4]) -> Option<f64> {
+        let (_, n) = axes(q[2]);
+        let damper = v[3] * self.0.gamma;
+        Some(-damper_power(self, q, v, |i| {
+            let s = if i == 2 { -2.0 } else { 1.0 };
+            [s * damper * n[0], s * damper * n[1]]
+        }))
+    }
+    fn intercepted_power(&self, q: &[f64; 4]) -> Option<f64> {
+        let x = self.positions(q);
+        let n = rod_mirror_normals(q[2], self.0.phi);
+        Some(
+            (0..2)
+                .map(|i| intercepted(self.0.delta0, &x[i], &n[i]))
+                .sum(),
+        )
     }
 }
 
@@ -303,6 +393,46 @@ mod tests {
         (0..count)
             .map(|_| std::array::from_fn(|i| base[i] + 0.3 * (2.0 * u() - 1.0)))
             .collect()
+    }
+
+    /// The geometries' power flows, from their positions, velocities and
+    /// normals, equal the hand-typed models' closed forms (MM 2Γξ̇² and
+    /// Σ Ī cos(θ ∓ φ); simple 0 and the same sum), and the cross-mass
+    /// design's dampers dissipate 2Γη̇² (the rotation's share cancels
+    /// between the mirrors), at random states.
+    #[test]
+    fn power_flows_agree_with_the_closed_forms() {
+        let mut u = stream(41);
+        let mm = crate::mm::MmSpec::default().resolve().unwrap();
+        let (g, hand) = (Engine(MmGeometry(mm)), MmSail(mm));
+        for z in states(&mut u, [0.0; 8], 200) {
+            let (a, b) = (
+                g.dissipated_power(&z).unwrap(),
+                hand.dissipated_power(&z).unwrap(),
+            );
+            assert!((a - b).abs() <= 1e-14 * b.abs().max(1e-3), "{a} {b}");
+            let (a, b) = (
+                g.intercepted_power(&z).unwrap(),
+                hand.intercepted_power(&z).unwrap(),
+            );
+            assert!((a - b).abs() <= 1e-14 * b.abs(), "{a} {b}");
+            let cross = Engine(CrossMassGeometry(mm)).dissipated_power(&z).unwrap();
+            let want = 2.0 * mm.gamma * z[7] * z[7];
+            assert!(
+                (cross - want).abs() <= 1e-14 * want.max(1e-3),
+                "{cross} {want}"
+            );
+        }
+        let simple = SimpleSpec::default().resolve().unwrap();
+        let (g, hand) = (Engine(SimpleGeometry(simple)), SimpleSail(simple));
+        for z in states(&mut u, [0.0; 6], 100) {
+            assert_eq!(g.dissipated_power(&z), Some(0.0));
+            let (a, b) = (
+                g.intercepted_power(&z).unwrap(),
+                hand.intercepted_power(&z).unwrap(),
+            );
+            assert!((a - b).abs() <= 1e-14 * b.abs(), "{a} {b}");
+        }
     }
 
     #[test]

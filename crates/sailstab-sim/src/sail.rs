@@ -10,6 +10,7 @@ use crate::damping::{analyse, Decay};
 use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
 use sailstab_model::any::{AnySail, SailVisitor};
+use sailstab_model::equilibrium::{solve, NewtonParams};
 use sailstab_model::error::ModelError;
 use sailstab_model::sail::Sail;
 use thiserror::Error;
@@ -212,6 +213,27 @@ pub fn simulate(
     params: &Dop853Params,
     samples: usize,
 ) -> Result<Trajectory, SimError> {
+    sail.visit(Simulate {
+        laser_factor: sail.si_scales().laser_energy,
+        offsets,
+        t_end,
+        params,
+        samples,
+    })
+}
+
+/// [`simulate`] for any [`Sail`]: a built-in model, or a sail the
+/// d'Alembert engine builds from a geometry (`Engine<G>`);
+/// `laser_factor` turns its intercepted power into E_L in its units
+/// ([`sailstab_model::any::SiScales::laser_energy`]).
+pub fn simulate_sail<S: Sail<N>, const N: usize>(
+    sail: &S,
+    laser_factor: f64,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    samples: usize,
+) -> Result<Trajectory, SimError> {
     if !(t_end.is_finite() && t_end > 0.0) {
         return Err(SimError::Settings(format!(
             "t_end = {t_end} must be finite and positive"
@@ -223,32 +245,20 @@ pub fn simulate(
             "{samples} samples: at least 2 are needed"
         )));
     }
-    let equilibrium = sail.equilibrium()?.state;
-    if offsets.len() != equilibrium.len() {
+    let equilibrium = solve(sail, &NewtonParams::default())?.state;
+    if offsets.len() != N {
         return Err(SimError::Offsets {
             given: offsets.len(),
-            dim: equilibrium.len(),
+            dim: N,
         });
     }
-    let z0: Vec<f64> = equilibrium
-        .iter()
-        .zip(offsets)
-        .map(|(e, o)| e + o)
-        .collect();
+    let z0: [f64; N] = std::array::from_fn(|i| equilibrium[i] + offsets[i]);
     let heat_defined = sail.dissipated_power(&z0).is_some();
-    let laser_factor = sail.si_scales().laser_energy;
-    let names = sail.state_names();
+    let names = sail.state_names().to_vec();
     let (run, summary) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
         let Scratch { sol, grid, rows } = &mut *scratch;
-        let run = sail.visit(Runner {
-            z0: &z0,
-            t_end,
-            params,
-            samples,
-            laser_factor,
-            sol,
-        });
+        let run = run(sail, z0, t_end, params, samples, laser_factor, sol);
         let summary = summarise(
             sol,
             (grid, rows),
@@ -267,6 +277,30 @@ pub fn simulate(
         summary,
         ..run
     })
+}
+
+/// [`simulate_sail`] for the sail an [`AnySail`] holds.
+struct Simulate<'a> {
+    laser_factor: f64,
+    offsets: &'a [f64],
+    t_end: f64,
+    params: &'a Dop853Params,
+    samples: usize,
+}
+
+impl SailVisitor for Simulate<'_> {
+    type Output = Result<Trajectory, SimError>;
+
+    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output {
+        simulate_sail(
+            sail,
+            self.laser_factor,
+            self.offsets,
+            self.t_end,
+            self.params,
+            self.samples,
+        )
+    }
 }
 
 /// A sail as a [`Problem`] with the two quadratures [W_Γ, E_L].
@@ -303,38 +337,30 @@ impl<S: Sail<N>, const N: usize> Problem<N, 2> for SailProblem<'_, S> {
     }
 }
 
-struct Runner<'a> {
-    z0: &'a [f64],
+/// The run itself: the samples, and every step's interpolant into `sol`.
+fn run<S: Sail<N>, const N: usize>(
+    sail: &S,
+    z0: [f64; N],
     t_end: f64,
-    params: &'a Dop853Params,
+    params: &Dop853Params,
     samples: usize,
     laser_factor: f64,
-    /// Where the steps' interpolants go.
-    sol: &'a mut DenseSolution,
-}
-
-impl SailVisitor for Runner<'_> {
-    type Output = Trajectory;
-
-    fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Trajectory {
-        let z0: [f64; N] = std::array::from_fn(|i| self.z0[i]);
-        let problem = SailProblem {
-            sail,
-            laser_factor: self.laser_factor,
-        };
-        let n = self.samples;
-        let at = |k: usize| self.t_end * k as f64 / (n - 1) as f64;
+    sol: &mut DenseSolution,
+) -> Trajectory {
+    {
+        let problem = SailProblem { sail, laser_factor };
+        let n = samples;
+        let at = |k: usize| t_end * k as f64 / (n - 1) as f64;
         let (mut times, mut states, mut heat, mut laser) =
             (vec![0.0], vec![z0.to_vec()], vec![0.0], vec![0.0]);
         let mut next = 1;
-        let sol = self.sol;
         sol.reset(N + 2);
         let run = integrate(
             &problem,
             0.0,
             z0,
-            self.t_end,
-            self.params,
+            t_end,
+            params,
             |step: &dop853::DenseStep<N, 2>| {
                 sol.push(step);
                 while next < n && at(next) <= step.t_new {
@@ -411,6 +437,68 @@ mod tests {
         assert!(run.heat_defined);
         let (w, e) = (*run.heat.last().unwrap(), *run.laser_energy.last().unwrap());
         assert!(w > 0.0 && e > 0.0 && w < 1e-6 * e, "{w} {e}");
+    }
+
+    /// The d'Alembert engine's MM geometry, which derives its equations,
+    /// heat and laser power from positions, forces and normals alone, runs
+    /// the same trajectory as the hand-typed MM sail; every geometry runs,
+    /// with its own power flows (none for the printed MA forces, E6).
+    #[test]
+    fn the_engine_geometries_simulate_as_the_models_do() {
+        use sailstab_model::dalembert::Engine;
+        use sailstab_model::geometry::{
+            CrossMassGeometry, MaGeometry, MaInternalGeometry, MmGeometry,
+        };
+        use sailstab_model::ma::MaSpec;
+        use sailstab_model::mm::{MmSail, MmSpec};
+        let p = MmSpec::default().resolve().unwrap();
+        let factor = SailSpec::preset("sec6-default")
+            .unwrap()
+            .resolve()
+            .unwrap()
+            .si_scales()
+            .laser_energy;
+        let offsets = [0.1, 0.0, 0.05, 0.0, 0.0, 0.0, 0.02, 0.0];
+        let params = Dop853Params::default();
+        let hand = simulate_sail(&MmSail(p), factor, &offsets, 100.0, &params, 11).unwrap();
+        let engine =
+            simulate_sail(&Engine(MmGeometry(p)), factor, &offsets, 100.0, &params, 11).unwrap();
+        assert_eq!(engine.outcome, Outcome::Completed);
+        for (a, b) in hand.states.iter().zip(&engine.states) {
+            for (x, y) in a.iter().zip(b) {
+                assert!((x - y).abs() < 1e-8 * (1.0 + x.abs()), "{x} {y}");
+            }
+        }
+        let last = |r: &Trajectory| (*r.heat.last().unwrap(), *r.laser_energy.last().unwrap());
+        let ((w1, e1), (w2, e2)) = (last(&hand), last(&engine));
+        assert!((w1 - w2).abs() < 1e-8 * w1 && (e1 - e2).abs() < 1e-10 * e1);
+        let cross = simulate_sail(
+            &Engine(CrossMassGeometry(p)),
+            factor,
+            &offsets,
+            100.0,
+            &params,
+            2,
+        )
+        .unwrap();
+        assert!(cross.heat_defined && cross.summary.heat.unwrap().w_gamma > 0.0);
+        let ma = MaSpec::default().resolve().unwrap();
+        let mut ma_offsets = [0.0; 8];
+        ma_offsets[3] = 0.01;
+        let internal = simulate_sail(
+            &Engine(MaInternalGeometry(ma)),
+            1.0,
+            &ma_offsets,
+            50.0,
+            &params,
+            2,
+        )
+        .unwrap();
+        assert_eq!(internal.outcome, Outcome::Completed);
+        assert!(internal.summary.heat.unwrap().w_gamma > 0.0);
+        let printed =
+            simulate_sail(&Engine(MaGeometry(ma)), 1.0, &ma_offsets, 50.0, &params, 2).unwrap();
+        assert!(!printed.heat_defined && printed.summary.heat.is_none());
     }
 
     #[test]
