@@ -234,10 +234,10 @@ pub struct EigArgs {
 #[derive(Debug, Clone, Args)]
 pub struct IntegratorArgs {
     /// Relative tolerance of DOP853's local error
-    #[arg(long, default_value_t = 1e-10, allow_hyphen_values = true)]
+    #[arg(long, default_value = "1e-10", allow_hyphen_values = true)]
     pub rtol: f64,
     /// Absolute tolerance of DOP853's local error
-    #[arg(long, default_value_t = 1e-12, allow_hyphen_values = true)]
+    #[arg(long, default_value = "1e-12", allow_hyphen_values = true)]
     pub atol: f64,
     /// Largest number of steps per trajectory (a run that needs more ends
     /// as max_steps_reached)
