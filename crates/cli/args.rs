@@ -76,6 +76,11 @@ pub enum Command {
     /// parallel, resumable (--trajectories, --resume), and shardable over
     /// machines (--shard I/N, then `merge`).
     Ensemble(EnsembleArgs),
+    /// Draw the paper's figures as SVG or PNG (by the --output name's
+    /// extension), computed live or read from a file that `table`, `map`,
+    /// `simulate` or `ensemble` wrote (--input)
+    #[command(subcommand)]
+    Plot(PlotCommand),
     /// Put the shard files of `ensemble --shard I/N` together into the
     /// result the unsharded run gives (refusing shards of other settings,
     /// duplicates and missing ones).
@@ -245,8 +250,9 @@ pub struct IntegratorArgs {
     pub max_steps: usize,
 }
 
-#[derive(Debug, Args)]
-pub struct SimulateArgs {
+/// One trajectory's flags, shared by `simulate` and `plot time|heat`.
+#[derive(Debug, Clone, Args)]
+pub struct SimRunArgs {
     #[command(flatten)]
     pub sail: SailArgs,
     /// Start offset from the solved equilibrium, NAME=VALUE (repeatable);
@@ -268,6 +274,12 @@ pub struct SimulateArgs {
     /// dense output, ends included
     #[arg(long, default_value_t = 10_001, value_parser = count, allow_hyphen_values = true)]
     pub samples: usize,
+}
+
+#[derive(Debug, Args)]
+pub struct SimulateArgs {
+    #[command(flatten)]
+    pub run: SimRunArgs,
     /// Summary format on stdout: text, json; or csv to print the time series
     /// there instead
     #[arg(long, value_enum)]
@@ -289,8 +301,9 @@ pub struct SimulateArgs {
     pub output: Option<std::path::PathBuf>,
 }
 
-#[derive(Debug, Args)]
-pub struct EnsembleArgs {
+/// An ensemble's plan, shared by `ensemble` and `plot ensemble`.
+#[derive(Debug, Clone, Args)]
+pub struct EnsemblePlanArgs {
     /// The base point (default: the paper's Sec. VI set δ₀ = 0, ε = 0.1,
     /// φ/φ_min = 1.05, k/k_min = 1.1, Γ = 0.01)
     #[command(flatten)]
@@ -336,6 +349,12 @@ pub struct EnsembleArgs {
     pub t_end: f64,
     #[command(flatten)]
     pub integrator: IntegratorArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct EnsembleArgs {
+    #[command(flatten)]
+    pub plan: EnsemblePlanArgs,
     /// Append every finished trajectory to FILE as one JSON line (flushed
     /// at once), so that an interrupted run can be resumed
     #[arg(long, value_name = "FILE")]
@@ -350,6 +369,191 @@ pub struct EnsembleArgs {
     pub shard: Option<String>,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+#[derive(Debug, Subcommand)]
+pub enum PlotCommand {
+    /// Fig. 3: real parts (symmetric log axis) and imaginary parts of the
+    /// tracked eigenvalues against a parameter, one column per k/k_min,
+    /// events (EP, C: coalescence, S: stability change) marked [default:
+    /// Γ from 1e-4 to 1, log, 1000 points; k/k_min = 1.1, 4.6869, 33.717]
+    Eig(PlotEigArgs),
+    /// A stability map: the spectral abscissa as a heat map (blue stable,
+    /// red unstable) with the printed φ_min and k_min boundaries
+    Map(PlotMapArgs),
+    /// Fig. 4: every element of q and q̇ against t
+    Time(PlotSimArgs),
+    /// Fig. 5: r_H and W_Γ against t
+    Heat(PlotSimArgs),
+    /// Figs. 6–7: box-and-whisker panels of an ensemble, one row per
+    /// quantity, one column per varied parameter
+    Ensemble(PlotEnsembleArgs),
+}
+
+/// The image a plot writes.
+#[derive(Debug, Clone, Args)]
+pub struct FrameArgs {
+    /// The image: FILE.svg or FILE.png, written completely or not at all
+    #[arg(long, value_name = "FILE")]
+    pub output: std::path::PathBuf,
+    /// Width in pixels [default: by the figure]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(200..=20000))]
+    pub width: Option<u32>,
+    /// Height in pixels [default: by the figure]
+    #[arg(long, value_parser = clap::value_parser!(u32).range(150..=20000))]
+    pub height: Option<u32>,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotEigArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// The parameter along x (as for `table --x`)
+    #[arg(
+        id = "x_name",
+        long = "x",
+        default_value = "gamma",
+        value_name = "NAME"
+    )]
+    pub x: String,
+    /// First x value [default with gamma: 1e-4]
+    #[arg(
+        id = "x_from",
+        long = "x-from",
+        allow_hyphen_values = true,
+        value_name = "A"
+    )]
+    pub x_from: Option<f64>,
+    /// Last x value [default with gamma: 1]
+    #[arg(
+        id = "x_to",
+        long = "x-to",
+        allow_hyphen_values = true,
+        value_name = "B"
+    )]
+    pub x_to: Option<f64>,
+    /// Number of x values
+    #[arg(id = "x_points", long = "x-points", default_value_t = 1000, value_parser = count)]
+    pub x_points: usize,
+    /// Logarithmic spacing in x [default with gamma and no range given: on]
+    #[arg(id = "x_log", long = "x-log")]
+    pub x_log: bool,
+    /// One column per k/k_min, comma-separated [default: 1.1,4.6869,33.717,
+    /// Fig. 3's, unless --k or --k-ratio is given]
+    #[arg(
+        long,
+        value_delimiter = ',',
+        value_name = "LIST",
+        allow_hyphen_values = true
+    )]
+    pub k_ratios: Option<Vec<f64>>,
+    /// Draw these `table` outputs instead (CSV or JSON), one column each
+    #[arg(long, value_name = "FILE")]
+    pub input: Vec<std::path::PathBuf>,
+    #[command(flatten)]
+    pub frame: FrameArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotMapArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// The parameter along x (as for `map --x`)
+    #[arg(id = "x_name", long = "x", value_name = "NAME")]
+    pub x: Option<String>,
+    /// First x value
+    #[arg(
+        id = "x_from",
+        long = "x-from",
+        allow_hyphen_values = true,
+        value_name = "A"
+    )]
+    pub x_from: Option<f64>,
+    /// Last x value
+    #[arg(
+        id = "x_to",
+        long = "x-to",
+        allow_hyphen_values = true,
+        value_name = "B"
+    )]
+    pub x_to: Option<f64>,
+    /// Number of x values
+    #[arg(id = "x_points", long = "x-points", default_value_t = 201, value_parser = count)]
+    pub x_points: usize,
+    /// Logarithmic spacing in x
+    #[arg(id = "x_log", long = "x-log")]
+    pub x_log: bool,
+    /// The parameter along y
+    #[arg(id = "y_name", long = "y", value_name = "NAME")]
+    pub y: Option<String>,
+    /// First y value
+    #[arg(
+        id = "y_from",
+        long = "y-from",
+        allow_hyphen_values = true,
+        value_name = "A"
+    )]
+    pub y_from: Option<f64>,
+    /// Last y value
+    #[arg(
+        id = "y_to",
+        long = "y-to",
+        allow_hyphen_values = true,
+        value_name = "B"
+    )]
+    pub y_to: Option<f64>,
+    /// Number of y values
+    #[arg(id = "y_points", long = "y-points", default_value_t = 201, value_parser = count)]
+    pub y_points: usize,
+    /// Logarithmic spacing in y
+    #[arg(id = "y_log", long = "y-log")]
+    pub y_log: bool,
+    /// Draw this `map` output instead (CSV or JSON)
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["x_name", "y_name"])]
+    pub input: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub frame: FrameArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotSimArgs {
+    #[command(flatten)]
+    pub run: SimRunArgs,
+    /// Draw this `simulate --output` time series instead (CSV or JSON)
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub frame: FrameArgs,
+}
+
+#[derive(Debug, Args)]
+pub struct PlotEnsembleArgs {
+    #[command(flatten)]
+    pub plan: EnsemblePlanArgs,
+    /// The rows, comma-separated quantities of the ensemble's statistics
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "dt_x,dt_vx,dt_theta,dt_vtheta,dt_r_H,r_H_max,W_gamma",
+        value_name = "LIST"
+    )]
+    pub rows: Vec<String>,
+    /// Scale the rows as the paper does (times by the median dt_x at the
+    /// base point, r_H and W_Γ by their medians there), or not
+    #[arg(long, value_enum, default_value = "paper")]
+    pub scale: ScaleArg,
+    /// Draw this `ensemble --json` output instead
+    #[arg(long, value_name = "FILE")]
+    pub input: Option<std::path::PathBuf>,
+    #[command(flatten)]
+    pub frame: FrameArgs,
+}
+
+/// `plot ensemble --scale`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ScaleArg {
+    Paper,
+    None,
 }
 
 #[derive(Debug, Args)]

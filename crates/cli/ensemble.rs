@@ -7,7 +7,7 @@
 //! "p95", "count", "flagged", "undefined"}}}]}`; CSV: one row per group and
 //! quantity. `docs/dynamics.md` defines the quantities.
 
-use crate::args::{EnsembleArgs, MergeArgs, SailArgs};
+use crate::args::{EnsembleArgs, EnsemblePlanArgs, MergeArgs, SailArgs};
 use crate::error::CliError;
 use crate::output::{emit, Format, Report, Sink};
 use crate::simulate::dop853_params;
@@ -192,7 +192,7 @@ fn usage(e: SimError) -> CliError {
 }
 
 /// The plan from the flags, checked.
-fn plan(a: &EnsembleArgs) -> Result<Plan, CliError> {
+pub fn plan(a: &EnsemblePlanArgs) -> Result<Plan, CliError> {
     let (model, given) = base(&a.sail)?;
     let params = dop853_params(&a.integrator)?;
     let ranges: Vec<(String, f64, f64, bool)> = a
@@ -295,7 +295,7 @@ pub fn run(a: &EnsembleArgs) -> Result<(), CliError> {
         a.out.format::<EnsembleReport>("ensemble")?
     };
     let sink = Sink::open(a.out.output.as_deref())?;
-    let plan = plan(a)?;
+    let plan = plan(&a.plan)?;
     let groups = plan.groups().map_err(usage)?;
     plan.validate(&groups).map_err(usage)?;
     let settings = plan.settings().map_err(usage)?;
@@ -359,6 +359,34 @@ pub fn run(a: &EnsembleArgs) -> Result<(), CliError> {
             emit(&report, format, sink)
         }
     }
+}
+
+/// The whole ensemble in this process, without a journal (for `plot
+/// ensemble`), with a progress bar on a terminal.
+pub fn compute(a: &EnsemblePlanArgs) -> Result<EnsembleResult, CliError> {
+    let plan = plan(a)?;
+    let groups = plan.groups().map_err(usage)?;
+    plan.validate(&groups).map_err(usage)?;
+    let settings = plan.settings().map_err(usage)?;
+    let jobs: Vec<usize> = (0..plan.jobs()).collect();
+    let bar = progress(jobs.len());
+    let records = Mutex::new(Vec::with_capacity(jobs.len()));
+    run_jobs(&plan, &groups, &jobs, |r| {
+        records.lock().unwrap_or_else(|e| e.into_inner()).push(r);
+        if let Some(b) = &bar {
+            b.inc(1);
+        }
+        Ok(())
+    })
+    .map_err(|e| CliError::Numerical(e.to_string()))?;
+    if let Some(b) = bar {
+        b.finish_and_clear();
+    }
+    let records = records.into_inner().unwrap_or_else(|e| e.into_inner());
+    Ok(EnsembleResult {
+        settings,
+        groups: statistics(&groups, &records),
+    })
 }
 
 /// Runs `sailstab merge`.

@@ -13,6 +13,7 @@ mod error;
 mod locate;
 mod map;
 mod output;
+mod plot;
 mod report;
 mod roots;
 mod sail;
@@ -59,6 +60,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Simulate(a) => simulate::run(a),
         Command::Ensemble(a) => ensemble::run(a),
         Command::Merge(a) => ensemble::merge(a),
+        Command::Plot(c) => plot::run(c),
     }
 }
 

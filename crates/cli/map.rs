@@ -27,12 +27,12 @@ use std::io::Write;
 
 /// One grid point's results.
 #[derive(Debug, Clone, Copy)]
-struct Cell {
-    abscissa: f64,
-    unstable: usize,
-    axis: usize,
-    phi_min: Option<f64>,
-    k_min: Option<f64>,
+pub struct Cell {
+    pub abscissa: f64,
+    pub unstable: usize,
+    pub axis: usize,
+    pub phi_min: Option<f64>,
+    pub k_min: Option<f64>,
 }
 
 fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, CliError> {
@@ -64,11 +64,11 @@ fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, CliErro
 
 /// The report of `sailstab map`.
 pub struct MapReport {
-    model: &'static str,
-    x: Axis,
-    y: Axis,
+    pub model: &'static str,
+    pub x: Axis,
+    pub y: Axis,
     /// One row per y value.
-    grid: Vec<Vec<Cell>>,
+    pub grid: Vec<Vec<Cell>>,
 }
 
 impl MapReport {
@@ -178,10 +178,20 @@ impl Report for MapReport {
 /// Runs `sailstab map`.
 pub fn run(a: &MapArgs) -> Result<(), CliError> {
     let (format, sink) = a.out.prepare::<MapReport>("map")?;
-    let base = spec(&a.sail)?;
+    emit(&compute(&a.sail, &a.x, &a.y)?, format, sink)
+}
+
+/// The map the flags ask for.
+pub fn compute(
+    sail: &crate::args::SailArgs,
+    xa: &crate::args::XAxis,
+    ya: &crate::args::YAxis,
+) -> Result<MapReport, CliError> {
+    let a = (sail, xa, ya);
+    let base = spec(a.0)?;
     let model = base.resolve()?.name();
-    let x = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
-    let y = AxisFlags::from(&a.y).resolve(&base, &a.sail)?;
+    let x = AxisFlags::from(a.1).resolve(&base, a.0)?;
+    let y = AxisFlags::from(a.2).resolve(&base, a.0)?;
     let same = x.name == y.name
         || base.param(&x.name).and_then(|p| p.ratio_of) == Some(&y.name)
         || base.param(&y.name).and_then(|p| p.ratio_of) == Some(&x.name);
@@ -210,5 +220,5 @@ pub fn run(a: &MapArgs) -> Result<(), CliError> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    emit(&MapReport { model, x, y, grid }, format, sink)
+    Ok(MapReport { model, x, y, grid })
 }

@@ -19,7 +19,7 @@
 //! diverged, its step size underflowed or it ran out of steps (the summary
 //! is written first).
 
-use crate::args::SimulateArgs;
+use crate::args::{SimRunArgs, SimulateArgs};
 use crate::error::CliError;
 use crate::output::{emit, Format, Report, Sink};
 use crate::sail::build;
@@ -368,6 +368,33 @@ impl Report for SimulateReport {
     }
 }
 
+/// The sail, the offsets and the integrator's settings from the flags,
+/// checked.
+pub fn prepare(r: &SimRunArgs) -> Result<(AnySail, Vec<f64>, Dop853Params), CliError> {
+    let sail = build(&r.sail)?;
+    let names = sail.state_names();
+    let offsets = offsets_by_name(&names, &parse_init(&r.init)?)
+        .map_err(|e| CliError::Usage(format!("--init: {e}")))?;
+    let params = dop853_params(&r.integrator)?;
+    if !(r.t_end.is_finite() && r.t_end > 0.0) {
+        return Err(CliError::Usage(format!(
+            "--t-end {} must be finite and positive",
+            r.t_end
+        )));
+    }
+    if r.samples < 2 {
+        return Err(CliError::Usage("--samples must be at least 2".into()));
+    }
+    Ok((sail, offsets, params))
+}
+
+/// One run from the flags (for `plot time|heat`).
+pub fn trajectory(r: &SimRunArgs) -> Result<(AnySail, Trajectory), CliError> {
+    let (sail, offsets, params) = prepare(r)?;
+    let run = simulate(&sail, &offsets, r.t_end, &params, r.samples)?;
+    Ok((sail, run))
+}
+
 /// Runs `sailstab simulate`.
 pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     let out = crate::output::OutputArgs {
@@ -385,25 +412,18 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
         .as_ref()
         .and_then(|p| p.extension())
         .is_some_and(|e| e == "json");
-    let sail = build(&a.sail)?;
-    let names = sail.state_names();
-    let offsets = offsets_by_name(&names, &parse_init(&a.init)?)
-        .map_err(|e| CliError::Usage(format!("--init: {e}")))?;
-    let params = dop853_params(&a.integrator)?;
-    if !(a.t_end.is_finite() && a.t_end > 0.0) {
-        return Err(CliError::Usage(format!(
-            "--t-end {} must be finite and positive",
-            a.t_end
-        )));
-    }
-    if a.samples < 2 {
-        return Err(CliError::Usage("--samples must be at least 2".into()));
-    }
+    let (sail, offsets, params) = prepare(&a.run)?;
     let mut best = f64::INFINITY;
     let mut run = None;
     for _ in 0..if a.timing { a.timing_runs } else { 1 } {
         let start = std::time::Instant::now();
-        run = Some(simulate(&sail, &offsets, a.t_end, &params, a.samples)?);
+        run = Some(simulate(
+            &sail,
+            &offsets,
+            a.run.t_end,
+            &params,
+            a.run.samples,
+        )?);
         best = best.min(start.elapsed().as_secs_f64());
     }
     let run = run.ok_or_else(|| CliError::Numerical("no run".into()))?;
@@ -416,11 +436,11 @@ pub fn run(a: &SimulateArgs) -> Result<(), CliError> {
     }
     let settings = Settings {
         scales: sail.si_scales(),
-        t_end: a.t_end,
+        t_end: a.run.t_end,
         rtol: params.rtol,
         atol: params.atol,
         max_steps: params.max_steps,
-        samples: a.samples,
+        samples: a.run.samples,
     };
     let report = SimulateReport::new(&sail, &offsets, settings, run);
     if let Some(_path) = &a.output {

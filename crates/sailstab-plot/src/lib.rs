@@ -1,0 +1,205 @@
+//! The paper's figures drawn from data (plotters, pure Rust): eigenvalues
+//! against a parameter (Fig. 3, [`eig`]), stability maps ([`map`]), time
+//! series (Figs. 4–5, [`series`]) and box-and-whisker panels (Figs. 6–7,
+//! [`boxes`]), as SVG or PNG bytes. Takes numbers, knows no sail; text is
+//! set in DejaVu Sans, embedded, so no system font is needed.
+
+pub mod boxes;
+pub mod eig;
+pub mod map;
+pub mod series;
+pub mod symlog;
+
+use plotters::prelude::*;
+use std::sync::OnceLock;
+use thiserror::Error;
+
+/// The embedded font (DejaVu Sans; its licence is `fonts/DejaVuSans-LICENSE.txt`).
+static DEJAVU_SANS: &[u8] = include_bytes!("../fonts/DejaVuSans.ttf");
+
+/// The font family every figure uses.
+pub const FONT: &str = "sans-serif";
+
+/// Why a figure could not be drawn.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum PlotError {
+    /// The data do not make the figure (empty, non-finite, mismatched).
+    #[error("{0}")]
+    Data(String),
+    /// The drawing itself failed.
+    #[error("drawing failed: {0}")]
+    Draw(String),
+}
+
+impl PlotError {
+    fn draw(e: impl std::fmt::Display) -> PlotError {
+        PlotError::Draw(e.to_string())
+    }
+}
+
+/// The image formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum ImageFormat {
+    Svg,
+    Png,
+}
+
+impl ImageFormat {
+    /// The format a file name's extension names (`.svg`, `.png`, any case).
+    pub fn from_path(path: &std::path::Path) -> Option<ImageFormat> {
+        match path.extension()?.to_str()?.to_ascii_lowercase().as_str() {
+            "svg" => Some(ImageFormat::Svg),
+            "png" => Some(ImageFormat::Png),
+            _ => None,
+        }
+    }
+}
+
+/// Size and format of a figure, and its one-line caption.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frame {
+    pub width: u32,
+    pub height: u32,
+    pub format: ImageFormat,
+    pub caption: String,
+}
+
+/// Registers the embedded font once per process.
+fn fonts() -> Result<(), PlotError> {
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font(FONT, FontStyle::Normal, DEJAVU_SANS).is_ok()
+            && plotters::style::register_font(FONT, FontStyle::Italic, DEJAVU_SANS).is_ok()
+            && plotters::style::register_font(FONT, FontStyle::Bold, DEJAVU_SANS).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(PlotError::Draw("the embedded font did not load".into()))
+    }
+}
+
+/// A figure: something that draws itself on any backend's area.
+pub trait Figure {
+    fn draw<DB: DrawingBackend>(
+        &self,
+        area: &DrawingArea<DB, plotters::coord::Shift>,
+    ) -> Result<(), PlotError>;
+}
+
+/// Draws `figure` on a white canvas of `frame`'s size, the caption along
+/// the bottom, and returns the encoded image.
+pub fn render(frame: &Frame, figure: &impl Figure) -> Result<Vec<u8>, PlotError> {
+    fonts()?;
+    if frame.width < 200 || frame.height < 150 || frame.width > 20_000 || frame.height > 20_000 {
+        return Err(PlotError::Data(format!(
+            "{}×{} pixels: width and height must be between 200×150 and 20000×20000",
+            frame.width, frame.height
+        )));
+    }
+    let size = (frame.width, frame.height);
+    match frame.format {
+        ImageFormat::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                draw_framed(&root, frame, figure)?;
+            }
+            Ok(text.into_bytes())
+        }
+        ImageFormat::Png => {
+            let mut pixels = vec![255u8; frame.width as usize * frame.height as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
+                draw_framed(&root, frame, figure)?;
+            }
+            let mut png = Vec::new();
+            use image::ImageEncoder;
+            image::codecs::png::PngEncoder::new(&mut png)
+                .write_image(&pixels, frame.width, frame.height, image::ColorType::Rgb8)
+                .map_err(PlotError::draw)?;
+            Ok(png)
+        }
+    }
+}
+
+fn draw_framed<DB: DrawingBackend>(
+    root: &DrawingArea<DB, plotters::coord::Shift>,
+    frame: &Frame,
+    figure: &impl Figure,
+) -> Result<(), PlotError> {
+    root.fill(&WHITE).map_err(PlotError::draw)?;
+    let (body, foot) = root.split_vertically(frame.height.saturating_sub(26));
+    figure.draw(&body)?;
+    caption(&foot, &frame.caption)?;
+    root.present().map_err(PlotError::draw)
+}
+
+fn caption<DB: DrawingBackend>(
+    area: &DrawingArea<DB, plotters::coord::Shift>,
+    text: &str,
+) -> Result<(), PlotError> {
+    let grey = RGBColor(64, 64, 64);
+    let style = TextStyle::from((FONT, 14).into_font()).color(&grey);
+    area.draw_text(text, &style, (12, 6))
+        .map_err(PlotError::draw)
+}
+
+/// The colours of the series, told apart also in grey: a qualitative
+/// palette (Okabe and Ito's, for colour-blind readers).
+pub const PALETTE: [RGBColor; 8] = [
+    RGBColor(0, 114, 178),
+    RGBColor(213, 94, 0),
+    RGBColor(0, 158, 115),
+    RGBColor(204, 121, 167),
+    RGBColor(86, 180, 233),
+    RGBColor(230, 159, 0),
+    RGBColor(0, 0, 0),
+    RGBColor(240, 228, 66),
+];
+
+/// Checks that every value is finite and the slice is not empty.
+pub(crate) fn finite(name: &str, v: &[f64]) -> Result<(), PlotError> {
+    if v.is_empty() {
+        return Err(PlotError::Data(format!("{name}: no values")));
+    }
+    if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+        return Err(PlotError::Data(format!("{name}: a value is {x}")));
+    }
+    Ok(())
+}
+
+/// The smallest and largest of `v` (finite ones), widened where equal.
+pub(crate) fn bounds(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for x in v.into_iter().filter(|x| x.is_finite()) {
+        lo = lo.min(x);
+        hi = hi.max(x);
+    }
+    if lo > hi {
+        return None;
+    }
+    if lo == hi {
+        let d = if lo == 0.0 { 1.0 } else { 0.05 * lo.abs() };
+        return Some((lo - d, hi + d));
+    }
+    Some((lo, hi))
+}
+
+/// A tick label: a short decimal or, for very large or small numbers,
+/// scientific notation.
+pub fn tick(v: f64) -> String {
+    if v == 0.0 {
+        return "0".into();
+    }
+    let a = v.abs();
+    if (1e-3..1e4).contains(&a) {
+        let s = format!("{v:.4}");
+        let s = s.trim_end_matches('0').trim_end_matches('.');
+        s.to_string()
+    } else {
+        let s = format!("{v:.1e}");
+        s.replace(".0e", "e")
+    }
+}

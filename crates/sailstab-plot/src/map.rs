@@ -1,0 +1,212 @@
+//! A stability map: the spectral abscissa on a grid of two parameters as a
+//! heat map in a diverging colour map centred on 0 (blue: stable, red:
+//! unstable; each side scaled to its own extreme, so a small negative
+//! abscissa beside a large positive one still shows), a colour bar, and
+//! boundary curves (the printed φ_min and k_min) drawn over it.
+
+use crate::series::XAxis;
+use crate::{finite, tick, Figure, PlotError, FONT};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// A curve drawn over the map.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Boundary {
+    pub label: String,
+    pub points: Vec<(f64, f64)>,
+}
+
+/// The map: `values[j][i]` at (xs[i], ys[j]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapFigure {
+    pub xs: Vec<f64>,
+    pub ys: Vec<f64>,
+    pub values: Vec<Vec<f64>>,
+    pub x_label: String,
+    pub y_label: String,
+    pub log_x: bool,
+    pub log_y: bool,
+    pub value_label: String,
+    pub boundaries: Vec<Boundary>,
+}
+
+/// The diverging colour of `v` for the extremes `neg` < 0 < `pos`:
+/// white at 0, deep blue at `neg`, deep red at `pos`.
+pub fn diverging(v: f64, neg: f64, pos: f64) -> RGBColor {
+    let (t, end) = if v < 0.0 {
+        ((v / neg).clamp(0.0, 1.0), (33.0, 102.0, 172.0))
+    } else {
+        ((v / pos).clamp(0.0, 1.0), (178.0, 24.0, 43.0))
+    };
+    let t = t.sqrt();
+    let mix = |e: f64| (247.0 + (e - 247.0) * t).round() as u8;
+    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+}
+
+impl MapFigure {
+    pub fn validate(&self) -> Result<(), PlotError> {
+        finite("x", &self.xs)?;
+        finite("y", &self.ys)?;
+        if self.values.len() != self.ys.len()
+            || self.values.iter().any(|r| r.len() != self.xs.len())
+        {
+            return Err(PlotError::Data(format!(
+                "the grid is not {} × {}",
+                self.xs.len(),
+                self.ys.len()
+            )));
+        }
+        for r in &self.values {
+            finite(&self.value_label, r)?;
+        }
+        for (log, v, n) in [(self.log_x, &self.xs, "x"), (self.log_y, &self.ys, "y")] {
+            if log && v.iter().any(|x| *x <= 0.0) {
+                return Err(PlotError::Data(format!(
+                    "a logarithmic {n} axis needs positive values"
+                )));
+            }
+        }
+        Ok(())
+    }
+
+    /// Cell edges halfway between grid values (in the axis' own scale).
+    fn edges(v: &[f64], log: bool) -> Vec<f64> {
+        let f = |x: f64| if log { x.log10() } else { x };
+        let g = |x: f64| if log { 10f64.powf(x) } else { x };
+        if v.len() == 1 {
+            let d = if log {
+                0.05
+            } else {
+                0.05 * v[0].abs().max(1.0)
+            };
+            return vec![g(f(v[0]) - d), g(f(v[0]) + d)];
+        }
+        let mut e = Vec::with_capacity(v.len() + 1);
+        e.push(g(f(v[0]) - 0.5 * (f(v[1]) - f(v[0]))));
+        for w in v.windows(2) {
+            e.push(g(0.5 * (f(w[0]) + f(w[1]))));
+        }
+        let n = v.len();
+        e.push(g(f(v[n - 1]) + 0.5 * (f(v[n - 1]) - f(v[n - 2]))));
+        e
+    }
+}
+
+impl Figure for MapFigure {
+    fn draw<DB: DrawingBackend>(&self, area: &DrawingArea<DB, Shift>) -> Result<(), PlotError> {
+        self.validate()?;
+        let (w, _) = area.dim_in_pixel();
+        let (main, bar) = area.split_horizontally(w.saturating_sub(110));
+        let xe = Self::edges(&self.xs, self.log_x);
+        let ye = Self::edges(&self.ys, self.log_y);
+        let neg = self.values.iter().flatten().fold(0.0f64, |a, v| a.min(*v));
+        let pos = self.values.iter().flatten().fold(0.0f64, |a, v| a.max(*v));
+        let (neg, pos) = (
+            if neg < 0.0 { neg } else { -1.0 },
+            if pos > 0.0 { pos } else { 1.0 },
+        );
+        let ticks = (FONT, 13).into_font();
+        let label = (FONT, 15).into_font();
+        let mut chart = ChartBuilder::on(&main)
+            .margin(10)
+            .x_label_area_size(44)
+            .y_label_area_size(66)
+            .build_cartesian_2d(
+                XAxis::new(xe[0], xe[xe.len() - 1], self.log_x),
+                XAxis::new(ye[0], ye[ye.len() - 1], self.log_y),
+            )
+            .map_err(PlotError::draw)?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_label)
+            .y_desc(&self.y_label)
+            .axis_desc_style(label.clone())
+            .label_style(ticks.clone())
+            .disable_mesh()
+            .draw()
+            .map_err(PlotError::draw)?;
+        // Cells, a row's runs of one colour drawn as one rectangle.
+        let mut rects = Vec::new();
+        for (j, row) in self.values.iter().enumerate() {
+            let mut i = 0;
+            while i < row.len() {
+                let c = diverging(row[i], neg, pos);
+                let mut k = i + 1;
+                while k < row.len() && diverging(row[k], neg, pos) == c {
+                    k += 1;
+                }
+                rects.push(Rectangle::new(
+                    [(xe[i], ye[j]), (xe[k], ye[j + 1])],
+                    c.filled(),
+                ));
+                i = k;
+            }
+        }
+        chart.draw_series(rects).map_err(PlotError::draw)?;
+        for (k, b) in self.boundaries.iter().enumerate() {
+            let colour = [RGBColor(0, 0, 0), RGBColor(60, 60, 60)][k % 2];
+            let style = colour.stroke_width(2);
+            let pts: Vec<(f64, f64)> = b
+                .points
+                .iter()
+                .copied()
+                .filter(|p| p.0.is_finite() && p.1.is_finite())
+                .collect();
+            let s = if k % 2 == 0 {
+                chart.draw_series(LineSeries::new(pts, style))
+            } else {
+                chart.draw_series(DashedLineSeries::new(pts, 8, 5, style))
+            }
+            .map_err(PlotError::draw)?;
+            let dashed = k % 2 == 1;
+            s.label(b.label.clone()).legend(move |(x, y)| {
+                let end = if dashed { x + 9 } else { x + 22 };
+                PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
+            });
+        }
+        if !self.boundaries.is_empty() {
+            chart
+                .configure_series_labels()
+                .position(SeriesLabelPosition::UpperRight)
+                .background_style(WHITE.mix(0.85))
+                .border_style(BLACK.mix(0.4))
+                .label_font(ticks.clone())
+                .draw()
+                .map_err(PlotError::draw)?;
+        }
+        // The colour bar: lower half neg…0, upper half 0…pos.
+        let mut bar_chart = ChartBuilder::on(&bar)
+            .margin_top(10)
+            .margin_bottom(54)
+            .margin_right(8)
+            .y_label_area_size(0)
+            .right_y_label_area_size(62)
+            .build_cartesian_2d(0.0..1.0, -1.0..1.0)
+            .map_err(PlotError::draw)?;
+        let steps = 200;
+        bar_chart
+            .draw_series((0..steps).map(|k| {
+                let s = -1.0 + 2.0 * (k as f64 + 0.5) / steps as f64;
+                let v = if s < 0.0 { -s * neg } else { s * pos };
+                let y0 = -1.0 + 2.0 * k as f64 / steps as f64;
+                Rectangle::new(
+                    [(0.0, y0), (1.0, y0 + 2.0 / steps as f64)],
+                    diverging(v, neg, pos).filled(),
+                )
+            }))
+            .map_err(PlotError::draw)?;
+        let (n2, p2) = (neg, pos);
+        bar_chart
+            .configure_mesh()
+            .disable_x_axis()
+            .disable_mesh()
+            .y_labels(9)
+            .label_style(ticks.clone())
+            .y_desc(&self.value_label)
+            .axis_desc_style(label.clone())
+            .y_label_formatter(&move |s| tick(if *s < 0.0 { -s * n2 } else { s * p2 }))
+            .draw()
+            .map_err(PlotError::draw)?;
+        Ok(())
+    }
+}
