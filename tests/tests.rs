@@ -10,6 +10,7 @@ mod eig;
 mod locate;
 mod map;
 mod output;
+mod plot;
 mod roots;
 mod sail_roots;
 mod table;

@@ -260,8 +260,17 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
         let params = EventParams {
             coalescence_distance: 0.05,
         };
-        let events = find_events(&tracked, |v| poly_at(&col_spec, &axis.name, v), &params)
-            .map_err(|e| CliError::Numerical(e.to_string()))?;
+        // The events are marks on the figure: where one cannot be refined
+        // the figure is drawn without them, and says so on stderr.
+        let events = match find_events(&tracked, |v| poly_at(&col_spec, &axis.name, v), &params)
+        {
+            Ok(e) => e,
+            Err(e) => {
+                let which = r.map_or("the".to_string(), |v| format!("the k/k_min = {v}"));
+                eprintln!("sailstab: {which} column is drawn without its events: {e}");
+                Vec::new()
+            }
+        };
         let title = match r {
             Some(v) => format!("k/k_min = {v}"),
             None => describe(&col_spec.resolve()?, &[&axis.name]),

@@ -30,15 +30,25 @@ pub struct MapFigure {
     pub boundaries: Vec<Boundary>,
 }
 
+/// Colour levels on each side of zero: few enough that rows of cells merge
+/// into runs (a 500 × 500 map's SVG stays small), many enough that no band
+/// shows.
+pub const LEVELS: f64 = 64.0;
+
 /// The diverging colour of `v` for the extremes `neg` < 0 < `pos`:
-/// white at 0, deep blue at `neg`, deep red at `pos`.
+/// white at 0, deep blue at `neg`, deep red at `pos` (square-root scaled,
+/// in [`LEVELS`] steps; any v ≠ 0 at least one step away from white).
 pub fn diverging(v: f64, neg: f64, pos: f64) -> RGBColor {
     let (t, end) = if v < 0.0 {
         ((v / neg).clamp(0.0, 1.0), (33.0, 102.0, 172.0))
     } else {
         ((v / pos).clamp(0.0, 1.0), (178.0, 24.0, 43.0))
     };
-    let t = t.sqrt();
+    let t = if v == 0.0 {
+        0.0
+    } else {
+        ((t.sqrt() * LEVELS).ceil() / LEVELS).min(1.0)
+    };
     let mix = |e: f64| (247.0 + (e - 247.0) * t).round() as u8;
     RGBColor(mix(end.0), mix(end.1), mix(end.2))
 }

@@ -138,7 +138,14 @@ impl Ranged for XAxis {
 }
 
 impl ValueFormatter<f64> for XAxis {
+    /// Decades on a log axis as powers of ten (10⁻⁴), else [`tick`].
     fn format_ext(&self, value: &f64) -> String {
+        if self.log && *value > 0.0 {
+            let e = value.log10();
+            if (e - e.round()).abs() < 1e-9 {
+                return format!("10{}", crate::symlog::superscript(e.round() as i32));
+            }
+        }
         tick(*value)
     }
 }

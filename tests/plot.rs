@@ -1,0 +1,235 @@
+//! `sailstab plot`: every kind drawn live and from the file its command
+//! writes, as SVG and PNG; the files checked (a PNG that decodes and is not
+//! blank, an SVG with the expected series, legend entries and axis labels),
+//! one SVG per kind held to a stored copy, bad input refused with no file
+//! left, and the README's figures kept regenerable.
+
+use crate::util::sailstab;
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sailstab-plot-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn p(dir: &Path, name: &str) -> String {
+    dir.join(name).to_str().unwrap().to_string()
+}
+
+fn run(args: &[&str]) {
+    let r = sailstab(args);
+    assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+}
+
+/// A PNG that decodes to the expected size and shows many colours.
+fn check_png(path: &str, width: u32) {
+    let img = image::open(path).unwrap_or_else(|e| panic!("{path}: {e}")).to_rgb8();
+    assert_eq!(img.width(), width, "{path}");
+    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    colours.sort_unstable();
+    colours.dedup();
+    assert!(colours.len() > 50, "{path}: {} colours: blank?", colours.len());
+}
+
+/// The texts of an SVG's `<text>` elements, trimmed.
+fn svg_texts(s: &str) -> Vec<String> {
+    s.split("<text")
+        .skip(1)
+        .filter_map(|t| {
+            let body = &t[t.find('>')? + 1..];
+            Some(body[..body.find("</text>")?].trim().to_string())
+        })
+        .collect()
+}
+
+/// An SVG with each of `texts` as (part of) a text element, and at least
+/// `lines` polylines or paths.
+fn check_svg(path: &str, texts: &[&str], lines: usize) -> String {
+    let s = std::fs::read_to_string(path).unwrap();
+    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"), "{path}");
+    let found = svg_texts(&s);
+    for t in texts {
+        assert!(found.iter().any(|f| f.contains(t)), "{path}: no text '{t}'");
+    }
+    let n = s.matches("<polyline").count() + s.matches("<path").count();
+    assert!(n >= lines, "{path}: {n} lines, expected at least {lines}");
+    s
+}
+
+const EIG: &[&str] = &[
+    "--preset", "fig3b", "--x-from", "1e-3", "--x-to", "0.5", "--x-points", "120", "--x-log",
+];
+const MAP: &[&str] = &[
+    "--x", "phi_ratio", "--x-from", "0.9", "--x-to", "1.3", "--x-points", "12", "--y", "k_ratio",
+    "--y-from", "0.5", "--y-to", "5", "--y-points", "10",
+];
+const SIM: &[&str] = &[
+    "--preset", "fig4", "--init", "x=0.5", "--init", "theta=0.35", "--t-end", "60", "--samples",
+    "301",
+];
+const ENS: &[&str] = &[
+    "--vary", "gamma,k_ratio", "--values", "2", "--ic-points", "2", "--t-end", "600",
+];
+
+fn with<'a>(kind: &'a str, args: &'a [&'a str], out: &'a str) -> Vec<&'a str> {
+    let mut a = vec!["plot", kind];
+    a.extend_from_slice(args);
+    a.extend(["--output", out]);
+    a
+}
+
+#[test]
+fn every_kind_draws_svg_and_png_live() {
+    let dir = scratch("live");
+    for (kind, args, texts, lines) in [
+        ("eig", EIG, &["Re λ", "Im λ", "Γ", "λ1, λ2", "λ3, λ4", "λ5, λ6", "EP"][..], 12),
+        ("map", MAP, &["φ/φ_min", "k/k_min", "max Re λ", "φ_min (printed)", "k_min (printed)"][..], 2),
+        ("time", SIM, &["θ", "dx/dt", "dξ/dt", "t"][..], 8),
+        ("heat", SIM, &["r_H = W_Γ/E_L", "W_Γ"][..], 2),
+        ("ensemble", ENS, &["Δt x", "max r_H", "W_Γ", "Γ: 0.01 … 0.1", "index"][..], 8),
+    ] {
+        let svg = p(&dir, &format!("{kind}.svg"));
+        run(&with(kind, args, &svg));
+        check_svg(&svg, texts, lines);
+        let png = p(&dir, &format!("{kind}.png"));
+        let mut a = with(kind, args, &png);
+        a.extend(["--width", "900"]);
+        run(&a);
+        check_png(&png, 900);
+    }
+}
+
+/// Each kind also draws the file its command wrote, and the live and
+/// file-drawn eigenvalue curves are the same data.
+#[test]
+fn every_kind_draws_from_files() {
+    let dir = scratch("files");
+    let (t_csv, t_json) = (p(&dir, "t.csv"), p(&dir, "t.json"));
+    let table = [
+        "table", "--preset", "fig3b", "--x", "gamma", "--x-from", "1e-3", "--x-to", "0.5",
+        "--x-points", "60", "--x-log",
+    ];
+    let mut a = table.to_vec();
+    a.extend(["--output", &t_csv]);
+    run(&a);
+    let mut a = table.to_vec();
+    a.extend(["--json", "--output", &t_json]);
+    run(&a);
+    let eig = p(&dir, "eig.svg");
+    run(&["plot", "eig", "--input", &t_csv, "--input", &t_json, "--output", &eig]);
+    check_svg(&eig, &["Re λ", "Γ", "λ1, λ2"], 24);
+    let m = p(&dir, "m.csv");
+    let mut a = vec!["map"];
+    a.extend_from_slice(&MAP[..]);
+    a.extend(["--output", &m]);
+    run(&a);
+    let mj = p(&dir, "m.json");
+    let mut a = vec!["map"];
+    a.extend_from_slice(&MAP[..]);
+    a.extend(["--json", "--output", &mj]);
+    run(&a);
+    run(&["plot", "map", "--input", &m, "--output", &p(&dir, "m1.png")]);
+    run(&["plot", "map", "--input", &mj, "--output", &p(&dir, "m2.png")]);
+    check_png(&p(&dir, "m1.png"), 900);
+    check_png(&p(&dir, "m2.png"), 900);
+    let s = p(&dir, "s.csv");
+    let mut a = vec!["simulate"];
+    a.extend_from_slice(&SIM[..]);
+    a.extend(["--output", &s]);
+    run(&a);
+    run(&["plot", "time", "--input", &s, "--output", &p(&dir, "time.png")]);
+    run(&["plot", "heat", "--input", &s, "--output", &p(&dir, "heat.svg")]);
+    check_svg(&p(&dir, "heat.svg"), &["W_Γ"], 2);
+    let e = p(&dir, "e.json");
+    let mut a = vec!["ensemble"];
+    a.extend_from_slice(&ENS[..]);
+    a.extend(["--json", "--output", &e]);
+    run(&a);
+    run(&["plot", "ensemble", "--input", &e, "--output", &p(&dir, "ens.png")]);
+    check_png(&p(&dir, "ens.png"), 610);
+}
+
+/// One SVG per kind, as stored in tests/data/plots (rendering is
+/// deterministic: the embedded font, the same data); rewrite them with
+/// SAILSTAB_BLESS=1 after a deliberate change, and look at them.
+#[test]
+fn the_svgs_are_as_stored() {
+    let dir = scratch("stored");
+    let stored = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/data/plots");
+    let bless = std::env::var_os("SAILSTAB_BLESS").is_some();
+    for (kind, args) in [
+        ("eig", EIG),
+        ("map", MAP),
+        ("time", SIM),
+        ("heat", SIM),
+        ("ensemble", ENS),
+    ] {
+        let out = p(&dir, &format!("{kind}.svg"));
+        let mut a = with(kind, args, &out);
+        a.extend(["--width", "800", "--height", "600"]);
+        run(&a);
+        let ours = std::fs::read_to_string(&out).unwrap();
+        let path = stored.join(format!("{kind}.svg"));
+        if bless {
+            std::fs::create_dir_all(&stored).unwrap();
+            std::fs::write(&path, &ours).unwrap();
+            continue;
+        }
+        let theirs = std::fs::read_to_string(&path)
+            .unwrap_or_else(|e| panic!("{}: {e} (SAILSTAB_BLESS=1 writes it)", path.display()));
+        assert!(ours == theirs, "{kind}: the SVG differs from {}", path.display());
+    }
+}
+
+/// Bad input: one line, exit 2, and no file.
+#[test]
+fn bad_input_is_refused_and_leaves_no_file() {
+    let dir = scratch("bad");
+    let s = p(&dir, "s.csv");
+    std::fs::write(&s, "t,x\n").unwrap();
+    let not_ours = p(&dir, "n.csv");
+    std::fs::write(&not_ours, "a,b\n1,2\n").unwrap();
+    let cases: Vec<Vec<String>> = vec![
+        vec!["plot", "eig", "--output", &p(&dir, "x.pdf")],
+        vec!["plot", "map", "--output", &p(&dir, "x.png")],
+        vec!["plot", "map", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec!["plot", "time", "--input", &s, "--output", &p(&dir, "x.png")],
+        vec!["plot", "time", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec!["plot", "heat", "--model", "ma", "--init", "alpha=0.01", "--t-end", "5", "--output", &p(&dir, "x.png")],
+        vec!["plot", "ensemble", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec!["plot", "eig", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec!["plot", "eig", "--x", "k", "--output", &p(&dir, "x.png")],
+    ]
+    .into_iter()
+    .map(|v| v.into_iter().map(String::from).collect())
+    .collect();
+    for c in &cases {
+        let a: Vec<&str> = c.iter().map(String::as_str).collect();
+        sailstab(&a).assert_refused(2, &a);
+    }
+    let left: Vec<_> = std::fs::read_dir(&dir)
+        .unwrap()
+        .filter_map(|e| e.ok())
+        .map(|e| e.file_name().to_string_lossy().into_owned())
+        .filter(|n| n.starts_with('x') || n.contains(".tmp-"))
+        .collect();
+    assert!(left.is_empty(), "files left: {left:?}");
+}
+
+/// `tools/figures.sh` (the README's figures) keeps working.
+#[test]
+fn the_readme_figures_regenerate() {
+    let dir = scratch("figures");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/figures.sh");
+    let status = std::process::Command::new("bash")
+        .arg(script)
+        .arg(&dir)
+        .arg(env!("CARGO_BIN_EXE_sailstab"))
+        .status()
+        .unwrap();
+    assert!(status.success());
+    check_png(&p(&dir, "fig3.png"), 1680);
+    check_png(&p(&dir, "map.png"), 900);
+}
