@@ -25,12 +25,18 @@ fn run(args: &[&str]) {
 
 /// A PNG that decodes to the expected size and shows many colours.
 fn check_png(path: &str, width: u32) {
-    let img = image::open(path).unwrap_or_else(|e| panic!("{path}: {e}")).to_rgb8();
+    let img = image::open(path)
+        .unwrap_or_else(|e| panic!("{path}: {e}"))
+        .to_rgb8();
     assert_eq!(img.width(), width, "{path}");
     let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
     colours.sort_unstable();
     colours.dedup();
-    assert!(colours.len() > 50, "{path}: {} colours: blank?", colours.len());
+    assert!(
+        colours.len() > 50,
+        "{path}: {} colours: blank?",
+        colours.len()
+    );
 }
 
 /// The texts of an SVG's `<text>` elements, trimmed.
@@ -48,7 +54,10 @@ fn svg_texts(s: &str) -> Vec<String> {
 /// `lines` polylines or paths.
 fn check_svg(path: &str, texts: &[&str], lines: usize) -> String {
     let s = std::fs::read_to_string(path).unwrap();
-    assert!(s.starts_with("<svg") && s.trim_end().ends_with("</svg>"), "{path}");
+    assert!(
+        s.starts_with("<svg") && s.trim_end().ends_with("</svg>"),
+        "{path}"
+    );
     let found = svg_texts(&s);
     for t in texts {
         assert!(found.iter().any(|f| f.contains(t)), "{path}: no text '{t}'");
@@ -59,18 +68,55 @@ fn check_svg(path: &str, texts: &[&str], lines: usize) -> String {
 }
 
 const EIG: &[&str] = &[
-    "--preset", "fig3b", "--x-from", "1e-3", "--x-to", "0.5", "--x-points", "120", "--x-log",
+    "--preset",
+    "fig3b",
+    "--x-from",
+    "1e-3",
+    "--x-to",
+    "0.5",
+    "--x-points",
+    "120",
+    "--x-log",
 ];
 const MAP: &[&str] = &[
-    "--x", "phi_ratio", "--x-from", "0.9", "--x-to", "1.3", "--x-points", "12", "--y", "k_ratio",
-    "--y-from", "0.5", "--y-to", "5", "--y-points", "10",
+    "--x",
+    "phi_ratio",
+    "--x-from",
+    "0.9",
+    "--x-to",
+    "1.3",
+    "--x-points",
+    "12",
+    "--y",
+    "k_ratio",
+    "--y-from",
+    "0.5",
+    "--y-to",
+    "5",
+    "--y-points",
+    "10",
 ];
 const SIM: &[&str] = &[
-    "--preset", "fig4", "--init", "x=0.5", "--init", "theta=0.35", "--t-end", "60", "--samples",
+    "--preset",
+    "fig4",
+    "--init",
+    "x=0.5",
+    "--init",
+    "theta=0.35",
+    "--t-end",
+    "60",
+    "--samples",
     "301",
 ];
 const ENS: &[&str] = &[
-    "--vary", "gamma,k_ratio", "--values", "2", "--ic-points", "2", "--t-end", "600",
+    "--vary",
+    "gamma,k_ratio",
+    "--values",
+    "2",
+    "--ic-points",
+    "2",
+    "--t-end",
+    "600",
 ];
 
 fn with<'a>(kind: &'a str, args: &'a [&'a str], out: &'a str) -> Vec<&'a str> {
@@ -84,11 +130,32 @@ fn with<'a>(kind: &'a str, args: &'a [&'a str], out: &'a str) -> Vec<&'a str> {
 fn every_kind_draws_svg_and_png_live() {
     let dir = scratch("live");
     for (kind, args, texts, lines) in [
-        ("eig", EIG, &["Re λ", "Im λ", "Γ", "λ1, λ2", "λ3, λ4", "λ5, λ6", "EP"][..], 12),
-        ("map", MAP, &["φ/φ_min", "k/k_min", "max Re λ", "φ_min (printed)", "k_min (printed)"][..], 2),
+        (
+            "eig",
+            EIG,
+            &["Re λ", "Im λ", "Γ", "λ1, λ2", "λ3, λ4", "λ5, λ6", "EP"][..],
+            12,
+        ),
+        (
+            "map",
+            MAP,
+            &[
+                "φ/φ_min",
+                "k/k_min",
+                "max Re λ",
+                "φ_min (printed)",
+                "k_min (printed)",
+            ][..],
+            2,
+        ),
         ("time", SIM, &["θ", "dx/dt", "dξ/dt", "t"][..], 8),
         ("heat", SIM, &["r_H = W_Γ/E_L", "W_Γ"][..], 2),
-        ("ensemble", ENS, &["Δt x", "max r_H", "W_Γ", "Γ: 0.01 … 0.1", "index"][..], 8),
+        (
+            "ensemble",
+            ENS,
+            &["Δt x", "max r_H", "W_Γ", "Γ: 0.01 … 0.1", "index"][..],
+            8,
+        ),
     ] {
         let svg = p(&dir, &format!("{kind}.svg"));
         run(&with(kind, args, &svg));
@@ -108,8 +175,18 @@ fn every_kind_draws_from_files() {
     let dir = scratch("files");
     let (t_csv, t_json) = (p(&dir, "t.csv"), p(&dir, "t.json"));
     let table = [
-        "table", "--preset", "fig3b", "--x", "gamma", "--x-from", "1e-3", "--x-to", "0.5",
-        "--x-points", "60", "--x-log",
+        "table",
+        "--preset",
+        "fig3b",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-3",
+        "--x-to",
+        "0.5",
+        "--x-points",
+        "60",
+        "--x-log",
     ];
     let mut a = table.to_vec();
     a.extend(["--output", &t_csv]);
@@ -118,36 +195,66 @@ fn every_kind_draws_from_files() {
     a.extend(["--json", "--output", &t_json]);
     run(&a);
     let eig = p(&dir, "eig.svg");
-    run(&["plot", "eig", "--input", &t_csv, "--input", &t_json, "--output", &eig]);
+    run(&[
+        "plot", "eig", "--input", &t_csv, "--input", &t_json, "--output", &eig,
+    ]);
     check_svg(&eig, &["Re λ", "Γ", "λ1, λ2"], 24);
     let m = p(&dir, "m.csv");
     let mut a = vec!["map"];
-    a.extend_from_slice(&MAP[..]);
+    a.extend_from_slice(MAP);
     a.extend(["--output", &m]);
     run(&a);
     let mj = p(&dir, "m.json");
     let mut a = vec!["map"];
-    a.extend_from_slice(&MAP[..]);
+    a.extend_from_slice(MAP);
     a.extend(["--json", "--output", &mj]);
     run(&a);
     run(&["plot", "map", "--input", &m, "--output", &p(&dir, "m1.png")]);
-    run(&["plot", "map", "--input", &mj, "--output", &p(&dir, "m2.png")]);
+    run(&[
+        "plot",
+        "map",
+        "--input",
+        &mj,
+        "--output",
+        &p(&dir, "m2.png"),
+    ]);
     check_png(&p(&dir, "m1.png"), 900);
     check_png(&p(&dir, "m2.png"), 900);
     let s = p(&dir, "s.csv");
     let mut a = vec!["simulate"];
-    a.extend_from_slice(&SIM[..]);
+    a.extend_from_slice(SIM);
     a.extend(["--output", &s]);
     run(&a);
-    run(&["plot", "time", "--input", &s, "--output", &p(&dir, "time.png")]);
-    run(&["plot", "heat", "--input", &s, "--output", &p(&dir, "heat.svg")]);
+    run(&[
+        "plot",
+        "time",
+        "--input",
+        &s,
+        "--output",
+        &p(&dir, "time.png"),
+    ]);
+    run(&[
+        "plot",
+        "heat",
+        "--input",
+        &s,
+        "--output",
+        &p(&dir, "heat.svg"),
+    ]);
     check_svg(&p(&dir, "heat.svg"), &["W_Γ"], 2);
     let e = p(&dir, "e.json");
     let mut a = vec!["ensemble"];
-    a.extend_from_slice(&ENS[..]);
+    a.extend_from_slice(ENS);
     a.extend(["--json", "--output", &e]);
     run(&a);
-    run(&["plot", "ensemble", "--input", &e, "--output", &p(&dir, "ens.png")]);
+    run(&[
+        "plot",
+        "ensemble",
+        "--input",
+        &e,
+        "--output",
+        &p(&dir, "ens.png"),
+    ]);
     check_png(&p(&dir, "ens.png"), 610);
 }
 
@@ -179,7 +286,11 @@ fn the_svgs_are_as_stored() {
         }
         let theirs = std::fs::read_to_string(&path)
             .unwrap_or_else(|e| panic!("{}: {e} (SAILSTAB_BLESS=1 writes it)", path.display()));
-        assert!(ours == theirs, "{kind}: the SVG differs from {}", path.display());
+        assert!(
+            ours == theirs,
+            "{kind}: the SVG differs from {}",
+            path.display()
+        );
     }
 }
 
@@ -194,12 +305,51 @@ fn bad_input_is_refused_and_leaves_no_file() {
     let cases: Vec<Vec<String>> = vec![
         vec!["plot", "eig", "--output", &p(&dir, "x.pdf")],
         vec!["plot", "map", "--output", &p(&dir, "x.png")],
-        vec!["plot", "map", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec![
+            "plot",
+            "map",
+            "--input",
+            &not_ours,
+            "--output",
+            &p(&dir, "x.png"),
+        ],
         vec!["plot", "time", "--input", &s, "--output", &p(&dir, "x.png")],
-        vec!["plot", "time", "--input", &not_ours, "--output", &p(&dir, "x.png")],
-        vec!["plot", "heat", "--model", "ma", "--init", "alpha=0.01", "--t-end", "5", "--output", &p(&dir, "x.png")],
-        vec!["plot", "ensemble", "--input", &not_ours, "--output", &p(&dir, "x.png")],
-        vec!["plot", "eig", "--input", &not_ours, "--output", &p(&dir, "x.png")],
+        vec![
+            "plot",
+            "time",
+            "--input",
+            &not_ours,
+            "--output",
+            &p(&dir, "x.png"),
+        ],
+        vec![
+            "plot",
+            "heat",
+            "--model",
+            "ma",
+            "--init",
+            "alpha=0.01",
+            "--t-end",
+            "5",
+            "--output",
+            &p(&dir, "x.png"),
+        ],
+        vec![
+            "plot",
+            "ensemble",
+            "--input",
+            &not_ours,
+            "--output",
+            &p(&dir, "x.png"),
+        ],
+        vec![
+            "plot",
+            "eig",
+            "--input",
+            &not_ours,
+            "--output",
+            &p(&dir, "x.png"),
+        ],
         vec!["plot", "eig", "--x", "k", "--output", &p(&dir, "x.png")],
     ]
     .into_iter()

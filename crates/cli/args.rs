@@ -450,6 +450,10 @@ pub struct PlotEigArgs {
     /// Draw these `table` outputs instead (CSV or JSON), one column each
     #[arg(long, value_name = "FILE")]
     pub input: Vec<std::path::PathBuf>,
+    /// In SI units: rates in 1/s, frequencies in rad/s, a swept k or Γ in
+    /// its unit, from Appendix C's nominal sail
+    #[arg(long, conflicts_with = "input")]
+    pub dimensional: bool,
     #[command(flatten)]
     pub frame: FrameArgs,
 }
@@ -511,6 +515,10 @@ pub struct PlotMapArgs {
     /// Draw this `map` output instead (CSV or JSON)
     #[arg(long, value_name = "FILE", conflicts_with_all = ["x_name", "y_name"])]
     pub input: Option<std::path::PathBuf>,
+    /// In SI units: the abscissa in 1/s, a k or Γ axis in its unit, from
+    /// Appendix C's nominal sail
+    #[arg(long, conflicts_with = "input")]
+    pub dimensional: bool,
     #[command(flatten)]
     pub frame: FrameArgs,
 }
@@ -522,6 +530,10 @@ pub struct PlotSimArgs {
     /// Draw this `simulate --output` time series instead (CSV or JSON)
     #[arg(long, value_name = "FILE")]
     pub input: Option<std::path::PathBuf>,
+    /// In SI units: t in s, velocities per s, from Appendix C's nominal
+    /// sail (lengths in units of L = 1 m)
+    #[arg(long, conflicts_with = "input")]
+    pub dimensional: bool,
     #[command(flatten)]
     pub frame: FrameArgs,
 }
@@ -545,6 +557,10 @@ pub struct PlotEnsembleArgs {
     /// Draw this `ensemble --json` output instead
     #[arg(long, value_name = "FILE")]
     pub input: Option<std::path::PathBuf>,
+    /// With --scale none: damping times in s, from Appendix C's nominal
+    /// sail (MM: t_s ≈ 2.92 ms)
+    #[arg(long)]
+    pub dimensional: bool,
     #[command(flatten)]
     pub frame: FrameArgs,
 }

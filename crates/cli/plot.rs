@@ -262,8 +262,7 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
         };
         // The events are marks on the figure: where one cannot be refined
         // the figure is drawn without them, and says so on stderr.
-        let events = match find_events(&tracked, |v| poly_at(&col_spec, &axis.name, v), &params)
-        {
+        let events = match find_events(&tracked, |v| poly_at(&col_spec, &axis.name, v), &params) {
             Ok(e) => e,
             Err(e) => {
                 let which = r.map_or("the".to_string(), |v| format!("the k/k_min = {v}"));
@@ -275,10 +274,22 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
             Some(v) => format!("k/k_min = {v}"),
             None => describe(&col_spec.resolve()?, &[&axis.name]),
         };
+        // SI units: rates and frequencies per t_s, a swept k or Γ in its unit.
+        let si = col_spec.resolve()?.si_scales();
+        let (rate, xs) = if a.dimensional {
+            let xs = match axis.name.as_str() {
+                "gamma" => si.gamma_s,
+                "k" => si.k_s,
+                _ => 1.0,
+            };
+            (1.0 / si.t_s, xs)
+        } else {
+            (1.0, 1.0)
+        };
         let labels = ["λ1", "λ2", "λ3", "λ4", "λ5", "λ6", "λ7", "λ8", "λ9", "λ10"];
         columns.push(EigColumn {
             title,
-            x: tracked.values.clone(),
+            x: tracked.values.iter().map(|v| v * xs).collect(),
             branches: tracked
                 .branches
                 .iter()
@@ -287,14 +298,14 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
                     label: labels
                         .get(i)
                         .map_or(format!("λ{}", i + 1), |s| s.to_string()),
-                    re: b.iter().map(|z| z.re).collect(),
-                    im: b.iter().map(|z| z.im).collect(),
+                    re: b.iter().map(|z| z.re * rate).collect(),
+                    im: b.iter().map(|z| z.im * rate).collect(),
                 })
                 .collect(),
             events: events
                 .iter()
                 .map(|e| Event {
-                    x: e.value,
+                    x: e.value * xs,
                     kind: e.kind().to_string(),
                 })
                 .collect(),
@@ -313,13 +324,36 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
         to,
         if log { " (log)" } else { "" }
     );
+    let si = base.resolve()?.si_scales();
+    let (x_label, re_label, im_label) = if a.dimensional {
+        let unit = match over.as_str() {
+            "gamma" => format!(" ({})", si.gamma_unit),
+            "k" => format!(" ({})", si.k_unit),
+            _ => String::new(),
+        };
+        (
+            format!("{}{unit}", symbol(&over)),
+            "Re λ (1/s)".to_string(),
+            "Im λ (rad/s)".to_string(),
+        )
+    } else {
+        (symbol(&over), "Re λ".into(), "Im λ".into())
+    };
+    let caption = if a.dimensional {
+        format!(
+            "{caption}; SI units from Appendix C (t_s = {:.4e} s)",
+            si.t_s
+        )
+    } else {
+        caption
+    };
     Ok((
         EigFigure {
             columns,
-            x_label: symbol(&over),
+            x_label,
             log_x: log,
-            re_label: "Re λ".into(),
-            im_label: "Im λ".into(),
+            re_label,
+            im_label,
         },
         caption,
     ))
@@ -432,20 +466,43 @@ fn map(a: &PlotMapArgs) -> Result<(), CliError> {
         (Some(axes), None) => {
             let report = crate::map::compute(&a.sail, axes.x, axes.y)?;
             let base = spec(&a.sail)?;
-            let boundaries = live_boundaries(&base, &report.x, &report.y)?;
+            let mut boundaries = live_boundaries(&base, &report.x, &report.y)?;
+            let si = base.resolve()?.si_scales();
+            // SI units: a k or Γ axis in its unit, the abscissa in 1/s.
+            let axis_unit = |name: &str| -> (f64, String) {
+                match (a.dimensional, name) {
+                    (true, "gamma") => {
+                        (si.gamma_s, format!("{} ({})", symbol(name), si.gamma_unit))
+                    }
+                    (true, "k") => (si.k_s, format!("{} ({})", symbol(name), si.k_unit)),
+                    _ => (1.0, symbol(name)),
+                }
+            };
+            let (xs, x_label) = axis_unit(&report.x.name);
+            let (ys, y_label) = axis_unit(&report.y.name);
+            for b in &mut boundaries {
+                for p in &mut b.points {
+                    *p = (p.0 * xs, p.1 * ys);
+                }
+            }
+            let (rate, value_label) = if a.dimensional {
+                (1.0 / si.t_s, "max Re λ (1/s)".to_string())
+            } else {
+                (1.0, "max Re λ".to_string())
+            };
             let figure = MapFigure {
-                xs: report.x.values.clone(),
-                ys: report.y.values.clone(),
+                xs: report.x.values.iter().map(|v| v * xs).collect(),
+                ys: report.y.values.iter().map(|v| v * ys).collect(),
                 values: report
                     .grid
                     .iter()
-                    .map(|r| r.iter().map(|c| c.abscissa).collect())
+                    .map(|r| r.iter().map(|c| c.abscissa * rate).collect())
                     .collect(),
-                x_label: symbol(&report.x.name),
-                y_label: symbol(&report.y.name),
+                x_label,
+                y_label,
                 log_x: axes.x.log,
                 log_y: axes.y.log,
-                value_label: "max Re λ".into(),
+                value_label,
                 boundaries,
             };
             let caption = format!(
@@ -681,6 +738,14 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
                 columns.push(("W_gamma".into(), run.heat.clone()));
                 columns.push(("r_H".into(), r));
             }
+            if a.dimensional {
+                let t_s = sail.si_scales().t_s;
+                for (n, v) in columns.iter_mut() {
+                    if n.starts_with('v') {
+                        v.iter_mut().for_each(|x| *x /= t_s);
+                    }
+                }
+            }
             let init: Vec<String> = a.run.init.clone();
             let caption = format!(
                 "{}; start: equilibrium + ({}); {}; sailstab plot {}",
@@ -693,9 +758,14 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
                 run.outcome.name(),
                 if heat { "heat" } else { "time" }
             );
+            let t_s = if a.dimensional {
+                sail.si_scales().t_s
+            } else {
+                1.0
+            };
             (
                 Series {
-                    t: run.times.clone(),
+                    t: run.times.iter().map(|t| t * t_s).collect(),
                     columns,
                 },
                 caption,
@@ -703,6 +773,21 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
         }
         Some(path) => (series_from_file(path)?, format!("from {}", path.display())),
     };
+    let unit = |name: &str| -> String {
+        if !a.dimensional {
+            return pretty(name);
+        }
+        let is_angle = matches!(name.trim_start_matches('v'), "theta" | "alpha");
+        let per_s = name.starts_with('v') && name.len() > 1;
+        let u = match (is_angle, per_s) {
+            (true, true) => "rad/s",
+            (true, false) => "rad",
+            (false, true) => "m/s",
+            (false, false) => "m",
+        };
+        format!("{} ({u})", pretty(name))
+    };
+    let t_label = if a.dimensional { "t (s)" } else { "t" };
     let figure = if heat {
         let (Some(r), Some(w)) = (series.get("r_H"), series.get("W_gamma")) else {
             return Err(CliError::Usage(
@@ -716,7 +801,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
         }
         PanelsFigure {
             x: series.t.clone(),
-            x_label: "t".into(),
+            x_label: t_label.into(),
             log_x: false,
             panels: vec![
                 Panel {
@@ -748,7 +833,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
         let mut panels = Vec::new();
         for (n, v) in coords {
             panels.push(Panel {
-                y_label: pretty(n),
+                y_label: unit(n),
                 curves: vec![Curve {
                     label: n.clone(),
                     y: v.clone(),
@@ -757,7 +842,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
             let vn = format!("v{n}");
             if let Some(vv) = series.get(&vn) {
                 panels.push(Panel {
-                    y_label: pretty(&vn),
+                    y_label: unit(&vn),
                     curves: vec![Curve {
                         label: vn.clone(),
                         y: vv.clone(),
@@ -767,7 +852,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
         }
         PanelsFigure {
             x: series.t.clone(),
-            x_label: "t".into(),
+            x_label: t_label.into(),
             log_x: false,
             columns: 2,
             panels,
@@ -878,9 +963,26 @@ fn ensemble(a: &PlotEnsembleArgs) -> Result<(), CliError> {
         .find(|g| &g["params"] == base)
         .unwrap_or(&groups[0]);
     let median = |g: &Value, q: &str| g["stats"][q]["p50"].as_f64();
+    if a.dimensional && a.scale == ScaleArg::Paper {
+        return Err(CliError::Usage(
+            "--dimensional needs --scale none (the paper's rows are ratios)".into(),
+        ));
+    }
+    let t_s = match (a.dimensional, &a.input) {
+        (false, _) => None,
+        (true, None) => Some(crate::sail::build(&a.plan.sail)?.si_scales().t_s),
+        (true, Some(_)) => {
+            let model = doc["settings"]["model"].as_str().unwrap_or("mm");
+            let spec = SailSpec::new(sailstab_model::any::Model::from_name(model)?);
+            Some(spec.resolve()?.si_scales().t_s)
+        }
+    };
     let scale_of = |q: &str| -> Result<(f64, String), CliError> {
         if a.scale == ScaleArg::None {
-            return Ok((1.0, String::new()));
+            return Ok(match (t_s, q.starts_with("dt_")) {
+                (Some(t), true) => (1.0 / t, " (s)".to_string()),
+                _ => (1.0, String::new()),
+            });
         }
         let by = if q.starts_with("dt_") { "dt_x" } else { q };
         let m = median(default, by).filter(|m| *m != 0.0).ok_or_else(|| {

@@ -4,7 +4,7 @@
 //! abscissa beside a large positive one still shows), a colour bar, and
 //! boundary curves (the printed φ_min and k_min) drawn over it.
 
-use crate::series::XAxis;
+use crate::series::{nice_ticks, XAxis};
 use crate::{finite, tick, Figure, PlotError, FONT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -185,13 +185,21 @@ impl Figure for MapFigure {
                 .map_err(PlotError::draw)?;
         }
         // The colour bar: lower half neg…0, upper half 0…pos.
+        // Round values on each side, placed where the bar shows them.
+        let mut marks: Vec<f64> = nice_ticks(neg, 0.0, 4)
+            .into_iter()
+            .map(|v| -v / neg)
+            .chain(nice_ticks(0.0, pos, 4).into_iter().map(|v| v / pos))
+            .collect();
+        marks.sort_by(f64::total_cmp);
+        marks.dedup();
         let mut bar_chart = ChartBuilder::on(&bar)
             .margin_top(10)
             .margin_bottom(54)
             .margin_right(8)
             .y_label_area_size(0)
             .right_y_label_area_size(62)
-            .build_cartesian_2d(0.0..1.0, -1.0..1.0)
+            .build_cartesian_2d(0.0..1.0, BarAxis { marks, neg, pos })
             .map_err(PlotError::draw)?;
         let steps = 200;
         bar_chart
@@ -205,18 +213,51 @@ impl Figure for MapFigure {
                 )
             }))
             .map_err(PlotError::draw)?;
-        let (n2, p2) = (neg, pos);
         bar_chart
             .configure_mesh()
             .disable_x_axis()
             .disable_mesh()
-            .y_labels(9)
             .label_style(ticks.clone())
             .y_desc(&self.value_label)
             .axis_desc_style(label.clone())
-            .y_label_formatter(&move |s| tick(if *s < 0.0 { -s * n2 } else { s * p2 }))
             .draw()
             .map_err(PlotError::draw)?;
         Ok(())
+    }
+}
+
+/// The colour bar's axis: s ∈ [−1, 1], s < 0 showing s·|neg|, s > 0
+/// showing s·pos, with round values of each side as its ticks.
+struct BarAxis {
+    marks: Vec<f64>,
+    neg: f64,
+    pos: f64,
+}
+
+impl plotters::coord::ranged1d::Ranged for BarAxis {
+    type FormatOption = plotters::coord::ranged1d::NoDefaultFormatting;
+    type ValueType = f64;
+
+    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
+        let f = (value + 1.0) / 2.0;
+        limit.0 + (f * (limit.1 - limit.0) as f64).round() as i32
+    }
+
+    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
+        self.marks.clone()
+    }
+
+    fn range(&self) -> std::ops::Range<f64> {
+        -1.0..1.0
+    }
+}
+
+impl plotters::coord::ranged1d::ValueFormatter<f64> for BarAxis {
+    fn format_ext(&self, s: &f64) -> String {
+        tick(if *s < 0.0 {
+            -s * self.neg
+        } else {
+            s * self.pos
+        })
     }
 }

@@ -145,6 +145,11 @@ impl ValueFormatter<f64> for XAxis {
             if (e - e.round()).abs() < 1e-9 {
                 return format!("10{}", crate::symlog::superscript(e.round() as i32));
             }
+            let d = e.floor();
+            let m = value / 10f64.powf(d);
+            if (m - m.round()).abs() < 1e-9 && !(-2.0..=3.0).contains(&d) {
+                return format!("{}×10{}", m.round(), crate::symlog::superscript(d as i32));
+            }
         }
         tick(*value)
     }
