@@ -135,3 +135,36 @@ fn stability_changes_sit_on_k_min_and_phi_min() {
         assert_eq!(s[0]["direction"], "stabilising", "{label}");
     }
 }
+
+/// A coarse sweep (60 points, an EP near a coalescence at k/k_min = 33.717)
+/// finds the exceptional point a fine one (600 points) finds, to rounding:
+/// the bracket is walked from the step's real end, so Newton keeps to the
+/// pair's critical point.
+#[test]
+fn a_coarse_sweep_refines_the_same_exceptional_point() {
+    let ep = |points: &str| {
+        let events = trace(&[
+            "--preset",
+            "fig3b",
+            "--k-ratio",
+            "33.717",
+            "--x",
+            "gamma",
+            "--x-from",
+            "1e-3",
+            "--x-to",
+            "0.5",
+            "--x-points",
+            points,
+            "--x-log",
+        ]);
+        let e = of_kind(&events, "exceptional_point");
+        assert_eq!(e.len(), 1, "{points} points: {events:?}");
+        num(&e[0]["value"])
+    };
+    let (coarse, fine) = (ep("60"), ep("600"));
+    assert!(
+        (coarse - fine).abs() < 1e-13 * fine,
+        "{coarse} against {fine}"
+    );
+}

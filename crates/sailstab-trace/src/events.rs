@@ -270,7 +270,35 @@ where
         last.set(x);
         Ok(horner2(&c, Complex64::new(x, 0.0)).0.re / scale(&c, x))
     };
-    let found = brent_root(&g, a, b);
+    // Bracket the sign change of g by walking from the step's real end
+    // (where x0 is the pair's critical point) towards its complex end, so
+    // that the critical point followed by Newton stays the pair's on a
+    // coarse sweep; then Brent's method inside the sub-interval.
+    let (from, to) = if to_real { (b, a) } else { (a, b) };
+    let walk = || -> Result<Option<(f64, f64, f64)>, String> {
+        const PIECES: usize = 32;
+        let mut prev = (from, g(from)?, last.get());
+        for k in 1..=PIECES {
+            let v = from + (to - from) * k as f64 / PIECES as f64;
+            let gv = g(v)?;
+            if gv == 0.0 || (gv < 0.0) != (prev.1 < 0.0) {
+                return Ok(Some((prev.0, v, prev.2)));
+            }
+            prev = (v, gv, last.get());
+        }
+        Ok(None)
+    };
+    let found = match walk() {
+        Ok(Some((u, v, x_at_u))) => {
+            last.set(x_at_u);
+            brent_root(&g, u.min(v), u.max(v))
+        }
+        Ok(None) => {
+            last.set(x0);
+            brent_root(&g, a, b)
+        }
+        Err(e) => Err(e),
+    };
     if let Some(e) = family_err.into_inner() {
         return Err(EventError::Family(e));
     }
