@@ -51,3 +51,64 @@ def simulate(
     {name: array}, W_gamma, E_L, r_H (None without heat), peaks {name: (t,
     value)}, damping_time {name: {last_crossing, envelope_fit,
     envelope_crossing, flag}}."""
+
+def table(
+    over: str,
+    start: float,
+    stop: float,
+    points: int = 101,
+    log: bool = False,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """Eigenvalues against one swept parameter, every branch tracked, as
+    `sailstab table` gives them: over, model, values, branches {lambda1…:
+    complex array}, spectral_abscissa."""
+
+def trace(
+    over: str,
+    start: float,
+    stop: float,
+    points: int = 101,
+    log: bool = False,
+    coalescence_distance: float = 0.05,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """The events along a sweep, as `sailstab trace --json` gives them."""
+
+def locate_ep(
+    model: Optional[str] = None, preset: Optional[str] = None, **params: float
+) -> dict[str, Any]:
+    """Every exceptional point in Γ > 0, as `sailstab locate ep --json`."""
+
+def locate_coalescence(
+    near_k_ratio: Optional[float] = None,
+    near_k: Optional[float] = None,
+    near_gamma: Optional[float] = None,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """A coalescence point by Newton, as `sailstab locate coalescence --json`."""
+
+def check(samples: int = 12, seed: int = 20261213) -> dict[str, Any]:
+    """The paper's printed items against first principles, as `sailstab check --json`."""
+
+def ensemble(
+    vary: Optional[list[str]] = None,
+    values: int = 7,
+    ranges: Optional[dict[str, tuple[Any, ...]]] = None,
+    ic_points: int = 7,
+    ic_max: float = 0.15,
+    t_end: float = 1000.0,
+    rtol: float = 1e-10,
+    atol: float = 1e-12,
+    max_steps: int = 1000000,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """The Sec. VI ensemble, as `sailstab ensemble --json`: {settings, groups}."""

@@ -168,7 +168,12 @@ impl Report for CoalescenceReport {}
 
 /// Runs `sailstab locate coalescence`.
 pub fn run(a: &CoalescenceArgs) -> Result<(), CliError> {
-    emit_checked("locate coalescence", &a.out, || {
+    emit_checked("locate coalescence", &a.out, || report(a))
+}
+
+/// The coalescence point the flags ask for.
+pub fn report(a: &CoalescenceArgs) -> Result<CoalescenceReport, CliError> {
+    {
         let sail = spec(&a.sail)?.resolve()?;
         let f = sail.k_gamma_family()?;
         let k_min = sail.k_min();
@@ -195,5 +200,5 @@ pub fn run(a: &CoalescenceArgs) -> Result<(), CliError> {
                 lambda: s.lambda.into(),
             },
         })
-    })
+    }
 }

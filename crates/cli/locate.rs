@@ -159,16 +159,19 @@ impl fmt::Display for EpReport {
 impl Report for EpReport {}
 
 fn run_ep(a: &EpArgs) -> Result<(), CliError> {
-    emit_checked("locate ep", &a.out, || {
-        let s = spec(&a.sail)?;
-        let sail = s.resolve()?;
-        let (points, crossings) = double_roots(&s)?;
-        Ok(EpReport {
-            crossings,
-            model: sail.name(),
-            params: sail.values(),
-            points,
-        })
+    emit_checked("locate ep", &a.out, || ep_report(a))
+}
+
+/// The exceptional points the flags ask for.
+pub fn ep_report(a: &EpArgs) -> Result<EpReport, CliError> {
+    let s = spec(&a.sail)?;
+    let sail = s.resolve()?;
+    let (points, crossings) = double_roots(&s)?;
+    Ok(EpReport {
+        crossings,
+        model: sail.name(),
+        params: sail.values(),
+        points,
     })
 }
 

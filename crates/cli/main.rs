@@ -4,28 +4,11 @@
 //! input, 130 interrupted. Diagnostics go to stderr as one line prefixed
 //! `sailstab: `; a closed stdout pipe is success.
 
-mod args;
-mod check;
-mod coalescence;
-mod eig;
-mod ensemble;
-mod error;
-mod locate;
-mod map;
-mod output;
-mod plot;
-mod report;
-mod roots;
-mod sail;
-mod simulate;
-mod sweep;
-mod table;
-mod trace;
-
-use args::{Cli, Command};
 use clap::error::ErrorKind;
 use clap::Parser;
-use error::CliError;
+use sailstab_cli::args::{Cli, Command};
+use sailstab_cli::error::CliError;
+use sailstab_cli::{check, eig, ensemble, locate, map, plot, roots, simulate, table, trace};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {

@@ -278,6 +278,11 @@ impl Report for TableReport {
 /// Runs `sailstab table`.
 pub fn run(a: &TableArgs) -> Result<(), CliError> {
     let (format, sink) = a.out.prepare::<TableReport>("table")?;
+    emit(&compute(a)?, format, sink)
+}
+
+/// The table the flags ask for.
+pub fn compute(a: &TableArgs) -> Result<TableReport, CliError> {
     let base = spec(&a.sail)?;
     let sail = base.resolve()?;
     let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
@@ -285,11 +290,10 @@ pub fn run(a: &TableArgs) -> Result<(), CliError> {
     let units = a
         .dimensional
         .then(|| Units::new(&sail, &axis.name, &mut tracked));
-    let report = TableReport {
+    Ok(TableReport {
         over: axis.name,
         model: sail.name(),
         tracked,
         units,
-    };
-    emit(&report, format, sink)
+    })
 }

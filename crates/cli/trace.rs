@@ -283,6 +283,11 @@ impl Report for TraceReport {}
 /// Runs `sailstab trace`.
 pub fn run(a: &TraceArgs) -> Result<(), CliError> {
     let (format, sink) = a.out.prepare::<TraceReport>("trace")?;
+    emit(&compute(a)?, format, sink)
+}
+
+/// The events the flags ask for.
+pub fn compute(a: &TraceArgs) -> Result<TraceReport, CliError> {
     let d = a.coalescence_distance;
     if !(d.is_finite() && d > 0.0) {
         return Err(CliError::Usage(format!(
@@ -307,7 +312,7 @@ pub fn run(a: &TraceArgs) -> Result<(), CliError> {
         .map(|e| event_json(&base, over, e))
         .collect::<Result<Vec<_>, _>>()?;
     let units = a.dimensional.then(|| Units::new(&sail, over, &mut events));
-    let report = TraceReport {
+    Ok(TraceReport {
         events,
         units,
         from: a.x.from,
@@ -316,6 +321,5 @@ pub fn run(a: &TraceArgs) -> Result<(), CliError> {
         params: sail.values(),
         points: a.x.points,
         to: a.x.to,
-    };
-    emit(&report, format, sink)
+    })
 }

@@ -436,14 +436,337 @@ fn simulate<'py>(
     Ok(d)
 }
 
+// ------------------------------------------------------------------
+// The commands' own computations (the `sailstab_cli` library): the same
+// values as the CLI's JSON for the same arguments.
+
+use sailstab_cli::args::{
+    CoalescenceArgs, EnsemblePlanArgs, EpArgs, IntegratorArgs, SailArgs, TableArgs, TraceArgs,
+    XAxis,
+};
+use sailstab_cli::error::CliError;
+use sailstab_cli::output::{Format, OutputArgs};
+
+fn cli_error(e: CliError) -> PyErr {
+    match e {
+        CliError::Usage(m) => PyValueError::new_err(m),
+        e => numerical(e.message()),
+    }
+}
+
+/// The CLI's sail flags from the keywords.
+fn sail_args(
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SailArgs> {
+    // Validated as `eig` does it first: an unknown name gets its message.
+    sail_spec(model, preset, params)?;
+    let mut a = SailArgs {
+        model: model.map(String::from),
+        preset: preset.map(String::from),
+        delta0: None,
+        epsilon: None,
+        phi: None,
+        phi_ratio: None,
+        k: None,
+        k_ratio: None,
+        gamma: None,
+        alpha0: None,
+    };
+    if let Some(params) = params {
+        for (k, v) in params.iter() {
+            let name = sailstab_model::any::canonical_name(&k.extract::<String>()?);
+            let v: f64 = v.extract()?;
+            let slot = match name.as_str() {
+                "delta0" => &mut a.delta0,
+                "epsilon" => &mut a.epsilon,
+                "phi" => &mut a.phi,
+                "phi_ratio" => &mut a.phi_ratio,
+                "k" => &mut a.k,
+                "k_ratio" => &mut a.k_ratio,
+                "gamma" => &mut a.gamma,
+                "alpha0" => &mut a.alpha0,
+                other => return Err(value_error(format!("{other}: not a parameter"))),
+            };
+            *slot = Some(v);
+        }
+    }
+    Ok(a)
+}
+
+fn out() -> OutputArgs {
+    OutputArgs {
+        format: Some(Format::Json),
+        json: false,
+        output: None,
+    }
+}
+
+/// A report as the Python value of its JSON.
+fn to_py<'py>(py: Python<'py>, report: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let text = serde_json::to_string(report).map_err(numerical)?;
+    py.import("json")?.call_method1("loads", (text,))
+}
+
+fn x_axis(over: &str, start: f64, stop: f64, points: usize, log: bool) -> PyResult<XAxis> {
+    if points == 0 {
+        return Err(value_error("points must be at least 1"));
+    }
+    Ok(XAxis {
+        name: over.to_string(),
+        from: start,
+        to: stop,
+        points,
+        log,
+    })
+}
+
+/// table(over, start, stop, points=101, log=False, model=None, preset=None, **params) -> dict
+///
+/// Eigenvalues against one swept parameter, every branch tracked, as
+/// `sailstab table` gives them. Keys: over, model, values (ndarray),
+/// branches ({label: complex ndarray}, labels lambda1…), spectral_abscissa
+/// (ndarray).
+#[pyfunction]
+#[pyo3(signature = (over, start, stop, points=101, log=false, model=None, preset=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn table<'py>(
+    py: Python<'py>,
+    over: &str,
+    start: f64,
+    stop: f64,
+    points: usize,
+    log: bool,
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let a = TableArgs {
+        sail: sail_args(model, preset, params)?,
+        x: x_axis(over, start, stop, points, log)?,
+        dimensional: false,
+        out: out(),
+    };
+    let report = py
+        .detach(|| sailstab_cli::table::compute(&a))
+        .map_err(cli_error)?;
+    let t = &report.tracked;
+    let d = PyDict::new(py);
+    d.set_item("over", &report.over)?;
+    d.set_item("model", report.model)?;
+    d.set_item("values", t.values.clone().into_pyarray(py))?;
+    let branches = PyDict::new(py);
+    for (i, b) in t.branches.iter().enumerate() {
+        branches.set_item(format!("lambda{}", i + 1), b.clone().into_pyarray(py))?;
+    }
+    d.set_item("branches", branches)?;
+    let abscissa: Vec<f64> = (0..t.values.len())
+        .map(|i| {
+            t.branches
+                .iter()
+                .map(|b| b[i].re)
+                .fold(f64::NEG_INFINITY, f64::max)
+        })
+        .collect();
+    d.set_item("spectral_abscissa", abscissa.into_pyarray(py))?;
+    Ok(d)
+}
+
+/// trace(over, start, stop, points=101, log=False, coalescence_distance=0.05,
+/// model=None, preset=None, **params) -> dict
+///
+/// The events along a sweep (exceptional points, coalescences, stability
+/// changes), each refined, as `sailstab trace --json` gives them.
+#[pyfunction]
+#[pyo3(signature = (over, start, stop, points=101, log=false, coalescence_distance=0.05, model=None, preset=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn trace<'py>(
+    py: Python<'py>,
+    over: &str,
+    start: f64,
+    stop: f64,
+    points: usize,
+    log: bool,
+    coalescence_distance: f64,
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = TraceArgs {
+        sail: sail_args(model, preset, params)?,
+        x: x_axis(over, start, stop, points, log)?,
+        coalescence_distance,
+        dimensional: false,
+        out: out(),
+    };
+    let report = py
+        .detach(|| sailstab_cli::trace::compute(&a))
+        .map_err(cli_error)?;
+    to_py(py, &report)
+}
+
+/// locate_ep(model=None, preset=None, **params) -> dict
+///
+/// Every exceptional point in Γ > 0 at once, as `sailstab locate ep --json`
+/// gives them.
+#[pyfunction]
+#[pyo3(signature = (model=None, preset=None, **params))]
+fn locate_ep<'py>(
+    py: Python<'py>,
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let a = EpArgs {
+        sail: sail_args(model, preset, params)?,
+        out: out(),
+    };
+    let report = py
+        .detach(|| sailstab_cli::locate::ep_report(&a))
+        .map_err(cli_error)?;
+    to_py(py, &report)
+}
+
+/// locate_coalescence(near_k_ratio=None, near_k=None, near_gamma=None,
+/// model=None, preset=None, **params) -> dict
+///
+/// A coalescence point (a complex double root in the (k, Γ) plane) by
+/// Newton, as `sailstab locate coalescence --json` gives it.
+#[pyfunction]
+#[pyo3(signature = (near_k_ratio=None, near_k=None, near_gamma=None, model=None, preset=None, **params))]
+fn locate_coalescence<'py>(
+    py: Python<'py>,
+    near_k_ratio: Option<f64>,
+    near_k: Option<f64>,
+    near_gamma: Option<f64>,
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    if near_k_ratio.is_some() && near_k.is_some() {
+        return Err(value_error("near_k_ratio and near_k: give one"));
+    }
+    let a = CoalescenceArgs {
+        sail: sail_args(model, preset, params)?,
+        near_k_ratio,
+        near_k,
+        near_gamma,
+        out: out(),
+    };
+    let report = py
+        .detach(|| sailstab_cli::coalescence::report(&a))
+        .map_err(cli_error)?;
+    to_py(py, &report)
+}
+
+/// check(samples=12, seed=20261213) -> dict
+///
+/// Every printed item of the paper against first principles, as
+/// `sailstab check --json` gives it.
+#[pyfunction]
+#[pyo3(signature = (samples=12, seed=20261213))]
+fn check<'py>(py: Python<'py>, samples: usize, seed: u64) -> PyResult<Bound<'py, PyAny>> {
+    if samples == 0 {
+        return Err(value_error("samples must be at least 1"));
+    }
+    let checks = py.detach(|| sailstab_check::run(&sailstab_check::Settings { samples, seed }));
+    to_py(py, &sailstab_check::to_json(&checks))
+}
+
+/// ensemble(vary=("delta0", "epsilon", "phi_ratio", "k_ratio", "gamma"),
+/// values=7, ranges=None, ic_points=7, ic_max=0.15, t_end=1000.0,
+/// rtol=1e-10, atol=1e-12, max_steps=1000000, model=None, preset=None,
+/// **params) -> dict
+///
+/// The Sec. VI ensemble (the paper's design by default: 84,035
+/// trajectories, minutes on a laptop), as `sailstab ensemble --json`
+/// gives it: {settings, groups}. `ranges`: {name: (from, to[, "log"])}.
+#[pyfunction]
+#[pyo3(signature = (vary=None, values=7, ranges=None, ic_points=7, ic_max=0.15, t_end=1000.0, rtol=1e-10, atol=1e-12, max_steps=1000000, model=None, preset=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn ensemble<'py>(
+    py: Python<'py>,
+    vary: Option<Vec<String>>,
+    values: usize,
+    ranges: Option<&Bound<'py, PyDict>>,
+    ic_points: usize,
+    ic_max: f64,
+    t_end: f64,
+    rtol: f64,
+    atol: f64,
+    max_steps: usize,
+    model: Option<&str>,
+    preset: Option<&str>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    if values == 0 || ic_points == 0 || max_steps == 0 {
+        return Err(value_error(
+            "values, ic_points and max_steps must be at least 1",
+        ));
+    }
+    let mut range_flags = Vec::new();
+    if let Some(r) = ranges {
+        for (k, v) in r.iter() {
+            let name: String = k.extract()?;
+            let parts: Vec<Bound<'py, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
+            let num = |i: usize| -> PyResult<f64> {
+                parts
+                    .get(i)
+                    .ok_or_else(|| value_error(format!("ranges[{name}]: (from, to[, \"log\"])")))?
+                    .extract()
+            };
+            let log = match parts.get(2) {
+                Some(x) => x.extract::<String>()? == "log",
+                None => false,
+            };
+            range_flags.push(format!(
+                "{name}={}:{}{}",
+                num(0)?,
+                num(1)?,
+                if log { ":log" } else { "" }
+            ));
+        }
+    }
+    let a = EnsemblePlanArgs {
+        sail: sail_args(model, preset, params)?,
+        vary: vary.unwrap_or_else(|| {
+            ["delta0", "epsilon", "phi_ratio", "k_ratio", "gamma"]
+                .map(String::from)
+                .to_vec()
+        }),
+        values,
+        ranges: range_flags,
+        ic_points,
+        ic_max,
+        t_end,
+        integrator: IntegratorArgs {
+            rtol,
+            atol,
+            max_steps,
+        },
+    };
+    let result = py
+        .detach(|| sailstab_cli::ensemble::compute(&a))
+        .map_err(cli_error)?;
+    to_py(py, &result)
+}
+
 /// Linear and nonlinear stability analysis of laser-driven light sails with
-/// damped internal degrees of freedom (Rafat et al.): `eig`, `roots`,
-/// `simulate`; `NumericalError` for failed computations.
+/// damped internal degrees of freedom (Rafat et al.): eig, roots, table,
+/// trace, locate_ep, locate_coalescence, check, simulate, ensemble;
+/// NumericalError for failed computations.
 #[pymodule]
 fn sailstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("NumericalError", m.py().get_type::<NumericalError>())?;
     m.add_function(wrap_pyfunction!(eig, m)?)?;
     m.add_function(wrap_pyfunction!(roots, m)?)?;
+    m.add_function(wrap_pyfunction!(table, m)?)?;
+    m.add_function(wrap_pyfunction!(trace, m)?)?;
+    m.add_function(wrap_pyfunction!(locate_ep, m)?)?;
+    m.add_function(wrap_pyfunction!(locate_coalescence, m)?)?;
+    m.add_function(wrap_pyfunction!(check, m)?)?;
     m.add_function(wrap_pyfunction!(simulate, m)?)?;
+    m.add_function(wrap_pyfunction!(ensemble, m)?)?;
     Ok(())
 }

@@ -132,3 +132,30 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
     for b in blocks:
         exec(compile(b, "docs/python.md", "exec"), scope)
     assert (tmp_path / "fig3a.png").stat().st_size > 10_000
+
+
+def test_table_equals_the_cli():
+    ours = sailstab.table("gamma", 1e-4, 1.0, points=50, log=True, preset="fig3a")
+    theirs = cli("table", "--preset", "fig3a", "--x", "gamma", "--x-from", "1e-4", "--x-to", "1",
+                 "--x-points", "50", "--x-log")
+    assert list(ours["values"]) == [p[0] for p in theirs["branches"][0]["points"]]
+    for b in theirs["branches"]:
+        z = ours["branches"][b["label"]]
+        assert [[x.real, x.imag] for x in z] == [p[1:] for p in b["points"]]
+    assert ours["spectral_abscissa"].max() < 0.0
+
+
+def test_trace_locate_check_and_ensemble_equal_the_cli():
+    sweep = ["--x", "gamma", "--x-from", "1e-4", "--x-to", "1", "--x-points", "100", "--x-log"]
+    assert sailstab.trace("gamma", 1e-4, 1.0, points=100, log=True, preset="fig3b") == cli(
+        "trace", "--preset", "fig3b", *sweep)
+    assert sailstab.locate_ep(preset="fig3b") == cli("locate", "ep", "--preset", "fig3b")
+    c = sailstab.locate_coalescence(preset="fig3b", near_k_ratio=4.69)
+    assert c == cli("locate", "coalescence", "--preset", "fig3b", "--near-k-ratio", "4.69")
+    assert abs(c["k_ratio"] - 4.6869) <= 5e-5          # Fig. 3's printed k/k_min
+    assert sailstab.check(samples=3) == cli("check", "--samples", "3")
+    e = sailstab.ensemble(vary=["gamma"], values=2, ic_points=2, t_end=300.0)
+    assert e == cli("ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2",
+                    "--t-end", "300")
+    with pytest.raises(ValueError, match="inverted"):
+        sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
