@@ -364,6 +364,14 @@ pub fn run(a: &EnsembleArgs) -> Result<(), CliError> {
 /// The whole ensemble in this process, without a journal (for `plot
 /// ensemble`), with a progress bar on a terminal.
 pub fn compute(a: &EnsemblePlanArgs) -> Result<EnsembleResult, CliError> {
+    compute_with(a, &std::sync::atomic::AtomicBool::new(false))
+}
+
+/// [`compute`], stopped (an error) as soon as `cancel` is set.
+pub fn compute_with(
+    a: &EnsemblePlanArgs,
+    cancel: &std::sync::atomic::AtomicBool,
+) -> Result<EnsembleResult, CliError> {
     let plan = plan(a)?;
     let groups = plan.groups().map_err(usage)?;
     plan.validate(&groups).map_err(usage)?;
@@ -372,6 +380,9 @@ pub fn compute(a: &EnsemblePlanArgs) -> Result<EnsembleResult, CliError> {
     let bar = progress(jobs.len());
     let records = Mutex::new(Vec::with_capacity(jobs.len()));
     run_jobs(&plan, &groups, &jobs, |r| {
+        if cancel.load(std::sync::atomic::Ordering::Relaxed) {
+            return Err(SimError::Settings("interrupted".into()));
+        }
         records.lock().unwrap_or_else(|e| e.into_inner()).push(r);
         if let Some(b) = &bar {
             b.inc(1);

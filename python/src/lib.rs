@@ -4,7 +4,7 @@
 //! defaults (`phi_ratio=1.05`, `gamma=0.01`, …) and its validation; bad
 //! input raises `ValueError` with the CLI's message, a numerical failure
 //! `sailstab.NumericalError` (a `RuntimeError`). Long calls release the
-//! GIL.
+//! GIL and raise KeyboardInterrupt at Ctrl-C.
 
 use num_complex::Complex64;
 use numpy::{IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods};
@@ -447,6 +447,45 @@ use sailstab_cli::args::{
 use sailstab_cli::error::CliError;
 use sailstab_cli::output::{Format, OutputArgs};
 
+/// Runs `f` on a thread of its own while this one waits with the GIL
+/// released, checking for signals every 50 ms: Ctrl-C raises
+/// KeyboardInterrupt at once and sets `cancel` (which the ensemble checks
+/// between trajectories; other work runs to its end in the background and
+/// is dropped). A panic in `f` is a NumericalError, never a crash.
+fn interruptible<T: Send + 'static>(
+    py: Python<'_>,
+    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
+    f: impl FnOnce() -> T + Send + 'static,
+) -> PyResult<T> {
+    use std::sync::mpsc::RecvTimeoutError;
+    let (tx, rx) = std::sync::mpsc::channel();
+    std::thread::spawn(move || {
+        let _ = tx.send(f());
+    });
+    let mut rx = rx;
+    loop {
+        let (got, back) = py.detach(move || {
+            let got = rx.recv_timeout(std::time::Duration::from_millis(50));
+            (got, rx)
+        });
+        rx = back;
+        match got {
+            Ok(v) => return Ok(v),
+            Err(RecvTimeoutError::Timeout) => {
+                if let Err(e) = py.check_signals() {
+                    if let Some(c) = &cancel {
+                        c.store(true, std::sync::atomic::Ordering::Relaxed);
+                    }
+                    return Err(e);
+                }
+            }
+            Err(RecvTimeoutError::Disconnected) => {
+                return Err(numerical("the computation stopped (a bug: it panicked)"))
+            }
+        }
+    }
+}
+
 fn cli_error(e: CliError) -> PyErr {
     match e {
         CliError::Usage(m) => PyValueError::new_err(m),
@@ -548,9 +587,8 @@ fn table<'py>(
         dimensional: false,
         out: out(),
     };
-    let report = py
-        .detach(|| sailstab_cli::table::compute(&a))
-        .map_err(cli_error)?;
+    let report =
+        interruptible(py, None, move || sailstab_cli::table::compute(&a))?.map_err(cli_error)?;
     let t = &report.tracked;
     let d = PyDict::new(py);
     d.set_item("over", &report.over)?;
@@ -600,9 +638,8 @@ fn trace<'py>(
         dimensional: false,
         out: out(),
     };
-    let report = py
-        .detach(|| sailstab_cli::trace::compute(&a))
-        .map_err(cli_error)?;
+    let report =
+        interruptible(py, None, move || sailstab_cli::trace::compute(&a))?.map_err(cli_error)?;
     to_py(py, &report)
 }
 
@@ -670,7 +707,9 @@ fn check<'py>(py: Python<'py>, samples: usize, seed: u64) -> PyResult<Bound<'py,
     if samples == 0 {
         return Err(value_error("samples must be at least 1"));
     }
-    let checks = py.detach(|| sailstab_check::run(&sailstab_check::Settings { samples, seed }));
+    let checks = interruptible(py, None, move || {
+        sailstab_check::run(&sailstab_check::Settings { samples, seed })
+    })?;
     to_py(py, &sailstab_check::to_json(&checks))
 }
 
@@ -746,9 +785,12 @@ fn ensemble<'py>(
             max_steps,
         },
     };
-    let result = py
-        .detach(|| sailstab_cli::ensemble::compute(&a))
-        .map_err(cli_error)?;
+    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
+    let flag = cancel.clone();
+    let result = interruptible(py, Some(cancel), move || {
+        sailstab_cli::ensemble::compute_with(&a, &flag)
+    })?
+    .map_err(cli_error)?;
     to_py(py, &result)
 }
 

@@ -159,3 +159,26 @@ def test_trace_locate_check_and_ensemble_equal_the_cli():
                     "--t-end", "300")
     with pytest.raises(ValueError, match="inverted"):
         sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
+
+
+def test_ctrl_c_interrupts_a_long_call():
+    """SIGINT during the paper's full ensemble (minutes of work) raises
+    KeyboardInterrupt within a second, and the process ends."""
+    import signal
+    import sys
+    import time
+
+    code = (
+        "import sailstab\n"
+        "try:\n"
+        "    sailstab.ensemble()\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    time.sleep(1.5)
+    start = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=30)
+    assert "interrupted" in out
+    assert time.perf_counter() - start < 5.0
