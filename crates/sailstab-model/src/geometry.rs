@@ -127,21 +127,36 @@ impl Geometry<4> for MmGeometry {
     /// velocities (dual numbers along q̇), not from the closed form 2Γξ̇².
     fn dissipated_power(&self, q: &[f64; 4], v: &[f64; 4]) -> Option<f64> {
         let (r, _) = axes(q[2]);
-        let damper = v[3] * self.0.gamma;
-        Some(-damper_power(self, q, v, |i| {
-            let s = if i == 2 { -2.0 } else { 1.0 };
-            [s * damper * r[0], s * damper * r[1]]
-        }))
+        Some(sliding_mass_dissipation(self, q, v, self.0.gamma, r))
     }
     fn intercepted_power(&self, q: &[f64; 4]) -> Option<f64> {
-        let x = self.positions(q);
-        let n = rod_mirror_normals(q[2], self.0.phi);
-        Some(
-            (0..2)
-                .map(|i| intercepted(self.0.delta0, &x[i], &n[i]))
-                .sum(),
-        )
+        Some(rod_mirrors_intercepted(self, q, &self.0))
     }
+}
+
+/// Minus the power of a sliding mass's dampers: Γ·v₃ along `along` on each
+/// mirror (masses 0 and 1), −2Γ·v₃ on the mass (2), from the masses'
+/// velocities ([`damper_power`]).
+fn sliding_mass_dissipation<G: Geometry<4>>(
+    g: &G,
+    q: &[f64; 4],
+    v: &[f64; 4],
+    gamma: f64,
+    along: Vec2<f64>,
+) -> f64 {
+    let damper = v[3] * gamma;
+    -damper_power(g, q, v, |i| {
+        let s = if i == 2 { -2.0 } else { 1.0 };
+        [s * damper * along[0], s * damper * along[1]]
+    })
+}
+
+/// The laser power the two rod mirrors (masses 0 and 1, normals of
+/// Eq. `eq:normals_mirrors`) intercept.
+fn rod_mirrors_intercepted<G: Geometry<4>>(g: &G, q: &[f64; 4], p: &MmParams) -> f64 {
+    let x = g.positions(q);
+    let n = rod_mirror_normals(q[2], p.phi);
+    (0..2).map(|i| intercepted(p.delta0, &x[i], &n[i])).sum()
 }
 
 /// The power Σ_i F_i·ẋ_i of forces `f(i)` on the masses of `g` at (q, v),
@@ -322,20 +337,10 @@ impl Geometry<4> for CrossMassGeometry {
     /// −2Γη̇ n̂ on the mass), from the masses' velocities.
     fn dissipated_power(&self, q: &[f64; 4], v: &[f64; 4]) -> Option<f64> {
         let (_, n) = axes(q[2]);
-        let damper = v[3] * self.0.gamma;
-        Some(-damper_power(self, q, v, |i| {
-            let s = if i == 2 { -2.0 } else { 1.0 };
-            [s * damper * n[0], s * damper * n[1]]
-        }))
+        Some(sliding_mass_dissipation(self, q, v, self.0.gamma, n))
     }
     fn intercepted_power(&self, q: &[f64; 4]) -> Option<f64> {
-        let x = self.positions(q);
-        let n = rod_mirror_normals(q[2], self.0.phi);
-        Some(
-            (0..2)
-                .map(|i| intercepted(self.0.delta0, &x[i], &n[i]))
-                .sum(),
-        )
+        Some(rod_mirrors_intercepted(self, q, &self.0))
     }
 }
 
