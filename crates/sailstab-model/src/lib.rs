@@ -25,6 +25,7 @@
 pub mod any;
 pub mod charpoly;
 pub mod dalembert;
+pub mod design;
 pub mod equilibrium;
 pub mod error;
 pub mod geometry;

@@ -1,0 +1,597 @@
+//! The formulas of a design file: numbers, names, `+ - * / ^`, unary minus,
+//! parentheses and the functions sin cos tan asin acos atan atan2 sqrt exp
+//! ln abs (and the constant `pi`), parsed once by a Pratt parser and
+//! compiled into a flat stack program whose names are resolved to slots, so
+//! that an evaluation walks no tree and looks up no name. It runs over any
+//! [`Scalar`]: dual numbers flow through it, so the derivatives of a
+//! design's equations are exact, as for the hand-typed models.
+//!
+//! Precedence, lowest first: `+ -`; `* /`; unary `-`; `^` (right
+//! associative, so `-x^2` is −(x²) and `2^3^2` is 2⁹).
+
+use crate::sail::{c, Scalar};
+use std::fmt;
+
+/// Why a formula does not parse or names what it may not.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct FormulaError {
+    /// Byte offset into the formula where the problem is.
+    pub offset: usize,
+    pub message: String,
+}
+
+impl fmt::Display for FormulaError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        write!(f, "{}", self.message)
+    }
+}
+
+impl std::error::Error for FormulaError {}
+
+/// The functions a formula may call, with their number of arguments.
+pub const FUNCTIONS: [(&str, usize); 12] = [
+    ("sin", 1),
+    ("cos", 1),
+    ("tan", 1),
+    ("asin", 1),
+    ("acos", 1),
+    ("atan", 1),
+    ("atan2", 2),
+    ("sqrt", 1),
+    ("exp", 1),
+    ("ln", 1),
+    ("abs", 1),
+    ("pow", 2),
+];
+
+/// The deepest evaluation stack a formula may need.
+pub const MAX_DEPTH: usize = 64;
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Func {
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sqrt,
+    Exp,
+    Ln,
+    Abs,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Op {
+    Const(f64),
+    Var(usize),
+    Add,
+    Sub,
+    Mul,
+    Div,
+    Neg,
+    /// x^n for a constant integer n.
+    PowI(i32),
+    /// x^a for a constant a.
+    PowF(f64),
+    /// x^y.
+    Pow,
+    Atan2,
+    Call(Func),
+}
+
+/// A compiled formula.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Formula {
+    code: Vec<Op>,
+    /// The slots it reads.
+    uses: Vec<usize>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+enum Token {
+    Num(f64),
+    Name(String),
+    Op(char),
+    Comma,
+    Open,
+    Close,
+    End,
+}
+
+struct Lexer<'a> {
+    text: &'a str,
+    pos: usize,
+}
+
+impl Lexer<'_> {
+    /// The next token and its offset.
+    fn next(&mut self) -> Result<(Token, usize), FormulaError> {
+        let bytes = self.text.as_bytes();
+        while self.pos < bytes.len() && (bytes[self.pos] as char).is_ascii_whitespace() {
+            self.pos += 1;
+        }
+        let start = self.pos;
+        let Some(ch) = self.text[self.pos..].chars().next() else {
+            return Ok((Token::End, start));
+        };
+        if ch.is_ascii_digit() || ch == '.' {
+            let mut end = self.pos;
+            let mut seen_e = false;
+            while end < bytes.len() {
+                let b = bytes[end] as char;
+                if b.is_ascii_digit() || b == '.' {
+                    end += 1;
+                } else if (b == 'e' || b == 'E') && !seen_e {
+                    seen_e = true;
+                    end += 1;
+                    if end < bytes.len() && (bytes[end] == b'+' || bytes[end] == b'-') {
+                        end += 1;
+                    }
+                } else {
+                    break;
+                }
+            }
+            let s = &self.text[self.pos..end];
+            let v: f64 = s.parse().map_err(|_| FormulaError {
+                offset: start,
+                message: format!("'{s}' is not a number"),
+            })?;
+            self.pos = end;
+            return Ok((Token::Num(v), start));
+        }
+        if ch.is_ascii_alphabetic() || ch == '_' {
+            let mut end = self.pos;
+            while end < bytes.len()
+                && ((bytes[end] as char).is_ascii_alphanumeric() || bytes[end] == b'_')
+            {
+                end += 1;
+            }
+            let name = self.text[self.pos..end].to_string();
+            self.pos = end;
+            return Ok((Token::Name(name), start));
+        }
+        self.pos += ch.len_utf8();
+        let t = match ch {
+            '+' | '-' | '*' | '/' | '^' => Token::Op(ch),
+            ',' => Token::Comma,
+            '(' => Token::Open,
+            ')' => Token::Close,
+            other => {
+                return Err(FormulaError {
+                    offset: start,
+                    message: format!("unexpected '{other}'"),
+                })
+            }
+        };
+        Ok((t, start))
+    }
+}
+
+/// The syntax tree, short-lived: compiled at once.
+#[derive(Debug, Clone, PartialEq)]
+enum Node {
+    Num(f64),
+    Var(usize),
+    Neg(Box<Node>),
+    Bin(char, Box<Node>, Box<Node>),
+    Call(String, Vec<Node>),
+}
+
+struct Parser<'a, 'n> {
+    lexer: Lexer<'a>,
+    token: Token,
+    at: usize,
+    names: &'n [&'n str],
+    depth: usize,
+}
+
+impl Parser<'_, '_> {
+    fn advance(&mut self) -> Result<(), FormulaError> {
+        let (t, at) = self.lexer.next()?;
+        self.token = t;
+        self.at = at;
+        Ok(())
+    }
+
+    fn error<T>(&self, message: impl Into<String>) -> Result<T, FormulaError> {
+        Err(FormulaError {
+            offset: self.at,
+            message: message.into(),
+        })
+    }
+
+    fn found(&self) -> String {
+        match &self.token {
+            Token::Num(v) => format!("the number {v}"),
+            Token::Name(n) => format!("'{n}'"),
+            Token::Op(c) => format!("'{c}'"),
+            Token::Comma => "','".into(),
+            Token::Open => "'('".into(),
+            Token::Close => "')'".into(),
+            Token::End => "the end of the formula".into(),
+        }
+    }
+
+    /// An expression whose operators bind tighter than `min`.
+    fn expr(&mut self, min: u8) -> Result<Node, FormulaError> {
+        self.depth += 1;
+        if self.depth > MAX_DEPTH {
+            return self.error("the formula is nested too deeply");
+        }
+        let mut lhs = self.prefix()?;
+        loop {
+            let (op, prec, right) = match self.token {
+                Token::Op(c @ ('+' | '-')) => (c, 1, false),
+                Token::Op(c @ ('*' | '/')) => (c, 2, false),
+                Token::Op('^') => ('^', 4, true),
+                _ => break,
+            };
+            if prec < min {
+                break;
+            }
+            self.advance()?;
+            let rhs = self.expr(if right { prec } else { prec + 1 })?;
+            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
+        }
+        self.depth -= 1;
+        Ok(lhs)
+    }
+
+    fn prefix(&mut self) -> Result<Node, FormulaError> {
+        match self.token.clone() {
+            Token::Num(v) => {
+                self.advance()?;
+                Ok(Node::Num(v))
+            }
+            Token::Op('-') => {
+                self.advance()?;
+                // Unary minus binds looser than ^: −x² is −(x²).
+                Ok(Node::Neg(Box::new(self.expr(3)?)))
+            }
+            Token::Op('+') => {
+                self.advance()?;
+                self.expr(3)
+            }
+            Token::Open => {
+                self.advance()?;
+                let e = self.expr(0)?;
+                if self.token != Token::Close {
+                    return self.error(format!("expected ')', found {}", self.found()));
+                }
+                self.advance()?;
+                Ok(e)
+            }
+            Token::Name(name) => {
+                let at = self.at;
+                self.advance()?;
+                if self.token == Token::Open {
+                    let Some(&(_, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) else {
+                        let known: Vec<&str> = FUNCTIONS.iter().map(|(f, _)| *f).collect();
+                        return Err(FormulaError {
+                            offset: at,
+                            message: format!(
+                                "'{name}' is not a function (they are {})",
+                                known.join(", ")
+                            ),
+                        });
+                    };
+                    self.advance()?;
+                    let mut args = vec![self.expr(0)?];
+                    while self.token == Token::Comma {
+                        self.advance()?;
+                        args.push(self.expr(0)?);
+                    }
+                    if self.token != Token::Close {
+                        return self.error(format!(
+                            "expected ',' or ')' in the arguments of {name}, found {}",
+                            self.found()
+                        ));
+                    }
+                    self.advance()?;
+                    if args.len() != arity {
+                        return Err(FormulaError {
+                            offset: at,
+                            message: format!(
+                                "{name} takes {arity} argument{}, not {}",
+                                if arity == 1 { "" } else { "s" },
+                                args.len()
+                            ),
+                        });
+                    }
+                    return Ok(Node::Call(name, args));
+                }
+                if name == "pi" {
+                    return Ok(Node::Num(std::f64::consts::PI));
+                }
+                match self.names.iter().position(|n| *n == name) {
+                    Some(i) => Ok(Node::Var(i)),
+                    None => {
+                        let message = if FUNCTIONS.iter().any(|(f, _)| *f == name) {
+                            format!("expected '(' after the function {name}")
+                        } else {
+                            format!(
+                                "unknown name '{name}' (the names here are {})",
+                                if self.names.is_empty() {
+                                    "none".to_string()
+                                } else {
+                                    self.names.join(", ")
+                                }
+                            )
+                        };
+                        Err(FormulaError {
+                            offset: at,
+                            message,
+                        })
+                    }
+                }
+            }
+            _ => self.error(format!(
+                "expected a number, a name or '(', found {}",
+                self.found()
+            )),
+        }
+    }
+}
+
+impl Formula {
+    /// Parses and compiles `text`, whose names are `names` (slot i of the
+    /// evaluation's values is `names[i]`).
+    pub fn parse(text: &str, names: &[&str]) -> Result<Formula, FormulaError> {
+        let mut p = Parser {
+            lexer: Lexer { text, pos: 0 },
+            token: Token::End,
+            at: 0,
+            names,
+            depth: 0,
+        };
+        p.advance()?;
+        let tree = p.expr(0)?;
+        if p.token != Token::End {
+            return p.error(format!(
+                "expected an operator or the end, found {}",
+                p.found()
+            ));
+        }
+        let mut code = Vec::new();
+        compile(&tree, &mut code);
+        // The evaluation stack's depth, held to the fixed stack of `eval`.
+        let (mut depth, mut deepest) = (0usize, 0usize);
+        for op in &code {
+            match op {
+                Op::Const(_) | Op::Var(_) => depth += 1,
+                Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => depth -= 1,
+                _ => {}
+            }
+            deepest = deepest.max(depth);
+        }
+        if deepest > MAX_DEPTH {
+            return Err(FormulaError {
+                offset: 0,
+                message: "the formula is nested too deeply".into(),
+            });
+        }
+        let mut uses: Vec<usize> = code
+            .iter()
+            .filter_map(|op| match op {
+                Op::Var(i) => Some(*i),
+                _ => None,
+            })
+            .collect();
+        uses.sort_unstable();
+        uses.dedup();
+        Ok(Formula { code, uses })
+    }
+
+    /// The slots (indices into the names) the formula reads.
+    pub fn uses(&self) -> &[usize] {
+        &self.uses
+    }
+
+    /// The formula's value with slot i = `values[i]`.
+    pub fn eval<D: Scalar>(&self, values: &[D]) -> D {
+        let mut stack = [D::zero(); MAX_DEPTH];
+        let mut top = 0;
+        for op in &self.code {
+            match *op {
+                Op::Const(v) => {
+                    stack[top] = c(v);
+                    top += 1;
+                }
+                Op::Var(i) => {
+                    stack[top] = values[i];
+                    top += 1;
+                }
+                Op::Neg => stack[top - 1] = -stack[top - 1],
+                Op::PowI(n) => stack[top - 1] = stack[top - 1].powi(n),
+                Op::PowF(a) => stack[top - 1] = stack[top - 1].powf(a),
+                Op::Call(f) => {
+                    let x = stack[top - 1];
+                    stack[top - 1] = match f {
+                        Func::Sin => x.sin(),
+                        Func::Cos => x.cos(),
+                        Func::Tan => x.tan(),
+                        Func::Asin => x.asin(),
+                        Func::Acos => x.acos(),
+                        Func::Atan => x.atan(),
+                        Func::Sqrt => x.sqrt(),
+                        Func::Exp => x.exp(),
+                        Func::Ln => x.ln(),
+                        Func::Abs => {
+                            if x.re() < 0.0 {
+                                -x
+                            } else {
+                                x
+                            }
+                        }
+                    };
+                }
+                Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+                    let (a, b) = (stack[top - 2], stack[top - 1]);
+                    top -= 1;
+                    stack[top - 1] = match *op {
+                        Op::Add => a + b,
+                        Op::Sub => a - b,
+                        Op::Mul => a * b,
+                        Op::Div => a / b,
+                        Op::Pow => a.powd(b),
+                        _ => a.atan2(b),
+                    };
+                }
+            }
+        }
+        stack[0]
+    }
+}
+
+/// Postfix code for `n` (constant exponents specialised).
+fn compile(n: &Node, code: &mut Vec<Op>) {
+    match n {
+        Node::Num(v) => code.push(Op::Const(*v)),
+        Node::Var(i) => code.push(Op::Var(*i)),
+        Node::Neg(a) => {
+            compile(a, code);
+            code.push(Op::Neg);
+        }
+        Node::Bin('^', a, b) => {
+            compile(a, code);
+            match **b {
+                Node::Num(e) if e == e.trunc() && e.abs() <= 64.0 => code.push(Op::PowI(e as i32)),
+                Node::Num(e) => code.push(Op::PowF(e)),
+                _ => {
+                    compile(b, code);
+                    code.push(Op::Pow);
+                }
+            }
+        }
+        Node::Bin(op, a, b) => {
+            compile(a, code);
+            compile(b, code);
+            code.push(match op {
+                '+' => Op::Add,
+                '-' => Op::Sub,
+                '*' => Op::Mul,
+                _ => Op::Div,
+            });
+        }
+        Node::Call(name, args) => {
+            for a in args {
+                compile(a, code);
+            }
+            code.push(match name.as_str() {
+                "sin" => Op::Call(Func::Sin),
+                "cos" => Op::Call(Func::Cos),
+                "tan" => Op::Call(Func::Tan),
+                "asin" => Op::Call(Func::Asin),
+                "acos" => Op::Call(Func::Acos),
+                "atan" => Op::Call(Func::Atan),
+                "sqrt" => Op::Call(Func::Sqrt),
+                "exp" => Op::Call(Func::Exp),
+                "ln" => Op::Call(Func::Ln),
+                "abs" => Op::Call(Func::Abs),
+                "pow" => Op::Pow,
+                _ => Op::Atan2,
+            });
+        }
+    }
+}
+
+/// The 1-based line and column of byte `offset` in `text`.
+pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    (line, col)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+    use proptest::prelude::*;
+
+    fn value(text: &str, names: &[&str], values: &[f64]) -> f64 {
+        Formula::parse(text, names).unwrap().eval(values)
+    }
+
+    #[test]
+    fn precedence_and_associativity_are_the_usual_ones() {
+        assert_eq!(value("1 + 2*3^2", &[], &[]), 19.0);
+        assert_eq!(value("-2^2", &[], &[]), -4.0);
+        assert_eq!(value("2^3^2", &[], &[]), 512.0);
+        assert_eq!(value("(1 + 2) * 3 - 4 / 2", &[], &[]), 7.0);
+        assert_eq!(value("10 - 3 - 2", &[], &[]), 5.0);
+        assert_eq!(value("2 * -3", &[], &[]), -6.0);
+        assert_eq!(value("1.5e-3 * 2E2", &[], &[]), 0.3);
+        assert!((value("atan2(1, 1) - pi/4", &[], &[])).abs() < 1e-16);
+        assert_eq!(value("abs(-3) + sqrt(16) + exp(0) + ln(1)", &[], &[]), 8.0);
+        assert_eq!(value("x*y - x^0.5", &["x", "y"], &[4.0, 3.0]), 10.0);
+        assert_eq!(value("pow(x, y)", &["x", "y"], &[2.0, 10.0]), 1024.0);
+    }
+
+    /// Dual numbers flow through: the derivative of x³ + sin(x)·e^x + x^y
+    /// at (0.7, 1.3) is 3x² + (cos x + sin x)e^x + y x^(y−1), exactly.
+    #[test]
+    fn derivatives_flow_through_the_formula() {
+        let f = Formula::parse("x^3 + sin(x)*exp(x) + x^y - abs(-x)", &["x", "y"]).unwrap();
+        let (x, y) = (0.7f64, 1.3f64);
+        let d = f.eval(&[Dual64::new(x, 1.0), Dual64::new(y, 0.0)]);
+        let want = 3.0 * x * x + (x.cos() + x.sin()) * x.exp() + y * x.powf(y - 1.0) - 1.0;
+        assert!((d.eps - want).abs() < 1e-14, "{} against {want}", d.eps);
+        assert_eq!(f.uses(), &[0, 1]);
+    }
+
+    #[test]
+    fn errors_say_where_and_what_was_expected() {
+        let err = |t: &str| Formula::parse(t, &["x", "theta"]).unwrap_err();
+        let e = err("1 + ");
+        assert_eq!(e.offset, 4);
+        assert!(
+            e.message.contains("expected a number, a name or '('"),
+            "{e}"
+        );
+        let e = err("x +* 2");
+        assert_eq!(e.offset, 3);
+        let e = err("(1 + x");
+        assert!(e.message.contains("expected ')'"), "{e}");
+        let e = err("foo(1)");
+        assert!(e.message.contains("'foo' is not a function"), "{e}");
+        let e = err("2 * q");
+        assert_eq!(e.offset, 4);
+        assert!(
+            e.message.contains("unknown name 'q'") && e.message.contains("x, theta"),
+            "{e}"
+        );
+        let e = err("sin x");
+        assert!(e.message.contains("'(' after the function sin"), "{e}");
+        let e = err("atan2(1)");
+        assert!(e.message.contains("atan2 takes 2 arguments, not 1"), "{e}");
+        let e = err("1 2");
+        assert!(e.message.contains("expected an operator or the end"), "{e}");
+        let e = err("x # 2");
+        assert!(e.message.contains("unexpected '#'"), "{e}");
+        let deep = "(".repeat(200) + "1" + &")".repeat(200);
+        assert!(err(&deep).message.contains("too deeply"));
+        assert_eq!(line_col("a\nbc = 1 +", 9), (2, 8));
+    }
+
+    proptest! {
+        /// Arbitrary text never panics: it parses and evaluates, or is an
+        /// error with an offset inside the text.
+        #[test]
+        fn arbitrary_text_never_panics(text in "[-+*/^() ,.0-9a-z_eE]{0,40}") {
+            match Formula::parse(&text, &["x", "y"]) {
+                Ok(f) => { let _ = f.eval(&[0.3, -1.2]); }
+                Err(e) => prop_assert!(e.offset <= text.len()),
+            }
+        }
+
+        #[test]
+        fn arbitrary_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..60)) {
+            let text = String::from_utf8_lossy(&bytes);
+            if let Ok(f) = Formula::parse(&text, &["x"]) {
+                let _ = f.eval(&[1.0]);
+            }
+        }
+    }
+}

@@ -1,0 +1,5 @@
+//! Sail designs read from files (a format of formulas for masses,
+//! positions, mirrors and forces): [`expr`], the formula language, parsed
+//! once and evaluated over any scalar so that derivatives stay exact.
+
+pub mod expr;
