@@ -62,6 +62,9 @@ pub enum StateError {
         label: &'static str,
         value: f64,
     },
+    /// The state violates a design file's validity condition.
+    #[error("state outside the design's validity region: {condition} fails, value {value}")]
+    Design { condition: String, value: f64 },
 }
 
 /// Failure of a numerical procedure of the model crate.

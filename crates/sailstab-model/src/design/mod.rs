@@ -1,5 +1,7 @@
 //! Sail designs read from files (a format of formulas for masses,
 //! positions, mirrors and forces): [`expr`], the formula language, parsed
-//! once and evaluated over any scalar so that derivatives stay exact.
+//! once and evaluated over any scalar so that derivatives stay exact;
+//! [`file`], the TOML file and the engine geometry it describes.
 
 pub mod expr;
+pub mod file;

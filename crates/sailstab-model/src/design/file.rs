@@ -1,0 +1,658 @@
+//! A sail design read from a TOML file of formulas ([`Design`]): its
+//! coordinates, parameters, point masses and their positions, mirrors,
+//! forces and validity conditions, for the d'Alembert engine
+//! ([`crate::dalembert`]) as a [`Geometry`] (through [`DesignGeometry`],
+//! one per number of coordinates). The format is `docs/designs.md`'s.
+//!
+//! Every formula is parsed once ([`Formula`]); its names are the
+//! coordinates, their velocities (`v` + name, as `eig` prints them), the
+//! parameters and, in the beam profile, `X` (the mirror's position across
+//! the beam).
+
+use super::expr::{line_col, Formula, FormulaError};
+use crate::dalembert::{Geometry, Vec2};
+use crate::error::StateError;
+use crate::sail::{c, Scalar};
+use serde::Deserialize;
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use toml::Spanned;
+
+/// What is wrong with a design file: where (line and column) and what.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct DesignError {
+    pub line: usize,
+    pub column: usize,
+    pub message: String,
+}
+
+impl std::fmt::Display for DesignError {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}:{}: {}", self.line, self.column, self.message)
+    }
+}
+
+impl std::error::Error for DesignError {}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawDesign {
+    name: String,
+    #[serde(default)]
+    description: String,
+    coordinates: Vec<Spanned<String>>,
+    parameters: BTreeMap<String, RawParam>,
+    #[serde(rename = "mass")]
+    masses: Vec<RawMass>,
+    #[serde(default, rename = "mirror")]
+    mirrors: Vec<RawMirror>,
+    #[serde(default, rename = "force")]
+    forces: Vec<RawForce>,
+    #[serde(default, rename = "generalised_force")]
+    generalised: Vec<RawGeneralised>,
+    #[serde(default)]
+    beam: Option<Spanned<String>>,
+    #[serde(default)]
+    dissipated_power: Option<Spanned<String>>,
+    #[serde(default, rename = "valid")]
+    valid: Vec<RawValid>,
+    #[serde(default)]
+    start: BTreeMap<String, f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawParam {
+    default: f64,
+    #[serde(default)]
+    min: Option<f64>,
+    #[serde(default)]
+    max: Option<f64>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMass {
+    name: Spanned<String>,
+    mass: Spanned<String>,
+    x: Spanned<String>,
+    y: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawMirror {
+    mass: Spanned<String>,
+    normal: [Spanned<String>; 2],
+    #[serde(default)]
+    scale: Option<Spanned<String>>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawForce {
+    mass: Spanned<String>,
+    fx: Spanned<String>,
+    fy: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawGeneralised {
+    coordinate: Spanned<String>,
+    q: Spanned<String>,
+}
+
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawValid {
+    name: String,
+    positive: Spanned<String>,
+}
+
+/// A parameter: its default and allowed range.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignParam {
+    pub name: String,
+    pub default: f64,
+    pub min: Option<f64>,
+    pub max: Option<f64>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Mass {
+    mass: Formula,
+    x: Formula,
+    y: Formula,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Mirror {
+    mass: usize,
+    normal: [Formula; 2],
+    scale: Option<Formula>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+struct Force {
+    mass: usize,
+    f: [Formula; 2],
+}
+
+/// A design, parsed and checked: formulas compiled, names resolved.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Design {
+    /// The state's names, coordinates then velocities (kept for the
+    /// process's life: a design is read once).
+    pub state_names: Vec<&'static str>,
+    pub name: String,
+    pub description: String,
+    pub coordinates: Vec<String>,
+    pub params: Vec<DesignParam>,
+    masses: Vec<Mass>,
+    mirrors: Vec<Mirror>,
+    forces: Vec<Force>,
+    generalised: Vec<(usize, Formula)>,
+    beam: Formula,
+    dissipated: Option<Formula>,
+    valid: Vec<(String, Formula)>,
+    start: Vec<f64>,
+}
+
+impl Design {
+    /// Parses and checks the design file's `text`.
+    pub fn parse(text: &str) -> Result<Design, DesignError> {
+        let at = |offset: usize, message: String| {
+            let (line, column) = line_col(text, offset);
+            DesignError {
+                line,
+                column,
+                message,
+            }
+        };
+        let raw: RawDesign = toml::from_str(text).map_err(|e| {
+            let offset = e.span().map_or(0, |s| s.start);
+            at(offset, e.message().to_string())
+        })?;
+        let q = raw.coordinates.len();
+        if q == 0 || q > 8 {
+            return Err(at(
+                0,
+                format!("{q} coordinates: between 1 and 8 are supported"),
+            ));
+        }
+        let coordinates: Vec<String> = raw
+            .coordinates
+            .iter()
+            .map(|c| c.get_ref().clone())
+            .collect();
+        for (i, c) in raw.coordinates.iter().enumerate() {
+            if coordinates[..i].contains(c.get_ref()) {
+                return Err(at(
+                    c.span().start,
+                    format!("coordinate '{}' named twice", c.get_ref()),
+                ));
+            }
+        }
+        let params: Vec<DesignParam> = raw
+            .parameters
+            .iter()
+            .map(|(name, p)| DesignParam {
+                name: name.clone(),
+                default: p.default,
+                min: p.min,
+                max: p.max,
+            })
+            .collect();
+        // Slots: coordinates, velocities, parameters, then X (beam only).
+        let mut names: Vec<String> = coordinates.clone();
+        names.extend(coordinates.iter().map(|c| format!("v{c}")));
+        names.extend(params.iter().map(|p| p.name.clone()));
+        let with_x: Vec<String> = names.iter().cloned().chain(["X".to_string()]).collect();
+        let names_ref: Vec<&str> = names.iter().map(String::as_str).collect();
+        let x_ref: Vec<&str> = with_x.iter().map(String::as_str).collect();
+        let formula = |s: &Spanned<String>, names: &[&str]| -> Result<Formula, DesignError> {
+            Formula::parse(s.get_ref(), names).map_err(|e: FormulaError| {
+                // +1: the opening quote of the string.
+                at(s.span().start + 1 + e.offset, e.message)
+            })
+        };
+        let mut mass_names: Vec<String> = Vec::new();
+        let mut masses = Vec::new();
+        for m in &raw.masses {
+            if mass_names.contains(m.name.get_ref()) {
+                return Err(at(
+                    m.name.span().start,
+                    format!("mass '{}' named twice", m.name.get_ref()),
+                ));
+            }
+            mass_names.push(m.name.get_ref().clone());
+            masses.push(Mass {
+                mass: formula(&m.mass, &names_ref)?,
+                x: formula(&m.x, &names_ref)?,
+                y: formula(&m.y, &names_ref)?,
+            });
+        }
+        if masses.is_empty() {
+            return Err(at(0, "no [[mass]]: a design needs at least one".into()));
+        }
+        let mass_index = |s: &Spanned<String>| -> Result<usize, DesignError> {
+            mass_names
+                .iter()
+                .position(|n| n == s.get_ref())
+                .ok_or_else(|| {
+                    at(
+                        s.span().start,
+                        format!(
+                            "no mass called '{}' (they are {})",
+                            s.get_ref(),
+                            mass_names.join(", ")
+                        ),
+                    )
+                })
+        };
+        let mirrors = raw
+            .mirrors
+            .iter()
+            .map(|m| {
+                Ok(Mirror {
+                    mass: mass_index(&m.mass)?,
+                    normal: [
+                        formula(&m.normal[0], &names_ref)?,
+                        formula(&m.normal[1], &names_ref)?,
+                    ],
+                    scale: m
+                        .scale
+                        .as_ref()
+                        .map(|s| formula(s, &names_ref))
+                        .transpose()?,
+                })
+            })
+            .collect::<Result<Vec<_>, DesignError>>()?;
+        let forces = raw
+            .forces
+            .iter()
+            .map(|f| {
+                Ok(Force {
+                    mass: mass_index(&f.mass)?,
+                    f: [formula(&f.fx, &names_ref)?, formula(&f.fy, &names_ref)?],
+                })
+            })
+            .collect::<Result<Vec<_>, DesignError>>()?;
+        let generalised = raw
+            .generalised
+            .iter()
+            .map(|g| {
+                let k = coordinates
+                    .iter()
+                    .position(|c| c == g.coordinate.get_ref())
+                    .ok_or_else(|| {
+                        at(
+                            g.coordinate.span().start,
+                            format!("no coordinate called '{}'", g.coordinate.get_ref()),
+                        )
+                    })?;
+                Ok((k, formula(&g.q, &names_ref)?))
+            })
+            .collect::<Result<Vec<_>, DesignError>>()?;
+        let beam = match &raw.beam {
+            Some(b) => formula(b, &x_ref)?,
+            None => Formula::parse("delta0 + X^2", &x_ref).map_err(|e| {
+                at(
+                    0,
+                    format!("the default beam δ₀ + X² needs a parameter delta0: {e}"),
+                )
+            })?,
+        };
+        let dissipated = raw
+            .dissipated_power
+            .as_ref()
+            .map(|d| formula(d, &names_ref))
+            .transpose()?;
+        let valid = raw
+            .valid
+            .iter()
+            .map(|v| Ok((v.name.clone(), formula(&v.positive, &names_ref)?)))
+            .collect::<Result<Vec<_>, DesignError>>()?;
+        let mut start = vec![0.0; q];
+        for (name, v) in &raw.start {
+            let k = coordinates
+                .iter()
+                .position(|c| c == name)
+                .ok_or_else(|| at(0, format!("[start]: no coordinate called '{name}'")))?;
+            start[k] = *v;
+        }
+        // Every coordinate moves some mass.
+        for (k, cname) in coordinates.iter().enumerate() {
+            if !masses
+                .iter()
+                .any(|m| m.x.uses().contains(&k) || m.y.uses().contains(&k))
+            {
+                return Err(at(
+                    0,
+                    format!("no mass's position depends on the coordinate '{cname}'"),
+                ));
+            }
+        }
+        let state_names: Vec<&'static str> = names[..2 * q]
+            .iter()
+            .map(|n| &*Box::leak(n.clone().into_boxed_str()))
+            .collect();
+        Ok(Design {
+            state_names,
+            name: raw.name,
+            description: raw.description,
+            coordinates,
+            params,
+            masses,
+            mirrors,
+            forces,
+            generalised,
+            beam,
+            dissipated,
+            valid,
+            start,
+        })
+    }
+
+    /// The parameters' default values.
+    pub fn defaults(&self) -> Vec<f64> {
+        self.params.iter().map(|p| p.default).collect()
+    }
+
+    /// Checks `values` (one per parameter) against the allowed ranges.
+    pub fn check_params(&self, values: &[f64]) -> Result<(), String> {
+        for (p, v) in self.params.iter().zip(values) {
+            if !v.is_finite() || p.min.is_some_and(|m| *v < m) || p.max.is_some_and(|m| *v > m) {
+                return Err(format!(
+                    "{} = {v} is outside its range [{}, {}]",
+                    p.name,
+                    p.min.map_or("-inf".into(), |m| m.to_string()),
+                    p.max.map_or("inf".into(), |m| m.to_string())
+                ));
+            }
+        }
+        Ok(())
+    }
+}
+
+/// A design at parameter values, as the engine's [`Geometry`] with `Q`
+/// coordinates (the design's number).
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignGeometry<const Q: usize> {
+    pub design: Arc<Design>,
+    pub values: Vec<f64>,
+}
+
+impl<const Q: usize> DesignGeometry<Q> {
+    /// The design at `values` (one per parameter); `Q` must be its number of
+    /// coordinates.
+    pub fn new(design: Arc<Design>, values: Vec<f64>) -> Result<Self, String> {
+        if design.coordinates.len() != Q {
+            return Err(format!(
+                "the design has {} coordinates, not {Q}",
+                design.coordinates.len()
+            ));
+        }
+        if values.len() != design.params.len() {
+            return Err("one value per parameter is needed".into());
+        }
+        design.check_params(&values)?;
+        Ok(DesignGeometry { design, values })
+    }
+
+    /// The formulas' slots at (q, v): coordinates, velocities, parameters,
+    /// and a last one for X.
+    fn slots<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<S> {
+        let mut s = Vec::with_capacity(2 * Q + self.values.len() + 1);
+        s.extend_from_slice(q);
+        s.extend_from_slice(v);
+        s.extend(self.values.iter().map(|p| c::<S>(*p)));
+        s.push(S::zero());
+        s
+    }
+}
+
+impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
+    fn coordinate_names(&self) -> [&'static str; Q] {
+        std::array::from_fn(|k| self.design.state_names[k])
+    }
+
+    fn masses(&self) -> Vec<f64> {
+        let s = self.slots(&[0.0; Q], &[0.0; Q]);
+        self.design.masses.iter().map(|m| m.mass.eval(&s)).collect()
+    }
+
+    fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<Vec2<S>> {
+        let s = self.slots(q, &[S::zero(); Q]);
+        self.design
+            .masses
+            .iter()
+            .map(|m| [m.x.eval(&s), m.y.eval(&s)])
+            .collect()
+    }
+
+    fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<Vec2<S>> {
+        let mut s = self.slots(q, v);
+        let x = self.positions(q);
+        let mut f = vec![[S::zero(); 2]; self.design.masses.len()];
+        let last = s.len() - 1;
+        for m in &self.design.mirrors {
+            let n = [m.normal[0].eval(&s), m.normal[1].eval(&s)];
+            s[last] = x[m.mass][0];
+            let intensity = self.design.beam.eval(&s);
+            let scale = m.scale.as_ref().map_or(c::<S>(1.0), |k| k.eval(&s));
+            // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
+            let k = -(scale * intensity * n[1] * n[1]);
+            f[m.mass][0] += k * n[0];
+            f[m.mass][1] += k * n[1];
+        }
+        for force in &self.design.forces {
+            f[force.mass][0] += force.f[0].eval(&s);
+            f[force.mass][1] += force.f[1].eval(&s);
+        }
+        f
+    }
+
+    fn generalised_forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q] {
+        let s = self.slots(q, v);
+        let mut out = [S::zero(); Q];
+        for (k, g) in &self.design.generalised {
+            out[*k] += g.eval(&s);
+        }
+        out
+    }
+
+    fn check(&self, q: &[f64; Q]) -> Result<(), StateError> {
+        let s = self.slots(q, &[0.0; Q]);
+        for (name, f) in &self.design.valid {
+            let value = f.eval(&s);
+            if value.is_nan() || value <= 0.0 {
+                return Err(StateError::Design {
+                    condition: name.clone(),
+                    value,
+                });
+            }
+        }
+        Ok(())
+    }
+
+    fn start(&self) -> [f64; Q] {
+        std::array::from_fn(|k| self.design.start[k])
+    }
+
+    fn dissipated_power(&self, q: &[f64; Q], v: &[f64; Q]) -> Option<f64> {
+        let s = self.slots(q, v);
+        self.design.dissipated.as_ref().map(|d| d.eval(&s))
+    }
+
+    fn intercepted_power(&self, q: &[f64; Q]) -> Option<f64> {
+        if self.design.mirrors.is_empty() {
+            return None;
+        }
+        let mut s = self.slots(q, &[0.0; Q]);
+        let x = self.positions(q);
+        let last = s.len() - 1;
+        let mut total = 0.0;
+        for m in &self.design.mirrors {
+            let ny = m.normal[1].eval(&s);
+            s[last] = x[m.mass][0];
+            total += self.design.beam.eval(&s) * (-ny);
+        }
+        Some(total)
+    }
+}
+
+/// `Engine<DesignGeometry<Q>>` as a [`crate::sail::Sail`] of 2Q states
+/// (the engine's equations; the state names the design's).
+macro_rules! design_sail {
+    ($($q:literal => $n:literal),*) => {$(
+        impl crate::sail::Sail<$n> for crate::dalembert::Engine<DesignGeometry<$q>> {
+            const NAME: &'static str = "design";
+
+            fn state_names(&self) -> [&'static str; $n] {
+                std::array::from_fn(|i| self.0.design.state_names[i])
+            }
+
+            fn rhs<D: Scalar>(&self, z: &[D; $n]) -> [D; $n] {
+                let q: [D; $q] = std::array::from_fn(|i| z[i]);
+                let v: [D; $q] = std::array::from_fn(|i| z[$q + i]);
+                let a = crate::dalembert::accelerations(&self.0, &q, &v);
+                std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] })
+            }
+
+            fn check_state(&self, z: &[f64; $n]) -> Result<(), StateError> {
+                crate::sail::check_finite(&self.state_names(), z)?;
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                self.0.check(&q)
+            }
+
+            fn paper_point(&self) -> [f64; $n] {
+                let s = self.0.start();
+                std::array::from_fn(|i| if i < $q { s[i] } else { 0.0 })
+            }
+
+            fn closed_form_char_poly(&self) -> Vec<f64> {
+                crate::linearise::linearise(self)
+                    .map(|l| l.char_poly)
+                    .unwrap_or_default()
+            }
+
+            fn dissipated_power(&self, z: &[f64; $n]) -> Option<f64> {
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                let v: [f64; $q] = std::array::from_fn(|i| z[$q + i]);
+                self.0.dissipated_power(&q, &v)
+            }
+
+            fn intercepted_power(&self, z: &[f64; $n]) -> Option<f64> {
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                self.0.intercepted_power(&q)
+            }
+        }
+    )*};
+}
+
+design_sail!(1 => 2, 2 => 4, 3 => 6, 4 => 8, 5 => 10, 6 => 12, 7 => 14, 8 => 16);
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dalembert::Engine;
+    use crate::linearise::linearise;
+    use crate::mm::MmSail;
+    use crate::sail::Sail;
+    use sailstab_testkit::max_rel_diff;
+
+    fn shipped(name: &str) -> Arc<Design> {
+        let path = format!("{}/../../data/designs/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        Arc::new(Design::parse(&text).unwrap_or_else(|e| panic!("{path}:{e}")))
+    }
+
+    /// data/designs/mm.toml is the MM sail: the same equations of motion at
+    /// random states, the same equilibrium and characteristic polynomial,
+    /// at the defaults and at other parameter points.
+    #[test]
+    fn the_mm_design_is_the_mm_model() {
+        let design = shipped("mm.toml");
+        let mut s = sailstab_testkit::Stream::new(19);
+        for (delta0, epsilon, phi_ratio, k_ratio, gamma) in [
+            (0.0, 0.1, 1.05, 1.1, 0.01),
+            (0.1, 0.1, 1.15, 4.6869, 0.04),
+            (0.3, 0.35, 1.2, 2.0, 0.1),
+        ] {
+            let spec = crate::any::SailSpec::new(crate::any::Model::Mm)
+                .with("delta0", delta0)
+                .and_then(|s| s.with("epsilon", epsilon))
+                .and_then(|s| s.with("phi_ratio", phi_ratio))
+                .and_then(|s| s.with("k_ratio", k_ratio))
+                .and_then(|s| s.with("gamma", gamma))
+                .unwrap();
+            let values = spec.resolve().unwrap().values();
+            let p = crate::mm::MmParams {
+                delta0,
+                epsilon,
+                phi: values.get("phi").unwrap(),
+                k: values.get("k").unwrap(),
+                gamma,
+            };
+            let hand = MmSail(p);
+            // The design's parameters in its file's order (sorted names).
+            let by_name = |n: &str| match n {
+                "delta0" => p.delta0,
+                "epsilon" => p.epsilon,
+                "phi" => p.phi,
+                "k" => p.k,
+                _ => p.gamma,
+            };
+            let vals: Vec<f64> = design.params.iter().map(|q| by_name(&q.name)).collect();
+            let file = Engine(DesignGeometry::<4>::new(design.clone(), vals).unwrap());
+            for _ in 0..50 {
+                let z: [f64; 8] = std::array::from_fn(|_| 0.3 * s.signed());
+                let (a, b) = (file.rhs(&z), hand.rhs(&z));
+                assert!(max_rel_diff(&a, &b, 1e-3) < 1e-12, "{a:?}\n{b:?}");
+                let (w1, w2) = (
+                    file.dissipated_power(&z).unwrap(),
+                    hand.dissipated_power(&z).unwrap(),
+                );
+                assert!((w1 - w2).abs() <= 1e-14 * w2.abs().max(1e-3));
+                let (e1, e2) = (
+                    file.intercepted_power(&z).unwrap(),
+                    hand.intercepted_power(&z).unwrap(),
+                );
+                assert!((e1 - e2).abs() <= 1e-13 * e2.abs());
+            }
+            let (l1, l2) = (linearise(&file).unwrap(), linearise(&hand).unwrap());
+            assert!(max_rel_diff(&l1.equilibrium.state, &l2.equilibrium.state, 1e-3) < 1e-12);
+            assert!(
+                max_rel_diff(&l1.char_poly, &l2.char_poly, 0.0) < 1e-12,
+                "{:?}\n{:?}",
+                l1.char_poly,
+                l2.char_poly
+            );
+        }
+    }
+
+    #[test]
+    fn errors_name_the_line_and_column() {
+        let text = std::fs::read_to_string(format!(
+            "{}/../../data/designs/mm.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap();
+        let bad = text.replace(
+            "x = \"x - (1 + epsilon*xi)*cos(theta)\"",
+            "x = \"x - (1 + epsilom*xi)*cos(theta)\"",
+        );
+        let e = Design::parse(&bad).unwrap_err();
+        let line = bad.lines().position(|l| l.contains("epsilom")).unwrap() + 1;
+        assert_eq!(e.line, line, "{e}");
+        assert!(e.message.contains("unknown name 'epsilom'"), "{e}");
+        let col = bad.lines().nth(line - 1).unwrap().find("epsilom").unwrap() + 1;
+        assert_eq!(e.column, col, "{e}");
+        let e = Design::parse("name = \"a\"\ncoordinates = [\"x\"]\n[parameters]\n").unwrap_err();
+        assert!(e.message.contains("mass"), "{e}");
+        let e = Design::parse("name = ").unwrap_err();
+        assert_eq!(e.line, 1, "{e}");
+    }
+}
