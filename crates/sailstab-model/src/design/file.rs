@@ -656,3 +656,88 @@ mod tests {
         assert_eq!(e.line, 1, "{e}");
     }
 }
+
+#[cfg(test)]
+mod shipped_designs {
+    use super::*;
+    use crate::dalembert::Engine;
+    use crate::geometry::{CrossMassGeometry, MaInternalGeometry, SimpleGeometry};
+    use crate::linearise::linearise;
+    use crate::sail::Sail;
+    use sailstab_testkit::max_rel_diff;
+
+    fn load(name: &str) -> Arc<Design> {
+        let path = format!("{}/../../data/designs/{name}", env!("CARGO_MANIFEST_DIR"));
+        let text = std::fs::read_to_string(&path).unwrap();
+        Arc::new(Design::parse(&text).unwrap_or_else(|e| panic!("{path}:{e}")))
+    }
+
+    /// The design's equations against a sail's at random states near `base`,
+    /// and their equilibria and characteristic polynomials.
+    fn same<const N: usize>(a: &impl Sail<N>, b: &impl Sail<N>, base: [f64; N], seed: u64) {
+        let mut s = sailstab_testkit::Stream::new(seed);
+        for _ in 0..50 {
+            let z: [f64; N] = std::array::from_fn(|i| base[i] + 0.2 * s.signed());
+            let (x, y) = (a.rhs(&z), b.rhs(&z));
+            assert!(max_rel_diff(&x, &y, 1e-3) < 1e-12, "{x:?}\n{y:?}");
+            assert_eq!(
+                a.dissipated_power(&z).is_some(),
+                b.dissipated_power(&z).is_some()
+            );
+        }
+        let (la, lb) = (linearise(a).unwrap(), linearise(b).unwrap());
+        assert!(max_rel_diff(&la.equilibrium.state, &lb.equilibrium.state, 1e-3) < 1e-12);
+        assert!(max_rel_diff(&la.char_poly, &lb.char_poly, 0.0) < 1e-12);
+    }
+
+    fn values(d: &Design, by_name: impl Fn(&str) -> f64) -> Vec<f64> {
+        d.params.iter().map(|p| by_name(&p.name)).collect()
+    }
+
+    #[test]
+    fn simple_cross_mass_and_ma_internal_are_the_engine_geometries() {
+        let d = load("simple.toml");
+        let p = crate::simple::SimpleSpec::default().resolve().unwrap();
+        let v = values(&d, |n| if n == "delta0" { p.delta0 } else { p.phi });
+        same(
+            &Engine(DesignGeometry::<3>::new(d, v).unwrap()),
+            &Engine(SimpleGeometry(p)),
+            [0.0; 6],
+            3,
+        );
+        let d = load("cross-mass.toml");
+        let p = crate::mm::MmSpec::default().resolve().unwrap();
+        let by = |n: &str| match n {
+            "delta0" => p.delta0,
+            "epsilon" => p.epsilon,
+            "phi" => p.phi,
+            "k" => p.k,
+            _ => p.gamma,
+        };
+        let v = values(&d, by);
+        same(
+            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+            &Engine(CrossMassGeometry(p)),
+            [0.0; 8],
+            5,
+        );
+        let d = load("ma-internal.toml");
+        let p = crate::ma::MaSpec::default().resolve().unwrap();
+        let by = |n: &str| match n {
+            "delta0" => p.delta0,
+            "phi" => p.phi,
+            "k" => p.k,
+            "gamma" => p.gamma,
+            _ => p.alpha0,
+        };
+        let v = values(&d, by);
+        let mut base = [0.0; 8];
+        base[3] = p.alpha0;
+        same(
+            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+            &Engine(MaInternalGeometry(p)),
+            base,
+            7,
+        );
+    }
+}
