@@ -498,7 +498,13 @@ fn compile(n: &Node, code: &mut Vec<Op>) {
 
 /// The 1-based line and column of byte `offset` in `text`.
 pub fn line_col(text: &str, offset: usize) -> (usize, usize) {
-    let before = &text[..offset.min(text.len())];
+    // (An offset inside a character, as escapes in a TOML string can give,
+    // is taken back to the character's start.)
+    let mut o = offset.min(text.len());
+    while !text.is_char_boundary(o) {
+        o -= 1;
+    }
+    let before = &text[..o];
     let line = before.matches('\n').count() + 1;
     let col = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     (line, col)
@@ -573,6 +579,7 @@ mod tests {
         let deep = "(".repeat(200) + "1" + &")".repeat(200);
         assert!(err(&deep).message.contains("too deeply"));
         assert_eq!(line_col("a\nbc = 1 +", 9), (2, 8));
+        assert_eq!(line_col("θ = 1", 1), (1, 1));
     }
 
     proptest! {

@@ -661,7 +661,7 @@ mod tests {
 mod shipped_designs {
     use super::*;
     use crate::dalembert::Engine;
-    use crate::geometry::{CrossMassGeometry, MaInternalGeometry, SimpleGeometry};
+    use crate::geometry::{CrossMassGeometry, MaGeometry, MaInternalGeometry, SimpleGeometry};
     use crate::linearise::linearise;
     use crate::sail::Sail;
     use sailstab_testkit::max_rel_diff;
@@ -695,7 +695,7 @@ mod shipped_designs {
     }
 
     #[test]
-    fn simple_cross_mass_and_ma_internal_are_the_engine_geometries() {
+    fn simple_cross_mass_and_the_two_ma_are_the_engine_geometries() {
         let d = load("simple.toml");
         let p = crate::simple::SimpleSpec::default().resolve().unwrap();
         let v = values(&d, |n| if n == "delta0" { p.delta0 } else { p.phi });
@@ -734,10 +734,66 @@ mod shipped_designs {
         let mut base = [0.0; 8];
         base[3] = p.alpha0;
         same(
-            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+            &Engine(DesignGeometry::<4>::new(d, v.clone()).unwrap()),
             &Engine(MaInternalGeometry(p)),
             base,
             7,
         );
+        let d = load("ma.toml");
+        same(
+            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+            &Engine(MaGeometry(p)),
+            base,
+            11,
+        );
+    }
+}
+
+#[cfg(test)]
+mod mutations {
+    use super::*;
+    use crate::dalembert::Engine;
+    use crate::sail::Sail;
+    use proptest::prelude::*;
+
+    fn mm_text() -> String {
+        std::fs::read_to_string(format!(
+            "{}/../../data/designs/mm.toml",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap()
+    }
+
+    proptest! {
+        /// Random edits of a shipped file (a character replaced, deleted or
+        /// inserted, several times) never panic: the file is refused with a
+        /// position, or it parses and its equations evaluate.
+        #[test]
+        fn mutated_files_never_panic(
+            edits in proptest::collection::vec((any::<u16>(), 0u8..3, "[-+*/^()=\\[\\]\",.a-z0-9 \n]"), 1..6)
+        ) {
+            let mut text: Vec<char> = mm_text().chars().collect();
+            for (at, kind, ch) in edits {
+                let i = at as usize % text.len().max(1);
+                let c = ch.chars().next().unwrap_or(' ');
+                match kind {
+                    0 => text[i] = c,
+                    1 => { text.remove(i); }
+                    _ => text.insert(i, c),
+                }
+            }
+            let text: String = text.into_iter().collect();
+            match Design::parse(&text) {
+                Err(e) => prop_assert!(e.line >= 1 && e.column >= 1),
+                Ok(d) => {
+                    let d = Arc::new(d);
+                    if d.coordinates.len() == 4 {
+                        if let Ok(g) = DesignGeometry::<4>::new(d.clone(), d.defaults()) {
+                            let _ = Engine(g).rhs(&[0.01; 8]);
+                        }
+                    }
+                }
+            }
+        }
     }
 }
