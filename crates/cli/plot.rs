@@ -726,17 +726,11 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(), CliError> {
                 .names
                 .iter()
                 .enumerate()
-                .map(|(i, n)| (n.to_string(), run.states.iter().map(|z| z[i]).collect()))
+                .map(|(i, n)| (n.to_string(), run.column(i)))
                 .collect();
             if run.heat_defined {
-                let r: Vec<f64> = run
-                    .heat
-                    .iter()
-                    .zip(&run.laser_energy)
-                    .map(|(w, e)| if *e > 0.0 { w / e } else { 0.0 })
-                    .collect();
                 columns.push(("W_gamma".into(), run.heat.clone()));
-                columns.push(("r_H".into(), r));
+                columns.push(("r_H".into(), run.r_h()));
             }
             if a.dimensional {
                 let t_s = sail.si_scales().t_s;

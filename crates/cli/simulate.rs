@@ -26,7 +26,7 @@ use crate::sail::build;
 use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_sim::damping::{DampingTime, Peak};
 use sailstab_sim::dop853::{Dop853Params, Outcome};
-use sailstab_sim::sail::{offsets_by_name, simulate, SimError, Trajectory};
+use sailstab_sim::sail::{offsets_by_name, r_h, simulate, SimError, Trajectory};
 use serde::Serialize;
 use std::collections::BTreeMap;
 use std::fmt;
@@ -251,8 +251,7 @@ impl SimulateReport {
         doc.insert("names".into(), serde_json::json!(names));
         doc.insert("t".into(), serde_json::json!(run.times));
         for (i, n) in run.names.iter().enumerate() {
-            let col: Vec<f64> = run.states.iter().map(|z| z[i]).collect();
-            doc.insert((*n).into(), serde_json::json!(col));
+            doc.insert((*n).into(), serde_json::json!(run.column(i)));
         }
         let heat = |v: Vec<f64>| {
             if run.heat_defined {
@@ -261,25 +260,12 @@ impl SimulateReport {
                 serde_json::Value::Null
             }
         };
-        let r: Vec<f64> = run
-            .heat
-            .iter()
-            .zip(&run.laser_energy)
-            .map(|(w, e)| r_h(*w, *e))
-            .collect();
+        let r = run.r_h();
         doc.insert("W_gamma".into(), heat(run.heat.clone()));
         doc.insert("E_L".into(), heat(run.laser_energy.clone()));
         doc.insert("r_H".into(), heat(r));
         serde_json::to_writer(&mut *w, &doc)?;
         w.write_all(b"\n")
-    }
-}
-
-fn r_h(w: f64, e: f64) -> f64 {
-    if e > 0.0 {
-        w / e
-    } else {
-        0.0
     }
 }
 

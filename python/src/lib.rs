@@ -389,20 +389,13 @@ fn simulate<'py>(
     d.set_item("t", run.times.clone().into_pyarray(py))?;
     let states = PyDict::new(py);
     for (i, n) in names.iter().enumerate() {
-        let col: Vec<f64> = run.states.iter().map(|z| z[i]).collect();
-        states.set_item(*n, col.into_pyarray(py))?;
+        states.set_item(*n, run.column(i).into_pyarray(py))?;
     }
     d.set_item("states", states)?;
     if run.heat_defined {
-        let r: Vec<f64> = run
-            .heat
-            .iter()
-            .zip(&run.laser_energy)
-            .map(|(w, e)| if *e > 0.0 { w / e } else { 0.0 })
-            .collect();
         d.set_item("W_gamma", run.heat.clone().into_pyarray(py))?;
         d.set_item("E_L", run.laser_energy.clone().into_pyarray(py))?;
-        d.set_item("r_H", r.into_pyarray(py))?;
+        d.set_item("r_H", run.r_h().into_pyarray(py))?;
     } else {
         d.set_item("W_gamma", py.None())?;
         d.set_item("E_L", py.None())?;

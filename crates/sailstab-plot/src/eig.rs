@@ -165,14 +165,7 @@ impl Figure for EigFigure {
                 .map_err(PlotError::draw)?;
             draw_events(&mut chart, c, (re_axis.lo, re_axis.hi))?;
             draw_pairs(&mut chart, c, |b| &b.re, true)?;
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::LowerLeft)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .label_font(ticks.clone())
-                .draw()
-                .map_err(PlotError::draw)?;
+            crate::legend(&mut chart, SeriesLabelPosition::LowerLeft, ticks.clone())?;
             // Bottom: imaginary parts.
             let mut chart = ChartBuilder::on(&bottom)
                 .margin(8)

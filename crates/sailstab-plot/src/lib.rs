@@ -146,6 +146,23 @@ fn caption<DB: DrawingBackend>(
         .map_err(PlotError::draw)
 }
 
+/// The legend of `chart`'s labelled series at `position`: a light box, as
+/// every figure draws it.
+pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    font: FontDesc<'_>,
+) -> Result<(), PlotError> {
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(BLACK.mix(0.4))
+        .label_font(font)
+        .draw()
+        .map_err(PlotError::draw)
+}
+
 /// The colours of the series, told apart also in grey: a qualitative
 /// palette (Okabe and Ito's, for colour-blind readers).
 pub const PALETTE: [RGBColor; 8] = [

@@ -175,14 +175,7 @@ impl Figure for MapFigure {
             });
         }
         if !self.boundaries.is_empty() {
-            chart
-                .configure_series_labels()
-                .position(SeriesLabelPosition::UpperRight)
-                .background_style(WHITE.mix(0.85))
-                .border_style(BLACK.mix(0.4))
-                .label_font(ticks.clone())
-                .draw()
-                .map_err(PlotError::draw)?;
+            crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
         }
         // The colour bar: lower half neg…0, upper half 0…pos.
         // Round values on each side, placed where the bar shows them.

@@ -260,14 +260,7 @@ impl Figure for PanelsFigure {
                     });
             }
             if p.curves.len() > 1 {
-                chart
-                    .configure_series_labels()
-                    .position(SeriesLabelPosition::UpperRight)
-                    .background_style(WHITE.mix(0.85))
-                    .border_style(BLACK.mix(0.4))
-                    .label_font(ticks.clone())
-                    .draw()
-                    .map_err(PlotError::draw)?;
+                crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
             }
         }
         Ok(())

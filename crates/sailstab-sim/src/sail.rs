@@ -79,6 +79,31 @@ pub struct Heat {
     pub r_h_max_t: f64,
 }
 
+/// r_H = W_Γ/E_L (0 while no laser energy has arrived).
+pub fn r_h(w_gamma: f64, e_l: f64) -> f64 {
+    if e_l > 0.0 {
+        w_gamma / e_l
+    } else {
+        0.0
+    }
+}
+
+impl Trajectory {
+    /// Component `i` at every sample.
+    pub fn column(&self, i: usize) -> Vec<f64> {
+        self.states.iter().map(|z| z[i]).collect()
+    }
+
+    /// r_H at every sample.
+    pub fn r_h(&self) -> Vec<f64> {
+        self.heat
+            .iter()
+            .zip(&self.laser_energy)
+            .map(|(w, e)| r_h(*w, *e))
+            .collect()
+    }
+}
+
 /// Grid points per step at which the quantities are scanned for their
 /// extrema and crossings (then refined on the interpolant).
 const GRID_PER_STEP: usize = 4;
@@ -134,7 +159,6 @@ fn summarise(
             rows.extend_from_slice(&z);
         }
     }
-    let r_h = |w: f64, e: f64| if e > 0.0 { w / e } else { 0.0 };
     let mut decays = Vec::new();
     if grid.is_empty() {
         return Summary { decays, heat: None };
