@@ -71,12 +71,13 @@ pub fn solve<S: Sail<N>, const N: usize>(
     sail: &S,
     params: &NewtonParams,
 ) -> Result<Equilibrium, ModelError> {
-    let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != S::Y).collect();
+    let y = sail.cyclic();
+    let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != y).collect();
     let mut z = sail.paper_point();
     sail.check_state(&z)?;
     let (f0, _) = jacobian(sail, &z);
     // `f0` is finite for a valid state; the loop re-checks every iterate.
-    let paper_point_residual = residual(&f0, S::Y);
+    let paper_point_residual = residual(&f0, y);
     let done = |z: &[f64; N], residual: f64, acceleration_y: f64, iterations: usize| Equilibrium {
         state: z.to_vec(),
         residual,
@@ -93,9 +94,9 @@ pub fn solve<S: Sail<N>, const N: usize>(
                 what: "the right-hand side f(z) at the Newton iterate",
             });
         }
-        let r = residual(&f, S::Y);
+        let r = residual(&f, y);
         if r <= params.tolerance {
-            return Ok(done(&z, r, f[S::VY], iterations));
+            return Ok(done(&z, r, f[N / 2 + y], iterations));
         }
         if iterations == params.max_iterations {
             return Err(ModelError::EquilibriumNoConvergence {
@@ -114,7 +115,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
             Some(next) => z = next,
             None if r <= EQUILIBRIUM_TOLERANCE => {
                 // No step improves on rounding level: this is the equilibrium.
-                return Ok(done(&z, r, f[S::VY], iterations));
+                return Ok(done(&z, r, f[N / 2 + y], iterations));
             }
             None => {
                 return Err(ModelError::EquilibriumNoConvergence {
@@ -143,7 +144,7 @@ fn damped_step<S: Sail<N>, const N: usize>(
         }
         if next != *z && sail.check_state(&next).is_ok() {
             let (f, _) = jacobian(sail, &next);
-            let rn = residual(&f, S::Y);
+            let rn = residual(&f, sail.cyclic());
             if rn < r {
                 return Some(next);
             }

@@ -43,7 +43,7 @@ pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, 
     let equilibrium = solve(sail, &NewtonParams::default())?;
     let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
     let (_, j) = jacobian(sail, &z);
-    let char_poly = non_trivial_factor::<S, N>(&j)?;
+    let char_poly = non_trivial_factor(&j, sail.cyclic())?;
     Ok(Linearisation {
         equilibrium,
         jacobian: j.iter().map(|row| row.to_vec()).collect(),
@@ -62,21 +62,21 @@ pub fn char_poly_at<S: Sail<N>, const N: usize>(
 ) -> Result<Vec<f64>, ModelError> {
     sail.check_state(z)?;
     let (_, j) = jacobian(sail, z);
-    non_trivial_factor::<S, N>(&j)
+    non_trivial_factor(&j, sail.cyclic())
 }
 
-/// det(λI − J) / λ² for a Jacobian whose cyclic (y, ẏ) columns are checked
-/// to decouple; an error if J or the result is not finite.
-fn non_trivial_factor<S: Sail<N>, const N: usize>(
-    j: &[[f64; N]; N],
-) -> Result<Vec<f64>, ModelError> {
+/// det(λI − J) / λ² for a Jacobian whose cyclic (y, ẏ) columns (y at
+/// index `y`) are checked to decouple; an error if J or the result is not
+/// finite.
+fn non_trivial_factor<const N: usize>(j: &[[f64; N]; N], y: usize) -> Result<Vec<f64>, ModelError> {
     if j.iter().flatten().any(|v| !v.is_finite()) {
         return Err(ModelError::NonFinite {
             what: "the Jacobian",
         });
     }
-    check_cyclic(j, S::Y, S::VY)?;
-    let keep: Vec<usize> = (0..N).filter(|&i| i != S::Y && i != S::VY).collect();
+    let vy = N / 2 + y;
+    check_cyclic(j, y, vy)?;
+    let keep: Vec<usize> = (0..N).filter(|&i| i != y && i != vy).collect();
     let p = char_poly(&DMatrix::from_fn(keep.len(), keep.len(), |r, c| {
         j[keep[r]][keep[c]]
     }));

@@ -18,10 +18,11 @@ impl<D: DualNum<Primitive = f64> + Copy> Scalar for D {}
 pub trait Sail<const N: usize> {
     /// Short model name as used on the command line (`mm`, `ma`, `simple`).
     const NAME: &'static str;
-    /// Index of the cyclic coordinate y in the state.
-    const Y: usize = 1;
-    /// Index of ẏ in the state.
-    const VY: usize = N / 2 + 1;
+    /// Index in the state of the cyclic coordinate y, the position along
+    /// the beam (ẏ is at `N/2 + cyclic()`).
+    fn cyclic(&self) -> usize {
+        1
+    }
 
     /// Names of the state components, in order.
     fn state_names(&self) -> [&'static str; N];

@@ -444,6 +444,88 @@ impl Formula {
     }
 }
 
+impl Formula {
+    /// The formula with the slots `first..first + values.len()` fixed to
+    /// `values` (a design's parameters at one point), the later slots moved
+    /// down to close the gap, and every constant subexpression folded
+    /// (`(1 - epsilon)/2` becomes one number; a constant exponent becomes
+    /// a specialised power). Its value is the unbound formula's with those
+    /// slots set to `values` (tested).
+    pub fn bind(&self, first: usize, values: &[f64]) -> Formula {
+        let end = first + values.len();
+        let mut code: Vec<Op> = Vec::with_capacity(self.code.len());
+        for op in &self.code {
+            let op = match *op {
+                Op::Var(i) if (first..end).contains(&i) => Op::Const(values[i - first]),
+                Op::Var(i) if i >= end => Op::Var(i - values.len()),
+                op => op,
+            };
+            push_folded(&mut code, op);
+        }
+        let mut uses: Vec<usize> = code
+            .iter()
+            .filter_map(|op| match op {
+                Op::Var(i) => Some(*i),
+                _ => None,
+            })
+            .collect();
+        uses.sort_unstable();
+        uses.dedup();
+        Formula { code, uses }
+    }
+
+    /// The formula's value if it reads no slot.
+    pub fn constant(&self) -> Option<f64> {
+        match self.code.as_slice() {
+            [Op::Const(v)] => Some(*v),
+            _ => None,
+        }
+    }
+}
+
+/// Appends `op` to postfix `code`, evaluating it at once where its operands
+/// are constants (the same f64 operations `eval` would run).
+fn push_folded(code: &mut Vec<Op>, op: Op) {
+    let n = code.len();
+    let last = |k: usize| match code.get(n.wrapping_sub(k)) {
+        Some(Op::Const(v)) if n >= k => Some(*v),
+        _ => None,
+    };
+    match op {
+        Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::Call(_) => {
+            if let Some(a) = last(1) {
+                let f = Formula {
+                    code: vec![Op::Const(a), op],
+                    uses: Vec::new(),
+                };
+                code[n - 1] = Op::Const(f.eval::<f64>(&[]));
+                return;
+            }
+        }
+        Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+            if let (Some(a), Some(b)) = (last(2), last(1)) {
+                let f = Formula {
+                    code: vec![Op::Const(a), Op::Const(b), op],
+                    uses: Vec::new(),
+                };
+                code.truncate(n - 2);
+                code.push(Op::Const(f.eval::<f64>(&[])));
+                return;
+            }
+            if let (Op::Pow, Some(e)) = (op, last(1)) {
+                code[n - 1] = if e == e.trunc() && e.abs() <= 64.0 {
+                    Op::PowI(e as i32)
+                } else {
+                    Op::PowF(e)
+                };
+                return;
+            }
+        }
+        Op::Const(_) | Op::Var(_) => {}
+    }
+    code.push(op);
+}
+
 /// Postfix code for `n` (constant exponents specialised).
 fn compile(n: &Node, code: &mut Vec<Op>) {
     match n {
@@ -545,6 +627,27 @@ mod tests {
         let want = 3.0 * x * x + (x.cos() + x.sin()) * x.exp() + y * x.powf(y - 1.0) - 1.0;
         assert!((d.eps - want).abs() < 1e-14, "{} against {want}", d.eps);
         assert_eq!(f.uses(), &[0, 1]);
+    }
+
+    /// Binding parameters folds constants and keeps the value.
+    #[test]
+    fn binding_fixes_slots_and_folds_constants() {
+        let names = ["x", "a", "b", "X"];
+        let text = "x*(1 - a)/2 + sin(b)^2*X + x^b + cos(a*b)";
+        let f = Formula::parse(text, &names).unwrap();
+        let (a, b) = (0.3, 2.0);
+        let g = f.bind(1, &[a, b]);
+        assert_eq!(g.uses(), &[0, 1]);
+        for (x, xx) in [(0.7, -1.1), (-0.2, 0.4)] {
+            let (u, v) = (f.eval(&[x, a, b, xx]), g.eval(&[x, xx]));
+            assert!((u - v).abs() <= 1e-15 * u.abs(), "{u} {v}");
+        }
+        assert!(g.code.len() < f.code.len(), "{:?}", g.code);
+        assert!(g.code.contains(&Op::PowI(2)), "{:?}", g.code);
+        let k = Formula::parse("(1 - a)/2", &names)
+            .unwrap()
+            .bind(1, &[a, b]);
+        assert_eq!(k.constant(), Some((1.0 - a) / 2.0));
     }
 
     #[test]

@@ -10,8 +10,9 @@
 //! the beam).
 
 use super::expr::{line_col, Formula, FormulaError};
+use crate::any::ParamInfo;
 use crate::dalembert::{Geometry, Vec2};
-use crate::error::StateError;
+use crate::error::{ParamError, StateError};
 use crate::sail::{c, Scalar};
 use serde::Deserialize;
 use std::collections::BTreeMap;
@@ -121,6 +122,7 @@ pub struct DesignParam {
 
 #[derive(Debug, Clone, PartialEq)]
 struct Mass {
+    name: String,
     mass: Formula,
     x: Formula,
     y: Formula,
@@ -140,15 +142,25 @@ struct Force {
 }
 
 /// A design, parsed and checked: formulas compiled, names resolved.
+///
+/// The names a caller meets as `&'static str` (the design's, its state
+/// components', its parameters') are kept for the process's life: a
+/// design is read once.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
-    /// The state's names, coordinates then velocities (kept for the
-    /// process's life: a design is read once).
+    /// The state's names, coordinates then velocities.
     pub state_names: Vec<&'static str>,
-    pub name: String,
+    pub name: &'static str,
     pub description: String,
     pub coordinates: Vec<String>,
+    /// The index of the beam coordinate `y` among the coordinates.
+    pub y: usize,
     pub params: Vec<DesignParam>,
+    /// The parameters as [`SailSpec`](crate::any::SailSpec) lists them.
+    pub param_info: Vec<ParamInfo>,
+    /// The file's text (an ensemble's settings carry it, so that its
+    /// shards can be merged without the file).
+    pub source: String,
     masses: Vec<Mass>,
     mirrors: Vec<Mirror>,
     forces: Vec<Force>,
@@ -175,10 +187,10 @@ impl Design {
             at(offset, e.message().to_string())
         })?;
         let q = raw.coordinates.len();
-        if q == 0 || q > 8 {
+        if q == 0 || q > MAX_Q {
             return Err(at(
                 0,
-                format!("{q} coordinates: between 1 and 8 are supported"),
+                format!("{q} coordinates: between 1 and {MAX_Q} are supported"),
             ));
         }
         let coordinates: Vec<String> = raw
@@ -227,8 +239,19 @@ impl Design {
                 ));
             }
             mass_names.push(m.name.get_ref().clone());
+            let mass = formula(&m.mass, &names_ref)?;
+            if mass.uses().iter().any(|&i| i < 2 * q) {
+                return Err(at(
+                    m.mass.span().start,
+                    format!(
+                        "the mass of '{}' may depend on the parameters only",
+                        m.name.get_ref()
+                    ),
+                ));
+            }
             masses.push(Mass {
-                mass: formula(&m.mass, &names_ref)?,
+                name: m.name.get_ref().clone(),
+                mass,
                 x: formula(&m.x, &names_ref)?,
                 y: formula(&m.y, &names_ref)?,
             });
@@ -334,16 +357,34 @@ impl Design {
                 ));
             }
         }
-        let state_names: Vec<&'static str> = names[..2 * q]
+        let y = coordinates.iter().position(|c| c == "y").ok_or_else(|| {
+            at(
+                raw.coordinates[0].span().start,
+                "no coordinate called 'y': the beam pushes the sail along y, its position along \
+                 the beam, which must be one of the coordinates"
+                    .into(),
+            )
+        })?;
+        let keep = |n: &str| -> &'static str { Box::leak(n.to_string().into_boxed_str()) };
+        let state_names: Vec<&'static str> = names[..2 * q].iter().map(|n| keep(n)).collect();
+        let param_info = params
             .iter()
-            .map(|n| &*Box::leak(n.clone().into_boxed_str()))
+            .map(|p| ParamInfo {
+                name: keep(&p.name),
+                symbol: keep(&p.name),
+                range: keep(&p.range()),
+                ratio_of: None,
+            })
             .collect();
         Ok(Design {
             state_names,
-            name: raw.name,
+            name: keep(&raw.name),
             description: raw.description,
             coordinates,
+            y,
             params,
+            param_info,
+            source: text.to_string(),
             masses,
             mirrors,
             forces,
@@ -361,55 +402,156 @@ impl Design {
     }
 
     /// Checks `values` (one per parameter) against the allowed ranges.
-    pub fn check_params(&self, values: &[f64]) -> Result<(), String> {
-        for (p, v) in self.params.iter().zip(values) {
-            if !v.is_finite() || p.min.is_some_and(|m| *v < m) || p.max.is_some_and(|m| *v > m) {
-                return Err(format!(
-                    "{} = {v} is outside its range [{}, {}]",
-                    p.name,
-                    p.min.map_or("-inf".into(), |m| m.to_string()),
-                    p.max.map_or("inf".into(), |m| m.to_string())
-                ));
+    pub fn check_params(&self, values: &[f64]) -> Result<(), ParamError> {
+        for ((p, info), &value) in self.params.iter().zip(&self.param_info).zip(values) {
+            if !value.is_finite() {
+                return Err(ParamError::NotFinite {
+                    name: info.name,
+                    value,
+                });
+            }
+            if p.min.is_some_and(|m| value < m) || p.max.is_some_and(|m| value > m) {
+                return Err(ParamError::OutOfRange {
+                    name: info.name,
+                    value,
+                    range: info.range,
+                });
             }
         }
         Ok(())
     }
+
+    /// The names of the point masses, in the file's order.
+    pub fn mass_names(&self) -> Vec<&str> {
+        self.masses.iter().map(|m| m.name.as_str()).collect()
+    }
+
+    /// The names of the validity conditions, in the file's order.
+    pub fn condition_names(&self) -> Vec<&str> {
+        self.valid.iter().map(|(n, _)| n.as_str()).collect()
+    }
+
+    /// Whether the design defines the dampers' dissipated power.
+    pub fn has_dissipated_power(&self) -> bool {
+        self.dissipated.is_some()
+    }
+
+    /// The formulas at the parameter point `values` (one per parameter,
+    /// checked against the ranges): parameters bound, constants folded.
+    fn bind(&self, values: &[f64]) -> Result<Bound, ParamError> {
+        self.check_params(values)?;
+        let q = self.coordinates.len();
+        let b = |f: &Formula| f.bind(2 * q, values);
+        Ok(Bound {
+            masses: self
+                .masses
+                .iter()
+                .map(|m| b(&m.mass).eval::<f64>(&[0.0; 2 * MAX_Q + 1]))
+                .collect(),
+            positions: self.masses.iter().map(|m| [b(&m.x), b(&m.y)]).collect(),
+            mirrors: self
+                .mirrors
+                .iter()
+                .map(|m| Mirror {
+                    mass: m.mass,
+                    normal: [b(&m.normal[0]), b(&m.normal[1])],
+                    scale: m.scale.as_ref().map(b),
+                })
+                .collect(),
+            forces: self
+                .forces
+                .iter()
+                .map(|f| Force {
+                    mass: f.mass,
+                    f: [b(&f.f[0]), b(&f.f[1])],
+                })
+                .collect(),
+            generalised: self.generalised.iter().map(|(k, g)| (*k, b(g))).collect(),
+            beam: b(&self.beam),
+            dissipated: self.dissipated.as_ref().map(b),
+            valid: self.valid.iter().map(|(_, f)| b(f)).collect(),
+        })
+    }
+}
+
+impl DesignParam {
+    /// The allowed range as text, `[min, max]` with ±inf where open.
+    pub fn range(&self) -> String {
+        format!(
+            "[{}, {}]",
+            self.min.map_or("-inf".into(), |m| m.to_string()),
+            self.max.map_or("inf".into(), |m| m.to_string())
+        )
+    }
+}
+
+/// The most coordinates a design may have.
+pub const MAX_Q: usize = 8;
+
+/// A design's formulas at one parameter point (slots: the coordinates,
+/// their velocities, then X).
+#[derive(Debug, Clone, PartialEq)]
+struct Bound {
+    masses: Vec<f64>,
+    positions: Vec<[Formula; 2]>,
+    mirrors: Vec<Mirror>,
+    forces: Vec<Force>,
+    generalised: Vec<(usize, Formula)>,
+    beam: Formula,
+    dissipated: Option<Formula>,
+    valid: Vec<Formula>,
 }
 
 /// A design at parameter values, as the engine's [`Geometry`] with `Q`
-/// coordinates (the design's number).
+/// coordinates (the design's number). Its formulas are bound to the values
+/// once, at construction; an evaluation reads its slots from the stack.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignGeometry<const Q: usize> {
     pub design: Arc<Design>,
     pub values: Vec<f64>,
+    bound: Arc<Bound>,
 }
 
+/// The slots of a bound formula: q, v, then X.
+type Slots<S> = [S; 2 * MAX_Q + 1];
+
 impl<const Q: usize> DesignGeometry<Q> {
-    /// The design at `values` (one per parameter); `Q` must be its number of
-    /// coordinates.
-    pub fn new(design: Arc<Design>, values: Vec<f64>) -> Result<Self, String> {
+    /// The design at `values` (one per parameter, in the file's order,
+    /// checked against the ranges); `Q` must be its number of coordinates.
+    pub fn new(design: Arc<Design>, values: Vec<f64>) -> Result<Self, ParamError> {
         if design.coordinates.len() != Q {
-            return Err(format!(
+            return Err(ParamError::NotApplicable(format!(
                 "the design has {} coordinates, not {Q}",
                 design.coordinates.len()
-            ));
+            )));
         }
         if values.len() != design.params.len() {
-            return Err("one value per parameter is needed".into());
+            return Err(ParamError::NotApplicable(format!(
+                "{} values for the design's {} parameters",
+                values.len(),
+                design.params.len()
+            )));
         }
-        design.check_params(&values)?;
-        Ok(DesignGeometry { design, values })
+        let bound = Arc::new(design.bind(&values)?);
+        Ok(DesignGeometry {
+            design,
+            values,
+            bound,
+        })
     }
 
-    /// The formulas' slots at (q, v): coordinates, velocities, parameters,
-    /// and a last one for X.
-    fn slots<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<S> {
-        let mut s = Vec::with_capacity(2 * Q + self.values.len() + 1);
-        s.extend_from_slice(q);
-        s.extend_from_slice(v);
-        s.extend(self.values.iter().map(|p| c::<S>(*p)));
-        s.push(S::zero());
+    /// The slots at (q, v), X = 0.
+    fn slots<S: Scalar>(q: &[S; Q], v: &[S; Q]) -> Slots<S> {
+        let mut s = [S::zero(); 2 * MAX_Q + 1];
+        s[..Q].copy_from_slice(q);
+        s[Q..2 * Q].copy_from_slice(v);
         s
+    }
+
+    /// The validity conditions' values at q, in the file's order.
+    pub fn conditions(&self, q: &[f64; Q]) -> Vec<f64> {
+        let s = Self::slots(q, &[0.0; Q]);
+        self.bound.valid.iter().map(|f| f.eval(&s)).collect()
     }
 }
 
@@ -419,35 +561,32 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn masses(&self) -> Vec<f64> {
-        let s = self.slots(&[0.0; Q], &[0.0; Q]);
-        self.design.masses.iter().map(|m| m.mass.eval(&s)).collect()
+        self.bound.masses.clone()
     }
 
     fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<Vec2<S>> {
-        let s = self.slots(q, &[S::zero(); Q]);
-        self.design
-            .masses
+        let s = Self::slots(q, &[S::zero(); Q]);
+        self.bound
+            .positions
             .iter()
-            .map(|m| [m.x.eval(&s), m.y.eval(&s)])
+            .map(|[x, y]| [x.eval(&s), y.eval(&s)])
             .collect()
     }
 
     fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<Vec2<S>> {
-        let mut s = self.slots(q, v);
-        let x = self.positions(q);
-        let mut f = vec![[S::zero(); 2]; self.design.masses.len()];
-        let last = s.len() - 1;
-        for m in &self.design.mirrors {
+        let mut s = Self::slots(q, v);
+        let mut f = vec![[S::zero(); 2]; self.bound.masses.len()];
+        for m in &self.bound.mirrors {
             let n = [m.normal[0].eval(&s), m.normal[1].eval(&s)];
-            s[last] = x[m.mass][0];
-            let intensity = self.design.beam.eval(&s);
+            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
+            let intensity = self.bound.beam.eval(&s);
             let scale = m.scale.as_ref().map_or(c::<S>(1.0), |k| k.eval(&s));
             // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
             let k = -(scale * intensity * n[1] * n[1]);
             f[m.mass][0] += k * n[0];
             f[m.mass][1] += k * n[1];
         }
-        for force in &self.design.forces {
+        for force in &self.bound.forces {
             f[force.mass][0] += force.f[0].eval(&s);
             f[force.mass][1] += force.f[1].eval(&s);
         }
@@ -455,18 +594,16 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn generalised_forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q] {
-        let s = self.slots(q, v);
+        let s = Self::slots(q, v);
         let mut out = [S::zero(); Q];
-        for (k, g) in &self.design.generalised {
+        for (k, g) in &self.bound.generalised {
             out[*k] += g.eval(&s);
         }
         out
     }
 
     fn check(&self, q: &[f64; Q]) -> Result<(), StateError> {
-        let s = self.slots(q, &[0.0; Q]);
-        for (name, f) in &self.design.valid {
-            let value = f.eval(&s);
+        for ((name, _), value) in self.design.valid.iter().zip(self.conditions(q)) {
             if value.is_nan() || value <= 0.0 {
                 return Err(StateError::Design {
                     condition: name.clone(),
@@ -482,22 +619,20 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn dissipated_power(&self, q: &[f64; Q], v: &[f64; Q]) -> Option<f64> {
-        let s = self.slots(q, v);
-        self.design.dissipated.as_ref().map(|d| d.eval(&s))
+        let s = Self::slots(q, v);
+        self.bound.dissipated.as_ref().map(|d| d.eval(&s))
     }
 
     fn intercepted_power(&self, q: &[f64; Q]) -> Option<f64> {
-        if self.design.mirrors.is_empty() {
+        if self.bound.mirrors.is_empty() {
             return None;
         }
-        let mut s = self.slots(q, &[0.0; Q]);
-        let x = self.positions(q);
-        let last = s.len() - 1;
+        let mut s = Self::slots(q, &[0.0; Q]);
         let mut total = 0.0;
-        for m in &self.design.mirrors {
+        for m in &self.bound.mirrors {
             let ny = m.normal[1].eval(&s);
-            s[last] = x[m.mass][0];
-            total += self.design.beam.eval(&s) * (-ny);
+            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
+            total += self.bound.beam.eval(&s) * (-ny);
         }
         Some(total)
     }
@@ -509,6 +644,10 @@ macro_rules! design_sail {
     ($($q:literal => $n:literal),*) => {$(
         impl crate::sail::Sail<$n> for crate::dalembert::Engine<DesignGeometry<$q>> {
             const NAME: &'static str = "design";
+
+            fn cyclic(&self) -> usize {
+                self.0.design.y
+            }
 
             fn state_names(&self) -> [&'static str; $n] {
                 std::array::from_fn(|i| self.0.design.state_names[i])
