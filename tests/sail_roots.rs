@@ -68,7 +68,7 @@ proptest! {
         let poly = Poly::new(&lin.char_poly).unwrap();
         let roots = poly.roots().unwrap();
         prop_assert_eq!(roots.roots.iter().map(|r| r.multiplicity).sum::<usize>(), 6);
-        let j = reduced(&lin.jacobian, <MmSail as Sail<8>>::Y, <MmSail as Sail<8>>::VY);
+        let j = reduced(&lin.jacobian, sail.cyclic(), 4 + sail.cyclic());
         if let Err(msg) = check(&roots, &j) {
             return Err(TestCaseError::fail(msg));
         }
@@ -81,7 +81,7 @@ proptest! {
         let sail = MaSail(MaParams::new(d, phi, k, g, a0).unwrap());
         let lin = linearise(&sail).unwrap();
         let roots = Poly::new(&lin.char_poly).unwrap().roots().unwrap();
-        let j = reduced(&lin.jacobian, <MaSail as Sail<8>>::Y, <MaSail as Sail<8>>::VY);
+        let j = reduced(&lin.jacobian, sail.cyclic(), 4 + sail.cyclic());
         if let Err(msg) = check(&roots, &j) {
             return Err(TestCaseError::fail(msg));
         }

@@ -124,11 +124,32 @@ pub struct SailArgs {
     /// Rest half-angle α₀ of the MA hinge, (0, π) without π/2 [default: 1]
     #[arg(long, allow_hyphen_values = true)]
     pub alpha0: Option<f64>,
+    /// A sail design file (TOML, docs/designs.md) instead of a built-in
+    /// model; its parameters are set with --set (or the flags above, where
+    /// it has a parameter of that name)
+    #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "preset"])]
+    pub design: Option<std::path::PathBuf>,
+    /// Set a parameter by name, e.g. --set gamma=0.02 (repeatable; after
+    /// the flags above)
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = name_value, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+}
+
+/// `NAME=VALUE` with a number for VALUE.
+fn name_value(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}': expected NAME=VALUE, e.g. gamma=0.02"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}': '{}' is not a number", value.trim()))?;
+    Ok((sailstab_model::any::canonical_name(name.trim()), v))
 }
 
 impl SailArgs {
-    /// The parameters given as flags, by name.
-    pub fn given(&self) -> Vec<(&'static str, f64)> {
+    /// The parameters given, by name: the named flags, then every --set.
+    pub fn given(&self) -> Vec<(String, f64)> {
         sailstab_model::any::given_values([
             self.delta0,
             self.epsilon,
@@ -139,6 +160,8 @@ impl SailArgs {
             self.gamma,
             self.alpha0,
         ])
+        .map(|(n, v)| (n.to_string(), v))
+        .chain(self.set.iter().cloned())
         .collect()
     }
 }
@@ -328,7 +351,16 @@ pub struct EnsemblePlanArgs {
         allow_hyphen_values = true
     )]
     pub ranges: Vec<String>,
-    /// Initial-condition values per component (x, θ, ẋ, θ̇), from −A to A
+    /// The state components offset from the equilibrium, comma-separated
+    /// (each on a grid of --ic-points values)
+    #[arg(
+        long,
+        value_delimiter = ',',
+        default_value = "x,theta,vx,vtheta",
+        value_name = "LIST"
+    )]
+    pub ic: Vec<String>,
+    /// Initial-condition values per component of --ic, from −A to A
     #[arg(long, default_value_t = 7, value_parser = count, allow_hyphen_values = true)]
     pub ic_points: usize,
     /// The initial offsets' amplitude A

@@ -79,7 +79,8 @@ impl Dimensional {
 #[derive(Serialize)]
 pub struct EigReport {
     pub char_poly: Vec<f64>,
-    pub char_poly_closed_form: Vec<f64>,
+    /// `null` for a design that prints no closed form.
+    pub char_poly_closed_form: Option<Vec<f64>>,
     pub eigenvalues: Vec<RootJson>,
     /// Which polynomial the eigenvalues and the verdict are of.
     pub eigenvalues_of: &'static str,
@@ -87,7 +88,7 @@ pub struct EigReport {
     pub jacobian: Vec<Vec<f64>>,
     pub model: &'static str,
     pub params: ParamValues,
-    pub routes_max_rel_diff: f64,
+    pub routes_max_rel_diff: Option<f64>,
     pub routh_hurwitz: RouthHurwitzJson<'static>,
     pub spectral_abscissa: SpectralAbscissaJson,
     pub stability: &'static str,
@@ -107,18 +108,24 @@ pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> 
         char_poly,
         trivial_zero_roots,
     } = sail.linearise()?;
-    let closed = sail.char_poly(CharPolyRoute::ClosedForm)?;
+    let closed = if sail.has_closed_form() {
+        Some(sail.char_poly(CharPolyRoute::ClosedForm)?)
+    } else {
+        None
+    };
     // The eigenvalues and the verdict are those of the polynomial every
     // command uses: the closed form where it is explicit in the parameters
     // (its structural zeros exact: the simple sail's odd coefficients), the
     // AD route's where it needs the solved equilibrium (MA).
-    let (analysed, eigenvalues_of) = match sail.default_route() {
-        CharPolyRoute::Ad => (&char_poly, "char_poly"),
-        _ => (&closed, "char_poly_closed_form"),
+    let (analysed, eigenvalues_of) = match (sail.default_route(), &closed) {
+        (CharPolyRoute::ClosedForm, Some(c)) => (c, "char_poly_closed_form"),
+        _ => (&char_poly, "char_poly"),
     };
     let analysis = analyse(&Poly::new(analysed)?)?;
     Ok(EigReport {
-        routes_max_rel_diff: routes_max_rel_diff(&char_poly, &closed, &jacobian),
+        routes_max_rel_diff: closed
+            .as_ref()
+            .map(|c| routes_max_rel_diff(&char_poly, c, &jacobian)),
         char_poly,
         char_poly_closed_form: closed,
         eigenvalues: analysis.roots_json(),
@@ -191,19 +198,9 @@ impl fmt::Display for EigReport {
             "power", "AD route", "closed form"
         )?;
         let deg = self.char_poly.len().saturating_sub(1);
-        for (i, (a, c)) in self
-            .char_poly
-            .iter()
-            .zip(&self.char_poly_closed_form)
-            .enumerate()
-        {
-            writeln!(
-                f,
-                "  {:<6} {:>22} {:>22}",
-                deg - i,
-                num(Some(*a)),
-                num(Some(*c))
-            )?;
+        for (i, a) in self.char_poly.iter().enumerate() {
+            let c = self.char_poly_closed_form.as_ref().map(|c| c[i]);
+            writeln!(f, "  {:<6} {:>22} {:>22}", deg - i, num(Some(*a)), num(c))?;
         }
         let of = match self.eigenvalues_of {
             "char_poly" => "AD route",

@@ -12,7 +12,7 @@ use crate::error::CliError;
 use crate::output::{emit, Format, Report, Sink};
 use crate::simulate::dop853_params;
 use indicatif::{ProgressBar, ProgressStyle};
-use sailstab_model::any::{canonical_name, Model};
+use sailstab_model::any::{canonical_name, Model, SailSpec};
 use sailstab_sim::ensemble::{
     run_jobs, statistics, EnsembleResult, Plan, Record, Vary, PAPER_RANGES, QUANTITIES,
 };
@@ -127,17 +127,22 @@ impl Report for EnsembleReport {
     }
 }
 
-/// The base point as the model crate takes it: the model and the values
-/// set over its defaults (a preset's, then the flags').
-fn base(a: &SailArgs) -> Result<(Model, Vec<(String, f64)>), CliError> {
-    let spec = crate::sail::spec(a)?;
+/// The base point as the model crate takes it: the model's or design's
+/// defaults and the values set over them (a preset's, then the flags').
+fn base(a: &SailArgs) -> Result<(SailSpec, Vec<(String, f64)>), CliError> {
+    crate::sail::spec(a)?;
     let mut given: Vec<(String, f64)> = Vec::new();
-    if let Some(p) = &a.preset {
-        let preset = sailstab_model::presets::preset(p)?;
-        given.extend(preset.values().map(|(n, v)| (n.to_string(), v)));
-    }
-    given.extend(a.given().into_iter().map(|(n, v)| (n.to_string(), v)));
-    Ok((spec.model(), given))
+    let origin = match (&a.design, &a.preset) {
+        (Some(_), _) => crate::sail::origin(a)?,
+        (None, Some(p)) => {
+            let preset = sailstab_model::presets::preset(p)?;
+            given.extend(preset.values().map(|(n, v)| (n.to_string(), v)));
+            SailSpec::new(Model::from_name(&preset.model)?)
+        }
+        (None, None) => crate::sail::origin(a)?,
+    };
+    given.extend(a.given());
+    Ok((origin, given))
 }
 
 /// `NAME=FROM:TO[:log]`.
@@ -193,7 +198,7 @@ fn usage(e: SimError) -> CliError {
 
 /// The plan from the flags, checked.
 pub fn plan(a: &EnsemblePlanArgs) -> Result<Plan, CliError> {
-    let (model, given) = base(&a.sail)?;
+    let (origin, given) = base(&a.sail)?;
     let params = dop853_params(&a.integrator)?;
     let ranges: Vec<(String, f64, f64, bool)> = a
         .ranges
@@ -206,8 +211,8 @@ pub fn plan(a: &EnsemblePlanArgs) -> Result<Plan, CliError> {
         if spec.param(name).is_none() {
             let known: Vec<&str> = spec.params().iter().map(|p| p.name).collect();
             return Err(CliError::Usage(format!(
-                "--vary: '{name}' is not a parameter of the {} model (it has {})",
-                model.name(),
+                "--vary: '{name}' is not a parameter of the {} sail (it has {})",
+                spec.name(),
                 known.join(", ")
             )));
         }
@@ -257,10 +262,10 @@ pub fn plan(a: &EnsemblePlanArgs) -> Result<Plan, CliError> {
         )));
     }
     Ok(Plan {
-        model,
+        origin,
         base: given,
         vary,
-        ic_names: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
+        ic_names: a.ic.iter().map(|n| n.trim().to_string()).collect(),
         ic_points: a.ic_points,
         ic_max: a.ic_max,
         t_end: a.t_end,

@@ -365,7 +365,7 @@ fn run_curve(a: &EpCurveArgs) -> Result<(), CliError> {
         });
     }
     let report = CurveReport {
-        model: base.model().name(),
+        model: base.name(),
         x: axis.name,
         rows,
     };

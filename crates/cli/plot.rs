@@ -245,7 +245,7 @@ fn eig_live(a: &PlotEigArgs) -> Result<(EigFigure, String), CliError> {
     for r in &ratios {
         let col_spec: SailSpec = match r {
             Some(v) => base.with("k_ratio", *v)?,
-            None => base,
+            None => base.clone(),
         };
         let axis = AxisFlags {
             prefix: "x",

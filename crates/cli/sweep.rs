@@ -70,20 +70,20 @@ impl AxisFlags<'_> {
         let info = spec.param(&name).ok_or_else(|| {
             let known: Vec<&str> = spec.params().iter().map(|q| q.name).collect();
             CliError::Usage(format!(
-                "--{p} {}: the {} model has no such parameter (its parameters: {})",
+                "--{p} {}: the {} sail has no such parameter (its parameters: {})",
                 self.name,
-                spec.model().name(),
+                spec.name(),
                 known.join(", ")
             ))
         })?;
         for (given, _) in sail.given() {
             let related = given == info.name
-                || info.ratio_of == Some(given)
-                || spec.param(given).and_then(|g| g.ratio_of) == Some(info.name);
+                || info.ratio_of == Some(given.as_str())
+                || spec.param(&given).and_then(|g| g.ratio_of) == Some(info.name);
             if related {
                 return Err(CliError::Usage(format!(
                     "--{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
-                    flag(given)
+                    flag(&given)
                 )));
             }
         }

@@ -11,7 +11,7 @@ use numpy::{IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods};
 use pyo3::exceptions::{PyRuntimeError, PyValueError};
 use pyo3::prelude::*;
 use pyo3::types::PyDict;
-use sailstab_model::any::{AnySail, CharPolyRoute, Model, SailSpec};
+use sailstab_model::any::{AnySail, CharPolyRoute, SailSpec};
 use sailstab_model::error::{ModelError, ParamError};
 use sailstab_poly::error::PolyError;
 use sailstab_poly::poly::Poly;
@@ -57,35 +57,7 @@ fn sail_spec(
     preset: Option<&str>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<SailSpec> {
-    let model = model
-        .map(Model::from_name)
-        .transpose()
-        .map_err(param_error)?;
-    let mut spec = match preset {
-        Some(name) => {
-            let spec = SailSpec::preset(name).map_err(param_error)?;
-            if let Some(m) = model.filter(|&m| m != spec.model()) {
-                return Err(value_error(format!(
-                    "preset '{name}' is for the {} model, not the {} model given",
-                    spec.model().name(),
-                    m.name()
-                )));
-            }
-            spec
-        }
-        None => SailSpec::new(model.unwrap_or_default()),
-    };
-    if let Some(params) = params {
-        for (k, v) in params.iter() {
-            let name: String = k.extract()?;
-            let v: f64 = v
-                .extract()
-                .map_err(|_| value_error(format!("{name}: expected a number")))?;
-            spec.set(&name, v)
-                .map_err(|e| value_error(format!("{name}: {e}")))?;
-        }
-    }
-    Ok(spec)
+    sailstab_cli::sail::spec(&sail_args(model, preset, params)?).map_err(cli_error)
 }
 
 fn sail(
@@ -486,15 +458,23 @@ fn cli_error(e: CliError) -> PyErr {
     }
 }
 
-/// The CLI's sail flags from the keywords.
+/// The CLI's sail flags from the keywords (the parameters as `--set`).
 fn sail_args(
     model: Option<&str>,
     preset: Option<&str>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<SailArgs> {
-    // Validated as `eig` does it first: an unknown name gets its message.
-    sail_spec(model, preset, params)?;
-    let mut a = SailArgs {
+    let mut set = Vec::new();
+    if let Some(params) = params {
+        for (k, v) in params.iter() {
+            let name = sailstab_model::any::canonical_name(&k.extract::<String>()?);
+            let v: f64 = v
+                .extract()
+                .map_err(|_| value_error(format!("{name}: expected a number")))?;
+            set.push((name, v));
+        }
+    }
+    Ok(SailArgs {
         model: model.map(String::from),
         preset: preset.map(String::from),
         delta0: None,
@@ -505,26 +485,9 @@ fn sail_args(
         k_ratio: None,
         gamma: None,
         alpha0: None,
-    };
-    if let Some(params) = params {
-        for (k, v) in params.iter() {
-            let name = sailstab_model::any::canonical_name(&k.extract::<String>()?);
-            let v: f64 = v.extract()?;
-            let slot = match name.as_str() {
-                "delta0" => &mut a.delta0,
-                "epsilon" => &mut a.epsilon,
-                "phi" => &mut a.phi,
-                "phi_ratio" => &mut a.phi_ratio,
-                "k" => &mut a.k,
-                "k_ratio" => &mut a.k_ratio,
-                "gamma" => &mut a.gamma,
-                "alpha0" => &mut a.alpha0,
-                other => return Err(value_error(format!("{other}: not a parameter"))),
-            };
-            *slot = Some(v);
-        }
-    }
-    Ok(a)
+        design: None,
+        set,
+    })
 }
 
 fn out() -> OutputArgs {
@@ -769,6 +732,7 @@ fn ensemble<'py>(
         }),
         values,
         ranges: range_flags,
+        ic: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
         ic_points,
         ic_max,
         t_end,

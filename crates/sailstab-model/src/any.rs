@@ -28,6 +28,8 @@
 //! # Ok::<(), sailstab_model::error::ModelError>(())
 //! ```
 
+use crate::design::file::Design;
+use crate::design::sail::{each_design, DesignSail};
 use crate::equilibrium::{solve, Equilibrium, NewtonParams};
 use crate::error::{ModelError, ParamError, StateError};
 use crate::linearise::{linearise, Linearisation};
@@ -41,6 +43,7 @@ use crate::sail::Sail;
 use crate::simple::{self, SimpleSail, SimpleSpec};
 use serde::Serialize;
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// The sail models of the library; the default is the paper's main one,
 /// the MM sail.
@@ -146,6 +149,34 @@ impl Model {
         }
     }
 
+    /// The SI scales of the nominal sail ([`SiScales`]) in the model's
+    /// units.
+    pub fn si_scales(self) -> SiScales {
+        let inputs = NominalInputs::default();
+        let mm = Scales::from_inputs(&inputs);
+        let (l, area) = (inputs.l, inputs.area);
+        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit, halves: f64| SiScales {
+            t_s,
+            k_s: m * len / (t_s * t_s),
+            k_unit,
+            gamma_s: m * len / t_s,
+            gamma_unit,
+            laser_energy: C * t_s / (halves * l),
+        };
+        match self {
+            Model::Mm => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s", 2.0),
+            Model::Simple => {
+                let m = 2.0 * mm.m1;
+                let t_s = (m * l * C / (2.0 * mm.i0 * area)).sqrt();
+                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s", 2.0)
+            }
+            Model::Ma => {
+                let t_s = ma_time_scale(mm.m1, l, mm.i0, area);
+                of_mass(mm.m1, t_s, l, "N", "N s", 1.0)
+            }
+        }
+    }
+
     /// Why a relative parameter this model does not define is missing.
     fn no_relative_form(self, name: &str) -> Option<ParamError> {
         let (name, why) = match (self, name) {
@@ -167,15 +198,18 @@ pub fn canonical_name(name: &str) -> String {
     name.replace('-', "_")
 }
 
-/// A model's parameters as a user states them, before validation.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A sail's parameters as a user states them, before validation: a
+/// built-in model's, or a design file's ([`SailSpec::design`]).
+#[derive(Debug, Clone, PartialEq)]
 pub struct SailSpec(Spec);
 
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 enum Spec {
     Mm(MmSpec),
     Ma(MaSpec),
     Simple(SimpleSpec),
+    /// The design and one value per parameter, in the file's order.
+    Design(Arc<Design>, Vec<f64>),
 }
 
 impl SailSpec {
@@ -204,22 +238,42 @@ impl SailSpec {
         Ok(spec)
     }
 
-    /// The model.
-    pub fn model(&self) -> Model {
+    /// A design's defaults.
+    pub fn design(design: Arc<Design>) -> SailSpec {
+        let values = design.defaults();
+        SailSpec(Spec::Design(design, values))
+    }
+
+    /// The built-in model, if it is one (not a design).
+    pub fn model(&self) -> Option<Model> {
         match self.0 {
-            Spec::Mm(_) => Model::Mm,
-            Spec::Ma(_) => Model::Ma,
-            Spec::Simple(_) => Model::Simple,
+            Spec::Mm(_) => Some(Model::Mm),
+            Spec::Ma(_) => Some(Model::Ma),
+            Spec::Simple(_) => Some(Model::Simple),
+            Spec::Design(..) => None,
+        }
+    }
+
+    /// The model's or the design's name.
+    pub fn name(&self) -> &'static str {
+        match (&self.0, self.model()) {
+            (Spec::Design(d, _), _) => d.name,
+            (_, Some(m)) => m.name(),
+            (_, None) => "design",
         }
     }
 
     /// The parameters [`SailSpec::set`] takes.
-    pub fn params(&self) -> &'static [ParamInfo] {
-        self.model().params()
+    pub fn params(&self) -> &[ParamInfo] {
+        match (&self.0, self.model()) {
+            (Spec::Design(d, _), _) => &d.param_info,
+            (_, Some(m)) => m.params(),
+            (_, None) => &[],
+        }
     }
 
-    /// The parameter called `name` (either spelling), if the model has it.
-    pub fn param(&self, name: &str) -> Option<&'static ParamInfo> {
+    /// The parameter called `name` (either spelling), if the sail has it.
+    pub fn param(&self, name: &str) -> Option<&ParamInfo> {
         let name = canonical_name(name);
         self.params().iter().find(|p| p.name == name)
     }
@@ -230,7 +284,27 @@ impl SailSpec {
     /// an error that lists the names it has.
     pub fn set(&mut self, name: &str, v: f64) -> Result<(), ParamError> {
         let name = canonical_name(name);
-        let model = self.model();
+        let unknown = |s: &SailSpec, name: String| {
+            let relative = s.model().and_then(|m| m.no_relative_form(&name));
+            relative.unwrap_or_else(|| {
+                let known: Vec<&str> = s.params().iter().map(|p| p.name).collect();
+                ParamError::NotAParameter {
+                    name,
+                    model: s.name(),
+                    known: known.join(", "),
+                }
+            })
+        };
+        if let Spec::Design(d, values) = &mut self.0 {
+            let i = d.param_info.iter().position(|p| p.name == name);
+            return match i {
+                Some(i) => {
+                    values[i] = v;
+                    Ok(())
+                }
+                None => Err(unknown(self, name)),
+            };
+        }
         match (&mut self.0, name.as_str()) {
             (Spec::Mm(s), "delta0") => s.delta0 = v,
             (Spec::Mm(s), "epsilon") => s.epsilon = v,
@@ -247,33 +321,25 @@ impl SailSpec {
             (Spec::Simple(s), "delta0") => s.delta0 = v,
             (Spec::Simple(s), "phi") => s.phi = Value::Absolute(v),
             (Spec::Simple(s), "phi_ratio") => s.phi = Value::Ratio(v),
-            _ => {
-                return Err(model.no_relative_form(&name).unwrap_or_else(|| {
-                    let known: Vec<&str> = model.params().iter().map(|p| p.name).collect();
-                    ParamError::NotAParameter {
-                        name,
-                        model: model.name(),
-                        known: known.join(", "),
-                    }
-                }))
-            }
+            _ => return Err(unknown(self, name)),
         }
         Ok(())
     }
 
     /// The same spec with parameter `name` set to `v`.
     pub fn with(&self, name: &str, v: f64) -> Result<SailSpec, ParamError> {
-        let mut s = *self;
+        let mut s = self.clone();
         s.set(name, v)?;
         Ok(s)
     }
 
     /// The validated sail (relative values resolved against the minima).
     pub fn resolve(&self) -> Result<AnySail, ParamError> {
-        Ok(match self.0 {
+        Ok(match &self.0 {
             Spec::Mm(s) => AnySail::Mm(MmSail(s.resolve()?)),
             Spec::Ma(s) => AnySail::Ma(MaSail(s.resolve()?)),
             Spec::Simple(s) => AnySail::Simple(SimpleSail(s.resolve()?)),
+            Spec::Design(d, v) => AnySail::Design(DesignSail::new(d.clone(), v.clone())?),
         })
     }
 
@@ -285,7 +351,7 @@ impl SailSpec {
         if self.param("gamma").is_none() {
             return Err(ParamError::NotApplicable(format!(
                 "the {} sail has no damping gamma",
-                self.model().name()
+                self.name()
             ))
             .into());
         }
@@ -423,38 +489,46 @@ pub trait SailVisitor {
     fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output;
 }
 
-/// A validated sail of any model.
-#[derive(Debug, Clone, Copy, PartialEq)]
+/// A validated sail of any model, or a design at a parameter point.
+#[derive(Debug, Clone, PartialEq)]
 pub enum AnySail {
     Mm(MmSail),
     Ma(MaSail),
     Simple(SimpleSail),
+    Design(DesignSail),
 }
 
-/// Runs `$body` with `$s` bound to the model's [`Sail`] implementation.
+/// Runs `$body` with `$s` bound to the sail's [`Sail`] implementation.
 macro_rules! each {
     ($sail:expr, $s:ident => $body:expr) => {
         match $sail {
             AnySail::Mm($s) => $body,
             AnySail::Ma($s) => $body,
             AnySail::Simple($s) => $body,
+            AnySail::Design(d) => each_design!(d, $s => $body),
         }
     };
 }
 
 impl AnySail {
-    /// The model.
-    pub fn model(&self) -> Model {
+    /// The built-in model, if it is one (not a design).
+    pub fn model(&self) -> Option<Model> {
         match self {
-            AnySail::Mm(_) => Model::Mm,
-            AnySail::Ma(_) => Model::Ma,
-            AnySail::Simple(_) => Model::Simple,
+            AnySail::Mm(_) => Some(Model::Mm),
+            AnySail::Ma(_) => Some(Model::Ma),
+            AnySail::Simple(_) => Some(Model::Simple),
+            AnySail::Design(_) => None,
         }
     }
 
-    /// The model's short name.
+    /// The model's short name, or the design's name.
     pub fn name(&self) -> &'static str {
-        self.model().name()
+        match self {
+            AnySail::Design(d) => d.design().name,
+            AnySail::Mm(_) => MmSail::NAME,
+            AnySail::Ma(_) => MaSail::NAME,
+            AnySail::Simple(_) => SimpleSail::NAME,
+        }
     }
 
     /// Runs `v` on the model's own [`Sail`] implementation.
@@ -489,7 +563,7 @@ impl AnySail {
     /// The power the damper dissipates at the state `z`, where the model
     /// defines it (MM: 2Γξ̇², Eq. `eq:heat_generated`; simple: 0; not yet
     /// the MA sail, whose printed spring forces do not sum to zero,
-    /// `docs/errata.md` E6).
+    /// `docs/errata.md` E6; a design: its `dissipated_power`).
     ///
     /// # Panics
     /// If `z` is not [`AnySail::dim`] long (a caller's contract).
@@ -546,6 +620,15 @@ impl AnySail {
                     ("k_min", None),
                 ]
             }
+            AnySail::Design(d) => {
+                let (k_min, phi_min) = d.printed_minima();
+                let minima = [("k_min", k_min), ("phi_min", phi_min)];
+                let given = d.design().param_info.iter().zip(d.values());
+                given
+                    .map(|(p, v)| (p.name, Some(*v)))
+                    .chain(minima.into_iter().filter(|(_, v)| v.is_some()))
+                    .collect()
+            }
         };
         ParamValues(entries.into_iter().collect())
     }
@@ -570,6 +653,10 @@ impl AnySail {
                 phi_min: Some(simple::phi_min_printed(s.0.delta0)),
                 k_min: None,
             },
+            AnySail::Design(d) => {
+                let (k_min, phi_min) = d.printed_minima();
+                PrintedBoundaries { phi_min, k_min }
+            }
             AnySail::Ma(_) => PrintedBoundaries::default(),
         }
     }
@@ -594,18 +681,33 @@ impl AnySail {
     /// The route [`CharPolyRoute::Default`] takes for this model.
     pub fn default_route(&self) -> CharPolyRoute {
         match self {
-            AnySail::Ma(_) => CharPolyRoute::Ad,
+            AnySail::Ma(_) | AnySail::Design(_) => CharPolyRoute::Ad,
             AnySail::Mm(_) | AnySail::Simple(_) => CharPolyRoute::ClosedForm,
         }
     }
 
+    /// Whether the sail has a closed form of its polynomial (a design: if
+    /// it prints one).
+    pub fn has_closed_form(&self) -> bool {
+        match self {
+            AnySail::Design(d) => d.printed_char_poly().is_some(),
+            _ => true,
+        }
+    }
+
     /// The monic non-trivial factor of the characteristic polynomial,
-    /// descending powers, by `route`.
+    /// descending powers, by `route` (a design: the closed form is the one
+    /// it prints, or the AD route where it prints none; the default is
+    /// the AD route).
     pub fn char_poly(&self, route: CharPolyRoute) -> Result<Vec<f64>, ModelError> {
         match (route, self) {
-            (CharPolyRoute::Ad, _) | (CharPolyRoute::Default, AnySail::Ma(_)) => {
-                Ok(self.linearise()?.char_poly)
-            }
+            (CharPolyRoute::ClosedForm, AnySail::Design(d)) => match d.printed_char_poly() {
+                Some(p) => Ok(p),
+                None => Ok(self.linearise()?.char_poly),
+            },
+            (CharPolyRoute::Ad, _)
+            | (CharPolyRoute::Default, AnySail::Ma(_))
+            | (_, AnySail::Design(_)) => Ok(self.linearise()?.char_poly),
             (_, AnySail::Mm(s)) => Ok(s.closed_form_char_poly()),
             (_, AnySail::Simple(s)) => Ok(s.closed_form_char_poly()),
             (CharPolyRoute::ClosedForm, AnySail::Ma(s)) => {
@@ -615,30 +717,12 @@ impl AnySail {
         }
     }
 
-    /// The SI scales of the nominal sail ([`SiScales`]).
+    /// The SI scales of the nominal sail ([`SiScales`]) in the sail's
+    /// units (a design's: its `units`).
     pub fn si_scales(&self) -> SiScales {
-        let inputs = NominalInputs::default();
-        let mm = Scales::from_inputs(&inputs);
-        let (l, area) = (inputs.l, inputs.area);
-        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit, halves: f64| SiScales {
-            t_s,
-            k_s: m * len / (t_s * t_s),
-            k_unit,
-            gamma_s: m * len / t_s,
-            gamma_unit,
-            laser_energy: C * t_s / (halves * l),
-        };
         match self {
-            AnySail::Mm(_) => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s", 2.0),
-            AnySail::Simple(_) => {
-                let m = 2.0 * mm.m1;
-                let t_s = (m * l * C / (2.0 * mm.i0 * area)).sqrt();
-                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s", 2.0)
-            }
-            AnySail::Ma(_) => {
-                let t_s = ma_time_scale(mm.m1, l, mm.i0, area);
-                of_mass(mm.m1, t_s, l, "N", "N s", 1.0)
-            }
+            AnySail::Design(d) => d.design().units.si_scales(),
+            _ => self.model().unwrap_or_default().si_scales(),
         }
     }
 
@@ -652,6 +736,11 @@ impl AnySail {
             AnySail::Simple(_) => Err(ParamError::NotApplicable(
                 "the simple sail has no spring constant or damping to solve for".into(),
             )),
+            AnySail::Design(d) => Err(ParamError::NotApplicable(format!(
+                "the design '{}' gives no exact k and gamma derivatives of its polynomial; \
+                 locate ep works for it",
+                d.design().name
+            ))),
         }
     }
 }

@@ -89,6 +89,37 @@ fn seeded<S: Scalar, const Q: usize>(q: &[S; Q], k: usize) -> [Dual<S>; Q] {
     std::array::from_fn(|j| Dual::new(q[j], if j == k { S::one() } else { S::zero() }))
 }
 
+/// J_i = ∂x_i/∂q for every mass at q, one dual pass per coordinate.
+fn position_jacobians<G: Geometry<Q>, S: Scalar, const Q: usize>(
+    g: &G,
+    q: &[S; Q],
+) -> Vec<[Vec2<S>; Q]> {
+    let mut jac: Vec<[Vec2<S>; Q]> = Vec::new();
+    for k in 0..Q {
+        for (i, x) in g.positions(&seeded(q, k)).iter().enumerate() {
+            if i == jac.len() {
+                jac.push([[S::zero(); 2]; Q]);
+            }
+            jac[i][k] = [x[0].eps, x[1].eps];
+        }
+    }
+    jac
+}
+
+/// The mass matrix Σ_i m_i J_iᵀ J_i at q (the left-hand side of
+/// [`accelerations`]).
+pub fn mass_matrix<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q]) -> [[f64; Q]; Q] {
+    let mut mass = [[0.0; Q]; Q];
+    for (j, m) in position_jacobians(g, q).iter().zip(g.masses()) {
+        for a in 0..Q {
+            for b in 0..Q {
+                mass[a][b] += (j[a][0] * j[b][0] + j[a][1] * j[b][1]) * m;
+            }
+        }
+    }
+    mass
+}
+
 /// q̈ from d'Alembert's principle at (q, v).
 ///
 /// ```
@@ -106,14 +137,7 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
     v: &[S; Q],
 ) -> [S; Q] {
     let m = g.masses();
-    let n = m.len();
-    // J_i[:, k] for every mass, one dual pass per coordinate.
-    let mut jac: Vec<[Vec2<S>; Q]> = vec![[[S::zero(); 2]; Q]; n];
-    for k in 0..Q {
-        for (i, x) in g.positions(&seeded(q, k)).iter().enumerate() {
-            jac[i][k] = [x[0].eps, x[1].eps];
-        }
-    }
+    let jac = position_jacobians(g, q);
     // h_i = d²/ds² x_i(q + s v) at s = 0.
     let along: [Dual2<S>; Q] = std::array::from_fn(|j| Dual2::new(q[j], v[j], S::zero()));
     let h: Vec<Vec2<S>> = g
@@ -124,7 +148,7 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
     let f = g.forces(q, v);
     let mut mass = [[S::zero(); Q]; Q];
     let mut rhs = g.generalised_forces(q, v);
-    for i in 0..n {
+    for i in 0..m.len() {
         let load = [f[i][0] - h[i][0] * m[i], f[i][1] - h[i][1] * m[i]];
         for a in 0..Q {
             let ja = jac[i][a];

@@ -15,8 +15,10 @@ use crate::dop853::{Dop853Params, Outcome};
 use crate::sail::{simulate, SimError};
 use rayon::prelude::*;
 use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
+use sailstab_model::design::file::Design;
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
+use std::sync::Arc;
 
 /// The quantities each trajectory gives, in the order records and
 /// statistics list them: the last-crossing damping times (`dt_…`), the
@@ -105,11 +107,11 @@ pub const PAPER_RANGES: [(&str, f64, f64, bool); 5] = [
 #[derive(Debug, Clone, PartialEq)]
 pub struct Plan {
     /// The base point (each group changes one parameter of it): the
-    /// model, and the parameters set over its defaults, in order, as
-    /// [`SailSpec::set`] takes them (a preset's values, then the flags'), so
-    /// that a value given relative to a minimum stays relative as the
-    /// minimum moves with the varied parameter.
-    pub model: Model,
+    /// model's or design's defaults, and the parameters set over them, in
+    /// order, as [`SailSpec::set`] takes them (a preset's values, then the
+    /// flags'), so that a value given relative to a minimum stays relative
+    /// as the minimum moves with the varied parameter.
+    pub origin: SailSpec,
     pub base: Vec<(String, f64)>,
     pub vary: Vec<Vary>,
     /// The initial offsets' components (by state name) and the grid of
@@ -134,7 +136,7 @@ pub struct Group {
 impl Plan {
     /// The base point's spec.
     pub fn base_spec(&self) -> Result<SailSpec, SimError> {
-        let mut spec = SailSpec::new(self.model);
+        let mut spec = self.origin.clone();
         for (name, v) in &self.base {
             spec.set(name, *v)
                 .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
@@ -146,10 +148,19 @@ impl Plan {
     /// only the shards' settings).
     pub fn from_settings(v: &serde_json::Value) -> Result<Plan, SimError> {
         let bad = |what: &str| SimError::Settings(format!("settings: {what} missing or malformed"));
-        let model = v["model"]
-            .as_str()
-            .and_then(|m| Model::from_name(m).ok())
-            .ok_or_else(|| bad("model"))?;
+        let origin = match v["design"].as_str() {
+            Some(text) => {
+                let d = Design::parse(text)
+                    .map_err(|e| SimError::Settings(format!("settings: the design: {e}")))?;
+                SailSpec::design(Arc::new(d))
+            }
+            None => SailSpec::new(
+                v["model"]
+                    .as_str()
+                    .and_then(|m| Model::from_name(m).ok())
+                    .ok_or_else(|| bad("model"))?,
+            ),
+        };
         let pairs = |key: &str| -> Result<Vec<(String, f64)>, SimError> {
             v[key]
                 .as_array()
@@ -189,7 +200,7 @@ impl Plan {
             .map(|n| n.as_str().map(String::from).ok_or_else(|| bad("ic_names")))
             .collect::<Result<Vec<String>, SimError>>()?;
         Ok(Plan {
-            model,
+            origin,
             base: pairs("base_given")?,
             vary,
             ic_names,
@@ -275,7 +286,7 @@ impl Plan {
             .base_spec()?
             .resolve()
             .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
-        Ok(serde_json::json!({
+        let mut settings = serde_json::json!({
             "model": base.name(),
             "base_given": self.base,
             "base": base.values().0,
@@ -289,7 +300,11 @@ impl Plan {
             "rtol": self.params.rtol,
             "atol": self.params.atol,
             "max_steps": self.params.max_steps,
-        }))
+        });
+        if let AnySail::Design(d) = &base {
+            settings["design"] = d.design().source.clone().into();
+        }
+        Ok(settings)
     }
 
     /// Checks the plan: at least one group and one initial condition, the
@@ -565,7 +580,7 @@ mod tests {
 
     fn small_plan() -> Plan {
         Plan {
-            model: Model::Mm,
+            origin: SailSpec::new(Model::Mm),
             base: Vec::new(),
             vary: vec![Vary::spaced("gamma", 0.01, 0.1, 2, true).unwrap()],
             ic_names: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),

@@ -15,6 +15,7 @@ use crate::dalembert::{Geometry, Vec2};
 use crate::error::{ParamError, StateError};
 use crate::sail::{c, Scalar};
 use serde::Deserialize;
+use std::cell::RefCell;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 use toml::Spanned;
@@ -41,6 +42,8 @@ struct RawDesign {
     name: String,
     #[serde(default)]
     description: String,
+    #[serde(default)]
+    units: Option<Spanned<String>>,
     coordinates: Vec<Spanned<String>>,
     parameters: BTreeMap<String, RawParam>,
     #[serde(rename = "mass")]
@@ -58,7 +61,32 @@ struct RawDesign {
     #[serde(default, rename = "valid")]
     valid: Vec<RawValid>,
     #[serde(default)]
-    start: BTreeMap<String, f64>,
+    start: BTreeMap<Spanned<String>, Spanned<RawStart>>,
+    #[serde(default)]
+    printed: Option<RawPrinted>,
+}
+
+/// Closed forms printed elsewhere (a paper), to hold against the
+/// first-principles route.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawPrinted {
+    /// The monic non-trivial factor's coefficients after the leading 1,
+    /// descending powers.
+    #[serde(default)]
+    char_poly: Option<Vec<Spanned<String>>>,
+    #[serde(default)]
+    k_min: Option<Spanned<String>>,
+    #[serde(default)]
+    phi_min: Option<Spanned<String>>,
+}
+
+/// A start value: a number, or a formula in the parameters.
+#[derive(Deserialize)]
+#[serde(untagged)]
+enum RawStart {
+    Number(f64),
+    Formula(String),
 }
 
 #[derive(Deserialize)]
@@ -111,6 +139,27 @@ struct RawValid {
     positive: Spanned<String>,
 }
 
+/// A formula's place in the file.
+#[derive(Debug, Clone, PartialEq)]
+struct Site {
+    line: usize,
+    column: usize,
+    text: String,
+    formula: Formula,
+}
+
+/// A design file that cannot be read or is refused.
+#[derive(Debug, thiserror::Error)]
+pub enum DesignFileError {
+    #[error("{path}: {source}")]
+    Io {
+        path: String,
+        source: std::io::Error,
+    },
+    #[error("{path}:{error}")]
+    Parse { path: String, error: DesignError },
+}
+
 /// A parameter: its default and allowed range.
 #[derive(Debug, Clone, PartialEq)]
 pub struct DesignParam {
@@ -155,12 +204,20 @@ pub struct Design {
     pub coordinates: Vec<String>,
     /// The index of the beam coordinate `y` among the coordinates.
     pub y: usize,
+    /// The paper's unit system the formulas are written in (`units`:
+    /// `mm`, the default, `ma` or `simple`), which gives the SI scales and
+    /// the laser energy's factor.
+    pub units: crate::any::Model,
     pub params: Vec<DesignParam>,
     /// The parameters as [`SailSpec`](crate::any::SailSpec) lists them.
     pub param_info: Vec<ParamInfo>,
     /// The file's text (an ensemble's settings carry it, so that its
     /// shards can be merged without the file).
     pub source: String,
+    /// Where it was read from, as messages name it (`<design>` for text).
+    pub origin: String,
+    /// Every formula with its place in the file, for messages.
+    sites: Vec<Site>,
     masses: Vec<Mass>,
     mirrors: Vec<Mirror>,
     forces: Vec<Force>,
@@ -168,7 +225,16 @@ pub struct Design {
     beam: Formula,
     dissipated: Option<Formula>,
     valid: Vec<(String, Formula)>,
-    start: Vec<f64>,
+    start: Vec<Formula>,
+    printed: Printed<Formula>,
+}
+
+/// The printed closed forms, as formulas or as values at a point.
+#[derive(Debug, Clone, PartialEq)]
+struct Printed<T> {
+    char_poly: Option<Vec<T>>,
+    k_min: Option<T>,
+    phi_min: Option<T>,
 }
 
 impl Design {
@@ -223,11 +289,20 @@ impl Design {
         let with_x: Vec<String> = names.iter().cloned().chain(["X".to_string()]).collect();
         let names_ref: Vec<&str> = names.iter().map(String::as_str).collect();
         let x_ref: Vec<&str> = with_x.iter().map(String::as_str).collect();
+        let sites: RefCell<Vec<Site>> = RefCell::new(Vec::new());
         let formula = |s: &Spanned<String>, names: &[&str]| -> Result<Formula, DesignError> {
-            Formula::parse(s.get_ref(), names).map_err(|e: FormulaError| {
+            let f = Formula::parse(s.get_ref(), names).map_err(|e: FormulaError| {
                 // +1: the opening quote of the string.
                 at(s.span().start + 1 + e.offset, e.message)
-            })
+            })?;
+            let (line, column) = line_col(text, s.span().start + 1);
+            sites.borrow_mut().push(Site {
+                line,
+                column,
+                text: s.get_ref().clone(),
+                formula: f.clone(),
+            });
+            Ok(f)
         };
         let mut mass_names: Vec<String> = Vec::new();
         let mut masses = Vec::new();
@@ -337,14 +412,71 @@ impl Design {
             .iter()
             .map(|v| Ok((v.name.clone(), formula(&v.positive, &names_ref)?)))
             .collect::<Result<Vec<_>, DesignError>>()?;
-        let mut start = vec![0.0; q];
+        let zero = Formula::parse("0", &names_ref).map_err(|e| at(0, e.message))?;
+        let mut start = vec![zero; q];
         for (name, v) in &raw.start {
             let k = coordinates
                 .iter()
-                .position(|c| c == name)
-                .ok_or_else(|| at(0, format!("[start]: no coordinate called '{name}'")))?;
-            start[k] = *v;
+                .position(|c| c == name.get_ref())
+                .ok_or_else(|| {
+                    at(
+                        name.span().start,
+                        format!("[start]: no coordinate called '{}'", name.get_ref()),
+                    )
+                })?;
+            let f = match v.get_ref() {
+                RawStart::Number(x) => Formula::parse(&format!("{x:e}"), &names_ref)
+                    .map_err(|e| at(v.span().start, e.message))?,
+                RawStart::Formula(text) => {
+                    formula(&Spanned::new(v.span(), text.clone()), &names_ref)?
+                }
+            };
+            if f.uses().iter().any(|&i| i < 2 * q) {
+                return Err(at(
+                    v.span().start,
+                    "a start value may depend on the parameters only".into(),
+                ));
+            }
+            start[k] = f;
         }
+        let params_only = |f: &Spanned<String>, what: &str| -> Result<Formula, DesignError> {
+            let g = formula(f, &names_ref)?;
+            if g.uses().iter().any(|&i| i < 2 * q) {
+                return Err(at(
+                    f.span().start,
+                    format!("{what} may depend on the parameters only"),
+                ));
+            }
+            Ok(g)
+        };
+        let printed = match &raw.printed {
+            None => Printed {
+                char_poly: None,
+                k_min: None,
+                phi_min: None,
+            },
+            Some(p) => Printed {
+                char_poly: p
+                    .char_poly
+                    .as_ref()
+                    .map(|c| {
+                        c.iter()
+                            .map(|f| params_only(f, "a printed coefficient"))
+                            .collect::<Result<Vec<_>, _>>()
+                    })
+                    .transpose()?,
+                k_min: p
+                    .k_min
+                    .as_ref()
+                    .map(|f| params_only(f, "a printed k_min"))
+                    .transpose()?,
+                phi_min: p
+                    .phi_min
+                    .as_ref()
+                    .map(|f| params_only(f, "a printed phi_min"))
+                    .transpose()?,
+            },
+        };
         // Every coordinate moves some mass.
         for (k, cname) in coordinates.iter().enumerate() {
             if !masses
@@ -365,6 +497,18 @@ impl Design {
                     .into(),
             )
         })?;
+        let units = match &raw.units {
+            None => crate::any::Model::Mm,
+            Some(u) => crate::any::Model::from_name(u.get_ref()).map_err(|_| {
+                at(
+                    u.span().start,
+                    format!(
+                        "units = '{}': the paper's unit systems are mm, ma and simple",
+                        u.get_ref()
+                    ),
+                )
+            })?,
+        };
         let keep = |n: &str| -> &'static str { Box::leak(n.to_string().into_boxed_str()) };
         let state_names: Vec<&'static str> = names[..2 * q].iter().map(|n| keep(n)).collect();
         let param_info = params
@@ -382,9 +526,12 @@ impl Design {
             description: raw.description,
             coordinates,
             y,
+            units,
             params,
             param_info,
             source: text.to_string(),
+            origin: "<design>".into(),
+            sites: sites.into_inner(),
             masses,
             mirrors,
             forces,
@@ -393,7 +540,23 @@ impl Design {
             dissipated,
             valid,
             start,
+            printed,
         })
+    }
+
+    /// Reads and checks the design file at `path`; messages name it.
+    pub fn read(path: &std::path::Path) -> Result<Design, DesignFileError> {
+        let shown = path.display().to_string();
+        let text = std::fs::read_to_string(path).map_err(|source| DesignFileError::Io {
+            path: shown.clone(),
+            source,
+        })?;
+        let mut d = Design::parse(&text).map_err(|error| DesignFileError::Parse {
+            path: shown.clone(),
+            error,
+        })?;
+        d.origin = shown;
+        Ok(d)
     }
 
     /// The parameters' default values.
@@ -443,11 +606,7 @@ impl Design {
         let q = self.coordinates.len();
         let b = |f: &Formula| f.bind(2 * q, values);
         Ok(Bound {
-            masses: self
-                .masses
-                .iter()
-                .map(|m| b(&m.mass).eval::<f64>(&[0.0; 2 * MAX_Q + 1]))
-                .collect(),
+            masses: self.masses.iter().map(|m| constant(&b(&m.mass))).collect(),
             positions: self.masses.iter().map(|m| [b(&m.x), b(&m.y)]).collect(),
             mirrors: self
                 .mirrors
@@ -470,6 +629,16 @@ impl Design {
             beam: b(&self.beam),
             dissipated: self.dissipated.as_ref().map(b),
             valid: self.valid.iter().map(|(_, f)| b(f)).collect(),
+            start: self.start.iter().map(|f| constant(&b(f))).collect(),
+            printed: Printed {
+                char_poly: self.printed.char_poly.as_ref().map(|c| {
+                    std::iter::once(1.0)
+                        .chain(c.iter().map(|f| constant(&b(f))))
+                        .collect()
+                }),
+                k_min: self.printed.k_min.as_ref().map(|f| constant(&b(f))),
+                phi_min: self.printed.phi_min.as_ref().map(|f| constant(&b(f))),
+            },
         })
     }
 }
@@ -500,6 +669,14 @@ struct Bound {
     beam: Formula,
     dissipated: Option<Formula>,
     valid: Vec<Formula>,
+    start: Vec<f64>,
+    printed: Printed<f64>,
+}
+
+/// The value of a formula bound to a parameter point that reads no
+/// coordinate (checked at parse time).
+fn constant(f: &Formula) -> f64 {
+    f.eval::<f64>(&[0.0; 2 * MAX_Q + 1])
 }
 
 /// A design at parameter values, as the engine's [`Geometry`] with `Q`
@@ -546,6 +723,37 @@ impl<const Q: usize> DesignGeometry<Q> {
         s[..Q].copy_from_slice(q);
         s[Q..2 * Q].copy_from_slice(v);
         s
+    }
+
+    /// The first formula (as `FILE:LINE:COL: `text``) that is not finite at
+    /// the coordinates `q` with the velocities zero (the beam at the first
+    /// mirror's x).
+    pub fn first_non_finite(&self, q: &[f64]) -> Option<String> {
+        let q: [f64; Q] = std::array::from_fn(|k| q[k]);
+        let mut s = Self::slots(&q, &[0.0; Q]);
+        if let Some(m) = self.bound.mirrors.first() {
+            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
+        }
+        self.design.sites.iter().find_map(|site| {
+            let v = site.formula.bind(2 * Q, &self.values).eval(&s);
+            (!v.is_finite()).then(|| {
+                format!(
+                    "{}:{}:{}: '{}' (= {v})",
+                    self.design.origin, site.line, site.column, site.text
+                )
+            })
+        })
+    }
+
+    /// The printed characteristic polynomial (monic, descending), if the
+    /// design has one.
+    pub fn printed_char_poly(&self) -> Option<&[f64]> {
+        self.bound.printed.char_poly.as_deref()
+    }
+
+    /// The printed k_min and φ_min, where the design has them.
+    pub fn printed_minima(&self) -> (Option<f64>, Option<f64>) {
+        (self.bound.printed.k_min, self.bound.printed.phi_min)
     }
 
     /// The validity conditions' values at q, in the file's order.
@@ -615,7 +823,7 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn start(&self) -> [f64; Q] {
-        std::array::from_fn(|k| self.design.start[k])
+        std::array::from_fn(|k| self.bound.start[k])
     }
 
     fn dissipated_power(&self, q: &[f64; Q], v: &[f64; Q]) -> Option<f64> {

@@ -1,7 +1,9 @@
 //! Sail designs read from files (a format of formulas for masses,
 //! positions, mirrors and forces): [`expr`], the formula language, parsed
 //! once and evaluated over any scalar so that derivatives stay exact;
-//! [`file`], the TOML file and the engine geometry it describes.
+//! [`file`], the TOML file and the engine geometry it describes;
+//! [`sail`], a design at a parameter point as one sail of any size.
 
 pub mod expr;
 pub mod file;
+pub mod sail;

@@ -1,0 +1,197 @@
+//! A design at one parameter point as a sail whose size is known only at
+//! run time ([`DesignSail`]): one variant per number of coordinates, each
+//! the d'Alembert engine on the design's geometry, so that every generic
+//! route (equilibrium, AD Jacobian, integrator) runs monomorphised.
+//!
+//! Building one checks the point: the parameters against their ranges,
+//! and at the start of the equilibrium search every formula finite, the
+//! validity conditions met and the mass matrix non-singular
+//! ([`DesignSail::new`]).
+
+use super::file::{Design, DesignGeometry};
+use crate::dalembert::{mass_matrix, Engine, Geometry};
+use crate::error::ParamError;
+use crate::sail::Sail;
+use nalgebra::{DMatrix, SymmetricEigen};
+use std::sync::Arc;
+
+/// The largest condition number of the mass matrix at the start that a
+/// design may have: beyond it, q̈ loses all digits (a coordinate that
+/// moves no mass there, or two that move the same).
+pub const MAX_MASS_CONDITION: f64 = 1e12;
+
+/// A design at one parameter point, by its number of coordinates.
+#[derive(Debug, Clone, PartialEq)]
+pub enum DesignSail {
+    Q1(Engine<DesignGeometry<1>>),
+    Q2(Engine<DesignGeometry<2>>),
+    Q3(Engine<DesignGeometry<3>>),
+    Q4(Engine<DesignGeometry<4>>),
+    Q5(Engine<DesignGeometry<5>>),
+    Q6(Engine<DesignGeometry<6>>),
+    Q7(Engine<DesignGeometry<7>>),
+    Q8(Engine<DesignGeometry<8>>),
+}
+
+/// Runs `$body` with `$s` bound to the variant's `Engine<DesignGeometry<Q>>`.
+macro_rules! each_design {
+    ($sail:expr, $s:ident => $body:expr) => {
+        match $sail {
+            $crate::design::sail::DesignSail::Q1($s) => $body,
+            $crate::design::sail::DesignSail::Q2($s) => $body,
+            $crate::design::sail::DesignSail::Q3($s) => $body,
+            $crate::design::sail::DesignSail::Q4($s) => $body,
+            $crate::design::sail::DesignSail::Q5($s) => $body,
+            $crate::design::sail::DesignSail::Q6($s) => $body,
+            $crate::design::sail::DesignSail::Q7($s) => $body,
+            $crate::design::sail::DesignSail::Q8($s) => $body,
+        }
+    };
+}
+pub(crate) use each_design;
+
+/// What the start of the equilibrium search looks like ([`DesignSail::start_report`]).
+#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+pub struct StartReport {
+    /// The coordinates the search starts from.
+    pub coordinates: Vec<f64>,
+    /// The mass matrix there, rows.
+    pub mass_matrix: Vec<Vec<f64>>,
+    /// Its condition number (largest over smallest eigenvalue; infinite
+    /// if it is singular).
+    pub mass_condition: f64,
+    /// The validity conditions' values there, by name.
+    pub conditions: Vec<(String, f64)>,
+}
+
+impl DesignSail {
+    /// The design at `values` (one per parameter, in the file's order).
+    /// Errors: a value outside its range, and at the start point a formula
+    /// that is not finite, a validity condition that fails, or a mass
+    /// matrix with condition number above [`MAX_MASS_CONDITION`].
+    pub fn new(design: Arc<Design>, values: Vec<f64>) -> Result<DesignSail, ParamError> {
+        macro_rules! of {
+            ($($q:literal => $v:ident),*) => {
+                match design.coordinates.len() {
+                    $($q => DesignSail::$v(Engine(DesignGeometry::<$q>::new(design, values)?)),)*
+                    q => return Err(ParamError::NotApplicable(format!(
+                        "{q} coordinates: a design has 1 to 8"
+                    ))),
+                }
+            };
+        }
+        let sail = of!(1 => Q1, 2 => Q2, 3 => Q3, 4 => Q4, 5 => Q5, 6 => Q6, 7 => Q7, 8 => Q8);
+        sail.check_start()?;
+        Ok(sail)
+    }
+
+    /// The design.
+    pub fn design(&self) -> &Arc<Design> {
+        each_design!(self, s => &s.0.design)
+    }
+
+    /// The parameter values, in the file's order.
+    pub fn values(&self) -> &[f64] {
+        each_design!(self, s => &s.0.values)
+    }
+
+    /// The printed characteristic polynomial (monic, descending), if the
+    /// design has one.
+    pub fn printed_char_poly(&self) -> Option<Vec<f64>> {
+        each_design!(self, s => s.0.printed_char_poly().map(<[f64]>::to_vec))
+    }
+
+    /// The printed k_min and φ_min, where the design has them.
+    pub fn printed_minima(&self) -> (Option<f64>, Option<f64>) {
+        each_design!(self, s => s.0.printed_minima())
+    }
+
+    /// The start point's coordinates, mass matrix and conditions.
+    pub fn start_report(&self) -> StartReport {
+        each_design!(self, s => start_report(&s.0))
+    }
+
+    fn check_start(&self) -> Result<(), ParamError> {
+        let bad = |m: String| Err(ParamError::NotApplicable(m));
+        let start = self.start_report();
+        if let Some(site) = each_design!(self, s => s.0.first_non_finite(&start.coordinates)) {
+            return bad(format!(
+                "{site} is not finite at the start point {}",
+                self.at(&start.coordinates)
+            ));
+        }
+        for (name, value) in &start.conditions {
+            if value.is_nan() || *value <= 0.0 {
+                return bad(format!(
+                    "the start point {} is outside the validity region: '{name}' is {value}",
+                    self.at(&start.coordinates)
+                ));
+            }
+        }
+        if start.mass_condition.is_nan() || start.mass_condition > MAX_MASS_CONDITION {
+            return bad(format!(
+                "the mass matrix is singular at the start point {} (condition number {:e}): \
+                 some combination of coordinates moves no mass",
+                self.at(&start.coordinates),
+                start.mass_condition
+            ));
+        }
+        Ok(())
+    }
+
+    /// `name = value, …` for the coordinates `q`.
+    fn at(&self, q: &[f64]) -> String {
+        let names = &self.design().coordinates;
+        let parts: Vec<String> = names
+            .iter()
+            .zip(q)
+            .map(|(n, v)| format!("{n} = {v}"))
+            .collect();
+        format!("({})", parts.join(", "))
+    }
+
+    /// The sail's state dimension.
+    pub fn dim(&self) -> usize {
+        2 * self.design().coordinates.len()
+    }
+
+    /// The sail as a [`Sail`] (its state names, the generic routes).
+    pub fn state_names(&self) -> Vec<&'static str> {
+        each_design!(self, s => s.state_names().to_vec())
+    }
+}
+
+fn start_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(g: &G) -> StartReport {
+    let q = g.start();
+    let m = mass_matrix(g, &q);
+    let eig = SymmetricEigen::new(DMatrix::from_fn(Q, Q, |r, c| m[r][c]));
+    let (lo, hi) = eig
+        .eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &l| {
+            (lo.min(l), hi.max(l.abs()))
+        });
+    let mass_condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+    StartReport {
+        coordinates: q.to_vec(),
+        mass_matrix: m.iter().map(|r| r.to_vec()).collect(),
+        mass_condition,
+        conditions: g.named_conditions(&q),
+    }
+}
+
+/// The validity conditions' values, for [`start_report`].
+trait ConditionSource<const Q: usize> {
+    fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)>;
+}
+
+impl<const Q: usize> ConditionSource<Q> for DesignGeometry<Q> {
+    fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)> {
+        self.design
+            .condition_names()
+            .into_iter()
+            .map(String::from)
+            .zip(self.conditions(q))
+            .collect()
+    }
+}
