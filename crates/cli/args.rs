@@ -85,6 +85,30 @@ pub enum Command {
     /// result the unsharded run gives (refusing shards of other settings,
     /// duplicates and missing ones).
     Merge(MergeArgs),
+    /// Sail design files (docs/designs.md): check one
+    #[command(subcommand)]
+    Design(DesignCommand),
+}
+
+#[derive(Debug, Subcommand)]
+pub enum DesignCommand {
+    /// Parse and validate a design file, then summarise it: coordinates,
+    /// parameters, masses, the start point (mass matrix and its condition,
+    /// validity), the equilibrium, the verdict, and its printed closed
+    /// forms held against the first-principles route
+    Check(DesignCheckArgs),
+}
+
+#[derive(Debug, Args)]
+pub struct DesignCheckArgs {
+    /// The design file (TOML)
+    #[arg(value_name = "FILE")]
+    pub file: std::path::PathBuf,
+    /// Set a parameter by name, e.g. --set gamma=0.02 (repeatable)
+    #[arg(long = "set", value_name = "NAME=VALUE", value_parser = name_value, allow_hyphen_values = true)]
+    pub set: Vec<(String, f64)>,
+    #[command(flatten)]
+    pub out: OutputArgs,
 }
 
 /// Sail parameters, shared by every command that takes a sail. Names as in

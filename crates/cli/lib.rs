@@ -7,6 +7,7 @@
 pub mod args;
 pub mod check;
 pub mod coalescence;
+pub mod design;
 pub mod eig;
 pub mod ensemble;
 pub mod error;

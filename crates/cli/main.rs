@@ -6,9 +6,11 @@
 
 use clap::error::ErrorKind;
 use clap::Parser;
-use sailstab_cli::args::{Cli, Command};
+use sailstab_cli::args::{Cli, Command, DesignCommand};
 use sailstab_cli::error::CliError;
-use sailstab_cli::{check, eig, ensemble, locate, map, plot, roots, simulate, table, trace};
+use sailstab_cli::{
+    check, design, eig, ensemble, locate, map, plot, roots, simulate, table, trace,
+};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -44,6 +46,7 @@ fn run(cli: &Cli) -> Result<(), CliError> {
         Command::Ensemble(a) => ensemble::run(a),
         Command::Merge(a) => ensemble::merge(a),
         Command::Plot(c) => plot::run(c),
+        Command::Design(DesignCommand::Check(a)) => design::run(a),
     }
 }
 
@@ -61,7 +64,8 @@ fn fail(e: &CliError) -> ExitCode {
 fn plain_negative_numbers(
     args: impl Iterator<Item = std::ffi::OsString>,
 ) -> Vec<std::ffi::OsString> {
-    const NAMES: [&str; 8] = [
+    const NAMES: [&str; 9] = [
+        "--design",
         "--output",
         "--file",
         "--preset",

@@ -26,7 +26,7 @@ pub enum ParamError {
         why: &'static str,
     },
     /// A parameter name the model does not have.
-    #[error("{name} does not apply to the {model} model (its parameters: {known})")]
+    #[error("{name} does not apply to the {model} sail (its parameters: {known})")]
     NotAParameter {
         name: String,
         model: &'static str,

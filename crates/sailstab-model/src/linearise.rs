@@ -77,15 +77,49 @@ fn non_trivial_factor<const N: usize>(j: &[[f64; N]; N], y: usize) -> Result<Vec
     let vy = N / 2 + y;
     check_cyclic(j, y, vy)?;
     let keep: Vec<usize> = (0..N).filter(|&i| i != y && i != vy).collect();
-    let p = char_poly(&DMatrix::from_fn(keep.len(), keep.len(), |r, c| {
-        j[keep[r]][keep[c]]
-    }));
+    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |r, c| j[keep[r]][keep[c]]);
+    let p = match stiffness_only(&reduced) {
+        Some(k) => even_in_lambda(&char_poly(&k)),
+        None => char_poly(&reduced),
+    };
     if p.iter().any(|c| !c.is_finite()) {
         return Err(ModelError::NonFinite {
             what: "the characteristic polynomial",
         });
     }
     Ok(p)
+}
+
+/// K for a reduced Jacobian of the form [[0, I], [K, 0]] exactly (no force
+/// depends on a velocity there: an undamped sail), else `None`. Then
+/// det(λI − J) = det(λ²I − K), whose odd coefficients are exact zeros,
+/// which Hessenberg reduction of the whole J would leave at rounding level.
+fn stiffness_only(j: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let n = j.nrows() / 2;
+    if n == 0 || j.nrows() != 2 * n {
+        return None;
+    }
+    for r in 0..n {
+        for c in 0..n {
+            let identity = if r == c { 1.0 } else { 0.0 };
+            if j[(r, c)] != 0.0 || j[(r, n + c)] != identity || j[(n + r, n + c)] != 0.0 {
+                return None;
+            }
+        }
+    }
+    Some(j.view((n, 0), (n, n)).into_owned())
+}
+
+/// q(λ²) from q's descending coefficients: a zero after each one.
+fn even_in_lambda(q: &[f64]) -> Vec<f64> {
+    let mut p = Vec::with_capacity(2 * q.len() - 1);
+    for (i, c) in q.iter().enumerate() {
+        if i > 0 {
+            p.push(0.0);
+        }
+        p.push(*c);
+    }
+    p
 }
 
 /// Checks that the columns of y and ẏ are zero but for J[y][ẏ] = 1.
@@ -132,4 +166,31 @@ pub fn routes_max_rel_diff(ad: &[f64], closed: &[f64], j: &[Vec<f64>]) -> f64 {
             }
         })
         .fold(0.0, f64::max)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use sailstab_testkit::max_rel_diff;
+
+    /// [[0, I], [K, 0]] gives det(λ²I − K) with exact odd zeros, equal to
+    /// the whole matrix's polynomial to rounding.
+    #[test]
+    fn an_undamped_jacobian_has_an_even_polynomial() {
+        let k = [[-2.0, 0.3, 0.1], [0.4, -1.5, 0.2], [0.0, 0.7, -0.9]];
+        let j = DMatrix::from_fn(6, 6, |r, c| match (r < 3, c < 3) {
+            (true, false) => f64::from(u8::from(c - 3 == r)),
+            (false, true) => k[r - 3][c],
+            _ => 0.0,
+        });
+        let kk = stiffness_only(&j).unwrap();
+        let p = even_in_lambda(&char_poly(&kk));
+        let whole = char_poly(&j);
+        assert_eq!(p.len(), 7);
+        assert!(p[1] == 0.0 && p[3] == 0.0 && p[5] == 0.0, "{p:?}");
+        assert!(max_rel_diff(&p, &whole, 1.0) < 1e-13, "{p:?}\n{whole:?}");
+        let mut damped = j.clone();
+        damped[(4, 4)] = -0.01;
+        assert!(stiffness_only(&damped).is_none());
+    }
 }

@@ -594,6 +594,15 @@ impl Design {
         self.valid.iter().map(|(n, _)| n.as_str()).collect()
     }
 
+    /// How many mirrors, point forces and generalised forces it has.
+    pub fn counts(&self) -> (usize, usize, usize) {
+        (
+            self.mirrors.len(),
+            self.forces.len(),
+            self.generalised.len(),
+        )
+    }
+
     /// Whether the design defines the dampers' dissipated power.
     pub fn has_dissipated_power(&self) -> bool {
         self.dissipated.is_some()

@@ -50,10 +50,11 @@ macro_rules! each_design {
 }
 pub(crate) use each_design;
 
-/// What the start of the equilibrium search looks like ([`DesignSail::start_report`]).
+/// A design at a point of its coordinates ([`DesignSail::start_report`],
+/// [`DesignSail::point_report`]).
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
-pub struct StartReport {
-    /// The coordinates the search starts from.
+pub struct PointReport {
+    /// The coordinates.
     pub coordinates: Vec<f64>,
     /// The mass matrix there, rows.
     pub mass_matrix: Vec<Vec<f64>>,
@@ -107,8 +108,22 @@ impl DesignSail {
     }
 
     /// The start point's coordinates, mass matrix and conditions.
-    pub fn start_report(&self) -> StartReport {
-        each_design!(self, s => start_report(&s.0))
+    pub fn start_report(&self) -> PointReport {
+        each_design!(self, s => point_report(&s.0, &s.0.start()))
+    }
+
+    /// The mass matrix and conditions at the coordinates `q` (as many as
+    /// the design has; missing ones are 0).
+    pub fn point_report(&self, q: &[f64]) -> PointReport {
+        each_design!(self, s => {
+            let q = std::array::from_fn(|k| q.get(k).copied().unwrap_or(0.0));
+            point_report(&s.0, &q)
+        })
+    }
+
+    /// The point masses' masses, in the file's order.
+    pub fn masses(&self) -> Vec<f64> {
+        each_design!(self, s => s.0.masses())
     }
 
     fn check_start(&self) -> Result<(), ParamError> {
@@ -161,9 +176,11 @@ impl DesignSail {
     }
 }
 
-fn start_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(g: &G) -> StartReport {
-    let q = g.start();
-    let m = mass_matrix(g, &q);
+fn point_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(
+    g: &G,
+    q: &[f64; Q],
+) -> PointReport {
+    let m = mass_matrix(g, q);
     let eig = SymmetricEigen::new(DMatrix::from_fn(Q, Q, |r, c| m[r][c]));
     let (lo, hi) = eig
         .eigenvalues
@@ -172,15 +189,15 @@ fn start_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(g: &G) -> S
             (lo.min(l), hi.max(l.abs()))
         });
     let mass_condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
-    StartReport {
+    PointReport {
         coordinates: q.to_vec(),
         mass_matrix: m.iter().map(|r| r.to_vec()).collect(),
         mass_condition,
-        conditions: g.named_conditions(&q),
+        conditions: g.named_conditions(q),
     }
 }
 
-/// The validity conditions' values, for [`start_report`].
+/// The validity conditions' values, for [`point_report`].
 trait ConditionSource<const Q: usize> {
     fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)>;
 }
