@@ -71,11 +71,20 @@ pub fn solve<S: Sail<N>, const N: usize>(
     sail: &S,
     params: &NewtonParams,
 ) -> Result<Equilibrium, ModelError> {
+    Ok(solve_with_jacobian(sail, params)?.0)
+}
+
+/// [`solve`], and the Jacobian ∂f/∂z at the equilibrium it found (the last
+/// Newton iterate's, so that a linearisation need not evaluate it again).
+pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
+    sail: &S,
+    params: &NewtonParams,
+) -> Result<(Equilibrium, [[f64; N]; N]), ModelError> {
     let y = sail.cyclic();
     let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != y).collect();
     let mut z = sail.paper_point();
     sail.check_state(&z)?;
-    let (f0, _) = jacobian(sail, &z);
+    let f0 = sail.rhs(&z);
     // `f0` is finite for a valid state; the loop re-checks every iterate.
     let paper_point_residual = residual(&f0, y);
     let done = |z: &[f64; N], residual: f64, acceleration_y: f64, iterations: usize| Equilibrium {
@@ -96,7 +105,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
         }
         let r = residual(&f, y);
         if r <= params.tolerance {
-            return Ok(done(&z, r, f[N / 2 + y], iterations));
+            return Ok((done(&z, r, f[N / 2 + y], iterations), j));
         }
         if iterations == params.max_iterations {
             return Err(ModelError::EquilibriumNoConvergence {
@@ -115,7 +124,7 @@ pub fn solve<S: Sail<N>, const N: usize>(
             Some(next) => z = next,
             None if r <= EQUILIBRIUM_TOLERANCE => {
                 // No step improves on rounding level: this is the equilibrium.
-                return Ok(done(&z, r, f[N / 2 + y], iterations));
+                return Ok((done(&z, r, f[N / 2 + y], iterations), j));
             }
             None => {
                 return Err(ModelError::EquilibriumNoConvergence {
@@ -143,7 +152,7 @@ fn damped_step<S: Sail<N>, const N: usize>(
             next[*u] += t * s;
         }
         if next != *z && sail.check_state(&next).is_ok() {
-            let (f, _) = jacobian(sail, &next);
+            let f = sail.rhs(&next);
             let rn = residual(&f, sail.cyclic());
             if rn < r {
                 return Some(next);

@@ -3,7 +3,7 @@
 //! factor of the characteristic polynomial.
 
 use crate::charpoly::char_poly;
-use crate::equilibrium::{solve, Equilibrium, NewtonParams};
+use crate::equilibrium::{solve_with_jacobian, Equilibrium, NewtonParams};
 use crate::error::ModelError;
 use crate::jacobian::jacobian;
 use crate::sail::Sail;
@@ -40,9 +40,7 @@ pub struct Linearisation {
 /// assert!((lin.char_poly[6] - l[0]).abs() < 1e-12 * l[0].abs());
 /// ```
 pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, ModelError> {
-    let equilibrium = solve(sail, &NewtonParams::default())?;
-    let z: [f64; N] = std::array::from_fn(|i| equilibrium.state[i]);
-    let (_, j) = jacobian(sail, &z);
+    let (equilibrium, j) = solve_with_jacobian(sail, &NewtonParams::default())?;
     let char_poly = non_trivial_factor(&j, sail.cyclic())?;
     Ok(Linearisation {
         equilibrium,

@@ -84,8 +84,8 @@ enum Op {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Formula {
     code: Vec<Op>,
-    /// The slots it reads.
-    uses: Vec<usize>,
+    /// The deepest evaluation stack it needs.
+    depth: usize,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -355,7 +355,18 @@ impl Formula {
         }
         let mut code = Vec::new();
         compile(&tree, &mut code);
-        // The evaluation stack's depth, held to the fixed stack of `eval`.
+        let f = Formula::from_code(code);
+        if f.depth > MAX_DEPTH {
+            return Err(FormulaError {
+                offset: 0,
+                message: "the formula is nested too deeply".into(),
+            });
+        }
+        Ok(f)
+    }
+
+    /// The formula of postfix `code` and its stack depth.
+    fn from_code(code: Vec<Op>) -> Formula {
         let (mut depth, mut deepest) = (0usize, 0usize);
         for op in &code {
             match op {
@@ -365,13 +376,16 @@ impl Formula {
             }
             deepest = deepest.max(depth);
         }
-        if deepest > MAX_DEPTH {
-            return Err(FormulaError {
-                offset: 0,
-                message: "the formula is nested too deeply".into(),
-            });
+        Formula {
+            code,
+            depth: deepest,
         }
-        let mut uses: Vec<usize> = code
+    }
+
+    /// The slots (indices into the names) the formula reads, ascending.
+    pub fn uses(&self) -> Vec<usize> {
+        let mut uses: Vec<usize> = self
+            .code
             .iter()
             .filter_map(|op| match op {
                 Op::Var(i) => Some(*i),
@@ -380,17 +394,43 @@ impl Formula {
             .collect();
         uses.sort_unstable();
         uses.dedup();
-        Ok(Formula { code, uses })
-    }
-
-    /// The slots (indices into the names) the formula reads.
-    pub fn uses(&self) -> &[usize] {
-        &self.uses
+        uses
     }
 
     /// The formula's value with slot i = `values[i]`.
     pub fn eval<D: Scalar>(&self, values: &[D]) -> D {
-        let mut stack = [D::zero(); MAX_DEPTH];
+        self.eval_with(|i| values[i])
+    }
+
+    /// The formula's value with the slots `q`, then `v`, then `x` (a
+    /// design's coordinates, velocities and beam position, its parameters
+    /// bound); a slot beyond them reads 0.
+    pub fn eval_at<D: Scalar>(&self, q: &[D], v: &[D], x: D) -> D {
+        let n = q.len();
+        self.eval_with(|i| {
+            if i < n {
+                q[i]
+            } else if i < 2 * n {
+                v.get(i - n).copied().unwrap_or(D::zero())
+            } else {
+                x
+            }
+        })
+    }
+
+    fn eval_with<D: Scalar>(&self, read: impl Fn(usize) -> D) -> D {
+        // A stack no deeper than needed: it is initialised on every call,
+        // and a dual number of the Jacobian's is some hundred bytes.
+        match self.depth {
+            0..=4 => self.run::<D, 4>(read),
+            5..=8 => self.run::<D, 8>(read),
+            9..=16 => self.run::<D, 16>(read),
+            _ => self.run::<D, MAX_DEPTH>(read),
+        }
+    }
+
+    fn run<D: Scalar, const M: usize>(&self, read: impl Fn(usize) -> D) -> D {
+        let mut stack = [D::zero(); M];
         let mut top = 0;
         for op in &self.code {
             match *op {
@@ -399,45 +439,10 @@ impl Formula {
                     top += 1;
                 }
                 Op::Var(i) => {
-                    stack[top] = values[i];
+                    stack[top] = read(i);
                     top += 1;
                 }
-                Op::Neg => stack[top - 1] = -stack[top - 1],
-                Op::PowI(n) => stack[top - 1] = stack[top - 1].powi(n),
-                Op::PowF(a) => stack[top - 1] = stack[top - 1].powf(a),
-                Op::Call(f) => {
-                    let x = stack[top - 1];
-                    stack[top - 1] = match f {
-                        Func::Sin => x.sin(),
-                        Func::Cos => x.cos(),
-                        Func::Tan => x.tan(),
-                        Func::Asin => x.asin(),
-                        Func::Acos => x.acos(),
-                        Func::Atan => x.atan(),
-                        Func::Sqrt => x.sqrt(),
-                        Func::Exp => x.exp(),
-                        Func::Ln => x.ln(),
-                        Func::Abs => {
-                            if x.re() < 0.0 {
-                                -x
-                            } else {
-                                x
-                            }
-                        }
-                    };
-                }
-                Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
-                    let (a, b) = (stack[top - 2], stack[top - 1]);
-                    top -= 1;
-                    stack[top - 1] = match *op {
-                        Op::Add => a + b,
-                        Op::Sub => a - b,
-                        Op::Mul => a * b,
-                        Op::Div => a / b,
-                        Op::Pow => a.powd(b),
-                        _ => a.atan2(b),
-                    };
-                }
+                op => top = apply(op, &mut stack, top),
             }
         }
         stack[0]
@@ -462,16 +467,7 @@ impl Formula {
             };
             push_folded(&mut code, op);
         }
-        let mut uses: Vec<usize> = code
-            .iter()
-            .filter_map(|op| match op {
-                Op::Var(i) => Some(*i),
-                _ => None,
-            })
-            .collect();
-        uses.sort_unstable();
-        uses.dedup();
-        Formula { code, uses }
+        Formula::from_code(code)
     }
 
     /// The formula's value if it reads no slot.
@@ -481,6 +477,53 @@ impl Formula {
             _ => None,
         }
     }
+}
+
+/// Applies the operator `op` to the top of `stack` (`top` entries), and
+/// returns the new number of entries.
+#[inline]
+fn apply<D: Scalar>(op: Op, stack: &mut [D], top: usize) -> usize {
+    match op {
+        // Operands are pushed by the caller.
+        Op::Const(_) | Op::Var(_) => debug_assert!(false, "an operand is not an operator"),
+        Op::Neg => stack[top - 1] = -stack[top - 1],
+        Op::PowI(n) => stack[top - 1] = stack[top - 1].powi(n),
+        Op::PowF(a) => stack[top - 1] = stack[top - 1].powf(a),
+        Op::Call(f) => {
+            let x = stack[top - 1];
+            stack[top - 1] = match f {
+                Func::Sin => x.sin(),
+                Func::Cos => x.cos(),
+                Func::Tan => x.tan(),
+                Func::Asin => x.asin(),
+                Func::Acos => x.acos(),
+                Func::Atan => x.atan(),
+                Func::Sqrt => x.sqrt(),
+                Func::Exp => x.exp(),
+                Func::Ln => x.ln(),
+                Func::Abs => {
+                    if x.re() < 0.0 {
+                        -x
+                    } else {
+                        x
+                    }
+                }
+            };
+        }
+        Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+            let (a, b) = (stack[top - 2], stack[top - 1]);
+            stack[top - 2] = match op {
+                Op::Add => a + b,
+                Op::Sub => a - b,
+                Op::Mul => a * b,
+                Op::Div => a / b,
+                Op::Pow => a.powd(b),
+                _ => a.atan2(b),
+            };
+            return top - 1;
+        }
+    }
+    top
 }
 
 /// Appends `op` to postfix `code`, evaluating it at once where its operands
@@ -494,22 +537,18 @@ fn push_folded(code: &mut Vec<Op>, op: Op) {
     match op {
         Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::Call(_) => {
             if let Some(a) = last(1) {
-                let f = Formula {
-                    code: vec![Op::Const(a), op],
-                    uses: Vec::new(),
-                };
-                code[n - 1] = Op::Const(f.eval::<f64>(&[]));
+                let mut stack = [a];
+                apply(op, &mut stack, 1);
+                code[n - 1] = Op::Const(stack[0]);
                 return;
             }
         }
         Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
             if let (Some(a), Some(b)) = (last(2), last(1)) {
-                let f = Formula {
-                    code: vec![Op::Const(a), Op::Const(b), op],
-                    uses: Vec::new(),
-                };
+                let mut stack = [a, b];
+                apply(op, &mut stack, 2);
                 code.truncate(n - 2);
-                code.push(Op::Const(f.eval::<f64>(&[])));
+                code.push(Op::Const(stack[0]));
                 return;
             }
             if let (Op::Pow, Some(e)) = (op, last(1)) {

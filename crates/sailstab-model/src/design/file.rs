@@ -324,11 +324,23 @@ impl Design {
                     ),
                 ));
             }
+            let position = |f: &Spanned<String>| -> Result<Formula, DesignError> {
+                let g = formula(f, &names_ref)?;
+                if g.uses().iter().any(|&i| (q..2 * q).contains(&i)) {
+                    return Err(at(
+                        f.span().start,
+                        "a position may depend on the coordinates and parameters only, \
+                         not on velocities"
+                            .into(),
+                    ));
+                }
+                Ok(g)
+            };
             masses.push(Mass {
                 name: m.name.get_ref().clone(),
                 mass,
-                x: formula(&m.x, &names_ref)?,
-                y: formula(&m.y, &names_ref)?,
+                x: position(&m.x)?,
+                y: position(&m.y)?,
             });
         }
         if masses.is_empty() {
@@ -682,6 +694,18 @@ struct Bound {
     printed: Printed<f64>,
 }
 
+/// Whether the bound constants (masses, start, printed forms) are finite.
+fn b_constants(b: &Bound) -> bool {
+    let p = &b.printed;
+    b.masses
+        .iter()
+        .chain(&b.start)
+        .chain(p.char_poly.iter().flatten())
+        .chain(&p.k_min)
+        .chain(&p.phi_min)
+        .all(|v| v.is_finite())
+}
+
 /// The value of a formula bound to a parameter point that reads no
 /// coordinate (checked at parse time).
 fn constant(f: &Formula) -> f64 {
@@ -697,9 +721,6 @@ pub struct DesignGeometry<const Q: usize> {
     pub values: Vec<f64>,
     bound: Arc<Bound>,
 }
-
-/// The slots of a bound formula: q, v, then X.
-type Slots<S> = [S; 2 * MAX_Q + 1];
 
 impl<const Q: usize> DesignGeometry<Q> {
     /// The design at `values` (one per parameter, in the file's order,
@@ -726,23 +747,33 @@ impl<const Q: usize> DesignGeometry<Q> {
         })
     }
 
-    /// The slots at (q, v), X = 0.
-    fn slots<S: Scalar>(q: &[S; Q], v: &[S; Q]) -> Slots<S> {
-        let mut s = [S::zero(); 2 * MAX_Q + 1];
-        s[..Q].copy_from_slice(q);
-        s[Q..2 * Q].copy_from_slice(v);
-        s
-    }
-
     /// The first formula (as `FILE:LINE:COL: `text``) that is not finite at
     /// the coordinates `q` with the velocities zero (the beam at the first
     /// mirror's x).
     pub fn first_non_finite(&self, q: &[f64]) -> Option<String> {
         let q: [f64; Q] = std::array::from_fn(|k| q[k]);
-        let mut s = Self::slots(&q, &[0.0; Q]);
-        if let Some(m) = self.bound.mirrors.first() {
-            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
+        let v = [0.0; Q];
+        let x = self.bound.mirrors.first().map_or(0.0, |m| {
+            self.bound.positions[m.mass][0].eval_at(&q, &v, 0.0)
+        });
+        let mut s = [0.0; 2 * MAX_Q + 1];
+        s[..Q].copy_from_slice(&q);
+        s[2 * Q] = x;
+        let constants = b_constants(&self.bound);
+        let b = &self.bound;
+        let all = b.positions.iter().flatten();
+        let all = all.chain(
+            b.mirrors
+                .iter()
+                .flat_map(|m| m.normal.iter().chain(&m.scale)),
+        );
+        let all = all.chain(b.forces.iter().flat_map(|f| &f.f));
+        let all = all.chain(b.generalised.iter().map(|(_, g)| g));
+        let all = all.chain([&b.beam]).chain(&b.dissipated).chain(&b.valid);
+        if constants && all.map(|f| f.eval(&s)).all(f64::is_finite) {
+            return None;
         }
+        // Which one, by its place in the file (the slow route, for the message).
         self.design.sites.iter().find_map(|site| {
             let v = site.formula.bind(2 * Q, &self.values).eval(&s);
             (!v.is_finite()).then(|| {
@@ -767,8 +798,12 @@ impl<const Q: usize> DesignGeometry<Q> {
 
     /// The validity conditions' values at q, in the file's order.
     pub fn conditions(&self, q: &[f64; Q]) -> Vec<f64> {
-        let s = Self::slots(q, &[0.0; Q]);
-        self.bound.valid.iter().map(|f| f.eval(&s)).collect()
+        let v = [0.0; Q];
+        self.bound
+            .valid
+            .iter()
+            .map(|f| f.eval_at(q, &v, 0.0))
+            .collect()
     }
 }
 
@@ -782,39 +817,43 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<Vec2<S>> {
-        let s = Self::slots(q, &[S::zero(); Q]);
         self.bound
             .positions
             .iter()
-            .map(|[x, y]| [x.eval(&s), y.eval(&s)])
+            .map(|[x, y]| [x.eval_at(q, &[], S::zero()), y.eval_at(q, &[], S::zero())])
             .collect()
     }
 
     fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<Vec2<S>> {
-        let mut s = Self::slots(q, v);
+        let zero = S::zero();
         let mut f = vec![[S::zero(); 2]; self.bound.masses.len()];
         for m in &self.bound.mirrors {
-            let n = [m.normal[0].eval(&s), m.normal[1].eval(&s)];
-            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
-            let intensity = self.bound.beam.eval(&s);
-            let scale = m.scale.as_ref().map_or(c::<S>(1.0), |k| k.eval(&s));
+            let n = [
+                m.normal[0].eval_at(q, v, zero),
+                m.normal[1].eval_at(q, v, zero),
+            ];
+            let x = self.bound.positions[m.mass][0].eval_at(q, &[], zero);
+            let intensity = self.bound.beam.eval_at(q, v, x);
+            let scale = m
+                .scale
+                .as_ref()
+                .map_or(c::<S>(1.0), |k| k.eval_at(q, v, zero));
             // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
             let k = -(scale * intensity * n[1] * n[1]);
             f[m.mass][0] += k * n[0];
             f[m.mass][1] += k * n[1];
         }
         for force in &self.bound.forces {
-            f[force.mass][0] += force.f[0].eval(&s);
-            f[force.mass][1] += force.f[1].eval(&s);
+            f[force.mass][0] += force.f[0].eval_at(q, v, zero);
+            f[force.mass][1] += force.f[1].eval_at(q, v, zero);
         }
         f
     }
 
     fn generalised_forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q] {
-        let s = Self::slots(q, v);
         let mut out = [S::zero(); Q];
         for (k, g) in &self.bound.generalised {
-            out[*k] += g.eval(&s);
+            out[*k] += g.eval_at(q, v, S::zero());
         }
         out
     }
@@ -836,20 +875,19 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn dissipated_power(&self, q: &[f64; Q], v: &[f64; Q]) -> Option<f64> {
-        let s = Self::slots(q, v);
-        self.bound.dissipated.as_ref().map(|d| d.eval(&s))
+        self.bound.dissipated.as_ref().map(|d| d.eval_at(q, v, 0.0))
     }
 
     fn intercepted_power(&self, q: &[f64; Q]) -> Option<f64> {
         if self.bound.mirrors.is_empty() {
             return None;
         }
-        let mut s = Self::slots(q, &[0.0; Q]);
+        let v = [0.0; Q];
         let mut total = 0.0;
         for m in &self.bound.mirrors {
-            let ny = m.normal[1].eval(&s);
-            s[2 * Q] = self.bound.positions[m.mass][0].eval(&s);
-            total += self.bound.beam.eval(&s) * (-ny);
+            let ny = m.normal[1].eval_at(q, &v, 0.0);
+            let x = self.bound.positions[m.mass][0].eval_at(q, &[], 0.0);
+            total += self.bound.beam.eval_at(q, &v, x) * (-ny);
         }
         Some(total)
     }
