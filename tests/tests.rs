@@ -5,6 +5,7 @@ mod util;
 
 mod bad_input;
 mod check;
+mod designs;
 mod dynamics;
 mod eig;
 mod locate;

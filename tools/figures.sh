@@ -1,6 +1,7 @@
 #!/bin/bash
 # The README's figures, regenerated: Fig. 3 (the eigenvalues against Γ for
-# the three k/k_min of the paper) and a stability map of the MM sail.
+# the three k/k_min of the paper), a stability map of the MM sail, and the
+# pendulum design's map (docs/designs.md).
 #
 #   tools/figures.sh [DIR] [SAILSTAB]    (defaults: docs/figures, target/release/sailstab)
 #
@@ -12,3 +13,5 @@ mkdir -p "$dir"
 "$sailstab" plot eig --preset fig3a --output "$dir/fig3.png"
 "$sailstab" plot map --x phi_ratio --x-from 0.9 --x-to 1.3 --x-points 300 \
     --y k_ratio --y-from 0.5 --y-to 5 --y-points 300 --output "$dir/map.png"
+"$sailstab" plot map --design data/designs/pendulum.toml --x ell --x-from -1 --x-to 1 \
+    --y phi --y-from 0.5 --y-to 1.5 --x-points 200 --y-points 200 --output "$dir/pendulum-map.png"

@@ -63,7 +63,9 @@ impl From<ParamError> for CliError {
 impl From<ModelError> for CliError {
     fn from(e: ModelError) -> Self {
         match e {
-            ModelError::Param(_) | ModelError::State(_) => CliError::Usage(e.to_string()),
+            ModelError::Param(_) | ModelError::State(_) | ModelError::EquilibriumOutside(_) => {
+                CliError::Usage(e.to_string())
+            }
             _ => CliError::Numerical(e.to_string()),
         }
     }

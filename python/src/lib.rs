@@ -37,7 +37,9 @@ fn numerical(e: impl std::fmt::Display) -> PyErr {
 
 fn model_error(e: ModelError) -> PyErr {
     match e {
-        ModelError::Param(_) | ModelError::State(_) => value_error(e),
+        ModelError::Param(_) | ModelError::State(_) | ModelError::EquilibriumOutside(_) => {
+            value_error(e)
+        }
         e => numerical(e),
     }
 }

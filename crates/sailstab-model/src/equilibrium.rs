@@ -2,7 +2,7 @@
 //! coordinate at rest. Newton's method on the accelerations of the non-cyclic
 //! coordinates, with its Jacobian from automatic differentiation.
 
-use crate::error::ModelError;
+use crate::error::{ModelError, StateError};
 use crate::jacobian::jacobian;
 use crate::sail::Sail;
 use nalgebra::{DMatrix, DVector};
@@ -121,12 +121,13 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
         })?;
         iterations += 1;
         match damped_step(sail, &z, &unknowns, step.as_slice(), r) {
-            Some(next) => z = next,
-            None if r <= EQUILIBRIUM_TOLERANCE => {
+            Ok(next) => z = next,
+            Err(_) if r <= EQUILIBRIUM_TOLERANCE => {
                 // No step improves on rounding level: this is the equilibrium.
                 return Ok((done(&z, r, f[N / 2 + y], iterations), j));
             }
-            None => {
+            Err(Some(outside)) => return Err(ModelError::EquilibriumOutside(outside)),
+            Err(None) => {
                 return Err(ModelError::EquilibriumNoConvergence {
                     iterations,
                     residual: r,
@@ -137,30 +138,40 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
 }
 
 /// The Newton step, halved until the iterate stays in the validity region and
-/// lowers the residual (at most 40 halvings); `None` if no such step exists.
+/// lowers the residual (at most 40 halvings); if no such step exists, why
+/// the full step was refused, where it left the validity region.
 fn damped_step<S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
     unknowns: &[usize],
     step: &[f64],
     r: f64,
-) -> Option<[f64; N]> {
+) -> Result<[f64; N], Option<StateError>> {
     let mut t = 1.0;
+    let mut outside = None;
     for _ in 0..40 {
         let mut next = *z;
         for (u, s) in unknowns.iter().zip(step) {
             next[*u] += t * s;
         }
-        if next != *z && sail.check_state(&next).is_ok() {
-            let f = sail.rhs(&next);
-            let rn = residual(&f, sail.cyclic());
-            if rn < r {
-                return Some(next);
+        match sail.check_state(&next) {
+            Ok(()) if next != *z => {
+                let f = sail.rhs(&next);
+                let rn = residual(&f, sail.cyclic());
+                if rn < r {
+                    return Ok(next);
+                }
+            }
+            Ok(()) => {}
+            Err(e) => {
+                if t == 1.0 {
+                    outside = Some(e);
+                }
             }
         }
         t *= 0.5;
     }
-    None
+    Err(outside)
 }
 
 #[cfg(test)]

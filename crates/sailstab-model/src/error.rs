@@ -78,6 +78,11 @@ pub enum ModelError {
     /// Newton's method for the equilibrium did not converge.
     #[error("equilibrium Newton solve did not converge after {iterations} iterations (residual {residual:e})")]
     EquilibriumNoConvergence { iterations: usize, residual: f64 },
+    /// Newton's method for the equilibrium stalled where its full step
+    /// leaves the validity region: the equilibrium lies outside it, or
+    /// beyond a part of it that the search cannot cross.
+    #[error("the equilibrium search stalls at the edge of the validity region (its Newton step leaves it: {0})")]
+    EquilibriumOutside(StateError),
     /// The Newton Jacobian of the equilibrium equations is singular.
     #[error("equilibrium Newton solve met a singular Jacobian at iteration {iteration}")]
     EquilibriumSingular { iteration: usize },

@@ -217,6 +217,30 @@ fn critical_point(c: &[f64], x0: f64) -> Result<f64, String> {
     Err(format!("Newton for P' = 0 did not converge from {x0}"))
 }
 
+/// A critical point of P in [lo, hi], where P′ changes sign (two simple
+/// real roots bound one), by bisection on P′ to rounding; their midpoint
+/// if P′ does not change sign there.
+fn critical_point_between(c: &[f64], lo: f64, hi: f64) -> f64 {
+    let d = |x: f64| horner2(c, Complex64::new(x, 0.0)).1.re;
+    let (mut lo, mut hi) = (lo, hi);
+    let negative_at_lo = d(lo) < 0.0;
+    if (d(hi) < 0.0) == negative_at_lo {
+        return 0.5 * (lo + hi);
+    }
+    for _ in 0..200 {
+        let m = 0.5 * (lo + hi);
+        if m == lo || m == hi {
+            break;
+        }
+        if (d(m) < 0.0) == negative_at_lo {
+            lo = m;
+        } else {
+            hi = m;
+        }
+    }
+    0.5 * (lo + hi)
+}
+
 /// All roots of P at t, clusters repeated by multiplicity.
 fn roots_of(c: &[f64]) -> Result<Vec<Complex64>, String> {
     let r = Poly::new(c)
@@ -251,13 +275,17 @@ where
     let (a, b) = (t.values[i], t.values[i + 1]);
     let to_real = t.branches[b1][i + 1].im == 0.0;
     let real_end = if to_real { i + 1 } else { i };
-    let x0 = 0.5 * (t.branches[b1][real_end].re + t.branches[b2][real_end].re);
+    let (r1, r2) = (t.branches[b1][real_end].re, t.branches[b2][real_end].re);
     let fail = |message: String| EventError::Refine {
         what: "exceptional point",
         a,
         b,
         message,
     };
+    // The pair's critical point: the one between its two real roots (Newton
+    // from their midpoint may run off to another).
+    let c_real = poly_at(t.values[real_end]).map_err(EventError::Family)?;
+    let x0 = critical_point_between(&c_real, r1.min(r2), r1.max(r2));
     let last = Cell::new(x0);
     let family_err = RefCell::new(None);
     let g = |v: f64| -> Result<f64, String> {
@@ -273,26 +301,44 @@ where
     // Bracket the sign change of g by walking from the step's real end
     // (where x0 is the pair's critical point) towards its complex end, so
     // that the critical point followed by Newton stays the pair's on a
-    // coarse sweep; then Brent's method inside the sub-interval.
+    // coarse sweep; then bisection inside the sub-interval, each Newton
+    // started from the critical point at the bracket's real end.
     let (from, to) = if to_real { (b, a) } else { (a, b) };
-    let walk = || -> Result<Option<(f64, f64, f64)>, String> {
+    let walk = || -> Result<Option<(f64, f64, f64, bool)>, String> {
         const PIECES: usize = 32;
         let mut prev = (from, g(from)?, last.get());
         for k in 1..=PIECES {
             let v = from + (to - from) * k as f64 / PIECES as f64;
             let gv = g(v)?;
             if gv == 0.0 || (gv < 0.0) != (prev.1 < 0.0) {
-                return Ok(Some((prev.0, v, prev.2)));
+                return Ok(Some((prev.0, v, prev.2, prev.1 < 0.0)));
             }
             prev = (v, gv, last.get());
         }
         Ok(None)
     };
-    let found = match walk() {
-        Ok(Some((u, v, x_at_u))) => {
-            last.set(x_at_u);
-            brent_root(&g, u.min(v), u.max(v))
+    let bisect = |mut real: f64, mut complex: f64, mut x_real: f64, negative: bool| {
+        for _ in 0..200 {
+            let m = 0.5 * (real + complex);
+            if m == real || m == complex {
+                break;
+            }
+            last.set(x_real);
+            let gm = g(m)?;
+            if gm == 0.0 {
+                return Ok(m);
+            }
+            if (gm < 0.0) == negative {
+                (real, x_real) = (m, last.get());
+            } else {
+                complex = m;
+            }
         }
+        last.set(x_real);
+        Ok(0.5 * (real + complex))
+    };
+    let found = match walk() {
+        Ok(Some((u, v, x_at_u, negative))) => bisect(u, v, x_at_u, negative),
         Ok(None) => {
             last.set(x0);
             brent_root(&g, a, b)

@@ -1,0 +1,478 @@
+//! Design files (`docs/designs.md`): the shipped designs give the built-in
+//! models' answers through every command, the tutorial's design and
+//! commands work as written, and bad files are refused with their place.
+
+use crate::util::sailstab;
+use sailstab_testkit::max_rel_diff;
+use serde_json::Value;
+use std::path::{Path, PathBuf};
+
+fn root() -> &'static Path {
+    Path::new(env!("CARGO_MANIFEST_DIR"))
+}
+
+fn design(name: &str) -> String {
+    root()
+        .join("data/designs")
+        .join(name)
+        .to_string_lossy()
+        .into_owned()
+}
+
+fn floats(v: &Value) -> Vec<f64> {
+    v.as_array()
+        .expect("an array")
+        .iter()
+        .map(|x| x.as_f64().expect("a number"))
+        .collect()
+}
+
+/// A scratch directory for one test.
+fn scratch(name: &str) -> PathBuf {
+    let dir = std::env::temp_dir().join(format!("sailstab-designs-{}-{name}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("a scratch directory");
+    dir
+}
+
+/// `eig --design data/designs/mm.toml` is `eig`: the same parameters (with
+/// the printed minima), equilibrium, polynomials and eigenvalues, to
+/// rounding; likewise the MA design against `--model ma` (both on the AD
+/// route).
+#[test]
+fn the_mm_and_ma_designs_are_the_built_in_models_in_eig() {
+    for (args, file) in [
+        (vec!["eig", "--json"], "mm.toml"),
+        (vec!["eig", "--json", "--model", "ma"], "ma.toml"),
+        (
+            vec!["eig", "--json", "--k-ratio", "4.6869", "--gamma", "0.04"],
+            "mm.toml",
+        ),
+    ] {
+        let built_in = sailstab(&args).json();
+        let mut d = vec!["eig", "--json", "--design"];
+        let path = design(file);
+        d.push(&path);
+        let values = built_in["params"].as_object().unwrap();
+        let sets: Vec<String> = ["k", "gamma"]
+            .iter()
+            .filter_map(|n| {
+                values
+                    .get(*n)
+                    .and_then(Value::as_f64)
+                    .map(|v| format!("{n}={v:?}"))
+            })
+            .collect();
+        for s in &sets {
+            d.extend(["--set", s]);
+        }
+        let from_file = sailstab(&d).json();
+        for key in ["char_poly", "jacobian"] {
+            let flat = |v: &Value| -> Vec<f64> {
+                match &v[key] {
+                    Value::Array(rows) if rows.first().is_some_and(Value::is_array) => {
+                        rows.iter().flat_map(floats).collect()
+                    }
+                    x => floats(x),
+                }
+            };
+            let (a, b) = (flat(&built_in), flat(&from_file));
+            assert!(
+                max_rel_diff(&a, &b, 1.0) < 1e-12,
+                "{file} {key}: {a:?}\n{b:?}"
+            );
+        }
+        let state = |v: &Value| floats(&v["equilibrium"]["state"]);
+        assert!(max_rel_diff(&state(&built_in), &state(&from_file), 1.0) < 1e-12);
+        let roots = |v: &Value| -> Vec<f64> {
+            v["eigenvalues"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .flat_map(|r| [r["re"].as_f64().unwrap(), r["im"].as_f64().unwrap()])
+                .collect()
+        };
+        assert!(
+            max_rel_diff(&roots(&built_in), &roots(&from_file), 1.0) < 1e-12,
+            "{file}"
+        );
+        assert_eq!(built_in["stability"], from_file["stability"], "{file}");
+        for (name, v) in values {
+            let Some(v) = v.as_f64() else { continue };
+            let w = from_file["params"][name]
+                .as_f64()
+                .unwrap_or_else(|| panic!("{file}: {name} missing"));
+            assert!(
+                (v - w).abs() <= 1e-15 * v.abs().max(1e-300),
+                "{name}: {v} {w}"
+            );
+        }
+    }
+}
+
+/// Every shipped design passes `design check`; the MM design's printed
+/// polynomial agrees with the AD route and its printed minima are
+/// boundaries of the verdict, as `docs/designs.md` says.
+#[test]
+fn every_shipped_design_passes_design_check() {
+    for file in [
+        "mm.toml",
+        "simple.toml",
+        "ma.toml",
+        "ma-internal.toml",
+        "cross-mass.toml",
+        "pendulum.toml",
+    ] {
+        let r = sailstab(&["design", "check", &design(file), "--json"]).json();
+        assert!(
+            r["start"]["mass_condition"].as_f64().unwrap() < 1e3,
+            "{file}"
+        );
+        assert!(r["eig"]["stability"].is_string(), "{file}");
+        let text = sailstab(&["design", "check", &design(file)]);
+        assert_eq!(text.status, 0, "{file}: {}", text.stderr);
+        assert!(text.stdout.contains("stability: "), "{}", text.stdout);
+    }
+    let mm = sailstab(&["design", "check", &design("mm.toml"), "--json"]).json();
+    assert!(mm["eig"]["routes_max_rel_diff"].as_f64().unwrap() < 1e-14);
+    let b = mm["boundaries"].as_array().unwrap();
+    assert_eq!(b.len(), 2);
+    assert!(b.iter().all(|b| b["confirmed"] == true), "{b:?}");
+    // The simple sail is undamped: its odd coefficients are exact zeros and
+    // the verdict that of the built-in model.
+    let simple = sailstab(&["design", "check", &design("simple.toml"), "--json"]).json();
+    assert_eq!(simple["eig"]["stability"], "marginally_stable");
+    let built_in = sailstab(&["eig", "--model", "simple", "--json"]).json();
+    assert_eq!(built_in["stability"], "marginally_stable");
+}
+
+/// The tutorial's file is `data/designs/pendulum.toml`, byte for byte, and
+/// its figures are what the page says.
+#[test]
+fn the_tutorial_design_is_the_shipped_one_and_its_numbers_hold() {
+    let doc = std::fs::read_to_string(root().join("docs/designs.md")).unwrap();
+    let start = doc.find("```toml\n").expect("a toml block") + "```toml\n".len();
+    let end = start + doc[start..].find("```").unwrap();
+    let shipped = std::fs::read_to_string(design("pendulum.toml")).unwrap();
+    assert_eq!(&doc[start..end], shipped);
+    let check = sailstab(&["design", "check", &design("pendulum.toml"), "--json"]).json();
+    assert_eq!(check["eig"]["stability"], "asymptotically_stable");
+    let a = check["eig"]["spectral_abscissa"]["value"].as_f64().unwrap();
+    assert!((a / -1.1e-4 - 1.0).abs() < 0.05, "{a}");
+    let off = sailstab(&[
+        "eig",
+        "--json",
+        "--design",
+        &design("pendulum.toml"),
+        "--set",
+        "ell=0.5",
+        "--set",
+        "phi=0.8",
+    ])
+    .json();
+    assert_eq!(off["stability"], "unstable");
+    let a = off["spectral_abscissa"]["value"].as_f64().unwrap();
+    assert!((a / 5e-5 - 1.0).abs() < 0.05, "{a}");
+}
+
+/// Every `sailstab …` command on the page runs as written (an image to a
+/// scratch file), from the repository's root.
+#[test]
+fn the_tutorials_commands_run() {
+    let doc = std::fs::read_to_string(root().join("docs/designs.md")).unwrap();
+    let dir = scratch("tutorial");
+    let joined = doc.replace("\\\n", " ");
+    let commands: Vec<&str> = joined
+        .lines()
+        .map(str::trim)
+        .filter(|l| l.starts_with("sailstab ") && !l.contains("typo.toml"))
+        .collect();
+    assert!(commands.len() >= 7, "{commands:?}");
+    for c in commands {
+        let mut args: Vec<String> = c.split_whitespace().skip(1).map(String::from).collect();
+        for a in args.iter_mut() {
+            if a.ends_with(".png") {
+                *a = dir.join("pendulum.png").to_string_lossy().into_owned();
+            }
+        }
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_sailstab"))
+            .args(&args)
+            .current_dir(root())
+            .output()
+            .expect("sailstab runs");
+        assert!(
+            out.status.success(),
+            "{c}: {}",
+            String::from_utf8_lossy(&out.stderr)
+        );
+    }
+    assert!(dir.join("pendulum.png").exists());
+    // The typo of the page, and its message.
+    let typo = dir.join("typo.toml");
+    let text = std::fs::read_to_string(design("pendulum.toml")).unwrap();
+    std::fs::write(&typo, text.replacen("ell*sin", "elll*sin", 1)).unwrap();
+    let out = std::process::Command::new(env!("CARGO_BIN_EXE_sailstab"))
+        .args(["eig", "--design", "typo.toml"])
+        .current_dir(&dir)
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    let line = doc
+        .lines()
+        .find(|l| l.starts_with("sailstab: typo.toml"))
+        .expect("the page shows the message");
+    assert_eq!(stderr.trim_end(), line);
+    assert_eq!(out.status.code(), Some(2));
+}
+
+/// Each command takes `--design`, `--set` and the design's parameter names
+/// on its axes.
+#[test]
+fn every_command_takes_a_design() {
+    let dir = scratch("commands");
+    let p = design("pendulum.toml");
+    let svg = dir.join("e.svg").to_string_lossy().into_owned();
+    let runs: Vec<Vec<&str>> = vec![
+        vec![
+            "table", "--over", "ell", "--from", "0.1", "--to", "0.3", "--points", "5",
+        ],
+        vec![
+            "trace", "--over", "gamma", "--from", "0.001", "--to", "1", "--log", "--points", "50",
+        ],
+        vec![
+            "map",
+            "--x",
+            "ell",
+            "--x-from",
+            "0.1",
+            "--x-to",
+            "0.3",
+            "--x-points",
+            "3",
+            "--y",
+            "phi",
+            "--y-from",
+            "0.9",
+            "--y-to",
+            "1.1",
+            "--y-points",
+            "3",
+        ],
+        vec!["locate", "ep"],
+        vec!["simulate", "--init", "beta=0.1", "--t-end", "50"],
+        vec![
+            "ensemble",
+            "--vary",
+            "ell",
+            "--range",
+            "ell=0.1:0.3",
+            "--values",
+            "2",
+            "--ic-points",
+            "2",
+            "--t-end",
+            "20",
+        ],
+        vec!["plot", "eig", "--x-points", "50", "--output", &svg],
+    ];
+    for r in runs {
+        let mut args = r.clone();
+        args.extend(["--design", &p, "--set", "k=0.02", "--json"]);
+        if r[0] == "plot" {
+            args.pop();
+        }
+        let run = sailstab(&args);
+        assert_eq!(run.status, 0, "{args:?}: {}", run.stderr);
+    }
+    let t = sailstab(&[
+        "table", "--over", "ell", "--from", "0.1", "--to", "0.3", "--points", "3", "--design", &p,
+        "--json",
+    ])
+    .json();
+    assert_eq!(t["model"], "pendulum", "{t}");
+    let refused = sailstab(&["locate", "coalescence", "--design", &p]);
+    refused.assert_refused(2, &["locate", "coalescence"]);
+    assert!(
+        refused.stderr.contains("locate ep works"),
+        "{}",
+        refused.stderr
+    );
+}
+
+/// A coarse Γ sweep of the pendulum design finds the exceptional point a
+/// fine one finds (its bracket's real end lies far from the midpoint's
+/// Newton basin).
+#[test]
+fn a_coarse_sweep_refines_the_designs_exceptional_point() {
+    let p = design("pendulum.toml");
+    let ep = |points: &str| -> f64 {
+        let r = sailstab(&[
+            "trace", "--design", &p, "--set", "k=0.02", "--over", "gamma", "--from", "0.001",
+            "--to", "1", "--log", "--points", points, "--json",
+        ])
+        .json();
+        let events = r["events"].as_array().unwrap();
+        let e = events
+            .iter()
+            .find(|e| e["kind"] == "exceptional_point")
+            .unwrap_or_else(|| panic!("{r}"));
+        e["value"].as_f64().unwrap()
+    };
+    let (coarse, fine) = (ep("50"), ep("4000"));
+    assert!((coarse - fine).abs() <= 1e-12 * fine, "{coarse} {fine}");
+}
+
+/// An ensemble of a design is sharded and merged like the built-in
+/// model's: the shards carry the design's text.
+#[test]
+fn a_designs_ensemble_shards_and_merges() {
+    let dir = scratch("shards");
+    let p = design("mm.toml");
+    let plan = [
+        "ensemble",
+        "--design",
+        &p,
+        "--vary",
+        "gamma",
+        "--values",
+        "2",
+        "--ic-points",
+        "2",
+        "--t-end",
+        "30",
+    ];
+    let whole = sailstab(&[&plan[..], &["--json"]].concat()).json();
+    let mut shards = Vec::new();
+    for i in 1..=2 {
+        let out = dir
+            .join(format!("s{i}.jsonl"))
+            .to_string_lossy()
+            .into_owned();
+        let shard = format!("{i}/2");
+        let r = sailstab(&[&plan[..], &["--shard", &shard, "--output", &out]].concat());
+        assert_eq!(r.status, 0, "{}", r.stderr);
+        shards.push(out);
+    }
+    let merged = sailstab(&["merge", &shards[0], &shards[1], "--json"]).json();
+    assert_eq!(merged["groups"], whole["groups"]);
+    assert!(merged["settings"]["design"]
+        .as_str()
+        .unwrap()
+        .contains("Moveable Mass"));
+}
+
+/// Bad files: one line naming the file and place (or the condition),
+/// exit 2; no equilibrium, exit 1; never a panic.
+#[test]
+fn bad_designs_are_refused_with_their_place() {
+    let dir = scratch("bad");
+    let base = std::fs::read_to_string(design("pendulum.toml")).unwrap();
+    let cases: Vec<(&str, String, i32, &[&str])> = vec![
+        ("syntax.toml", "name = \n".into(), 2, &["syntax.toml:1:"]),
+        (
+            "unknown.toml",
+            base.replacen("ell*sin", "elll*sin", 1),
+            2,
+            &["unknown.toml:7:46:", "unknown name 'elll'"],
+        ),
+        (
+            "zero.toml",
+            base.replacen("q = \"-k*beta", "q = \"1/x - k*beta", 1),
+            2,
+            &["zero.toml:13:50:", "not finite at the start point"],
+        ),
+        (
+            "singular.toml",
+            base.replacen("mass = \"epsilon\"", "mass = \"0*epsilon\"", 1),
+            2,
+            &["singular", "beta = 0"],
+        ),
+        (
+            "invalid.toml",
+            base.replacen(
+                "positive = \"cos(theta + phi)",
+                "positive = \"-cos(theta + phi)",
+                1,
+            ),
+            2,
+            &["the mirrors face the beam"],
+        ),
+        (
+            "noy.toml",
+            base.replace("\"y\", ", "")
+                .replace("y = \"y ", "y = \"")
+                .replace("\"y - ell", "\"-ell"),
+            2,
+            &["noy.toml:", "no coordinate called 'y'"],
+        ),
+        (
+            "velocity.toml",
+            base.replacen("x = \"x - cos(theta)\"", "x = \"x - cos(theta) + vx\"", 1),
+            2,
+            &["velocity.toml:5:", "not on velocities"],
+        ),
+        (
+            "outside.toml",
+            base.replacen(
+                "q = \"-k*beta - gamma*vbeta\"",
+                "q = \"-k*beta - gamma*vbeta\" }, { coordinate = \"x\", q = \"0.5 - x\"",
+                1,
+            )
+            .replacen(
+                "valid = [",
+                "valid = [{ name = \"x below 0.2\", positive = \"0.2 - x\" }, ",
+                1,
+            ),
+            2,
+            &["validity region", "x below 0.2"],
+        ),
+        (
+            "nowhere.toml",
+            base.replacen(
+                "q = \"-k*beta - gamma*vbeta\"",
+                "q = \"-k*beta - gamma*vbeta\" }, { coordinate = \"x\", q = \"1 + x^2\"",
+                1,
+            ),
+            1,
+            &["equilibrium"],
+        ),
+    ];
+    for (name, text, code, words) in cases {
+        let path = dir.join(name);
+        std::fs::write(&path, &text).unwrap();
+        let p = path.to_string_lossy().into_owned();
+        let args = ["eig", "--design", &p];
+        let r = sailstab(&args);
+        r.assert_refused(code, &args);
+        for w in words {
+            assert!(r.stderr.contains(w), "{name}: {}", r.stderr);
+        }
+        let check = sailstab(&["design", "check", &p]);
+        check.assert_refused(code, &["design", "check", name]);
+    }
+    let args_cases: &[(&[&str], &str)] = &[
+        (
+            &["eig", "--design", "/nonexistent/x.toml"],
+            "/nonexistent/x.toml",
+        ),
+        (&["eig", "--set", "gamma"], "NAME=VALUE"),
+        (&["eig", "--set", "gamma=abc"], "abc"),
+        (&["eig", "--set", "kappa=1"], "kappa"),
+        (&["eig", "--model", "ma", "--design", "x.toml"], "--design"),
+    ];
+    for (args, word) in args_cases {
+        let r = sailstab(args);
+        r.assert_refused(2, args);
+        assert!(r.stderr.contains(word), "{args:?}: {}", r.stderr);
+    }
+    let p = design("pendulum.toml");
+    for (set, word) in [
+        ("k=-1", "k = -1"),
+        ("epsilon=2", "epsilon"),
+        ("kappa=1", "kappa"),
+    ] {
+        let args = ["eig", "--design", &p, "--set", set];
+        let r = sailstab(&args);
+        r.assert_refused(2, &args);
+        assert!(r.stderr.contains(word), "{set}: {}", r.stderr);
+    }
+}
