@@ -18,7 +18,8 @@
 
 use crate::error::StateError;
 use crate::sail::{c, Scalar};
-use num_dual::{Dual, Dual2};
+use nalgebra::{Const, U1};
+use num_dual::{Dual, Dual2, Dual2SVec64, DualSVec64};
 
 /// A point in the plane of the beam, (x, y); the beam points along +y.
 pub type Vec2<S> = [S; 2];
@@ -162,6 +163,110 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
     solve(mass, rhs)
 }
 
+/// q̈ and its derivatives ∂q̈/∂q, ∂q̈/∂q̇ at rest (q̇ = 0), rows indexed by
+/// the component of q̈: the fast path to the Jacobian at an equilibrium.
+///
+/// At q̇ = 0 the Coriolis and centrifugal terms h_i vanish with their first
+/// derivatives (they are quadratic in q̇), so with M = Σ m_i J_iᵀ J_i and
+/// Q = Σ J_iᵀ F_i + Q_extra,
+///
+/// $$ \ddot q = M^{-1} Q, \quad
+///    \frac{\partial \ddot q}{\partial q_k} = M^{-1}\Big(\frac{\partial Q}{\partial q_k} - \frac{\partial M}{\partial q_k}\ddot q\Big), \quad
+///    \frac{\partial \ddot q}{\partial \dot q_k} = M^{-1}\frac{\partial Q}{\partial \dot q_k}, $$
+///
+/// with ∂J_i/∂q_k from one pass of second-order dual numbers over q (the
+/// Hessians of the positions) and ∂F_i/∂q, ∂F_i/∂q̇ from two first-order
+/// passes, instead of pushing a dual number per state component through
+/// [`accelerations`] and its nested duals. Tests hold the two to rounding.
+/// Not finite if M is singular.
+#[allow(clippy::needless_range_loop)] // index loops read as the formulas
+pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
+    g: &G,
+    q: &[f64; Q],
+) -> ([f64; Q], [[f64; Q]; Q], [[f64; Q]; Q]) {
+    let m = g.masses();
+    let n = m.len();
+    // x_i's gradient and Hessian in q, per component.
+    let q2: [Dual2SVec64<Q>; Q] =
+        std::array::from_fn(|k| Dual2SVec64::<Q>::from_re(q[k]).derivative(k));
+    let mut jac = vec![[[0.0; Q]; 2]; n];
+    let mut hess = vec![[[[0.0; Q]; Q]; 2]; n];
+    for (i, x) in g.positions(&q2).iter().enumerate().take(n) {
+        for c in 0..2 {
+            let v1 = x[c].v1.unwrap_generic(U1, Const::<Q>);
+            let v2 = x[c].v2.unwrap_generic(Const::<Q>, Const::<Q>);
+            for a in 0..Q {
+                jac[i][c][a] = v1[a];
+                for b in 0..Q {
+                    hess[i][c][a][b] = v2[(a, b)];
+                }
+            }
+        }
+    }
+    // The forces with their derivatives in q, then in q̇.
+    let dual = |x: f64| DualSVec64::<Q>::from_re(x);
+    let seeded: [DualSVec64<Q>; Q] = std::array::from_fn(|k| dual(q[k]).derivative(k));
+    let plain: [DualSVec64<Q>; Q] = std::array::from_fn(|k| dual(q[k]));
+    let rest: [DualSVec64<Q>; Q] = [dual(0.0); Q];
+    let moving: [DualSVec64<Q>; Q] = std::array::from_fn(|k| dual(0.0).derivative(k));
+    let grad = |d: &DualSVec64<Q>| d.eps.unwrap_generic(Const::<Q>, U1);
+    let (fq, gq) = (
+        g.forces(&seeded, &rest),
+        g.generalised_forces(&seeded, &rest),
+    );
+    let (fv, gv) = (
+        g.forces(&plain, &moving),
+        g.generalised_forces(&plain, &moving),
+    );
+    let mut mass = [[0.0; Q]; Q];
+    let mut dmass = [[[0.0; Q]; Q]; Q];
+    let mut force = [0.0; Q];
+    let mut dforce_q = [[0.0; Q]; Q];
+    let mut dforce_v = [[0.0; Q]; Q];
+    for a in 0..Q {
+        force[a] = gq[a].re;
+        let (dq, dv) = (grad(&gq[a]), grad(&gv[a]));
+        for k in 0..Q {
+            dforce_q[a][k] = dq[k];
+            dforce_v[a][k] = dv[k];
+        }
+    }
+    for i in 0..n.min(fq.len()) {
+        for c in 0..2 {
+            let (f, dfq, dfv) = (fq[i][c].re, grad(&fq[i][c]), grad(&fv[i][c]));
+            let (j, h) = (&jac[i][c], &hess[i][c]);
+            for a in 0..Q {
+                force[a] += j[a] * f;
+                for k in 0..Q {
+                    dforce_q[a][k] += h[a][k] * f + j[a] * dfq[k];
+                    dforce_v[a][k] += j[a] * dfv[k];
+                }
+                for b in 0..Q {
+                    mass[a][b] += m[i] * j[a] * j[b];
+                    for k in 0..Q {
+                        dmass[k][a][b] += m[i] * (h[a][k] * j[b] + j[a] * h[b][k]);
+                    }
+                }
+            }
+        }
+    }
+    let acc = solve(mass, force);
+    let mut da_dq = [[0.0; Q]; Q];
+    let mut da_dv = [[0.0; Q]; Q];
+    for k in 0..Q {
+        let rhs_q: [f64; Q] = std::array::from_fn(|a| {
+            dforce_q[a][k] - (0..Q).map(|b| dmass[k][a][b] * acc[b]).sum::<f64>()
+        });
+        let dq = solve(mass, rhs_q);
+        let dv = solve(mass, std::array::from_fn(|a| dforce_v[a][k]));
+        for a in 0..Q {
+            da_dq[a][k] = dq[a];
+            da_dv[a][k] = dv[a];
+        }
+    }
+    (acc, da_dq, da_dv)
+}
+
 /// Solves A x = b by Gaussian elimination with partial pivoting on the real
 /// parts, generic over the scalar (the mass matrix is symmetric positive
 /// definite wherever the geometry is non-degenerate).
@@ -278,4 +383,54 @@ pub(crate) use engine_sail;
 /// 1 as the scalar type (for geometry descriptions).
 pub fn one<S: Scalar>() -> S {
     c(1.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::geometry::{CrossMassGeometry, MaInternalGeometry, MmGeometry};
+    use crate::jacobian::jacobian;
+    use crate::sail::Sail;
+
+    /// [`rest_derivatives`] against the AD Jacobian of the engine's
+    /// equations (the reference route) at random states at rest.
+    fn fast_path_is_the_ad_jacobian<G>(g: G, base: [f64; 4], seed: u64)
+    where
+        G: Geometry<4> + Clone,
+        Engine<G>: Sail<8>,
+    {
+        let mut s = sailstab_testkit::Stream::new(seed);
+        let sail = Engine(g.clone());
+        for _ in 0..30 {
+            let q: [f64; 4] = std::array::from_fn(|i| base[i] + 0.2 * s.signed());
+            let z: [f64; 8] = std::array::from_fn(|i| if i < 4 { q[i] } else { 0.0 });
+            let (f, j) = jacobian(&sail, &z);
+            let (a, da_dq, da_dv) = rest_derivatives(&g, &q);
+            for r in 0..4 {
+                let scale = 1.0 + f[4 + r].abs();
+                assert!((a[r] - f[4 + r]).abs() <= 1e-13 * scale, "{a:?} {f:?}");
+                for k in 0..4 {
+                    let (x, y) = (da_dq[r][k], j[4 + r][k]);
+                    assert!(
+                        (x - y).abs() <= 1e-12 * (1.0 + y.abs()),
+                        "dq {r} {k}: {x} {y}"
+                    );
+                    let (x, y) = (da_dv[r][k], j[4 + r][4 + k]);
+                    assert!(
+                        (x - y).abs() <= 1e-12 * (1.0 + y.abs()),
+                        "dv {r} {k}: {x} {y}"
+                    );
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn rest_derivatives_are_the_ad_jacobian() {
+        let mm = crate::mm::MmSpec::default().resolve().unwrap();
+        fast_path_is_the_ad_jacobian(MmGeometry(mm), [0.0; 4], 1);
+        fast_path_is_the_ad_jacobian(CrossMassGeometry(mm), [0.0; 4], 2);
+        let ma = crate::ma::MaSpec::default().resolve().unwrap();
+        fast_path_is_the_ad_jacobian(MaInternalGeometry(ma), [0.0, 0.0, 0.0, ma.alpha0], 3);
+    }
 }

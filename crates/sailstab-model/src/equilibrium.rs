@@ -3,7 +3,6 @@
 //! coordinates, with its Jacobian from automatic differentiation.
 
 use crate::error::{ModelError, StateError};
-use crate::jacobian::jacobian;
 use crate::sail::Sail;
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
@@ -97,7 +96,7 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
     };
     let mut iterations = 0;
     loop {
-        let (f, j) = jacobian(sail, &z);
+        let (f, j) = sail.jacobian(&z);
         if f.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite {
                 what: "the right-hand side f(z) at the Newton iterate",
@@ -107,71 +106,87 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
         if r <= params.tolerance {
             return Ok((done(&z, r, f[N / 2 + y], iterations), j));
         }
-        if iterations == params.max_iterations {
-            return Err(ModelError::EquilibriumNoConvergence {
-                iterations,
-                residual: r,
-            });
-        }
         let m = unknowns.len();
         let a = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]]);
         let b = DVector::from_fn(m, |r, _| -f[N / 2 + unknowns[r]]);
         let step = a.lu().solve(&b).ok_or(ModelError::EquilibriumSingular {
             iteration: iterations,
         })?;
+        let stalled = |iterations: usize| match pinned(sail, &z, &unknowns, step.as_slice()) {
+            Some(outside) => ModelError::EquilibriumOutside(outside),
+            None => ModelError::EquilibriumNoConvergence {
+                iterations,
+                residual: r,
+            },
+        };
+        if iterations == params.max_iterations {
+            return Err(stalled(iterations));
+        }
         iterations += 1;
         match damped_step(sail, &z, &unknowns, step.as_slice(), r) {
-            Ok(next) => z = next,
-            Err(_) if r <= EQUILIBRIUM_TOLERANCE => {
+            Some(next) => z = next,
+            None if r <= EQUILIBRIUM_TOLERANCE => {
                 // No step improves on rounding level: this is the equilibrium.
                 return Ok((done(&z, r, f[N / 2 + y], iterations), j));
             }
-            Err(Some(outside)) => return Err(ModelError::EquilibriumOutside(outside)),
-            Err(None) => {
-                return Err(ModelError::EquilibriumNoConvergence {
-                    iterations,
-                    residual: r,
-                })
-            }
+            None => return Err(stalled(iterations)),
         }
     }
 }
 
 /// The Newton step, halved until the iterate stays in the validity region and
-/// lowers the residual (at most 40 halvings); if no such step exists, why
-/// the full step was refused, where it left the validity region.
+/// lowers the residual (at most 40 halvings); `None` if no such step exists.
 fn damped_step<S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
     unknowns: &[usize],
     step: &[f64],
     r: f64,
-) -> Result<[f64; N], Option<StateError>> {
+) -> Option<[f64; N]> {
     let mut t = 1.0;
-    let mut outside = None;
     for _ in 0..40 {
-        let mut next = *z;
-        for (u, s) in unknowns.iter().zip(step) {
-            next[*u] += t * s;
-        }
-        match sail.check_state(&next) {
-            Ok(()) if next != *z => {
-                let f = sail.rhs(&next);
-                let rn = residual(&f, sail.cyclic());
-                if rn < r {
-                    return Ok(next);
-                }
-            }
-            Ok(()) => {}
-            Err(e) => {
-                if t == 1.0 {
-                    outside = Some(e);
-                }
+        let next = along(z, unknowns, step, t);
+        if next != *z && sail.check_state(&next).is_ok() {
+            let f = sail.rhs(&next);
+            let rn = residual(&f, sail.cyclic());
+            if rn < r {
+                return Some(next);
             }
         }
         t *= 0.5;
     }
-    Err(outside)
+    None
+}
+
+/// `z` moved by `t` times the Newton `step` in the unknowns.
+fn along<const N: usize>(z: &[f64; N], unknowns: &[usize], step: &[f64], t: f64) -> [f64; N] {
+    let mut next = *z;
+    for (u, s) in unknowns.iter().zip(step) {
+        next[*u] += t * s;
+    }
+    next
+}
+
+/// Why a stalled search is pinned to the validity region's edge: the full
+/// Newton step leaves the region, and no more than 10⁻⁶ of it (in its
+/// largest component) stays inside. `None` where the search stalled for
+/// another reason (a local minimum of the residual inside the region).
+fn pinned<S: Sail<N>, const N: usize>(
+    sail: &S,
+    z: &[f64; N],
+    unknowns: &[usize],
+    step: &[f64],
+) -> Option<StateError> {
+    let outside = sail.check_state(&along(z, unknowns, step, 1.0)).err()?;
+    let size = step.iter().fold(0.0f64, |m, s| m.max(s.abs()));
+    let mut t = 0.5;
+    while t * size > 1e-6 {
+        if sail.check_state(&along(z, unknowns, step, t)).is_ok() {
+            return None;
+        }
+        t *= 0.5;
+    }
+    Some(outside)
 }
 
 #[cfg(test)]

@@ -5,7 +5,6 @@
 use crate::charpoly::char_poly;
 use crate::equilibrium::{solve_with_jacobian, Equilibrium, NewtonParams};
 use crate::error::ModelError;
-use crate::jacobian::jacobian;
 use crate::sail::Sail;
 use nalgebra::DMatrix;
 use serde::Serialize;
@@ -59,7 +58,7 @@ pub fn char_poly_at<S: Sail<N>, const N: usize>(
     z: &[f64; N],
 ) -> Result<Vec<f64>, ModelError> {
     sail.check_state(z)?;
-    let (_, j) = jacobian(sail, z);
+    let (_, j) = sail.jacobian(z);
     non_trivial_factor(&j, sail.cyclic())
 }
 

@@ -30,6 +30,18 @@ pub trait Sail<const N: usize> {
     /// The right-hand side f(z; p) of the non-dimensional equations of motion.
     fn rhs<D: Scalar>(&self, z: &[D; N]) -> [D; N];
 
+    /// f(z) and J = ∂f/∂z at `z`, exact: by default the AD Jacobian of
+    /// [`Sail::rhs`] ([`crate::jacobian::jacobian`], the reference route). A
+    /// sail may answer faster where it can (a design at rest:
+    /// [`crate::dalembert::rest_derivatives`]); tests hold the two
+    /// together.
+    fn jacobian(&self, z: &[f64; N]) -> ([f64; N], [[f64; N]; N])
+    where
+        Self: Sized,
+    {
+        crate::jacobian::jacobian(self, z)
+    }
+
     /// Checks that `z` lies where the equations of motion hold.
     fn check_state(&self, z: &[f64; N]) -> Result<(), StateError>;
 

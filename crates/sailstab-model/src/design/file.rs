@@ -915,6 +915,27 @@ macro_rules! design_sail {
                 std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] })
             }
 
+            /// At rest (every velocity zero, as at every Newton iterate of
+            /// the equilibrium) by [`crate::dalembert::rest_derivatives`];
+            /// elsewhere the AD Jacobian of the equations.
+            fn jacobian(&self, z: &[f64; $n]) -> ([f64; $n], [[f64; $n]; $n]) {
+                if z[$q..].iter().any(|v| *v != 0.0) {
+                    return crate::jacobian::jacobian(self, z);
+                }
+                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                let (a, da_dq, da_dv) = crate::dalembert::rest_derivatives(&self.0, &q);
+                let f = std::array::from_fn(|i| if i < $q { 0.0 } else { a[i - $q] });
+                let j = std::array::from_fn(|r| {
+                    std::array::from_fn(|c| match (r < $q, c < $q) {
+                        (true, true) => 0.0,
+                        (true, false) => f64::from(u8::from(c - $q == r)),
+                        (false, true) => da_dq[r - $q][c],
+                        (false, false) => da_dv[r - $q][c - $q],
+                    })
+                });
+                (f, j)
+            }
+
             fn check_state(&self, z: &[f64; $n]) -> Result<(), StateError> {
                 crate::sail::check_finite(&self.state_names(), z)?;
                 let q: [f64; $q] = std::array::from_fn(|i| z[i]);

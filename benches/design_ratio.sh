@@ -1,0 +1,69 @@
+#!/bin/bash
+# A design file against the built-in model it describes, side by side:
+# the same command with `--model M` and with `--design data/designs/M.toml`,
+# alternating, best of RUNS passes each, and the ratio design/built-in.
+#
+#   benches/design_ratio.sh [SAILSTAB] [RUNS]
+#
+# Rows:
+#   eig            100 `eig` processes in a row (start-up included)
+#   table gamma    `table --over gamma --points 100000` (Fig. 3's sweep:
+#                  the polynomial is affine in Γ, so both build it from
+#                  three linearisations or closed forms)
+#   table k        `table --over k --points 100000` (a linearisation per
+#                  point for the design; the closed form for the MM model,
+#                  the AD route through the hand-typed equations for MA)
+# Every table is written to /dev/shm, one thread.
+set -euo pipefail
+sailstab=${1:-target/release/sailstab}
+runs=${2:-5}
+export RAYON_NUM_THREADS=1
+
+seconds() {
+    local s e
+    s=$(date +%s.%N)
+    "$@" >/dev/null
+    e=$(date +%s.%N)
+    echo "$e - $s" | bc
+}
+
+eig100() {
+    for _ in $(seq 100); do "$sailstab" eig "$@" >/dev/null; done
+}
+
+best() {
+    sort -g | head -1
+}
+
+row() {
+    local name=$1 model=$2
+    shift 2
+    local a b
+    a=$(mktemp)
+    b=$(mktemp)
+    for _ in $(seq "$runs"); do
+        if [ "$name" = eig ]; then
+            seconds eig100 --model "$model" >>"$a"
+            seconds eig100 --design "data/designs/$model.toml" >>"$b"
+        else
+            seconds "$sailstab" table --model "$model" "$@" --output /dev/shm/design_ratio.csv >>"$a"
+            seconds "$sailstab" table --design "data/designs/$model.toml" "$@" \
+                --output /dev/shm/design_ratio.csv >>"$b"
+        fi
+    done
+    local ta tb
+    ta=$(best <"$a")
+    tb=$(best <"$b")
+    printf '%-12s %-3s built-in %8.3f s  design %8.3f s  ratio %6.2f\n' \
+        "$name" "$model" "$ta" "$tb" "$(echo "$tb / $ta" | bc -l)"
+    rm -f "$a" "$b"
+}
+
+echo "# $(date -u +%F) $(git rev-parse --short HEAD) best of $runs, one thread"
+row eig mm
+row eig ma
+row "table gamma" mm --over gamma --from 1e-4 --to 1 --log --points 100000
+row "table gamma" ma --over gamma --from 1e-4 --to 1 --log --points 100000
+row "table k" mm --over k --from 0.004 --to 0.1 --points 100000
+row "table k" ma --over k --from 0.5 --to 2 --points 100000
+rm -f /dev/shm/design_ratio.csv
