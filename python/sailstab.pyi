@@ -1,7 +1,9 @@
 """Linear and nonlinear stability analysis of laser-driven light sails with
 damped internal degrees of freedom (Rafat et al.), with numpy arrays in and
 out. Parameters are keyword arguments with the CLI's names and defaults:
-delta0, epsilon, phi | phi_ratio, k | k_ratio, gamma, alpha0."""
+delta0, epsilon, phi | phi_ratio, k | k_ratio, gamma, alpha0. Every function
+that takes a sail also takes design="FILE" (a design file, docs/designs.md)
+in place of model, with the design's parameters as keywords."""
 
 from typing import Any, Optional, Union
 
@@ -12,7 +14,8 @@ class NumericalError(RuntimeError):
     """A computation failed on valid input (no convergence, a non-finite value)."""
 
 def eig(
-    model: Optional[str] = None, preset: Optional[str] = None, **params: float
+    model: Optional[str] = None, preset: Optional[str] = None,
+    design: Optional[str] = None, **params: float
 ) -> dict[str, Any]:
     """Linearise a sail about its equilibrium, as `sailstab eig` does.
 
@@ -42,6 +45,7 @@ def simulate(
     max_steps: int = 1000000,
     model: Optional[str] = None,
     preset: Optional[str] = None,
+    design: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Integrate the full nonlinear equations from the equilibrium plus the
@@ -60,6 +64,7 @@ def table(
     log: bool = False,
     model: Optional[str] = None,
     preset: Optional[str] = None,
+    design: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Eigenvalues against one swept parameter, every branch tracked, as
@@ -75,12 +80,14 @@ def trace(
     coalescence_distance: float = 0.05,
     model: Optional[str] = None,
     preset: Optional[str] = None,
+    design: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The events along a sweep, as `sailstab trace --json` gives them."""
 
 def locate_ep(
-    model: Optional[str] = None, preset: Optional[str] = None, **params: float
+    model: Optional[str] = None, preset: Optional[str] = None,
+    design: Optional[str] = None, **params: float
 ) -> dict[str, Any]:
     """Every exceptional point in Γ > 0, as `sailstab locate ep --json`."""
 
@@ -90,6 +97,7 @@ def locate_coalescence(
     near_gamma: Optional[float] = None,
     model: Optional[str] = None,
     preset: Optional[str] = None,
+    design: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """A coalescence point by Newton, as `sailstab locate coalescence --json`."""
@@ -109,6 +117,7 @@ def ensemble(
     max_steps: int = 1000000,
     model: Optional[str] = None,
     preset: Optional[str] = None,
+    design: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The Sec. VI ensemble, as `sailstab ensemble --json`: {settings, groups}."""

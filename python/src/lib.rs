@@ -460,16 +460,25 @@ fn cli_error(e: CliError) -> PyErr {
     }
 }
 
-/// The CLI's sail flags from the keywords (the parameters as `--set`).
+/// The CLI's sail flags from the keywords: the parameters as `--set`, and
+/// `design="FILE"` (a design file, docs/designs.md) as `--design`.
 fn sail_args(
     model: Option<&str>,
     preset: Option<&str>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<SailArgs> {
     let mut set = Vec::new();
+    let mut design = None;
     if let Some(params) = params {
         for (k, v) in params.iter() {
             let name = sailstab_model::any::canonical_name(&k.extract::<String>()?);
+            if name == "design" {
+                let path: String = v
+                    .extract()
+                    .map_err(|_| value_error("design: expected a file name"))?;
+                design = Some(std::path::PathBuf::from(path));
+                continue;
+            }
             let v: f64 = v
                 .extract()
                 .map_err(|_| value_error(format!("{name}: expected a number")))?;
@@ -487,7 +496,7 @@ fn sail_args(
         k_ratio: None,
         gamma: None,
         alpha0: None,
-        design: None,
+        design,
         set,
     })
 }

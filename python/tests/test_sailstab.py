@@ -27,6 +27,10 @@ def cli(*args):
         ({"preset": "fig3b"}, ["--preset", "fig3b"]),
         ({"model": "ma", "gamma": 0.2}, ["--model", "ma", "--gamma", "0.2"]),
         ({"model": "simple", "phi_ratio": 1.2}, ["--model", "simple", "--phi-ratio", "1.2"]),
+        (
+            {"design": str(ROOT / "data/designs/pendulum.toml"), "ell": 0.5},
+            ["--design", str(ROOT / "data/designs/pendulum.toml"), "--set", "ell=0.5"],
+        ),
     ],
 )
 def test_eig_equals_the_cli(kwargs, flags):
@@ -109,6 +113,10 @@ def test_bad_input_raises_value_error():
         sailstab.simulate(init={"q": 1.0})
     with pytest.raises(ValueError):
         sailstab.simulate(rtol=-1.0)
+    with pytest.raises(ValueError, match="no_such.toml"):
+        sailstab.eig(design="no_such.toml")
+    with pytest.raises(ValueError, match="kappa"):
+        sailstab.eig(design=str(ROOT / "data/designs/pendulum.toml"), kappa=1.0)
 
 
 def test_numerical_error_is_a_runtime_error():
