@@ -1167,27 +1167,56 @@ mod shipped_designs {
 #[cfg(test)]
 mod mutations {
     use super::*;
-    use crate::dalembert::Engine;
-    use crate::sail::Sail;
+    use crate::any::SailSpec;
     use proptest::prelude::*;
 
-    fn mm_text() -> String {
+    const SHIPPED: [&str; 6] = [
+        "mm.toml",
+        "simple.toml",
+        "ma.toml",
+        "ma-internal.toml",
+        "cross-mass.toml",
+        "pendulum.toml",
+    ];
+
+    fn text(name: &str) -> String {
         std::fs::read_to_string(format!(
-            "{}/../../data/designs/mm.toml",
+            "{}/../../data/designs/{name}",
             env!("CARGO_MANIFEST_DIR")
         ))
         .unwrap()
     }
 
+    /// Whatever parses goes the whole way: the sail at its defaults, its
+    /// equilibrium and linearisation, and the equations away from rest;
+    /// every failure is an error, not a panic.
+    fn all_the_way(text: &str) -> Result<(), TestCaseError> {
+        match Design::parse(text) {
+            Err(e) => prop_assert!(e.line >= 1 && e.column >= 1),
+            Ok(d) => {
+                if let Ok(sail) = SailSpec::design(Arc::new(d)).resolve() {
+                    let _ = sail.linearise();
+                    let _ = sail.rhs(&vec![0.01; sail.dim()]);
+                    let _ = sail.dissipated_power(&vec![0.01; sail.dim()]);
+                }
+            }
+        }
+        Ok(())
+    }
+
     proptest! {
+        #![proptest_config(ProptestConfig::with_cases(200))]
+
         /// Random edits of a shipped file (a character replaced, deleted or
         /// inserted, several times) never panic: the file is refused with a
-        /// position, or it parses and its equations evaluate.
+        /// position, or it parses and the sail built from it answers or
+        /// fails with an error.
         #[test]
         fn mutated_files_never_panic(
-            edits in proptest::collection::vec((any::<u16>(), 0u8..3, "[-+*/^()=\\[\\]\",.a-z0-9 \n]"), 1..6)
+            file in 0usize..SHIPPED.len(),
+            edits in proptest::collection::vec((any::<u16>(), 0u8..3, "[-+*/^()=\\[\\]{}\",.a-z0-9 \n]"), 1..6)
         ) {
-            let mut text: Vec<char> = mm_text().chars().collect();
+            let mut text: Vec<char> = text(SHIPPED[file]).chars().collect();
             for (at, kind, ch) in edits {
                 let i = at as usize % text.len().max(1);
                 let c = ch.chars().next().unwrap_or(' ');
@@ -1197,18 +1226,13 @@ mod mutations {
                     _ => text.insert(i, c),
                 }
             }
-            let text: String = text.into_iter().collect();
-            match Design::parse(&text) {
-                Err(e) => prop_assert!(e.line >= 1 && e.column >= 1),
-                Ok(d) => {
-                    let d = Arc::new(d);
-                    if d.coordinates.len() == 4 {
-                        if let Ok(g) = DesignGeometry::<4>::new(d.clone(), d.defaults()) {
-                            let _ = Engine(g).rhs(&[0.01; 8]);
-                        }
-                    }
-                }
-            }
+            all_the_way(&text.into_iter().collect::<String>())?;
+        }
+
+        /// Random bytes never panic.
+        #[test]
+        fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
+            all_the_way(&String::from_utf8_lossy(&bytes))?;
         }
     }
 }
