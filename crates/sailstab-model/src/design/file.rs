@@ -1088,7 +1088,8 @@ mod shipped_designs {
     }
 
     /// The design's equations against a sail's at random states near `base`,
-    /// and their equilibria and characteristic polynomials.
+    /// and their equilibria and characteristic polynomials (each test runs
+    /// three parameter points).
     fn same<const N: usize>(a: &impl Sail<N>, b: &impl Sail<N>, base: [f64; N], seed: u64) {
         let mut s = sailstab_testkit::Stream::new(seed);
         for _ in 0..50 {
@@ -1111,56 +1112,86 @@ mod shipped_designs {
 
     #[test]
     fn simple_cross_mass_and_the_two_ma_are_the_engine_geometries() {
-        let d = load("simple.toml");
-        let p = crate::simple::SimpleSpec::default().resolve().unwrap();
-        let v = values(&d, |n| if n == "delta0" { p.delta0 } else { p.phi });
-        same(
-            &Engine(DesignGeometry::<3>::new(d, v).unwrap()),
-            &Engine(SimpleGeometry(p)),
-            [0.0; 6],
-            3,
-        );
-        let d = load("cross-mass.toml");
-        let p = crate::mm::MmSpec::default().resolve().unwrap();
-        let by = |n: &str| match n {
-            "delta0" => p.delta0,
-            "epsilon" => p.epsilon,
-            "phi" => p.phi,
-            "k" => p.k,
-            _ => p.gamma,
-        };
-        let v = values(&d, by);
-        same(
-            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
-            &Engine(CrossMassGeometry(p)),
-            [0.0; 8],
-            5,
-        );
-        let d = load("ma-internal.toml");
-        let p = crate::ma::MaSpec::default().resolve().unwrap();
-        let by = |n: &str| match n {
-            "delta0" => p.delta0,
-            "phi" => p.phi,
-            "k" => p.k,
-            "gamma" => p.gamma,
-            _ => p.alpha0,
-        };
-        let v = values(&d, by);
-        let mut base = [0.0; 8];
-        base[3] = p.alpha0;
-        same(
-            &Engine(DesignGeometry::<4>::new(d, v.clone()).unwrap()),
-            &Engine(MaInternalGeometry(p)),
-            base,
-            7,
-        );
-        let d = load("ma.toml");
-        same(
-            &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
-            &Engine(MaGeometry(p)),
-            base,
-            11,
-        );
+        use crate::params::Value;
+        let mut seed = 3;
+        for (delta0, phi_ratio) in [(0.0, 1.05), (0.1, 1.2), (0.3, 1.5)] {
+            let d = load("simple.toml");
+            let spec = crate::simple::SimpleSpec {
+                delta0,
+                phi: Value::Ratio(phi_ratio),
+            };
+            let p = spec.resolve().unwrap();
+            let v = values(&d, |n| if n == "delta0" { p.delta0 } else { p.phi });
+            seed += 1;
+            same(
+                &Engine(DesignGeometry::<3>::new(d, v).unwrap()),
+                &Engine(SimpleGeometry(p)),
+                [0.0; 6],
+                seed,
+            );
+        }
+        for (delta0, epsilon, phi_ratio, k_ratio, gamma) in [
+            (0.0, 0.1, 1.05, 1.1, 0.01),
+            (0.1, 0.25, 1.15, 4.6869, 0.04),
+            (0.3, 0.4, 1.2, 2.0, 0.1),
+        ] {
+            let d = load("cross-mass.toml");
+            let spec = crate::mm::MmSpec {
+                delta0,
+                epsilon,
+                phi: Value::Ratio(phi_ratio),
+                k: Value::Ratio(k_ratio),
+                gamma,
+            };
+            let p = spec.resolve().unwrap();
+            let by = |n: &str| match n {
+                "delta0" => p.delta0,
+                "epsilon" => p.epsilon,
+                "phi" => p.phi,
+                "k" => p.k,
+                _ => p.gamma,
+            };
+            let v = values(&d, by);
+            seed += 1;
+            same(
+                &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+                &Engine(CrossMassGeometry(p)),
+                [0.0; 8],
+                seed,
+            );
+        }
+        for (delta0, phi, k, gamma, alpha0) in [
+            (0.1, 0.2, 1.0, 0.1, 1.0),
+            (0.0, 0.1, 0.5, 0.02, 0.8),
+            (0.3, 0.3, 2.0, 0.5, 1.3),
+        ] {
+            let p = crate::ma::MaParams::new(delta0, phi, k, gamma, alpha0).unwrap();
+            let by = |n: &str| match n {
+                "delta0" => p.delta0,
+                "phi" => p.phi,
+                "k" => p.k,
+                "gamma" => p.gamma,
+                _ => p.alpha0,
+            };
+            let mut base = [0.0; 8];
+            base[3] = p.alpha0;
+            let d = load("ma-internal.toml");
+            let v = values(&d, by);
+            seed += 1;
+            same(
+                &Engine(DesignGeometry::<4>::new(d, v.clone()).unwrap()),
+                &Engine(MaInternalGeometry(p)),
+                base,
+                seed,
+            );
+            let d = load("ma.toml");
+            same(
+                &Engine(DesignGeometry::<4>::new(d, v).unwrap()),
+                &Engine(MaGeometry(p)),
+                base,
+                seed + 100,
+            );
+        }
     }
 }
 
