@@ -108,13 +108,20 @@ fn position_jacobians<G: Geometry<Q>, S: Scalar, const Q: usize>(
 }
 
 /// The mass matrix Σ_i m_i J_iᵀ J_i at q (the left-hand side of
-/// [`accelerations`]).
+/// [`accelerations`]), with J_i from one pass of dual numbers over all
+/// of q.
 pub fn mass_matrix<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q]) -> [[f64; Q]; Q] {
+    let seeded: [DualSVec64<Q>; Q] =
+        std::array::from_fn(|k| DualSVec64::<Q>::from_re(q[k]).derivative(k));
     let mut mass = [[0.0; Q]; Q];
-    for (j, m) in position_jacobians(g, q).iter().zip(g.masses()) {
+    for (x, m) in g.positions(&seeded).iter().zip(g.masses()) {
+        let j = [
+            x[0].eps.unwrap_generic(Const::<Q>, U1),
+            x[1].eps.unwrap_generic(Const::<Q>, U1),
+        ];
         for a in 0..Q {
             for b in 0..Q {
-                mass[a][b] += (j[a][0] * j[b][0] + j[a][1] * j[b][1]) * m;
+                mass[a][b] += (j[0][a] * j[0][b] + j[1][a] * j[1][b]) * m;
             }
         }
     }

@@ -83,9 +83,10 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
     let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != y).collect();
     let mut z = sail.paper_point();
     sail.check_state(&z)?;
-    let f0 = sail.rhs(&z);
-    // `f0` is finite for a valid state; the loop re-checks every iterate.
-    let paper_point_residual = residual(&f0, y);
+    // The first iterate's f and J; `f` is finite for a valid state, and
+    // the loop checks every iterate.
+    let mut first = Some(sail.jacobian(&z));
+    let paper_point_residual = first.as_ref().map_or(0.0, |(f, _)| residual(f, y));
     let done = |z: &[f64; N], residual: f64, acceleration_y: f64, iterations: usize| Equilibrium {
         state: z.to_vec(),
         residual,
@@ -96,7 +97,7 @@ pub(crate) fn solve_with_jacobian<S: Sail<N>, const N: usize>(
     };
     let mut iterations = 0;
     loop {
-        let (f, j) = sail.jacobian(&z);
+        let (f, j) = first.take().unwrap_or_else(|| sail.jacobian(&z));
         if f.iter().any(|v| !v.is_finite()) {
             return Err(ModelError::NonFinite {
                 what: "the right-hand side f(z) at the Newton iterate",
