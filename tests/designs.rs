@@ -289,13 +289,39 @@ fn every_command_takes_a_design() {
     ])
     .json();
     assert_eq!(t["model"], "pendulum", "{t}");
-    let refused = sailstab(&["locate", "coalescence", "--design", &p]);
-    refused.assert_refused(2, &["locate", "coalescence"]);
-    assert!(
-        refused.stderr.contains("locate ep works"),
-        "{}",
-        refused.stderr
-    );
+}
+
+/// `locate coalescence` on the MM design finds the built-in model's point
+/// (its polynomial is bilinear in k and Γ, checked); the MA design, whose
+/// equilibrium moves with k, is refused.
+#[test]
+fn a_designs_coalescence_is_the_built_in_models() {
+    let mm = design("mm.toml");
+    let flags = [
+        "--k",
+        "0.0161804",
+        "--gamma",
+        "0.04",
+        "--near-k-ratio",
+        "4.69",
+        "--json",
+    ];
+    let built_in = sailstab(&[&["locate", "coalescence"][..], &flags].concat()).json();
+    let from_file =
+        sailstab(&[&["locate", "coalescence", "--design", &mm][..], &flags].concat()).json();
+    for key in ["k", "gamma"] {
+        let (a, b) = (
+            built_in[key].as_f64().unwrap(),
+            from_file[key].as_f64().unwrap(),
+        );
+        assert!((a - b).abs() <= 1e-10 * a.abs(), "{key}: {a} {b}");
+    }
+    assert_eq!(from_file["double_root_confirmed"], true);
+    let ma = design("ma.toml");
+    let args = ["locate", "coalescence", "--design", &ma, "--near-k", "1"];
+    let refused = sailstab(&args);
+    refused.assert_refused(1, &args);
+    assert!(refused.stderr.contains("bilinear"), "{}", refused.stderr);
 }
 
 /// A coarse Γ sweep of the pendulum design finds the exceptional point a

@@ -175,7 +175,8 @@ pub fn run(a: &CoalescenceArgs) -> Result<(), CliError> {
 pub fn report(a: &CoalescenceArgs) -> Result<CoalescenceReport, CliError> {
     {
         let sail = spec(&a.sail)?.resolve()?;
-        let f = sail.k_gamma_family()?;
+        let family = sail.k_gamma_family()?;
+        let f = family.as_ref();
         let k_min = sail.k_min();
         let s = start(f, a, start_k(a, sail.name(), k_min)?)?;
         let c =

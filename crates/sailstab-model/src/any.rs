@@ -36,7 +36,7 @@ use crate::linearise::{linearise, Linearisation};
 use crate::ma::{self, MaSail, MaSpec};
 use crate::mm::{self, MmSail, MmSpec};
 use crate::nominal::{ma_time_scale, NominalInputs, Scales, C};
-use crate::parametric::KGammaFamily;
+use crate::parametric::{Bilinear, KGammaFamily};
 use crate::params::Value;
 use crate::presets::{preset, Preset};
 use crate::sail::Sail;
@@ -727,20 +727,52 @@ impl AnySail {
     }
 
     /// The characteristic polynomial as a function of k and Γ with exact
-    /// parameter derivatives (Newton on double roots); an error for a model
-    /// without both.
-    pub fn k_gamma_family(&self) -> Result<&dyn KGammaFamily, ParamError> {
+    /// parameter derivatives (Newton on double roots): the closed forms of
+    /// the MM and MA sails, a design's [`Bilinear`] family where its
+    /// polynomial is bilinear in (k, Γ); an error for a sail without both,
+    /// or a design whose polynomial is not bilinear in them.
+    pub fn k_gamma_family(&self) -> Result<Box<dyn KGammaFamily + '_>, ModelError> {
         match self {
-            AnySail::Mm(s) => Ok(&s.0),
-            AnySail::Ma(s) => Ok(&s.0),
+            AnySail::Mm(s) => Ok(Box::new(s.0)),
+            AnySail::Ma(s) => Ok(Box::new(s.0)),
             AnySail::Simple(_) => Err(ParamError::NotApplicable(
                 "the simple sail has no spring constant or damping to solve for".into(),
-            )),
-            AnySail::Design(d) => Err(ParamError::NotApplicable(format!(
-                "the design '{}' gives no exact k and gamma derivatives of its polynomial; \
-                 locate ep works for it",
-                d.design().name
-            ))),
+            )
+            .into()),
+            AnySail::Design(d) => {
+                let design = d.design();
+                let spec = SailSpec::design(design.clone());
+                let mut spec = spec;
+                for (p, v) in design.param_info.iter().zip(d.values()) {
+                    spec.set(p.name, *v)?;
+                }
+                let range = |name: &str| {
+                    let p = design.params.iter().find(|p| p.name == name)?;
+                    let value = d.values()[design.params.iter().position(|q| q.name == name)?];
+                    Some((
+                        value,
+                        (
+                            p.min.unwrap_or(f64::NEG_INFINITY),
+                            p.max.unwrap_or(f64::INFINITY),
+                        ),
+                    ))
+                };
+                let (Some((k, k_range)), Some((gamma, g_range))) = (range("k"), range("gamma"))
+                else {
+                    return Err(ParamError::NotApplicable(format!(
+                        "the design '{}' has no parameters k and gamma to solve for",
+                        design.name
+                    ))
+                    .into());
+                };
+                let at = |k: f64, g: f64| {
+                    spec.with("k", k)?
+                        .with("gamma", g)?
+                        .resolve()?
+                        .char_poly(CharPolyRoute::Default)
+                };
+                Ok(Box::new(Bilinear::fit(at, k, gamma, [k_range, g_range])?))
+            }
         }
     }
 }

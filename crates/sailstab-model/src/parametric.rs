@@ -89,6 +89,108 @@ impl KGammaFamily for MaParams {
     }
 }
 
+/// A family whose polynomial is bilinear in (k, Γ),
+/// P = A + kB + ΓC + kΓD: a design's, whose coefficients come from the AD
+/// route at each point. [`Bilinear::fit`] takes A, B, C, D from the four
+/// corners of a rectangle about the sail's own (k, Γ) and checks the form
+/// at two more points; then ∂P/∂k = B + ΓD and ∂P/∂Γ = C + kD hold
+/// exactly for the family the check admits (as the Γ pencil of
+/// `locate ep` does for Γ alone).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bilinear {
+    a: Vec<f64>,
+    b: Vec<f64>,
+    c: Vec<f64>,
+    d: Vec<f64>,
+    k: f64,
+    gamma: f64,
+    /// The ranges [min, max] of k and Γ the family may be asked for.
+    ranges: [(f64, f64); 2],
+}
+
+impl Bilinear {
+    /// The family of `at(k, Γ)` (descending coefficients) about (k, Γ),
+    /// for k and Γ in `ranges`; an error if `at` fails or the polynomial is
+    /// not bilinear there (to 1e-10 relative to the terms' sizes).
+    pub fn fit(
+        at: impl Fn(f64, f64) -> Result<Vec<f64>, ModelError>,
+        k: f64,
+        gamma: f64,
+        ranges: [(f64, f64); 2],
+    ) -> Result<Bilinear, ModelError> {
+        let (k0, g0) = (k, gamma);
+        let (hk, hg) = (k0.abs().max(1e-3), gamma.abs().max(1e-3));
+        let (p00, p10, p01, p11) = (
+            at(k0, g0)?,
+            at(k0 + hk, g0)?,
+            at(k0, g0 + hg)?,
+            at(k0 + hk, g0 + hg)?,
+        );
+        let n = p00.len();
+        // On the unit square (s, t) = ((k − k0)/hk, (Γ − Γ0)/hg).
+        let d_st: Vec<f64> = (0..n).map(|i| p11[i] - p10[i] - p01[i] + p00[i]).collect();
+        let b_s: Vec<f64> = (0..n).map(|i| p10[i] - p00[i]).collect();
+        let c_t: Vec<f64> = (0..n).map(|i| p01[i] - p00[i]).collect();
+        // Back to (k, Γ): P = p00 + b_s s + c_t t + d_st s t.
+        let d: Vec<f64> = d_st.iter().map(|v| v / (hk * hg)).collect();
+        let b: Vec<f64> = (0..n).map(|i| b_s[i] / hk - d[i] * g0).collect();
+        let c: Vec<f64> = (0..n).map(|i| c_t[i] / hg - d[i] * k0).collect();
+        let a: Vec<f64> = (0..n)
+            .map(|i| p00[i] - b[i] * k0 - c[i] * g0 - d[i] * k0 * g0)
+            .collect();
+        let family = Bilinear {
+            a,
+            b,
+            c,
+            d,
+            k,
+            gamma,
+            ranges,
+        };
+        for (s, t) in [(0.3, 0.7), (0.8, 0.2)] {
+            let (kk, gg) = (k0 + s * hk, g0 + t * hg);
+            let want = at(kk, gg)?;
+            let got = family.p(kk, gg);
+            for i in 0..n {
+                let scale = p00[i].abs() + p10[i].abs() + p01[i].abs() + p11[i].abs();
+                if (got[i] - want[i]).abs() > 1e-10 * scale.max(1e-300) {
+                    return Err(ModelError::NotAffine("k and gamma (not bilinear)"));
+                }
+            }
+        }
+        Ok(family)
+    }
+
+    fn p(&self, k: f64, g: f64) -> Vec<f64> {
+        (0..self.a.len())
+            .map(|i| self.a[i] + k * self.b[i] + g * self.c[i] + k * g * self.d[i])
+            .collect()
+    }
+}
+
+impl KGammaFamily for Bilinear {
+    fn k_gamma(&self) -> (f64, f64) {
+        (self.k, self.gamma)
+    }
+
+    fn jet(&self, k: f64, gamma: f64) -> Result<PolyJet, ModelError> {
+        let [(k_lo, k_hi), (g_lo, g_hi)] = self.ranges;
+        let inside = (k_lo..=k_hi).contains(&k) && (g_lo..=g_hi).contains(&gamma);
+        if !(k.is_finite() && gamma.is_finite() && inside) {
+            return Err(crate::error::ParamError::NotApplicable(format!(
+                "k = {k}, gamma = {gamma} lie outside the design's ranges"
+            ))
+            .into());
+        }
+        let n = self.a.len();
+        Ok(PolyJet {
+            p: self.p(k, gamma),
+            dp_ds: (0..n).map(|i| self.b[i] + gamma * self.d[i]).collect(),
+            dp_dt: (0..n).map(|i| self.c[i] + k * self.d[i]).collect(),
+        })
+    }
+}
+
 /// α* as a dual number in k: one Newton step on r(α; k) = 0 from the
 /// converged α*, taken in dual arithmetic, carries dα*/dk exactly.
 fn implicit_alpha(p: &MaParams, k: Dual64, alpha: f64) -> Dual64 {
@@ -170,6 +272,25 @@ mod tests {
             assert!((dk - jet.dp_ds[i]).abs() <= 1e-12 * (1.0 + dk.abs()), "{i}");
             assert!((dg - jet.dp_dt[i]).abs() <= 1e-12 * (1.0 + dg.abs()), "{i}");
         }
+    }
+
+    /// A bilinear family is fitted exactly and its jet is the polynomial's
+    /// exact derivatives; a quadratic one is refused.
+    #[test]
+    fn a_bilinear_family_is_fitted_and_a_quadratic_one_refused() {
+        let at = |k: f64, g: f64| Ok(vec![1.0, 2.0 + g, 3.0 * k - g + 0.5 * k * g, 7.0]);
+        let all = (0.0, f64::INFINITY);
+        let f = Bilinear::fit(at, 0.2, 0.05, [all, all]).unwrap();
+        let j = f.jet(0.7, 0.3).unwrap();
+        let want = at(0.7, 0.3).unwrap();
+        assert!(max_rel_diff(&j.p, &want, 1.0) < 1e-14, "{:?}", j.p);
+        assert!((j.dp_ds[2] - (3.0 + 0.5 * 0.3)).abs() < 1e-12);
+        assert!((j.dp_dt[2] - (-1.0 + 0.5 * 0.7)).abs() < 1e-12);
+        assert!((j.dp_dt[1] - 1.0).abs() < 1e-12 && j.dp_ds[1].abs() < 1e-12);
+        assert!(f.jet(-1.0, 0.1).is_err());
+        let quadratic = |k: f64, g: f64| Ok(vec![1.0, k * k, g]);
+        let e = Bilinear::fit(quadratic, 0.2, 0.05, [all, all]).unwrap_err();
+        assert!(e.to_string().contains("bilinear"), "{e}");
     }
 
     #[test]
