@@ -741,21 +741,16 @@ impl AnySail {
             .into()),
             AnySail::Design(d) => {
                 let design = d.design();
-                let spec = SailSpec::design(design.clone());
-                let mut spec = spec;
-                for (p, v) in design.param_info.iter().zip(d.values()) {
-                    spec.set(p.name, *v)?;
-                }
+                let spec = SailSpec(Spec::Design(design.clone(), d.values().to_vec()));
+                // The value and [min, max] of the parameter called `name`.
                 let range = |name: &str| {
-                    let p = design.params.iter().find(|p| p.name == name)?;
-                    let value = d.values()[design.params.iter().position(|q| q.name == name)?];
-                    Some((
-                        value,
-                        (
-                            p.min.unwrap_or(f64::NEG_INFINITY),
-                            p.max.unwrap_or(f64::INFINITY),
-                        ),
-                    ))
+                    let i = design.params.iter().position(|p| p.name == name)?;
+                    let p = &design.params[i];
+                    let (lo, hi) = (
+                        p.min.unwrap_or(f64::NEG_INFINITY),
+                        p.max.unwrap_or(f64::INFINITY),
+                    );
+                    Some((d.values()[i], (lo, hi)))
                 };
                 let (Some((k, k_range)), Some((gamma, g_range))) = (range("k"), range("gamma"))
                 else {

@@ -336,15 +336,24 @@ pub fn kinetic_energy<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q], v: &[
 pub struct Engine<G>(pub G);
 
 /// Implements [`crate::sail::Sail`] for `Engine<G>` with `Q` coordinates and
-/// `N = 2Q` states.
+/// `N = 2Q` states. The state names are an expression (in the second form,
+/// of the sail bound to `$this`); the second form also takes more trait
+/// items (a design's cyclic index and Jacobian at rest).
 macro_rules! engine_sail {
     ($geometry:ty, $q:literal, $n:literal, $name:literal, $names:expr) => {
+        $crate::dalembert::engine_sail!($geometry, $q, $n, $name, |_this| $names, {});
+    };
+    ($geometry:ty, $q:literal, $n:literal, $name:literal, |$this:ident| $names:expr,
+     { $($extra:item)* }) => {
         impl $crate::sail::Sail<$n> for $crate::dalembert::Engine<$geometry> {
             const NAME: &'static str = $name;
 
             fn state_names(&self) -> [&'static str; $n] {
+                let $this = self;
                 $names
             }
+
+            $($extra)*
 
             fn rhs<D: $crate::sail::Scalar>(&self, z: &[D; $n]) -> [D; $n] {
                 let q: [D; $q] = std::array::from_fn(|i| z[i]);

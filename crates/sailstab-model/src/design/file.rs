@@ -894,76 +894,41 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
 }
 
 /// `Engine<DesignGeometry<Q>>` as a [`crate::sail::Sail`] of 2Q states
-/// (the engine's equations; the state names the design's).
+/// (the engine's equations; the state names and the beam coordinate the
+/// design's; the Jacobian at rest by the fast path).
 macro_rules! design_sail {
     ($($q:literal => $n:literal),*) => {$(
-        impl crate::sail::Sail<$n> for crate::dalembert::Engine<DesignGeometry<$q>> {
-            const NAME: &'static str = "design";
-
-            fn cyclic(&self) -> usize {
-                self.0.design.y
-            }
-
-            fn state_names(&self) -> [&'static str; $n] {
-                std::array::from_fn(|i| self.0.design.state_names[i])
-            }
-
-            fn rhs<D: Scalar>(&self, z: &[D; $n]) -> [D; $n] {
-                let q: [D; $q] = std::array::from_fn(|i| z[i]);
-                let v: [D; $q] = std::array::from_fn(|i| z[$q + i]);
-                let a = crate::dalembert::accelerations(&self.0, &q, &v);
-                std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] })
-            }
-
-            /// At rest (every velocity zero, as at every Newton iterate of
-            /// the equilibrium) by [`crate::dalembert::rest_derivatives`];
-            /// elsewhere the AD Jacobian of the equations.
-            fn jacobian(&self, z: &[f64; $n]) -> ([f64; $n], [[f64; $n]; $n]) {
-                if z[$q..].iter().any(|v| *v != 0.0) {
-                    return crate::jacobian::jacobian(self, z);
+        crate::dalembert::engine_sail!(
+            DesignGeometry<$q>, $q, $n, "design",
+            |sail| std::array::from_fn(|i| sail.0.design.state_names[i]),
+            {
+                fn cyclic(&self) -> usize {
+                    self.0.design.y
                 }
-                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
-                let (a, da_dq, da_dv) = crate::dalembert::rest_derivatives(&self.0, &q);
-                let f = std::array::from_fn(|i| if i < $q { 0.0 } else { a[i - $q] });
-                let j = std::array::from_fn(|r| {
-                    std::array::from_fn(|c| match (r < $q, c < $q) {
-                        (true, true) => 0.0,
-                        (true, false) => f64::from(u8::from(c - $q == r)),
-                        (false, true) => da_dq[r - $q][c],
-                        (false, false) => da_dv[r - $q][c - $q],
-                    })
-                });
-                (f, j)
-            }
 
-            fn check_state(&self, z: &[f64; $n]) -> Result<(), StateError> {
-                crate::sail::check_finite(&self.state_names(), z)?;
-                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
-                self.0.check(&q)
+                /// At rest (every velocity zero, as at every Newton iterate
+                /// of the equilibrium) by
+                /// [`crate::dalembert::rest_derivatives`]; elsewhere the AD
+                /// Jacobian of the equations.
+                fn jacobian(&self, z: &[f64; $n]) -> ([f64; $n], [[f64; $n]; $n]) {
+                    if z[$q..].iter().any(|v| *v != 0.0) {
+                        return crate::jacobian::jacobian(self, z);
+                    }
+                    let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                    let (a, da_dq, da_dv) = crate::dalembert::rest_derivatives(&self.0, &q);
+                    let f = std::array::from_fn(|i| if i < $q { 0.0 } else { a[i - $q] });
+                    let j = std::array::from_fn(|r| {
+                        std::array::from_fn(|c| match (r < $q, c < $q) {
+                            (true, true) => 0.0,
+                            (true, false) => f64::from(u8::from(c - $q == r)),
+                            (false, true) => da_dq[r - $q][c],
+                            (false, false) => da_dv[r - $q][c - $q],
+                        })
+                    });
+                    (f, j)
+                }
             }
-
-            fn paper_point(&self) -> [f64; $n] {
-                let s = self.0.start();
-                std::array::from_fn(|i| if i < $q { s[i] } else { 0.0 })
-            }
-
-            fn closed_form_char_poly(&self) -> Vec<f64> {
-                crate::linearise::linearise(self)
-                    .map(|l| l.char_poly)
-                    .unwrap_or_default()
-            }
-
-            fn dissipated_power(&self, z: &[f64; $n]) -> Option<f64> {
-                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
-                let v: [f64; $q] = std::array::from_fn(|i| z[$q + i]);
-                self.0.dissipated_power(&q, &v)
-            }
-
-            fn intercepted_power(&self, z: &[f64; $n]) -> Option<f64> {
-                let q: [f64; $q] = std::array::from_fn(|i| z[i]);
-                self.0.intercepted_power(&q)
-            }
-        }
+        );
     )*};
 }
 
