@@ -1,8 +1,24 @@
-//! Command-line arguments as clap parses them: raw values only, no domain
-//! logic. `sail.rs` and `sweep.rs` validate them into the libraries' types.
+//! Command-line arguments as clap parses them (typed values only: every
+//! `NAME=VALUE`, `I/N` and `FROM:TO[:log]` by its value parser), and one
+//! conversion per command into the application layer's request
+//! (`…Args::request`), where every default and rule lives.
 
 use crate::output::OutputArgs;
 use clap::{Args, Parser, Subcommand};
+use sailstab_app::axis::{AxisRequest, Spacing};
+use sailstab_app::check::CheckRequest;
+use sailstab_app::coalescence::CoalescenceRequest;
+use sailstab_app::design::DesignCheckRequest;
+use sailstab_app::eig::EigRequest;
+use sailstab_app::ensemble::{EnsembleOptions, EnsembleRequest, RangeRequest, RunOptions};
+use sailstab_app::ep::{EpCurveRequest, EpRequest};
+use sailstab_app::error::AppError;
+use sailstab_app::map::MapRequest;
+use sailstab_app::sail::SailRequest;
+use sailstab_app::simulate::{IntegratorRequest, SimulateRequest};
+use sailstab_app::table::TableRequest;
+use sailstab_app::trace::TraceRequest;
+use sailstab_model::any::canonical_name;
 
 /// A count of points or samples: a whole number of at least 1 (a sign or a
 /// fraction is named as such).
@@ -15,6 +31,69 @@ fn count(s: &str) -> Result<usize, String> {
         }
         Err(_) => Err(format!("'{s}' is not a number")),
     }
+}
+
+/// `NAME=VALUE` with a number for VALUE (the name in its one spelling).
+fn name_value(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("'{s}': expected NAME=VALUE, e.g. gamma=0.02"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("'{s}': '{}' is not a number", value.trim()))?;
+    Ok((canonical_name(name.trim()), v))
+}
+
+/// `--init NAME=VALUE`: a state component's name as written.
+fn init_value(s: &str) -> Result<(String, f64), String> {
+    let (name, value) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s}: expected NAME=VALUE, e.g. x=0.5"))?;
+    let v: f64 = value
+        .trim()
+        .parse()
+        .map_err(|_| format!("{s}: '{value}' is not a number"))?;
+    Ok((name.trim().to_string(), v))
+}
+
+/// `NAME=FROM:TO` or `NAME=FROM:TO:log`.
+fn range(s: &str) -> Result<RangeRequest, String> {
+    let bad = |why: &str| format!("{s}: {why}");
+    let (name, rest) = s
+        .split_once('=')
+        .ok_or_else(|| bad("expected NAME=FROM:TO or NAME=FROM:TO:log"))?;
+    let parts: Vec<&str> = rest.split(':').collect();
+    let spacing = match parts.as_slice() {
+        [_, _] => Spacing::Linear,
+        [_, _, "log"] => Spacing::Log,
+        [_, _, other] => return Err(bad(&format!("'{other}' is not 'log'"))),
+        _ => return Err(bad("expected FROM:TO or FROM:TO:log")),
+    };
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .map_err(|_| bad(&format!("'{t}' is not a number")))
+    };
+    Ok(RangeRequest {
+        name: canonical_name(name.trim()),
+        from: num(parts[0])?,
+        to: num(parts[1])?,
+        spacing,
+    })
+}
+
+/// `I/N` (whole numbers; the request checks 1 ≤ I ≤ N).
+fn shard(s: &str) -> Result<(usize, usize), String> {
+    let (i, n) = s
+        .split_once('/')
+        .ok_or_else(|| format!("{s}: expected I/N, e.g. 3/8"))?;
+    let num = |t: &str| {
+        t.trim()
+            .parse::<usize>()
+            .map_err(|_| format!("{s}: '{t}' is not a whole number"))
+    };
+    Ok((num(i)?, num(n)?))
 }
 
 /// Linear stability analysis of laser-driven light sails with damped internal
@@ -111,6 +190,12 @@ pub struct DesignCheckArgs {
     pub out: OutputArgs,
 }
 
+impl DesignCheckArgs {
+    pub fn request(&self) -> Result<DesignCheckRequest, AppError> {
+        DesignCheckRequest::new(self.file.clone(), self.set.clone())
+    }
+}
+
 /// Sail parameters, shared by every command that takes a sail. Names as in
 /// the output (`--phi-ratio` is `phi_ratio`).
 #[derive(Debug, Clone, Args)]
@@ -131,13 +216,13 @@ pub struct SailArgs {
     #[arg(long, allow_hyphen_values = true)]
     pub epsilon: Option<f64>,
     /// Mirror angle φ in radians, (0, π/2) [default: MA 0.2]
-    #[arg(long, allow_hyphen_values = true, conflicts_with = "phi_ratio")]
+    #[arg(long, allow_hyphen_values = true)]
     pub phi: Option<f64>,
     /// Mirror angle as φ/φ_min (MM, simple) [default: 1.05]
     #[arg(long, alias = "phi_ratio", allow_hyphen_values = true)]
     pub phi_ratio: Option<f64>,
     /// Spring constant k ≥ 0 (MM, MA) [default: MA 1]
-    #[arg(long, allow_hyphen_values = true, conflicts_with = "k_ratio")]
+    #[arg(long, allow_hyphen_values = true)]
     pub k: Option<f64>,
     /// Spring constant as k/k_min (MM) [default: 1.1]
     #[arg(long, alias = "k_ratio", allow_hyphen_values = true)]
@@ -151,24 +236,12 @@ pub struct SailArgs {
     /// A sail design file (TOML, docs/designs.md) instead of a built-in
     /// model; its parameters are set with --set (or the flags above, where
     /// it has a parameter of that name)
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["model", "preset"])]
+    #[arg(long, value_name = "FILE")]
     pub design: Option<std::path::PathBuf>,
     /// Set a parameter by name, e.g. --set gamma=0.02 (repeatable; after
     /// the flags above)
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = name_value, allow_hyphen_values = true)]
     pub set: Vec<(String, f64)>,
-}
-
-/// `NAME=VALUE` with a number for VALUE.
-fn name_value(s: &str) -> Result<(String, f64), String> {
-    let (name, value) = s
-        .split_once('=')
-        .ok_or_else(|| format!("'{s}': expected NAME=VALUE, e.g. gamma=0.02"))?;
-    let v: f64 = value
-        .trim()
-        .parse()
-        .map_err(|_| format!("'{s}': '{}' is not a number", value.trim()))?;
-    Ok((sailstab_model::any::canonical_name(name.trim()), v))
 }
 
 impl SailArgs {
@@ -188,86 +261,138 @@ impl SailArgs {
         .chain(self.set.iter().cloned())
         .collect()
     }
+
+    /// The sail the flags describe ([`SailRequest::new`]).
+    pub fn request(&self) -> Result<SailRequest, AppError> {
+        SailRequest::new(
+            self.model.as_deref(),
+            self.preset.as_deref(),
+            self.design.as_deref(),
+            self.given(),
+        )
+    }
 }
 
-/// The swept parameter along x and its values, shared by `table`, `trace`
-/// and `map`. (`--over`, `--from`, `--to`, `--points` and `--log` are
-/// accepted for `--x`, `--x-from`, `--x-to`, `--x-points` and `--x-log`.)
-#[derive(Debug, Clone, Args)]
-pub struct XAxis {
-    /// The parameter along x, by name: gamma, k, k_ratio, phi, phi_ratio,
-    /// delta0, epsilon, alpha0 (those of the model)
-    #[arg(id = "x_name", long = "x", visible_alias = "over", value_name = "NAME")]
-    pub name: String,
-    /// First x value
-    #[arg(
-        id = "x_from",
-        long = "x-from",
-        alias = "from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub from: f64,
-    /// Last x value
-    #[arg(
-        id = "x_to",
-        long = "x-to",
-        alias = "to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub to: f64,
-    /// Number of x values, ends included
-    #[arg(
-        id = "x_points",
-        long = "x-points",
-        alias = "points",
-        default_value_t = 101,
-        value_name = "N",
-        allow_hyphen_values = true,
-        value_parser = count
-    )]
-    pub points: usize,
-    /// Logarithmic spacing in x (both ends positive)
-    #[arg(id = "x_log", long = "x-log", alias = "log")]
-    pub log: bool,
+/// Declares the flags of one swept axis once: `--P NAME`, `--P-from A`,
+/// `--P-to B`, `--P-points N`, `--P-log`, each optional (a command's
+/// request says which it needs and holds the defaults).
+macro_rules! axis_args {
+    ($(#[$doc:meta])* $name:ident, $p:literal $(, aliases: $over:literal, $from:literal, $to:literal, $points:literal, $log:literal)?) => {
+        $(#[$doc])*
+        #[derive(Debug, Clone, Default, Args)]
+        pub struct $name {
+            /// The swept parameter, by name: those of the sail (e.g. gamma,
+            /// k, k_ratio, phi, phi_ratio, delta0, epsilon, alpha0; a
+            /// design's own)
+            #[arg(id = concat!($p, "_name"), long = $p, value_name = "NAME" $(, visible_alias = $over)?)]
+            pub name: Option<String>,
+            /// First value
+            #[arg(id = concat!($p, "_from"), long = concat!($p, "-from"), allow_hyphen_values = true, value_name = "A" $(, alias = $from)?)]
+            pub from: Option<f64>,
+            /// Last value
+            #[arg(id = concat!($p, "_to"), long = concat!($p, "-to"), allow_hyphen_values = true, value_name = "B" $(, alias = $to)?)]
+            pub to: Option<f64>,
+            /// Number of values, ends included [default: 101; plot eig
+            /// 1000, plot map 201, locate ep-curve 21]
+            #[arg(id = concat!($p, "_points"), long = concat!($p, "-points"), value_name = "N", allow_hyphen_values = true, value_parser = count $(, alias = $points)?)]
+            pub points: Option<usize>,
+            /// Logarithmic spacing (both ends positive)
+            #[arg(id = concat!($p, "_log"), long = concat!($p, "-log") $(, alias = $log)?)]
+            pub log: bool,
+        }
+    };
 }
 
-/// The second swept parameter of `map`.
-#[derive(Debug, Clone, Args)]
-pub struct YAxis {
-    /// The parameter along y, by name (as for --x)
-    #[arg(id = "y_name", long = "y", value_name = "NAME")]
-    pub name: String,
-    /// First y value
-    #[arg(
-        id = "y_from",
-        long = "y-from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub from: f64,
-    /// Last y value
-    #[arg(
-        id = "y_to",
-        long = "y-to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub to: f64,
-    /// Number of y values, ends included
-    #[arg(
-        id = "y_points",
-        long = "y-points",
-        default_value_t = 101,
-        value_name = "N",
-        allow_hyphen_values = true,
-        value_parser = count
-    )]
-    pub points: usize,
-    /// Logarithmic spacing in y (both ends positive)
-    #[arg(id = "y_log", long = "y-log")]
-    pub log: bool,
+axis_args!(
+    /// The swept parameter along x. (`--over`, `--from`, `--to`,
+    /// `--points` and `--log` are accepted for `--x`, `--x-from`, `--x-to`,
+    /// `--x-points` and `--x-log`.)
+    XAxis, "x", aliases: "over", "from", "to", "points", "log"
+);
+axis_args!(
+    /// The second swept parameter of `map`.
+    YAxis, "y"
+);
+
+/// Which axis flags an axis needs given.
+fn axis(
+    p: &str,
+    name: Option<&str>,
+    from: Option<f64>,
+    to: Option<f64>,
+    points: Option<usize>,
+    log: bool,
+    default_points: usize,
+) -> Result<AxisRequest, AppError> {
+    let missing: Vec<String> = [
+        (name.is_none(), format!("--{p}")),
+        (from.is_none(), format!("--{p}-from")),
+        (to.is_none(), format!("--{p}-to")),
+    ]
+    .into_iter()
+    .filter_map(|(m, f)| m.then_some(f))
+    .collect();
+    match (name, from, to) {
+        (Some(name), Some(from), Some(to)) => Ok(AxisRequest {
+            name: name.to_string(),
+            from,
+            to,
+            points: points.unwrap_or(default_points),
+            spacing: if log { Spacing::Log } else { Spacing::Linear },
+        }),
+        _ => Err(AppError::Usage(format!(
+            "the following required arguments were not provided: {}",
+            missing.join(", ")
+        ))),
+    }
+}
+
+impl XAxis {
+    /// The axis, every flag but the number of points required.
+    pub fn request(&self, default_points: usize) -> Result<AxisRequest, AppError> {
+        axis(
+            "x",
+            self.name.as_deref(),
+            self.from,
+            self.to,
+            self.points,
+            self.log,
+            default_points,
+        )
+    }
+
+    /// Whether any of the axis' flags is given.
+    pub fn given(&self) -> bool {
+        self.name.is_some()
+            || self.from.is_some()
+            || self.to.is_some()
+            || self.points.is_some()
+            || self.log
+    }
+}
+
+impl YAxis {
+    /// The axis, every flag but the number of points required.
+    pub fn request(&self, default_points: usize) -> Result<AxisRequest, AppError> {
+        axis(
+            "y",
+            self.name.as_deref(),
+            self.from,
+            self.to,
+            self.points,
+            self.log,
+            default_points,
+        )
+    }
+
+    /// Whether any of the axis' flags is given.
+    pub fn given(&self) -> bool {
+        self.name.is_some()
+            || self.from.is_some()
+            || self.to.is_some()
+            || self.points.is_some()
+            || self.log
+    }
 }
 
 #[derive(Debug, Args)]
@@ -282,19 +407,39 @@ pub struct EigArgs {
     pub out: OutputArgs,
 }
 
-/// The integrator's settings, shared by `simulate` and `ensemble`.
+impl EigArgs {
+    pub fn request(&self) -> Result<EigRequest, AppError> {
+        Ok(EigRequest {
+            sail: self.sail.request()?,
+            dimensional: self.dimensional,
+        })
+    }
+}
+
+/// The integrator's settings, shared by `simulate` and `ensemble`
+/// [defaults: rtol 1e-10, atol 1e-12, max-steps 1000000].
 #[derive(Debug, Clone, Args)]
 pub struct IntegratorArgs {
-    /// Relative tolerance of DOP853's local error
-    #[arg(long, default_value = "1e-10", allow_hyphen_values = true)]
-    pub rtol: f64,
-    /// Absolute tolerance of DOP853's local error
-    #[arg(long, default_value = "1e-12", allow_hyphen_values = true)]
-    pub atol: f64,
+    /// Relative tolerance of DOP853's local error [default: 1e-10]
+    #[arg(long, allow_hyphen_values = true)]
+    pub rtol: Option<f64>,
+    /// Absolute tolerance of DOP853's local error [default: 1e-12]
+    #[arg(long, allow_hyphen_values = true)]
+    pub atol: Option<f64>,
     /// Largest number of steps per trajectory (a run that needs more ends
-    /// as max_steps_reached)
-    #[arg(long, default_value_t = 1_000_000, value_parser = count)]
-    pub max_steps: usize,
+    /// as max_steps_reached) [default: 1000000]
+    #[arg(long, value_parser = count)]
+    pub max_steps: Option<usize>,
+}
+
+impl IntegratorArgs {
+    pub fn request(&self) -> IntegratorRequest {
+        IntegratorRequest {
+            rtol: self.rtol,
+            atol: self.atol,
+            max_steps: self.max_steps,
+        }
+    }
 }
 
 /// One trajectory's flags, shared by `simulate` and `plot time|heat`.
@@ -305,22 +450,30 @@ pub struct SimRunArgs {
     /// Start offset from the solved equilibrium, NAME=VALUE (repeatable);
     /// names as `eig` prints them (x, y, theta, xi, vx, vy, vtheta, vxi;
     /// MA alpha, valpha); unnamed components start at the equilibrium
-    #[arg(long = "init", value_name = "NAME=VALUE", allow_hyphen_values = true)]
-    pub init: Vec<String>,
-    /// The horizon: integrate over [0, T] (non-dimensional time)
-    #[arg(
-        long,
-        default_value_t = 1000.0,
-        allow_hyphen_values = true,
-        value_name = "T"
-    )]
-    pub t_end: f64,
+    #[arg(long = "init", value_name = "NAME=VALUE", allow_hyphen_values = true, value_parser = init_value)]
+    pub init: Vec<(String, f64)>,
+    /// The horizon: integrate over [0, T] (non-dimensional time) [default:
+    /// 1000]
+    #[arg(long, allow_hyphen_values = true, value_name = "T")]
+    pub t_end: Option<f64>,
     #[command(flatten)]
     pub integrator: IntegratorArgs,
     /// Samples of the time series, evenly spaced over [0, T] from the
-    /// dense output, ends included
-    #[arg(long, default_value_t = 10_001, value_parser = count, allow_hyphen_values = true)]
-    pub samples: usize,
+    /// dense output, ends included [default: 10001]
+    #[arg(long, value_parser = count, allow_hyphen_values = true)]
+    pub samples: Option<usize>,
+}
+
+impl SimRunArgs {
+    pub fn request(&self) -> Result<SimulateRequest, AppError> {
+        SimulateRequest::new(
+            self.sail.request()?,
+            &self.init,
+            self.t_end,
+            &self.integrator.request(),
+            self.samples,
+        )
+    }
 }
 
 #[derive(Debug, Args)]
@@ -330,7 +483,7 @@ pub struct SimulateArgs {
     /// Summary format on stdout: text, json; or csv to print the time series
     /// there instead
     #[arg(long, value_enum)]
-    pub format: Option<crate::output::Format>,
+    pub format: Option<crate::output::FormatArg>,
     /// Same as --format json
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
@@ -355,56 +508,58 @@ pub struct EnsemblePlanArgs {
     /// φ/φ_min = 1.05, k/k_min = 1.1, Γ = 0.01)
     #[command(flatten)]
     pub sail: SailArgs,
-    /// The parameters varied, one at a time, comma-separated
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "delta0,epsilon,phi_ratio,k_ratio,gamma",
-        value_name = "LIST"
-    )]
-    pub vary: Vec<String>,
-    /// Values per varied parameter, ends of its range included
-    #[arg(long, default_value_t = 7, value_parser = count, allow_hyphen_values = true)]
-    pub values: usize,
+    /// The parameters varied, one at a time, comma-separated [default:
+    /// delta0,epsilon,phi_ratio,k_ratio,gamma]
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub vary: Option<Vec<String>>,
+    /// Values per varied parameter, ends of its range included [default: 7]
+    #[arg(long, value_parser = count, allow_hyphen_values = true)]
+    pub values: Option<usize>,
     /// The range of a varied parameter, NAME=FROM:TO or NAME=FROM:TO:log
     /// (repeatable) [default: the paper's: 0 ≤ δ₀ ≤ 0.3, 0.1 ≤ ε ≤ 0.4,
     /// 1.05 ≤ φ/φ_min ≤ 1.2, 1.1 ≤ k/k_min ≤ 5.6, 0.01 ≤ Γ ≤ 0.1 (log)]
     #[arg(
         long = "range",
         value_name = "NAME=FROM:TO[:log]",
-        allow_hyphen_values = true
+        allow_hyphen_values = true,
+        value_parser = range
     )]
-    pub ranges: Vec<String>,
+    pub ranges: Vec<RangeRequest>,
     /// The state components offset from the equilibrium, comma-separated
-    /// (each on a grid of --ic-points values)
-    #[arg(
-        long,
-        value_delimiter = ',',
-        default_value = "x,theta,vx,vtheta",
-        value_name = "LIST"
-    )]
-    pub ic: Vec<String>,
+    /// (each on a grid of --ic-points values) [default: x,theta,vx,vtheta]
+    #[arg(long, value_delimiter = ',', value_name = "LIST")]
+    pub ic: Option<Vec<String>>,
     /// Initial-condition values per component of --ic, from −A to A
-    #[arg(long, default_value_t = 7, value_parser = count, allow_hyphen_values = true)]
-    pub ic_points: usize,
-    /// The initial offsets' amplitude A
-    #[arg(
-        long,
-        default_value_t = 0.15,
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub ic_max: f64,
-    /// The horizon of every trajectory (non-dimensional time)
-    #[arg(
-        long,
-        default_value_t = 1000.0,
-        allow_hyphen_values = true,
-        value_name = "T"
-    )]
-    pub t_end: f64,
+    /// [default: 7]
+    #[arg(long, value_parser = count, allow_hyphen_values = true)]
+    pub ic_points: Option<usize>,
+    /// The initial offsets' amplitude A [default: 0.15]
+    #[arg(long, allow_hyphen_values = true, value_name = "A")]
+    pub ic_max: Option<f64>,
+    /// The horizon of every trajectory (non-dimensional time) [default:
+    /// 1000]
+    #[arg(long, allow_hyphen_values = true, value_name = "T")]
+    pub t_end: Option<f64>,
     #[command(flatten)]
     pub integrator: IntegratorArgs,
+}
+
+impl EnsemblePlanArgs {
+    pub fn request(&self) -> Result<EnsembleRequest, AppError> {
+        EnsembleRequest::new(
+            self.sail.request()?,
+            &EnsembleOptions {
+                vary: self.vary.clone(),
+                values: self.values,
+                ranges: self.ranges.clone(),
+                ic: self.ic.clone(),
+                ic_points: self.ic_points,
+                ic_max: self.ic_max,
+                t_end: self.t_end,
+                integrator: self.integrator.request(),
+            },
+        )
+    }
 }
 
 #[derive(Debug, Args)]
@@ -417,14 +572,20 @@ pub struct EnsembleArgs {
     pub trajectories: Option<std::path::PathBuf>,
     /// Continue the run recorded in --trajectories FILE: only the missing
     /// trajectories are computed (the settings must be the same)
-    #[arg(long, requires = "trajectories")]
+    #[arg(long)]
     pub resume: bool,
     /// Run only shard I of N (the trajectories j with j mod N = I − 1) and
     /// write a shard file for `sailstab merge` instead of the result
-    #[arg(long, value_name = "I/N")]
-    pub shard: Option<String>,
+    #[arg(long, value_name = "I/N", value_parser = shard)]
+    pub shard: Option<(usize, usize)>,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+impl EnsembleArgs {
+    pub fn run_options(&self) -> Result<RunOptions, AppError> {
+        RunOptions::new(self.trajectories.clone(), self.resume, self.shard)
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -464,36 +625,10 @@ pub struct FrameArgs {
 pub struct PlotEigArgs {
     #[command(flatten)]
     pub sail: SailArgs,
-    /// The parameter along x (as for `table --x`)
-    #[arg(
-        id = "x_name",
-        long = "x",
-        default_value = "gamma",
-        value_name = "NAME"
-    )]
-    pub x: String,
-    /// First x value [default with gamma: 1e-4]
-    #[arg(
-        id = "x_from",
-        long = "x-from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub x_from: Option<f64>,
-    /// Last x value [default with gamma: 1]
-    #[arg(
-        id = "x_to",
-        long = "x-to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub x_to: Option<f64>,
-    /// Number of x values
-    #[arg(id = "x_points", long = "x-points", default_value_t = 1000, value_parser = count)]
-    pub x_points: usize,
-    /// Logarithmic spacing in x [default with gamma and no range given: on]
-    #[arg(id = "x_log", long = "x-log")]
-    pub x_log: bool,
+    /// The x axis (as for `table`) [default: gamma from 1e-4 to 1, log,
+    /// 1000 points]
+    #[command(flatten)]
+    pub x: XAxis,
     /// One column per k/k_min, comma-separated [default: 1.1,4.6869,33.717,
     /// Fig. 3's, unless --k or --k-ratio is given]
     #[arg(
@@ -518,58 +653,14 @@ pub struct PlotEigArgs {
 pub struct PlotMapArgs {
     #[command(flatten)]
     pub sail: SailArgs,
-    /// The parameter along x (as for `map --x`)
-    #[arg(id = "x_name", long = "x", value_name = "NAME")]
-    pub x: Option<String>,
-    /// First x value
-    #[arg(
-        id = "x_from",
-        long = "x-from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub x_from: Option<f64>,
-    /// Last x value
-    #[arg(
-        id = "x_to",
-        long = "x-to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub x_to: Option<f64>,
-    /// Number of x values
-    #[arg(id = "x_points", long = "x-points", default_value_t = 201, value_parser = count)]
-    pub x_points: usize,
-    /// Logarithmic spacing in x
-    #[arg(id = "x_log", long = "x-log")]
-    pub x_log: bool,
-    /// The parameter along y
-    #[arg(id = "y_name", long = "y", value_name = "NAME")]
-    pub y: Option<String>,
-    /// First y value
-    #[arg(
-        id = "y_from",
-        long = "y-from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub y_from: Option<f64>,
-    /// Last y value
-    #[arg(
-        id = "y_to",
-        long = "y-to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub y_to: Option<f64>,
-    /// Number of y values
-    #[arg(id = "y_points", long = "y-points", default_value_t = 201, value_parser = count)]
-    pub y_points: usize,
-    /// Logarithmic spacing in y
-    #[arg(id = "y_log", long = "y-log")]
-    pub y_log: bool,
+    /// The x axis (as for `map`; 201 points by default)
+    #[command(flatten)]
+    pub x: XAxis,
+    /// The y axis (as for `map`; 201 points by default)
+    #[command(flatten)]
+    pub y: YAxis,
     /// Draw this `map` output instead (CSV or JSON)
-    #[arg(long, value_name = "FILE", conflicts_with_all = ["x_name", "y_name"])]
+    #[arg(long, value_name = "FILE")]
     pub input: Option<std::path::PathBuf>,
     /// In SI units: the abscissa in 1/s, a k or Γ axis in its unit, from
     /// Appendix C's nominal sail
@@ -692,6 +783,13 @@ pub struct TableArgs {
     pub out: OutputArgs,
 }
 
+impl TableArgs {
+    pub fn request(&self) -> Result<TableRequest, AppError> {
+        let x = self.x.request(AxisRequest::POINTS)?;
+        TableRequest::new(self.sail.request()?, &x, self.dimensional)
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct TraceArgs {
     #[command(flatten)]
@@ -699,15 +797,27 @@ pub struct TraceArgs {
     #[command(flatten)]
     pub x: XAxis,
     /// Report two complex pairs as coalescing where their distance, relative
-    /// to their size, has a local minimum below this
-    #[arg(long, default_value_t = 0.05)]
-    pub coalescence_distance: f64,
+    /// to their size, has a local minimum below this [default: 0.05]
+    #[arg(long)]
+    pub coalescence_distance: Option<f64>,
     /// In SI units instead: rates in 1/s, frequencies in rad/s, a swept k or Γ in
     /// its unit, from Appendix C's nominal sail (t_s ≈ 2.92 ms for MM)
     #[arg(long)]
     pub dimensional: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+impl TraceArgs {
+    pub fn request(&self) -> Result<TraceRequest, AppError> {
+        let x = self.x.request(AxisRequest::POINTS)?;
+        TraceRequest::new(
+            self.sail.request()?,
+            &x,
+            self.coalescence_distance,
+            self.dimensional,
+        )
+    }
 }
 
 #[derive(Debug, Args)]
@@ -722,14 +832,22 @@ pub struct MapArgs {
     pub out: OutputArgs,
 }
 
+impl MapArgs {
+    pub fn request(&self) -> Result<MapRequest, AppError> {
+        let x = self.x.request(MapRequest::POINTS)?;
+        let y = self.y.request(MapRequest::POINTS)?;
+        MapRequest::new(self.sail.request()?, &x, &y)
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct CheckArgs {
-    /// Random parameter points per item
-    #[arg(long, default_value_t = 12, allow_hyphen_values = true, value_parser = count)]
-    pub samples: usize,
-    /// Seed of the sampling
-    #[arg(long, default_value_t = 20261213)]
-    pub seed: u64,
+    /// Random parameter points per item [default: 12]
+    #[arg(long, allow_hyphen_values = true, value_parser = count)]
+    pub samples: Option<usize>,
+    /// Seed of the sampling [default: 20261213]
+    #[arg(long)]
+    pub seed: Option<u64>,
     /// Same as --format markdown: the table that docs/errata.md embeds
     #[arg(long, conflicts_with_all = ["json", "format"])]
     pub markdown: bool,
@@ -738,6 +856,12 @@ pub struct CheckArgs {
     pub strict: bool,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+impl CheckArgs {
+    pub fn request(&self) -> Result<CheckRequest, AppError> {
+        CheckRequest::new(self.samples, self.seed)
+    }
 }
 
 #[derive(Debug, Subcommand)]
@@ -763,52 +887,45 @@ pub struct EpArgs {
     pub out: OutputArgs,
 }
 
+impl EpArgs {
+    pub fn request(&self) -> Result<EpRequest, AppError> {
+        Ok(EpRequest {
+            sail: self.sail.request()?,
+        })
+    }
+}
+
 #[derive(Debug, Args)]
 pub struct EpCurveArgs {
     #[command(flatten)]
     pub sail: SailArgs,
-    /// The parameter along the curve, by name (as for `table --x`)
-    #[arg(
-        id = "x_name",
-        long = "x",
-        default_value = "k_ratio",
-        value_name = "NAME"
-    )]
-    pub name: String,
-    /// First x value
-    #[arg(
-        id = "x_from",
-        long = "x-from",
-        alias = "k-ratio-from",
-        allow_hyphen_values = true,
-        value_name = "A"
-    )]
-    pub from: f64,
-    /// Last x value
-    #[arg(
-        id = "x_to",
-        long = "x-to",
-        alias = "k-ratio-to",
-        allow_hyphen_values = true,
-        value_name = "B"
-    )]
-    pub to: f64,
-    /// Number of x values, ends included
-    #[arg(
-        id = "x_points",
-        long = "x-points",
-        alias = "points",
-        default_value_t = 21,
-        value_name = "N",
-        allow_hyphen_values = true,
-        value_parser = count
-    )]
-    pub points: usize,
-    /// Logarithmic spacing in x (both ends positive)
-    #[arg(id = "x_log", long = "x-log")]
-    pub log: bool,
+    /// The axis (default: --x k_ratio, 21 points)
+    #[command(flatten)]
+    pub x: XAxis,
+    /// Same as --x-from with --x k_ratio
+    #[arg(long, allow_hyphen_values = true, value_name = "A", conflicts_with = "x_from")]
+    pub k_ratio_from: Option<f64>,
+    /// Same as --x-to with --x k_ratio
+    #[arg(long, allow_hyphen_values = true, value_name = "B", conflicts_with = "x_to")]
+    pub k_ratio_to: Option<f64>,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+impl EpCurveArgs {
+    pub fn request(&self) -> Result<EpCurveRequest, AppError> {
+        let name = self.x.name.as_deref().unwrap_or(EpCurveRequest::X);
+        let x = axis(
+            "x",
+            Some(name),
+            self.x.from.or(self.k_ratio_from),
+            self.x.to.or(self.k_ratio_to),
+            self.x.points,
+            self.x.log,
+            EpCurveRequest::POINTS,
+        )?;
+        EpCurveRequest::new(self.sail.request()?, &x)
+    }
 }
 
 #[derive(Debug, Args)]
@@ -816,7 +933,7 @@ pub struct CoalescenceArgs {
     #[command(flatten)]
     pub sail: SailArgs,
     /// Start Newton at this k/k_min (models with a k_min: MM)
-    #[arg(long, allow_hyphen_values = true, conflicts_with = "near_k")]
+    #[arg(long, allow_hyphen_values = true)]
     pub near_k_ratio: Option<f64>,
     /// Start Newton at this spring constant k (any model with k)
     #[arg(long, allow_hyphen_values = true)]
@@ -827,4 +944,15 @@ pub struct CoalescenceArgs {
     pub near_gamma: Option<f64>,
     #[command(flatten)]
     pub out: OutputArgs,
+}
+
+impl CoalescenceArgs {
+    pub fn request(&self) -> Result<CoalescenceRequest, AppError> {
+        CoalescenceRequest::new(
+            self.sail.request()?,
+            self.near_k,
+            self.near_k_ratio,
+            self.near_gamma,
+        )
+    }
 }

@@ -1,24 +1,22 @@
-//! The command line's computations and typed reports, as a library: the
-//! `sailstab` binary (`main.rs`) parses its arguments and calls these; the
-//! Python module calls the same ones, so that both give the same values.
-//! Each command's module builds its report from the libraries; `output`
-//! writes it.
+//! The command line as a library: the flags ([`args`]), each command's
+//! request, call and output ([`commands`], [`plot`]), and the one output
+//! path ([`output`]). The computations are the application layer's
+//! (`sailstab-app`), which the Python module calls too.
 
 pub mod args;
-pub mod check;
-pub mod coalescence;
-pub mod design;
-pub mod eig;
-pub mod ensemble;
-pub mod error;
-pub mod locate;
-pub mod map;
+pub mod commands;
 pub mod output;
 pub mod plot;
-pub mod report;
-pub mod roots;
-pub mod sail;
-pub mod simulate;
-pub mod sweep;
-pub mod table;
-pub mod trace;
+
+use sailstab_app::error::AppError;
+use std::process::ExitCode;
+
+/// The exit status of an error: 2 bad input, 1 a numerical failure or a
+/// failed write, 130 interrupted.
+pub fn exit_code(e: &AppError) -> ExitCode {
+    match e {
+        AppError::Cancelled => ExitCode::from(130),
+        e if e.is_bad_input() => ExitCode::from(2),
+        _ => ExitCode::from(1),
+    }
+}

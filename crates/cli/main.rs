@@ -6,11 +6,13 @@
 
 use clap::error::ErrorKind;
 use clap::Parser;
+use sailstab_app::error::AppError;
 use sailstab_cli::args::{Cli, Command, DesignCommand};
-use sailstab_cli::error::CliError;
-use sailstab_cli::{
-    check, design, eig, ensemble, locate, map, plot, roots, simulate, table, trace,
+use sailstab_cli::commands::{
+    check_cmd, design_cmd, eig_cmd, ensemble_cmd, locate_cmd, map_cmd, merge_cmd, roots_cmd,
+    simulate_cmd, table_cmd, trace_cmd,
 };
+use sailstab_cli::{exit_code, plot};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
@@ -21,11 +23,11 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-            return fail(&CliError::Usage(
+            return fail(&AppError::Usage(
                 "no command given; try 'sailstab --help'".into(),
             ));
         }
-        Err(e) => return fail(&CliError::Usage(first_line(&e.to_string()))),
+        Err(e) => return fail(&AppError::Usage(first_line(&e.to_string()))),
     };
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
@@ -33,26 +35,26 @@ fn main() -> ExitCode {
     }
 }
 
-fn run(cli: &Cli) -> Result<(), CliError> {
+fn run(cli: &Cli) -> Result<(), AppError> {
     match &cli.command {
-        Command::Eig(a) => eig::run(a),
-        Command::Roots(a) => roots::run(a),
-        Command::Table(a) => table::run(a),
-        Command::Trace(a) => trace::run(a),
-        Command::Check(a) => check::run(a),
-        Command::Map(a) => map::run(a),
-        Command::Locate(c) => locate::run(c),
-        Command::Simulate(a) => simulate::run(a),
-        Command::Ensemble(a) => ensemble::run(a),
-        Command::Merge(a) => ensemble::merge(a),
+        Command::Eig(a) => eig_cmd(a),
+        Command::Roots(a) => roots_cmd(a),
+        Command::Table(a) => table_cmd(a),
+        Command::Trace(a) => trace_cmd(a),
+        Command::Check(a) => check_cmd(a),
+        Command::Map(a) => map_cmd(a),
+        Command::Locate(c) => locate_cmd(c),
+        Command::Simulate(a) => simulate_cmd(a),
+        Command::Ensemble(a) => ensemble_cmd(a),
+        Command::Merge(a) => merge_cmd(a),
         Command::Plot(c) => plot::run(c),
-        Command::Design(DesignCommand::Check(a)) => design::run(a),
+        Command::Design(DesignCommand::Check(a)) => design_cmd(a),
     }
 }
 
-fn fail(e: &CliError) -> ExitCode {
+fn fail(e: &AppError) -> ExitCode {
     eprintln!("sailstab: {}", e.message());
-    e.exit_code()
+    exit_code(e)
 }
 
 /// Negative numbers in spellings clap would take for a flag (`-1e-3`,

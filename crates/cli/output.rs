@@ -1,7 +1,7 @@
-//! The one output path of every command: a typed report ([`Report`]:
-//! `Serialize` for JSON, `Display` for the readable form, CSV rows where it
-//! is a table), one `--format` flag and one `--output` flag ([`OutputArgs`]),
-//! and one sink ([`Sink`]).
+//! The one output path of every command: the application layer's typed
+//! document ([`Document`]), one `--format` flag and one `--output` flag
+//! ([`OutputArgs`]), and one sink ([`Sink`]); and the progress bar on a
+//! terminal ([`Bar`]).
 //!
 //! The sink writes
 //! - to stdout without `--output` (a closed pipe, as in `| head`, is success);
@@ -16,18 +16,18 @@
 //! input, found before any work is done (exit status 2); a write that fails
 //! once begun, to stdout or to a file, is exit status 1.
 
-use crate::error::CliError;
 use clap::{Args, ValueEnum};
 use indicatif::{ProgressBar, ProgressStyle};
-use serde::Serialize;
-use std::fmt::Display;
+use sailstab_app::document::{Document, Format};
+use sailstab_app::error::AppError;
+use sailstab_app::work::Progress;
 use std::io::{self, IsTerminal, Write};
 use std::path::{Path, PathBuf};
 use std::sync::Mutex;
 
-/// Output formats.
+/// `--format`.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, ValueEnum)]
-pub enum Format {
+pub enum FormatArg {
     /// Readable text
     Text,
     /// JSON (`sailstab roots`: one object per polynomial and line)
@@ -38,23 +38,23 @@ pub enum Format {
     Markdown,
 }
 
-impl Format {
-    fn name(self) -> &'static str {
-        match self {
-            Format::Text => "text",
-            Format::Json => "json",
-            Format::Csv => "csv",
-            Format::Markdown => "markdown",
+impl From<FormatArg> for Format {
+    fn from(f: FormatArg) -> Format {
+        match f {
+            FormatArg::Text => Format::Text,
+            FormatArg::Json => Format::Json,
+            FormatArg::Csv => Format::Csv,
+            FormatArg::Markdown => Format::Markdown,
         }
     }
 }
 
-/// Where and how a command's report is written.
+/// Where and how a command's document is written.
 #[derive(Debug, Clone, Args)]
 pub struct OutputArgs {
     /// Output format [default: text; csv for table and map]
     #[arg(long, value_enum)]
-    pub format: Option<Format>,
+    pub format: Option<FormatArg>,
     /// Same as --format json
     #[arg(long, conflicts_with = "format")]
     pub json: bool,
@@ -64,83 +64,43 @@ pub struct OutputArgs {
     pub output: Option<PathBuf>,
 }
 
-/// A command's result: JSON through `Serialize`, text through `Display`,
-/// and the other formats where the report has them.
-pub trait Report: Serialize + Display {
-    /// The formats the report can be written in, the default first.
-    const FORMATS: &'static [Format] = &[Format::Text, Format::Json];
-
-    /// Writes the JSON form (one document and a newline).
-    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
-        serde_json::to_writer(&mut *w, self)?;
-        w.write_all(b"\n")
-    }
-
-    /// Writes the readable form.
-    fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
-        write!(w, "{self}")
-    }
-
-    /// Writes the CSV form, for a report that lists [`Format::Csv`].
-    fn write_csv(&self, _w: &mut dyn Write) -> io::Result<()> {
-        Err(io::Error::other("no CSV form"))
-    }
-
-    /// Writes the markdown form, for a report that lists
-    /// [`Format::Markdown`].
-    fn write_markdown(&self, _w: &mut dyn Write) -> io::Result<()> {
-        Err(io::Error::other("no markdown form"))
+/// `format` if `D` has it (the default where none is asked for).
+pub fn format_of<D: Document>(asked: Option<Format>, command: &str) -> Result<Format, AppError> {
+    let f = asked.unwrap_or(D::FORMATS[0]);
+    if D::FORMATS.contains(&f) {
+        Ok(f)
+    } else {
+        let names: Vec<&str> = D::FORMATS.iter().map(|f| f.name()).collect();
+        Err(AppError::Usage(format!(
+            "--format {} is not a format of {command} (it has {})",
+            f.name(),
+            names.join(", ")
+        )))
     }
 }
 
 impl OutputArgs {
-    /// The format asked for (`--json` is `--format json`), if `R` has it.
-    pub fn format<R: Report>(&self, command: &str) -> Result<Format, CliError> {
-        let f = if self.json {
-            Format::Json
+    /// The format asked for (`--json` is `--format json`).
+    pub fn asked(&self) -> Option<Format> {
+        if self.json {
+            Some(Format::Json)
         } else {
-            self.format.unwrap_or(R::FORMATS[0])
-        };
-        if R::FORMATS.contains(&f) {
-            Ok(f)
-        } else {
-            let names: Vec<&str> = R::FORMATS.iter().map(|f| f.name()).collect();
-            Err(CliError::Usage(format!(
-                "--format {} is not a format of {command} (it has {})",
-                f.name(),
-                names.join(", ")
-            )))
+            self.format.map(Format::from)
         }
     }
 
     /// Checks the format and the output path before any work is done.
-    pub fn prepare<R: Report>(&self, command: &str) -> Result<(Format, Sink), CliError> {
+    pub fn prepare<D: Document>(&self, command: &str) -> Result<(Format, Sink), AppError> {
         Ok((
-            self.format::<R>(command)?,
+            format_of::<D>(self.asked(), command)?,
             Sink::open(self.output.as_deref())?,
         ))
     }
 }
 
-/// Writes `report` in `format` to `sink`.
-pub fn emit<R: Report>(report: &R, format: Format, sink: Sink) -> Result<(), CliError> {
-    sink.write(|w| match format {
-        Format::Text => report.write_text(w),
-        Format::Json => report.write_json(w),
-        Format::Csv => report.write_csv(w),
-        Format::Markdown => report.write_markdown(w),
-    })
-}
-
-/// [`OutputArgs::prepare`] then [`emit`]: for reports that are quick to make
-/// (the checks come first all the same, so nothing is computed in vain).
-pub fn emit_checked<R: Report>(
-    command: &str,
-    out: &OutputArgs,
-    make: impl FnOnce() -> Result<R, CliError>,
-) -> Result<(), CliError> {
-    let (format, sink) = out.prepare::<R>(command)?;
-    emit(&make()?, format, sink)
+/// Writes `doc` in `format` to `sink`.
+pub fn emit<D: Document>(doc: &D, format: Format, sink: Sink) -> Result<(), AppError> {
+    sink.write(|w| doc.write(format, w))
 }
 
 /// Where the output goes.
@@ -165,11 +125,11 @@ fn remove_pending() {
 impl Sink {
     /// The sink for `--output` (stdout without one), checked now: a path in
     /// a directory that does not exist, or a directory, is bad input.
-    pub fn open(path: Option<&Path>) -> Result<Sink, CliError> {
+    pub fn open(path: Option<&Path>) -> Result<Sink, AppError> {
         let Some(path) = path else {
             return Ok(Sink::Stdout);
         };
-        let bad = |why: &str| CliError::Usage(format!("cannot write {}: {why}", path.display()));
+        let bad = |why: &str| AppError::Usage(format!("cannot write {}: {why}", path.display()));
         match std::fs::metadata(path) {
             Ok(m) if m.is_dir() => Err(bad("it is a directory")),
             Ok(m) if m.is_file() && !is_special(path) => {
@@ -204,14 +164,19 @@ impl Sink {
     pub fn write(
         self,
         produce: impl FnOnce(&mut dyn Write) -> io::Result<()>,
-    ) -> Result<(), CliError> {
+    ) -> Result<(), AppError> {
         match self {
             Sink::Stdout => {
                 // Block-buffered: stdout's own buffer flushes at every line.
                 let mut out = io::BufWriter::with_capacity(1 << 16, io::stdout().lock());
                 match produce(&mut out).and_then(|_| out.flush()) {
                     Err(e) if e.kind() == io::ErrorKind::BrokenPipe => Ok(()),
-                    r => r.map_err(CliError::from),
+                    r => r.map_err(|e| {
+                        AppError::Io(io::Error::new(
+                            e.kind(),
+                            format!("cannot write to standard output: {e}"),
+                        ))
+                    }),
                 }
             }
             Sink::Direct(path) => {
@@ -261,30 +226,44 @@ fn is_special(path: &Path) -> bool {
     path.starts_with("/dev") || path.starts_with("/proc")
 }
 
-fn written(path: &Path, e: io::Error) -> CliError {
-    CliError::Io(io::Error::new(
+fn written(path: &Path, e: io::Error) -> AppError {
+    AppError::Io(io::Error::new(
         e.kind(),
         format!("cannot write {}: {e}", path.display()),
     ))
 }
 
-/// A progress bar on stderr for `len` steps of long work (10⁴ or more),
-/// only when stderr is a terminal.
-pub fn progress(len: usize) -> Option<ProgressBar> {
-    (io::stderr().is_terminal() && len >= 10_000).then(|| {
-        let b = ProgressBar::new(len as u64);
-        if let Ok(style) = ProgressStyle::with_template("{bar:40} {pos}/{len} {eta}") {
+/// The progress of long work as a bar on stderr, only when stderr is a
+/// terminal ([`Progress`]: the application layer says what is long).
+#[derive(Default)]
+pub struct Bar(Mutex<Option<ProgressBar>>);
+
+impl Progress for Bar {
+    fn start(&self, len: u64, done: u64, unit: &'static str) {
+        if !io::stderr().is_terminal() {
+            return;
+        }
+        let b = ProgressBar::new(len);
+        let template = match unit {
+            "trajectories" => "{bar:40} {pos}/{len} trajectories, {per_sec}, ETA {eta}",
+            _ => "{bar:40} {pos}/{len} {eta}",
+        };
+        if let Ok(style) = ProgressStyle::with_template(template) {
             b.set_style(style);
         }
-        b
-    })
-}
+        b.set_position(done);
+        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(b);
+    }
 
-/// "1 event", "2 events".
-pub fn count(n: usize, noun: &str) -> String {
-    if n == 1 {
-        format!("1 {noun}")
-    } else {
-        format!("{n} {noun}s")
+    fn advance(&self, n: u64) {
+        if let Some(b) = self.0.lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
+            b.inc(n);
+        }
+    }
+
+    fn finish(&self) {
+        if let Some(b) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
+            b.finish_and_clear();
+        }
     }
 }

@@ -1,24 +1,45 @@
-//! The Python module `sailstab` (PyO3, abi3 for CPython ≥ 3.9): the
-//! library's sails, roots and dynamics with numpy arrays in and out, for
-//! notebooks. Parameters are keyword arguments with the CLI's names and
-//! defaults (`phi_ratio=1.05`, `gamma=0.01`, …) and its validation; bad
-//! input raises `ValueError` with the CLI's message, a numerical failure
-//! `sailstab.NumericalError` (a `RuntimeError`). Long calls release the
-//! GIL and raise KeyboardInterrupt at Ctrl-C.
+//! The Python module `sailstab` (PyO3, abi3 for CPython ≥ 3.9): a thin front
+//! end over the application layer (`sailstab-app`), as the command line
+//! is. Each function builds the command's typed request from its keyword
+//! arguments (the request's constructor holds every default and rule, so a
+//! conflict the CLI refuses is refused here with the CLI's message) and
+//! converts the command's document directly into Python objects
+//! (`pythonize`), with numpy arrays for the numbers and complex128 for
+//! every eigenvalue.
+//!
+//! Errors: an unknown keyword or a value of the wrong type is `TypeError`;
+//! bad input `ValueError` with the CLI's message; a computation that fails
+//! on valid input `sailstab.NumericalError` (a `RuntimeError`); a failed
+//! read or write `OSError`. Long calls release the GIL and stop at Ctrl-C
+//! (KeyboardInterrupt) within a fraction of a second.
 
 use num_complex::Complex64;
-use numpy::{IntoPyArray, PyArray2, PyArrayDyn, PyArrayMethods};
-use pyo3::exceptions::{PyRuntimeError, PyValueError};
+use numpy::{IntoPyArray, PyArray1, PyArray2, PyArrayDyn, PyArrayMethods};
+use pyo3::exceptions::{PyKeyboardInterrupt, PyOSError, PyRuntimeError, PyTypeError, PyValueError};
 use pyo3::prelude::*;
-use pyo3::types::PyDict;
-use sailstab_model::any::{AnySail, CharPolyRoute, SailSpec};
-use sailstab_model::error::{ModelError, ParamError};
-use sailstab_poly::error::PolyError;
+use pyo3::types::{PyDict, PyList};
+use sailstab_app::axis::{AxisRequest, Spacing};
+use sailstab_app::check::{check as run_check, CheckRequest};
+use sailstab_app::coalescence::{coalescence, CoalescenceRequest};
+use sailstab_app::design::{design_check as run_design_check, DesignCheckRequest};
+use sailstab_app::eig::{eig as run_eig, EigRequest};
+use sailstab_app::ensemble::{
+    ensemble as run_ensemble, EnsembleOptions, EnsembleRequest, RangeRequest,
+};
+use sailstab_app::ep::{ep, ep_curve, EpCurveRequest, EpRequest};
+use sailstab_app::error::AppError;
+use sailstab_app::map::{map as run_map, MapRequest};
+use sailstab_app::roots::{roots as run_roots, RootsLine, RootsRequest};
+use sailstab_app::sail::SailRequest;
+use sailstab_app::simulate::{simulate as run_simulate, IntegratorRequest, SimulateRequest};
+use sailstab_app::table::{table as run_table, TableRequest};
+use sailstab_app::trace::{trace as run_trace, TraceRequest};
+use sailstab_app::work::{Silent, Work};
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::{find_roots_batch, Kernel, RootParams, Roots};
-use sailstab_poly::verdict::{classify, classify_all_with, Stability};
-use sailstab_sim::dop853::Dop853Params;
-use sailstab_sim::sail::{offsets_by_name, simulate as run_simulation, SimError};
+use sailstab_poly::roots::Kernel;
+use std::path::PathBuf;
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 
 pyo3::create_exception!(
     sailstab,
@@ -27,407 +48,173 @@ pyo3::create_exception!(
     "A computation failed on valid input (no convergence, a non-finite value)."
 );
 
-fn value_error(e: impl std::fmt::Display) -> PyErr {
-    PyValueError::new_err(e.to_string())
-}
-
-fn numerical(e: impl std::fmt::Display) -> PyErr {
-    NumericalError::new_err(e.to_string())
-}
-
-fn model_error(e: ModelError) -> PyErr {
+/// The application layer's error as the Python exception of its kind.
+fn app_error(e: AppError) -> PyErr {
+    let m = e.message();
     match e {
-        ModelError::Param(_) | ModelError::State(_) | ModelError::EquilibriumOutside(_) => {
-            value_error(e)
-        }
-        e => numerical(e),
+        AppError::UnknownName { .. } => PyTypeError::new_err(m),
+        AppError::Usage(_) => PyValueError::new_err(m),
+        AppError::Io(_) => PyOSError::new_err(m),
+        AppError::Cancelled => PyKeyboardInterrupt::new_err(m),
+        _ => NumericalError::new_err(m),
     }
 }
 
-fn param_error(e: ParamError) -> PyErr {
-    value_error(e)
+fn value_error(m: impl Into<String>) -> PyErr {
+    PyValueError::new_err(m.into())
 }
 
-fn poly_error(e: PolyError) -> PyErr {
-    numerical(e)
+fn type_error(m: impl Into<String>) -> PyErr {
+    PyTypeError::new_err(m.into())
 }
 
-/// The sail the keywords describe: a preset (if named) or the model's
-/// defaults, then every parameter given, by name (as the CLI's flags).
-fn sail_spec(
-    model: Option<&str>,
-    preset: Option<&str>,
-    params: Option<&Bound<'_, PyDict>>,
-) -> PyResult<SailSpec> {
-    sailstab_cli::sail::spec(&sail_args(model, preset, params)?).map_err(cli_error)
-}
+// ------------------------------------------------------------ arguments
 
-fn sail(
-    model: Option<&str>,
-    preset: Option<&str>,
-    params: Option<&Bound<'_, PyDict>>,
-) -> PyResult<AnySail> {
-    sail_spec(model, preset, params)?
-        .resolve()
-        .map_err(param_error)
-}
-
-fn params_dict<'py>(py: Python<'py>, s: &AnySail) -> PyResult<Bound<'py, PyDict>> {
-    let d = PyDict::new(py);
-    for (k, v) in s.values().0 {
-        d.set_item(k, v)?;
-    }
-    Ok(d)
-}
-
-/// Roots expanded by multiplicity: values, radii and each one's cluster
-/// multiplicity, in the root finder's order.
-fn expanded(r: &Roots) -> (Vec<Complex64>, Vec<f64>, Vec<usize>) {
-    let (mut z, mut rad, mut m) = (Vec::new(), Vec::new(), Vec::new());
-    expand_into(r, &mut z, &mut rad, &mut m);
-    (z, rad, m)
-}
-
-/// eig(model=None, preset=None, **params) -> dict
-///
-/// Linearise a sail about its equilibrium, as `sailstab eig` does: the
-/// resolved parameters, the equilibrium, the exact (AD) Jacobian, the
-/// characteristic polynomial's monic non-trivial factor (descending
-/// powers), its eigenvalues with guaranteed inclusion radii, the stability
-/// verdict and the Routh–Hurwitz counts.
-///
-/// Keys: model, params, state_names, equilibrium (ndarray), jacobian
-/// (2-D ndarray), char_poly (ndarray), eigenvalues (complex ndarray),
-/// radii, multiplicities, stability, routh_hurwitz {rhp, imag_axis, lhp},
-/// spectral_abscissa, trivial_zero_roots.
-#[pyfunction]
-#[pyo3(signature = (model=None, preset=None, **params))]
-fn eig<'py>(
-    py: Python<'py>,
-    model: Option<&str>,
-    preset: Option<&str>,
-    params: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail(model, preset, params)?;
-    let (lin, poly, roots, verdict) = py.detach(|| -> PyResult<_> {
-        let lin = s.linearise().map_err(model_error)?;
-        let analysed = s.char_poly(CharPolyRoute::Default).map_err(model_error)?;
-        let poly = Poly::new(&analysed).map_err(poly_error)?;
-        let roots = poly.roots().map_err(poly_error)?;
-        let verdict = classify(&poly, &roots);
-        Ok((lin, analysed, roots, verdict))
-    })?;
-    let d = PyDict::new(py);
-    d.set_item("model", s.name())?;
-    d.set_item("params", params_dict(py, &s)?)?;
-    d.set_item("state_names", s.state_names())?;
-    d.set_item(
-        "equilibrium",
-        lin.equilibrium.state.clone().into_pyarray(py),
-    )?;
-    d.set_item(
-        "jacobian",
-        PyArray2::from_vec2(py, &lin.jacobian).map_err(numerical)?,
-    )?;
-    d.set_item("char_poly", poly.into_pyarray(py))?;
-    let (z, rad, m) = expanded(&roots);
-    d.set_item("eigenvalues", z.into_pyarray(py))?;
-    d.set_item("radii", rad.into_pyarray(py))?;
-    d.set_item("multiplicities", m.into_pyarray(py))?;
-    d.set_item("stability", verdict.stability.as_str())?;
-    let rh = PyDict::new(py);
-    rh.set_item("rhp", verdict.routh.counts.rhp)?;
-    rh.set_item("imag_axis", verdict.routh.counts.imag_axis)?;
-    rh.set_item("lhp", verdict.routh.counts.lhp)?;
-    d.set_item("routh_hurwitz", rh)?;
-    d.set_item("spectral_abscissa", roots.spectral_abscissa().0)?;
-    d.set_item("trivial_zero_roots", lin.trivial_zero_roots)?;
-    Ok(d)
-}
-
-/// roots(coeffs) -> (roots, radii, multiplicities, verdicts)
-///
-/// Roots of real polynomials (descending powers) with guaranteed
-/// inclusion radii and the stability verdict, as `sailstab roots` gives
-/// them. `coeffs` 1-D: one polynomial; the results are 1-D arrays of
-/// length its degree (a cluster repeated by its multiplicity) and one
-/// verdict string. 2-D: one polynomial per row, all of one degree, solved
-/// in batches (the fast route); the results are 2-D arrays, one row each,
-/// and a list of verdicts.
-#[pyfunction]
-fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    // A float64 array as it is; anything else through numpy.asarray.
-    let arr = match coeffs.cast::<PyArrayDyn<f64>>() {
-        Ok(a) => a.clone(),
-        Err(_) => py
-            .import("numpy")?
-            .call_method1("asarray", (coeffs, "float64"))?
-            .cast_into::<PyArrayDyn<f64>>()
-            .map_err(|_| value_error("coeffs: expected an array of numbers"))?,
+/// A size argument: None, or a whole number of at least `min` (a bool, a
+/// float or a negative number is a `ValueError` naming the argument).
+fn size(name: &str, v: Option<&Bound<'_, PyAny>>, min: usize) -> PyResult<Option<usize>> {
+    let Some(v) = v.filter(|v| !v.is_none()) else {
+        return Ok(None);
     };
-    let ro = arr.readonly();
-    let view = ro.as_array();
-    let shape = view.shape().to_vec();
-    match shape.len() {
-        1 => {
-            let c: Vec<f64> = view.iter().copied().collect();
-            // The CLI's route (`sailstab roots`: the batched finder), so
-            // that the values are the CLI's to the bit.
-            let poly = Poly::from_vec(c).map_err(value_error)?;
-            let one = std::slice::from_ref(&poly);
-            let found = find_roots_batch(one, &RootParams::default())
-                .pop()
-                .ok_or_else(|| numerical("no result"))?
-                .map_err(poly_error)?;
-            let verdict = classify_all_with(one, std::slice::from_ref(&found), Kernel::Auto)
-                .pop()
-                .ok_or_else(|| numerical("no verdict"))?;
-            let deg = poly.degree();
-            let (mut z, mut rad, mut m) = (
-                Vec::with_capacity(deg),
-                Vec::with_capacity(deg),
-                Vec::with_capacity(deg),
-            );
-            expand_into(&found, &mut z, &mut rad, &mut m);
-            let t = (
-                z.into_pyarray(py),
-                rad.into_pyarray(py),
-                m.into_pyarray(py),
-                verdict.stability.as_str(),
-            );
-            Ok(t.into_pyobject(py)?.into_any())
-        }
-        2 => {
-            let (n, width) = (shape[0], shape[1]);
-            if n == 0 || width == 0 {
-                return Err(value_error("coeffs: no coefficients"));
-            }
-            let polys = view
-                .outer_iter()
-                .enumerate()
-                .map(|(i, r)| {
-                    Poly::from_vec(r.iter().copied().collect())
-                        .map_err(|e| value_error(format!("row {i}: {e}")))
-                })
-                .collect::<PyResult<Vec<Poly>>>()?;
-            drop(ro);
-            let degree = polys[0].degree();
-            if let Some(i) = polys.iter().position(|p| p.degree() != degree) {
-                return Err(value_error(format!(
-                    "row {i}: degree {} where row 0 has {degree} (a leading zero?)",
-                    polys[i].degree()
+    let bad = || {
+        value_error(format!(
+            "{name} must be a whole number of at least {min}, got {}",
+            v.repr().map_or("?".into(), |r| r.to_string())
+        ))
+    };
+    if v.is_instance_of::<pyo3::types::PyBool>() || v.is_instance_of::<pyo3::types::PyFloat>() {
+        return Err(bad());
+    }
+    let n: i128 = v.extract().map_err(|_| {
+        type_error(format!(
+            "{name}: expected an int, got {}",
+            v.get_type().name().map_or("?".into(), |n| n.to_string())
+        ))
+    })?;
+    if n < min as i128 || n > usize::MAX as i128 {
+        return Err(bad());
+    }
+    Ok(Some(n as usize))
+}
+
+/// A number argument (a `TypeError` naming it if it is not one).
+fn number(name: &str, v: &Bound<'_, PyAny>) -> PyResult<f64> {
+    if v.is_instance_of::<pyo3::types::PyString>() || v.is_instance_of::<pyo3::types::PyBool>() {
+        return Err(not_a_number(name, v));
+    }
+    v.extract::<f64>().map_err(|_| not_a_number(name, v))
+}
+
+fn not_a_number(name: &str, v: &Bound<'_, PyAny>) -> PyErr {
+    type_error(format!(
+        "{name}: expected a number, got {}",
+        v.get_type().name().map_or("?".into(), |n| n.to_string())
+    ))
+}
+
+/// A list of names: one name (a str) or an iterable of them.
+fn names(name: &str, v: &Bound<'_, PyAny>) -> PyResult<Vec<String>> {
+    if let Ok(s) = v.extract::<String>() {
+        return Ok(vec![s]);
+    }
+    let err = || type_error(format!("{name}: expected a name or a list of names"));
+    v.try_iter()
+        .map_err(|_| err())?
+        .map(|x| x.and_then(|x| x.extract::<String>()).map_err(|_| err()))
+        .collect()
+}
+
+/// The sail the keywords describe: a model (default MM), a preset or a
+/// design file (a str or `os.PathLike`), and the parameters by name. A
+/// keyword that is not one of the sail's parameters is a `TypeError`
+/// naming it.
+fn sail(
+    function: &str,
+    model: Option<&str>,
+    preset: Option<&str>,
+    design: Option<&Bound<'_, PyAny>>,
+    params: Option<&Bound<'_, PyDict>>,
+) -> PyResult<SailRequest> {
+    let design: Option<PathBuf> = match design.filter(|d| !d.is_none()) {
+        None => None,
+        Some(d) => Some(d.extract::<PathBuf>().map_err(|_| {
+            type_error("design: expected a path (a str or an os.PathLike)")
+        })?),
+    };
+    let origin = SailRequest::new(model, preset, design.as_deref(), vec![]).map_err(app_error)?;
+    let mut given = Vec::new();
+    if let Some(params) = params {
+        for (k, v) in params.iter() {
+            let key: String = k.extract()?;
+            let name = sailstab_model::any::canonical_name(&key);
+            let spec = origin.spec();
+            if spec.param(&name).is_none() {
+                let why = spec
+                    .with(&name, 1.0)
+                    .err()
+                    .map_or(String::new(), |e| format!(": {e}"));
+                return Err(type_error(format!(
+                    "{function}() got an unexpected keyword argument '{key}'{why}"
                 )));
             }
-            let (z, rad, m, stab) = py.detach(|| batch(&polys, degree))?;
-            let [asym, marg, unst] = [
-                pyo3::intern!(py, "asymptotically_stable"),
-                pyo3::intern!(py, "marginally_stable"),
-                pyo3::intern!(py, "unstable"),
-            ];
-            let names = pyo3::types::PyList::new(
-                py,
-                stab.iter().map(|s| match s.as_str() {
-                    "asymptotically_stable" => asym,
-                    "marginally_stable" => marg,
-                    _ => unst,
-                }),
-            )?;
-            let shape2 = [n, degree];
-            let t = (
-                z.into_pyarray(py).reshape(shape2)?,
-                rad.into_pyarray(py).reshape(shape2)?,
-                m.into_pyarray(py).reshape(shape2)?,
-                names,
-            );
-            Ok(t.into_pyobject(py)?.into_any())
+            given.push((name, number(&key, &v)?));
         }
-        d => Err(value_error(format!(
-            "coeffs: a 1-D or 2-D array, not {d}-D"
-        ))),
+    }
+    origin.with(given).map_err(app_error)
+}
+
+/// An axis from the positional sweep arguments.
+fn axis(
+    name: &str,
+    start: f64,
+    stop: f64,
+    points: Option<usize>,
+    log: bool,
+    default: usize,
+) -> AxisRequest {
+    AxisRequest {
+        name: name.to_string(),
+        from: start,
+        to: stop,
+        points: points.unwrap_or(default),
+        spacing: if log { Spacing::Log } else { Spacing::Linear },
     }
 }
 
-/// Roots expanded by multiplicity, appended to the outputs.
-fn expand_into(r: &Roots, z: &mut Vec<Complex64>, rad: &mut Vec<f64>, m: &mut Vec<usize>) {
-    for root in &r.roots {
-        for _ in 0..root.multiplicity {
-            z.push(root.value());
-            rad.push(root.radius);
-            m.push(root.multiplicity);
-        }
-    }
-}
-
-/// Rows of the batched route on the rayon pool, in chunks of a fixed size
-/// (the same results whatever the thread count), with their verdicts.
-#[allow(clippy::type_complexity)]
-fn batch(
-    polys: &[Poly],
-    degree: usize,
-) -> PyResult<(Vec<Complex64>, Vec<f64>, Vec<usize>, Vec<Stability>)> {
-    use rayon::prelude::*;
-    const CHUNK: usize = 4096;
-    let parts = polys
-        .par_chunks(CHUNK)
-        .enumerate()
-        .map(|(k, chunk)| -> PyResult<_> {
-            let found = find_roots_batch(chunk, &RootParams::default())
-                .into_iter()
-                .enumerate()
-                .map(|(i, r)| r.map_err(|e| numerical(format!("row {}: {e}", k * CHUNK + i))))
-                .collect::<PyResult<Vec<Roots>>>()?;
-            let verdicts = classify_all_with(chunk, &found, Kernel::Auto);
-            let n = chunk.len() * degree;
-            let (mut z, mut rad, mut m) = (
-                Vec::with_capacity(n),
-                Vec::with_capacity(n),
-                Vec::with_capacity(n),
-            );
-            for r in &found {
-                expand_into(r, &mut z, &mut rad, &mut m);
-            }
-            let stab: Vec<Stability> = verdicts.into_iter().map(|v| v.stability).collect();
-            Ok((z, rad, m, stab))
-        })
-        .collect::<PyResult<Vec<_>>>()?;
-    let total = polys.len() * degree;
-    let (mut z, mut rad, mut m, mut stab) = (
-        Vec::with_capacity(total),
-        Vec::with_capacity(total),
-        Vec::with_capacity(total),
-        Vec::with_capacity(polys.len()),
-    );
-    for (a, b, c, d) in parts {
-        z.extend(a);
-        rad.extend(b);
-        m.extend(c);
-        stab.extend(d);
-    }
-    Ok((z, rad, m, stab))
-}
-
-/// simulate(init=None, t_end=1000.0, rtol=1e-10, atol=1e-12, samples=10001,
-/// max_steps=1000000, model=None, preset=None, **params) -> dict
-///
-/// Integrate the full nonlinear equations from the equilibrium plus the
-/// offsets `init` ({state name: offset}, names as eig's state_names), as
-/// `sailstab simulate` does (DOP853 with dense output).
-///
-/// Keys: outcome, outcome_t (where the run ended), steps, rhs_evaluations,
-/// names, t (ndarray), states ({name: ndarray}), W_gamma, E_L, r_H
-/// (ndarrays, None where the model defines no heat), peaks ({name: (t,
-/// value)}), damping_time ({name: {last_crossing, envelope_fit,
-/// envelope_crossing, flag}}).
-#[pyfunction]
-#[pyo3(signature = (init=None, t_end=1000.0, rtol=1e-10, atol=1e-12, samples=10001, max_steps=1000000, model=None, preset=None, **params))]
-#[allow(clippy::too_many_arguments)]
-fn simulate<'py>(
-    py: Python<'py>,
-    init: Option<&Bound<'py, PyDict>>,
-    t_end: f64,
-    rtol: f64,
-    atol: f64,
-    samples: usize,
-    max_steps: usize,
-    model: Option<&str>,
-    preset: Option<&str>,
-    params: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail(model, preset, params)?;
-    let mut given = Vec::new();
-    if let Some(init) = init {
-        for (k, v) in init.iter() {
-            given.push((k.extract::<String>()?, v.extract::<f64>()?));
-        }
-    }
-    let names = s.state_names();
-    let offsets = offsets_by_name(&names, &given).map_err(|e| value_error(format!("init: {e}")))?;
-    let dp = Dop853Params {
+/// The integrator's settings from their keywords.
+fn integrator(
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    max_steps: Option<&Bound<'_, PyAny>>,
+) -> PyResult<IntegratorRequest> {
+    Ok(IntegratorRequest {
         rtol,
         atol,
-        max_steps,
-        ..Dop853Params::default()
-    };
-    let run = py
-        .detach(|| run_simulation(&s, &offsets, t_end, &dp, samples))
-        .map_err(|e| match e {
-            SimError::Model(m) => model_error(m),
-            e => value_error(e),
-        })?;
-    let d = PyDict::new(py);
-    d.set_item("outcome", run.outcome.name())?;
-    d.set_item("outcome_t", run.t)?;
-    d.set_item("steps", run.stats.steps)?;
-    d.set_item("rhs_evaluations", run.stats.rhs_evaluations)?;
-    d.set_item("names", names.clone())?;
-    d.set_item("t", run.times.clone().into_pyarray(py))?;
-    let states = PyDict::new(py);
-    for (i, n) in names.iter().enumerate() {
-        states.set_item(*n, run.column(i).into_pyarray(py))?;
-    }
-    d.set_item("states", states)?;
-    if run.heat_defined {
-        d.set_item("W_gamma", run.heat.clone().into_pyarray(py))?;
-        d.set_item("E_L", run.laser_energy.clone().into_pyarray(py))?;
-        d.set_item("r_H", run.r_h().into_pyarray(py))?;
-    } else {
-        d.set_item("W_gamma", py.None())?;
-        d.set_item("E_L", py.None())?;
-        d.set_item("r_H", py.None())?;
-    }
-    let peaks = PyDict::new(py);
-    let damping = PyDict::new(py);
-    for (n, dec) in &run.summary.decays {
-        peaks.set_item(*n, (dec.peak.t, dec.peak.value))?;
-        let dt = PyDict::new(py);
-        let t = &dec.damping_time;
-        dt.set_item("last_crossing", t.last_crossing)?;
-        dt.set_item("envelope_fit", t.envelope_fit)?;
-        dt.set_item("envelope_crossing", t.envelope_crossing)?;
-        dt.set_item("flag", t.flag.map(|f| f.name()))?;
-        damping.set_item(*n, dt)?;
-    }
-    d.set_item("peaks", peaks)?;
-    d.set_item("damping_time", damping)?;
-    if !matches!(
-        run.outcome,
-        sailstab_sim::dop853::Outcome::Completed
-            | sailstab_sim::dop853::Outcome::LeftValidRegion { .. }
-    ) {
-        return Err(numerical(format!(
-            "the integration failed: {} at t = {}",
-            run.outcome.name(),
-            run.t
-        )));
-    }
-    Ok(d)
+        max_steps: size("max_steps", max_steps, 1)?,
+    })
 }
 
-// ------------------------------------------------------------------
-// The commands' own computations (the `sailstab_cli` library): the same
-// values as the CLI's JSON for the same arguments.
-
-use sailstab_cli::args::{
-    CoalescenceArgs, EnsemblePlanArgs, EpArgs, IntegratorArgs, SailArgs, TableArgs, TraceArgs,
-    XAxis,
-};
-use sailstab_cli::error::CliError;
-use sailstab_cli::output::{Format, OutputArgs};
+// ---------------------------------------------------------------- work
 
 /// Runs `f` on a thread of its own while this one waits with the GIL
-/// released, checking for signals every 50 ms: Ctrl-C raises
-/// KeyboardInterrupt at once and sets `cancel` (which the ensemble checks
-/// between trajectories; other work runs to its end in the background and
-/// is dropped). A panic in `f` is a NumericalError, never a crash.
+/// released, checking for signals every 50 ms: Ctrl-C sets the work's
+/// cancel flag (sweeps, maps and ensembles stop at their next point) and
+/// raises KeyboardInterrupt at once. A panic in `f` is a NumericalError,
+/// never a crash.
 fn interruptible<T: Send + 'static>(
     py: Python<'_>,
-    cancel: Option<std::sync::Arc<std::sync::atomic::AtomicBool>>,
-    f: impl FnOnce() -> T + Send + 'static,
+    f: impl FnOnce(&Work) -> Result<T, AppError> + Send + 'static,
 ) -> PyResult<T> {
     use std::sync::mpsc::RecvTimeoutError;
+    let cancel = Arc::new(AtomicBool::new(false));
+    let flag = cancel.clone();
     let (tx, rx) = std::sync::mpsc::channel();
     std::thread::spawn(move || {
-        let _ = tx.send(f());
+        let work = Work {
+            progress: &Silent,
+            cancel: &flag,
+        };
+        let _ = tx.send(f(&work));
     });
     let mut rx = rx;
     loop {
@@ -437,136 +224,346 @@ fn interruptible<T: Send + 'static>(
         });
         rx = back;
         match got {
-            Ok(v) => return Ok(v),
+            Ok(v) => return v.map_err(app_error),
             Err(RecvTimeoutError::Timeout) => {
                 if let Err(e) = py.check_signals() {
-                    if let Some(c) = &cancel {
-                        c.store(true, std::sync::atomic::Ordering::Relaxed);
-                    }
+                    cancel.store(true, Ordering::Relaxed);
                     return Err(e);
                 }
             }
             Err(RecvTimeoutError::Disconnected) => {
-                return Err(numerical("the computation stopped (a bug: it panicked)"))
+                return Err(NumericalError::new_err(
+                    "the computation stopped (a bug: it panicked)",
+                ))
             }
         }
     }
 }
 
-fn cli_error(e: CliError) -> PyErr {
-    match e {
-        CliError::Usage(m) => PyValueError::new_err(m),
-        e => numerical(e.message()),
-    }
+// ------------------------------------------------------------ documents
+
+/// A document as Python objects (dicts, lists, numbers, strings), every
+/// `{"re", "im"}` pair a complex128.
+fn to_py<'py>(py: Python<'py>, doc: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
+    let v = pythonize::pythonize(py, doc)
+        .map_err(|e| NumericalError::new_err(format!("converting the result: {e}")))?;
+    complexify(py, &v)
 }
 
-/// The CLI's sail flags from the keywords: the parameters as `--set`, and
-/// `design="FILE"` (a design file, docs/designs.md) as `--design`.
-fn sail_args(
+fn complexify<'py>(py: Python<'py>, v: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    if let Ok(d) = v.cast::<PyDict>() {
+        if d.len() == 2 {
+            if let (Some(re), Some(im)) = (d.get_item("re")?, d.get_item("im")?) {
+                let z = Complex64::new(re.extract()?, im.extract()?);
+                return complex128(py, z);
+            }
+        }
+        let out = PyDict::new(py);
+        for (k, x) in d.iter() {
+            out.set_item(k, complexify(py, &x)?)?;
+        }
+        return Ok(out.into_any());
+    }
+    if let Ok(l) = v.cast::<PyList>() {
+        let items = l
+            .iter()
+            .map(|x| complexify(py, &x))
+            .collect::<PyResult<Vec<_>>>()?;
+        return Ok(PyList::new(py, items)?.into_any());
+    }
+    Ok(v.clone())
+}
+
+fn complex128<'py>(py: Python<'py>, z: Complex64) -> PyResult<Bound<'py, PyAny>> {
+    let c = pyo3::types::PyComplex::from_doubles(py, z.re, z.im);
+    py.import("numpy")?.getattr("complex128")?.call1((c,))
+}
+
+fn dict<'py>(v: Bound<'py, PyAny>) -> PyResult<Bound<'py, PyDict>> {
+    v.cast_into::<PyDict>()
+        .map_err(|_| NumericalError::new_err("a document is not a dict"))
+}
+
+/// Replaces `d[key]` (a list of numbers) by a float64 array.
+fn array<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, key: &str, v: Vec<f64>) -> PyResult<()> {
+    d.set_item(key, v.into_pyarray(py))
+}
+
+/// The roots of one analysis expanded by multiplicity: values (complex128),
+/// radii and multiplicities.
+fn expanded<'py>(
+    py: Python<'py>,
+    roots: impl Iterator<Item = (Complex64, f64, usize)>,
+) -> (
+    Bound<'py, PyArray1<Complex64>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<usize>>,
+) {
+    let (mut z, mut r, mut m) = (Vec::new(), Vec::new(), Vec::new());
+    for (a, b, c) in roots {
+        z.push(a);
+        r.push(b);
+        m.push(c);
+    }
+    (z.into_pyarray(py), r.into_pyarray(py), m.into_pyarray(py))
+}
+
+// ------------------------------------------------------------ functions
+
+/// eig(*, model=None, preset=None, design=None, dimensional=False, **params) -> dict
+///
+/// Linearise a sail about its equilibrium, as `sailstab eig --json` does:
+/// every key of its JSON, with numpy arrays for the numbers.
+///
+/// Keys: model, params {name: value, phi_min, k_min}, equilibrium {state
+/// (array), state_names, residual, acceleration_y, iterations,
+/// paper_point_residual, paper_point_is_equilibrium}, jacobian (2-D
+/// array), char_poly, char_poly_closed_form (arrays, monic non-trivial
+/// factor, descending powers; None for a design that prints none),
+/// routes_max_rel_diff, eigenvalues_of, eigenvalues (complex128 array,
+/// clusters repeated by multiplicity), radii, multiplicities,
+/// trivial_zero_roots, stability, verdict_basis, routh_hurwitz {rhp,
+/// imag_axis, lhp, hurwitz, lienard_chipart, consistent_with_discs},
+/// spectral_abscissa {value, radius}, and with dimensional=True
+/// dimensional {eigenvalues, k, gamma, scales, spectral_abscissa_per_s}.
+#[pyfunction]
+#[pyo3(signature = (*, model=None, preset=None, design=None, dimensional=false, **params))]
+fn eig<'py>(
+    py: Python<'py>,
     model: Option<&str>,
     preset: Option<&str>,
-    params: Option<&Bound<'_, PyDict>>,
-) -> PyResult<SailArgs> {
-    let mut set = Vec::new();
-    let mut design = None;
-    if let Some(params) = params {
-        for (k, v) in params.iter() {
-            let name = sailstab_model::any::canonical_name(&k.extract::<String>()?);
-            if name == "design" {
-                let path: String = v
-                    .extract()
-                    .map_err(|_| value_error("design: expected a file name"))?;
-                design = Some(std::path::PathBuf::from(path));
-                continue;
-            }
-            let v: f64 = v
-                .extract()
-                .map_err(|_| value_error(format!("{name}: expected a number")))?;
-            set.push((name, v));
+    design: Option<&Bound<'py, PyAny>>,
+    dimensional: bool,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let r = EigRequest {
+        sail: sail("eig", model, preset, design, params)?,
+        dimensional,
+    };
+    let doc = interruptible(py, move |_| run_eig(&r))?;
+    let d = dict(to_py(py, &doc)?)?;
+    array(py, &d, "char_poly", doc.char_poly.clone())?;
+    if let Some(c) = &doc.char_poly_closed_form {
+        array(py, &d, "char_poly_closed_form", c.clone())?;
+    }
+    d.set_item(
+        "jacobian",
+        PyArray2::from_vec2(py, &doc.jacobian).map_err(|e| NumericalError::new_err(e.to_string()))?,
+    )?;
+    let eq = dict(d.get_item("equilibrium")?.ok_or_else(|| value_error("no equilibrium"))?)?;
+    array(py, &eq, "state", doc.equilibrium.equilibrium.state.clone())?;
+    let (z, rad, m) = expanded(
+        py,
+        doc.eigenvalues.iter().flat_map(|r| {
+            std::iter::repeat_n((r.value(), r.radius, r.multiplicity), r.multiplicity)
+        }),
+    );
+    d.set_item("eigenvalues", z)?;
+    d.set_item("radii", rad)?;
+    d.set_item("multiplicities", m)?;
+    Ok(d)
+}
+
+/// roots(coeffs) -> (roots, radii, multiplicities, verdicts)
+///
+/// Roots of real polynomials (descending powers) with guaranteed
+/// inclusion radii and the stability verdict, as `sailstab roots` gives
+/// them. `coeffs` 1-D: one polynomial; the results are 1-D arrays of
+/// length its degree (a cluster repeated by its multiplicity) and the
+/// verdict as a str. 2-D: one polynomial per row, all of one degree,
+/// solved in parallel batches; the results are 2-D arrays, one row each,
+/// and the verdicts as a 1-D array of str.
+#[pyfunction]
+fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
+    // A float64 array as it is; anything else through numpy.asarray.
+    let arr = match coeffs.cast::<PyArrayDyn<f64>>() {
+        Ok(a) => a.clone(),
+        Err(_) => py
+            .import("numpy")?
+            .call_method1("asarray", (coeffs, "float64"))
+            .map_err(|_| type_error("coeffs: expected an array of numbers"))?
+            .cast_into::<PyArrayDyn<f64>>()
+            .map_err(|_| type_error("coeffs: expected an array of numbers"))?,
+    };
+    let ro = arr.readonly();
+    let view = ro.as_array();
+    let shape = view.shape().to_vec();
+    let rows: Vec<Vec<f64>> = match shape.len() {
+        1 => vec![view.iter().copied().collect()],
+        2 => view
+            .outer_iter()
+            .map(|r| r.iter().copied().collect())
+            .collect(),
+        d => return Err(value_error(format!("coeffs: a 1-D or 2-D array, not {d}-D"))),
+    };
+    drop(ro);
+    if rows.is_empty() || rows[0].is_empty() {
+        return Err(value_error("coeffs: no coefficients"));
+    }
+    let polys = rows
+        .into_iter()
+        .enumerate()
+        .map(|(i, r)| Poly::from_vec(r).map_err(|e| value_error(format!("row {i}: {e}"))))
+        .collect::<PyResult<Vec<Poly>>>()?;
+    let degree = polys[0].degree();
+    if let Some(i) = polys.iter().position(|p| p.degree() != degree) {
+        return Err(value_error(format!(
+            "row {i}: degree {} where row 0 has {degree} (a leading zero?)",
+            polys[i].degree()
+        )));
+    }
+    let n = polys.len();
+    let r = RootsRequest {
+        lines: (1..=n).collect(),
+        polys,
+        kernel: Kernel::Auto,
+        runs: 1,
+        parallel: shape.len() == 2,
+    };
+    let (doc, _) = interruptible(py, move |_| run_roots(&r))?;
+    let lines = &doc.polynomials;
+    let (z, rad, m) = expanded(py, lines.iter().flat_map(RootsLine::expanded));
+    let verdicts: Vec<&str> = lines.iter().map(|l| l.stability.as_str()).collect();
+    if shape.len() == 1 {
+        let t = (z, rad, m, verdicts[0]);
+        return Ok(t.into_pyobject(py)?.into_any());
+    }
+    let shape2 = [n, degree];
+    let v = py
+        .import("numpy")?
+        .call_method1("array", (PyList::new(py, verdicts)?,))?;
+    let t = (
+        z.reshape(shape2)?,
+        rad.reshape(shape2)?,
+        m.reshape(shape2)?,
+        v,
+    );
+    Ok(t.into_pyobject(py)?.into_any())
+}
+
+/// simulate(*, init=None, t_end=None, rtol=None, atol=None, samples=None,
+/// max_steps=None, model=None, preset=None, design=None, **params) -> dict
+///
+/// Integrate the full nonlinear equations from the equilibrium plus the
+/// offsets `init` ({state name: offset}, names as eig's state_names), as
+/// `sailstab simulate --json` does (DOP853 with dense output). Defaults:
+/// t_end 1000, rtol 1e-10, atol 1e-12, samples 10001, max_steps 1000000.
+///
+/// Keys: every key of the CLI's JSON summary (model, params, init,
+/// equilibrium, components, settings, outcome, outcome_detail, t_end,
+/// steps, accepted, rejected, rhs_evaluations, peaks {name: {t, value}},
+/// damping_time {name: {last_crossing, envelope_fit, envelope_crossing,
+/// flag}}, heat, acceleration_y), and the time series: names, t (array),
+/// states {name: array}, W_gamma, E_L, r_H (arrays, None where the model
+/// defines no heat).
+#[pyfunction]
+#[pyo3(signature = (*, init=None, t_end=None, rtol=None, atol=None, samples=None, max_steps=None, model=None, preset=None, design=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn simulate<'py>(
+    py: Python<'py>,
+    init: Option<&Bound<'py, PyDict>>,
+    t_end: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    samples: Option<&Bound<'py, PyAny>>,
+    max_steps: Option<&Bound<'py, PyAny>>,
+    model: Option<&str>,
+    preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = sail("simulate", model, preset, design, params)?;
+    let mut given = Vec::new();
+    if let Some(init) = init {
+        for (k, v) in init.iter() {
+            let name: String = k.extract()?;
+            given.push((name.clone(), number(&format!("init[{name}]"), &v)?));
         }
     }
-    Ok(SailArgs {
-        model: model.map(String::from),
-        preset: preset.map(String::from),
-        delta0: None,
-        epsilon: None,
-        phi: None,
-        phi_ratio: None,
-        k: None,
-        k_ratio: None,
-        gamma: None,
-        alpha0: None,
-        design,
-        set,
-    })
-}
-
-fn out() -> OutputArgs {
-    OutputArgs {
-        format: Some(Format::Json),
-        json: false,
-        output: None,
+    let r = SimulateRequest::new(
+        s,
+        &given,
+        t_end,
+        &integrator(rtol, atol, max_steps)?,
+        size("samples", samples, 2)?,
+    )
+    .map_err(app_error)?;
+    let doc = interruptible(py, move |_| run_simulate(&r))?;
+    if let Some(why) = doc.failure() {
+        return Err(NumericalError::new_err(why));
     }
-}
-
-/// A report as the Python value of its JSON.
-fn to_py<'py>(py: Python<'py>, report: &impl serde::Serialize) -> PyResult<Bound<'py, PyAny>> {
-    let text = serde_json::to_string(report).map_err(numerical)?;
-    py.import("json")?.call_method1("loads", (text,))
-}
-
-fn x_axis(over: &str, start: f64, stop: f64, points: usize, log: bool) -> PyResult<XAxis> {
-    if points == 0 {
-        return Err(value_error("points must be at least 1"));
+    let d = dict(to_py(py, &doc)?)?;
+    let series = &doc.series;
+    d.set_item("names", series.names.clone())?;
+    array(py, &d, "t", series.t.clone())?;
+    let states = PyDict::new(py);
+    for (n, c) in series.names.iter().zip(&series.columns) {
+        states.set_item(n, c.clone().into_pyarray(py))?;
     }
-    Ok(XAxis {
-        name: over.to_string(),
-        from: start,
-        to: stop,
-        points,
-        log,
-    })
+    d.set_item("states", states)?;
+    match &series.energies {
+        Some(e) => {
+            array(py, &d, "W_gamma", e.w_gamma.clone())?;
+            array(py, &d, "E_L", e.e_l.clone())?;
+            array(py, &d, "r_H", e.r_h.clone())?;
+        }
+        None => {
+            for k in ["W_gamma", "E_L", "r_H"] {
+                d.set_item(k, py.None())?;
+            }
+        }
+    }
+    Ok(d)
 }
 
-/// table(over, start, stop, points=101, log=False, model=None, preset=None, **params) -> dict
+/// table(over, start, stop, *, points=None, log=False, dimensional=False,
+/// model=None, preset=None, design=None, **params) -> dict
 ///
 /// Eigenvalues against one swept parameter, every branch tracked, as
-/// `sailstab table` gives them. Keys: over, model, values (ndarray),
-/// branches ({label: complex ndarray}, labels lambda1…), spectral_abscissa
-/// (ndarray).
+/// `sailstab table --json` gives them (101 points by default).
+///
+/// Keys: every key of the CLI's JSON: over, spacing, model, params,
+/// values (array), branches (complex128 array, points × branches: column
+/// b is labels[b]), spectral_abscissa (array), refined_steps,
+/// unresolved_steps, units (with dimensional=True); and labels (lambda1…).
+/// `pandas.DataFrame(t["branches"], index=t["values"], columns=t["labels"])`
+/// is the table.
 #[pyfunction]
-#[pyo3(signature = (over, start, stop, points=101, log=false, model=None, preset=None, **params))]
+#[pyo3(signature = (over, start, stop, *, points=None, log=false, dimensional=false, model=None, preset=None, design=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn table<'py>(
     py: Python<'py>,
     over: &str,
     start: f64,
     stop: f64,
-    points: usize,
+    points: Option<&Bound<'py, PyAny>>,
     log: bool,
+    dimensional: bool,
     model: Option<&str>,
     preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let a = TableArgs {
-        sail: sail_args(model, preset, params)?,
-        x: x_axis(over, start, stop, points, log)?,
-        dimensional: false,
-        out: out(),
-    };
-    let report =
-        interruptible(py, None, move || sailstab_cli::table::compute(&a))?.map_err(cli_error)?;
-    let t = &report.tracked;
+    let s = sail("table", model, preset, design, params)?;
+    let x = axis(over, start, stop, size("points", points, 1)?, log, AxisRequest::POINTS);
+    let r = TableRequest::new(s, &x, dimensional).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_table(&r, w))?;
+    let t = &doc.tracked;
     let d = PyDict::new(py);
-    d.set_item("over", &report.over)?;
-    d.set_item("model", report.model)?;
-    d.set_item("values", t.values.clone().into_pyarray(py))?;
-    let branches = PyDict::new(py);
-    for (i, b) in t.branches.iter().enumerate() {
-        branches.set_item(format!("lambda{}", i + 1), b.clone().into_pyarray(py))?;
+    d.set_item("over", &doc.over)?;
+    d.set_item("spacing", doc.spacing.name())?;
+    d.set_item("model", &doc.model)?;
+    d.set_item("params", to_py(py, &doc.params)?)?;
+    array(py, &d, "values", t.values.clone())?;
+    let (n, nb) = (t.values.len(), t.branches.len());
+    let mut z = Vec::with_capacity(n * nb);
+    for i in 0..n {
+        z.extend(t.branches.iter().map(|b| b[i]));
     }
-    d.set_item("branches", branches)?;
-    let abscissa: Vec<f64> = (0..t.values.len())
+    d.set_item("branches", z.into_pyarray(py).reshape([n, nb])?)?;
+    let labels: Vec<String> = (1..=nb).map(|b| format!("lambda{b}")).collect();
+    d.set_item("labels", labels)?;
+    let abscissa: Vec<f64> = (0..n)
         .map(|i| {
             t.branches
                 .iter()
@@ -574,71 +571,180 @@ fn table<'py>(
                 .fold(f64::NEG_INFINITY, f64::max)
         })
         .collect();
-    d.set_item("spectral_abscissa", abscissa.into_pyarray(py))?;
+    array(py, &d, "spectral_abscissa", abscissa)?;
+    d.set_item("refined_steps", t.refined_steps)?;
+    d.set_item("unresolved_steps", t.unresolved_steps)?;
+    if let Some(u) = &doc.units {
+        d.set_item("units", to_py(py, u)?)?;
+    }
     Ok(d)
 }
 
-/// trace(over, start, stop, points=101, log=False, coalescence_distance=0.05,
-/// model=None, preset=None, **params) -> dict
+/// trace(over, start, stop, *, points=None, log=False,
+/// coalescence_distance=None, dimensional=False, model=None, preset=None,
+/// design=None, **params) -> dict
 ///
 /// The events along a sweep (exceptional points, coalescences, stability
-/// changes), each refined, as `sailstab trace --json` gives them.
+/// changes), each refined, as `sailstab trace --json` gives them (101
+/// points, coalescence distance 0.05 by default).
+///
+/// Keys: model, params, over, from, to, points, spacing, events [{kind,
+/// parameter, value, lambda (complex128), branches, residual, …}], units
+/// (with dimensional=True).
 #[pyfunction]
-#[pyo3(signature = (over, start, stop, points=101, log=false, coalescence_distance=0.05, model=None, preset=None, **params))]
+#[pyo3(signature = (over, start, stop, *, points=None, log=false, coalescence_distance=None, dimensional=false, model=None, preset=None, design=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn trace<'py>(
     py: Python<'py>,
     over: &str,
     start: f64,
     stop: f64,
-    points: usize,
+    points: Option<&Bound<'py, PyAny>>,
     log: bool,
-    coalescence_distance: f64,
+    coalescence_distance: Option<f64>,
+    dimensional: bool,
     model: Option<&str>,
     preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let a = TraceArgs {
-        sail: sail_args(model, preset, params)?,
-        x: x_axis(over, start, stop, points, log)?,
-        coalescence_distance,
-        dimensional: false,
-        out: out(),
-    };
-    let report =
-        interruptible(py, None, move || sailstab_cli::trace::compute(&a))?.map_err(cli_error)?;
-    to_py(py, &report)
+    let s = sail("trace", model, preset, design, params)?;
+    let x = axis(over, start, stop, size("points", points, 1)?, log, AxisRequest::POINTS);
+    let r = TraceRequest::new(s, &x, coalescence_distance, dimensional).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_trace(&r, w))?;
+    to_py(py, &doc)
 }
 
-/// locate_ep(model=None, preset=None, **params) -> dict
+/// map(x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None,
+/// x_log=False, y_log=False, model=None, preset=None, design=None,
+/// **params) -> dict
 ///
-/// Every exceptional point in Γ > 0 at once, as `sailstab locate ep --json`
-/// gives them.
+/// A stability map over two parameters, as `sailstab map --json` gives it
+/// (101 × 101 points by default).
+///
+/// Keys: model, params, x, y, x_values, y_values (arrays), x_spacing,
+/// y_spacing, and 2-D arrays (one row per y value) spectral_abscissa,
+/// unstable_roots, axis_roots, phi_min_printed, k_min_printed, phi_min,
+/// k_min (NaN where the model has no such formula).
 #[pyfunction]
-#[pyo3(signature = (model=None, preset=None, **params))]
+#[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, model=None, preset=None, design=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn map<'py>(
+    py: Python<'py>,
+    x: &str,
+    x_from: f64,
+    x_to: f64,
+    y: &str,
+    y_from: f64,
+    y_to: f64,
+    x_points: Option<&Bound<'py, PyAny>>,
+    y_points: Option<&Bound<'py, PyAny>>,
+    x_log: bool,
+    y_log: bool,
+    model: Option<&str>,
+    preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = sail("map", model, preset, design, params)?;
+    let xa = axis(x, x_from, x_to, size("x_points", x_points, 1)?, x_log, MapRequest::POINTS);
+    let ya = axis(y, y_from, y_to, size("y_points", y_points, 1)?, y_log, MapRequest::POINTS);
+    let r = MapRequest::new(s, &xa, &ya).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_map(&r, w))?;
+    let d = PyDict::new(py);
+    d.set_item("model", &doc.model)?;
+    d.set_item("params", to_py(py, &doc.params)?)?;
+    d.set_item("x", &doc.x.name)?;
+    d.set_item("y", &doc.y.name)?;
+    array(py, &d, "x_values", doc.x.values.clone())?;
+    array(py, &d, "y_values", doc.y.values.clone())?;
+    d.set_item("x_spacing", doc.x.spacing.name())?;
+    d.set_item("y_spacing", doc.y.spacing.name())?;
+    let grid = |f: &dyn Fn(&sailstab_app::map::Cell) -> f64| -> PyResult<Bound<'py, PyAny>> {
+        let rows: Vec<Vec<f64>> = doc.grid.iter().map(|r| r.iter().map(f).collect()).collect();
+        Ok(PyArray2::from_vec2(py, &rows)
+            .map_err(|e| NumericalError::new_err(e.to_string()))?
+            .into_any())
+    };
+    let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
+    d.set_item("spectral_abscissa", grid(&|c| c.abscissa)?)?;
+    d.set_item("unstable_roots", grid(&|c| c.unstable as f64)?)?;
+    d.set_item("axis_roots", grid(&|c| c.axis as f64)?)?;
+    d.set_item("phi_min_printed", grid(&|c| opt(c.phi_min))?)?;
+    d.set_item("k_min_printed", grid(&|c| opt(c.k_min))?)?;
+    d.set_item("phi_min", grid(&|c| opt(c.resolved_phi_min))?)?;
+    d.set_item("k_min", grid(&|c| opt(c.resolved_k_min))?)?;
+    Ok(d)
+}
+
+/// locate_ep(*, model=None, preset=None, design=None, **params) -> dict
+///
+/// Every exceptional point in Γ > 0 at once, as `sailstab locate ep
+/// --json` gives them. Keys: model, params, points [{gamma, lambda
+/// (complex128), radius, kind, residual}], crossings (the same).
+#[pyfunction]
+#[pyo3(signature = (*, model=None, preset=None, design=None, **params))]
 fn locate_ep<'py>(
     py: Python<'py>,
     model: Option<&str>,
     preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let a = EpArgs {
-        sail: sail_args(model, preset, params)?,
-        out: out(),
+    let r = EpRequest {
+        sail: sail("locate_ep", model, preset, design, params)?,
     };
-    let report = py
-        .detach(|| sailstab_cli::locate::ep_report(&a))
-        .map_err(cli_error)?;
-    to_py(py, &report)
+    let doc = interruptible(py, move |_| ep(&r))?;
+    to_py(py, &doc)
 }
 
-/// locate_coalescence(near_k_ratio=None, near_k=None, near_gamma=None,
-/// model=None, preset=None, **params) -> dict
+/// locate_ep_curve(*, x=None, x_from, x_to, points=None, log=False,
+/// model=None, preset=None, design=None, **params) -> dict
+///
+/// The exceptional points in Γ as another parameter (k_ratio by default)
+/// runs from x_from to x_to (21 points by default), as `sailstab locate
+/// ep-curve --json` gives them. Keys: model, x, curve [a row per value],
+/// points [every exceptional point with its row's values].
+#[pyfunction]
+#[pyo3(signature = (*, x_from, x_to, x=None, points=None, log=false, model=None, preset=None, design=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn locate_ep_curve<'py>(
+    py: Python<'py>,
+    x_from: f64,
+    x_to: f64,
+    x: Option<&str>,
+    points: Option<&Bound<'py, PyAny>>,
+    log: bool,
+    model: Option<&str>,
+    preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let s = sail("locate_ep_curve", model, preset, design, params)?;
+    let xa = axis(
+        x.unwrap_or(EpCurveRequest::X),
+        x_from,
+        x_to,
+        size("points", points, 1)?,
+        log,
+        EpCurveRequest::POINTS,
+    );
+    let r = EpCurveRequest::new(s, &xa).map_err(app_error)?;
+    let doc = interruptible(py, move |w| ep_curve(&r, w))?;
+    to_py(py, &doc)
+}
+
+/// locate_coalescence(*, near_k_ratio=None, near_k=None, near_gamma=None,
+/// model=None, preset=None, design=None, **params) -> dict
 ///
 /// A coalescence point (a complex double root in the (k, Γ) plane) by
-/// Newton, as `sailstab locate coalescence --json` gives it.
+/// Newton, as `sailstab locate coalescence --json` gives it. Keys: model,
+/// params, k, k_ratio, gamma, lambda (complex128), residual, iterations,
+/// start {k, gamma, lambda}, cluster {re, im, radius, multiplicity},
+/// double_root_confirmed.
 #[pyfunction]
-#[pyo3(signature = (near_k_ratio=None, near_k=None, near_gamma=None, model=None, preset=None, **params))]
+#[pyo3(signature = (*, near_k_ratio=None, near_k=None, near_gamma=None, model=None, preset=None, design=None, **params))]
+#[allow(clippy::too_many_arguments)]
 fn locate_coalescence<'py>(
     py: Python<'py>,
     near_k_ratio: Option<f64>,
@@ -646,137 +752,197 @@ fn locate_coalescence<'py>(
     near_gamma: Option<f64>,
     model: Option<&str>,
     preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    if near_k_ratio.is_some() && near_k.is_some() {
-        return Err(value_error("near_k_ratio and near_k: give one"));
-    }
-    let a = CoalescenceArgs {
-        sail: sail_args(model, preset, params)?,
-        near_k_ratio,
-        near_k,
-        near_gamma,
-        out: out(),
-    };
-    let report = py
-        .detach(|| sailstab_cli::coalescence::report(&a))
-        .map_err(cli_error)?;
-    to_py(py, &report)
+    let s = sail("locate_coalescence", model, preset, design, params)?;
+    let r = CoalescenceRequest::new(s, near_k, near_k_ratio, near_gamma).map_err(app_error)?;
+    let doc = interruptible(py, move |_| coalescence(&r))?;
+    to_py(py, &doc)
 }
 
-/// check(samples=12, seed=20261213) -> dict
+/// check(*, samples=None, seed=None) -> dict
 ///
 /// Every printed item of the paper against first principles, as
-/// `sailstab check --json` gives it.
+/// `sailstab check --json` gives it (12 samples, seed 20261213 by
+/// default). Keys: checks [{name, source, status, max_rel_diff,
+/// worst_point, criterion, note}], summary {agrees, disagrees}.
 #[pyfunction]
-#[pyo3(signature = (samples=12, seed=20261213))]
-fn check<'py>(py: Python<'py>, samples: usize, seed: u64) -> PyResult<Bound<'py, PyAny>> {
-    if samples == 0 {
-        return Err(value_error("samples must be at least 1"));
-    }
-    let checks = interruptible(py, None, move || {
-        sailstab_check::run(&sailstab_check::Settings { samples, seed })
-    })?;
-    to_py(py, &sailstab_check::to_json(&checks))
+#[pyo3(signature = (*, samples=None, seed=None))]
+fn check<'py>(
+    py: Python<'py>,
+    samples: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let seed = size("seed", seed, 0)?.map(|s| s as u64);
+    let r = CheckRequest::new(size("samples", samples, 1)?, seed).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_check(&r, w))?;
+    to_py(py, &doc)
 }
 
-/// ensemble(vary=("delta0", "epsilon", "phi_ratio", "k_ratio", "gamma"),
-/// values=7, ranges=None, ic_points=7, ic_max=0.15, t_end=1000.0,
-/// rtol=1e-10, atol=1e-12, max_steps=1000000, model=None, preset=None,
-/// **params) -> dict
+/// design_check(file, **params) -> dict
+///
+/// A design file parsed, validated and summarised at the values given, as
+/// `sailstab design check --json` gives it. Keys: file, name,
+/// description, units, coordinates, parameters, masses, mirrors, forces,
+/// generalised_forces, dissipated_power, conditions, start,
+/// at_equilibrium, boundaries, eig (as eig's JSON).
+#[pyfunction]
+#[pyo3(signature = (file, **params))]
+fn design_check<'py>(
+    py: Python<'py>,
+    file: &Bound<'py, PyAny>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyAny>> {
+    let path: PathBuf = file
+        .extract()
+        .map_err(|_| type_error("file: expected a path (a str or an os.PathLike)"))?;
+    let mut given = Vec::new();
+    if let Some(params) = params {
+        for (k, v) in params.iter() {
+            let key: String = k.extract()?;
+            given.push((key.clone(), number(&key, &v)?));
+        }
+    }
+    let r = DesignCheckRequest::new(path, given).map_err(app_error)?;
+    let doc = interruptible(py, move |_| run_design_check(&r))?;
+    to_py(py, &doc)
+}
+
+/// ensemble(*, vary=None, values=None, ranges=None, ic=None,
+/// ic_points=None, ic_max=None, t_end=None, rtol=None, atol=None,
+/// max_steps=None, model=None, preset=None, design=None, **params) -> dict
 ///
 /// The Sec. VI ensemble (the paper's design by default: 84,035
 /// trajectories, minutes on a laptop), as `sailstab ensemble --json`
-/// gives it: {settings, groups}. `ranges`: {name: (from, to[, "log"])}.
+/// gives it. `vary`: a name or a list of names; `ranges`: {name: (from,
+/// to) or (from, to, "log")}. Defaults: the paper's five parameters, 7
+/// values each, ic x, theta, vx, vtheta with 7 points up to 0.15, t_end
+/// 1000.
+///
+/// Keys: settings, quantities, groups [{vary, index, value, params,
+/// trajectories, outcomes, flags, rhs_evaluations, stats}] (as the CLI's
+/// JSON), and statistics: {vary, index, value (arrays over the groups),
+/// QUANTITY: {p5, p25, p50, p75, p95, count, flagged, undefined: arrays
+/// over the groups, NaN where undefined}}.
 #[pyfunction]
-#[pyo3(signature = (vary=None, values=7, ranges=None, ic_points=7, ic_max=0.15, t_end=1000.0, rtol=1e-10, atol=1e-12, max_steps=1000000, model=None, preset=None, **params))]
+#[pyo3(signature = (*, vary=None, values=None, ranges=None, ic=None, ic_points=None, ic_max=None, t_end=None, rtol=None, atol=None, max_steps=None, model=None, preset=None, design=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn ensemble<'py>(
     py: Python<'py>,
-    vary: Option<Vec<String>>,
-    values: usize,
+    vary: Option<&Bound<'py, PyAny>>,
+    values: Option<&Bound<'py, PyAny>>,
     ranges: Option<&Bound<'py, PyDict>>,
-    ic_points: usize,
-    ic_max: f64,
-    t_end: f64,
-    rtol: f64,
-    atol: f64,
-    max_steps: usize,
+    ic: Option<&Bound<'py, PyAny>>,
+    ic_points: Option<&Bound<'py, PyAny>>,
+    ic_max: Option<f64>,
+    t_end: Option<f64>,
+    rtol: Option<f64>,
+    atol: Option<f64>,
+    max_steps: Option<&Bound<'py, PyAny>>,
     model: Option<&str>,
     preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
     params: Option<&Bound<'py, PyDict>>,
-) -> PyResult<Bound<'py, PyAny>> {
-    if values == 0 || ic_points == 0 || max_steps == 0 {
-        return Err(value_error(
-            "values, ic_points and max_steps must be at least 1",
-        ));
-    }
-    let mut range_flags = Vec::new();
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = sail("ensemble", model, preset, design, params)?;
+    let mut range_list = Vec::new();
     if let Some(r) = ranges {
         for (k, v) in r.iter() {
             let name: String = k.extract()?;
-            let parts: Vec<Bound<'py, PyAny>> = v.try_iter()?.collect::<PyResult<_>>()?;
-            let num = |i: usize| -> PyResult<f64> {
-                parts
-                    .get(i)
-                    .ok_or_else(|| value_error(format!("ranges[{name}]: (from, to[, \"log\"])")))?
-                    .extract()
+            let bad = || {
+                value_error(format!(
+                    "ranges[{name:?}]: expected (from, to) or (from, to, \"log\")"
+                ))
             };
-            let log = match parts.get(2) {
-                Some(x) => x.extract::<String>()? == "log",
-                None => false,
+            let parts: Vec<Bound<'py, PyAny>> = v
+                .try_iter()
+                .map_err(|_| bad())?
+                .collect::<PyResult<_>>()?;
+            let spacing = match parts.len() {
+                2 => Spacing::Linear,
+                3 => match parts[2].extract::<String>() {
+                    Ok(t) if t == "log" => Spacing::Log,
+                    _ => return Err(bad()),
+                },
+                _ => return Err(bad()),
             };
-            range_flags.push(format!(
-                "{name}={}:{}{}",
-                num(0)?,
-                num(1)?,
-                if log { ":log" } else { "" }
-            ));
+            range_list.push(RangeRequest {
+                from: number(&format!("ranges[{name}][0]"), &parts[0])?,
+                to: number(&format!("ranges[{name}][1]"), &parts[1])?,
+                name,
+                spacing,
+            });
         }
     }
-    let a = EnsemblePlanArgs {
-        sail: sail_args(model, preset, params)?,
-        vary: vary.unwrap_or_else(|| {
-            ["delta0", "epsilon", "phi_ratio", "k_ratio", "gamma"]
-                .map(String::from)
-                .to_vec()
-        }),
-        values,
-        ranges: range_flags,
-        ic: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
-        ic_points,
+    let options = EnsembleOptions {
+        vary: vary.filter(|v| !v.is_none()).map(|v| names("vary", v)).transpose()?,
+        values: size("values", values, 1)?,
+        ranges: range_list,
+        ic: ic.filter(|v| !v.is_none()).map(|v| names("ic", v)).transpose()?,
+        ic_points: size("ic_points", ic_points, 1)?,
         ic_max,
         t_end,
-        integrator: IntegratorArgs {
-            rtol,
-            atol,
-            max_steps,
-        },
+        integrator: integrator(rtol, atol, max_steps)?,
     };
-    let cancel = std::sync::Arc::new(std::sync::atomic::AtomicBool::new(false));
-    let flag = cancel.clone();
-    let result = interruptible(py, Some(cancel), move || {
-        sailstab_cli::ensemble::compute_with(&a, &flag)
-    })?
-    .map_err(cli_error)?;
-    to_py(py, &result)
+    let r = EnsembleRequest::new(s, &options).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_ensemble(&r, w))?;
+    let d = dict(to_py(py, &doc)?)?;
+    let groups = &doc.0.groups;
+    let st = PyDict::new(py);
+    st.set_item("vary", groups.iter().map(|g| g.vary.clone()).collect::<Vec<_>>())?;
+    st.set_item("index", groups.iter().map(|g| g.index).collect::<Vec<_>>().into_pyarray(py))?;
+    array(py, &st, "value", groups.iter().map(|g| g.value).collect())?;
+    for q in &doc.0.quantities {
+        let per = PyDict::new(py);
+        let col = |f: &dyn Fn(&sailstab_sim::ensemble::Stat) -> Option<f64>| -> Vec<f64> {
+            groups
+                .iter()
+                .map(|g| g.stats.get(q).and_then(f).unwrap_or(f64::NAN))
+                .collect()
+        };
+        array(py, &per, "p5", col(&|s| s.p5))?;
+        array(py, &per, "p25", col(&|s| s.p25))?;
+        array(py, &per, "p50", col(&|s| s.p50))?;
+        array(py, &per, "p75", col(&|s| s.p75))?;
+        array(py, &per, "p95", col(&|s| s.p95))?;
+        array(py, &per, "count", col(&|s| Some(s.count as f64)))?;
+        array(py, &per, "flagged", col(&|s| Some(s.flagged as f64)))?;
+        array(py, &per, "undefined", col(&|s| Some(s.undefined as f64)))?;
+        st.set_item(q, per)?;
+    }
+    d.set_item("statistics", st)?;
+    Ok(d)
 }
 
 /// Linear and nonlinear stability analysis of laser-driven light sails with
 /// damped internal degrees of freedom (Rafat et al.): eig, roots, table,
-/// trace, locate_ep, locate_coalescence, check, simulate, ensemble;
-/// NumericalError for failed computations.
+/// trace, map, locate_ep, locate_ep_curve, locate_coalescence, check,
+/// design_check, simulate, ensemble; NumericalError for failed
+/// computations.
 #[pymodule]
 fn sailstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("NumericalError", m.py().get_type::<NumericalError>())?;
-    m.add_function(wrap_pyfunction!(eig, m)?)?;
-    m.add_function(wrap_pyfunction!(roots, m)?)?;
-    m.add_function(wrap_pyfunction!(table, m)?)?;
-    m.add_function(wrap_pyfunction!(trace, m)?)?;
-    m.add_function(wrap_pyfunction!(locate_ep, m)?)?;
-    m.add_function(wrap_pyfunction!(locate_coalescence, m)?)?;
-    m.add_function(wrap_pyfunction!(check, m)?)?;
-    m.add_function(wrap_pyfunction!(simulate, m)?)?;
-    m.add_function(wrap_pyfunction!(ensemble, m)?)?;
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    let functions = [
+        wrap_pyfunction!(eig, m)?,
+        wrap_pyfunction!(roots, m)?,
+        wrap_pyfunction!(table, m)?,
+        wrap_pyfunction!(trace, m)?,
+        wrap_pyfunction!(map, m)?,
+        wrap_pyfunction!(locate_ep, m)?,
+        wrap_pyfunction!(locate_ep_curve, m)?,
+        wrap_pyfunction!(locate_coalescence, m)?,
+        wrap_pyfunction!(check, m)?,
+        wrap_pyfunction!(design_check, m)?,
+        wrap_pyfunction!(simulate, m)?,
+        wrap_pyfunction!(ensemble, m)?,
+    ];
+    let mut all = vec!["NumericalError".to_string()];
+    for f in functions {
+        all.push(f.getattr("__name__")?.extract::<String>()?);
+        m.add_function(f)?;
+    }
+    m.add("__all__", all)?;
     Ok(())
 }

@@ -27,22 +27,25 @@ use serde_json::{json, Value as Json};
 /// Largest relative difference at which a computed item agrees.
 pub const AGREE_TOL: f64 = 1e-8;
 
-/// How a check came out.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// How a check came out (`agrees`, `disagrees`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Status {
     Agrees,
     Disagrees,
 }
 
 /// One checked item.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Check {
     /// `mm.Lambda5`, `ma.time_scale`, …
-    pub name: &'static str,
+    pub name: String,
     /// The equation's LaTeX `\label` (or the section) it comes from.
-    pub source: &'static str,
+    pub source: String,
     pub status: Status,
-    /// Largest relative difference between printed and first principles.
+    /// Largest relative difference between printed and first principles
+    /// (infinite where an evaluation failed: written as `null`).
+    #[serde(deserialize_with = "sailstab_model::params::null_as_nan")]
     pub max_rel_diff: f64,
     /// Where it was largest (parameters, and the state for equations of motion).
     pub worst_point: Json,
@@ -118,8 +121,8 @@ impl Worst {
         note: String,
     ) -> Check {
         Check {
-            name,
-            source,
+            name: name.into(),
+            source: source.into(),
             status: if self.diff <= tol {
                 Status::Agrees
             } else {
@@ -180,8 +183,8 @@ impl WorstAgainst {
             o.insert("allowed_rel_diff".into(), json!(self.allowed));
         }
         Check {
-            name,
-            source,
+            name: name.into(),
+            source: source.into(),
             status: if self.ratio <= 1.0 {
                 Status::Agrees
             } else {

@@ -198,8 +198,8 @@ fn damped_modes(s: &Settings) -> Check {
         violations as f64 / n as f64
     };
     Check {
-        name: "ma.damped_modes",
-        source: "sec:app:stability_analysis",
+        name: "ma.damped_modes".into(),
+        source: "sec:app:stability_analysis".into(),
         status: if violations == 0 && n > 0 { Status::Agrees } else { Status::Disagrees },
         max_rel_diff: frac,
         worst_point: worst,

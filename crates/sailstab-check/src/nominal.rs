@@ -31,8 +31,8 @@ fn against_printed(
         rows.push(json!({"name": key, "printed": pv.value, "computed": value}));
     }
     Check {
-        name,
-        source,
+        name: name.into(),
+        source: source.into(),
         status: if all_within {
             Status::Agrees
         } else {

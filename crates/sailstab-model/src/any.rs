@@ -41,7 +41,7 @@ use crate::params::Value;
 use crate::presets::{preset, Preset};
 use crate::sail::Sail;
 use crate::simple::{self, SimpleSail, SimpleSpec};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -155,12 +155,12 @@ impl Model {
         let inputs = NominalInputs::default();
         let mm = Scales::from_inputs(&inputs);
         let (l, area) = (inputs.l, inputs.area);
-        let of_mass = |m: f64, t_s: f64, len: f64, k_unit, gamma_unit, halves: f64| SiScales {
+        let of_mass = |m: f64, t_s: f64, len: f64, k_unit: &str, gamma_unit: &str, halves: f64| SiScales {
             t_s,
             k_s: m * len / (t_s * t_s),
-            k_unit,
+            k_unit: k_unit.into(),
             gamma_s: m * len / t_s,
-            gamma_unit,
+            gamma_unit: gamma_unit.into(),
             laser_energy: C * t_s / (halves * l),
         };
         match self {
@@ -434,9 +434,9 @@ pub enum CharPolyRoute {
 /// phi_min, k_min`; MA `delta0, phi, k, gamma, alpha0, phi_min, k_min`;
 /// simple `delta0, phi, phi_min, phi_min_printed, k_min`. Serialised as a
 /// JSON object with the keys in alphabetical order.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(transparent)]
-pub struct ParamValues(pub BTreeMap<&'static str, Option<f64>>);
+pub struct ParamValues(pub BTreeMap<String, Option<f64>>);
 
 impl ParamValues {
     /// The value called `name`, if the sail has one.
@@ -448,7 +448,7 @@ impl ParamValues {
 /// The stability boundaries as the paper prints them, where it prints one
 /// for the model: MM φ_min and k_min (Eq. `eq:kphi_min`), simple φ_min
 /// (Appendix A, misprinted: see `docs/errata.md`), none for MA.
-#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct PrintedBoundaries {
     pub phi_min: Option<f64>,
     pub k_min: Option<f64>,
@@ -463,16 +463,16 @@ pub struct PrintedBoundaries {
 /// `eq:MLT_scale_factors`); simple: the same with M = 2m₁; MA:
 /// t_s = √(m₁Lc/I₀A) (the first-principles scale, `docs/errata.md` E3),
 /// k_s = m₁L/t_s², Γ_s = m₁L/t_s (Appendix B).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SiScales {
     /// The time unit, s (a rate λ is λ/t_s in 1/s, rad/s).
     pub t_s: f64,
     /// The unit of k, in `k_unit`.
     pub k_s: f64,
-    pub k_unit: &'static str,
+    pub k_unit: String,
     /// The unit of Γ, in `gamma_unit`.
     pub gamma_s: f64,
-    pub gamma_unit: &'static str,
+    pub gamma_unit: String,
     /// The factor of Eq. `eq:energy_absorbed` that turns the integral of
     /// the intercepted power ([`AnySail::intercepted_power`]) into the
     /// incident laser energy E_L in the model's energy unit: c t_s/(2L) in
@@ -630,7 +630,12 @@ impl AnySail {
                     .collect()
             }
         };
-        ParamValues(entries.into_iter().collect())
+        ParamValues(
+            entries
+                .into_iter()
+                .map(|(n, v)| (n.to_string(), v))
+                .collect(),
+        )
     }
 
     /// The minimum spring constant, where the model defines one (MM,

@@ -30,7 +30,7 @@ impl Default for NewtonParams {
 pub const EQUILIBRIUM_TOLERANCE: f64 = 1e-12;
 
 /// A solved relative equilibrium.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, serde::Deserialize)]
 pub struct Equilibrium {
     /// The state (velocities zero, y = 0).
     pub state: Vec<f64>,

@@ -29,6 +29,7 @@ pub mod design;
 pub mod equilibrium;
 pub mod error;
 pub mod geometry;
+pub mod grid;
 pub mod jacobian;
 pub mod linearise;
 pub mod ma;

@@ -25,3 +25,11 @@ impl Value {
 
 /// The interval (0, π/2) that angles such as φ must lie in.
 pub const HALF_PI: f64 = std::f64::consts::FRAC_PI_2;
+
+/// A number that may be non-finite in a document: JSON writes NaN and ±∞
+/// as `null`, read back here as NaN (`#[serde(deserialize_with =
+/// "sailstab_model::params::null_as_nan")]`).
+pub fn null_as_nan<'de, D: serde::Deserializer<'de>>(d: D) -> Result<f64, D::Error> {
+    use serde::Deserialize;
+    Ok(Option::<f64>::deserialize(d)?.unwrap_or(f64::NAN))
+}

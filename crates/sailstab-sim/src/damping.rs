@@ -17,7 +17,7 @@
 //!
 //! The flags say when a number is not to be read as a damping time.
 
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 
 /// Crossings are located to this in t.
 pub const CROSSING_TOLERANCE: f64 = 1e-12;
@@ -31,7 +31,7 @@ pub const NO_PERTURBATION: f64 = 1e-12;
 pub const HORIZON_TAIL: f64 = 0.2;
 
 /// Why a damping time is not to be read as one.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Flag {
     /// The peak is zero (at most [`NO_PERTURBATION`]).
@@ -54,7 +54,7 @@ impl Flag {
 }
 
 /// The peak of g.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Peak {
     pub t: f64,
     pub value: f64,
@@ -63,7 +63,7 @@ pub struct Peak {
 /// The two damping-time estimates of g and the flag that qualifies them
 /// (None where an estimate does not exist: g never fell below g_p/e, or
 /// fewer than two maxima followed the peak, or their fit does not decay).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DampingTime {
     pub last_crossing: Option<f64>,
     pub envelope_fit: Option<f64>,
@@ -72,7 +72,7 @@ pub struct DampingTime {
 }
 
 /// The peak and damping times of g.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Decay {
     pub peak: Peak,
     pub damping_time: DampingTime,

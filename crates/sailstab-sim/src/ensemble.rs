@@ -11,19 +11,20 @@
 //! together ([`statistics`]) into the same result.
 
 use crate::damping::Flag;
-use crate::dop853::{Dop853Params, Outcome};
+use crate::dop853::{Dop853Params, Outcome, OutcomeKind};
 use crate::sail::{simulate, SimError};
 use rayon::prelude::*;
 use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
 use sailstab_model::design::file::Design;
+use sailstab_model::grid::{self, Spacing};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
-/// The quantities each trajectory gives, in the order records and
-/// statistics list them: the last-crossing damping times (`dt_…`), the
-/// envelope-fit ones (`dt_…_envelope`), the peak r_H, r_H at the horizon
-/// and W_Γ there.
+/// The quantities each trajectory of a built-in model's ensemble gives,
+/// in the order records and statistics list them: the last-crossing
+/// damping times (`dt_…`), the envelope-fit ones (`dt_…_envelope`), the
+/// peak r_H, r_H at the horizon and W_Γ there (the paper's Figs. 6–7).
 pub const QUANTITIES: [&str; 13] = [
     "dt_x",
     "dt_vx",
@@ -40,68 +41,143 @@ pub const QUANTITIES: [&str; 13] = [
     "W_gamma",
 ];
 
-/// The state components whose damping times the quantities name.
+/// The components whose damping times a built-in model's quantities name.
 const DECAYING: [&str; 5] = ["x", "vx", "theta", "vtheta", "r_H"];
 
-/// One varied parameter: its name and the values it takes.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// What each trajectory of an ensemble reports, in order: the damping
+/// times (last crossing, then envelope fit) of `decaying`, the peaks of
+/// `peaks`, and the heat (r_H's peak and final value, W_Γ) where the sail
+/// defines it.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Quantities {
+    pub decaying: Vec<String>,
+    pub peaks: Vec<String>,
+    pub heat: bool,
+}
+
+impl Quantities {
+    /// A built-in model's: the paper's columns ([`QUANTITIES`]).
+    pub fn paper() -> Quantities {
+        Quantities {
+            decaying: DECAYING.map(String::from).to_vec(),
+            peaks: Vec::new(),
+            heat: true,
+        }
+    }
+
+    /// A design's: the damping times and peaks of each of its state
+    /// components but y and ẏ (and of r_H where it defines its heat), and
+    /// the heat.
+    pub fn of_design(state_names: &[&str], heat: bool) -> Quantities {
+        let own: Vec<String> = crate::sail::decaying_components(state_names)
+            .into_iter()
+            .map(|i| state_names[i].to_string())
+            .collect();
+        let mut decaying = own.clone();
+        if heat {
+            decaying.push("r_H".into());
+        }
+        Quantities {
+            decaying,
+            peaks: own,
+            heat,
+        }
+    }
+
+    /// The quantities' names, in the records' order.
+    pub fn names(&self) -> Vec<String> {
+        let mut out: Vec<String> = self.decaying.iter().map(|n| format!("dt_{n}")).collect();
+        out.extend(self.decaying.iter().map(|n| format!("dt_{n}_envelope")));
+        out.extend(self.peaks.iter().map(|n| format!("peak_{n}")));
+        if self.heat {
+            out.extend(["r_H_max", "r_H_final", "W_gamma"].map(String::from));
+        }
+        out
+    }
+}
+
+/// One varied parameter: its name, the values it takes and their spacing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Vary {
     pub name: String,
     pub values: Vec<f64>,
+    #[serde(default)]
+    pub spacing: Spacing,
 }
 
 impl Vary {
-    /// `n` values from `from` to `to`, evenly spaced or (`log`) evenly in
-    /// the logarithm; the ends exact.
-    pub fn spaced(name: &str, from: f64, to: f64, n: usize, log: bool) -> Result<Vary, SimError> {
-        let bad = |why: String| Err(SimError::Settings(format!("range of {name}: {why}")));
-        if n == 0 {
-            return bad("at least one value is needed".into());
-        }
-        if !(from.is_finite() && to.is_finite()) {
-            return bad(format!("{from}:{to} is not finite"));
-        }
+    /// `n` values from `from` to `to` ([`grid::spaced`]), increasing.
+    pub fn spaced(
+        name: &str,
+        from: f64,
+        to: f64,
+        n: usize,
+        spacing: Spacing,
+    ) -> Result<Vary, SimError> {
+        let bad = |why: String| SimError::Settings(format!("range of {name}: {why}"));
         if n > 1 && from >= to {
-            return bad(format!("{from}:{to} is empty or inverted"));
+            return Err(bad(format!("{from}:{to} is empty or inverted")));
         }
-        if log && from <= 0.0 {
-            return bad(format!(
-                "a logarithmic range needs positive ends, got {from}"
-            ));
-        }
-        let at = |k: usize| {
-            if k == 0 {
-                return from;
-            }
-            if k + 1 == n {
-                return to;
-            }
-            let s = if n == 1 {
-                0.0
-            } else {
-                k as f64 / (n - 1) as f64
-            };
-            if log {
-                (from.ln() + s * (to.ln() - from.ln())).exp()
-            } else {
-                from + s * (to - from)
-            }
-        };
+        let values = grid::spaced(from, to, n, spacing).map_err(|e| bad(e.to_string()))?;
         Ok(Vary {
             name: canonical_name(name),
-            values: (0..n).map(at).collect(),
+            values,
+            spacing,
         })
     }
 }
 
-/// The paper's Sec. VI ranges: (name, from, to, logarithmic).
-pub const PAPER_RANGES: [(&str, f64, f64, bool); 5] = [
-    ("delta0", 0.0, 0.3, false),
-    ("epsilon", 0.1, 0.4, false),
-    ("phi_ratio", 1.05, 1.2, false),
-    ("k_ratio", 1.1, 5.6, false),
-    ("gamma", 0.01, 0.1, true),
+/// The paper's Sec. VI ranges: (name, from, to, spacing), and the
+/// parameters an ensemble varies by default.
+pub const PAPER_RANGES: [(&str, f64, f64, Spacing); 5] = [
+    ("delta0", 0.0, 0.3, Spacing::Linear),
+    ("epsilon", 0.1, 0.4, Spacing::Linear),
+    ("phi_ratio", 1.05, 1.2, Spacing::Linear),
+    ("k_ratio", 1.1, 5.6, Spacing::Linear),
+    ("gamma", 0.01, 0.1, Spacing::Log),
 ];
+
+/// The paper's initial offsets' components (Sec. VI): x, θ, ẋ, θ̇.
+pub const PAPER_IC: [&str; 4] = ["x", "theta", "vx", "vtheta"];
+
+/// Every setting that decides an ensemble's result, resolved: the base
+/// point's model (or design, by its text) and parameters, the varied
+/// parameters and their values, the initial-condition grid, the horizon and
+/// the integrator's settings. Its hash ([`crate::journal::settings_hash`])
+/// identifies journals and shards.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Settings {
+    pub atol: f64,
+    /// The base point's resolved parameters.
+    pub base: BTreeMap<String, Option<f64>>,
+    /// The values set over the model's or design's defaults, in order.
+    pub base_given: Vec<(String, f64)>,
+    /// A design's file text, so that shards merge without the file.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub design: Option<String>,
+    pub ic_max: f64,
+    pub ic_names: Vec<String>,
+    pub ic_points: usize,
+    pub ic_values: Vec<f64>,
+    pub max_steps: usize,
+    /// The model's or the design's name.
+    pub model: String,
+    pub rtol: f64,
+    pub t_end: f64,
+    pub trajectories: usize,
+    pub vary: Vec<Vary>,
+}
+
+/// Checks a horizon: finite and positive.
+pub fn check_horizon(t_end: f64) -> Result<(), SimError> {
+    if t_end.is_finite() && t_end > 0.0 {
+        Ok(())
+    } else {
+        Err(SimError::Settings(format!(
+            "t_end = {t_end} must be finite and positive"
+        )))
+    }
+}
 
 /// Everything that decides an ensemble's result.
 #[derive(Debug, Clone, PartialEq)]
@@ -145,75 +221,46 @@ impl Plan {
     }
 
     /// The plan that [`Plan::settings`] describes (for `merge`, which has
-    /// only the shards' settings).
-    pub fn from_settings(v: &serde_json::Value) -> Result<Plan, SimError> {
-        let bad = |what: &str| SimError::Settings(format!("settings: {what} missing or malformed"));
-        let origin = match v["design"].as_str() {
+    /// only the shards' settings, and for a figure drawn from a file).
+    pub fn from_settings(v: &Settings) -> Result<Plan, SimError> {
+        let origin = match &v.design {
             Some(text) => {
                 let d = Design::parse(text)
                     .map_err(|e| SimError::Settings(format!("settings: the design: {e}")))?;
                 SailSpec::design(Arc::new(d))
             }
             None => SailSpec::new(
-                v["model"]
-                    .as_str()
-                    .and_then(|m| Model::from_name(m).ok())
-                    .ok_or_else(|| bad("model"))?,
+                Model::from_name(&v.model)
+                    .map_err(|e| SimError::Settings(format!("settings: {e}")))?,
             ),
         };
-        let pairs = |key: &str| -> Result<Vec<(String, f64)>, SimError> {
-            v[key]
-                .as_array()
-                .ok_or_else(|| bad(key))?
-                .iter()
-                .map(|p| {
-                    let name = p[0].as_str().ok_or_else(|| bad(key))?;
-                    let value = p[1].as_f64().ok_or_else(|| bad(key))?;
-                    Ok((name.to_string(), value))
-                })
-                .collect()
-        };
-        let vary = v["vary"]
-            .as_array()
-            .ok_or_else(|| bad("vary"))?
-            .iter()
-            .map(|g| {
-                let name = g["name"].as_str().ok_or_else(|| bad("vary"))?;
-                let values = g["values"]
-                    .as_array()
-                    .ok_or_else(|| bad("vary"))?
-                    .iter()
-                    .map(|x| x.as_f64().ok_or_else(|| bad("vary")))
-                    .collect::<Result<Vec<f64>, SimError>>()?;
-                Ok(Vary {
-                    name: name.to_string(),
-                    values,
-                })
-            })
-            .collect::<Result<Vec<Vary>, SimError>>()?;
-        let f = |key: &str| v[key].as_f64().ok_or_else(|| bad(key));
-        let u = |key: &str| v[key].as_u64().map(|x| x as usize).ok_or_else(|| bad(key));
-        let ic_names = v["ic_names"]
-            .as_array()
-            .ok_or_else(|| bad("ic_names"))?
-            .iter()
-            .map(|n| n.as_str().map(String::from).ok_or_else(|| bad("ic_names")))
-            .collect::<Result<Vec<String>, SimError>>()?;
         Ok(Plan {
             origin,
-            base: pairs("base_given")?,
-            vary,
-            ic_names,
-            ic_points: u("ic_points")?,
-            ic_max: f("ic_max")?,
-            t_end: f("t_end")?,
+            base: v.base_given.clone(),
+            vary: v.vary.clone(),
+            ic_names: v.ic_names.clone(),
+            ic_points: v.ic_points,
+            ic_max: v.ic_max,
+            t_end: v.t_end,
             params: Dop853Params {
-                rtol: f("rtol")?,
-                atol: f("atol")?,
-                max_steps: u("max_steps")?,
+                rtol: v.rtol,
+                atol: v.atol,
+                max_steps: v.max_steps,
                 ..Dop853Params::default()
             },
         })
+    }
+
+    /// What each trajectory reports: the paper's columns for a built-in
+    /// model, a design's own components ([`Quantities::of_design`]).
+    pub fn quantities(&self) -> Quantities {
+        match self.origin.resolve() {
+            Ok(AnySail::Design(d)) => {
+                let names = d.state_names();
+                Quantities::of_design(&names, d.design().has_dissipated_power())
+            }
+            _ => Quantities::paper(),
+        }
     }
 
     /// The groups, each resolved (an invalid point is an error naming it).
@@ -276,35 +323,32 @@ impl Plan {
             .collect()
     }
 
-    /// Every setting that decides the result, resolved, as JSON (keys
-    /// sorted): the base point's model and parameters, the varied
-    /// parameters and their values, the initial-condition grid, the horizon
-    /// and the integrator's settings. Its hash identifies journals and
-    /// shards.
-    pub fn settings(&self) -> Result<serde_json::Value, SimError> {
+    /// Every setting that decides the result, resolved ([`Settings`]).
+    pub fn settings(&self) -> Result<Settings, SimError> {
         let base = self
             .base_spec()?
             .resolve()
             .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
-        let mut settings = serde_json::json!({
-            "model": base.name(),
-            "base_given": self.base,
-            "base": base.values().0,
-            "vary": self.vary,
-            "ic_names": self.ic_names,
-            "ic_points": self.ic_points,
-            "ic_max": self.ic_max,
-            "ic_values": self.ic_values(),
-            "trajectories": self.jobs(),
-            "t_end": self.t_end,
-            "rtol": self.params.rtol,
-            "atol": self.params.atol,
-            "max_steps": self.params.max_steps,
-        });
-        if let AnySail::Design(d) = &base {
-            settings["design"] = d.design().source.clone().into();
-        }
-        Ok(settings)
+        let design = match &base {
+            AnySail::Design(d) => Some(d.design().source.clone()),
+            _ => None,
+        };
+        Ok(Settings {
+            atol: self.params.atol,
+            base: base.values().0,
+            base_given: self.base.clone(),
+            design,
+            ic_max: self.ic_max,
+            ic_names: self.ic_names.clone(),
+            ic_points: self.ic_points,
+            ic_values: self.ic_values(),
+            max_steps: self.params.max_steps,
+            model: base.name().to_string(),
+            rtol: self.params.rtol,
+            t_end: self.t_end,
+            trajectories: self.jobs(),
+            vary: self.vary.clone(),
+        })
     }
 
     /// Checks the plan: at least one group and one initial condition, the
@@ -321,12 +365,7 @@ impl Plan {
         if !(self.ic_max.is_finite() && self.ic_max >= 0.0) {
             return bad(format!("ic_max = {} must be finite and ≥ 0", self.ic_max));
         }
-        if !(self.t_end.is_finite() && self.t_end > 0.0) {
-            return bad(format!(
-                "t_end = {} must be finite and positive",
-                self.t_end
-            ));
-        }
+        check_horizon(self.t_end)?;
         self.params.validate().map_err(SimError::Settings)?;
         for (i, n) in self.ic_names.iter().enumerate() {
             if self.ic_names[..i].contains(n) {
@@ -358,17 +397,23 @@ pub struct Record {
     pub ic: usize,
     /// The initial offsets, in the plan's components.
     pub init: Vec<f64>,
-    pub outcome: String,
+    pub outcome: OutcomeKind,
     pub steps: usize,
     pub rhs_evaluations: usize,
-    /// The [`QUANTITIES`] in order (None where undefined).
+    /// The plan's [`Quantities`] in order (None where undefined).
     pub values: Vec<Option<f64>>,
-    /// Their flags (`Flag::name`), None where the value is to be read.
-    pub flags: Vec<Option<String>>,
+    /// Their flags, None where the value is to be read.
+    pub flags: Vec<Option<Flag>>,
 }
 
-/// Runs job `job` of `plan` on `groups` ([`Plan::groups`]).
-pub fn run_job(plan: &Plan, groups: &[Group], job: usize) -> Result<Record, SimError> {
+/// Runs job `job` of `plan` on `groups` ([`Plan::groups`]), reporting
+/// `quantities` ([`Plan::quantities`]).
+pub fn run_job(
+    plan: &Plan,
+    groups: &[Group],
+    quantities: &Quantities,
+    job: usize,
+) -> Result<Record, SimError> {
     let per = plan.ics_per_group();
     let (group, ic) = (job / per, job % per);
     let g = &groups[group];
@@ -383,10 +428,10 @@ pub fn run_job(plan: &Plan, groups: &[Group], job: usize) -> Result<Record, SimE
     let run = simulate(&g.sail, &offsets, plan.t_end, &plan.params, 2)?;
     let completed = run.outcome == Outcome::Completed;
     let decay = |name: &str| run.summary.decays.iter().find(|(n, _)| *n == name);
-    let mut values = Vec::with_capacity(QUANTITIES.len());
-    let mut flags = Vec::with_capacity(QUANTITIES.len());
+    let mut values = Vec::new();
+    let mut flags = Vec::new();
     for envelope in [false, true] {
-        for name in DECAYING {
+        for name in &quantities.decaying {
             match decay(name) {
                 Some((_, d)) => {
                     let t = &d.damping_time;
@@ -395,7 +440,7 @@ pub fn run_job(plan: &Plan, groups: &[Group], job: usize) -> Result<Record, SimE
                     } else {
                         t.last_crossing
                     });
-                    flags.push(t.flag.map(|f| f.name().to_string()));
+                    flags.push(t.flag);
                 }
                 None => {
                     values.push(None);
@@ -404,20 +449,28 @@ pub fn run_job(plan: &Plan, groups: &[Group], job: usize) -> Result<Record, SimE
             }
         }
     }
-    let early = (!completed).then(|| Flag::RunEndedEarly.name().to_string());
-    let heat = run.summary.heat;
-    values.push(heat.map(|h| h.r_h_max));
-    flags.push(early.clone());
-    values.push(heat.map(|h| h.r_h_final));
-    flags.push(early.clone());
-    values.push(heat.map(|h| h.w_gamma));
-    flags.push(early);
+    let early = (!completed).then_some(Flag::RunEndedEarly);
+    for name in &quantities.peaks {
+        let peak = decay(name).map(|(_, d)| d.peak);
+        let none = peak.is_some_and(|p| p.value <= crate::damping::NO_PERTURBATION);
+        values.push(peak.map(|p| p.value));
+        flags.push(early.or(none.then_some(Flag::NoPerturbation)));
+    }
+    if quantities.heat {
+        let heat = run.summary.heat;
+        values.push(heat.map(|h| h.r_h_max));
+        flags.push(early);
+        values.push(heat.map(|h| h.r_h_final));
+        flags.push(early);
+        values.push(heat.map(|h| h.w_gamma));
+        flags.push(early);
+    }
     Ok(Record {
         job,
         group,
         ic,
         init,
-        outcome: run.outcome.name().to_string(),
+        outcome: run.outcome.kind(),
         steps: run.stats.steps,
         rhs_evaluations: run.stats.rhs_evaluations,
         values,
@@ -434,20 +487,23 @@ pub fn run_jobs(
     jobs: &[usize],
     on_record: impl Fn(Record) -> Result<(), SimError> + Sync,
 ) -> Result<(), SimError> {
+    let quantities = plan.quantities();
     jobs.par_iter()
         .with_max_len(1)
-        .try_for_each(|&j| on_record(run_job(plan, groups, j)?))
+        .try_for_each(|&j| on_record(run_job(plan, groups, &quantities, j)?))
 }
 
-/// The result of an ensemble: `{"settings", "groups"}`.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+/// The result of an ensemble: `{"settings", "quantities", "groups"}`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EnsembleResult {
-    pub settings: serde_json::Value,
+    pub settings: Settings,
+    /// The quantities each group's `stats` has, in the plan's order.
+    pub quantities: Vec<String>,
     pub groups: Vec<GroupStats>,
 }
 
 /// Percentiles of one quantity over a group's unflagged values.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Stat {
     pub p5: Option<f64>,
     pub p25: Option<f64>,
@@ -464,18 +520,19 @@ pub struct Stat {
 }
 
 /// A group's statistics.
-#[derive(Debug, Clone, PartialEq, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct GroupStats {
     pub vary: String,
     pub index: usize,
     pub value: f64,
-    pub params: BTreeMap<&'static str, Option<f64>>,
+    pub params: BTreeMap<String, Option<f64>>,
     pub trajectories: usize,
-    pub outcomes: BTreeMap<String, usize>,
+    pub outcomes: BTreeMap<OutcomeKind, usize>,
     /// Flags by name, over every quantity.
-    pub flags: BTreeMap<String, usize>,
+    pub flags: BTreeMap<Flag, usize>,
     pub rhs_evaluations: usize,
-    pub stats: BTreeMap<&'static str, Stat>,
+    /// By quantity ([`Plan::quantities`]).
+    pub stats: BTreeMap<String, Stat>,
 }
 
 /// The percentile `p` (0–100) of sorted `v` by linear interpolation between
@@ -491,9 +548,14 @@ pub fn percentile(v: &[f64], p: f64) -> Option<f64> {
     Some(v[lo] + frac * (v[hi] - v[lo]))
 }
 
-/// Every group's statistics from the records of all jobs (each exactly
-/// once, in any order).
-pub fn statistics(groups: &[Group], records: &[Record]) -> Vec<GroupStats> {
+/// Every group's statistics of `quantities` ([`Plan::quantities`]) from
+/// the records of all jobs (each exactly once, in any order).
+pub fn statistics(
+    groups: &[Group],
+    quantities: &Quantities,
+    records: &[Record],
+) -> Vec<GroupStats> {
+    let names = quantities.names();
     let mut by_group: Vec<Vec<&Record>> = vec![Vec::new(); groups.len()];
     for r in records {
         by_group[r.group].push(r);
@@ -506,12 +568,12 @@ pub fn statistics(groups: &[Group], records: &[Record]) -> Vec<GroupStats> {
             let mut outcomes = BTreeMap::new();
             let mut flags = BTreeMap::new();
             for r in &rs {
-                *outcomes.entry(r.outcome.clone()).or_insert(0) += 1;
+                *outcomes.entry(r.outcome).or_insert(0) += 1;
                 for f in r.flags.iter().flatten() {
-                    *flags.entry(f.clone()).or_insert(0) += 1;
+                    *flags.entry(*f).or_insert(0) += 1;
                 }
             }
-            let stats = QUANTITIES
+            let stats = names
                 .iter()
                 .enumerate()
                 .map(|(q, name)| {
@@ -536,7 +598,7 @@ pub fn statistics(groups: &[Group], records: &[Record]) -> Vec<GroupStats> {
                         flagged,
                         undefined,
                     };
-                    (*name, stat)
+                    (name.clone(), stat)
                 })
                 .collect();
             GroupStats {
@@ -582,7 +644,7 @@ mod tests {
         Plan {
             origin: SailSpec::new(Model::Mm),
             base: Vec::new(),
-            vary: vec![Vary::spaced("gamma", 0.01, 0.1, 2, true).unwrap()],
+            vary: vec![Vary::spaced("gamma", 0.01, 0.1, 2, Spacing::Log).unwrap()],
             ic_names: ["x", "theta", "vx", "vtheta"].map(String::from).to_vec(),
             ic_points: 3,
             ic_max: 0.15,
@@ -600,13 +662,13 @@ mod tests {
         assert_eq!(plan.ic(1), vec![-0.15, -0.15, -0.15, 0.0]);
         assert_eq!(plan.ic(27), vec![0.0, -0.15, -0.15, -0.15]);
         assert_eq!(plan.ic(40), vec![0.0; 4]);
-        let v = Vary::spaced("gamma", 0.01, 0.1, 7, true).unwrap();
+        let v = Vary::spaced("gamma", 0.01, 0.1, 7, Spacing::Log).unwrap();
         assert_eq!((v.values[0], v.values[6]), (0.01, 0.1));
         assert!((v.values[3] - 0.1f64.sqrt() * 0.1).abs() < 1e-15);
-        assert!(Vary::spaced("k", 1.0, 1.0, 2, false).is_err());
-        assert!(Vary::spaced("k", 2.0, 1.0, 2, false).is_err());
-        assert!(Vary::spaced("k", 0.0, 1.0, 2, true).is_err());
-        assert!(Vary::spaced("k", 0.0, 1.0, 0, false).is_err());
+        assert!(Vary::spaced("k", 1.0, 1.0, 2, Spacing::Linear).is_err());
+        assert!(Vary::spaced("k", 2.0, 1.0, 2, Spacing::Linear).is_err());
+        assert!(Vary::spaced("k", 0.0, 1.0, 2, Spacing::Log).is_err());
+        assert!(Vary::spaced("k", 0.0, 1.0, 0, Spacing::Linear).is_err());
     }
 
     /// Records computed in any order give the same statistics; the centre
@@ -624,12 +686,12 @@ mod tests {
         })
         .unwrap();
         let mut records = out.into_inner().unwrap();
-        let forward = statistics(&groups, &records);
+        let forward = statistics(&groups, &plan.quantities(), &records);
         records.reverse();
-        assert_eq!(statistics(&groups, &records), forward);
+        assert_eq!(statistics(&groups, &plan.quantities(), &records), forward);
         let centre = records.iter().find(|r| r.job == 40).unwrap();
         assert_eq!(centre.init, vec![0.0; 4]);
-        assert_eq!(centre.flags[0].as_deref(), Some("no_perturbation"));
+        assert_eq!(centre.flags[0], Some(Flag::NoPerturbation));
         assert!(forward[0].stats["dt_x"].count > 0);
     }
 
@@ -641,7 +703,7 @@ mod tests {
         let mut plan = small_plan();
         plan.base = vec![("phi_ratio".into(), 1.1), ("gamma".into(), 0.02)];
         plan.vary
-            .push(Vary::spaced("epsilon", 0.1, 0.4, 3, false).unwrap());
+            .push(Vary::spaced("epsilon", 0.1, 0.4, 3, Spacing::Linear).unwrap());
         let s = plan.settings().unwrap();
         let back = Plan::from_settings(&s).unwrap();
         assert_eq!(back, plan);

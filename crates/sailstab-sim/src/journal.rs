@@ -13,6 +13,7 @@
 //!   I exactly once and every record present, and returns all records.
 
 use crate::ensemble::Record;
+use serde::de::DeserializeOwned;
 use serde::{Deserialize, Serialize};
 use serde_json::Value;
 use std::fs::{File, OpenOptions};
@@ -54,10 +55,15 @@ fn io(path: &Path) -> impl FnOnce(std::io::Error) -> JournalError + '_ {
     }
 }
 
+/// The settings as JSON (keys sorted).
+fn as_json(settings: &impl Serialize) -> Value {
+    serde_json::to_value(settings).unwrap_or(Value::Null)
+}
+
 /// A 64-bit FNV-1a hash of the settings' compact JSON (keys sorted), in
 /// hexadecimal: the same settings give the same hash on every machine.
-pub fn settings_hash(settings: &Value) -> String {
-    let text = settings.to_string();
+pub fn settings_hash(settings: &impl Serialize) -> String {
+    let text = as_json(settings).to_string();
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= u64::from(b);
@@ -114,7 +120,7 @@ impl Journal {
     /// Starts a new journal at `path` (which must not exist, or be empty:
     /// an existing journal is continued with [`Journal::resume`] or
     /// removed first).
-    pub fn create(path: &Path, settings: &Value) -> Result<Journal, JournalError> {
+    pub fn create(path: &Path, settings: &impl Serialize) -> Result<Journal, JournalError> {
         if std::fs::metadata(path).is_ok_and(|m| m.len() > 0) {
             return Err(invalid(
                 path,
@@ -126,7 +132,7 @@ impl Journal {
         let header = JournalHeader {
             sailstab_trajectories: JOURNAL_VERSION,
             hash: hash.clone(),
-            settings: settings.clone(),
+            settings: as_json(settings),
         };
         let mut text = serde_json::to_string(&header).unwrap_or_default();
         text.push('\n');
@@ -143,7 +149,10 @@ impl Journal {
     /// journal positioned to append. A file that is not a journal, or one
     /// of other settings, is an error; a torn last line is dropped and cut
     /// off. A missing or empty file starts a new journal.
-    pub fn resume(path: &Path, settings: &Value) -> Result<(Journal, Vec<Record>), JournalError> {
+    pub fn resume(
+        path: &Path,
+        settings: &impl Serialize,
+    ) -> Result<(Journal, Vec<Record>), JournalError> {
         if !std::fs::metadata(path).is_ok_and(|m| m.len() > 0) {
             return Ok((Journal::create(path, settings)?, Vec::new()));
         }
@@ -243,7 +252,7 @@ impl Journal {
 /// `records` (all of the shard's jobs) in job order.
 pub fn write_shard(
     w: &mut dyn Write,
-    settings: &Value,
+    settings: &impl Serialize,
     shard: (usize, usize),
     records: &[Record],
 ) -> std::io::Result<()> {
@@ -253,7 +262,7 @@ pub fn write_shard(
     let header = ShardHeader {
         sailstab_shard: SHARD_VERSION,
         hash: hash.clone(),
-        settings: settings.clone(),
+        settings: as_json(settings),
         shard: [shard.0, shard.1],
         records: sorted.len(),
     };
@@ -270,13 +279,13 @@ pub fn shard_jobs(jobs: usize, shard: (usize, usize)) -> Vec<usize> {
     (shard.0 - 1..jobs).step_by(shard.1).collect()
 }
 
-/// Reads shard files: their settings (all the same), and the records of
-/// every job exactly once, checked against `jobs_of(settings)` (the number
-/// of jobs the settings make).
-pub fn read_shards(
+/// Reads shard files: their settings (all the same, read as `S`), and the
+/// records of every job exactly once, checked against `jobs_of(settings)`
+/// (the number of jobs the settings make).
+pub fn read_shards<S: DeserializeOwned>(
     paths: &[PathBuf],
-    jobs_of: impl Fn(&Value) -> Result<usize, String>,
-) -> Result<(Value, Vec<Record>), JournalError> {
+    jobs_of: impl Fn(&S) -> Result<usize, String>,
+) -> Result<(S, Vec<Record>), JournalError> {
     let mut common: Option<(PathBuf, String, Value, usize)> = None;
     let mut seen: Vec<Option<PathBuf>> = Vec::new();
     let mut records = Vec::new();
@@ -376,6 +385,12 @@ pub fn read_shards(
             format!("shards missing: {}", missing.join(", ")),
         ));
     }
+    let settings: S = serde_json::from_value(settings).map_err(|e| {
+        invalid(
+            &p0,
+            format!("its settings are not ones this version of sailstab writes ({e})"),
+        )
+    })?;
     let jobs = jobs_of(&settings).map_err(|e| invalid(&p0, e))?;
     records.sort_by_key(|r| r.job);
     for (k, r) in records.iter().enumerate() {
@@ -407,11 +422,11 @@ mod tests {
             group: job / 3,
             ic: job % 3,
             init: vec![0.1 * job as f64, -0.05],
-            outcome: "completed".into(),
+            outcome: crate::dop853::OutcomeKind::Completed,
             steps: 100 + job,
             rhs_evaluations: 1600 + job,
             values: vec![Some(1.0 / (job + 1) as f64), None],
-            flags: vec![None, Some("horizon_too_short".into())],
+            flags: vec![None, Some(crate::damping::Flag::HorizonTooShort)],
         }
     }
 
@@ -472,7 +487,8 @@ mod tests {
         let a = write("s1.jsonl", (1, 3), &settings);
         let b = write("s2.jsonl", (2, 3), &settings);
         let c = write("s3.jsonl", (3, 3), &settings);
-        let (_, records) = read_shards(&[c.clone(), a.clone(), b.clone()], jobs_of).unwrap();
+        let (_, records): (Value, _) =
+            read_shards(&[c.clone(), a.clone(), b.clone()], jobs_of).unwrap();
         assert_eq!(records, (0..7).map(record).collect::<Vec<_>>());
         let err = |paths: &[PathBuf]| read_shards(paths, jobs_of).unwrap_err().to_string();
         assert!(err(&[a.clone(), b.clone()]).contains("shards missing: 3/3"));

@@ -25,9 +25,16 @@ pub enum SimError {
     /// The offsets are not one per state component.
     #[error("{given} offsets for a state of {dim} components")]
     Offsets { given: usize, dim: usize },
-    /// The time span or the samples do not make a run.
+    /// The time span, the samples or the integrator's settings do not make
+    /// a run.
     #[error("{0}")]
     Settings(String),
+    /// The caller stopped the work (an ensemble between trajectories).
+    #[error("interrupted")]
+    Cancelled,
+    /// Writing a record failed (an ensemble's journal).
+    #[error("{0}")]
+    Io(String),
 }
 
 /// A run of a sail: samples of the state and of the two energies on evenly
@@ -42,17 +49,34 @@ pub struct Trajectory {
     pub stats: Stats,
     /// Where the run ended (t_end unless the outcome says otherwise).
     pub t: f64,
-    /// The sample times (those up to where the run ended), the states
-    /// there, W_Γ and E_L there.
+    /// The sample times (those up to where the run ended) and the states
+    /// there.
     pub times: Vec<f64>,
     pub states: Vec<Vec<f64>>,
-    pub heat: Vec<f64>,
-    pub laser_energy: Vec<f64>,
-    /// Whether the model defines its dissipated power (else the heat is
-    /// all zeros and not to be read: [`AnySail::dissipated_power`]).
-    pub heat_defined: bool,
+    /// W_Γ and E_L at the sample times, where the model defines its
+    /// dissipated power ([`AnySail::dissipated_power`]).
+    pub energies: Option<Energies>,
     /// Peaks, damping times and heat, from the dense output.
     pub summary: Summary,
+}
+
+/// The damper's heat W_Γ and the incident laser energy E_L at a run's
+/// sample times.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Energies {
+    pub w_gamma: Vec<f64>,
+    pub e_l: Vec<f64>,
+}
+
+impl Energies {
+    /// r_H = W_Γ/E_L at every sample.
+    pub fn r_h(&self) -> Vec<f64> {
+        self.w_gamma
+            .iter()
+            .zip(&self.e_l)
+            .map(|(w, e)| r_h(*w, *e))
+            .collect()
+    }
 }
 
 /// What a run says about the decay of its perturbation (paper Sec. IV–V),
@@ -94,13 +118,9 @@ impl Trajectory {
         self.states.iter().map(|z| z[i]).collect()
     }
 
-    /// r_H at every sample.
-    pub fn r_h(&self) -> Vec<f64> {
-        self.heat
-            .iter()
-            .zip(&self.laser_energy)
-            .map(|(w, e)| r_h(*w, *e))
-            .collect()
+    /// r_H at every sample, where the model defines its heat.
+    pub fn r_h(&self) -> Option<Vec<f64>> {
+        self.energies.as_ref().map(Energies::r_h)
     }
 }
 
@@ -109,7 +129,7 @@ impl Trajectory {
 const GRID_PER_STEP: usize = 4;
 
 /// The components whose decay a summary reports: all but y and ẏ.
-pub fn decaying_components(names: &[&'static str]) -> Vec<usize> {
+pub fn decaying_components(names: &[&str]) -> Vec<usize> {
     (0..names.len())
         .filter(|&i| names[i] != "y" && names[i] != "vy")
         .collect()
@@ -205,7 +225,7 @@ fn summarise(
 /// (unnamed components 0). An unknown or repeated name is an error that
 /// lists the valid names.
 pub fn offsets_by_name(
-    names: &[&'static str],
+    names: &[&str],
     given: &[(String, f64)],
 ) -> Result<Vec<f64>, SimError> {
     let mut offsets = vec![0.0; names.len()];
@@ -258,11 +278,7 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     params: &Dop853Params,
     samples: usize,
 ) -> Result<Trajectory, SimError> {
-    if !(t_end.is_finite() && t_end > 0.0) {
-        return Err(SimError::Settings(format!(
-            "t_end = {t_end} must be finite and positive"
-        )));
-    }
+    crate::ensemble::check_horizon(t_end)?;
     params.validate().map_err(SimError::Settings)?;
     if samples < 2 {
         return Err(SimError::Settings(format!(
@@ -282,7 +298,7 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     let (run, summary) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
         let Scratch { sol, grid, rows } = &mut *scratch;
-        let run = run(sail, z0, t_end, params, samples, laser_factor, sol);
+        let run = run(sail, z0, t_end, params, samples, laser_factor, sol, heat_defined);
         let summary = summarise(
             sol,
             (grid, rows),
@@ -297,7 +313,6 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     Ok(Trajectory {
         names,
         equilibrium,
-        heat_defined,
         summary,
         ..run
     })
@@ -370,6 +385,7 @@ fn run<S: Sail<N>, const N: usize>(
     samples: usize,
     laser_factor: f64,
     sol: &mut DenseSolution,
+    heat_defined: bool,
 ) -> Trajectory {
     {
         let problem = SailProblem { sail, laser_factor };
@@ -410,9 +426,10 @@ fn run<S: Sail<N>, const N: usize>(
             t: run.t,
             times,
             states,
-            heat,
-            laser_energy: laser,
-            heat_defined: false,
+            energies: heat_defined.then_some(Energies {
+                w_gamma: heat,
+                e_l: laser,
+            }),
             summary: Summary {
                 decays: Vec::new(),
                 heat: None,
@@ -458,8 +475,8 @@ mod tests {
             "decay rate {rate} against Re λ₁ = {abscissa}"
         );
         // The heat grows and is a tiny share of the laser energy.
-        assert!(run.heat_defined);
-        let (w, e) = (*run.heat.last().unwrap(), *run.laser_energy.last().unwrap());
+        let en = run.energies.as_ref().unwrap();
+        let (w, e) = (*en.w_gamma.last().unwrap(), *en.e_l.last().unwrap());
         assert!(w > 0.0 && e > 0.0 && w < 1e-6 * e, "{w} {e}");
     }
 
@@ -493,7 +510,10 @@ mod tests {
                 assert!((x - y).abs() < 1e-8 * (1.0 + x.abs()), "{x} {y}");
             }
         }
-        let last = |r: &Trajectory| (*r.heat.last().unwrap(), *r.laser_energy.last().unwrap());
+        let last = |r: &Trajectory| {
+            let en = r.energies.as_ref().unwrap();
+            (*en.w_gamma.last().unwrap(), *en.e_l.last().unwrap())
+        };
         let ((w1, e1), (w2, e2)) = (last(&hand), last(&engine));
         assert!((w1 - w2).abs() < 1e-8 * w1 && (e1 - e2).abs() < 1e-10 * e1);
         let cross = simulate_sail(
@@ -505,7 +525,7 @@ mod tests {
             2,
         )
         .unwrap();
-        assert!(cross.heat_defined && cross.summary.heat.unwrap().w_gamma > 0.0);
+        assert!(cross.energies.is_some() && cross.summary.heat.unwrap().w_gamma > 0.0);
         let ma = MaSpec::default().resolve().unwrap();
         let mut ma_offsets = [0.0; 8];
         ma_offsets[3] = 0.01;
@@ -522,7 +542,7 @@ mod tests {
         assert!(internal.summary.heat.unwrap().w_gamma > 0.0);
         let printed =
             simulate_sail(&Engine(MaGeometry(ma)), 1.0, &ma_offsets, 50.0, &params, 2).unwrap();
-        assert!(!printed.heat_defined && printed.summary.heat.is_none());
+        assert!(printed.energies.is_none() && printed.summary.heat.is_none());
     }
 
     #[test]
@@ -575,13 +595,14 @@ mod tests {
                 p.value
             );
         };
-        let (w, e) = (*run.heat.last().unwrap(), *run.laser_energy.last().unwrap());
+        let en = run.energies.as_ref().unwrap();
+        let (w, e) = (*en.w_gamma.last().unwrap(), *en.e_l.last().unwrap());
         within("sec5.total_heat", w);
         within("sec5.laser_to_heat_ratio", e / w);
-        let r_h_max = run
-            .heat
+        let r_h_max = en
+            .w_gamma
             .iter()
-            .zip(&run.laser_energy)
+            .zip(&en.e_l)
             .skip(1)
             .map(|(w, e)| w / e)
             .fold(0.0, f64::max);

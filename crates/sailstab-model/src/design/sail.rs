@@ -52,14 +52,15 @@ pub(crate) use each_design;
 
 /// A design at a point of its coordinates ([`DesignSail::start_report`],
 /// [`DesignSail::point_report`]).
-#[derive(Debug, Clone, PartialEq, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct PointReport {
     /// The coordinates.
     pub coordinates: Vec<f64>,
     /// The mass matrix there, rows.
     pub mass_matrix: Vec<Vec<f64>>,
     /// Its condition number (largest over smallest eigenvalue; infinite
-    /// if it is singular).
+    /// if it is singular; written as `null` then).
+    #[serde(deserialize_with = "crate::params::null_as_nan")]
     pub mass_condition: f64,
     /// The validity conditions' values there, by name.
     pub conditions: Vec<(String, f64)>,

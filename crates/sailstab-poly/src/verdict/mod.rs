@@ -15,8 +15,10 @@ pub mod lienard_chipart;
 pub mod routh;
 
 /// The verdict on the zero solution of a linear system with this
-/// characteristic polynomial.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// characteristic polynomial (in documents: `asymptotically_stable`,
+/// `marginally_stable`, `unstable`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Stability {
     /// Every root in the open left half-plane.
     AsymptoticallyStable,
@@ -56,8 +58,9 @@ pub struct Verdict {
     pub basis: Basis,
 }
 
-/// What decided a verdict.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+/// What decided a verdict (in documents: `discs`, `exact`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum Basis {
     /// The guaranteed root discs, every one off the imaginary axis, with
     /// the floating Routh counts agreeing.

@@ -151,15 +151,58 @@ pub enum Outcome {
     MaxStepsReached { t: f64 },
 }
 
+/// How a run ended, without its details ([`Outcome`]'s kind): what an
+/// ensemble's records keep.
+#[derive(
+    Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, serde::Serialize, serde::Deserialize,
+)]
+#[serde(rename_all = "snake_case")]
+pub enum OutcomeKind {
+    Completed,
+    LeftValidRegion,
+    Diverged,
+    StepSizeTooSmall,
+    MaxStepsReached,
+}
+
+impl OutcomeKind {
+    /// The snake-case name (`completed`, `left_valid_region`, …).
+    pub fn name(self) -> &'static str {
+        match self {
+            OutcomeKind::Completed => "completed",
+            OutcomeKind::LeftValidRegion => "left_valid_region",
+            OutcomeKind::Diverged => "diverged",
+            OutcomeKind::StepSizeTooSmall => "step_size_too_small",
+            OutcomeKind::MaxStepsReached => "max_steps_reached",
+        }
+    }
+}
+
 impl Outcome {
+    /// The kind of ending.
+    pub fn kind(&self) -> OutcomeKind {
+        match self {
+            Outcome::Completed => OutcomeKind::Completed,
+            Outcome::LeftValidRegion { .. } => OutcomeKind::LeftValidRegion,
+            Outcome::Diverged { .. } => OutcomeKind::Diverged,
+            Outcome::StepSizeTooSmall { .. } => OutcomeKind::StepSizeTooSmall,
+            Outcome::MaxStepsReached { .. } => OutcomeKind::MaxStepsReached,
+        }
+    }
+
     /// The snake-case name (`completed`, `left_valid_region`, …).
     pub fn name(&self) -> &'static str {
+        self.kind().name()
+    }
+
+    /// Where the run ended early (None when completed).
+    pub fn t(&self) -> Option<f64> {
         match self {
-            Outcome::Completed => "completed",
-            Outcome::LeftValidRegion { .. } => "left_valid_region",
-            Outcome::Diverged { .. } => "diverged",
-            Outcome::StepSizeTooSmall { .. } => "step_size_too_small",
-            Outcome::MaxStepsReached { .. } => "max_steps_reached",
+            Outcome::Completed => None,
+            Outcome::LeftValidRegion { t, .. }
+            | Outcome::Diverged { t }
+            | Outcome::StepSizeTooSmall { t, .. }
+            | Outcome::MaxStepsReached { t } => Some(*t),
         }
     }
 }

@@ -19,37 +19,74 @@
 //!
 //! Branch labels are those of `sailstab table` for the same sweep.
 
-use crate::args::TraceArgs;
-use crate::error::CliError;
-use crate::output::{count, emit, Report};
-use crate::sail::spec;
-use crate::sweep::{poly_at, sweep, AxisFlags};
+use crate::analysis::LambdaJson;
+use crate::axis::{Axis, AxisRequest, Spacing};
+use crate::document::{count, Document};
+use crate::error::{numerical, usage, AppError};
+use crate::sail::SailRequest;
+use crate::sweep::{poly_at, sweep};
+use crate::units::si_factor;
+use crate::work::Work;
 use num_complex::Complex64;
 use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::modes::petermann_factor;
 use sailstab_poly::poly::Poly;
 use sailstab_trace::events::{find_events, Detail, Event, EventError, EventParams};
-use serde::Serialize;
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Relative offsets from t_EP at which the Petermann factor is measured.
 const OFFSETS: [f64; 2] = [1e-4, 1e-6];
 
-/// λ as JSON.
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct LambdaJson {
-    pub im: f64,
-    pub re: f64,
+/// `sailstab trace`: the events along one swept parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TraceRequest {
+    pub sail: SailRequest,
+    pub x: Axis,
+    /// The ends and number of points as given.
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+    /// Two complex pairs coalesce where their distance, relative to their
+    /// size, has a local minimum below this.
+    pub coalescence_distance: f64,
+    /// In SI units instead, from Appendix C's nominal sail.
+    pub dimensional: bool,
 }
 
-impl From<Complex64> for LambdaJson {
-    fn from(z: Complex64) -> Self {
-        LambdaJson { im: z.im, re: z.re }
+impl TraceRequest {
+    /// The default [`TraceRequest::coalescence_distance`].
+    pub const COALESCENCE_DISTANCE: f64 = 0.05;
+
+    /// The request, checked: the axis against the sail, the distance
+    /// positive.
+    pub fn new(
+        sail: SailRequest,
+        x: &AxisRequest,
+        coalescence_distance: Option<f64>,
+        dimensional: bool,
+    ) -> Result<Self, AppError> {
+        let d = coalescence_distance.unwrap_or(Self::COALESCENCE_DISTANCE);
+        if !(d.is_finite() && d > 0.0) {
+            return Err(usage(format!(
+                "--coalescence-distance {d} must be finite and positive"
+            )));
+        }
+        let axis = x.resolve("x", &sail)?;
+        Ok(TraceRequest {
+            sail,
+            x: axis,
+            from: x.from,
+            to: x.to,
+            points: x.points,
+            coalescence_distance: d,
+            dimensional,
+        })
     }
 }
 
 /// Petermann factors either side of an EP and their scaling exponents.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Petermann {
     pub above: [f64; 2],
     pub below: [f64; 2],
@@ -58,18 +95,18 @@ pub struct Petermann {
     pub offsets: [f64; 2],
 }
 
-#[derive(Debug, Clone, Copy, Serialize)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct BelowAbove {
     pub above: f64,
     pub below: f64,
 }
 
 /// The fields of one kind of event.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(untagged)]
 pub enum EventDetail {
     ExceptionalPoint {
-        direction: &'static str,
+        direction: String,
         petermann: Petermann,
         splitting_exponent: BelowAbove,
     },
@@ -78,16 +115,16 @@ pub enum EventDetail {
         relative_distance: f64,
     },
     StabilityChange {
-        direction: &'static str,
+        direction: String,
         marginal_side: bool,
     },
 }
 
 /// One event as reported.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EventJson {
     pub branches: Vec<String>,
-    pub kind: &'static str,
+    pub kind: String,
     pub lambda: LambdaJson,
     pub parameter: String,
     pub residual: f64,
@@ -96,41 +133,42 @@ pub struct EventJson {
     pub detail: EventDetail,
 }
 
-/// The report of `sailstab trace`.
-#[derive(Debug, Clone, Serialize)]
-pub struct TraceReport {
+/// The document of `sailstab trace`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TraceDocument {
     pub events: Vec<EventJson>,
     /// With `--dimensional`: `value`, `lambda` and `distance` are in SI
     /// units.
-    #[serde(skip_serializing_if = "Option::is_none")]
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub units: Option<Units>,
     pub from: f64,
-    pub model: &'static str,
+    pub model: String,
     pub over: String,
     pub params: ParamValues,
     pub points: usize,
+    #[serde(default)]
+    pub spacing: Spacing,
     pub to: f64,
 }
 
 /// The SI units of a `--dimensional` trace.
-#[derive(Debug, Clone, Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Units {
     /// `lambda` and `distance`: real parts in 1/s, imaginary in rad/s.
-    pub lambda: &'static str,
+    pub lambda: String,
     /// The time unit t_s, s, that divides them.
     pub t_s: f64,
     /// The unit of `value` (k or Γ), none for a dimensionless parameter.
-    pub value: Option<&'static str>,
+    pub value: Option<String>,
 }
 
 impl Units {
     /// Converts the events into SI units.
     fn new(sail: &AnySail, over: &str, events: &mut [EventJson]) -> Units {
         let s = sail.si_scales();
-        let (value, factor) = match over {
-            "k" => (Some(s.k_unit), s.k_s),
-            "gamma" => (Some(s.gamma_unit), s.gamma_s),
-            _ => (None, 1.0),
+        let (factor, value) = match si_factor(sail, over) {
+            Some((f, u)) => (f, Some(u)),
+            None => (1.0, None),
         };
         for e in events {
             e.value *= factor;
@@ -143,7 +181,7 @@ impl Units {
             }
         }
         Units {
-            lambda: "1/s (real part), rad/s (imaginary part)",
+            lambda: "1/s (real part), rad/s (imaginary part)".into(),
             t_s: s.t_s,
             value,
         }
@@ -151,23 +189,23 @@ impl Units {
 }
 
 /// The Petermann factor at `over` = `v` of the eigenvalue nearest `lambda`.
-fn petermann_at(base: &SailSpec, over: &str, v: f64, lambda: Complex64) -> Result<f64, CliError> {
+fn petermann_at(base: &SailSpec, over: &str, v: f64, lambda: Complex64) -> Result<f64, AppError> {
     let sail = base.with(over, v)?.resolve()?;
     let roots = Poly::new(&sail.char_poly(CharPolyRoute::Default)?)?.roots()?;
     let nearest = roots
         .nearest(lambda)
-        .ok_or_else(|| CliError::Numerical("no eigenvalues".into()))?;
+        .ok_or_else(|| numerical("no eigenvalues"))?;
     petermann_factor(&sail.jacobian()?, nearest.value())
-        .ok_or_else(|| CliError::Numerical(format!("no eigenvectors at {over} = {v}")))
+        .ok_or_else(|| numerical(format!("no eigenvectors at {over} = {v}")))
 }
 
 /// Petermann factors either side of an EP, and their scaling exponents.
-fn petermann(base: &SailSpec, over: &str, e: &Event) -> Result<Petermann, CliError> {
+fn petermann(base: &SailSpec, over: &str, e: &Event) -> Result<Petermann, AppError> {
     let at = |dir: f64, h: f64| {
         let v = e.value + dir * h * e.value.abs().max(f64::MIN_POSITIVE);
         petermann_at(base, over, v, e.lambda)
     };
-    let side = |dir: f64| -> Result<[f64; 2], CliError> {
+    let side = |dir: f64| -> Result<[f64; 2], AppError> {
         Ok([at(dir, OFFSETS[0])?, at(dir, OFFSETS[1])?])
     };
     let (below, above) = (side(-1.0)?, side(1.0)?);
@@ -181,7 +219,7 @@ fn petermann(base: &SailSpec, over: &str, e: &Event) -> Result<Petermann, CliErr
     })
 }
 
-fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliError> {
+fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, AppError> {
     let detail = match e.detail {
         Detail::ExceptionalPoint {
             to_real,
@@ -191,7 +229,8 @@ fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliEr
                 "complex_to_real"
             } else {
                 "real_to_complex"
-            },
+            }
+            .into(),
             petermann: petermann(base, over, e)?,
             splitting_exponent: BelowAbove { above, below },
         },
@@ -207,7 +246,8 @@ fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliEr
                 "destabilising"
             } else {
                 "stabilising"
-            },
+            }
+            .into(),
             marginal_side: marginal,
         },
     };
@@ -217,7 +257,7 @@ fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliEr
             .iter()
             .map(|b| format!("lambda{}", b + 1))
             .collect(),
-        kind: e.kind(),
+        kind: e.kind().into(),
         lambda: e.lambda.into(),
         parameter: over.to_string(),
         residual: e.residual,
@@ -226,7 +266,7 @@ fn event_json(base: &SailSpec, over: &str, e: &Event) -> Result<EventJson, CliEr
     })
 }
 
-impl fmt::Display for TraceReport {
+impl fmt::Display for TraceDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let over = &self.over;
         let units = match &self.units {
@@ -235,6 +275,7 @@ impl fmt::Display for TraceReport {
                 "SI: lambda in {}{}",
                 u.lambda,
                 u.value
+                    .as_deref()
                     .map_or(String::new(), |x| format!(", {over} in {x}"))
             ),
         };
@@ -278,48 +319,68 @@ impl fmt::Display for TraceReport {
     }
 }
 
-impl Report for TraceReport {}
+impl Document for TraceDocument {}
 
-/// Runs `sailstab trace`.
-pub fn run(a: &TraceArgs) -> Result<(), CliError> {
-    let (format, sink) = a.out.prepare::<TraceReport>("trace")?;
-    emit(&compute(a)?, format, sink)
-}
-
-/// The events the flags ask for.
-pub fn compute(a: &TraceArgs) -> Result<TraceReport, CliError> {
-    let d = a.coalescence_distance;
-    if !(d.is_finite() && d > 0.0) {
-        return Err(CliError::Usage(format!(
-            "--coalescence-distance {d} must be finite and positive"
-        )));
-    }
-    let base = spec(&a.sail)?;
-    let sail = base.resolve()?;
-    let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
-    let tracked = sweep(&base, &axis)?;
+/// The events the request asks for.
+pub fn trace(r: &TraceRequest, work: &Work) -> Result<TraceDocument, AppError> {
+    let base = r.sail.spec();
+    let sail = r.sail.sail()?;
+    let tracked = sweep(base, &r.x, work)?;
     let params = EventParams {
-        coalescence_distance: d,
+        coalescence_distance: r.coalescence_distance,
     };
-    let over = axis.name.as_str();
+    let over = r.x.name.as_str();
     let events =
-        find_events(&tracked, |v| poly_at(&base, over, v), &params).map_err(|e| match e {
+        find_events(&tracked, |v| poly_at(base, over, v), &params).map_err(|e| match e {
             EventError::Family(c) => c,
-            other => CliError::Numerical(other.to_string()),
+            other => numerical(other.to_string()),
         })?;
     let mut events = events
         .iter()
-        .map(|e| event_json(&base, over, e))
+        .map(|e| event_json(base, over, e))
         .collect::<Result<Vec<_>, _>>()?;
-    let units = a.dimensional.then(|| Units::new(&sail, over, &mut events));
-    Ok(TraceReport {
+    let units = r.dimensional.then(|| Units::new(&sail, over, &mut events));
+    Ok(TraceDocument {
         events,
         units,
-        from: a.x.from,
-        model: sail.name(),
-        over: axis.name.clone(),
+        from: r.from,
+        model: sail.name().to_string(),
+        over: over.to_string(),
         params: sail.values(),
-        points: a.x.points,
-        to: a.x.to,
+        points: r.points,
+        spacing: r.x.spacing,
+        to: r.to,
     })
+}
+
+/// An event as a figure marks it: where, and of which kind.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    pub value: f64,
+    pub kind: String,
+}
+
+/// The events along a table's sweep ([`find_events`] on its tracked
+/// branches, without the Petermann factors), for a figure to mark; `base`
+/// and `over` give the polynomial at a value of the swept parameter.
+pub fn marks(
+    base: &SailSpec,
+    over: &str,
+    tracked: &sailstab_trace::track::Tracked,
+) -> Result<Vec<Mark>, AppError> {
+    let params = EventParams {
+        coalescence_distance: TraceRequest::COALESCENCE_DISTANCE,
+    };
+    let events =
+        find_events(tracked, |v| poly_at(base, over, v), &params).map_err(|e| match e {
+            EventError::Family(c) => c,
+            other => numerical(other.to_string()),
+        })?;
+    Ok(events
+        .iter()
+        .map(|e| Mark {
+            value: e.value,
+            kind: e.kind().into(),
+        })
+        .collect())
 }

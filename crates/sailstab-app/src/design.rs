@@ -5,27 +5,48 @@
 //! (as `eig` does), a printed k_min or φ_min by the verdict on either side
 //! of it.
 
-use crate::args::DesignCheckArgs;
-use crate::eig::{self, EigReport};
-use crate::error::CliError;
-use crate::output::{emit_checked, Report};
-use crate::report::analyse;
-use sailstab_model::any::{AnySail, CharPolyRoute, SailSpec};
+use crate::analysis::analyse;
+use crate::document::Document;
+use crate::eig::{linearised, EigDocument};
+use crate::error::{usage, AppError};
+use crate::sail::SailRequest;
+use sailstab_model::any::{AnySail, CharPolyRoute};
+use sailstab_model::design::file::Design;
 use sailstab_model::design::sail::PointReport;
 use sailstab_poly::poly::Poly;
-use serde::Serialize;
+use sailstab_poly::verdict::Stability;
+use serde::{Deserialize, Serialize};
 use std::fmt;
+use std::path::PathBuf;
+use std::sync::Arc;
+
+/// `sailstab design check`: a design file and the values to check it at.
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignCheckRequest {
+    pub file: PathBuf,
+    pub design: Arc<Design>,
+    pub sail: SailRequest,
+}
+
+impl DesignCheckRequest {
+    /// The file, read and checked, and the values given over its defaults.
+    pub fn new(file: PathBuf, given: Vec<(String, f64)>) -> Result<Self, AppError> {
+        let design = Arc::new(Design::read(&file)?);
+        let sail = SailRequest::design(design.clone(), given)?;
+        Ok(DesignCheckRequest { file, design, sail })
+    }
+}
 
 /// A parameter at the point checked.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct ParamJson {
-    pub name: &'static str,
+    pub name: String,
     pub value: f64,
-    pub range: &'static str,
+    pub range: String,
 }
 
 /// A point mass.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct MassJson {
     pub name: String,
     pub mass: f64,
@@ -33,15 +54,15 @@ pub struct MassJson {
 
 /// A printed boundary (k_min, φ_min) and the verdicts just below and just
 /// above it (relative step [`BOUNDARY_STEP`]).
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BoundaryCheck {
     /// `k_min` or `phi_min`.
-    pub name: &'static str,
+    pub name: String,
     /// The parameter it bounds (`k`, `phi`).
-    pub parameter: &'static str,
+    pub parameter: String,
     pub value: f64,
-    pub below: &'static str,
-    pub above: &'static str,
+    pub below: Stability,
+    pub above: Stability,
     /// The verdict changes across it.
     pub confirmed: bool,
 }
@@ -50,13 +71,13 @@ pub struct BoundaryCheck {
 /// its two sides are taken.
 pub const BOUNDARY_STEP: f64 = 1e-4;
 
-/// The report of `sailstab design check`.
-#[derive(Serialize)]
-pub struct DesignReport {
+/// The document of `sailstab design check`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct DesignDocument {
     pub file: String,
-    pub name: &'static str,
+    pub name: String,
     pub description: String,
-    pub units: &'static str,
+    pub units: String,
     pub coordinates: Vec<String>,
     pub parameters: Vec<ParamJson>,
     pub masses: Vec<MassJson>,
@@ -71,29 +92,20 @@ pub struct DesignReport {
     pub at_equilibrium: PointReport,
     pub boundaries: Vec<BoundaryCheck>,
     /// The linearisation, as `eig` reports it.
-    pub eig: EigReport,
+    pub eig: EigDocument,
 }
 
-impl Report for DesignReport {}
+impl Document for DesignDocument {}
 
-/// Runs `sailstab design check`.
-pub fn run(a: &DesignCheckArgs) -> Result<(), CliError> {
-    emit_checked("design check", &a.out, || report(a))
-}
-
-/// The report for the file and values the flags give.
-pub fn report(a: &DesignCheckArgs) -> Result<DesignReport, CliError> {
-    let design = crate::sail::design(&a.file)?;
-    let mut spec = SailSpec::design(design.clone());
-    for (name, v) in &a.set {
-        spec.set(name, *v)
-            .map_err(|e| CliError::Usage(format!("--set {name}: {e}")))?;
-    }
+/// The design checked at the request's values.
+pub fn design_check(r: &DesignCheckRequest) -> Result<DesignDocument, AppError> {
+    let design = &r.design;
+    let spec = r.sail.spec();
     let sail = spec.resolve()?;
     let AnySail::Design(d) = &sail else {
-        return Err(CliError::Usage("not a design".into()));
+        return Err(usage("not a design"));
     };
-    let eig = eig::report(&sail, false)?;
+    let eig = linearised(&sail, false)?;
     let at_equilibrium = d.point_report(&eig.equilibrium.equilibrium.state);
     let (mirrors, forces, generalised_forces) = design.counts();
     let mut boundaries = Vec::new();
@@ -105,7 +117,7 @@ pub fn report(a: &DesignCheckArgs) -> Result<DesignReport, CliError> {
         if spec.param(parameter).is_none() {
             continue;
         }
-        let verdict = |v: f64| -> Result<&'static str, CliError> {
+        let verdict = |v: f64| -> Result<Stability, AppError> {
             let p = spec.with(parameter, v)?.resolve()?;
             Ok(analyse(&Poly::new(&p.char_poly(CharPolyRoute::Default)?)?)?.stability())
         };
@@ -114,28 +126,28 @@ pub fn report(a: &DesignCheckArgs) -> Result<DesignReport, CliError> {
             verdict(value * (1.0 + BOUNDARY_STEP))?,
         );
         boundaries.push(BoundaryCheck {
-            name,
-            parameter,
+            name: name.into(),
+            parameter: parameter.into(),
             value,
             below,
             above,
             confirmed: below != above,
         });
     }
-    Ok(DesignReport {
+    Ok(DesignDocument {
         file: design.origin.clone(),
-        name: design.name,
+        name: design.name.to_string(),
         description: design.description.clone(),
-        units: design.units.name(),
+        units: design.units.name().to_string(),
         coordinates: design.coordinates.clone(),
         parameters: design
             .param_info
             .iter()
             .zip(d.values())
             .map(|(p, v)| ParamJson {
-                name: p.name,
+                name: p.name.to_string(),
                 value: *v,
-                range: p.range,
+                range: p.range.to_string(),
             })
             .collect(),
         masses: design
@@ -185,7 +197,7 @@ fn point(f: &mut fmt::Formatter<'_>, coordinates: &[String], p: &PointReport) ->
     Ok(())
 }
 
-impl fmt::Display for DesignReport {
+impl fmt::Display for DesignDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
@@ -260,7 +272,8 @@ impl fmt::Display for DesignReport {
         writeln!(
             f,
             "stability: {} (spectral abscissa {:.6e})",
-            self.eig.stability, self.eig.spectral_abscissa.value
+            self.eig.stability.as_str(),
+            self.eig.spectral_abscissa.value
         )?;
         for b in &self.boundaries {
             writeln!(
@@ -268,9 +281,9 @@ impl fmt::Display for DesignReport {
                 "printed {} = {:.10e}: {} at {}(1 - {BOUNDARY_STEP:e}), {} at {}(1 + {BOUNDARY_STEP:e}): {}",
                 b.name,
                 b.value,
-                b.below,
+                b.below.as_str(),
                 b.name,
-                b.above,
+                b.above.as_str(),
                 b.name,
                 if b.confirmed {
                     "the verdict changes there"

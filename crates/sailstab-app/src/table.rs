@@ -3,24 +3,50 @@
 //! (no radii: see [`crate::sweep::sweep`]).
 //!
 //! CSV: header `{over},re1,im1,…,reN,imN,spectral_abscissa`, one row per
-//! value. JSON: `{"over", "model", "values", "branches": [{"label",
-//! "points": [[value, re, im], …]}], "spectral_abscissa": [[value, s], …],
-//! "refined_steps", "unresolved_steps"}`. Labels: `lambda1` … in the paper's
+//! value. JSON: `{"over", "spacing", "model", "params", "values",
+//! "branches": [{"label", "points": [[value, re, im], …]}],
+//! "spectral_abscissa": [[value, s], …], "refined_steps",
+//! "unresolved_steps"}` (and `"units"` in SI), read back by
+//! [`TableDocument`]'s `Deserialize`. Labels: `lambda1` … in the paper's
 //! order at the first value (largest real part first, positive imaginary part
 //! first within a pair). The sweep runs in one piece per thread (one per
 //! core, or `RAYON_NUM_THREADS`), stitched at the shared end points.
 
-use crate::args::TableArgs;
-use crate::error::CliError;
-use crate::output::{emit, Format, Report};
-use crate::sail::spec;
-use crate::sweep::{sweep, AxisFlags};
+use crate::axis::{Axis, AxisRequest, Spacing};
+use crate::document::{push_num, Document, Format};
+use crate::error::AppError;
+use crate::sail::SailRequest;
+use crate::sweep::sweep;
+use crate::units::si_factor;
+use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_model::any::AnySail;
+use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_trace::track::Tracked;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde::{Deserialize, Deserializer};
 use std::fmt::{self, Write as _};
 use std::io::Write;
+
+/// `sailstab table`: the eigenvalues of a sail along one swept parameter.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRequest {
+    pub sail: SailRequest,
+    pub x: Axis,
+    /// In SI units instead, from Appendix C's nominal sail.
+    pub dimensional: bool,
+}
+
+impl TableRequest {
+    /// The request, its axis checked against the sail.
+    pub fn new(sail: SailRequest, x: &AxisRequest, dimensional: bool) -> Result<Self, AppError> {
+        let x = x.resolve("x", &sail)?;
+        Ok(TableRequest {
+            sail,
+            x,
+            dimensional,
+        })
+    }
+}
 
 fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
     t.branches
@@ -51,13 +77,6 @@ fn write_csv(t: &Tracked, header: &str, w: &mut dyn Write) -> std::io::Result<()
         }
     }
     Ok(())
-}
-
-/// Appends the shortest round-trip digits (Żmij, the `zmij` crate) of `x`; returns their range.
-fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::ops::Range<usize> {
-    let a = s.len();
-    s.extend_from_slice(buf.format(x).as_bytes());
-    a..s.len()
 }
 
 /// Rows `a..b` of the CSV table. A branch that is the exact conjugate of
@@ -114,45 +133,49 @@ fn format_rows(t: &Tracked, a: usize, b: usize, s: &mut Vec<u8>) {
     }
 }
 
-/// The report of `sailstab table`: the tracked branches along the axis.
-pub struct TableReport {
+/// The document of `sailstab table`: the tracked branches along the axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableDocument {
     pub over: String,
-    pub model: &'static str,
+    pub spacing: Spacing,
+    pub model: String,
+    /// The base point's resolved parameters (the minima of a ratio axis
+    /// among them).
+    pub params: ParamValues,
     pub tracked: Tracked,
     /// With `--dimensional`: the values are in SI units.
     pub units: Option<Units>,
 }
 
 /// The SI units of a `--dimensional` table.
-#[derive(serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
 pub struct Units {
     /// Real parts in 1/s, imaginary parts in rad/s.
-    pub lambda: &'static str,
+    pub lambda: String,
     /// The time unit t_s, s, that divides the eigenvalues.
     pub t_s: f64,
     /// The swept parameter's unit (k or Γ), none for a dimensionless one.
-    pub x: Option<&'static str>,
+    pub x: Option<String>,
 }
 
 impl Units {
-    /// Converts `t` into SI units: eigenvalues divided by t_s, a swept k or
-    /// Γ multiplied by its unit.
+    /// Converts `t` into SI units: eigenvalues divided by t_s, a swept
+    /// parameter with a unit multiplied by it.
     fn new(sail: &AnySail, over: &str, t: &mut Tracked) -> Units {
-        let s = sail.si_scales();
-        let (x, factor) = match over {
-            "k" => (Some(s.k_unit), s.k_s),
-            "gamma" => (Some(s.gamma_unit), s.gamma_s),
-            _ => (None, 1.0),
+        let t_s = sail.si_scales().t_s;
+        let (factor, x) = match si_factor(sail, over) {
+            Some((f, u)) => (f, Some(u)),
+            None => (1.0, None),
         };
         for v in &mut t.values {
             *v *= factor;
         }
         for z in t.branches.iter_mut().flatten() {
-            *z /= s.t_s;
+            *z /= t_s;
         }
         Units {
-            lambda: "1/s (real parts), rad/s (imaginary parts)",
-            t_s: s.t_s,
+            lambda: "1/s (real parts), rad/s (imaginary parts)".into(),
+            t_s,
             x,
         }
     }
@@ -165,14 +188,15 @@ fn ascii_unit(unit: &str) -> String {
         .replace(' ', "_")
 }
 
-impl TableReport {
+impl TableDocument {
     /// The CSV header: `{over},re1,im1,…,spectral_abscissa`, with unit
     /// suffixes in SI (`gamma_kg_per_s`, `re1_per_s`, `im1_rad_per_s`).
     fn header(&self) -> String {
         let (x, re, im, sa) = match &self.units {
             None => (String::new(), "", "", ""),
             Some(u) => (
-                u.x.map_or(String::new(), |x| format!("_{}", ascii_unit(x))),
+                u.x.as_deref()
+                    .map_or(String::new(), |x| format!("_{}", ascii_unit(x))),
                 "_per_s",
                 "_rad_per_s",
                 "_per_s",
@@ -202,16 +226,18 @@ where
 }
 
 /// `{"label", "points": [[value, re, im], …]}`.
-#[derive(serde::Serialize)]
-struct Branch<P: Serialize> {
+#[derive(serde::Serialize, Deserialize)]
+struct Branch<P> {
     label: String,
     points: P,
 }
 
-impl Serialize for TableReport {
+/// The branches written as they are made, from the tracked values (a
+/// table of 10⁵ points is never copied into points).
+impl Serialize for TableDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let t = &self.tracked;
-        let mut doc = s.serialize_struct("TableReport", 7)?;
+        let mut doc = s.serialize_struct("TableDocument", 10)?;
         let branches = Items(|| {
             t.branches.iter().enumerate().map(|(b, z)| Branch {
                 label: format!("lambda{}", b + 1),
@@ -219,10 +245,12 @@ impl Serialize for TableReport {
             })
         });
         doc.serialize_field("branches", &branches)?;
-        doc.serialize_field("model", self.model)?;
+        doc.serialize_field("model", &self.model)?;
         doc.serialize_field("over", &self.over)?;
+        doc.serialize_field("params", &self.params)?;
         doc.serialize_field("refined_steps", &t.refined_steps)?;
         let sa = Items(|| (0..t.values.len()).map(|i| [t.values[i], spectral_abscissa(t, i)]));
+        doc.serialize_field("spacing", &self.spacing)?;
         doc.serialize_field("spectral_abscissa", &sa)?;
         if let Some(u) = &self.units {
             doc.serialize_field("units", u)?;
@@ -233,9 +261,122 @@ impl Serialize for TableReport {
     }
 }
 
+impl TableDocument {
+    /// The CSV form read back (`NAME,re1,im1,…,spectral_abscissa`, the SI
+    /// form's unit suffixes included): the values and branches; the
+    /// spacing as given (the CSV form does not hold it), the model and
+    /// parameters unknown.
+    pub fn read_csv(text: &str, spacing: Spacing) -> Result<TableDocument, String> {
+        let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+        let header: Vec<String> = rdr
+            .headers()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(String::from)
+            .collect();
+        let si = header.get(1).map(String::as_str) == Some("re1_per_s");
+        let (re1, im1) = if si {
+            ("re1_per_s", "im1_rad_per_s")
+        } else {
+            ("re1", "im1")
+        };
+        let n = header.len();
+        if n < 4
+            || header[1] != re1
+            || header[2] != im1
+            || !header[n - 1].starts_with("spectral_abscissa")
+            || (n - 2) % 2 != 0
+        {
+            return Err("not a table CSV output (NAME,re1,im1,…,spectral_abscissa)".into());
+        }
+        let branches = (n - 2) / 2;
+        let mut values = Vec::new();
+        let mut z: Vec<Vec<Complex64>> = vec![Vec::new(); branches];
+        for (k, row) in rdr.deserialize::<Vec<f64>>().enumerate() {
+            let row = row.map_err(|e| format!("line {}: {e}", k + 2))?;
+            values.push(row[0]);
+            for (b, zb) in z.iter_mut().enumerate() {
+                zb.push(Complex64::new(row[1 + 2 * b], row[2 + 2 * b]));
+            }
+        }
+        Ok(TableDocument {
+            over: header[0].clone(),
+            spacing,
+            model: String::new(),
+            params: no_params(),
+            tracked: Tracked {
+                values,
+                branches: z,
+                refined_steps: 0,
+                unresolved_steps: 0,
+            },
+            units: si.then(|| Units {
+                lambda: "1/s (real parts), rad/s (imaginary parts)".into(),
+                t_s: f64::NAN,
+                x: None,
+            }),
+        })
+    }
+}
+
+/// The JSON form as it is read.
+#[derive(Deserialize)]
+struct TableJson {
+    branches: Vec<Branch<Vec<[f64; 3]>>>,
+    model: String,
+    over: String,
+    #[serde(default = "no_params")]
+    params: ParamValues,
+    refined_steps: usize,
+    #[serde(default)]
+    spacing: Spacing,
+    units: Option<Units>,
+    unresolved_steps: usize,
+    values: Vec<f64>,
+}
+
+fn no_params() -> ParamValues {
+    ParamValues(Default::default())
+}
+
+impl<'de> Deserialize<'de> for TableDocument {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let j = TableJson::deserialize(d)?;
+        let n = j.values.len();
+        let branches = j
+            .branches
+            .iter()
+            .map(|b| {
+                if b.points.len() != n {
+                    return Err(D::Error::custom(format!(
+                        "branch {} has {} points for {n} values",
+                        b.label,
+                        b.points.len()
+                    )));
+                }
+                Ok(b.points.iter().map(|p| Complex64::new(p[1], p[2])).collect())
+            })
+            .collect::<Result<Vec<Vec<Complex64>>, D::Error>>()?;
+        Ok(TableDocument {
+            over: j.over,
+            spacing: j.spacing,
+            model: j.model,
+            params: j.params,
+            tracked: Tracked {
+                values: j.values,
+                branches,
+                refined_steps: j.refined_steps,
+                unresolved_steps: j.unresolved_steps,
+            },
+            units: j.units,
+        })
+    }
+}
+
 /// Aligned columns: the swept value, each branch's real and imaginary
 /// parts, the spectral abscissa.
-impl fmt::Display for TableReport {
+impl fmt::Display for TableDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let t = &self.tracked;
         let units = match &self.units {
@@ -243,7 +384,8 @@ impl fmt::Display for TableReport {
             Some(u) => format!(
                 "SI: {}{}",
                 u.lambda,
-                u.x.map_or(String::new(), |x| format!(", {} in {x}", self.over))
+                u.x.as_deref()
+                    .map_or(String::new(), |x| format!(", {} in {x}", self.over))
             ),
         };
         writeln!(
@@ -267,7 +409,7 @@ impl fmt::Display for TableReport {
     }
 }
 
-impl Report for TableReport {
+impl Document for TableDocument {
     const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
 
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
@@ -275,25 +417,32 @@ impl Report for TableReport {
     }
 }
 
-/// Runs `sailstab table`.
-pub fn run(a: &TableArgs) -> Result<(), CliError> {
-    let (format, sink) = a.out.prepare::<TableReport>("table")?;
-    emit(&compute(a)?, format, sink)
+/// The table the request asks for.
+pub fn table(r: &TableRequest, work: &Work) -> Result<TableDocument, AppError> {
+    let base = r.sail.spec();
+    let sail = r.sail.sail()?;
+    let tracked = sweep(base, &r.x, work)?;
+    let mut doc = TableDocument {
+        over: r.x.name.clone(),
+        spacing: r.x.spacing,
+        model: sail.name().to_string(),
+        params: sail.values(),
+        tracked,
+        units: None,
+    };
+    if r.dimensional {
+        doc.to_si(&sail);
+    }
+    Ok(doc)
 }
 
-/// The table the flags ask for.
-pub fn compute(a: &TableArgs) -> Result<TableReport, CliError> {
-    let base = spec(&a.sail)?;
-    let sail = base.resolve()?;
-    let axis = AxisFlags::from(&a.x).resolve(&base, &a.sail)?;
-    let mut tracked = sweep(&base, &axis)?;
-    let units = a
-        .dimensional
-        .then(|| Units::new(&sail, &axis.name, &mut tracked));
-    Ok(TableReport {
-        over: axis.name,
-        model: sail.name(),
-        tracked,
-        units,
-    })
+impl TableDocument {
+    /// Converts a non-dimensional table of `sail` into SI units
+    /// (eigenvalues divided by t_s, a swept parameter with a unit
+    /// multiplied by it) and returns the swept parameter's factor.
+    pub fn to_si(&mut self, sail: &AnySail) -> f64 {
+        let factor = si_factor(sail, &self.over).map_or(1.0, |f| f.0);
+        self.units = Some(Units::new(sail, &self.over, &mut self.tracked));
+        factor
+    }
 }

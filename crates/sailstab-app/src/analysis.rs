@@ -1,20 +1,19 @@
-//! The roots-and-verdict part of the JSON documents, specified once:
+//! The roots-and-verdict part of the documents, specified once:
 //! `"roots"`/`"eigenvalues"`: `[{"re", "im", "radius", "multiplicity"}]`,
 //! `"stability"`: `asymptotically_stable` | `marginally_stable` | `unstable`,
-//! `"routh_hurwitz"`: `{"rhp", "imag_axis", "lhp", "hurwitz": [Δ1…Δn],
-//! "lienard_chipart", "consistent_with_discs"}`, `"spectral_abscissa"`:
-//! `{"value", "radius"}`.
+//! `"verdict_basis"`: `discs` | `exact`, `"routh_hurwitz"`: `{"rhp",
+//! "imag_axis", "lhp", "hurwitz": [Δ1…Δn], "lienard_chipart",
+//! "consistent_with_discs"}`, `"spectral_abscissa"`: `{"value", "radius"}`.
 //!
 //! Fields are declared in alphabetical order, as every JSON object of the
 //! tool writes its keys. The readable root rows are here too ([`root_rows`]).
 
-use crate::error::CliError;
+use crate::error::AppError;
+use num_complex::Complex64;
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::RootParams;
-use sailstab_poly::roots::{find_roots_batch, Kernel, Root, Roots};
-use sailstab_poly::verdict::{classify, classify_all_with, Verdict};
-use serde::Serialize;
-use std::borrow::Cow;
+use sailstab_poly::roots::{find_roots_batch, Kernel, Root, RootParams, Roots};
+use sailstab_poly::verdict::{classify, classify_all_with, Basis as VerdictBasis, Stability, Verdict};
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
 /// Roots, verdict and Routh–Hurwitz data of `p`.
@@ -23,23 +22,25 @@ pub struct Analysis {
     pub verdict: Verdict,
 }
 
-/// Finds the roots of `p` and classifies it; non-convergence is exit status 1.
-pub fn analyse(p: &Poly) -> Result<Analysis, CliError> {
+/// Finds the roots of `p` and classifies it; non-convergence is a numerical
+/// failure.
+pub fn analyse(p: &Poly) -> Result<Analysis, AppError> {
     let roots = p.roots()?;
     let verdict = classify(p, &roots);
     Ok(Analysis { roots, verdict })
 }
 
 /// [`analyse`] for many polynomials: the roots in batches
-/// ([`find_roots_batch`]), the first failure being the error, then the
-/// verdicts in batches ([`classify_all_with`]), by `kernel`. Runs `runs` (≥ 1) times and
-/// returns the last run's analyses with the fastest run's times in seconds:
-/// (roots with radii, everything).
+/// ([`find_roots_batch`]), the first failure being the error (`line` names
+/// it), then the verdicts in batches ([`classify_all_with`]), by `kernel`.
+/// Runs `runs` (≥ 1) times and returns the last run's analyses with the
+/// fastest run's times in seconds: (roots with radii, everything).
 pub fn analyse_all(
     polys: &[Poly],
     runs: u32,
     kernel: Kernel,
-) -> Result<(impl Iterator<Item = Analysis>, (f64, f64)), CliError> {
+    line: impl Fn(usize) -> String,
+) -> Result<(Vec<Analysis>, (f64, f64)), AppError> {
     let (mut found, mut best) = ((Vec::new(), Vec::new()), (f64::INFINITY, f64::INFINITY));
     for _ in 0..runs.max(1) {
         // The previous run's results are freed first, as a single run finds them.
@@ -51,8 +52,9 @@ pub fn analyse_all(
         };
         let roots = find_roots_batch(polys, &params)
             .into_iter()
-            .map(|r| r.map_err(|e| CliError::Numerical(e.to_string())))
-            .collect::<Result<Vec<Roots>, CliError>>()?;
+            .enumerate()
+            .map(|(i, r)| r.map_err(|e| AppError::Numerical(format!("{}: {e}", line(i)))))
+            .collect::<Result<Vec<Roots>, AppError>>()?;
         let half = start.elapsed().as_secs_f64();
         let verdicts = classify_all_with(polys, &roots, kernel);
         let all = start.elapsed().as_secs_f64();
@@ -61,22 +63,29 @@ pub fn analyse_all(
             best = (half, all);
         }
     }
-    // Paired only as they are printed, without a vector of them.
     let analyses = found
         .0
         .into_iter()
         .zip(found.1)
-        .map(|(roots, verdict)| Analysis { roots, verdict });
+        .map(|(roots, verdict)| Analysis { roots, verdict })
+        .collect();
     Ok((analyses, best))
 }
 
-/// A root as JSON: `{"im", "multiplicity", "radius", "re"}`.
-#[derive(Debug, Clone, Serialize)]
+/// A root (or a cluster) as documents carry it: `{"im", "multiplicity",
+/// "radius", "re"}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct RootJson {
     pub im: f64,
     pub multiplicity: usize,
     pub radius: f64,
     pub re: f64,
+}
+
+impl RootJson {
+    pub fn value(&self) -> Complex64 {
+        Complex64::new(self.re, self.im)
+    }
 }
 
 impl From<&Root> for RootJson {
@@ -90,33 +99,19 @@ impl From<&Root> for RootJson {
     }
 }
 
-/// The Routh–Hurwitz part of a verdict as JSON.
-#[derive(Serialize)]
-pub struct RouthHurwitzJson<'a> {
+/// The Routh–Hurwitz part of a verdict.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct RouthHurwitzJson {
     pub consistent_with_discs: bool,
-    pub hurwitz: Cow<'a, [f64]>,
+    pub hurwitz: Vec<f64>,
     pub imag_axis: usize,
     pub lhp: usize,
     pub lienard_chipart: bool,
     pub rhp: usize,
 }
 
-impl RouthHurwitzJson<'_> {
-    /// The same view owning its determinants.
-    pub fn into_owned(self) -> RouthHurwitzJson<'static> {
-        RouthHurwitzJson {
-            consistent_with_discs: self.consistent_with_discs,
-            hurwitz: Cow::Owned(self.hurwitz.into_owned()),
-            imag_axis: self.imag_axis,
-            lhp: self.lhp,
-            lienard_chipart: self.lienard_chipart,
-            rhp: self.rhp,
-        }
-    }
-}
-
-/// The spectral abscissa with its radius as JSON.
-#[derive(Serialize)]
+/// The spectral abscissa max Re λ with its radius.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SpectralAbscissaJson {
     pub radius: f64,
     pub value: f64,
@@ -127,11 +122,11 @@ impl Analysis {
         self.roots.roots.iter().map(RootJson::from).collect()
     }
 
-    pub fn routh_hurwitz_json(&self) -> RouthHurwitzJson<'_> {
+    pub fn routh_hurwitz_json(&self) -> RouthHurwitzJson {
         let v = &self.verdict;
         RouthHurwitzJson {
             consistent_with_discs: v.consistent,
-            hurwitz: Cow::Borrowed(v.hurwitz.as_slice()),
+            hurwitz: v.hurwitz.to_vec(),
             imag_axis: v.routh.counts.imag_axis,
             lhp: v.routh.counts.lhp,
             lienard_chipart: v.lienard_chipart,
@@ -139,13 +134,13 @@ impl Analysis {
         }
     }
 
-    pub fn stability(&self) -> &'static str {
-        self.verdict.stability.as_str()
+    pub fn stability(&self) -> Stability {
+        self.verdict.stability
     }
 
-    /// `discs` or `exact`: what decided the verdict.
-    pub fn verdict_basis(&self) -> &'static str {
-        self.verdict.basis.as_str()
+    /// What decided the verdict.
+    pub fn verdict_basis(&self) -> VerdictBasis {
+        self.verdict.basis
     }
 
     pub fn spectral_abscissa_json(&self) -> SpectralAbscissaJson {
@@ -154,14 +149,22 @@ impl Analysis {
     }
 }
 
-/// The readable rows of `roots`: a header and one line per root or cluster.
-pub fn root_rows(f: &mut dyn fmt::Write, roots: &Roots) -> fmt::Result {
+/// How the readable output names a verdict's basis.
+pub fn basis_words(basis: VerdictBasis) -> &'static str {
+    match basis {
+        VerdictBasis::Exact => "exact counts",
+        _ => "root discs",
+    }
+}
+
+/// The readable rows of roots: a header and one line per root or cluster.
+pub fn root_rows(f: &mut dyn fmt::Write, roots: &[RootJson]) -> fmt::Result {
     writeln!(
         f,
         "  {:>24} {:>24} {:>10} {:>4}",
         "re", "im", "radius", "mult"
     )?;
-    for r in &roots.roots {
+    for r in roots {
         writeln!(
             f,
             "  {:>24.16e} {:>24.16e} {:>10.2e} {:>4}",
@@ -169,4 +172,17 @@ pub fn root_rows(f: &mut dyn fmt::Write, roots: &Roots) -> fmt::Result {
         )?;
     }
     Ok(())
+}
+
+/// An eigenvalue λ without a radius: `{"im", "re"}`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LambdaJson {
+    pub im: f64,
+    pub re: f64,
+}
+
+impl From<Complex64> for LambdaJson {
+    fn from(z: Complex64) -> Self {
+        LambdaJson { im: z.im, re: z.re }
+    }
 }

@@ -8,39 +8,73 @@
 //! "radius", "kind", "residual"}]}`; `kind` is `complex_to_real` (a pair
 //! turns real as Γ grows), `real_to_complex`, or `double_real_root`.
 //! `ep-curve` JSON: `{"model", "x", "curve": [{X, "k", "k_ratio", "points":
-//! [{"gamma", "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind"}], "note"}],
-//! "points": [{X, "k", "k_ratio", "gamma", "gamma_over_sqrt_k_ratio",
-//! "lambda", "kind"}]}`: `curve` has a row for every requested value (its
+//! [{"gamma", "gamma_over_sqrt_k_ratio", "lambda": {…}, "kind", "radius",
+//! "residual"}], "note"}], "points": [{X, "k", "k_ratio", "gamma",
+//! "gamma_over_sqrt_k_ratio", "lambda", "kind", "radius", "residual"}]}`:
+//! `curve` has a row for every requested value (its
 //! `points` empty and a `note` where there is no exceptional point),
 //! `points` every exceptional point with its row's values; X is the swept
 //! parameter's value under its name, and `k`, `k_ratio`,
 //! `gamma_over_sqrt_k_ratio` appear where the model has k and k_min.
 
-use crate::args::{EpArgs, EpCurveArgs, LocateCommand};
-use crate::error::CliError;
-use crate::output::{count, emit, emit_checked, Report};
-use crate::sail::spec;
-use crate::sweep::AxisFlags;
-use crate::trace::LambdaJson;
+use crate::analysis::LambdaJson;
+use crate::axis::{Axis, AxisRequest};
+use crate::document::{count, Document};
+use crate::error::{usage, AppError};
+use crate::sail::SailRequest;
+use crate::work::Work;
 use num_complex::Complex64;
 use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_poly::pencil::{real_double_roots, Meeting};
 use sailstab_poly::poly::Poly;
 use serde::ser::{Serialize, SerializeMap, Serializer};
+use serde::{Deserialize, Deserializer};
 use std::fmt;
 
+/// `sailstab locate ep`: every exceptional point in Γ > 0 of a sail (its
+/// own Γ is what is solved for).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EpRequest {
+    pub sail: SailRequest,
+}
+
+/// `sailstab locate ep-curve`: the exceptional points in Γ as another
+/// parameter runs along an axis.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EpCurveRequest {
+    pub sail: SailRequest,
+    pub x: Axis,
+}
+
+impl EpCurveRequest {
+    /// The default axis' parameter and number of points.
+    pub const X: &'static str = "k_ratio";
+    pub const POINTS: usize = 21;
+
+    /// The request, checked: the axis against the sail, and not Γ itself.
+    pub fn new(sail: SailRequest, x: &AxisRequest) -> Result<Self, AppError> {
+        let x = x.resolve("x", &sail)?;
+        if x.name == "gamma" {
+            return Err(usage(
+                "--x gamma: the curve gives gamma at each x; choose another parameter",
+            ));
+        }
+        Ok(EpCurveRequest { sail, x })
+    }
+}
+
 /// A located exceptional point.
-#[derive(Debug, Clone, serde::Serialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
 pub struct Ep {
     pub gamma: f64,
-    pub kind: &'static str,
+    pub kind: String,
     pub lambda: LambdaJson,
     pub radius: f64,
     pub residual: f64,
 }
 
 /// The characteristic polynomial at damping Γ.
-fn poly_at(s: &SailSpec, gamma: f64) -> Result<Poly, CliError> {
+fn poly_at(s: &SailSpec, gamma: f64) -> Result<Poly, AppError> {
     let p = s
         .with("gamma", gamma)?
         .resolve()?
@@ -49,7 +83,7 @@ fn poly_at(s: &SailSpec, gamma: f64) -> Result<Poly, CliError> {
 }
 
 /// Whether λ's two nearest roots at Γ are real.
-fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, CliError> {
+fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, AppError> {
     let r = poly_at(s, gamma)?.roots()?;
     let mut near: Vec<(f64, f64)> = r
         .roots
@@ -61,7 +95,7 @@ fn near_pair_is_real(s: &SailSpec, gamma: f64, lambda: f64) -> Result<bool, CliE
 }
 
 /// All exceptional points in Γ > 0 for the sail `s`, by Γ.
-fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
+fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, AppError> {
     Ok(double_roots(s)?.0)
 }
 
@@ -69,7 +103,7 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, CliError> {
 /// parting like √|Γ − Γ₀|), and the crossings (a root that does not move
 /// with Γ met by one that does: two branches crossing, no exceptional
 /// point; kind `crossing`).
-fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), CliError> {
+fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), AppError> {
     let (p0, b) = s.gamma_pencil()?;
     let roots = real_double_roots(&p0, &b)?;
     let (mut eps, mut crossings) = (Vec::new(), Vec::new());
@@ -100,7 +134,7 @@ fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), CliError> {
         };
         let ep = Ep {
             gamma: g,
-            kind,
+            kind: kind.into(),
             lambda: LambdaJson { im: 0.0, re: l },
             radius: d.lambda.radius,
             residual,
@@ -115,17 +149,18 @@ fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), CliError> {
     Ok((eps, crossings))
 }
 
-/// The report of `locate ep`: the exceptional points, and apart from them
-/// the crossings of two branches (double roots that are not exceptional).
-#[derive(Debug, Clone, serde::Serialize)]
-pub struct EpReport {
+/// The document of `locate ep`: the exceptional points, and apart from
+/// them the crossings of two branches (double roots that are not
+/// exceptional).
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+pub struct EpDocument {
     pub crossings: Vec<Ep>,
-    pub model: &'static str,
+    pub model: String,
     pub params: ParamValues,
     pub points: Vec<Ep>,
 }
 
-impl fmt::Display for EpReport {
+impl fmt::Display for EpDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         writeln!(
             f,
@@ -156,20 +191,16 @@ impl fmt::Display for EpReport {
     }
 }
 
-impl Report for EpReport {}
+impl Document for EpDocument {}
 
-fn run_ep(a: &EpArgs) -> Result<(), CliError> {
-    emit_checked("locate ep", &a.out, || ep_report(a))
-}
-
-/// The exceptional points the flags ask for.
-pub fn ep_report(a: &EpArgs) -> Result<EpReport, CliError> {
-    let s = spec(&a.sail)?;
+/// The exceptional points the request asks for.
+pub fn ep(r: &EpRequest) -> Result<EpDocument, AppError> {
+    let s = r.sail.spec();
     let sail = s.resolve()?;
-    let (points, crossings) = double_roots(&s)?;
-    Ok(EpReport {
+    let (points, crossings) = double_roots(s)?;
+    Ok(EpDocument {
         crossings,
-        model: sail.name(),
+        model: sail.name().to_string(),
         params: sail.values(),
         points,
     })
@@ -177,7 +208,7 @@ pub fn ep_report(a: &EpArgs) -> Result<EpReport, CliError> {
 
 /// One requested point of the curve and the exceptional points there
 /// (none, one or more).
-#[derive(Debug, Clone)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct CurvePoint {
     pub x: f64,
     pub k: Option<f64>,
@@ -185,10 +216,10 @@ pub struct CurvePoint {
     pub eps: Vec<Ep>,
 }
 
-/// The report of `locate ep-curve`: a row for every requested value.
-#[derive(Debug, Clone)]
-pub struct CurveReport {
-    pub model: &'static str,
+/// The document of `locate ep-curve`: a row for every requested value.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CurveDocument {
+    pub model: String,
     pub x: String,
     pub rows: Vec<CurvePoint>,
 }
@@ -221,8 +252,10 @@ impl Serialize for PointJson<'_> {
                 m.serialize_entry("k_ratio", &kr)?;
             }
         }
-        m.serialize_entry("kind", ep.kind)?;
+        m.serialize_entry("kind", &ep.kind)?;
         m.serialize_entry("lambda", &ep.lambda)?;
+        m.serialize_entry("radius", &ep.radius)?;
+        m.serialize_entry("residual", &ep.residual)?;
         if let Some(p) = self.row {
             m.serialize_entry(name, &p.x)?;
         }
@@ -263,7 +296,7 @@ impl Serialize for RowJson<'_> {
 /// JSON: `{"model", "x", "curve": [a row per requested value, its
 /// exceptional points under "points", "note" where there are none],
 /// "points": [every exceptional point with its row's values]}`.
-impl Serialize for CurveReport {
+impl Serialize for CurveDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let name = self.x.as_str();
         let curve: Vec<RowJson> = self.rows.iter().map(|p| RowJson(name, p)).collect();
@@ -281,14 +314,61 @@ impl Serialize for CurveReport {
             .collect();
         let mut m = s.serialize_map(Some(4))?;
         m.serialize_entry("curve", &curve)?;
-        m.serialize_entry("model", self.model)?;
+        m.serialize_entry("model", &self.model)?;
         m.serialize_entry("points", &points)?;
         m.serialize_entry("x", &self.x)?;
         m.end()
     }
 }
 
-impl fmt::Display for CurveReport {
+/// A row of the `curve` list as it is read: the swept value under its
+/// name, k and k/k_min where they are not the swept one, the points.
+type RowMap = serde_json::Map<String, serde_json::Value>;
+
+#[derive(Deserialize)]
+struct CurveJson {
+    curve: Vec<RowMap>,
+    model: String,
+    x: String,
+}
+
+impl<'de> Deserialize<'de> for CurveDocument {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let j = CurveJson::deserialize(d)?;
+        let name = j.x.as_str();
+        let rows = j
+            .curve
+            .into_iter()
+            .map(|row| {
+                let num = |key: &str| row.get(key).and_then(|v| v.as_f64());
+                let x = num(name)
+                    .ok_or_else(|| D::Error::custom(format!("a curve row without {name}")))?;
+                let eps: Vec<Ep> = match row.get("points") {
+                    Some(p) => serde_json::from_value(p.clone()).map_err(D::Error::custom)?,
+                    None => return Err(D::Error::custom("a curve row without points")),
+                };
+                Ok(CurvePoint {
+                    x,
+                    k: if name == "k" { Some(x) } else { num("k") },
+                    k_ratio: if name == "k_ratio" {
+                        Some(x)
+                    } else {
+                        num("k_ratio")
+                    },
+                    eps,
+                })
+            })
+            .collect::<Result<Vec<_>, D::Error>>()?;
+        Ok(CurveDocument {
+            model: j.model,
+            x: j.x,
+            rows,
+        })
+    }
+}
+
+impl fmt::Display for CurveDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let found: usize = self.rows.iter().map(|p| p.eps.len()).sum();
         writeln!(
@@ -328,55 +408,32 @@ impl fmt::Display for CurveReport {
     }
 }
 
-impl Report for CurveReport {}
+impl Document for CurveDocument {}
 
-fn run_curve(a: &EpCurveArgs) -> Result<(), CliError> {
-    let (format, sink) = a.out.prepare::<CurveReport>("locate ep-curve")?;
-    let base = spec(&a.sail)?;
-    let axis = AxisFlags {
-        prefix: "x",
-        name: &a.name,
-        from: a.from,
-        to: a.to,
-        points: a.points,
-        log: a.log,
-    }
-    .resolve(&base, &a.sail)?;
-    if axis.name == "gamma" {
-        return Err(CliError::Usage(
-            "--x gamma: the curve gives gamma at each x; choose another parameter".into(),
-        ));
-    }
+/// The curve the request asks for.
+pub fn ep_curve(r: &EpCurveRequest, work: &Work) -> Result<CurveDocument, AppError> {
+    let base = r.sail.spec();
     base.gamma_pencil()?; // a sail without Γ is bad input before the sweep
     let mut rows = Vec::new();
-    for &x in &axis.values {
-        let s = base.with(&axis.name, x)?;
+    for &x in &r.x.values {
+        work.check()?;
+        let s = base.with(&r.x.name, x)?;
         let sail = s.resolve()?;
         let (k, k_min) = (sail.values().get("k"), sail.k_min());
         rows.push(CurvePoint {
             x,
             k,
             // The swept ratio itself where it is swept (no rounding).
-            k_ratio: match axis.name.as_str() {
+            k_ratio: match r.x.name.as_str() {
                 "k_ratio" => Some(x),
                 _ => k.zip(k_min).map(|(k, m)| k / m),
             },
             eps: exceptional_points(&s)?,
         });
     }
-    let report = CurveReport {
-        model: base.name(),
-        x: axis.name,
+    Ok(CurveDocument {
+        model: base.name().to_string(),
+        x: r.x.name.clone(),
         rows,
-    };
-    emit(&report, format, sink)
-}
-
-/// Runs `sailstab locate …`.
-pub fn run(c: &LocateCommand) -> Result<(), CliError> {
-    match c {
-        LocateCommand::Ep(a) => run_ep(a),
-        LocateCommand::EpCurve(a) => run_curve(a),
-        LocateCommand::Coalescence(a) => crate::coalescence::run(a),
-    }
+    })
 }

@@ -7,34 +7,44 @@
 //! "char_poly": [1, …] (monic non-trivial factor, descending powers),
 //! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2,
 //! "eigenvalues", "eigenvalues_of", "stability", "verdict_basis",
-//! "routh_hurwitz", "spectral_abscissa"}` (as specified in `report.rs`, for
+//! "routh_hurwitz", "spectral_abscissa"}` (as specified in `analysis.rs`, for
 //! the non-trivial factor named by `eigenvalues_of`: the closed form where it
 //! is explicit in the parameters, MM and simple, the AD route's for MA; the
 //! trivial zero roots are the separate count).
 
-use crate::args::EigArgs;
-use crate::error::CliError;
-use crate::output::{emit_checked, Report};
-use crate::report::{analyse, root_rows, RootJson, RouthHurwitzJson, SpectralAbscissaJson};
-use crate::sail::build;
+use crate::analysis::{
+    analyse, basis_words, root_rows, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
+};
+use crate::document::Document;
+use crate::error::AppError;
+use crate::sail::SailRequest;
+use crate::units::si_factor;
 use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SiScales};
 use sailstab_model::equilibrium::Equilibrium;
 use sailstab_model::linearise::{routes_max_rel_diff, Linearisation};
 use sailstab_poly::poly::Poly;
-use sailstab_poly::roots::Roots;
-use serde::Serialize;
+use sailstab_poly::verdict::{Basis, Stability};
+use serde::{Deserialize, Serialize};
 use std::fmt;
 
+/// `sailstab eig`: a sail to linearise, with or without SI units.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct EigRequest {
+    pub sail: SailRequest,
+    /// Also in SI units, from Appendix C's nominal sail.
+    pub dimensional: bool,
+}
+
 /// The equilibrium with the names of its state components.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct EquilibriumJson {
     #[serde(flatten)]
     pub equilibrium: Equilibrium,
-    pub state_names: Vec<&'static str>,
+    pub state_names: Vec<String>,
 }
 
 /// A root in SI units.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SiRoot {
     pub im_rad_per_s: f64,
     pub multiplicity: usize,
@@ -43,7 +53,7 @@ pub struct SiRoot {
 }
 
 /// `eig --dimensional`: the eigenvalues, k and Γ in SI units.
-#[derive(Serialize)]
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dimensional {
     pub eigenvalues: Vec<SiRoot>,
     pub gamma: Option<f64>,
@@ -53,12 +63,13 @@ pub struct Dimensional {
 }
 
 impl Dimensional {
-    fn new(sail: &AnySail, roots: &Roots) -> Dimensional {
+    fn new(sail: &AnySail, roots: &[RootJson]) -> Dimensional {
         let s = sail.si_scales();
         let v = sail.values();
+        let si = |name: &str| Some(v.get(name)? * si_factor(sail, name)?.0);
+        let abscissa = roots.iter().map(|r| r.re).fold(f64::NEG_INFINITY, f64::max);
         Dimensional {
             eigenvalues: roots
-                .roots
                 .iter()
                 .map(|r| SiRoot {
                     im_rad_per_s: r.im / s.t_s,
@@ -67,41 +78,54 @@ impl Dimensional {
                     re_per_s: r.re / s.t_s,
                 })
                 .collect(),
-            gamma: v.get("gamma").map(|g| g * s.gamma_s),
-            k: v.get("k").map(|k| k * s.k_s),
-            spectral_abscissa_per_s: roots.spectral_abscissa().0 / s.t_s,
+            gamma: si("gamma"),
+            k: si("k"),
+            spectral_abscissa_per_s: abscissa / s.t_s,
             scales: s,
         }
     }
 }
 
-/// The report of `sailstab eig`.
-#[derive(Serialize)]
-pub struct EigReport {
+/// Which polynomial a document's eigenvalues and verdict are of.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum EigenvaluesOf {
+    /// The AD route's (`char_poly`).
+    CharPoly,
+    /// The closed form (`char_poly_closed_form`).
+    CharPolyClosedForm,
+}
+
+/// The document of `sailstab eig`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct EigDocument {
     pub char_poly: Vec<f64>,
     /// `null` for a design that prints no closed form.
     pub char_poly_closed_form: Option<Vec<f64>>,
     pub eigenvalues: Vec<RootJson>,
     /// Which polynomial the eigenvalues and the verdict are of.
-    pub eigenvalues_of: &'static str,
+    pub eigenvalues_of: EigenvaluesOf,
     pub equilibrium: EquilibriumJson,
     pub jacobian: Vec<Vec<f64>>,
-    pub model: &'static str,
+    pub model: String,
     pub params: ParamValues,
     pub routes_max_rel_diff: Option<f64>,
-    pub routh_hurwitz: RouthHurwitzJson<'static>,
+    pub routh_hurwitz: RouthHurwitzJson,
     pub spectral_abscissa: SpectralAbscissaJson,
-    pub stability: &'static str,
+    pub stability: Stability,
     pub trivial_zero_roots: usize,
-    pub verdict_basis: &'static str,
-    #[serde(skip_serializing_if = "Option::is_none")]
+    pub verdict_basis: Basis,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dimensional: Option<Dimensional>,
-    #[serde(skip)]
-    roots: Roots,
 }
 
 /// Linearises the sail and analyses its non-trivial factor.
-pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> {
+pub fn eig(r: &EigRequest) -> Result<EigDocument, AppError> {
+    linearised(&r.sail.sail()?, r.dimensional)
+}
+
+/// [`eig`] for a validated sail.
+pub fn linearised(sail: &AnySail, dimensional: bool) -> Result<EigDocument, AppError> {
     let Linearisation {
         equilibrium,
         jacobian,
@@ -118,50 +142,43 @@ pub fn report(sail: &AnySail, dimensional: bool) -> Result<EigReport, CliError> 
     // (its structural zeros exact: the simple sail's odd coefficients), the
     // AD route's where it needs the solved equilibrium (MA).
     let (analysed, eigenvalues_of) = match (sail.default_route(), &closed) {
-        (CharPolyRoute::ClosedForm, Some(c)) => (c, "char_poly_closed_form"),
-        _ => (&char_poly, "char_poly"),
+        (CharPolyRoute::ClosedForm, Some(c)) => (c, EigenvaluesOf::CharPolyClosedForm),
+        _ => (&char_poly, EigenvaluesOf::CharPoly),
     };
     let analysis = analyse(&Poly::new(analysed)?)?;
-    Ok(EigReport {
+    let eigenvalues = analysis.roots_json();
+    Ok(EigDocument {
         routes_max_rel_diff: closed
             .as_ref()
             .map(|c| routes_max_rel_diff(&char_poly, c, &jacobian)),
         char_poly,
         char_poly_closed_form: closed,
-        eigenvalues: analysis.roots_json(),
+        dimensional: dimensional.then(|| Dimensional::new(sail, &eigenvalues)),
+        eigenvalues,
         eigenvalues_of,
         equilibrium: EquilibriumJson {
             equilibrium,
-            state_names: sail.state_names(),
+            state_names: sail.state_names().iter().map(|n| n.to_string()).collect(),
         },
         jacobian,
-        model: sail.name(),
+        model: sail.name().to_string(),
         params: sail.values(),
-        routh_hurwitz: analysis.routh_hurwitz_json().into_owned(),
+        routh_hurwitz: analysis.routh_hurwitz_json(),
         spectral_abscissa: analysis.spectral_abscissa_json(),
         stability: analysis.stability(),
         trivial_zero_roots,
         verdict_basis: analysis.verdict_basis(),
-        dimensional: dimensional.then(|| Dimensional::new(sail, &analysis.roots)),
-        roots: analysis.roots,
     })
 }
 
-impl Report for EigReport {}
-
-/// Runs `sailstab eig`.
-pub fn run(args: &EigArgs) -> Result<(), CliError> {
-    emit_checked("eig", &args.out, || {
-        report(&build(&args.sail)?, args.dimensional)
-    })
-}
+impl Document for EigDocument {}
 
 /// `x` in scientific notation, `-` for none.
 fn num(x: Option<f64>) -> String {
     x.map_or_else(|| "-".into(), |x| format!("{x:.10e}"))
 }
 
-impl fmt::Display for EigReport {
+impl fmt::Display for EigDocument {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         let eq = &self.equilibrium.equilibrium;
         writeln!(f, "model: {}", self.model)?;
@@ -203,25 +220,25 @@ impl fmt::Display for EigReport {
             writeln!(f, "  {:<6} {:>22} {:>22}", deg - i, num(Some(*a)), num(c))?;
         }
         let of = match self.eigenvalues_of {
-            "char_poly" => "AD route",
-            _ => "closed form",
+            EigenvaluesOf::CharPoly => "AD route",
+            EigenvaluesOf::CharPolyClosedForm => "closed form",
         };
         writeln!(
             f,
             "eigenvalues of the non-trivial factor ({of}; plus {} trivial zeros):",
             self.trivial_zero_roots
         )?;
-        root_rows(f, &self.roots)?;
+        root_rows(f, &self.eigenvalues)?;
         let rh = &self.routh_hurwitz;
         writeln!(
             f,
             "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {}; decided by the {})",
-            self.stability,
+            self.stability.as_str(),
             rh.rhp,
             rh.imag_axis,
             rh.lhp,
             rh.lienard_chipart,
-            crate::roots::basis_words(self.verdict_basis)
+            basis_words(self.verdict_basis)
         )?;
         let cells: Vec<String> = rh.hurwitz.iter().map(|v| format!("{v:.4e}")).collect();
         writeln!(f, "Hurwitz determinants: {}", cells.join(" "))?;

@@ -1,0 +1,87 @@
+//! A swept parameter as a request states it ([`AxisRequest`]: a name, two
+//! ends, a number of points and their spacing) and as a sweep runs it
+//! ([`Axis`]: checked against the sail, its values on the one grid of
+//! [`sailstab_model::grid`]).
+
+use crate::error::{usage, AppError};
+use crate::sail::{flag, SailRequest};
+use sailstab_model::any::canonical_name;
+use sailstab_model::grid::{spaced, GridError};
+pub use sailstab_model::grid::Spacing;
+use serde::{Deserialize, Serialize};
+
+/// A swept parameter: `points` values of `name` from `from` to `to`, ends
+/// included.
+#[derive(Debug, Clone, PartialEq)]
+pub struct AxisRequest {
+    pub name: String,
+    pub from: f64,
+    pub to: f64,
+    pub points: usize,
+    pub spacing: Spacing,
+}
+
+impl AxisRequest {
+    /// The number of points of `table`, `trace` and `map` axes when none is
+    /// given.
+    pub const POINTS: usize = 101;
+}
+
+/// A checked axis: the parameter's one spelling, its values and spacing.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Axis {
+    pub name: String,
+    pub values: Vec<f64>,
+    pub spacing: Spacing,
+}
+
+impl AxisRequest {
+    /// The axis, checked: the sail must have the parameter, the request
+    /// must not set it (or its other form: `phi` and `phi_ratio`), and the
+    /// spacing must make sense. `p` is the axis' flag prefix in messages
+    /// (`x` for `--x-from`).
+    pub fn resolve(&self, p: &str, sail: &SailRequest) -> Result<Axis, AppError> {
+        let spec = sail.spec();
+        let name = canonical_name(self.name.trim());
+        let info = spec.param(&name).ok_or_else(|| {
+            let known: Vec<&str> = spec.params().iter().map(|q| q.name).collect();
+            usage(format!(
+                "--{p} {}: the {} sail has no such parameter (its parameters: {})",
+                self.name,
+                spec.name(),
+                known.join(", ")
+            ))
+        })?;
+        if let Some(given) = sail.sets(info.name) {
+            return Err(usage(format!(
+                "--{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
+                flag(given)
+            )));
+        }
+        let values = grid(p, self.from, self.to, self.points, self.spacing)?;
+        Ok(Axis {
+            name,
+            values,
+            spacing: self.spacing,
+        })
+    }
+}
+
+/// [`spaced`] with its errors in the flags' words (`p` their prefix).
+pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>, AppError> {
+    spaced(from, to, n, spacing).map_err(|e| {
+        usage(match e {
+            GridError::NoPoints => format!("--{p}-points must be at least 1"),
+            GridError::NotFinite { .. } => {
+                format!("--{p}-from {from} and --{p}-to {to} must be finite")
+            }
+            GridError::NotPositive { .. } => format!(
+                "--{p}-log needs positive bounds, got --{p}-from {from} --{p}-to {to}"
+            ),
+            GridError::Empty(_) => {
+                format!("--{p}-from and --{p}-to are both {from}: nothing to sweep")
+            }
+            other => format!("--{p}: {other}"),
+        })
+    })
+}

@@ -1,0 +1,108 @@
+//! What a command returns: a typed document ([`Document`]) that derives
+//! `Serialize` and `Deserialize` (its JSON form, read back by the same type),
+//! writes a readable form (`Display`), and where it is a table, CSV rows;
+//! and the formats a front end may ask for ([`Format`]).
+
+use serde::de::DeserializeOwned;
+use serde::Serialize;
+use std::fmt::Display;
+use std::io::{self, Write};
+
+/// Output formats.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Format {
+    /// Readable text
+    Text,
+    /// JSON (`sailstab roots`: one object per polynomial and line)
+    Json,
+    /// CSV rows (the tables: `roots`, `table`, `map`, a time series)
+    Csv,
+    /// A markdown table (`check`)
+    Markdown,
+}
+
+impl Format {
+    pub const ALL: [Format; 4] = [Format::Text, Format::Json, Format::Csv, Format::Markdown];
+
+    pub fn name(self) -> &'static str {
+        match self {
+            Format::Text => "text",
+            Format::Json => "json",
+            Format::Csv => "csv",
+            Format::Markdown => "markdown",
+        }
+    }
+
+    /// The format called `name`.
+    pub fn from_name(name: &str) -> Option<Format> {
+        Format::ALL.into_iter().find(|f| f.name() == name)
+    }
+
+    /// The format a file name's extension names (`.json`, `.csv`, `.md`,
+    /// `.txt`), if any.
+    pub fn from_extension(path: &std::path::Path) -> Option<Format> {
+        match path.extension()?.to_str()? {
+            "json" => Some(Format::Json),
+            "csv" => Some(Format::Csv),
+            "md" => Some(Format::Markdown),
+            "txt" => Some(Format::Text),
+            _ => None,
+        }
+    }
+}
+
+/// A command's result: JSON through `Serialize` (and back through
+/// `Deserialize`), text through `Display`, and the other formats where the
+/// document has them.
+pub trait Document: Serialize + DeserializeOwned + Display {
+    /// The formats the document can be written in, the default first.
+    const FORMATS: &'static [Format] = &[Format::Text, Format::Json];
+
+    /// Writes the JSON form (one document and a newline).
+    fn write_json(&self, w: &mut dyn Write) -> io::Result<()> {
+        serde_json::to_writer(&mut *w, self)?;
+        w.write_all(b"\n")
+    }
+
+    /// Writes the readable form.
+    fn write_text(&self, w: &mut dyn Write) -> io::Result<()> {
+        write!(w, "{self}")
+    }
+
+    /// Writes the CSV form, for a document that lists [`Format::Csv`].
+    fn write_csv(&self, _w: &mut dyn Write) -> io::Result<()> {
+        Err(io::Error::other("no CSV form"))
+    }
+
+    /// Writes the markdown form, for a document that lists
+    /// [`Format::Markdown`].
+    fn write_markdown(&self, _w: &mut dyn Write) -> io::Result<()> {
+        Err(io::Error::other("no markdown form"))
+    }
+
+    /// Writes the document in `format`.
+    fn write(&self, format: Format, w: &mut dyn Write) -> io::Result<()> {
+        match format {
+            Format::Text => self.write_text(w),
+            Format::Json => self.write_json(w),
+            Format::Csv => self.write_csv(w),
+            Format::Markdown => self.write_markdown(w),
+        }
+    }
+}
+
+/// "1 event", "2 events".
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// Appends the shortest round-trip digits of `x` (Żmij, the `zmij` crate).
+pub(crate) fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::ops::Range<usize> {
+    let a = s.len();
+    s.extend_from_slice(buf.format(x).as_bytes());
+    a..s.len()
+}

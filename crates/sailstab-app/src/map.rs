@@ -1,0 +1,444 @@
+//! `sailstab map`: a stability map over two parameters.
+//!
+//! At every grid point: the spectral abscissa max Re λ of the non-trivial
+//! factor, the number of roots whose guaranteed disc lies entirely right of
+//! the imaginary axis (`unstable_roots`) and of those whose disc meets it
+//! (`axis_roots`), and the printed boundaries φ_min and k_min of the model at
+//! that point for comparison (MM: Eq. `eq:kphi_min`; simple: Appendix A's
+//! printed φ_min; none for MA), with the first-principles minima φ_min and
+//! k_min there (a ratio axis' scale). Rows run in parallel (rayon).
+//!
+//! CSV: header `{x},{y},spectral_abscissa,unstable_roots,axis_roots,
+//! phi_min_printed,k_min_printed,phi_min,k_min` (empty where the model has
+//! no such formula), x fastest, read back by [`MapDocument::read_csv`].
+//! JSON: `{"model", "params", "x", "y", "x_values", "y_values",
+//! "x_spacing", "y_spacing", "spectral_abscissa", "unstable_roots",
+//! "axis_roots", "phi_min_printed", "k_min_printed", "phi_min", "k_min"}`,
+//! each grid a list of rows (one per y value), read back by
+//! [`MapDocument`]'s `Deserialize`.
+
+use crate::axis::{Axis, AxisRequest, Spacing};
+use crate::document::{Document, Format};
+use crate::error::{usage, AppError};
+use crate::sail::SailRequest;
+use crate::work::Work;
+use rayon::prelude::*;
+use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
+use sailstab_poly::poly::Poly;
+use serde::ser::{Serialize, SerializeStruct, Serializer};
+use serde::{Deserialize, Deserializer};
+use std::fmt;
+use std::io::Write;
+
+/// `sailstab map`: a stability map over two parameters.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapRequest {
+    pub sail: SailRequest,
+    pub x: Axis,
+    pub y: Axis,
+}
+
+impl MapRequest {
+    /// The default number of points along each axis.
+    pub const POINTS: usize = 101;
+
+    /// The request, checked: both axes against the sail, and two different
+    /// parameters.
+    pub fn new(sail: SailRequest, x: &AxisRequest, y: &AxisRequest) -> Result<Self, AppError> {
+        let base = sail.spec();
+        let (xa, ya) = (x.resolve("x", &sail)?, y.resolve("y", &sail)?);
+        let same = xa.name == ya.name
+            || base.param(&xa.name).and_then(|p| p.ratio_of) == Some(&ya.name)
+            || base.param(&ya.name).and_then(|p| p.ratio_of) == Some(&xa.name);
+        if same {
+            return Err(usage(format!(
+                "--x {} and --y {} set the same parameter: a map needs two",
+                xa.name, ya.name
+            )));
+        }
+        Ok(MapRequest { sail, x: xa, y: ya })
+    }
+}
+
+/// One grid point's results.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cell {
+    pub abscissa: f64,
+    pub unstable: usize,
+    pub axis: usize,
+    /// The printed boundaries there.
+    pub phi_min: Option<f64>,
+    pub k_min: Option<f64>,
+    /// The first-principles minima there, against which φ/φ_min and
+    /// k/k_min are resolved.
+    pub resolved_phi_min: Option<f64>,
+    pub resolved_k_min: Option<f64>,
+}
+
+fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, AppError> {
+    let at = format!("at {} = {}, {} = {}", x.0, x.1, y.0, y.1);
+    let sail = base
+        .with(x.0, x.1)
+        .and_then(|s| s.with(y.0, y.1))
+        .and_then(|s| s.resolve())
+        .map_err(|e| AppError::from(e).at(&at))?;
+    let poly = Poly::new(&sail.char_poly(CharPolyRoute::Default)?)?;
+    let roots = poly.roots().map_err(|e| AppError::from(e).at(&at))?;
+    let (mut unstable, mut axis) = (0, 0);
+    for r in &roots.roots {
+        if r.re - r.radius > 0.0 {
+            unstable += r.multiplicity;
+        } else if r.re + r.radius >= 0.0 {
+            axis += r.multiplicity;
+        }
+    }
+    let printed = sail.printed_boundaries();
+    let v = sail.values();
+    Ok(Cell {
+        abscissa: roots.spectral_abscissa().0,
+        unstable,
+        axis,
+        phi_min: printed.phi_min,
+        k_min: printed.k_min,
+        resolved_phi_min: v.get("phi_min"),
+        resolved_k_min: v.get("k_min"),
+    })
+}
+
+/// The document of `sailstab map`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct MapDocument {
+    pub model: String,
+    /// The base point's resolved parameters.
+    pub params: ParamValues,
+    pub x: Axis,
+    pub y: Axis,
+    /// One row per y value.
+    pub grid: Vec<Vec<Cell>>,
+}
+
+impl MapDocument {
+    fn column<T: Serialize>(&self, f: impl Fn(&Cell) -> T) -> Vec<Vec<T>> {
+        self.grid
+            .iter()
+            .map(|row| row.iter().map(&f).collect())
+            .collect()
+    }
+}
+
+/// One row of the CSV form.
+#[derive(Deserialize)]
+struct CsvRow {
+    x: f64,
+    y: f64,
+    spectral_abscissa: f64,
+    unstable_roots: usize,
+    axis_roots: usize,
+    phi_min_printed: Option<f64>,
+    k_min_printed: Option<f64>,
+    #[serde(default)]
+    phi_min: Option<f64>,
+    #[serde(default)]
+    k_min: Option<f64>,
+}
+
+impl MapDocument {
+    /// The CSV form read back: the grid, x fastest; the axes' spacing as
+    /// given (the CSV form does not hold it), the parameters unknown.
+    pub fn read_csv(text: &str, x_spacing: Spacing, y_spacing: Spacing) -> Result<Self, String> {
+        let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+        let header: Vec<String> = rdr
+            .headers()
+            .map_err(|e| e.to_string())?
+            .iter()
+            .map(String::from)
+            .collect();
+        if header.len() < 7 || header[2] != "spectral_abscissa" {
+            return Err("not a map CSV output (X,Y,spectral_abscissa,…)".into());
+        }
+        let (xn, yn) = (header[0].clone(), header[1].clone());
+        let mut named = header.clone();
+        (named[0], named[1]) = ("x".into(), "y".into());
+        let named = csv::StringRecord::from(named);
+        let rows = rdr
+            .records()
+            .enumerate()
+            .map(|(k, r)| {
+                r.and_then(|r| r.deserialize::<CsvRow>(Some(&named)))
+                    .map_err(|e| format!("line {}: {e}", k + 2))
+            })
+            .collect::<Result<Vec<CsvRow>, String>>()?;
+        let mut xs: Vec<f64> = Vec::new();
+        for r in &rows {
+            if r.y == rows[0].y {
+                xs.push(r.x);
+            }
+        }
+        let nx = xs.len().max(1);
+        if rows.len() % nx != 0 {
+            return Err(format!("{} rows are not a grid of {nx} columns", rows.len()));
+        }
+        let ys: Vec<f64> = rows.iter().step_by(nx).map(|r| r.y).collect();
+        let grid: Vec<Vec<Cell>> = rows
+            .chunks(nx)
+            .enumerate()
+            .map(|(j, row)| {
+                row.iter()
+                    .enumerate()
+                    .map(|(i, r)| {
+                        if r.x != xs[i] || r.y != ys[j] {
+                            return Err(format!(
+                                "the row at x = {}, y = {} breaks the {nx} × {} grid",
+                                r.x,
+                                r.y,
+                                ys.len()
+                            ));
+                        }
+                        Ok(Cell {
+                            abscissa: r.spectral_abscissa,
+                            unstable: r.unstable_roots,
+                            axis: r.axis_roots,
+                            phi_min: r.phi_min_printed,
+                            k_min: r.k_min_printed,
+                            resolved_phi_min: r.phi_min,
+                            resolved_k_min: r.k_min,
+                        })
+                    })
+                    .collect()
+            })
+            .collect::<Result<_, String>>()?;
+        Ok(MapDocument {
+            model: String::new(),
+            params: no_params(),
+            x: Axis {
+                name: xn,
+                values: xs,
+                spacing: x_spacing,
+            },
+            y: Axis {
+                name: yn,
+                values: ys,
+                spacing: y_spacing,
+            },
+            grid,
+        })
+    }
+}
+
+/// One grid per quantity, as the JSON form holds them.
+impl Serialize for MapDocument {
+    fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
+        let mut doc = s.serialize_struct("MapDocument", 15)?;
+        doc.serialize_field("axis_roots", &self.column(|c| c.axis))?;
+        doc.serialize_field("k_min", &self.column(|c| c.resolved_k_min))?;
+        doc.serialize_field("k_min_printed", &self.column(|c| c.k_min))?;
+        doc.serialize_field("model", &self.model)?;
+        doc.serialize_field("params", &self.params)?;
+        doc.serialize_field("phi_min", &self.column(|c| c.resolved_phi_min))?;
+        doc.serialize_field("phi_min_printed", &self.column(|c| c.phi_min))?;
+        doc.serialize_field("spectral_abscissa", &self.column(|c| c.abscissa))?;
+        doc.serialize_field("unstable_roots", &self.column(|c| c.unstable))?;
+        doc.serialize_field("x", &self.x.name)?;
+        doc.serialize_field("x_spacing", &self.x.spacing)?;
+        doc.serialize_field("x_values", &self.x.values)?;
+        doc.serialize_field("y", &self.y.name)?;
+        doc.serialize_field("y_spacing", &self.y.spacing)?;
+        doc.serialize_field("y_values", &self.y.values)?;
+        doc.end()
+    }
+}
+
+/// The JSON form as it is read.
+#[derive(Deserialize)]
+struct MapJson {
+    axis_roots: Vec<Vec<usize>>,
+    #[serde(default)]
+    k_min: Option<Vec<Vec<Option<f64>>>>,
+    k_min_printed: Vec<Vec<Option<f64>>>,
+    model: String,
+    #[serde(default = "no_params")]
+    params: ParamValues,
+    #[serde(default)]
+    phi_min: Option<Vec<Vec<Option<f64>>>>,
+    phi_min_printed: Vec<Vec<Option<f64>>>,
+    spectral_abscissa: Vec<Vec<f64>>,
+    unstable_roots: Vec<Vec<usize>>,
+    x: String,
+    #[serde(default)]
+    x_spacing: Spacing,
+    x_values: Vec<f64>,
+    y: String,
+    #[serde(default)]
+    y_spacing: Spacing,
+    y_values: Vec<f64>,
+}
+
+fn no_params() -> ParamValues {
+    ParamValues(Default::default())
+}
+
+impl<'de> Deserialize<'de> for MapDocument {
+    fn deserialize<D: Deserializer<'de>>(d: D) -> Result<Self, D::Error> {
+        use serde::de::Error;
+        let j = MapJson::deserialize(d)?;
+        let (nx, ny) = (j.x_values.len(), j.y_values.len());
+        let shaped = |rows: usize, cols: &[usize]| rows == ny && cols.iter().all(|&c| c == nx);
+        let lens = |g: &[Vec<f64>]| g.iter().map(Vec::len).collect::<Vec<_>>();
+        let lens_u = |g: &[Vec<usize>]| g.iter().map(Vec::len).collect::<Vec<_>>();
+        let lens_o = |g: &[Vec<Option<f64>>]| g.iter().map(Vec::len).collect::<Vec<_>>();
+        let ok = shaped(j.spectral_abscissa.len(), &lens(&j.spectral_abscissa))
+            && shaped(j.axis_roots.len(), &lens_u(&j.axis_roots))
+            && shaped(j.unstable_roots.len(), &lens_u(&j.unstable_roots))
+            && shaped(j.phi_min_printed.len(), &lens_o(&j.phi_min_printed))
+            && shaped(j.k_min_printed.len(), &lens_o(&j.k_min_printed))
+            && [&j.phi_min, &j.k_min]
+                .iter()
+                .all(|g| g.as_ref().is_none_or(|g| shaped(g.len(), &lens_o(g))));
+        if !ok {
+            return Err(D::Error::custom(format!(
+                "the grids are not {ny} rows of {nx} values"
+            )));
+        }
+        let grid = (0..ny)
+            .map(|r| {
+                (0..nx)
+                    .map(|c| Cell {
+                        abscissa: j.spectral_abscissa[r][c],
+                        unstable: j.unstable_roots[r][c],
+                        axis: j.axis_roots[r][c],
+                        phi_min: j.phi_min_printed[r][c],
+                        k_min: j.k_min_printed[r][c],
+                        resolved_phi_min: j.phi_min.as_ref().and_then(|g| g[r][c]),
+                        resolved_k_min: j.k_min.as_ref().and_then(|g| g[r][c]),
+                    })
+                    .collect()
+            })
+            .collect();
+        Ok(MapDocument {
+            model: j.model,
+            params: j.params,
+            x: Axis {
+                name: j.x,
+                values: j.x_values,
+                spacing: j.x_spacing,
+            },
+            y: Axis {
+                name: j.y,
+                values: j.y_values,
+                spacing: j.y_spacing,
+            },
+            grid,
+        })
+    }
+}
+
+/// Aligned columns, as the CSV rows.
+impl fmt::Display for MapDocument {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        writeln!(
+            f,
+            "stability map ({} model, non-dimensional, Appendix C scales)",
+            self.model
+        )?;
+        writeln!(
+            f,
+            "{:>14} {:>14} {:>14} {:>8} {:>6} {:>14} {:>14}",
+            self.x.name,
+            self.y.name,
+            "abscissa",
+            "unstable",
+            "axis",
+            "phi_min_print",
+            "k_min_print"
+        )?;
+        let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.6e}"));
+        for (row, y) in self.grid.iter().zip(&self.y.values) {
+            for (c, x) in row.iter().zip(&self.x.values) {
+                writeln!(
+                    f,
+                    "{x:>14.6e} {y:>14.6e} {:>14.6e} {:>8} {:>6} {:>14} {:>14}",
+                    c.abscissa,
+                    c.unstable,
+                    c.axis,
+                    opt(c.phi_min),
+                    opt(c.k_min)
+                )?;
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Document for MapDocument {
+    const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
+
+    fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        writeln!(
+            w,
+            "{},{},spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed,phi_min,k_min",
+            self.x.name, self.y.name
+        )?;
+        let rows: Vec<String> = self
+            .grid
+            .par_iter()
+            .zip(&self.y.values)
+            .map(|(row, y)| {
+                let mut buf = zmij::Buffer::new();
+                let mut s = String::with_capacity(row.len() * 96);
+                let opt = |v: Option<f64>, buf: &mut zmij::Buffer| {
+                    v.map_or(String::new(), |x| buf.format(x).to_string())
+                };
+                for (c, x) in row.iter().zip(&self.x.values) {
+                    s.push_str(buf.format(*x));
+                    s.push(',');
+                    s.push_str(buf.format(*y));
+                    s.push(',');
+                    s.push_str(buf.format(c.abscissa));
+                    s.push_str(&format!(",{},{},", c.unstable, c.axis));
+                    s.push_str(&opt(c.phi_min, &mut buf));
+                    s.push(',');
+                    s.push_str(&opt(c.k_min, &mut buf));
+                    s.push(',');
+                    s.push_str(&opt(c.resolved_phi_min, &mut buf));
+                    s.push(',');
+                    s.push_str(&opt(c.resolved_k_min, &mut buf));
+                    s.push('\n');
+                }
+                s
+            })
+            .collect();
+        for r in rows {
+            w.write_all(r.as_bytes())?;
+        }
+        Ok(())
+    }
+}
+
+/// The map the request asks for.
+pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
+    let base = r.sail.spec();
+    let sail = r.sail.sail()?;
+    let (x, y) = (&r.x, &r.y);
+    let steps = work.steps(x.values.len() * y.values.len(), "points");
+    let grid: Vec<Vec<Cell>> = y
+        .values
+        .par_iter()
+        .map(|&yv| {
+            work.check()?;
+            let row = x
+                .values
+                .iter()
+                .map(|&xv| cell(base, (&x.name, xv), (&y.name, yv)))
+                .collect::<Result<Vec<Cell>, AppError>>();
+            steps.advance(x.values.len());
+            row
+        })
+        .collect::<Result<_, _>>()?;
+    Ok(MapDocument {
+        model: sail.name().to_string(),
+        params: sail.values(),
+        x: x.clone(),
+        y: y.clone(),
+        grid,
+    })
+}
