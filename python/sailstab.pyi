@@ -1,28 +1,58 @@
 """Linear and nonlinear stability analysis of laser-driven light sails with
 damped internal degrees of freedom (Rafat et al.), with numpy arrays in and
-out. Parameters are keyword arguments with the CLI's names and defaults:
-delta0, epsilon, phi | phi_ratio, k | k_ratio, gamma, alpha0. Every function
-that takes a sail also takes design="FILE" (a design file, docs/designs.md)
-in place of model, with the design's parameters as keywords."""
+out. Each function builds the same typed request as the command of the same
+name and returns its document with every key of its --json. Parameters are
+keyword arguments with the CLI's names, defaults and rules: delta0, epsilon,
+phi | phi_ratio, k | k_ratio, gamma, alpha0, or a design's own. Every
+function that takes a sail also takes design=PATH (a design file,
+docs/designs.md) in place of model and preset."""
 
+import os
 from typing import Any, Optional, Union
 
 import numpy as np
 import numpy.typing as npt
 
+__version__: str
+__all__ = [
+    "NumericalError",
+    "__version__",
+    "eig",
+    "roots",
+    "table",
+    "trace",
+    "map",
+    "locate_ep",
+    "locate_ep_curve",
+    "locate_coalescence",
+    "check",
+    "design_check",
+    "simulate",
+    "ensemble",
+]
+
+_Path = Union[str, os.PathLike[str]]
+
 class NumericalError(RuntimeError):
     """A computation failed on valid input (no convergence, a non-finite value)."""
 
 def eig(
-    model: Optional[str] = None, preset: Optional[str] = None,
-    design: Optional[str] = None, **params: float
+    *,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    design: Optional[_Path] = None,
+    dimensional: bool = False,
+    **params: float,
 ) -> dict[str, Any]:
-    """Linearise a sail about its equilibrium, as `sailstab eig` does.
+    """Linearise a sail about its equilibrium, as `sailstab eig --json` does.
 
-    Keys: model, params, state_names, equilibrium, jacobian (2-D),
-    char_poly (monic non-trivial factor, descending powers), eigenvalues
-    (complex), radii, multiplicities, stability, routh_hurwitz {rhp,
-    imag_axis, lhp}, spectral_abscissa, trivial_zero_roots."""
+    Keys: model, params, equilibrium {state (array), state_names, residual,
+    acceleration_y, iterations, paper_point_residual,
+    paper_point_is_equilibrium}, jacobian (2-D array), char_poly,
+    char_poly_closed_form (arrays or None), routes_max_rel_diff,
+    eigenvalues_of, eigenvalues (complex128 array), radii, multiplicities,
+    trivial_zero_roots, stability, verdict_basis, routh_hurwitz,
+    spectral_abscissa {value, radius}, dimensional (with dimensional=True)."""
 
 def roots(
     coeffs: npt.ArrayLike,
@@ -30,94 +60,171 @@ def roots(
     npt.NDArray[np.complex128],
     npt.NDArray[np.float64],
     npt.NDArray[np.uint64],
-    Union[str, list[str]],
+    Union[str, npt.NDArray[np.str_]],
 ]:
     """Roots with guaranteed inclusion radii, multiplicities and the verdict
-    of one polynomial (1-D coefficients, descending powers) or of many (2-D,
-    one per row, all of one degree, solved in batches)."""
+    of one polynomial (1-D coefficients, descending powers; the verdict a
+    str) or of many (2-D, one per row, all of one degree, solved in parallel
+    batches; the verdicts an array of str)."""
 
 def simulate(
+    *,
     init: Optional[dict[str, float]] = None,
-    t_end: float = 1000.0,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
-    samples: int = 10001,
-    max_steps: int = 1000000,
+    t_end: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    samples: Optional[int] = None,
+    max_steps: Optional[int] = None,
     model: Optional[str] = None,
     preset: Optional[str] = None,
-    design: Optional[str] = None,
+    design: Optional[_Path] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Integrate the full nonlinear equations from the equilibrium plus the
-    offsets `init`, as `sailstab simulate` does (DOP853).
+    offsets `init`, as `sailstab simulate --json` does (DOP853). Defaults:
+    t_end 1000, rtol 1e-10, atol 1e-12, samples 10001, max_steps 1000000.
 
-    Keys: outcome, outcome_t, steps, rhs_evaluations, names, t, states
-    {name: array}, W_gamma, E_L, r_H (None without heat), peaks {name: (t,
-    value)}, damping_time {name: {last_crossing, envelope_fit,
-    envelope_crossing, flag}}."""
+    Keys: the CLI's summary (model, params, init, equilibrium, components,
+    settings, outcome, outcome_detail, t_end, steps, accepted, rejected,
+    rhs_evaluations, peaks, damping_time, heat, acceleration_y) and the
+    time series: names, t, states {name: array}, W_gamma, E_L, r_H (arrays,
+    None without heat)."""
 
 def table(
     over: str,
     start: float,
     stop: float,
-    points: int = 101,
+    *,
+    points: Optional[int] = None,
     log: bool = False,
+    dimensional: bool = False,
     model: Optional[str] = None,
     preset: Optional[str] = None,
-    design: Optional[str] = None,
+    design: Optional[_Path] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Eigenvalues against one swept parameter, every branch tracked, as
-    `sailstab table` gives them: over, model, values, branches {lambda1…:
-    complex array}, spectral_abscissa."""
+    `sailstab table --json` gives them (101 points by default).
+
+    Keys: over, spacing, model, params, values (array), branches (complex128
+    array, points × branches), labels, spectral_abscissa (array),
+    refined_steps, unresolved_steps, units (with dimensional=True)."""
 
 def trace(
     over: str,
     start: float,
     stop: float,
-    points: int = 101,
+    *,
+    points: Optional[int] = None,
     log: bool = False,
-    coalescence_distance: float = 0.05,
+    coalescence_distance: Optional[float] = None,
+    dimensional: bool = False,
     model: Optional[str] = None,
     preset: Optional[str] = None,
-    design: Optional[str] = None,
+    design: Optional[_Path] = None,
     **params: float,
 ) -> dict[str, Any]:
-    """The events along a sweep, as `sailstab trace --json` gives them."""
+    """The events along a sweep, as `sailstab trace --json` gives them.
+
+    Keys: model, params, over, from, to, points, spacing, events (each
+    lambda a complex128), units (with dimensional=True)."""
+
+def map(
+    x: str,
+    x_from: float,
+    x_to: float,
+    y: str,
+    y_from: float,
+    y_to: float,
+    *,
+    x_points: Optional[int] = None,
+    y_points: Optional[int] = None,
+    x_log: bool = False,
+    y_log: bool = False,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    design: Optional[_Path] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """A stability map over two parameters, as `sailstab map --json` gives it.
+
+    Keys: model, params, x, y, x_values, y_values, x_spacing, y_spacing, and
+    2-D arrays spectral_abscissa, unstable_roots, axis_roots,
+    phi_min_printed, k_min_printed, phi_min, k_min."""
 
 def locate_ep(
-    model: Optional[str] = None, preset: Optional[str] = None,
-    design: Optional[str] = None, **params: float
+    *,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    design: Optional[_Path] = None,
+    **params: float,
 ) -> dict[str, Any]:
-    """Every exceptional point in Γ > 0, as `sailstab locate ep --json`."""
+    """Every exceptional point in Γ > 0, as `sailstab locate ep --json`.
+
+    Keys: model, params, points, crossings."""
+
+def locate_ep_curve(
+    *,
+    x_from: float,
+    x_to: float,
+    x: Optional[str] = None,
+    points: Optional[int] = None,
+    log: bool = False,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    design: Optional[_Path] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """The exceptional points in Γ along another parameter, as `sailstab
+    locate ep-curve --json`.
+
+    Keys: model, x, curve, points."""
 
 def locate_coalescence(
+    *,
     near_k_ratio: Optional[float] = None,
     near_k: Optional[float] = None,
     near_gamma: Optional[float] = None,
     model: Optional[str] = None,
     preset: Optional[str] = None,
-    design: Optional[str] = None,
+    design: Optional[_Path] = None,
     **params: float,
 ) -> dict[str, Any]:
-    """A coalescence point by Newton, as `sailstab locate coalescence --json`."""
+    """A coalescence point by Newton, as `sailstab locate coalescence --json`.
 
-def check(samples: int = 12, seed: int = 20261213) -> dict[str, Any]:
-    """The paper's printed items against first principles, as `sailstab check --json`."""
+    Keys: model, params, k, k_ratio, gamma, lambda, residual, iterations,
+    start, cluster, double_root_confirmed."""
+
+def check(*, samples: Optional[int] = None, seed: Optional[int] = None) -> dict[str, Any]:
+    """The paper's printed items against first principles, as `sailstab check --json`.
+
+    Keys: checks, summary."""
+
+def design_check(file: _Path, **params: float) -> dict[str, Any]:
+    """A design file checked, as `sailstab design check --json`.
+
+    Keys: file, name, description, units, coordinates, parameters, masses,
+    mirrors, forces, generalised_forces, dissipated_power, conditions,
+    start, at_equilibrium, boundaries, eig."""
 
 def ensemble(
-    vary: Optional[list[str]] = None,
-    values: int = 7,
+    *,
+    vary: Union[str, list[str], None] = None,
+    values: Optional[int] = None,
     ranges: Optional[dict[str, tuple[Any, ...]]] = None,
-    ic_points: int = 7,
-    ic_max: float = 0.15,
-    t_end: float = 1000.0,
-    rtol: float = 1e-10,
-    atol: float = 1e-12,
-    max_steps: int = 1000000,
+    ic: Union[str, list[str], None] = None,
+    ic_points: Optional[int] = None,
+    ic_max: Optional[float] = None,
+    t_end: Optional[float] = None,
+    rtol: Optional[float] = None,
+    atol: Optional[float] = None,
+    max_steps: Optional[int] = None,
     model: Optional[str] = None,
     preset: Optional[str] = None,
-    design: Optional[str] = None,
+    design: Optional[_Path] = None,
     **params: float,
 ) -> dict[str, Any]:
-    """The Sec. VI ensemble, as `sailstab ensemble --json`: {settings, groups}."""
+    """The Sec. VI ensemble, as `sailstab ensemble --json`.
+
+    Keys: settings, quantities, groups, statistics (arrays over the
+    groups)."""

@@ -903,10 +903,20 @@ pub struct EpCurveArgs {
     #[command(flatten)]
     pub x: XAxis,
     /// Same as --x-from with --x k_ratio
-    #[arg(long, allow_hyphen_values = true, value_name = "A", conflicts_with = "x_from")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "A",
+        conflicts_with = "x_from"
+    )]
     pub k_ratio_from: Option<f64>,
     /// Same as --x-to with --x k_ratio
-    #[arg(long, allow_hyphen_values = true, value_name = "B", conflicts_with = "x_to")]
+    #[arg(
+        long,
+        allow_hyphen_values = true,
+        value_name = "B",
+        conflicts_with = "x_to"
+    )]
     pub k_ratio_to: Option<f64>,
     #[command(flatten)]
     pub out: OutputArgs,

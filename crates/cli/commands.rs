@@ -139,9 +139,9 @@ pub fn roots_cmd(a: &RootsArgs) -> Result<(), AppError> {
         Some(path) => {
             let mut text = String::new();
             if path == "-" {
-                std::io::stdin().read_to_string(&mut text).map_err(|e| {
-                    AppError::Usage(format!("cannot read standard input: {e}"))
-                })?;
+                std::io::stdin()
+                    .read_to_string(&mut text)
+                    .map_err(|e| AppError::Usage(format!("cannot read standard input: {e}")))?;
             } else {
                 text = std::fs::read_to_string(path)
                     .map_err(|e| AppError::Usage(format!("cannot read {path}: {e}")))?;

@@ -40,7 +40,14 @@ pub fn run(c: &PlotCommand) -> Result<(), AppError> {
             let (format, sink) = open(&a.frame)?;
             let (figure, caption) = eig(a)?;
             let n = figure.columns.len() as u32;
-            write(sink, format, &a.frame, (560 * n.max(1), 760), caption, &figure)
+            write(
+                sink,
+                format,
+                &a.frame,
+                (560 * n.max(1), 760),
+                caption,
+                &figure,
+            )
         }
         PlotCommand::Map(a) => {
             let (format, sink) = open(&a.frame)?;
@@ -52,13 +59,27 @@ pub fn run(c: &PlotCommand) -> Result<(), AppError> {
             let (format, sink) = open(&a.frame)?;
             let (figure, caption) = time(a, heat)?;
             let rows = figure.panels.len().div_ceil(figure.columns) as u32;
-            write(sink, format, &a.frame, (1100, 120 + 190 * rows), caption, &figure)
+            write(
+                sink,
+                format,
+                &a.frame,
+                (1100, 120 + 190 * rows),
+                caption,
+                &figure,
+            )
         }
         PlotCommand::Ensemble(a) => {
             let (format, sink) = open(&a.frame)?;
             let (figure, caption) = ensemble_plot(a)?;
             let (nr, nc) = (figure.rows.len() as u32, figure.columns.len() as u32);
-            write(sink, format, &a.frame, (260 * nc + 90, 150 * nr + 90), caption, &figure)
+            write(
+                sink,
+                format,
+                &a.frame,
+                (260 * nc + 90, 150 * nr + 90),
+                caption,
+                &figure,
+            )
         }
     }
 }
@@ -240,7 +261,11 @@ fn eig(a: &PlotEigArgs) -> Result<(EigFigure, String), AppError> {
             "--input draws the files' data: --k-ratios does not apply".into(),
         ));
     }
-    let spacing = if a.x.log { Spacing::Log } else { Spacing::Linear };
+    let spacing = if a.x.log {
+        Spacing::Log
+    } else {
+        Spacing::Linear
+    };
     let sources = a
         .input
         .iter()
@@ -461,8 +486,14 @@ const MAP_POINTS: usize = 201;
 
 fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
     let named = |x: &crate::args::XAxis, y: &crate::args::YAxis| {
-        x.name.is_some() || x.from.is_some() || x.to.is_some() || x.points.is_some()
-            || y.name.is_some() || y.from.is_some() || y.to.is_some() || y.points.is_some()
+        x.name.is_some()
+            || x.from.is_some()
+            || x.to.is_some()
+            || x.points.is_some()
+            || y.name.is_some()
+            || y.from.is_some()
+            || y.to.is_some()
+            || y.points.is_some()
     };
     match &a.input {
         Some(path) => {
@@ -538,7 +569,11 @@ fn pretty(name: &str) -> String {
 
 /// Fig. 4 (`heat`: Fig. 5) from a time series; `t_s`: SI units, t in s and
 /// velocities per s.
-pub fn time_figure(series: &Series, heat: bool, t_s: Option<f64>) -> Result<PanelsFigure, AppError> {
+pub fn time_figure(
+    series: &Series,
+    heat: bool,
+    t_s: Option<f64>,
+) -> Result<PanelsFigure, AppError> {
     let scale = t_s.unwrap_or(1.0);
     let x: Vec<f64> = series.t.iter().map(|t| t * scale).collect();
     let x_label = if t_s.is_some() { "t (s)" } else { "t" }.to_string();
@@ -580,7 +615,11 @@ pub fn time_figure(series: &Series, heat: bool, t_s: Option<f64>) -> Result<Pane
     };
     let column = |name: &str| -> Option<Vec<f64>> {
         let c = series.get(name)?;
-        let f = if name.starts_with('v') { 1.0 / scale } else { 1.0 };
+        let f = if name.starts_with('v') {
+            1.0 / scale
+        } else {
+            1.0
+        };
         Some(c.iter().map(|v| v * f).collect())
     };
     // q on the left, q̇ on the right, one row per coordinate.
@@ -781,6 +820,5 @@ fn ensemble_plot(a: &PlotEnsembleArgs) -> Result<(BoxFigure, String), AppError> 
 
 /// An `ensemble --json` output ([`EnsembleDocument`]).
 pub fn ensemble_from_file(path: &Path) -> Result<EnsembleDocument, AppError> {
-    serde_json::from_str(&read(path)?)
-        .map_err(|e| wrong_kind(path, "an ensemble --json output", e))
+    serde_json::from_str(&read(path)?).map_err(|e| wrong_kind(path, "an ensemble --json output", e))
 }

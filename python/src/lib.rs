@@ -137,9 +137,10 @@ fn sail(
 ) -> PyResult<SailRequest> {
     let design: Option<PathBuf> = match design.filter(|d| !d.is_none()) {
         None => None,
-        Some(d) => Some(d.extract::<PathBuf>().map_err(|_| {
-            type_error("design: expected a path (a str or an os.PathLike)")
-        })?),
+        Some(d) => Some(
+            d.extract::<PathBuf>()
+                .map_err(|_| type_error("design: expected a path (a str or an os.PathLike)"))?,
+        ),
     };
     let origin = SailRequest::new(model, preset, design.as_deref(), vec![]).map_err(app_error)?;
     let mut given = Vec::new();
@@ -289,16 +290,18 @@ fn array<'py>(py: Python<'py>, d: &Bound<'py, PyDict>, key: &str, v: Vec<f64>) -
     d.set_item(key, v.into_pyarray(py))
 }
 
-/// The roots of one analysis expanded by multiplicity: values (complex128),
-/// radii and multiplicities.
-fn expanded<'py>(
-    py: Python<'py>,
-    roots: impl Iterator<Item = (Complex64, f64, usize)>,
-) -> (
+/// Roots as arrays: values (complex128), radii and multiplicities.
+type RootArrays<'py> = (
     Bound<'py, PyArray1<Complex64>>,
     Bound<'py, PyArray1<f64>>,
     Bound<'py, PyArray1<usize>>,
-) {
+);
+
+/// The roots of one analysis expanded by multiplicity.
+fn expanded<'py>(
+    py: Python<'py>,
+    roots: impl Iterator<Item = (Complex64, f64, usize)>,
+) -> RootArrays<'py> {
     let (mut z, mut r, mut m) = (Vec::new(), Vec::new(), Vec::new());
     for (a, b, c) in roots {
         z.push(a);
@@ -348,9 +351,13 @@ fn eig<'py>(
     }
     d.set_item(
         "jacobian",
-        PyArray2::from_vec2(py, &doc.jacobian).map_err(|e| NumericalError::new_err(e.to_string()))?,
+        PyArray2::from_vec2(py, &doc.jacobian)
+            .map_err(|e| NumericalError::new_err(e.to_string()))?,
     )?;
-    let eq = dict(d.get_item("equilibrium")?.ok_or_else(|| value_error("no equilibrium"))?)?;
+    let eq = dict(
+        d.get_item("equilibrium")?
+            .ok_or_else(|| value_error("no equilibrium"))?,
+    )?;
     array(py, &eq, "state", doc.equilibrium.equilibrium.state.clone())?;
     let (z, rad, m) = expanded(
         py,
@@ -394,7 +401,11 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
             .outer_iter()
             .map(|r| r.iter().copied().collect())
             .collect(),
-        d => return Err(value_error(format!("coeffs: a 1-D or 2-D array, not {d}-D"))),
+        d => {
+            return Err(value_error(format!(
+                "coeffs: a 1-D or 2-D array, not {d}-D"
+            )))
+        }
     };
     drop(ro);
     if rows.is_empty() || rows[0].is_empty() {
@@ -545,7 +556,14 @@ fn table<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = sail("table", model, preset, design, params)?;
-    let x = axis(over, start, stop, size("points", points, 1)?, log, AxisRequest::POINTS);
+    let x = axis(
+        over,
+        start,
+        stop,
+        size("points", points, 1)?,
+        log,
+        AxisRequest::POINTS,
+    );
     let r = TableRequest::new(s, &x, dimensional).map_err(app_error)?;
     let doc = interruptible(py, move |w| run_table(&r, w))?;
     let t = &doc.tracked;
@@ -609,7 +627,14 @@ fn trace<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let s = sail("trace", model, preset, design, params)?;
-    let x = axis(over, start, stop, size("points", points, 1)?, log, AxisRequest::POINTS);
+    let x = axis(
+        over,
+        start,
+        stop,
+        size("points", points, 1)?,
+        log,
+        AxisRequest::POINTS,
+    );
     let r = TraceRequest::new(s, &x, coalescence_distance, dimensional).map_err(app_error)?;
     let doc = interruptible(py, move |w| run_trace(&r, w))?;
     to_py(py, &doc)
@@ -647,8 +672,22 @@ fn map<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = sail("map", model, preset, design, params)?;
-    let xa = axis(x, x_from, x_to, size("x_points", x_points, 1)?, x_log, MapRequest::POINTS);
-    let ya = axis(y, y_from, y_to, size("y_points", y_points, 1)?, y_log, MapRequest::POINTS);
+    let xa = axis(
+        x,
+        x_from,
+        x_to,
+        size("x_points", x_points, 1)?,
+        x_log,
+        MapRequest::POINTS,
+    );
+    let ya = axis(
+        y,
+        y_from,
+        y_to,
+        size("y_points", y_points, 1)?,
+        y_log,
+        MapRequest::POINTS,
+    );
     let r = MapRequest::new(s, &xa, &ya).map_err(app_error)?;
     let doc = interruptible(py, move |w| run_map(&r, w))?;
     let d = PyDict::new(py);
@@ -855,10 +894,8 @@ fn ensemble<'py>(
                     "ranges[{name:?}]: expected (from, to) or (from, to, \"log\")"
                 ))
             };
-            let parts: Vec<Bound<'py, PyAny>> = v
-                .try_iter()
-                .map_err(|_| bad())?
-                .collect::<PyResult<_>>()?;
+            let parts: Vec<Bound<'py, PyAny>> =
+                v.try_iter().map_err(|_| bad())?.collect::<PyResult<_>>()?;
             let spacing = match parts.len() {
                 2 => Spacing::Linear,
                 3 => match parts[2].extract::<String>() {
@@ -876,10 +913,16 @@ fn ensemble<'py>(
         }
     }
     let options = EnsembleOptions {
-        vary: vary.filter(|v| !v.is_none()).map(|v| names("vary", v)).transpose()?,
+        vary: vary
+            .filter(|v| !v.is_none())
+            .map(|v| names("vary", v))
+            .transpose()?,
         values: size("values", values, 1)?,
         ranges: range_list,
-        ic: ic.filter(|v| !v.is_none()).map(|v| names("ic", v)).transpose()?,
+        ic: ic
+            .filter(|v| !v.is_none())
+            .map(|v| names("ic", v))
+            .transpose()?,
         ic_points: size("ic_points", ic_points, 1)?,
         ic_max,
         t_end,
@@ -890,8 +933,18 @@ fn ensemble<'py>(
     let d = dict(to_py(py, &doc)?)?;
     let groups = &doc.0.groups;
     let st = PyDict::new(py);
-    st.set_item("vary", groups.iter().map(|g| g.vary.clone()).collect::<Vec<_>>())?;
-    st.set_item("index", groups.iter().map(|g| g.index).collect::<Vec<_>>().into_pyarray(py))?;
+    st.set_item(
+        "vary",
+        groups.iter().map(|g| g.vary.clone()).collect::<Vec<_>>(),
+    )?;
+    st.set_item(
+        "index",
+        groups
+            .iter()
+            .map(|g| g.index)
+            .collect::<Vec<_>>()
+            .into_pyarray(py),
+    )?;
     array(py, &st, "value", groups.iter().map(|g| g.value).collect())?;
     for q in &doc.0.quantities {
         let per = PyDict::new(py);
@@ -938,7 +991,9 @@ fn sailstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(simulate, m)?,
         wrap_pyfunction!(ensemble, m)?,
     ];
-    let mut all = vec!["NumericalError".to_string()];
+    // `__version__` among the names the package's `from .sailstab import *`
+    // takes (maturin's wrapper beside the stubs).
+    let mut all = vec!["NumericalError".to_string(), "__version__".to_string()];
     for f in functions {
         all.push(f.getattr("__name__")?.extract::<String>()?);
         m.add_function(f)?;

@@ -1,5 +1,7 @@
-"""The Python module against the CLI's JSON for the same arguments, against
-numpy.roots, against the paper's printed numbers, and on bad input."""
+"""The Python module against the CLI's JSON for the same request (the same
+keys, the same values), against numpy.roots, against the paper's printed
+numbers, and on bad input (the CLI's rules and messages, Python's
+exception types)."""
 
 import json
 import os
@@ -13,6 +15,7 @@ import sailstab
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 BIN = os.environ.get("SAILSTAB_BIN", str(ROOT / "target" / "release" / "sailstab"))
+PENDULUM = ROOT / "data" / "designs" / "pendulum.toml"
 
 
 def cli(*args):
@@ -20,36 +23,100 @@ def cli(*args):
     return json.loads(out.stdout)
 
 
-@pytest.mark.parametrize(
-    "kwargs,flags",
-    [
+def cli_refusal(*args):
+    """The CLI's one-line message for a refused request (exit status 2)."""
+    out = subprocess.run([BIN, *args], capture_output=True, text=True)
+    assert out.returncode == 2, out
+    return out.stderr.strip().removeprefix("sailstab: ")
+
+
+def plain(x):
+    """A result as JSON would hold it: arrays as lists, complex numbers as
+    {"re", "im"}."""
+    if isinstance(x, dict):
+        return {k: plain(v) for k, v in x.items()}
+    if isinstance(x, (list, tuple)):
+        return [plain(v) for v in x]
+    if isinstance(x, np.ndarray):
+        return plain(x.tolist())
+    if isinstance(x, (complex, np.complexfloating)):
+        return {"im": float(x.imag), "re": float(x.real)}
+    if isinstance(x, np.generic):
+        return x.item()
+    return x
+
+
+SWEEP = ["--x", "gamma", "--x-from", "1e-4", "--x-to", "1", "--x-points", "60", "--x-log"]
+
+# Each function with a request, and the CLI's flags for the same request.
+SAME = [
+    ("eig", lambda: sailstab.eig(preset="fig3b"), ["eig", "--preset", "fig3b"]),
+    ("eig design", lambda: sailstab.eig(design=PENDULUM, ell=0.5),
+     ["eig", "--design", str(PENDULUM), "--set", "ell=0.5"]),
+    ("table", lambda: sailstab.table("gamma", 1e-4, 1.0, points=60, log=True, preset="fig3a"),
+     ["table", "--preset", "fig3a", *SWEEP]),
+    ("trace", lambda: sailstab.trace("gamma", 1e-4, 1.0, points=60, log=True, preset="fig3b"),
+     ["trace", "--preset", "fig3b", *SWEEP]),
+    ("map", lambda: sailstab.map("phi_ratio", 0.9, 1.3, "k_ratio", 0.5, 5.0, x_points=5, y_points=4),
+     ["map", "--x", "phi_ratio", "--x-from", "0.9", "--x-to", "1.3", "--x-points", "5",
+      "--y", "k_ratio", "--y-from", "0.5", "--y-to", "5", "--y-points", "4"]),
+    ("locate_ep", lambda: sailstab.locate_ep(preset="fig3b"), ["locate", "ep", "--preset", "fig3b"]),
+    ("locate_ep_curve", lambda: sailstab.locate_ep_curve(x_from=5.0, x_to=40.0, points=4),
+     ["locate", "ep-curve", "--x-from", "5", "--x-to", "40", "--x-points", "4"]),
+    ("locate_coalescence", lambda: sailstab.locate_coalescence(preset="fig3b", near_k_ratio=4.69),
+     ["locate", "coalescence", "--preset", "fig3b", "--near-k-ratio", "4.69"]),
+    ("check", lambda: sailstab.check(samples=3), ["check", "--samples", "3"]),
+    ("design_check", lambda: sailstab.design_check(PENDULUM, ell=0.4),
+     ["design", "check", str(PENDULUM), "--set", "ell=0.4"]),
+    ("simulate", lambda: sailstab.simulate(init={"x": 0.5, "theta": 0.35}, t_end=200.0,
+                                           samples=201, preset="fig4"),
+     ["simulate", "--preset", "fig4", "--init", "x=0.5", "--init", "theta=0.35", "--t-end", "200",
+      "--samples", "201"]),
+    ("ensemble", lambda: sailstab.ensemble(vary="gamma", values=2, ic_points=2, t_end=300.0),
+     ["ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2", "--t-end", "300"]),
+]
+
+
+@pytest.mark.parametrize("name,ours,flags", SAME, ids=[s[0] for s in SAME])
+def test_every_key_of_the_cli_json(name, ours, flags):
+    """The result has every key the CLI's --json has, for the same request."""
+    mine, theirs = ours(), cli(*flags)
+    missing = set(theirs) - set(mine)
+    assert not missing, f"{name}: keys of --json missing: {missing}"
+
+
+WHOLE = [s for s in SAME if s[0] in
+         ("trace", "locate_ep", "locate_ep_curve", "locate_coalescence", "check", "design_check")]
+
+
+@pytest.mark.parametrize("name,ours,flags", WHOLE, ids=[s[0] for s in WHOLE])
+def test_documents_equal_the_cli_json(name, ours, flags):
+    """Converted straight from the same document: equal to the CLI's JSON,
+    value for value (complex numbers as complex128)."""
+    assert plain(ours()) == cli(*flags)
+
+
+def test_eig_values_equal_the_cli():
+    for kwargs, flags in [
         ({}, []),
-        ({"preset": "fig3b"}, ["--preset", "fig3b"]),
         ({"model": "ma", "gamma": 0.2}, ["--model", "ma", "--gamma", "0.2"]),
         ({"model": "simple", "phi_ratio": 1.2}, ["--model", "simple", "--phi-ratio", "1.2"]),
-        (
-            {"design": str(ROOT / "data/designs/pendulum.toml"), "ell": 0.5},
-            ["--design", str(ROOT / "data/designs/pendulum.toml"), "--set", "ell=0.5"],
-        ),
-    ],
-)
-def test_eig_equals_the_cli(kwargs, flags):
-    ours = sailstab.eig(**kwargs)
-    theirs = cli("eig", *flags)
-    assert ours["model"] == theirs["model"]
-    for k, v in theirs["params"].items():
-        assert ours["params"][k] == v, k
-    assert list(ours["equilibrium"]) == theirs["equilibrium"]["state"]
-    assert ours["jacobian"].tolist() == theirs["jacobian"]
-    assert list(ours["char_poly"]) == theirs[theirs["eigenvalues_of"]]
-    got = [(z.real, z.imag, r) for z, r in zip(ours["eigenvalues"], ours["radii"])]
-    want = []
-    for e in theirs["eigenvalues"]:
-        want += [(e["re"], e["im"], e["radius"])] * e["multiplicity"]
-    assert got == want
-    assert ours["stability"] == theirs["stability"]
-    rh = theirs["routh_hurwitz"]
-    assert ours["routh_hurwitz"] == {k: rh[k] for k in ("rhp", "imag_axis", "lhp")}
+        ({"design": str(PENDULUM), "ell": 0.5}, ["--design", str(PENDULUM), "--set", "ell=0.5"]),
+    ]:
+        ours, theirs = sailstab.eig(**kwargs), cli("eig", *flags)
+        assert ours["params"] == theirs["params"]
+        assert ours["equilibrium"]["state"].tolist() == theirs["equilibrium"]["state"]
+        assert ours["jacobian"].tolist() == theirs["jacobian"]
+        assert ours[theirs["eigenvalues_of"]].tolist() == theirs[theirs["eigenvalues_of"]]
+        got = [(z.real, z.imag, r) for z, r in zip(ours["eigenvalues"], ours["radii"])]
+        want = []
+        for e in theirs["eigenvalues"]:
+            want += [(e["re"], e["im"], e["radius"])] * e["multiplicity"]
+        assert got == want
+        for k in ("stability", "verdict_basis", "routh_hurwitz", "spectral_abscissa",
+                  "routes_max_rel_diff", "trivial_zero_roots"):
+            assert ours[k] == theirs[k], k
+        assert ours["eigenvalues"].dtype == np.complex128
 
 
 def test_the_paper_numbers():
@@ -63,7 +130,7 @@ def test_roots_contain_numpy_roots():
     a = rng.standard_normal((500, 7))
     z, r, m, verdicts = sailstab.roots(a)
     assert z.shape == (500, 6) and r.shape == (500, 6) and m.shape == (500, 6)
-    assert len(verdicts) == 500
+    assert isinstance(verdicts, np.ndarray) and verdicts.shape == (500,)
     for row, zs, rs in zip(a, z, r):
         for w in np.roots(row):
             # Every numpy root in one of our discs (numpy's own error added).
@@ -88,21 +155,112 @@ def test_simulate_equals_the_cli():
     for n, v in init.items():
         flags += ["--init", f"{n}={v}"]
     theirs = cli("simulate", *flags)
-    assert ours["outcome"] == theirs["outcome"] == "completed"
-    assert ours["steps"] == theirs["steps"]
-    for n, (t, v) in ours["peaks"].items():
-        assert theirs["peaks"][n] == {"t": t, "value": v}
-        for k, x in ours["damping_time"][n].items():
-            assert theirs["damping_time"][n][k] == x, (n, k)
+    for k in theirs:
+        assert plain(ours[k]) == theirs[k], k
     assert ours["W_gamma"][-1] == theirs["heat"]["W_gamma"]
     assert ours["states"]["x"][0] == 0.5 and len(ours["t"]) == 201
+
+
+def test_table_equals_the_cli_and_makes_a_dataframe():
+    ours = sailstab.table("gamma", 1e-4, 1.0, points=50, log=True, preset="fig3a")
+    theirs = cli("table", "--preset", "fig3a", "--x", "gamma", "--x-from", "1e-4", "--x-to", "1",
+                 "--x-points", "50", "--x-log")
+    assert ours["values"].tolist() == theirs["values"]
+    assert ours["branches"].shape == (50, 6) and ours["branches"].dtype == np.complex128
+    for b, branch in enumerate(theirs["branches"]):
+        assert ours["labels"][b] == branch["label"]
+        z = ours["branches"][:, b]
+        assert [[x.real, x.imag] for x in z] == [p[1:] for p in branch["points"]]
+    assert ours["spectral_abscissa"].tolist() == [s[1] for s in theirs["spectral_abscissa"]]
+    assert ours["spacing"] == theirs["spacing"] == "log"
+    pd = pytest.importorskip("pandas")
+    frame = pd.DataFrame(ours["branches"], index=ours["values"], columns=ours["labels"])
+    assert frame.shape == (50, 6)
+
+
+def test_ensemble_equals_the_cli_with_arrays():
+    e = sailstab.ensemble(vary="gamma", values=2, ic_points=2, t_end=300.0)
+    theirs = cli("ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2",
+                 "--t-end", "300")
+    for k in theirs:
+        assert plain(e[k]) == theirs[k], k
+    st = e["statistics"]
+    assert st["value"].tolist() == [g["value"] for g in theirs["groups"]]
+    p50 = [g["stats"]["dt_x"]["p50"] for g in theirs["groups"]]
+    assert [None if np.isnan(v) else v for v in st["dt_x"]["p50"]] == p50
+
+
+def test_the_cli_s_conflicts_are_refused_with_its_message():
+    cases = [
+        (dict(phi=0.8, phi_ratio=1.1), ["eig", "--phi", "0.8", "--phi-ratio", "1.1"]),
+        (dict(k=0.004, k_ratio=2.0), ["eig", "--k", "0.004", "--k-ratio", "2"]),
+        (dict(model="simple", design=str(PENDULUM)),
+         ["eig", "--model", "simple", "--design", str(PENDULUM)]),
+        (dict(model="ma", preset="fig3a"), ["eig", "--model", "ma", "--preset", "fig3a"]),
+    ]
+    for kwargs, flags in cases:
+        with pytest.raises(ValueError) as e:
+            sailstab.eig(**kwargs)
+        assert str(e.value) == cli_refusal(*flags), kwargs
+
+
+def test_unknown_keywords_and_wrong_types_are_type_errors():
+    with pytest.raises(TypeError, match="unexpected keyword argument 't_eval'"):
+        sailstab.simulate(t_eval=[0, 1, 2])
+    with pytest.raises(TypeError, match="unexpected keyword argument 'num'"):
+        sailstab.table("gamma", 1e-3, 1.0, num=5)
+    with pytest.raises(TypeError, match="gammma"):
+        sailstab.eig(gammma=0.1)
+    with pytest.raises(TypeError, match="kappa"):
+        sailstab.eig(design=str(PENDULUM), kappa=1.0)
+    with pytest.raises(TypeError, match="gamma: expected a number"):
+        sailstab.eig(gamma="0.1")
+    with pytest.raises(TypeError, match="design"):
+        sailstab.eig(design=3)
+
+
+def test_sizes_are_whole_numbers_named_in_the_error():
+    for f, kw in [
+        (lambda **k: sailstab.table("gamma", 1e-3, 1.0, **k), "points"),
+        (lambda **k: sailstab.simulate(**k), "samples"),
+        (lambda **k: sailstab.check(**k), "samples"),
+        (lambda **k: sailstab.ensemble(vary="gamma", **k), "values"),
+        (lambda **k: sailstab.ensemble(vary="gamma", **k), "ic_points"),
+    ]:
+        for bad in (-5, 2.5, True):
+            with pytest.raises(ValueError, match=kw):
+                f(**{kw: bad})
+
+
+def test_ranges_and_vary_as_documented():
+    with pytest.raises(ValueError, match="log"):
+        sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1e-3, 1.0, "lg")})
+    with pytest.raises(ValueError, match="from, to"):
+        sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1.0, 2.0, "log", 4)})
+    with pytest.raises(ValueError, match="inverted"):
+        sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
+
+
+def test_paths_may_be_path_like():
+    a = sailstab.eig(design=PENDULUM)
+    b = sailstab.eig(design=str(PENDULUM))
+    assert a["params"] == b["params"]
+    assert sailstab.design_check(PENDULUM)["name"] == "pendulum"
+
+
+def test_a_design_edited_between_calls_is_read_anew(tmp_path):
+    f = tmp_path / "p.toml"
+    text = PENDULUM.read_text()
+    f.write_text(text)
+    before = sailstab.eig(design=f)["params"]["ell"]
+    f.write_text(text.replace(f"default = {before}", "default = 0.37", 1))
+    assert "0.37" in f.read_text()
+    assert sailstab.eig(design=f)["params"]["ell"] == 0.37
 
 
 def test_bad_input_raises_value_error():
     with pytest.raises(ValueError, match="epsilon"):
         sailstab.eig(epsilon=1.5)
-    with pytest.raises(ValueError, match="gammma"):
-        sailstab.eig(gammma=0.1)
     with pytest.raises(ValueError, match="nope"):
         sailstab.eig(preset="nope")
     with pytest.raises(ValueError):
@@ -115,8 +273,6 @@ def test_bad_input_raises_value_error():
         sailstab.simulate(rtol=-1.0)
     with pytest.raises(ValueError, match="no_such.toml"):
         sailstab.eig(design="no_such.toml")
-    with pytest.raises(ValueError, match="kappa"):
-        sailstab.eig(design=str(ROOT / "data/designs/pendulum.toml"), kappa=1.0)
 
 
 def test_numerical_error_is_a_runtime_error():
@@ -125,9 +281,37 @@ def test_numerical_error_is_a_runtime_error():
         sailstab.simulate(init={"x": 0.5}, t_end=1000.0, max_steps=10, preset="fig4")
 
 
+def test_the_module_says_its_version_and_names():
+    assert sailstab.__version__ == "0.1.0"
+    for name in sailstab.__all__:
+        assert hasattr(sailstab, name), name
+
+
 def test_the_help_shows_the_docstrings():
     assert "inclusion radii" in sailstab.roots.__doc__
     assert "DOP853" in sailstab.simulate.__doc__
+    for name in sailstab.__all__:
+        f = getattr(sailstab, name)
+        if callable(f) and name != "NumericalError":
+            assert "Keys:" in f.__doc__ or name == "roots", name
+
+
+def test_the_docstrings_defaults_are_the_requests():
+    """The defaults a docstring states are the ones the request applies."""
+    def doc(f):
+        return " ".join(f.__doc__.split())
+
+    s = sailstab.simulate(init={"x": 0.1}, t_end=1.0)
+    assert "t_end 1000, rtol 1e-10, atol 1e-12, samples 10001, max_steps 1000000" in \
+        doc(sailstab.simulate)
+    st = s["settings"]
+    assert (st["rtol"], st["atol"], st["samples"], st["max_steps"]) == (1e-10, 1e-12, 10001, 1000000)
+    assert sailstab.simulate(init={"x": 0.1})["settings"]["t_end"] == 1000.0
+    assert "(101 points by default)" in doc(sailstab.table)
+    assert len(sailstab.table("gamma", 0.01, 0.1)["values"]) == 101
+    assert "(12 samples, seed 20261213 by default)" in doc(sailstab.check)
+    c, d = sailstab.check(), sailstab.check(samples=12, seed=20261213)
+    assert [x["max_rel_diff"] for x in c["checks"]] == [x["max_rel_diff"] for x in d["checks"]]
 
 
 def test_the_tutorial_runs(tmp_path, monkeypatch):
@@ -140,33 +324,6 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
     for b in blocks:
         exec(compile(b, "docs/python.md", "exec"), scope)
     assert (tmp_path / "fig3a.png").stat().st_size > 10_000
-
-
-def test_table_equals_the_cli():
-    ours = sailstab.table("gamma", 1e-4, 1.0, points=50, log=True, preset="fig3a")
-    theirs = cli("table", "--preset", "fig3a", "--x", "gamma", "--x-from", "1e-4", "--x-to", "1",
-                 "--x-points", "50", "--x-log")
-    assert list(ours["values"]) == [p[0] for p in theirs["branches"][0]["points"]]
-    for b in theirs["branches"]:
-        z = ours["branches"][b["label"]]
-        assert [[x.real, x.imag] for x in z] == [p[1:] for p in b["points"]]
-    assert ours["spectral_abscissa"].max() < 0.0
-
-
-def test_trace_locate_check_and_ensemble_equal_the_cli():
-    sweep = ["--x", "gamma", "--x-from", "1e-4", "--x-to", "1", "--x-points", "100", "--x-log"]
-    assert sailstab.trace("gamma", 1e-4, 1.0, points=100, log=True, preset="fig3b") == cli(
-        "trace", "--preset", "fig3b", *sweep)
-    assert sailstab.locate_ep(preset="fig3b") == cli("locate", "ep", "--preset", "fig3b")
-    c = sailstab.locate_coalescence(preset="fig3b", near_k_ratio=4.69)
-    assert c == cli("locate", "coalescence", "--preset", "fig3b", "--near-k-ratio", "4.69")
-    assert abs(c["k_ratio"] - 4.6869) <= 5e-5          # Fig. 3's printed k/k_min
-    assert sailstab.check(samples=3) == cli("check", "--samples", "3")
-    e = sailstab.ensemble(vary=["gamma"], values=2, ic_points=2, t_end=300.0)
-    assert e == cli("ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2",
-                    "--t-end", "300")
-    with pytest.raises(ValueError, match="inverted"):
-        sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
 
 
 def test_ctrl_c_interrupts_a_long_call():

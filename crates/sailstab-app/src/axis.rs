@@ -6,8 +6,8 @@
 use crate::error::{usage, AppError};
 use crate::sail::{flag, SailRequest};
 use sailstab_model::any::canonical_name;
-use sailstab_model::grid::{spaced, GridError};
 pub use sailstab_model::grid::Spacing;
+use sailstab_model::grid::{spaced, GridError};
 use serde::{Deserialize, Serialize};
 
 /// A swept parameter: `points` values of `name` from `from` to `to`, ends
@@ -75,9 +75,9 @@ pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<V
             GridError::NotFinite { .. } => {
                 format!("--{p}-from {from} and --{p}-to {to} must be finite")
             }
-            GridError::NotPositive { .. } => format!(
-                "--{p}-log needs positive bounds, got --{p}-from {from} --{p}-to {to}"
-            ),
+            GridError::NotPositive { .. } => {
+                format!("--{p}-log needs positive bounds, got --{p}-from {from} --{p}-to {to}")
+            }
             GridError::Empty(_) => {
                 format!("--{p}-from and --{p}-to are both {from}: nothing to sweep")
             }

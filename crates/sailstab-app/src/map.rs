@@ -175,8 +175,11 @@ impl MapDocument {
             }
         }
         let nx = xs.len().max(1);
-        if rows.len() % nx != 0 {
-            return Err(format!("{} rows are not a grid of {nx} columns", rows.len()));
+        if !rows.len().is_multiple_of(nx) {
+            return Err(format!(
+                "{} rows are not a grid of {nx} columns",
+                rows.len()
+            ));
         }
         let ys: Vec<f64> = rows.iter().step_by(nx).map(|r| r.y).collect();
         let grid: Vec<Vec<Cell>> = rows

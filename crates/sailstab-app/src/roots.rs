@@ -11,8 +11,7 @@
 //! number.
 
 use crate::analysis::{
-    analyse_all, basis_words, root_rows, Analysis, RootJson, RouthHurwitzJson,
-    SpectralAbscissaJson,
+    analyse_all, basis_words, root_rows, Analysis, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
 };
 use crate::document::{Document, Format};
 use crate::error::{usage, AppError};

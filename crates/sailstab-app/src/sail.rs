@@ -186,7 +186,11 @@ impl Default for SailRequest {
 mod tests {
     use super::*;
 
-    fn req(model: Option<&str>, preset: Option<&str>, given: &[(&str, f64)]) -> Result<SailRequest, AppError> {
+    fn req(
+        model: Option<&str>,
+        preset: Option<&str>,
+        given: &[(&str, f64)],
+    ) -> Result<SailRequest, AppError> {
         let given = given.iter().map(|(n, v)| (n.to_string(), *v)).collect();
         SailRequest::new(model, preset, None, given)
     }
@@ -194,21 +198,34 @@ mod tests {
     #[test]
     fn conflicts_are_refused_with_both_names() {
         let e = req(None, None, &[("phi", 0.8), ("phi_ratio", 1.1)]).unwrap_err();
-        assert!(e.to_string().contains("--phi-ratio conflicts with --phi"), "{e}");
+        assert!(
+            e.to_string().contains("--phi-ratio conflicts with --phi"),
+            "{e}"
+        );
         let e = req(None, None, &[("k_ratio", 2.0), ("k", 0.004)]).unwrap_err();
-        assert!(e.to_string().contains("--k conflicts with --k-ratio"), "{e}");
+        assert!(
+            e.to_string().contains("--k conflicts with --k-ratio"),
+            "{e}"
+        );
         let e = req(None, None, &[("gamma", 0.1), ("gamma", 0.2)]).unwrap_err();
         assert!(e.to_string().contains("given twice"), "{e}");
         let e = req(Some("ma"), Some("fig3a"), &[]).unwrap_err();
         assert!(e.to_string().contains("is for the mm model"), "{e}");
-        let e = SailRequest::new(Some("simple"), None, Some(Path::new("x.toml")), vec![]).unwrap_err();
-        assert!(e.to_string().contains("--design conflicts with --model"), "{e}");
+        let e =
+            SailRequest::new(Some("simple"), None, Some(Path::new("x.toml")), vec![]).unwrap_err();
+        assert!(
+            e.to_string().contains("--design conflicts with --model"),
+            "{e}"
+        );
     }
 
     #[test]
     fn an_unknown_name_is_its_own_kind() {
         let e = req(None, None, &[("gammma", 0.1)]).unwrap_err();
-        assert!(matches!(&e, AppError::UnknownName { name, .. } if name == "gammma"), "{e:?}");
+        assert!(
+            matches!(&e, AppError::UnknownName { name, .. } if name == "gammma"),
+            "{e:?}"
+        );
         assert!(e.to_string().starts_with("--gammma: "), "{e}");
     }
 

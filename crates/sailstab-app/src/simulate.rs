@@ -96,8 +96,7 @@ impl SimulateRequest {
     ) -> Result<Self, AppError> {
         let resolved = sail.sail()?;
         let names = resolved.state_names();
-        let offsets =
-            offsets_by_name(&names, init).map_err(|e| usage(format!("--init: {e}")))?;
+        let offsets = offsets_by_name(&names, init).map_err(|e| usage(format!("--init: {e}")))?;
         let params = integrator.params()?;
         let t_end = horizon(t_end.unwrap_or(Self::T_END))?;
         let samples = samples.unwrap_or(Self::SAMPLES);
@@ -347,7 +346,9 @@ impl<'de> Deserialize<'de> for Series {
         let mut take = |key: &str| -> Result<Option<Vec<f64>>, D::Error> {
             match m.remove(key) {
                 None | Some(serde_json::Value::Null) => Ok(None),
-                Some(v) => serde_json::from_value(v).map(Some).map_err(D::Error::custom),
+                Some(v) => serde_json::from_value(v)
+                    .map(Some)
+                    .map_err(D::Error::custom),
             }
         };
         let t = take("t")?.ok_or_else(|| D::Error::missing_field("t"))?;

@@ -285,7 +285,7 @@ impl TableDocument {
             || header[1] != re1
             || header[2] != im1
             || !header[n - 1].starts_with("spectral_abscissa")
-            || (n - 2) % 2 != 0
+            || !(n - 2).is_multiple_of(2)
         {
             return Err("not a table CSV output (NAME,re1,im1,…,spectral_abscissa)".into());
         }
@@ -355,7 +355,10 @@ impl<'de> Deserialize<'de> for TableDocument {
                         b.points.len()
                     )));
                 }
-                Ok(b.points.iter().map(|p| Complex64::new(p[1], p[2])).collect())
+                Ok(b.points
+                    .iter()
+                    .map(|p| Complex64::new(p[1], p[2]))
+                    .collect())
             })
             .collect::<Result<Vec<Vec<Complex64>>, D::Error>>()?;
         Ok(TableDocument {

@@ -155,14 +155,15 @@ impl Model {
         let inputs = NominalInputs::default();
         let mm = Scales::from_inputs(&inputs);
         let (l, area) = (inputs.l, inputs.area);
-        let of_mass = |m: f64, t_s: f64, len: f64, k_unit: &str, gamma_unit: &str, halves: f64| SiScales {
-            t_s,
-            k_s: m * len / (t_s * t_s),
-            k_unit: k_unit.into(),
-            gamma_s: m * len / t_s,
-            gamma_unit: gamma_unit.into(),
-            laser_energy: C * t_s / (halves * l),
-        };
+        let of_mass =
+            |m: f64, t_s: f64, len: f64, k_unit: &str, gamma_unit: &str, halves: f64| SiScales {
+                t_s,
+                k_s: m * len / (t_s * t_s),
+                k_unit: k_unit.into(),
+                gamma_s: m * len / t_s,
+                gamma_unit: gamma_unit.into(),
+                laser_energy: C * t_s / (halves * l),
+            };
         match self {
             Model::Mm => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s", 2.0),
             Model::Simple => {

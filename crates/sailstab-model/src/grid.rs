@@ -113,18 +113,27 @@ mod tests {
         let l = spaced(0.0, 0.3, 7, Spacing::Linear).unwrap();
         assert_eq!((l[0], l[6]), (0.0, 0.3));
         assert!((l[3] - 0.15).abs() < 1e-16);
-        assert_eq!(spaced(2.0, 1.0, 3, Spacing::Linear).unwrap(), vec![2.0, 1.5, 1.0]);
+        assert_eq!(
+            spaced(2.0, 1.0, 3, Spacing::Linear).unwrap(),
+            vec![2.0, 1.5, 1.0]
+        );
         assert_eq!(spaced(5.0, 5.0, 1, Spacing::Log).unwrap(), vec![5.0]);
     }
 
     #[test]
     fn what_makes_no_grid_is_named() {
-        assert_eq!(spaced(0.0, 1.0, 0, Spacing::Linear), Err(GridError::NoPoints));
+        assert_eq!(
+            spaced(0.0, 1.0, 0, Spacing::Linear),
+            Err(GridError::NoPoints)
+        );
         assert!(matches!(
             spaced(0.0, 1.0, 3, Spacing::Log),
             Err(GridError::NotPositive { .. })
         ));
-        assert_eq!(spaced(1.0, 1.0, 2, Spacing::Linear), Err(GridError::Empty(1.0)));
+        assert_eq!(
+            spaced(1.0, 1.0, 2, Spacing::Linear),
+            Err(GridError::Empty(1.0))
+        );
         assert!(matches!(
             spaced(f64::NAN, 1.0, 2, Spacing::Linear),
             Err(GridError::NotFinite { .. })

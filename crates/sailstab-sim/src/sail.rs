@@ -224,10 +224,7 @@ fn summarise(
 /// The offsets vector from `NAME=VALUE` pairs over the sail's state names
 /// (unnamed components 0). An unknown or repeated name is an error that
 /// lists the valid names.
-pub fn offsets_by_name(
-    names: &[&str],
-    given: &[(String, f64)],
-) -> Result<Vec<f64>, SimError> {
+pub fn offsets_by_name(names: &[&str], given: &[(String, f64)]) -> Result<Vec<f64>, SimError> {
     let mut offsets = vec![0.0; names.len()];
     let mut seen = vec![false; names.len()];
     for (name, v) in given {
@@ -298,7 +295,10 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     let (run, summary) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
         let Scratch { sol, grid, rows } = &mut *scratch;
-        let run = run(sail, z0, t_end, params, samples, laser_factor, sol, heat_defined);
+        let mut run = run(sail, z0, t_end, params, samples, laser_factor, sol);
+        if !heat_defined {
+            run.energies = None;
+        }
         let summary = summarise(
             sol,
             (grid, rows),
@@ -385,7 +385,6 @@ fn run<S: Sail<N>, const N: usize>(
     samples: usize,
     laser_factor: f64,
     sol: &mut DenseSolution,
-    heat_defined: bool,
 ) -> Trajectory {
     {
         let problem = SailProblem { sail, laser_factor };
@@ -426,7 +425,7 @@ fn run<S: Sail<N>, const N: usize>(
             t: run.t,
             times,
             states,
-            energies: heat_defined.then_some(Energies {
+            energies: Some(Energies {
                 w_gamma: heat,
                 e_l: laser,
             }),
