@@ -8,6 +8,7 @@ mod check;
 mod designs;
 mod dynamics;
 mod eig;
+mod figures;
 mod locate;
 mod map;
 mod output;

@@ -33,54 +33,74 @@ fn plot_error(e: PlotError) -> AppError {
     }
 }
 
-/// Runs `sailstab plot …`.
-pub fn run(c: &PlotCommand) -> Result<(), AppError> {
-    match c {
+/// A figure of any kind, as `plot` draws it.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Drawn {
+    Eig(EigFigure),
+    Map(MapFigure),
+    Panels(PanelsFigure),
+    Boxes(BoxFigure),
+}
+
+impl Drawn {
+    /// The image's size in pixels when none is given.
+    fn size(&self) -> (u32, u32) {
+        match self {
+            Drawn::Eig(f) => (560 * (f.columns.len() as u32).max(1), 760),
+            Drawn::Map(_) => (900, 720),
+            Drawn::Panels(f) => (1100, 120 + 190 * f.panels.len().div_ceil(f.columns) as u32),
+            Drawn::Boxes(f) => (
+                260 * f.columns.len() as u32 + 90,
+                150 * f.rows.len() as u32 + 90,
+            ),
+        }
+    }
+}
+
+/// The figure the command asks for and its caption, live or from its
+/// `--input` file.
+pub fn figure(c: &PlotCommand) -> Result<(Drawn, String), AppError> {
+    Ok(match c {
         PlotCommand::Eig(a) => {
-            let (format, sink) = open(&a.frame)?;
-            let (figure, caption) = eig(a)?;
-            let n = figure.columns.len() as u32;
-            write(
-                sink,
-                format,
-                &a.frame,
-                (560 * n.max(1), 760),
-                caption,
-                &figure,
-            )
+            let (f, caption) = eig(a)?;
+            (Drawn::Eig(f), caption)
         }
         PlotCommand::Map(a) => {
-            let (format, sink) = open(&a.frame)?;
-            let (figure, caption) = map_plot(a)?;
-            write(sink, format, &a.frame, (900, 720), caption, &figure)
+            let (f, caption) = map_plot(a)?;
+            (Drawn::Map(f), caption)
         }
-        PlotCommand::Time(a) | PlotCommand::Heat(a) => {
-            let heat = matches!(c, PlotCommand::Heat(_));
-            let (format, sink) = open(&a.frame)?;
-            let (figure, caption) = time(a, heat)?;
-            let rows = figure.panels.len().div_ceil(figure.columns) as u32;
-            write(
-                sink,
-                format,
-                &a.frame,
-                (1100, 120 + 190 * rows),
-                caption,
-                &figure,
-            )
+        PlotCommand::Time(a) => {
+            let (f, caption) = time(a, false)?;
+            (Drawn::Panels(f), caption)
+        }
+        PlotCommand::Heat(a) => {
+            let (f, caption) = time(a, true)?;
+            (Drawn::Panels(f), caption)
         }
         PlotCommand::Ensemble(a) => {
-            let (format, sink) = open(&a.frame)?;
-            let (figure, caption) = ensemble_plot(a)?;
-            let (nr, nc) = (figure.rows.len() as u32, figure.columns.len() as u32);
-            write(
-                sink,
-                format,
-                &a.frame,
-                (260 * nc + 90, 150 * nr + 90),
-                caption,
-                &figure,
-            )
+            let (f, caption) = ensemble_plot(a)?;
+            (Drawn::Boxes(f), caption)
         }
+    })
+}
+
+/// Runs `sailstab plot …`: the image's name checked first, then the
+/// figure made and written.
+pub fn run(c: &PlotCommand) -> Result<(), AppError> {
+    let frame = match c {
+        PlotCommand::Eig(a) => &a.frame,
+        PlotCommand::Map(a) => &a.frame,
+        PlotCommand::Time(a) | PlotCommand::Heat(a) => &a.frame,
+        PlotCommand::Ensemble(a) => &a.frame,
+    };
+    let (format, sink) = open(frame)?;
+    let (drawn, caption) = figure(c)?;
+    let size = drawn.size();
+    match &drawn {
+        Drawn::Eig(f) => write(sink, format, frame, size, caption, f),
+        Drawn::Map(f) => write(sink, format, frame, size, caption, f),
+        Drawn::Panels(f) => write(sink, format, frame, size, caption, f),
+        Drawn::Boxes(f) => write(sink, format, frame, size, caption, f),
     }
 }
 

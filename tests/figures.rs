@@ -1,0 +1,301 @@
+//! Every kind of figure drawn live equals the figure drawn from the file
+//! its command wrote (JSON and CSV), compared as figure structs: the file
+//! carries what the figure needs, and both paths read the same document
+//! type.
+
+use crate::util::sailstab;
+use clap::Parser;
+use sailstab_cli::args::{Cli, Command};
+use sailstab_cli::plot::{figure, Drawn};
+use std::path::{Path, PathBuf};
+
+fn scratch(name: &str) -> PathBuf {
+    let d = std::env::temp_dir().join(format!("sailstab-fig-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+fn p(dir: &Path, name: &str) -> String {
+    dir.join(name).to_str().unwrap().to_string()
+}
+
+/// Runs the binary, which must succeed.
+fn run(args: &[&str]) {
+    let r = sailstab(args);
+    assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+}
+
+/// The figure `plot KIND ARGS` draws (the output name is not written).
+fn drawn(kind: &str, args: &[&str]) -> Drawn {
+    let mut all = vec!["sailstab", "plot", kind];
+    all.extend_from_slice(args);
+    all.extend(["--output", "unused.svg"]);
+    let cli = Cli::try_parse_from(&all).unwrap_or_else(|e| panic!("{all:?}: {e}"));
+    let Command::Plot(c) = cli.command else {
+        panic!("not a plot")
+    };
+    figure(&c).unwrap_or_else(|e| panic!("{all:?}: {e}")).0
+}
+
+/// `cmd ARGS --output FILE` (with `--json` for a .json name).
+fn write(cmd: &[&str], args: &[&str], file: &str) {
+    let mut a = cmd.to_vec();
+    a.extend_from_slice(args);
+    if file.ends_with(".json") {
+        a.push("--json");
+    }
+    a.extend(["--output", file]);
+    run(&a);
+}
+
+const SWEEP: &[&str] = &[
+    "--preset",
+    "fig3a",
+    "--k-ratio",
+    "4.6869",
+    "--x",
+    "gamma",
+    "--x-from",
+    "1e-3",
+    "--x-to",
+    "1",
+    "--x-points",
+    "80",
+    "--x-log",
+];
+
+#[test]
+fn eig_from_a_table_file_is_the_live_figure() {
+    let dir = scratch("eig");
+    let mut live = drawn("eig", SWEEP);
+    let (t_json, t_csv) = (p(&dir, "t.json"), p(&dir, "t.csv"));
+    write(&["table"], SWEEP, &t_json);
+    write(&["table"], SWEEP, &t_csv);
+    // The marks are the events of `trace` along the same sweep.
+    let trace = sailstab(&[&["trace"], SWEEP, &["--json"]].concat()).json();
+    let Drawn::Eig(f) = &mut live else {
+        panic!("not Fig. 3")
+    };
+    let marks: Vec<(f64, String)> = f.columns[0]
+        .events
+        .iter()
+        .map(|e| (e.x, e.kind.clone()))
+        .collect();
+    let events: Vec<(f64, String)> = trace["events"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|e| {
+            (
+                e["value"].as_f64().unwrap(),
+                e["kind"].as_str().unwrap().to_string(),
+            )
+        })
+        .collect();
+    assert!(!marks.is_empty());
+    assert_eq!(marks, events);
+    // A table holds no events: the rest of the figure is the same.
+    f.columns[0].events.clear();
+    let title = f.columns[0].title.clone();
+    assert_eq!(drawn("eig", &["--input", &t_json]), live);
+    // The CSV form says neither the spacing (given by --x-log) nor the sail
+    // (the column is titled by the file's name).
+    let Drawn::Eig(mut from_csv) = drawn("eig", &["--input", &t_csv, "--x-log"]) else {
+        panic!("not Fig. 3")
+    };
+    assert_eq!(from_csv.columns[0].title, "t");
+    from_csv.columns[0].title = title;
+    assert_eq!(Drawn::Eig(from_csv), live);
+}
+
+#[test]
+fn fig3_s_three_columns_from_three_files() {
+    let dir = scratch("fig3");
+    let base = [
+        "--preset",
+        "fig3a",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-4",
+        "--x-to",
+        "1",
+        "--x-points",
+        "60",
+        "--x-log",
+    ];
+    let Drawn::Eig(mut live) = drawn("eig", &base) else {
+        panic!("not Fig. 3")
+    };
+    assert_eq!(live.columns.len(), 3);
+    let mut inputs = Vec::new();
+    for r in ["1.1", "4.6869", "33.717"] {
+        let f = p(&dir, &format!("k{r}.json"));
+        write(&["table"], &[&base[..], &["--k-ratio", r]].concat(), &f);
+        inputs.extend(["--input".to_string(), f]);
+    }
+    let args: Vec<&str> = inputs.iter().map(String::as_str).collect();
+    for c in &mut live.columns {
+        c.events.clear();
+    }
+    assert_eq!(
+        live.columns
+            .iter()
+            .map(|c| c.title.as_str())
+            .collect::<Vec<_>>(),
+        ["k/k_min = 1.1", "k/k_min = 4.6869", "k/k_min = 33.717"]
+    );
+    assert_eq!(drawn("eig", &args), Drawn::Eig(live));
+}
+
+const MAP: &[&str] = &[
+    "--x",
+    "phi-ratio",
+    "--x-from",
+    "0.9",
+    "--x-to",
+    "1.3",
+    "--x-points",
+    "9",
+    "--y",
+    "k-ratio",
+    "--y-from",
+    "0.5",
+    "--y-to",
+    "5",
+    "--y-points",
+    "7",
+    "--y-log",
+];
+
+#[test]
+fn a_map_from_its_file_is_the_live_map() {
+    let dir = scratch("map");
+    let live = drawn("map", MAP);
+    let Drawn::Map(m) = &live else {
+        panic!("not a map")
+    };
+    // The ratio axes' boundaries, from the minima the document carries.
+    assert_eq!(m.boundaries.len(), 2, "{:?}", m.boundaries);
+    let (json, csv) = (p(&dir, "m.json"), p(&dir, "m.csv"));
+    write(&["map"], MAP, &json);
+    write(&["map"], MAP, &csv);
+    assert_eq!(drawn("map", &["--input", &json]), live);
+    assert_eq!(drawn("map", &["--input", &csv, "--y-log"]), live);
+    let other = [
+        "--model",
+        "simple",
+        "--x",
+        "phi",
+        "--x-from",
+        "0.7",
+        "--x-to",
+        "1.2",
+        "--x-points",
+        "6",
+        "--y",
+        "delta0",
+        "--y-from",
+        "0",
+        "--y-to",
+        "0.3",
+        "--y-points",
+        "4",
+    ];
+    write(&["map"], &other, &json);
+    assert_eq!(drawn("map", &["--input", &json]), drawn("map", &other));
+}
+
+const SIM: &[&str] = &[
+    "--preset",
+    "fig4",
+    "--init",
+    "x=0.5",
+    "--init",
+    "theta=0.35",
+    "--t-end",
+    "60",
+    "--samples",
+    "301",
+];
+
+#[test]
+fn time_and_heat_from_the_series_file_are_the_live_figures() {
+    let dir = scratch("time");
+    for name in ["s.csv", "s.json"] {
+        let f = p(&dir, name);
+        write(&["simulate"], SIM, &f);
+        for kind in ["time", "heat"] {
+            assert_eq!(
+                drawn(kind, &["--input", &f]),
+                drawn(kind, SIM),
+                "{kind} {name}"
+            );
+        }
+    }
+    let pendulum = [
+        "--design",
+        "data/designs/pendulum.toml",
+        "--init",
+        "x=0.1",
+        "--t-end",
+        "40",
+        "--samples",
+        "101",
+    ];
+    let f = p(&dir, "pendulum.csv");
+    write(&["simulate"], &pendulum, &f);
+    assert_eq!(drawn("time", &["--input", &f]), drawn("time", &pendulum));
+}
+
+const ENS: &[&str] = &[
+    "--vary",
+    "gamma,k_ratio",
+    "--values",
+    "2",
+    "--ic-points",
+    "2",
+    "--t-end",
+    "600",
+];
+
+#[test]
+fn an_ensemble_from_its_file_is_the_live_figure() {
+    let dir = scratch("ens");
+    let f = p(&dir, "e.json");
+    write(&["ensemble"], ENS, &f);
+    assert_eq!(drawn("ensemble", &["--input", &f]), drawn("ensemble", ENS));
+    // A design's ensemble in SI units: the file names the design, whose
+    // units the figure takes (the design's own quantities among the rows).
+    let design = [
+        "--design",
+        "data/designs/pendulum.toml",
+        "--vary",
+        "gamma",
+        "--values",
+        "2",
+        "--ic",
+        "x",
+        "--ic-points",
+        "3",
+        "--t-end",
+        "200",
+    ];
+    let f = p(&dir, "pendulum.json");
+    write(&["ensemble"], &design, &f);
+    let rows = [
+        "--scale",
+        "none",
+        "--dimensional",
+        "--rows",
+        "dt_x,dt_beta,peak_beta",
+    ];
+    let from_file = drawn("ensemble", &[&["--input", &f][..], &rows].concat());
+    let live = drawn("ensemble", &[&design[..], &rows].concat());
+    assert_eq!(from_file, live);
+    let Drawn::Boxes(b) = live else {
+        panic!("not boxes")
+    };
+    assert!(b.rows[0].ends_with("(s)"), "{:?}", b.rows);
+}
