@@ -44,7 +44,7 @@ impl AxisRequest {
         let spec = sail.spec();
         let name = canonical_name(self.name.trim());
         let info = spec.param(&name).ok_or_else(|| {
-            let known: Vec<&str> = spec.params().iter().map(|q| q.name).collect();
+            let known: Vec<&str> = spec.params().iter().map(|q| q.name.as_ref()).collect();
             usage(format!(
                 "--{p} {}: the {} sail has no such parameter (its parameters: {})",
                 self.name,
@@ -52,7 +52,7 @@ impl AxisRequest {
                 known.join(", ")
             ))
         })?;
-        if let Some(given) = sail.sets(info.name) {
+        if let Some(given) = sail.sets(&info.name) {
             return Err(usage(format!(
                 "--{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
                 flag(given)

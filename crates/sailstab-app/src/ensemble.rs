@@ -112,7 +112,7 @@ impl EnsembleRequest {
         }
         for (i, name) in vary_names.iter().enumerate() {
             if spec.param(name).is_none() {
-                let known: Vec<&str> = spec.params().iter().map(|p| p.name).collect();
+                let known: Vec<&str> = spec.params().iter().map(|p| p.name.as_ref()).collect();
                 return Err(usage(format!(
                     "--vary: '{name}' is not a parameter of the {} sail (it has {})",
                     spec.name(),

@@ -48,8 +48,8 @@ impl MapRequest {
         let base = sail.spec();
         let (xa, ya) = (x.resolve("x", &sail)?, y.resolve("y", &sail)?);
         let same = xa.name == ya.name
-            || base.param(&xa.name).and_then(|p| p.ratio_of) == Some(&ya.name)
-            || base.param(&ya.name).and_then(|p| p.ratio_of) == Some(&xa.name);
+            || base.param(&xa.name).and_then(|p| p.ratio_of.as_deref()) == Some(&ya.name)
+            || base.param(&ya.name).and_then(|p| p.ratio_of.as_deref()) == Some(&xa.name);
         if same {
             return Err(usage(format!(
                 "--x {} and --y {} set the same parameter: a map needs two",

@@ -108,7 +108,8 @@ impl SailRequest {
             if before.iter().any(|(n, _)| n == name) {
                 return Err(usage(format!("--{} is given twice", flag(name))));
             }
-            let partner = |a: &str, b: &str| origin.param(a).and_then(|p| p.ratio_of) == Some(b);
+            let partner =
+                |a: &str, b: &str| origin.param(a).and_then(|p| p.ratio_of.as_deref()) == Some(b);
             if let Some((other, _)) = before
                 .iter()
                 .find(|(n, _)| partner(n, name) || partner(name, n))
@@ -155,8 +156,9 @@ impl SailRequest {
         let info = self.spec.param(name)?;
         self.given.iter().map(|(g, _)| g.as_str()).find(|g| {
             *g == info.name
-                || info.ratio_of == Some(*g)
-                || self.spec.param(g).and_then(|p| p.ratio_of) == Some(info.name)
+                || info.ratio_of.as_deref() == Some(*g)
+                || self.spec.param(g).and_then(|p| p.ratio_of.as_deref())
+                    == Some(info.name.as_ref())
         })
     }
 

@@ -42,6 +42,7 @@ use crate::presets::{preset, Preset};
 use crate::sail::Sail;
 use crate::simple::{self, SimpleSail, SimpleSpec};
 use serde::{Deserialize, Serialize};
+use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::sync::Arc;
 
@@ -59,36 +60,37 @@ pub enum Model {
     Simple,
 }
 
-/// One parameter of a model, as a user names it.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+/// One parameter of a model, as a user names it (the built-in models'
+/// names borrowed, a design's owned).
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ParamInfo {
     /// The one spelling used in flags (`--phi-ratio` is `phi_ratio` with
     /// dashes), CSV headers and JSON keys.
-    pub name: &'static str,
+    pub name: Cow<'static, str>,
     /// The paper's symbol.
-    pub symbol: &'static str,
+    pub symbol: Cow<'static, str>,
     /// The allowed values (non-dimensional, Appendix C scales).
-    pub range: &'static str,
+    pub range: Cow<'static, str>,
     /// For a parameter given relative to the paper's minimum, the absolute
     /// one it sets (`phi` for `phi_ratio`); the two exclude each other.
-    pub ratio_of: Option<&'static str>,
+    pub ratio_of: Option<Cow<'static, str>>,
 }
 
 const fn param(name: &'static str, symbol: &'static str, range: &'static str) -> ParamInfo {
     ParamInfo {
-        name,
-        symbol,
-        range,
+        name: Cow::Borrowed(name),
+        symbol: Cow::Borrowed(symbol),
+        range: Cow::Borrowed(range),
         ratio_of: None,
     }
 }
 
 const fn ratio(name: &'static str, symbol: &'static str, of: &'static str) -> ParamInfo {
     ParamInfo {
-        name,
-        symbol,
-        range: "(0, inf)",
-        ratio_of: Some(of),
+        name: Cow::Borrowed(name),
+        symbol: Cow::Borrowed(symbol),
+        range: Cow::Borrowed("(0, inf)"),
+        ratio_of: Some(Cow::Borrowed(of)),
     }
 }
 
@@ -98,7 +100,7 @@ const PHI_RATIO: ParamInfo = ratio("phi_ratio", "φ/φ_min", "phi");
 const K: ParamInfo = param("k", "k", "[0, inf)");
 const GAMMA: ParamInfo = param("gamma", "Γ", "[0, inf)");
 
-const MM_PARAMS: [ParamInfo; 7] = [
+static MM_PARAMS: [ParamInfo; 7] = [
     DELTA0,
     param("epsilon", "ε", "(0, 1)"),
     PHI,
@@ -107,14 +109,14 @@ const MM_PARAMS: [ParamInfo; 7] = [
     ratio("k_ratio", "k/k_min", "k"),
     GAMMA,
 ];
-const MA_PARAMS: [ParamInfo; 5] = [
+static MA_PARAMS: [ParamInfo; 5] = [
     DELTA0,
     PHI,
     K,
     GAMMA,
     param("alpha0", "α₀", "(0, pi/2) or (pi/2, pi)"),
 ];
-const SIMPLE_PARAMS: [ParamInfo; 3] = [DELTA0, PHI, PHI_RATIO];
+static SIMPLE_PARAMS: [ParamInfo; 3] = [DELTA0, PHI, PHI_RATIO];
 
 impl Model {
     /// Every model, in the order the command line lists them.
@@ -187,7 +189,7 @@ impl Model {
         };
         Some(ParamError::NoRelativeForm {
             name,
-            model: self.name(),
+            model: self.name().to_string(),
             why,
         })
     }
@@ -256,9 +258,9 @@ impl SailSpec {
     }
 
     /// The model's or the design's name.
-    pub fn name(&self) -> &'static str {
+    pub fn name(&self) -> &str {
         match (&self.0, self.model()) {
-            (Spec::Design(d, _), _) => d.name,
+            (Spec::Design(d, _), _) => &d.name,
             (_, Some(m)) => m.name(),
             (_, None) => "design",
         }
@@ -288,10 +290,10 @@ impl SailSpec {
         let unknown = |s: &SailSpec, name: String| {
             let relative = s.model().and_then(|m| m.no_relative_form(&name));
             relative.unwrap_or_else(|| {
-                let known: Vec<&str> = s.params().iter().map(|p| p.name).collect();
+                let known: Vec<&str> = s.params().iter().map(|p| p.name.as_ref()).collect();
                 ParamError::NotAParameter {
                     name,
-                    model: s.name(),
+                    model: s.name().to_string(),
                     known: known.join(", "),
                 }
             })
@@ -523,9 +525,9 @@ impl AnySail {
     }
 
     /// The model's short name, or the design's name.
-    pub fn name(&self) -> &'static str {
+    pub fn name(&self) -> &str {
         match self {
-            AnySail::Design(d) => d.design().name,
+            AnySail::Design(d) => &d.design().name,
             AnySail::Mm(_) => MmSail::NAME,
             AnySail::Ma(_) => MaSail::NAME,
             AnySail::Simple(_) => SimpleSail::NAME,
@@ -543,7 +545,7 @@ impl AnySail {
     }
 
     /// Names of the state components (coordinates, then velocities `vx`, …).
-    pub fn state_names(&self) -> Vec<&'static str> {
+    pub fn state_names(&self) -> Vec<&str> {
         each!(self, s => s.state_names().to_vec())
     }
 
@@ -586,7 +588,7 @@ impl AnySail {
 
     /// The resolved parameters with the paper's minima ([`ParamValues`]).
     pub fn values(&self) -> ParamValues {
-        let entries: Vec<(&'static str, Option<f64>)> = match self {
+        let entries: Vec<(&str, Option<f64>)> = match self {
             AnySail::Mm(s) => {
                 let p = s.0;
                 vec![
@@ -626,7 +628,7 @@ impl AnySail {
                 let minima = [("k_min", k_min), ("phi_min", phi_min)];
                 let given = d.design().param_info.iter().zip(d.values());
                 given
-                    .map(|(p, v)| (p.name, Some(*v)))
+                    .map(|(p, v)| (p.name.as_ref(), Some(*v)))
                     .chain(minima.into_iter().filter(|(_, v)| v.is_some()))
                     .collect()
             }
@@ -788,13 +790,13 @@ mod tests {
             let spec = SailSpec::new(model);
             for p in model.params() {
                 assert!(
-                    spec.with(p.name, 0.3).is_ok(),
+                    spec.with(&p.name, 0.3).is_ok(),
                     "{} {}",
                     model.name(),
                     p.name
                 );
                 let dashed = p.name.replace('_', "-");
-                assert_eq!(spec.with(&dashed, 0.3), spec.with(p.name, 0.3));
+                assert_eq!(spec.with(&dashed, 0.3), spec.with(&p.name, 0.3));
             }
             let e = spec.with("gammma", 1.0).unwrap_err().to_string();
             assert!(e.contains("gammma") && e.contains("delta0, "), "{e}");

@@ -28,7 +28,7 @@ pub type Vec2<S> = [S; 2];
 /// cyclic beam coordinate y at index 1.
 pub trait Geometry<const Q: usize> {
     /// Names of the generalised coordinates.
-    fn coordinate_names(&self) -> [&'static str; Q];
+    fn coordinate_names(&self) -> [&str; Q];
 
     /// The point masses, in the model's mass unit.
     fn masses(&self) -> Vec<f64>;
@@ -348,7 +348,7 @@ macro_rules! engine_sail {
         impl $crate::sail::Sail<$n> for $crate::dalembert::Engine<$geometry> {
             const NAME: &'static str = $name;
 
-            fn state_names(&self) -> [&'static str; $n] {
+            fn state_names(&self) -> [&str; $n] {
                 let $this = self;
                 $names
             }

@@ -1,6 +1,7 @@
 //! Errors of the model crate: one enum per concern, each naming the offending
 //! quantity, its value and what was allowed.
 
+use std::borrow::Cow;
 use thiserror::Error;
 
 /// A parameter outside its allowed range.
@@ -9,27 +10,27 @@ use thiserror::Error;
 pub enum ParamError {
     /// A parameter is NaN or infinite.
     #[error("parameter {name} = {value} is not a finite number")]
-    NotFinite { name: &'static str, value: f64 },
+    NotFinite { name: Cow<'static, str>, value: f64 },
     /// A parameter lies outside its allowed range.
     #[error("parameter {name} = {value} is outside the allowed range {range}")]
     OutOfRange {
-        name: &'static str,
+        name: Cow<'static, str>,
         value: f64,
-        range: &'static str,
+        range: Cow<'static, str>,
     },
     /// A relative parameter (φ/φ_min, k/k_min) was given for a model that has
     /// no such minimum.
     #[error("{name} is not defined for the {model} model ({why})")]
     NoRelativeForm {
         name: &'static str,
-        model: &'static str,
+        model: String,
         why: &'static str,
     },
     /// A parameter name the model does not have.
     #[error("{name} does not apply to the {model} sail (its parameters: {known})")]
     NotAParameter {
         name: String,
-        model: &'static str,
+        model: String,
         known: String,
     },
     /// A model name the library does not have.
@@ -52,7 +53,7 @@ pub enum ParamError {
 pub enum StateError {
     /// A state component is NaN or infinite.
     #[error("state component {name} = {value} is not a finite number")]
-    NotFinite { name: &'static str, value: f64 },
+    NotFinite { name: String, value: f64 },
     /// The state violates the model's validity condition.
     #[error(
         "state outside the model's validity region: {condition} ({label}) fails, value {value}"
@@ -106,7 +107,10 @@ pub(crate) fn finite(name: &'static str, value: f64) -> Result<f64, ParamError> 
     if value.is_finite() {
         Ok(value)
     } else {
-        Err(ParamError::NotFinite { name, value })
+        Err(ParamError::NotFinite {
+            name: name.into(),
+            value,
+        })
     }
 }
 
@@ -121,7 +125,11 @@ pub(crate) fn in_range(
     if ok(value) {
         Ok(value)
     } else {
-        Err(ParamError::OutOfRange { name, value, range })
+        Err(ParamError::OutOfRange {
+            name: name.into(),
+            value,
+            range: range.into(),
+        })
     }
 }
 

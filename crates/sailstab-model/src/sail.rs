@@ -25,7 +25,7 @@ pub trait Sail<const N: usize> {
     }
 
     /// Names of the state components, in order.
-    fn state_names(&self) -> [&'static str; N];
+    fn state_names(&self) -> [&str; N];
 
     /// The right-hand side f(z; p) of the non-dimensional equations of motion.
     fn rhs<D: Scalar>(&self, z: &[D; N]) -> [D; N];
@@ -81,12 +81,15 @@ pub trait Sail<const N: usize> {
 
 /// Checks every component of `z` for finiteness.
 pub(crate) fn check_finite<const N: usize>(
-    names: &[&'static str; N],
+    names: &[&str; N],
     z: &[f64; N],
 ) -> Result<(), StateError> {
     for (name, &value) in names.iter().zip(z) {
         if !value.is_finite() {
-            return Err(StateError::NotFinite { name, value });
+            return Err(StateError::NotFinite {
+                name: name.to_string(),
+                value,
+            });
         }
     }
     Ok(())

@@ -42,7 +42,7 @@ pub enum SimError {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Trajectory {
     /// The state components' names.
-    pub names: Vec<&'static str>,
+    pub names: Vec<String>,
     /// The equilibrium the offsets were added to.
     pub equilibrium: Vec<f64>,
     pub outcome: Outcome,
@@ -87,7 +87,7 @@ pub struct Summary {
     /// but y and ẏ (which do not decay: the sail accelerates along the
     /// beam), in the state's order, then of r_H = W_Γ/E_L where the model
     /// defines its heat.
-    pub decays: Vec<(&'static str, Decay)>,
+    pub decays: Vec<(String, Decay)>,
     /// The energies where the model defines its heat.
     pub heat: Option<Heat>,
 }
@@ -153,7 +153,7 @@ thread_local! {
 fn summarise(
     sol: &DenseSolution,
     (grid, rows): (&mut Vec<f64>, &mut Vec<f64>),
-    names: &[&'static str],
+    names: &[&str],
     equilibrium: &[f64],
     t_end: f64,
     completed: bool,
@@ -194,7 +194,10 @@ fn summarise(
             .chunks_exact(dim)
             .map(|z| (z[i] - equilibrium[i]).abs())
             .collect();
-        decays.push((names[i], analyse(g, grid, &values, t_end, completed)));
+        decays.push((
+            names[i].to_string(),
+            analyse(g, grid, &values, t_end, completed),
+        ));
     }
     let heat = heat_defined.then(|| {
         let hint = std::cell::Cell::new(0);
@@ -208,7 +211,7 @@ fn summarise(
             .map(|z| r_h(z[n], z[n + 1]))
             .collect();
         let d = analyse(g, grid, &values, t_end, completed);
-        decays.push(("r_H", d));
+        decays.push(("r_H".to_string(), d));
         let end = &rows[rows.len() - dim..];
         Heat {
             w_gamma: end[n],
@@ -311,7 +314,7 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
         (run, summary)
     });
     Ok(Trajectory {
-        names,
+        names: names.iter().map(|n| n.to_string()).collect(),
         equilibrium,
         summary,
         ..run

@@ -190,16 +190,13 @@ struct Force {
     f: [Formula; 2],
 }
 
-/// A design, parsed and checked: formulas compiled, names resolved.
-///
-/// The names a caller meets as `&'static str` (the design's, its state
-/// components', its parameters') are kept for the process's life: a
-/// design is read once.
+/// A design, parsed and checked: formulas compiled, names resolved (owned:
+/// a design read again, edited, is a new value).
 #[derive(Debug, Clone, PartialEq)]
 pub struct Design {
     /// The state's names, coordinates then velocities.
-    pub state_names: Vec<&'static str>,
-    pub name: &'static str,
+    pub state_names: Vec<String>,
+    pub name: String,
     pub description: String,
     pub coordinates: Vec<String>,
     /// The index of the beam coordinate `y` among the coordinates.
@@ -521,20 +518,19 @@ impl Design {
                 )
             })?,
         };
-        let keep = |n: &str| -> &'static str { Box::leak(n.to_string().into_boxed_str()) };
-        let state_names: Vec<&'static str> = names[..2 * q].iter().map(|n| keep(n)).collect();
+        let state_names: Vec<String> = names[..2 * q].iter().map(|n| n.to_string()).collect();
         let param_info = params
             .iter()
             .map(|p| ParamInfo {
-                name: keep(&p.name),
-                symbol: keep(&p.name),
-                range: keep(&p.range()),
+                name: p.name.clone().into(),
+                symbol: p.name.clone().into(),
+                range: p.range().into(),
                 ratio_of: None,
             })
             .collect();
         Ok(Design {
             state_names,
-            name: keep(&raw.name),
+            name: raw.name.clone(),
             description: raw.description,
             coordinates,
             y,
@@ -581,15 +577,15 @@ impl Design {
         for ((p, info), &value) in self.params.iter().zip(&self.param_info).zip(values) {
             if !value.is_finite() {
                 return Err(ParamError::NotFinite {
-                    name: info.name,
+                    name: info.name.clone(),
                     value,
                 });
             }
             if p.min.is_some_and(|m| value < m) || p.max.is_some_and(|m| value > m) {
                 return Err(ParamError::OutOfRange {
-                    name: info.name,
+                    name: info.name.clone(),
                     value,
-                    range: info.range,
+                    range: info.range.clone(),
                 });
             }
         }
@@ -808,8 +804,8 @@ impl<const Q: usize> DesignGeometry<Q> {
 }
 
 impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
-    fn coordinate_names(&self) -> [&'static str; Q] {
-        std::array::from_fn(|k| self.design.state_names[k])
+    fn coordinate_names(&self) -> [&str; Q] {
+        std::array::from_fn(|k| self.design.state_names[k].as_str())
     }
 
     fn masses(&self) -> Vec<f64> {
@@ -900,7 +896,7 @@ macro_rules! design_sail {
     ($($q:literal => $n:literal),*) => {$(
         crate::dalembert::engine_sail!(
             DesignGeometry<$q>, $q, $n, "design",
-            |sail| std::array::from_fn(|i| sail.0.design.state_names[i]),
+            |sail| std::array::from_fn(|i| sail.0.design.state_names[i].as_str()),
             {
                 fn cyclic(&self) -> usize {
                     self.0.design.y

@@ -172,7 +172,7 @@ impl DesignSail {
     }
 
     /// The sail as a [`Sail`] (its state names, the generic routes).
-    pub fn state_names(&self) -> Vec<&'static str> {
+    pub fn state_names(&self) -> Vec<&str> {
         each_design!(self, s => s.state_names().to_vec())
     }
 }
