@@ -120,3 +120,86 @@ fn table_and_trace_convert_their_values() {
         pe["lambda"]["re"].as_f64().unwrap() / t_s
     ));
 }
+
+/// A design's own parameters take the SI unit of the kind its file gives
+/// them (`unit = "stiffness"`, …), whatever their names; a parameter
+/// without a kind stays as it is; a kind the file names wrongly is refused
+/// at its place.
+#[test]
+fn a_design_s_parameters_take_the_units_of_their_kinds() {
+    let dir = std::env::temp_dir().join(format!("sailstab-units-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(root.join("data/designs/pendulum.toml")).unwrap();
+    let own = text
+        .replace("k*beta - gamma*vbeta", "kb*beta - gb*vbeta")
+        .replace("gamma*vbeta^2", "gb*vbeta^2")
+        .replace(
+            "k = { default = 0.01, min = 0.0 }",
+            "kb = { default = 0.01, min = 0.0, unit = \"stiffness\", symbol = \"k_b\" }",
+        )
+        .replace(
+            "gamma = { default = 0.01, min = 0.0, symbol = \"Γ\" }",
+            "gb = { default = 0.02, min = 0.0, unit = \"damping\" }",
+        );
+    assert!(own.contains("kb = ") && own.contains("gb = "), "{own}");
+    let f = dir.join("own.toml");
+    std::fs::write(&f, &own).unwrap();
+    let p = f.to_str().unwrap();
+    let si = sailstab(&["eig", "--design", p, "--dimensional", "--json"]).json();
+    let d = &si["dimensional"];
+    let (k_s, g_s, l_s) = (
+        d["scales"]["k_s"].as_f64().unwrap(),
+        d["scales"]["gamma_s"].as_f64().unwrap(),
+        d["scales"]["l_s"].as_f64().unwrap(),
+    );
+    assert!(close(
+        d["params"]["kb"]["value"].as_f64().unwrap(),
+        0.01 * k_s
+    ));
+    assert_eq!(d["params"]["kb"]["unit"], "kg/s^2");
+    assert!(close(
+        d["params"]["gb"]["value"].as_f64().unwrap(),
+        0.02 * g_s
+    ));
+    assert!(close(
+        d["params"]["ell"]["value"].as_f64().unwrap(),
+        0.2 * l_s
+    ));
+    assert!(d["params"].get("epsilon").is_none() && d["params"].get("phi").is_none());
+    let table = sailstab(&[
+        "table",
+        "--design",
+        p,
+        "--x",
+        "kb",
+        "--x-from",
+        "0.005",
+        "--x-to",
+        "0.02",
+        "--x-points",
+        "3",
+        "--dimensional",
+    ]);
+    assert_eq!(table.status, 0, "{}", table.stderr);
+    assert!(
+        table.stdout.starts_with("kb_kg_per_s2,"),
+        "{}",
+        table.stdout
+    );
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        own.replace("unit = \"damping\"", "unit = \"dampening\""),
+    )
+    .unwrap();
+    let r = sailstab(&["eig", "--design", bad.to_str().unwrap()]);
+    r.assert_refused(2, &["eig", "bad unit"]);
+    assert!(
+        r.stderr.contains("bad.toml:")
+            && r.stderr.contains("'dampening'")
+            && r.stderr.contains("stiffness, damping"),
+        "{}",
+        r.stderr
+    );
+}

@@ -17,13 +17,14 @@ use sailstab_app::map::{map, MapDocument, MapRequest};
 use sailstab_app::simulate::{simulate, Series};
 use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
-use sailstab_app::units::{si_factor, symbol};
+use sailstab_app::units::{si_factor, symbol_in, symbols};
 use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_plot::boxes::{BoxFigure, BoxStat};
 use sailstab_plot::eig::{Branch, EigColumn, EigFigure, Event};
 use sailstab_plot::map::{Boundary, MapFigure};
 use sailstab_plot::series::{Curve, Panel, PanelsFigure};
 use sailstab_plot::{render, Figure, Frame, ImageFormat, PlotError};
+use std::collections::BTreeMap;
 use std::path::Path;
 
 fn plot_error(e: PlotError) -> AppError {
@@ -133,16 +134,24 @@ fn write(
     sink.write(|w| w.write_all(&bytes))
 }
 
-/// "MM sail: δ₀ = 0.1, ε = 0.1, …" from the resolved values, leaving out
-/// the swept ones (`skip`; a swept ratio's absolute value too).
-fn describe(model: &str, params: &ParamValues, skip: &[&str]) -> String {
+/// "MM sail: δ₀ = 0.1, ε = 0.1, …" from the resolved values and their
+/// symbols, leaving out the swept ones (`skip`; a swept ratio's absolute
+/// value too).
+fn describe(
+    model: &str,
+    params: &ParamValues,
+    sym: &BTreeMap<String, String>,
+    skip: &[&str],
+) -> String {
     let swept =
         |n: &str| skip.contains(&n) || skip.iter().any(|s| s.strip_suffix("_ratio") == Some(n));
     let v: Vec<String> = params
         .0
         .iter()
         .filter(|(n, _)| !swept(n) && !n.ends_with("_min") && !n.ends_with("_printed"))
-        .filter_map(|(n, v)| v.map(|v| format!("{} = {}", symbol(n), sailstab_plot::tick(v))))
+        .filter_map(|(n, v)| {
+            v.map(|v| format!("{} = {}", symbol_in(sym, n), sailstab_plot::tick(v)))
+        })
         .collect();
     format!("{} sail: {}", model.to_uppercase(), v.join(", "))
 }
@@ -183,7 +192,7 @@ fn column_title(s: &EigSource, several: bool) -> String {
         (true, Some((k, m))) if t.over != "k" && t.over != "k_ratio" && m > 0.0 => {
             format!("k/k_min = {}", sailstab_plot::tick(k / m))
         }
-        _ => describe(&t.model, &t.params, &[&t.over]),
+        _ => describe(&t.model, &t.params, &t.symbols, &[&t.over]),
     }
 }
 
@@ -220,6 +229,8 @@ pub fn eig_figure(sources: &[EigSource]) -> EigFigure {
         .collect();
     let first = sources.first().map(|s| &s.table);
     let over = first.map_or(String::new(), |t| t.over.clone());
+    let no_symbols = BTreeMap::new();
+    let sym = first.map_or(&no_symbols, |t| &t.symbols);
     let units = first.and_then(|t| t.units.as_ref());
     let x_unit = units
         .and_then(|u| u.x.as_deref())
@@ -230,7 +241,7 @@ pub fn eig_figure(sources: &[EigSource]) -> EigFigure {
     };
     EigFigure {
         columns,
-        x_label: format!("{}{x_unit}", symbol(&over)),
+        x_label: format!("{}{x_unit}", symbol_in(sym, &over)),
         log_x: sources.iter().all(|s| s.table.spacing.is_log()),
         re_label,
         im_label,
@@ -253,13 +264,14 @@ fn eig(a: &PlotEigArgs) -> Result<(EigFigure, String), AppError> {
             describe(
                 &t.model,
                 &t.params,
+                &t.symbols,
                 &if sources.len() > 1 {
                     vec![t.over.as_str(), "k", "k_ratio"]
                 } else {
                     vec![t.over.as_str()]
                 }
             ),
-            symbol(&t.over),
+            symbol_in(&t.symbols, &t.over),
             x.first().copied().unwrap_or(f64::NAN),
             x.last().copied().unwrap_or(f64::NAN),
             if t.spacing.is_log() { " (log)" } else { "" },
@@ -467,9 +479,10 @@ fn boundaries(doc: &MapDocument) -> Vec<Boundary> {
 /// (a k or Γ axis) and the abscissa (1/s) take.
 pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>) -> MapFigure {
     let axis_unit = |name: &str| -> (f64, String) {
-        match si.and_then(|s| si_factor(s, name)) {
-            Some((f, u)) => (f, format!("{} ({u})", symbol(name))),
-            None => (1.0, symbol(name)),
+        let s = symbol_in(&doc.symbols, name);
+        match si.and_then(|sail| si_factor(sail, name)) {
+            Some((f, u)) => (f, format!("{s} ({u})")),
+            None => (1.0, s),
         }
     };
     let (xs, x_label) = axis_unit(&doc.x.name);
@@ -550,7 +563,12 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
             let sail = r.sail.sail()?;
             let caption = format!(
                 "{}; spectral abscissa; sailstab plot map",
-                describe(&doc.model, &doc.params, &[&doc.x.name, &doc.y.name])
+                describe(
+                    &doc.model,
+                    &doc.params,
+                    &doc.symbols,
+                    &[&doc.x.name, &doc.y.name]
+                )
             );
             Ok((map_figure(&doc, a.dimensional.then_some(&sail)), caption))
         }
@@ -683,7 +701,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
             let init: Vec<String> = a.run.init.iter().map(|(n, v)| format!("{n}={v}")).collect();
             let caption = format!(
                 "{}; start: equilibrium + ({}); {}; sailstab plot {what}",
-                describe(&doc.model, &doc.params, &[]),
+                describe(&doc.model, &doc.params, &symbols(&r.resolved), &[]),
                 if init.is_empty() {
                     "no offset".into()
                 } else {
@@ -748,12 +766,14 @@ pub fn box_figure(
         .iter()
         .find(|g| g.params == result.settings.base)
         .unwrap_or(&groups[0]);
-    let t_s = if dimensional {
-        let r = EnsembleRequest::from_settings(&result.settings)?;
-        Some(r.plan.base_spec()?.resolve()?.si_scales().t_s)
-    } else {
-        None
-    };
+    // The sail the settings describe (a design by its text) gives the
+    // units and the symbols.
+    let base_sail = EnsembleRequest::from_settings(&result.settings)?
+        .plan
+        .base_spec()?
+        .resolve()?;
+    let sym = symbols(&base_sail);
+    let t_s = dimensional.then(|| base_sail.si_scales().t_s);
     let median = |q: &str| base.stats.get(q).and_then(|s| s.p50);
     let scale_of = |q: &str| -> Result<(f64, String), AppError> {
         if scale == ScaleArg::None {
@@ -809,8 +829,8 @@ pub fn box_figure(
                 .map(|g| sailstab_plot::tick(g.value))
                 .collect();
             match (vals.first(), vals.last()) {
-                (Some(a), Some(b)) => format!("{}: {a} … {b}", symbol(v)),
-                _ => symbol(v),
+                (Some(a), Some(b)) => format!("{}: {a} … {b}", symbol_in(&sym, v)),
+                _ => symbol_in(&sym, v),
             }
         })
         .collect();

@@ -534,7 +534,7 @@ fn simulate<'py>(
 /// `sailstab table --json` gives them (101 points by default).
 ///
 /// Keys: every key of the CLI's JSON: over, spacing, model, params,
-/// values (array), branches (complex128 array, points × branches: column
+/// symbols, values (array), branches (complex128 array, points × branches: column
 /// b is labels[b]), spectral_abscissa (array), refined_steps,
 /// unresolved_steps, units (with dimensional=True); and labels (lambda1…).
 /// `pandas.DataFrame(t["branches"], index=t["values"], columns=t["labels"])`
@@ -572,6 +572,7 @@ fn table<'py>(
     d.set_item("spacing", doc.spacing.name())?;
     d.set_item("model", &doc.model)?;
     d.set_item("params", to_py(py, &doc.params)?)?;
+    d.set_item("symbols", to_py(py, &doc.symbols)?)?;
     array(py, &d, "values", t.values.clone())?;
     let (n, nb) = (t.values.len(), t.branches.len());
     let mut z = Vec::with_capacity(n * nb);
@@ -647,7 +648,7 @@ fn trace<'py>(
 /// A stability map over two parameters, as `sailstab map --json` gives it
 /// (101 × 101 points by default).
 ///
-/// Keys: model, params, x, y, x_values, y_values (arrays), x_spacing,
+/// Keys: model, params, symbols, x, y, x_values, y_values (arrays), x_spacing,
 /// y_spacing, and 2-D arrays (one row per y value) spectral_abscissa,
 /// unstable_roots, axis_roots, phi_min_printed, k_min_printed, phi_min,
 /// k_min (NaN where the model has no such formula).
@@ -693,6 +694,7 @@ fn map<'py>(
     let d = PyDict::new(py);
     d.set_item("model", &doc.model)?;
     d.set_item("params", to_py(py, &doc.params)?)?;
+    d.set_item("symbols", to_py(py, &doc.symbols)?)?;
     d.set_item("x", &doc.x.name)?;
     d.set_item("y", &doc.y.name)?;
     array(py, &d, "x_values", doc.x.values.clone())?;

@@ -25,6 +25,7 @@ use sailstab_model::linearise::{routes_max_rel_diff, Linearisation};
 use sailstab_poly::poly::Poly;
 use sailstab_poly::verdict::{Basis, Stability};
 use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
 use std::fmt;
 
 /// `sailstab eig`: a sail to linearise, with or without SI units.
@@ -52,12 +53,23 @@ pub struct SiRoot {
     pub re_per_s: f64,
 }
 
-/// `eig --dimensional`: the eigenvalues, k and Γ in SI units.
+/// A parameter in SI units.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SiValue {
+    pub unit: String,
+    pub value: f64,
+}
+
+/// `eig --dimensional`: the eigenvalues and every parameter with a unit
+/// (its kind, [`sailstab_model::any::UnitKind`]) in SI units; k and Γ also
+/// on their own.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dimensional {
     pub eigenvalues: Vec<SiRoot>,
     pub gamma: Option<f64>,
     pub k: Option<f64>,
+    #[serde(default)]
+    pub params: BTreeMap<String, SiValue>,
     pub scales: SiScales,
     pub spectral_abscissa_per_s: f64,
 }
@@ -67,6 +79,15 @@ impl Dimensional {
         let s = sail.si_scales();
         let v = sail.values();
         let si = |name: &str| Some(v.get(name)? * si_factor(sail, name)?.0);
+        let params = sail
+            .params()
+            .iter()
+            .filter_map(|p| {
+                let (f, unit) = si_factor(sail, &p.name)?;
+                let value = v.get(&p.name)? * f;
+                Some((p.name.to_string(), SiValue { unit, value }))
+            })
+            .collect();
         let abscissa = roots.iter().map(|r| r.re).fold(f64::NEG_INFINITY, f64::max);
         Dimensional {
             eigenvalues: roots
@@ -80,6 +101,7 @@ impl Dimensional {
                 .collect(),
             gamma: si("gamma"),
             k: si("k"),
+            params,
             spectral_abscissa_per_s: abscissa / s.t_s,
             scales: s,
         }
@@ -249,11 +271,8 @@ impl fmt::Display for EigDocument {
                 "in SI units (Appendix C's nominal sail, t_s = {:.4e} s):",
                 s.t_s
             )?;
-            if let Some(k) = d.k {
-                writeln!(f, "  {:<16} {k:.6e} {}", "k", s.k_unit)?;
-            }
-            if let Some(g) = d.gamma {
-                writeln!(f, "  {:<16} {g:.6e} {}", "gamma", s.gamma_unit)?;
+            for (name, p) in &d.params {
+                writeln!(f, "  {name:<16} {:.6e} {}", p.value, p.unit)?;
             }
             writeln!(
                 f,

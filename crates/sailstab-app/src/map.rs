@@ -27,6 +27,7 @@ use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_poly::poly::Poly;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 use serde::{Deserialize, Deserializer};
+use std::collections::BTreeMap;
 use std::fmt;
 use std::io::Write;
 
@@ -111,6 +112,8 @@ pub struct MapDocument {
     pub model: String,
     /// The base point's resolved parameters.
     pub params: ParamValues,
+    /// The parameters' symbols, by name (figures label them so).
+    pub symbols: BTreeMap<String, String>,
     pub x: Axis,
     pub y: Axis,
     /// One row per y value.
@@ -213,6 +216,7 @@ impl MapDocument {
         Ok(MapDocument {
             model: String::new(),
             params: no_params(),
+            symbols: BTreeMap::new(),
             x: Axis {
                 name: xn,
                 values: xs,
@@ -231,7 +235,7 @@ impl MapDocument {
 /// One grid per quantity, as the JSON form holds them.
 impl Serialize for MapDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut doc = s.serialize_struct("MapDocument", 15)?;
+        let mut doc = s.serialize_struct("MapDocument", 16)?;
         doc.serialize_field("axis_roots", &self.column(|c| c.axis))?;
         doc.serialize_field("k_min", &self.column(|c| c.resolved_k_min))?;
         doc.serialize_field("k_min_printed", &self.column(|c| c.k_min))?;
@@ -240,6 +244,7 @@ impl Serialize for MapDocument {
         doc.serialize_field("phi_min", &self.column(|c| c.resolved_phi_min))?;
         doc.serialize_field("phi_min_printed", &self.column(|c| c.phi_min))?;
         doc.serialize_field("spectral_abscissa", &self.column(|c| c.abscissa))?;
+        doc.serialize_field("symbols", &self.symbols)?;
         doc.serialize_field("unstable_roots", &self.column(|c| c.unstable))?;
         doc.serialize_field("x", &self.x.name)?;
         doc.serialize_field("x_spacing", &self.x.spacing)?;
@@ -265,6 +270,8 @@ struct MapJson {
     phi_min: Option<Vec<Vec<Option<f64>>>>,
     phi_min_printed: Vec<Vec<Option<f64>>>,
     spectral_abscissa: Vec<Vec<f64>>,
+    #[serde(default)]
+    symbols: BTreeMap<String, String>,
     unstable_roots: Vec<Vec<usize>>,
     x: String,
     #[serde(default)]
@@ -320,6 +327,7 @@ impl<'de> Deserialize<'de> for MapDocument {
         Ok(MapDocument {
             model: j.model,
             params: j.params,
+            symbols: j.symbols,
             x: Axis {
                 name: j.x,
                 values: j.x_values,
@@ -440,6 +448,7 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
     Ok(MapDocument {
         model: sail.name().to_string(),
         params: sail.values(),
+        symbols: crate::units::symbols(&sail),
         x: x.clone(),
         y: y.clone(),
         grid,

@@ -17,13 +17,14 @@ use crate::document::{push_num, Document, Format};
 use crate::error::AppError;
 use crate::sail::SailRequest;
 use crate::sweep::sweep;
-use crate::units::si_factor;
+use crate::units::{si_factor, symbols};
 use crate::work::Work;
 use num_complex::Complex64;
 use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_trace::track::Tracked;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 use serde::{Deserialize, Deserializer};
+use std::collections::BTreeMap;
 use std::fmt::{self, Write as _};
 use std::io::Write;
 
@@ -142,6 +143,8 @@ pub struct TableDocument {
     /// The base point's resolved parameters (the minima of a ratio axis
     /// among them).
     pub params: ParamValues,
+    /// The parameters' symbols, by name (figures label them so).
+    pub symbols: BTreeMap<String, String>,
     pub tracked: Tracked,
     /// With `--dimensional`: the values are in SI units.
     pub units: Option<Units>,
@@ -237,7 +240,7 @@ struct Branch<P> {
 impl Serialize for TableDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let t = &self.tracked;
-        let mut doc = s.serialize_struct("TableDocument", 10)?;
+        let mut doc = s.serialize_struct("TableDocument", 11)?;
         let branches = Items(|| {
             t.branches.iter().enumerate().map(|(b, z)| Branch {
                 label: format!("lambda{}", b + 1),
@@ -252,6 +255,7 @@ impl Serialize for TableDocument {
         let sa = Items(|| (0..t.values.len()).map(|i| [t.values[i], spectral_abscissa(t, i)]));
         doc.serialize_field("spacing", &self.spacing)?;
         doc.serialize_field("spectral_abscissa", &sa)?;
+        doc.serialize_field("symbols", &self.symbols)?;
         if let Some(u) = &self.units {
             doc.serialize_field("units", u)?;
         }
@@ -304,6 +308,7 @@ impl TableDocument {
             spacing,
             model: String::new(),
             params: no_params(),
+            symbols: BTreeMap::new(),
             tracked: Tracked {
                 values,
                 branches: z,
@@ -330,6 +335,8 @@ struct TableJson {
     refined_steps: usize,
     #[serde(default)]
     spacing: Spacing,
+    #[serde(default)]
+    symbols: BTreeMap<String, String>,
     units: Option<Units>,
     unresolved_steps: usize,
     values: Vec<f64>,
@@ -366,6 +373,7 @@ impl<'de> Deserialize<'de> for TableDocument {
             spacing: j.spacing,
             model: j.model,
             params: j.params,
+            symbols: j.symbols,
             tracked: Tracked {
                 values: j.values,
                 branches,
@@ -430,6 +438,7 @@ pub fn table(r: &TableRequest, work: &Work) -> Result<TableDocument, AppError> {
         spacing: r.x.spacing,
         model: sail.name().to_string(),
         params: sail.values(),
+        symbols: symbols(&sail),
         tracked,
         units: None,
     };

@@ -1,26 +1,43 @@
-//! SI units of a sail's quantities, from Appendix C's nominal sail
-//! ([`sailstab_model::any::SiScales`]): the one place that says which
-//! parameter has which unit.
+//! A parameter's facts, each in one place: its symbol and its kind of
+//! quantity are the sail's [`ParamInfo`] (the built-in models' table, or
+//! the design file's `symbol` and `unit`), and its SI unit follows from
+//! the kind and Appendix C's nominal sail ([`SiScales::factor`]).
+//!
+//! [`SiScales::factor`]: sailstab_model::any::SiScales::factor
 
-use sailstab_model::any::AnySail;
+use sailstab_model::any::{AnySail, Model, ParamInfo};
+use std::collections::BTreeMap;
 
 /// The factor that turns parameter `name` of `sail` into SI units, and the
-/// unit; None for a dimensionless one.
+/// unit; None for a pure number or an angle.
 pub fn si_factor(sail: &AnySail, name: &str) -> Option<(f64, String)> {
-    let s = sail.si_scales();
-    match name {
-        "k" => Some((s.k_s, s.k_unit)),
-        "gamma" => Some((s.gamma_s, s.gamma_unit)),
-        _ => None,
-    }
+    let info = sail.params().iter().find(|p| p.name == name)?;
+    sail.si_scales().factor(info.unit)
 }
 
-/// The paper's symbol of parameter `name` (the built-in models' table,
-/// [`sailstab_model::any::ParamInfo::symbol`]), or the name itself.
+/// The symbols of `sail`'s parameters, by name.
+pub fn symbols(sail: &AnySail) -> BTreeMap<String, String> {
+    sail.params()
+        .iter()
+        .map(|p| (p.name.to_string(), p.symbol.to_string()))
+        .collect()
+}
+
+/// The symbol of parameter `name`: from `known` (a document's symbols),
+/// else the built-in models' table, else the name itself.
+pub fn symbol_in(known: &BTreeMap<String, String>, name: &str) -> String {
+    known.get(name).cloned().unwrap_or_else(|| symbol(name))
+}
+
+/// The paper's symbol of parameter `name` (the built-in models' table), or
+/// the name itself.
 pub fn symbol(name: &str) -> String {
-    sailstab_model::any::Model::ALL
+    built_in(name).map_or_else(|| name.to_string(), |p| p.symbol.to_string())
+}
+
+fn built_in(name: &str) -> Option<&'static ParamInfo> {
+    Model::ALL
         .iter()
         .flat_map(|m| m.params())
         .find(|p| p.name == name)
-        .map_or_else(|| name.to_string(), |p| p.symbol.to_string())
 }

@@ -74,14 +74,81 @@ pub struct ParamInfo {
     /// For a parameter given relative to the paper's minimum, the absolute
     /// one it sets (`phi` for `phi_ratio`); the two exclude each other.
     pub ratio_of: Option<Cow<'static, str>>,
+    /// What kind of quantity it is, which gives its SI unit
+    /// ([`SiScales::factor`]).
+    pub unit: UnitKind,
 }
 
-const fn param(name: &'static str, symbol: &'static str, range: &'static str) -> ParamInfo {
+/// The kind of a parameter's quantity, in the paper's Appendix C scales
+/// ([`SiScales`]): a pure number, an angle (radians in both systems), or a
+/// dimensional quantity whose non-dimensional value times its scale is SI.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum UnitKind {
+    /// A pure number (δ₀, ε, a ratio).
+    #[default]
+    None,
+    /// An angle, rad.
+    Angle,
+    /// A length: × L (m).
+    Length,
+    /// A mass: × m_s (kg).
+    Mass,
+    /// A time: × t_s (s).
+    Time,
+    /// A rate: / t_s (1/s).
+    Rate,
+    /// A spring constant: × k_s (MM, simple kg/s²; MA N).
+    Stiffness,
+    /// A damping coefficient: × Γ_s (MM, simple kg/s; MA N s).
+    Damping,
+}
+
+impl UnitKind {
+    pub const ALL: [UnitKind; 8] = [
+        UnitKind::None,
+        UnitKind::Angle,
+        UnitKind::Length,
+        UnitKind::Mass,
+        UnitKind::Time,
+        UnitKind::Rate,
+        UnitKind::Stiffness,
+        UnitKind::Damping,
+    ];
+
+    /// The name a design file gives it (`none`, `angle`, `length`, `mass`,
+    /// `time`, `rate`, `stiffness`, `damping`).
+    pub fn name(self) -> &'static str {
+        match self {
+            UnitKind::None => "none",
+            UnitKind::Angle => "angle",
+            UnitKind::Length => "length",
+            UnitKind::Mass => "mass",
+            UnitKind::Time => "time",
+            UnitKind::Rate => "rate",
+            UnitKind::Stiffness => "stiffness",
+            UnitKind::Damping => "damping",
+        }
+    }
+
+    /// The kind called `name`.
+    pub fn from_name(name: &str) -> Option<UnitKind> {
+        UnitKind::ALL.into_iter().find(|u| u.name() == name)
+    }
+}
+
+const fn param(
+    name: &'static str,
+    symbol: &'static str,
+    range: &'static str,
+    unit: UnitKind,
+) -> ParamInfo {
     ParamInfo {
         name: Cow::Borrowed(name),
         symbol: Cow::Borrowed(symbol),
         range: Cow::Borrowed(range),
         ratio_of: None,
+        unit,
     }
 }
 
@@ -91,18 +158,19 @@ const fn ratio(name: &'static str, symbol: &'static str, of: &'static str) -> Pa
         symbol: Cow::Borrowed(symbol),
         range: Cow::Borrowed("(0, inf)"),
         ratio_of: Some(Cow::Borrowed(of)),
+        unit: UnitKind::None,
     }
 }
 
-const DELTA0: ParamInfo = param("delta0", "δ₀", "[0, inf)");
-const PHI: ParamInfo = param("phi", "φ", "(0, pi/2)");
+const DELTA0: ParamInfo = param("delta0", "δ₀", "[0, inf)", UnitKind::None);
+const PHI: ParamInfo = param("phi", "φ", "(0, pi/2)", UnitKind::Angle);
 const PHI_RATIO: ParamInfo = ratio("phi_ratio", "φ/φ_min", "phi");
-const K: ParamInfo = param("k", "k", "[0, inf)");
-const GAMMA: ParamInfo = param("gamma", "Γ", "[0, inf)");
+const K: ParamInfo = param("k", "k", "[0, inf)", UnitKind::Stiffness);
+const GAMMA: ParamInfo = param("gamma", "Γ", "[0, inf)", UnitKind::Damping);
 
 static MM_PARAMS: [ParamInfo; 7] = [
     DELTA0,
-    param("epsilon", "ε", "(0, 1)"),
+    param("epsilon", "ε", "(0, 1)", UnitKind::None),
     PHI,
     PHI_RATIO,
     K,
@@ -114,7 +182,7 @@ static MA_PARAMS: [ParamInfo; 5] = [
     PHI,
     K,
     GAMMA,
-    param("alpha0", "α₀", "(0, pi/2) or (pi/2, pi)"),
+    param("alpha0", "α₀", "(0, pi/2) or (pi/2, pi)", UnitKind::Angle),
 ];
 static SIMPLE_PARAMS: [ParamInfo; 3] = [DELTA0, PHI, PHI_RATIO];
 
@@ -160,6 +228,8 @@ impl Model {
         let of_mass =
             |m: f64, t_s: f64, len: f64, k_unit: &str, gamma_unit: &str, halves: f64| SiScales {
                 t_s,
+                m_s: m,
+                l_s: l,
                 k_s: m * len / (t_s * t_s),
                 k_unit: k_unit.into(),
                 gamma_s: m * len / t_s,
@@ -470,6 +540,10 @@ pub struct PrintedBoundaries {
 pub struct SiScales {
     /// The time unit, s (a rate λ is λ/t_s in 1/s, rad/s).
     pub t_s: f64,
+    /// The mass unit, kg.
+    pub m_s: f64,
+    /// The length unit L, m.
+    pub l_s: f64,
     /// The unit of k, in `k_unit`.
     pub k_s: f64,
     pub k_unit: String,
@@ -482,6 +556,23 @@ pub struct SiScales {
     /// the MM and simple units (energy unit 2I₀AL/c), c t_s/L in the MA
     /// units (I₀AL/c).
     pub laser_energy: f64,
+}
+
+impl SiScales {
+    /// The factor that turns a non-dimensional quantity of kind `unit`
+    /// into SI, and the unit's name; None for a pure number or an angle
+    /// (radians either way).
+    pub fn factor(&self, unit: UnitKind) -> Option<(f64, String)> {
+        match unit {
+            UnitKind::None | UnitKind::Angle => None,
+            UnitKind::Length => Some((self.l_s, "m".into())),
+            UnitKind::Mass => Some((self.m_s, "kg".into())),
+            UnitKind::Time => Some((self.t_s, "s".into())),
+            UnitKind::Rate => Some((1.0 / self.t_s, "1/s".into())),
+            UnitKind::Stiffness => Some((self.k_s, self.k_unit.clone())),
+            UnitKind::Damping => Some((self.gamma_s, self.gamma_unit.clone())),
+        }
+    }
 }
 
 /// Code generic over one model's state dimension, run by [`AnySail::visit`]
@@ -722,6 +813,14 @@ impl AnySail {
                 let alpha = self.equilibrium()?.state[3];
                 Ok(ma::factors(&s.0, alpha).descending())
             }
+        }
+    }
+
+    /// The parameters the sail takes: its model's, or its design's.
+    pub fn params(&self) -> &[ParamInfo] {
+        match self {
+            AnySail::Design(d) => &d.design().param_info,
+            _ => self.model().unwrap_or_default().params(),
         }
     }
 

@@ -10,7 +10,7 @@
 //! the beam).
 
 use super::expr::{line_col, Formula, FormulaError};
-use crate::any::ParamInfo;
+use crate::any::{ParamInfo, UnitKind};
 use crate::dalembert::{Geometry, Vec2};
 use crate::error::{ParamError, StateError};
 use crate::sail::{c, Scalar};
@@ -97,6 +97,12 @@ struct RawParam {
     min: Option<f64>,
     #[serde(default)]
     max: Option<f64>,
+    /// How figures label it (default: the name).
+    #[serde(default)]
+    symbol: Option<String>,
+    /// Its kind of quantity ([`UnitKind`]), which gives its SI unit.
+    #[serde(default)]
+    unit: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -167,6 +173,10 @@ pub struct DesignParam {
     pub default: f64,
     pub min: Option<f64>,
     pub max: Option<f64>,
+    /// How figures label it.
+    pub symbol: String,
+    /// Its kind of quantity, which gives its SI unit.
+    pub unit: UnitKind,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -272,13 +282,31 @@ impl Design {
         let params: Vec<DesignParam> = raw
             .parameters
             .iter()
-            .map(|(name, p)| DesignParam {
-                name: name.clone(),
-                default: p.default,
-                min: p.min,
-                max: p.max,
+            .map(|(name, p)| {
+                let unit = match &p.unit {
+                    None => UnitKind::None,
+                    Some(u) => UnitKind::from_name(u.get_ref()).ok_or_else(|| {
+                        let kinds: Vec<&str> = UnitKind::ALL.iter().map(|k| k.name()).collect();
+                        at(
+                            u.span().start,
+                            format!(
+                                "unit = '{}' of parameter {name}: the kinds are {}",
+                                u.get_ref(),
+                                kinds.join(", ")
+                            ),
+                        )
+                    })?,
+                };
+                Ok(DesignParam {
+                    name: name.clone(),
+                    default: p.default,
+                    min: p.min,
+                    max: p.max,
+                    symbol: p.symbol.clone().unwrap_or_else(|| name.clone()),
+                    unit,
+                })
             })
-            .collect();
+            .collect::<Result<_, DesignError>>()?;
         // Slots: coordinates, velocities, parameters, then X (beam only).
         let mut names: Vec<String> = coordinates.clone();
         names.extend(coordinates.iter().map(|c| format!("v{c}")));
@@ -523,9 +551,10 @@ impl Design {
             .iter()
             .map(|p| ParamInfo {
                 name: p.name.clone().into(),
-                symbol: p.name.clone().into(),
+                symbol: p.symbol.clone().into(),
                 range: p.range().into(),
                 ratio_of: None,
+                unit: p.unit,
             })
             .collect();
         Ok(Design {
