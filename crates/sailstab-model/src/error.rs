@@ -39,6 +39,20 @@ pub enum ParamError {
     /// A question the model cannot answer (no damping, no spring constant).
     #[error("{0}")]
     NotApplicable(String),
+    /// Values that do not fit the design (a number of coordinates or of
+    /// parameter values it does not have).
+    #[error("{0}")]
+    Arity(String),
+    /// A design's start point where a formula is not finite or a validity
+    /// condition fails.
+    #[error("{0}")]
+    InvalidStart(String),
+    /// A design's mass matrix singular at its start point.
+    #[error(
+        "the mass matrix is singular at the start point {at} (condition number {condition:e}): \
+         some combination of coordinates moves no mass"
+    )]
+    SingularMass { at: String, condition: f64 },
     /// A preset name that `data/presets.json` does not hold.
     #[error("unknown preset '{0}' (known: {1})")]
     UnknownPreset(String, String),

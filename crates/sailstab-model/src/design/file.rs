@@ -752,13 +752,13 @@ impl<const Q: usize> DesignGeometry<Q> {
     /// checked against the ranges); `Q` must be its number of coordinates.
     pub fn new(design: Arc<Design>, values: Vec<f64>) -> Result<Self, ParamError> {
         if design.coordinates.len() != Q {
-            return Err(ParamError::NotApplicable(format!(
+            return Err(ParamError::Arity(format!(
                 "the design has {} coordinates, not {Q}",
                 design.coordinates.len()
             )));
         }
         if values.len() != design.params.len() {
-            return Err(ParamError::NotApplicable(format!(
+            return Err(ParamError::Arity(format!(
                 "{} values for the design's {} parameters",
                 values.len(),
                 design.params.len()

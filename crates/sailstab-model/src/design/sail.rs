@@ -76,7 +76,7 @@ impl DesignSail {
             ($($q:literal => $v:ident),*) => {
                 match design.coordinates.len() {
                     $($q => DesignSail::$v(Engine(DesignGeometry::<$q>::new(design, values)?)),)*
-                    q => return Err(ParamError::NotApplicable(format!(
+                    q => return Err(ParamError::Arity(format!(
                         "{q} coordinates: a design has 1 to 8"
                     ))),
                 }
@@ -128,7 +128,7 @@ impl DesignSail {
     }
 
     fn check_start(&self) -> Result<(), ParamError> {
-        let bad = |m: String| Err(ParamError::NotApplicable(m));
+        let bad = |m: String| Err(ParamError::InvalidStart(m));
         let start = self.start_report();
         if let Some(site) = each_design!(self, s => s.0.first_non_finite(&start.coordinates)) {
             return bad(format!(
@@ -145,12 +145,10 @@ impl DesignSail {
             }
         }
         if start.mass_condition.is_nan() || start.mass_condition > MAX_MASS_CONDITION {
-            return bad(format!(
-                "the mass matrix is singular at the start point {} (condition number {:e}): \
-                 some combination of coordinates moves no mass",
-                self.at(&start.coordinates),
-                start.mass_condition
-            ));
+            return Err(ParamError::SingularMass {
+                at: self.at(&start.coordinates),
+                condition: start.mass_condition,
+            });
         }
         Ok(())
     }
