@@ -9,6 +9,7 @@ mod designs;
 mod dynamics;
 mod eig;
 mod figures;
+mod help;
 mod locate;
 mod map;
 mod output;
