@@ -3,27 +3,22 @@
 //! carries what the figure needs, and both paths read the same document
 //! type.
 
-use crate::util::sailstab;
+use crate::util::{file_in, run_ok, sailstab, scratch_dir};
 use clap::Parser;
 use sailstab_cli::args::{Cli, Command};
 use sailstab_cli::plot::{figure, Drawn};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sailstab-fig-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    scratch_dir("fig", name)
 }
 
 fn p(dir: &Path, name: &str) -> String {
-    dir.join(name).to_str().unwrap().to_string()
+    file_in(dir, name)
 }
 
-/// Runs the binary, which must succeed.
 fn run(args: &[&str]) {
-    let r = sailstab(args);
-    assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+    run_ok(args)
 }
 
 /// The figure `plot KIND ARGS` draws (the output name is not written).

@@ -4,23 +4,19 @@
 //! one SVG per kind held to a stored copy, bad input refused with no file
 //! left, and the README's figures kept regenerable.
 
-use crate::util::sailstab;
+use crate::util::{file_in, run_ok, sailstab, scratch_dir};
 use std::path::{Path, PathBuf};
 
 fn scratch(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("sailstab-plot-{name}-{}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    std::fs::create_dir_all(&d).unwrap();
-    d
+    scratch_dir("plot", name)
 }
 
 fn p(dir: &Path, name: &str) -> String {
-    dir.join(name).to_str().unwrap().to_string()
+    file_in(dir, name)
 }
 
 fn run(args: &[&str]) {
-    let r = sailstab(args);
-    assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+    run_ok(args)
 }
 
 /// A PNG that decodes to the expected size and shows many colours.

@@ -92,3 +92,22 @@ impl Run {
         );
     }
 }
+
+/// A fresh empty directory for one test: `sailstab-{kind}-{name}-{pid}`.
+pub fn scratch_dir(kind: &str, name: &str) -> std::path::PathBuf {
+    let d = std::env::temp_dir().join(format!("sailstab-{kind}-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&d);
+    std::fs::create_dir_all(&d).unwrap();
+    d
+}
+
+/// `dir/name` as a string argument.
+pub fn file_in(dir: &std::path::Path, name: &str) -> String {
+    dir.join(name).to_str().unwrap().to_string()
+}
+
+/// Runs `sailstab` with `args`, which must succeed.
+pub fn run_ok(args: &[&str]) {
+    let r = sailstab(args);
+    assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+}

@@ -300,6 +300,30 @@ macro_rules! axis_args {
             #[arg(id = concat!($p, "_log"), long = concat!($p, "-log") $(, alias = $log)?)]
             pub log: bool,
         }
+
+        impl $name {
+            /// The axis, every flag but the number of points required.
+            pub fn request(&self, default_points: usize) -> Result<AxisRequest, AppError> {
+                axis(
+                    $p,
+                    self.name.as_deref(),
+                    self.from,
+                    self.to,
+                    self.points,
+                    self.log,
+                    default_points,
+                )
+            }
+
+            /// Whether any of the axis' flags but `--P-log` is given (a
+            /// CSV input's spacing takes that one).
+            pub fn named(&self) -> bool {
+                self.name.is_some()
+                    || self.from.is_some()
+                    || self.to.is_some()
+                    || self.points.is_some()
+            }
+        }
     };
 }
 
@@ -344,54 +368,6 @@ fn axis(
             "the following required arguments were not provided: {}",
             missing.join(", ")
         ))),
-    }
-}
-
-impl XAxis {
-    /// The axis, every flag but the number of points required.
-    pub fn request(&self, default_points: usize) -> Result<AxisRequest, AppError> {
-        axis(
-            "x",
-            self.name.as_deref(),
-            self.from,
-            self.to,
-            self.points,
-            self.log,
-            default_points,
-        )
-    }
-
-    /// Whether any of the axis' flags is given.
-    pub fn given(&self) -> bool {
-        self.name.is_some()
-            || self.from.is_some()
-            || self.to.is_some()
-            || self.points.is_some()
-            || self.log
-    }
-}
-
-impl YAxis {
-    /// The axis, every flag but the number of points required.
-    pub fn request(&self, default_points: usize) -> Result<AxisRequest, AppError> {
-        axis(
-            "y",
-            self.name.as_deref(),
-            self.from,
-            self.to,
-            self.points,
-            self.log,
-            default_points,
-        )
-    }
-
-    /// Whether any of the axis' flags is given.
-    pub fn given(&self) -> bool {
-        self.name.is_some()
-            || self.from.is_some()
-            || self.to.is_some()
-            || self.points.is_some()
-            || self.log
     }
 }
 

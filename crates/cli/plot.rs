@@ -282,7 +282,7 @@ fn eig(a: &PlotEigArgs) -> Result<(EigFigure, String), AppError> {
         );
         return Ok((eig_figure(&sources), caption));
     }
-    if a.x.name.is_some() || a.x.from.is_some() || a.x.to.is_some() || a.x.points.is_some() {
+    if a.x.named() {
         return Err(AppError::Usage(
             "--input draws the files' data: --x, --x-from, --x-to and --x-points do not apply"
                 .into(),
@@ -518,16 +518,7 @@ pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>) -> MapFigure {
 const MAP_POINTS: usize = 201;
 
 fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
-    let named = |x: &crate::args::XAxis, y: &crate::args::YAxis| {
-        x.name.is_some()
-            || x.from.is_some()
-            || x.to.is_some()
-            || x.points.is_some()
-            || y.name.is_some()
-            || y.from.is_some()
-            || y.to.is_some()
-            || y.points.is_some()
-    };
+    let named = |x: &crate::args::XAxis, y: &crate::args::YAxis| x.named() || y.named();
     match &a.input {
         Some(path) => {
             if named(&a.x, &a.y) {

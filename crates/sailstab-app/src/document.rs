@@ -106,3 +106,16 @@ pub(crate) fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::
     s.extend_from_slice(buf.format(x).as_bytes());
     a..s.len()
 }
+
+/// A reader of the CSV form a document wrote (`csv`, with serde) and its
+/// header: the one header convention of every table the tool writes.
+pub(crate) fn csv_reader(text: &str) -> Result<(csv::Reader<&[u8]>, Vec<String>), String> {
+    let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
+    let header = rdr
+        .headers()
+        .map_err(|e| e.to_string())?
+        .iter()
+        .map(String::from)
+        .collect();
+    Ok((rdr, header))
+}

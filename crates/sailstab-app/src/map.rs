@@ -18,7 +18,7 @@
 //! [`MapDocument`]'s `Deserialize`.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
-use crate::document::{Document, Format};
+use crate::document::{csv_reader, Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::Work;
@@ -149,13 +149,7 @@ impl MapDocument {
     /// The CSV form read back: the grid, x fastest; the axes' spacing as
     /// given (the CSV form does not hold it), the parameters unknown.
     pub fn read_csv(text: &str, x_spacing: Spacing, y_spacing: Spacing) -> Result<Self, String> {
-        let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| e.to_string())?
-            .iter()
-            .map(String::from)
-            .collect();
+        let (mut rdr, header) = csv_reader(text)?;
         if header.len() < 7 || header[2] != "spectral_abscissa" {
             return Err("not a map CSV output (X,Y,spectral_abscissa,…)".into());
         }

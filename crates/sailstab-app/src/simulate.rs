@@ -20,7 +20,7 @@
 //! heat); JSON `{"names", "t", NAME: […], "W_gamma", "E_L", "r_H"}` (the
 //! heat null then). Both are read back by [`Series::read`].
 
-use crate::document::{Document, Format};
+use crate::document::{csv_reader, Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use sailstab_model::any::{AnySail, ParamValues, SiScales};
@@ -260,13 +260,7 @@ impl Series {
         if text.trim_start().starts_with('{') {
             return serde_json::from_str(text).map_err(|e| e.to_string());
         }
-        let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| e.to_string())?
-            .iter()
-            .map(String::from)
-            .collect();
+        let (mut rdr, header) = csv_reader(text)?;
         let n = header.len();
         if header.first().map(String::as_str) != Some("t")
             || n < 4

@@ -13,7 +13,7 @@
 //! core, or `RAYON_NUM_THREADS`), stitched at the shared end points.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
-use crate::document::{push_num, Document, Format};
+use crate::document::{csv_reader, push_num, Document, Format};
 use crate::error::AppError;
 use crate::sail::SailRequest;
 use crate::sweep::sweep;
@@ -271,13 +271,7 @@ impl TableDocument {
     /// spacing as given (the CSV form does not hold it), the model and
     /// parameters unknown.
     pub fn read_csv(text: &str, spacing: Spacing) -> Result<TableDocument, String> {
-        let mut rdr = csv::ReaderBuilder::new().from_reader(text.as_bytes());
-        let header: Vec<String> = rdr
-            .headers()
-            .map_err(|e| e.to_string())?
-            .iter()
-            .map(String::from)
-            .collect();
+        let (mut rdr, header) = csv_reader(text)?;
         let si = header.get(1).map(String::as_str) == Some("re1_per_s");
         let (re1, im1) = if si {
             ("re1_per_s", "im1_rad_per_s")
