@@ -4,6 +4,7 @@
 mod util;
 
 mod bad_input;
+mod build;
 mod check;
 mod designs;
 mod dynamics;
