@@ -13,6 +13,7 @@ mod figures;
 mod help;
 mod locate;
 mod map;
+mod optimize;
 mod output;
 mod plot;
 mod roots;

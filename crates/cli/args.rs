@@ -14,6 +14,7 @@ use sailstab_app::ensemble::{EnsembleOptions, EnsembleRequest, RangeRequest, Run
 use sailstab_app::ep::{EpCurveRequest, EpRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::MapRequest;
+use sailstab_app::optimize::{Objective, OptimizeOptions, OptimizeRequest, Sense};
 use sailstab_app::sail::SailRequest;
 use sailstab_app::simulate::{IntegratorRequest, SimulateRequest};
 use sailstab_app::table::TableRequest;
@@ -134,6 +135,11 @@ pub enum Command {
     /// Stability map over two parameters: spectral abscissa and root counts
     /// on a grid, with the printed boundaries φ_min and k_min beside them.
     Map(MapArgs),
+    /// Choose parameters: the point of a box where the decay is fastest
+    /// (the least spectral abscissa max Re λ), or with --maximize slowest
+    /// (the worst case over a tolerance box), by a scan, a deterministic
+    /// multistart and bounded Nelder–Mead searches (docs/optimize.md)
+    Optimize(OptimizeArgs),
     /// Hold every printed formula and stability condition of the paper
     /// against first principles (the d'Alembert engine, AD polynomials,
     /// boundaries located numerically) at random parameter points.
@@ -813,6 +819,64 @@ impl MapArgs {
         let x = self.x.request(MapRequest::POINTS)?;
         let y = self.y.request(MapRequest::POINTS)?;
         MapRequest::new(self.sail.request()?, &x, &y)
+    }
+}
+
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    #[command(flatten)]
+    pub sail: SailArgs,
+    /// A varied parameter and its range, e.g. --vary gamma=1e-3:1:log
+    /// (repeatable; any parameter of the sail, ratios included)
+    #[arg(long, value_name = "NAME=LO:HI[:log]", value_parser = range, allow_hyphen_values = true)]
+    pub vary: Vec<RangeRequest>,
+    /// Minimise the objective: the fastest decay [the default]
+    #[arg(long, conflicts_with = "maximize")]
+    pub minimize: bool,
+    /// Maximise the objective: the slowest decay, the worst case over the box
+    #[arg(long)]
+    pub maximize: bool,
+    /// What is optimised
+    #[arg(long, value_enum, default_value = "spectral_abscissa")]
+    pub objective: ObjectiveArg,
+    /// Halton starts of the local searches, besides the scan's best point
+    /// [default: 16 per varied parameter]
+    #[arg(long, value_name = "N", allow_hyphen_values = true, value_parser = count)]
+    pub starts: Option<usize>,
+    /// Seed of the starts' rotation [default: 1]
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Tolerance on each varied parameter, relative [default: 1e-10]
+    #[arg(long, value_name = "T", allow_hyphen_values = true)]
+    pub tol: Option<f64>,
+    #[command(flatten)]
+    pub out: OutputArgs,
+}
+
+/// `--objective` of `sailstab optimize`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum ObjectiveArg {
+    /// max Re λ: the slowest mode's decay rate, negated
+    #[value(name = "spectral_abscissa")]
+    SpectralAbscissa,
+}
+
+impl OptimizeArgs {
+    pub fn request(&self) -> Result<OptimizeRequest, AppError> {
+        let options = OptimizeOptions {
+            sense: if self.maximize {
+                Sense::Maximize
+            } else {
+                Sense::Minimize
+            },
+            objective: match self.objective {
+                ObjectiveArg::SpectralAbscissa => Objective::SpectralAbscissa,
+            },
+            starts: self.starts,
+            seed: self.seed,
+            tol: self.tol,
+        };
+        OptimizeRequest::new(self.sail.request()?, &self.vary, &options)
     }
 }
 

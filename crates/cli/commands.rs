@@ -3,7 +3,7 @@
 //! format and the output path are checked before any work.
 
 use crate::args::{
-    CheckArgs, DesignCheckArgs, EigArgs, EnsembleArgs, LocateCommand, MapArgs, MergeArgs,
+    CheckArgs, DesignCheckArgs, EigArgs, EnsembleArgs, LocateCommand, MapArgs, MergeArgs, OptimizeArgs,
     RootsArgs, SimulateArgs, TableArgs, TraceArgs,
 };
 use crate::output::{emit, format_of, Bar, Sink};
@@ -16,6 +16,7 @@ use sailstab_app::ensemble::{merge, run, summarise, EnsembleDocument};
 use sailstab_app::ep::{ep, ep_curve, CurveDocument, EpDocument};
 use sailstab_app::error::AppError;
 use sailstab_app::map::{map, MapDocument};
+use sailstab_app::optimize::{optimize, OptimizeDocument};
 use sailstab_app::roots::{roots, RootsDocument, RootsRequest};
 use sailstab_app::simulate::{simulate, SimulateDocument};
 use sailstab_app::table::{table, TableDocument};
@@ -77,6 +78,12 @@ pub fn map_cmd(a: &MapArgs) -> Result<(), AppError> {
     let (format, sink) = a.out.prepare::<MapDocument>("map")?;
     let r = a.request()?;
     emit(&map(&r, &Watch::new().work())?, format, sink)
+}
+
+pub fn optimize_cmd(a: &OptimizeArgs) -> Result<(), AppError> {
+    let (format, sink) = a.out.prepare::<OptimizeDocument>("optimize")?;
+    let r = a.request()?;
+    emit(&optimize(&r, &Watch::new().work())?, format, sink)
 }
 
 pub fn locate_cmd(c: &LocateCommand) -> Result<(), AppError> {

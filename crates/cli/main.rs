@@ -9,7 +9,7 @@ use clap::Parser;
 use sailstab_app::error::AppError;
 use sailstab_cli::args::{Cli, Command, DesignCommand};
 use sailstab_cli::commands::{
-    check_cmd, design_cmd, eig_cmd, ensemble_cmd, locate_cmd, map_cmd, merge_cmd, roots_cmd,
+    check_cmd, design_cmd, eig_cmd, ensemble_cmd, locate_cmd, map_cmd, optimize_cmd, merge_cmd, roots_cmd,
     simulate_cmd, table_cmd, trace_cmd,
 };
 use sailstab_cli::{exit_code, plot};
@@ -43,6 +43,7 @@ fn run(cli: &Cli) -> Result<(), AppError> {
         Command::Trace(a) => trace_cmd(a),
         Command::Check(a) => check_cmd(a),
         Command::Map(a) => map_cmd(a),
+        Command::Optimize(a) => optimize_cmd(a),
         Command::Locate(c) => locate_cmd(c),
         Command::Simulate(a) => simulate_cmd(a),
         Command::Ensemble(a) => ensemble_cmd(a),

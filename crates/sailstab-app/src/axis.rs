@@ -27,6 +27,16 @@ impl AxisRequest {
     pub const POINTS: usize = 101;
 }
 
+/// The range of a varied parameter (an ensemble's, an optimisation's):
+/// `name` from `from` to `to`, spaced evenly in the value or its logarithm.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RangeRequest {
+    pub name: String,
+    pub from: f64,
+    pub to: f64,
+    pub spacing: Spacing,
+}
+
 /// A checked axis: the parameter's one spelling, its values and spacing.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Axis {

@@ -8,13 +8,13 @@
 //! "flagged", "undefined"}}}]}`; CSV: one row per group and quantity.
 //! `docs/dynamics.md` defines the quantities.
 
+pub use crate::axis::RangeRequest;
 use crate::document::{Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::simulate::{horizon, IntegratorRequest};
 use crate::work::Work;
 use sailstab_model::any::canonical_name;
-use sailstab_model::grid::Spacing;
 use sailstab_sim::ensemble::{
     run_jobs, statistics, EnsembleResult, Group, Plan, Record, Settings, Vary, PAPER_IC,
     PAPER_RANGES,
@@ -27,15 +27,6 @@ use std::fmt;
 use std::io::Write;
 use std::path::PathBuf;
 use std::sync::Mutex;
-
-/// The range of a varied parameter.
-#[derive(Debug, Clone, PartialEq)]
-pub struct RangeRequest {
-    pub name: String,
-    pub from: f64,
-    pub to: f64,
-    pub spacing: Spacing,
-}
 
 /// An ensemble's plan as a request gives it, each part optional (the
 /// defaults: the paper's Sec. VI design).

@@ -103,7 +103,7 @@ fn exceptional_points(s: &SailSpec) -> Result<Vec<Ep>, AppError> {
 /// parting like √|Γ − Γ₀|), and the crossings (a root that does not move
 /// with Γ met by one that does: two branches crossing, no exceptional
 /// point; kind `crossing`).
-fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), AppError> {
+pub(crate) fn double_roots(s: &SailSpec) -> Result<(Vec<Ep>, Vec<Ep>), AppError> {
     let (p0, b) = s.gamma_pencil()?;
     let roots = real_double_roots(&p0, &b)?;
     let (mut eps, mut crossings) = (Vec::new(), Vec::new());

@@ -36,6 +36,7 @@ pub mod ensemble;
 pub mod ep;
 pub mod error;
 pub mod map;
+pub mod optimize;
 pub mod roots;
 pub mod sail;
 pub mod simulate;
