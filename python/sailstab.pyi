@@ -29,6 +29,7 @@ __all__ = [
     "design_check",
     "simulate",
     "ensemble",
+    "optimize",
 ]
 
 _Path = Union[str, os.PathLike[str]]
@@ -228,3 +229,24 @@ def ensemble(
 
     Keys: settings, quantities, groups, statistics (arrays over the
     groups)."""
+
+
+def optimize(
+    *,
+    vary: dict[str, tuple[Any, ...]],
+    maximize: bool = False,
+    objective: str = "spectral_abscissa",
+    starts: Optional[int] = None,
+    seed: Optional[int] = None,
+    tol: Optional[float] = None,
+    model: Optional[str] = None,
+    preset: Optional[str] = None,
+    design: Optional[_Path] = None,
+    **params: float,
+) -> dict[str, Any]:
+    """The fastest (or, maximize=True, slowest) decay over a box of
+    parameters, as `sailstab optimize --json`.
+
+    Keys: optimum {params, value, radius, spread, agreeing_starts},
+    eigenvalues (complex128 array), radii, multiplicities, active_modes,
+    event, event_point, verdict, termination, evaluations, starts, scan."""

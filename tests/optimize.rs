@@ -45,9 +45,15 @@ fn the_fastest_decay_in_gamma_at_fixed_k() {
         let doc = optimize(&["--k", &k, "--vary", "gamma=1e-4:1:log"]);
         let opt = &doc["optimum"];
         let (g, want) = (num(&opt["params"]["gamma"]), num(&case["gamma"]));
-        assert!(rel_diff(g, want, 0.0) < PARAMS, "k = {k}: gamma {g} against {want}");
+        assert!(
+            rel_diff(g, want, 0.0) < PARAMS,
+            "k = {k}: gamma {g} against {want}"
+        );
         let (a, want) = (num(&opt["value"]), num(&case["alpha"]));
-        assert!(rel_diff(a, want, 0.0) < VALUE, "k = {k}: alpha {a} against {want}");
+        assert!(
+            rel_diff(a, want, 0.0) < VALUE,
+            "k = {k}: alpha {a} against {want}"
+        );
         assert_eq!(doc["termination"], "converged");
         assert_eq!(doc["verdict"], "asymptotically_stable");
     }
@@ -71,8 +77,10 @@ fn a_two_parameter_optimum_where_two_modes_tie() {
     assert!(ims[0] > 0.3 && ims[0] < 1.2 && ims[1] > 1.2, "{ims:?}");
     for m in active {
         assert!(rel_diff(num(&m["re"]), num(&opt["value"]), 0.0) < 1e-9);
-        let e = &doc["eigenvalues"][m["index"].as_u64().unwrap() as usize];
-        assert_eq!(e["re"], m["re"]);
+        let listed = doc["eigenvalues"].as_array().unwrap();
+        assert!(listed
+            .iter()
+            .any(|e| e["re"] == m["re"] && e["im"] == m["im"]));
     }
     assert_eq!(doc["event"], Value::Null);
 }
@@ -184,7 +192,11 @@ fn a_design_optimum_is_what_eig_reports_there() {
         .iter()
         .flat_map(|row| row.as_array().unwrap().iter().map(num))
         .fold(f64::INFINITY, f64::min);
-    assert!(num(&opt["value"]) <= least, "{} > {least}", num(&opt["value"]));
+    assert!(
+        num(&opt["value"]) <= least,
+        "{} > {least}",
+        num(&opt["value"])
+    );
 }
 
 #[test]
@@ -205,9 +217,17 @@ fn text_and_json_agree_and_the_json_has_its_keys() {
     ] {
         assert!(doc.get(key).is_some(), "no {key}");
     }
-    assert_eq!(doc["starts"].as_array().unwrap().len(), 5, "4 Halton starts and the scan's");
+    assert_eq!(
+        doc["starts"].as_array().unwrap().len(),
+        5,
+        "4 Halton starts and the scan's"
+    );
     let value = format!("{:.16e}", num(&doc["optimum"]["value"]));
-    assert!(text.stdout.contains(&value), "{value} not in\n{}", text.stdout);
+    assert!(
+        text.stdout.contains(&value),
+        "{value} not in\n{}",
+        text.stdout
+    );
     // The document reads back into its type.
     let typed: sailstab_app::optimize::OptimizeDocument =
         serde_json::from_value(doc.clone()).expect("the optimize document");
@@ -220,16 +240,28 @@ fn bad_boxes_are_refused_before_any_work() {
         (&["--vary", "gamma=1:0.1"][..], "LO must be below HI"),
         (&["--vary", "gamma=0:1:log"], "needs LO > 0"),
         (&["--vary", "muu=0:1"], "no parameter 'muu'"),
-        (&["--vary", "gamma=0.1:1", "--vary", "gamma=0.2:1"], "varied twice"),
-        (&["--vary", "k=0.01:0.1", "--vary", "k_ratio=2:3"], "same parameter"),
-        (&["--gamma", "0.1", "--vary", "gamma=0.01:1"], "--gamma conflicts with --vary gamma"),
+        (
+            &["--vary", "gamma=0.1:1", "--vary", "gamma=0.2:1"],
+            "varied twice",
+        ),
+        (
+            &["--vary", "k=0.01:0.1", "--vary", "k_ratio=2:3"],
+            "same parameter",
+        ),
+        (
+            &["--gamma", "0.1", "--vary", "gamma=0.01:1"],
+            "--gamma conflicts with --vary gamma",
+        ),
         (&["--vary", "gamma=0.01:1", "--starts", "0"], "--starts"),
         (&["--vary", "epsilon=0.5:1.5"], "allowed values"),
         (&["--vary", "phi=0.1:2"], "allowed values"),
         (&["--vary", "gamma=0.01:1", "--tol", "0"], "--tol"),
         (&["--vary", "gamma=0.01:1:lg"], "'lg' is not 'log'"),
         (&[], "name at least one"),
-        (&["--vary", "gamma=0.01:1", "--minimize", "--maximize"], "cannot be used"),
+        (
+            &["--vary", "gamma=0.01:1", "--minimize", "--maximize"],
+            "cannot be used",
+        ),
     ] {
         let all = [&["optimize"][..], args].concat();
         let run = sailstab(&all);

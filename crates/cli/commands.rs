@@ -3,8 +3,8 @@
 //! format and the output path are checked before any work.
 
 use crate::args::{
-    CheckArgs, DesignCheckArgs, EigArgs, EnsembleArgs, LocateCommand, MapArgs, MergeArgs, OptimizeArgs,
-    RootsArgs, SimulateArgs, TableArgs, TraceArgs,
+    CheckArgs, DesignCheckArgs, EigArgs, EnsembleArgs, LocateCommand, MapArgs, MergeArgs,
+    OptimizeArgs, RootsArgs, SimulateArgs, TableArgs, TraceArgs,
 };
 use crate::output::{emit, format_of, Bar, Sink};
 use sailstab_app::check::{check, CheckDocument};

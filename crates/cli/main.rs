@@ -9,8 +9,8 @@ use clap::Parser;
 use sailstab_app::error::AppError;
 use sailstab_cli::args::{Cli, Command, DesignCommand};
 use sailstab_cli::commands::{
-    check_cmd, design_cmd, eig_cmd, ensemble_cmd, locate_cmd, map_cmd, optimize_cmd, merge_cmd, roots_cmd,
-    simulate_cmd, table_cmd, trace_cmd,
+    check_cmd, design_cmd, eig_cmd, ensemble_cmd, locate_cmd, map_cmd, merge_cmd, optimize_cmd,
+    roots_cmd, simulate_cmd, table_cmd, trace_cmd,
 };
 use sailstab_cli::{exit_code, plot};
 use std::process::ExitCode;

@@ -29,6 +29,9 @@ use sailstab_app::ensemble::{
 use sailstab_app::ep::{ep, ep_curve, EpCurveRequest, EpRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::{map as run_map, MapRequest};
+use sailstab_app::optimize::{
+    optimize as run_optimize, Objective, OptimizeOptions, OptimizeRequest, Sense,
+};
 use sailstab_app::roots::{roots as run_roots, RootsLine, RootsRequest};
 use sailstab_app::sail::SailRequest;
 use sailstab_app::simulate::{simulate as run_simulate, IntegratorRequest, SimulateRequest};
@@ -193,6 +196,41 @@ fn integrator(
         atol,
         max_steps: size("max_steps", max_steps, 1)?,
     })
+}
+
+/// `{name: (from, to)}` or `{name: (from, to, "log")}` as ranges; `what`
+/// names the argument in messages.
+fn range_dict<'py>(what: &str, ranges: Option<&Bound<'py, PyDict>>) -> PyResult<Vec<RangeRequest>> {
+    let mut range_list = Vec::new();
+    if let Some(r) = ranges {
+        for (k, v) in r.iter() {
+            let name: String = k
+                .extract()
+                .map_err(|_| type_error(format!("{what}: the keys are parameter names (str)")))?;
+            let bad = || {
+                value_error(format!(
+                    "{what}[{name:?}]: expected (from, to) or (from, to, \"log\")"
+                ))
+            };
+            let parts: Vec<Bound<'py, PyAny>> =
+                v.try_iter().map_err(|_| bad())?.collect::<PyResult<_>>()?;
+            let spacing = match parts.len() {
+                2 => Spacing::Linear,
+                3 => match parts[2].extract::<String>() {
+                    Ok(t) if t == "log" => Spacing::Log,
+                    _ => return Err(bad()),
+                },
+                _ => return Err(bad()),
+            };
+            range_list.push(RangeRequest {
+                from: number(&format!("{what}[{name}][0]"), &parts[0])?,
+                to: number(&format!("{what}[{name}][1]"), &parts[1])?,
+                name,
+                spacing,
+            });
+        }
+    }
+    Ok(range_list)
 }
 
 // ---------------------------------------------------------------- work
@@ -887,33 +925,7 @@ fn ensemble<'py>(
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let s = sail("ensemble", model, preset, design, params)?;
-    let mut range_list = Vec::new();
-    if let Some(r) = ranges {
-        for (k, v) in r.iter() {
-            let name: String = k.extract()?;
-            let bad = || {
-                value_error(format!(
-                    "ranges[{name:?}]: expected (from, to) or (from, to, \"log\")"
-                ))
-            };
-            let parts: Vec<Bound<'py, PyAny>> =
-                v.try_iter().map_err(|_| bad())?.collect::<PyResult<_>>()?;
-            let spacing = match parts.len() {
-                2 => Spacing::Linear,
-                3 => match parts[2].extract::<String>() {
-                    Ok(t) if t == "log" => Spacing::Log,
-                    _ => return Err(bad()),
-                },
-                _ => return Err(bad()),
-            };
-            range_list.push(RangeRequest {
-                from: number(&format!("ranges[{name}][0]"), &parts[0])?,
-                to: number(&format!("ranges[{name}][1]"), &parts[1])?,
-                name,
-                spacing,
-            });
-        }
-    }
+    let range_list = range_dict("ranges", ranges)?;
     let options = EnsembleOptions {
         vary: vary
             .filter(|v| !v.is_none())
@@ -970,10 +982,92 @@ fn ensemble<'py>(
     Ok(d)
 }
 
+/// optimize(*, vary, maximize=False, objective="spectral_abscissa",
+/// starts=None, seed=None, tol=None, model=None, preset=None, design=None,
+/// **params) -> dict
+///
+/// The point of a box where the decay is fastest (the least spectral
+/// abscissa), or with maximize=True slowest (the worst case over a
+/// tolerance box), as `sailstab optimize --json` gives it. `vary`:
+/// {name: (lo, hi)} or {name: (lo, hi, "log")}, any parameter of the sail.
+/// Defaults: 16 starts per varied parameter, seed 1, tol 1e-10 (relative,
+/// on each varied parameter).
+///
+/// Keys: every key of the CLI's JSON: optimum {params {name: value},
+/// value, radius, spread {name: relative}, agreeing_starts}, eigenvalues
+/// (complex128 array, clusters repeated by multiplicity), radii,
+/// multiplicities, active_modes (list of complex128), event (None,
+/// "exceptional_point" or "coalescence"), event_point, events_unchecked,
+/// verdict, verdict_basis, termination, evaluations, failed_evaluations,
+/// first_failure, starts [{origin, from, params, value, evaluations,
+/// restarts, termination}], scan {points, best, value}, model, params,
+/// symbols, objective, sense, seed, tol, vary.
+#[pyfunction]
+#[pyo3(signature = (*, vary, maximize=false, objective="spectral_abscissa", starts=None, seed=None, tol=None, model=None, preset=None, design=None, **params))]
+#[allow(clippy::too_many_arguments)]
+fn optimize<'py>(
+    py: Python<'py>,
+    vary: &Bound<'py, PyAny>,
+    maximize: bool,
+    objective: &str,
+    starts: Option<&Bound<'py, PyAny>>,
+    seed: Option<&Bound<'py, PyAny>>,
+    tol: Option<f64>,
+    model: Option<&str>,
+    preset: Option<&str>,
+    design: Option<&Bound<'py, PyAny>>,
+    params: Option<&Bound<'py, PyDict>>,
+) -> PyResult<Bound<'py, PyDict>> {
+    let s = sail("optimize", model, preset, design, params)?;
+    let vary = vary
+        .cast::<PyDict>()
+        .map_err(|_| type_error("vary: expected a dict {name: (lo, hi) or (lo, hi, \"log\")}"))?;
+    let objective = match objective {
+        "spectral_abscissa" => Objective::SpectralAbscissa,
+        other => {
+            return Err(value_error(format!(
+                "objective: '{other}' is not one of: spectral_abscissa"
+            )))
+        }
+    };
+    let seed = match seed.filter(|v| !v.is_none()) {
+        None => None,
+        Some(v) => Some(
+            v.extract::<u64>()
+                .map_err(|_| value_error("seed: expected a whole number from 0 to 2**64 - 1"))?,
+        ),
+    };
+    let options = OptimizeOptions {
+        sense: if maximize {
+            Sense::Maximize
+        } else {
+            Sense::Minimize
+        },
+        objective,
+        starts: size("starts", starts, 1)?,
+        seed,
+        tol,
+    };
+    let r =
+        OptimizeRequest::new(s, &range_dict("vary", Some(vary))?, &options).map_err(app_error)?;
+    let doc = interruptible(py, move |w| run_optimize(&r, w))?;
+    let d = dict(to_py(py, &doc)?)?;
+    let (z, rad, m) = expanded(
+        py,
+        doc.eigenvalues.iter().flat_map(|r| {
+            std::iter::repeat_n((r.value(), r.radius, r.multiplicity), r.multiplicity)
+        }),
+    );
+    d.set_item("eigenvalues", z)?;
+    d.set_item("radii", rad)?;
+    d.set_item("multiplicities", m)?;
+    Ok(d)
+}
+
 /// Linear and nonlinear stability analysis of laser-driven light sails with
 /// damped internal degrees of freedom (Rafat et al.): eig, roots, table,
 /// trace, map, locate_ep, locate_ep_curve, locate_coalescence, check,
-/// design_check, simulate, ensemble; NumericalError for failed
+/// design_check, simulate, ensemble, optimize; NumericalError for failed
 /// computations.
 #[pymodule]
 fn sailstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
@@ -992,6 +1086,7 @@ fn sailstab(m: &Bound<'_, PyModule>) -> PyResult<()> {
         wrap_pyfunction!(design_check, m)?,
         wrap_pyfunction!(simulate, m)?,
         wrap_pyfunction!(ensemble, m)?,
+        wrap_pyfunction!(optimize, m)?,
     ];
     // `__version__` among the names the package's `from .sailstab import *`
     // takes (maturin's wrapper beside the stubs).

@@ -74,6 +74,10 @@ SAME = [
       "--samples", "201"]),
     ("ensemble", lambda: sailstab.ensemble(vary="gamma", values=2, ic_points=2, t_end=300.0),
      ["ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2", "--t-end", "300"]),
+    ("optimize", lambda: sailstab.optimize(vary={"k_ratio": (1.01, 40, "log"),
+                                                 "gamma": (1e-3, 1, "log")}, preset="fig3b"),
+     ["optimize", "--preset", "fig3b", "--vary", "k_ratio=1.01:40:log",
+      "--vary", "gamma=1e-3:1:log"]),
 ]
 
 
@@ -239,6 +243,32 @@ def test_ranges_and_vary_as_documented():
         sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1.0, 2.0, "log", 4)})
     with pytest.raises(ValueError, match="inverted"):
         sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
+
+
+def test_optimize_equals_the_cli():
+    """The same optimum as the CLI's, every start's end included; the
+    eigenvalues as complex128, the active modes too."""
+    mine = sailstab.optimize(vary={"gamma": (1e-3, 1.0, "log")}, k_ratio=3.0, starts=5)
+    theirs = cli("optimize", "--k-ratio", "3", "--vary", "gamma=1e-3:1:log", "--starts", "5")
+    for key in ("optimum", "starts", "scan", "event", "verdict", "termination", "evaluations",
+                "vary", "params"):
+        assert plain(mine[key]) == theirs[key], key
+    assert mine["eigenvalues"].dtype == np.complex128
+    assert [plain(z) for z in mine["active_modes"]] == theirs["active_modes"]
+    assert isinstance(mine["active_modes"][0], np.complex128)
+    with pytest.raises(ValueError) as e:
+        sailstab.optimize(vary={"gamma": (0.1, 1.0)}, gamma=0.2)
+    assert str(e.value) == cli_refusal("optimize", "--vary", "gamma=0.1:1", "--gamma", "0.2")
+    with pytest.raises(ValueError, match="log"):
+        sailstab.optimize(vary={"gamma": (1e-3, 1.0, "lg")})
+    with pytest.raises(ValueError, match="starts"):
+        sailstab.optimize(vary={"gamma": (1e-3, 1.0)}, starts=0)
+    with pytest.raises(TypeError, match="vary"):
+        sailstab.optimize(vary="gamma")
+    with pytest.raises(TypeError, match="unexpected keyword argument 'start'"):
+        sailstab.optimize(vary={"gamma": (1e-3, 1.0)}, start=3)
+    with pytest.raises(ValueError, match="objective"):
+        sailstab.optimize(vary={"gamma": (1e-3, 1.0)}, objective="damping")
 
 
 def test_paths_may_be_path_like():

@@ -24,11 +24,12 @@
 //! [`crate::coalescence`]) within [`EVENT_TOL`] relative. docs/optimize.md
 //! explains the method and works the paper's Fig. 3 example.
 //!
-//! JSON ([`OptimizeDocument`]): `{"active_modes": [{"index", "re", "im"}],
+//! JSON ([`OptimizeDocument`]): `{"active_modes": [{"re", "im"}],
 //! "eigenvalues", "evaluations", "event": null | "exceptional_point" |
 //! "coalescence", "event_point", "events_unchecked", "failed_evaluations",
-//! "model", "objective", "optimum": {"params": {NAME: value}, "value",
-//! "radius"}, "params", "scan", "seed", "sense", "starts": [{"origin",
+//! "first_failure",
+//! "model", "objective", "optimum": {"agreeing_starts", "params": {NAME:
+//! value}, "radius", "spread": {NAME: relative}, "value"}, "params", "scan", "seed", "sense", "starts": [{"origin",
 //! "from", "params", "value", "evaluations", "restarts", "termination"}],
 //! "symbols", "termination", "tol", "vary", "verdict", "verdict_basis"}`.
 
@@ -203,9 +204,8 @@ impl OptimizeRequest {
                     known.join(", ")
                 ))
             })?;
-            let partner = |a: &str, b: &str| {
-                spec.param(a).and_then(|p| p.ratio_of.as_deref()) == Some(b)
-            };
+            let partner =
+                |a: &str, b: &str| spec.param(a).and_then(|p| p.ratio_of.as_deref()) == Some(b);
             if let Some(other) = out
                 .iter()
                 .find(|v| v.name == name || partner(&v.name, &name) || partner(&name, &v.name))
@@ -257,9 +257,7 @@ impl OptimizeRequest {
                 spacing: r.spacing,
             });
         }
-        let starts = o
-            .starts
-            .unwrap_or(Self::STARTS_PER_PARAMETER * out.len());
+        let starts = o.starts.unwrap_or(Self::STARTS_PER_PARAMETER * out.len());
         if starts == 0 {
             return Err(usage("--starts must be at least 1"));
         }
@@ -439,15 +437,6 @@ pub struct Optimum {
     pub value: f64,
 }
 
-/// A mode whose real part ties with the abscissa at the optimum (one per
-/// complex-conjugate pair, Im λ ≥ 0), by its index in `eigenvalues`.
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-pub struct ActiveMode {
-    pub im: f64,
-    pub index: usize,
-    pub re: f64,
-}
-
 /// The kind of event the optimum sits at.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -471,7 +460,9 @@ pub struct EventPoint {
 /// The document of `sailstab optimize`.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct OptimizeDocument {
-    pub active_modes: Vec<ActiveMode>,
+    /// The eigenvalues whose real part ties with the abscissa (one per
+    /// complex-conjugate pair, Im λ ≥ 0).
+    pub active_modes: Vec<LambdaJson>,
     pub eigenvalues: Vec<RootJson>,
     /// Every evaluation of α, the scan's included.
     pub evaluations: usize,
@@ -617,13 +608,8 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
     let tie = r.tol.sqrt() * abscissa.value.abs().max(f64::MIN_POSITIVE) + radius_max;
     let active_modes = eigenvalues
         .iter()
-        .enumerate()
-        .filter(|(_, e)| e.im >= 0.0 && (e.re - abscissa.value).abs() <= tie + e.radius)
-        .map(|(index, e)| ActiveMode {
-            im: e.im,
-            index,
-            re: e.re,
-        })
+        .filter(|e| e.im >= 0.0 && (e.re - abscissa.value).abs() <= tie + e.radius)
+        .map(|e| LambdaJson { im: e.im, re: e.re })
         .collect();
     let (event, events_unchecked) = event_at(&spec, &sail.values());
     let agreeing: Vec<Vec<f64>> = runs
@@ -691,7 +677,10 @@ fn relative(a: f64, b: f64) -> f64 {
 /// Whether the sail at `spec` sits at an exceptional point in Γ or a
 /// coalescence in (k, Γ) within [`EVENT_TOL`], and the checks that could
 /// not be run.
-fn event_at(spec: &SailSpec, values: &ParamValues) -> (Option<(EventKind, EventPoint)>, Vec<String>) {
+fn event_at(
+    spec: &SailSpec,
+    values: &ParamValues,
+) -> (Option<(EventKind, EventPoint)>, Vec<String>) {
     let mut unchecked = Vec::new();
     let Some(gamma) = values.get("gamma") else {
         unchecked.push(format!(
@@ -889,7 +878,10 @@ impl Document for OptimizeDocument {}
 mod tests {
     use super::*;
 
-    fn req(vary: &[(&str, f64, f64, Spacing)], given: &[(&str, f64)]) -> Result<OptimizeRequest, AppError> {
+    fn req(
+        vary: &[(&str, f64, f64, Spacing)],
+        given: &[(&str, f64)],
+    ) -> Result<OptimizeRequest, AppError> {
         let sail = SailRequest::new(
             None,
             None,
@@ -914,9 +906,15 @@ mod tests {
         use crate::ep::{ep, EpRequest};
         // The paper's coalescence of Fig. 3(b), by Newton from k/k_min = 4.6869.
         let sail = SailRequest::new(None, Some("fig3b"), None, vec![]).unwrap();
-        let c = coalescence(&CoalescenceRequest::new(sail.clone(), None, Some(4.6869), None).unwrap())
+        let c =
+            coalescence(&CoalescenceRequest::new(sail.clone(), None, Some(4.6869), None).unwrap())
+                .unwrap();
+        let at = sail
+            .spec()
+            .with("k", c.k)
+            .unwrap()
+            .with("gamma", c.gamma)
             .unwrap();
-        let at = sail.spec().with("k", c.k).unwrap().with("gamma", c.gamma).unwrap();
         let (found, unchecked) = event_at(&at, &at.resolve().unwrap().values());
         assert!(unchecked.is_empty(), "{unchecked:?}");
         let (kind, point) = found.expect("a coalescence");
@@ -947,10 +945,16 @@ mod tests {
         assert!(msg(req(&[("gamma", 0.0, 1.0, Log)], &[])).contains("needs LO > 0"));
         assert!(msg(req(&[("gamma", -1.0, 1.0, Linear)], &[])).contains("allowed values"));
         assert!(msg(req(&[("muu", 0.1, 1.0, Linear)], &[])).contains("no parameter 'muu'"));
-        assert!(msg(req(&[("gamma", 0.1, 1.0, Linear), ("gamma", 0.2, 1.0, Linear)], &[]))
-            .contains("varied twice"));
-        assert!(msg(req(&[("k", 0.01, 0.1, Linear), ("k_ratio", 2.0, 3.0, Linear)], &[]))
-            .contains("are the same parameter"));
+        assert!(msg(req(
+            &[("gamma", 0.1, 1.0, Linear), ("gamma", 0.2, 1.0, Linear)],
+            &[]
+        ))
+        .contains("varied twice"));
+        assert!(msg(req(
+            &[("k", 0.01, 0.1, Linear), ("k_ratio", 2.0, 3.0, Linear)],
+            &[]
+        ))
+        .contains("are the same parameter"));
         assert!(msg(req(&[("gamma", 0.1, 1.0, Linear)], &[("gamma", 0.2)]))
             .contains("--gamma conflicts with --vary gamma"));
         assert!(msg(req(&[("k", 0.01, 0.1, Linear)], &[("k_ratio", 2.0)]))

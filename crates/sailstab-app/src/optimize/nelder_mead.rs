@@ -217,7 +217,10 @@ mod tests {
             &[0.9, 0.1],
         );
         assert_eq!(m.ended, Ended::Converged);
-        assert!((m.x[0] - 0.3).abs() < 1e-6 && (m.x[1] - 0.7).abs() < 1e-6, "{m:?}");
+        assert!(
+            (m.x[0] - 0.3).abs() < 1e-6 && (m.x[1] - 0.7).abs() < 1e-6,
+            "{m:?}"
+        );
     }
 
     #[test]
@@ -231,7 +234,10 @@ mod tests {
             f1.max(f2)
         };
         let m = run(&mut |x| f(x), &[0.9, 0.05]);
-        assert!((m.x[0] - 0.3).abs() < 1e-9 && (m.x[1] - 0.3).abs() < 1e-9, "{m:?}");
+        assert!(
+            (m.x[0] - 0.3).abs() < 1e-9 && (m.x[1] - 0.3).abs() < 1e-9,
+            "{m:?}"
+        );
         assert!(m.value < 1e-9);
     }
 
@@ -265,10 +271,7 @@ mod tests {
 
     #[test]
     fn unevaluable_points_are_never_the_best() {
-        let m = run(
-            &mut |x| if x[0] > 0.6 { f64::NAN } else { -x[0] },
-            &[0.2],
-        );
+        let m = run(&mut |x| if x[0] > 0.6 { f64::NAN } else { -x[0] }, &[0.2]);
         assert!((m.x[0] - 0.6).abs() < 1e-11, "{m:?}");
         assert!(m.value.is_finite());
     }
