@@ -294,3 +294,89 @@ fn an_ensemble_from_its_file_is_the_live_figure() {
     };
     assert!(b.rows[0].ends_with("(s)"), "{:?}", b.rows);
 }
+
+#[test]
+fn an_optimum_is_marked_where_optimize_put_it_live_and_from_a_file() {
+    let dir = scratch("mark");
+    let opt = p(&dir, "o.json");
+    run(&[
+        "optimize",
+        "--preset",
+        "fig3a",
+        "--vary",
+        "phi_ratio=0.95:1.25",
+        "--vary",
+        "k_ratio=1.5:4:log",
+        "--starts",
+        "4",
+        "--json",
+        "--output",
+        &opt,
+    ]);
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&opt).unwrap()).unwrap();
+    let want = (
+        doc["optimum"]["params"]["phi_ratio"].as_f64().unwrap(),
+        doc["optimum"]["params"]["k_ratio"].as_f64().unwrap(),
+    );
+    let marked: Vec<&str> = MAP
+        .iter()
+        .copied()
+        .chain(["--mark", opt.as_str()])
+        .collect();
+    let live = drawn("map", &marked);
+    let Drawn::Map(m) = &live else {
+        panic!("not a map")
+    };
+    assert_eq!(m.marks.len(), 1);
+    assert_eq!((m.marks[0].x, m.marks[0].y), want);
+    assert!(
+        m.marks[0].label.starts_with("fastest decay"),
+        "{}",
+        m.marks[0].label
+    );
+    let json = p(&dir, "m.json");
+    write(&["map"], MAP, &json);
+    assert_eq!(drawn("map", &["--input", &json, "--mark", &opt]), live);
+    // A map in other axes, or a point outside it, is refused.
+    for (extra, says) in [
+        (vec!["--mark-at", "2,0.7"], "outside the map"),
+        (
+            vec!["--mark", json.as_str()],
+            "not an optimize --json output",
+        ),
+    ] {
+        let mut args = vec!["plot", "map", "--input", json.as_str()];
+        args.extend(extra);
+        args.extend(["--output", "unused.png"]);
+        let r = sailstab(&args);
+        r.assert_refused(2, &args);
+        assert!(r.stderr.contains(says), "{}", r.stderr);
+    }
+    let simple = p(&dir, "s.json");
+    run(&[
+        "optimize",
+        "--model",
+        "simple",
+        "--vary",
+        "phi=0.8:1.2",
+        "--starts",
+        "2",
+        "--json",
+        "--output",
+        &simple,
+    ]);
+    let args = [
+        "plot",
+        "map",
+        "--input",
+        &json,
+        "--mark",
+        &simple,
+        "--output",
+        "unused.png",
+    ];
+    let r = sailstab(&args);
+    r.assert_refused(2, &args);
+    assert!(r.stderr.contains("has no value of"), "{}", r.stderr);
+}

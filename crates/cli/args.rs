@@ -84,6 +84,21 @@ fn range(s: &str) -> Result<RangeRequest, String> {
     })
 }
 
+/// `X,Y`: two numbers.
+fn point(s: &str) -> Result<(f64, f64), String> {
+    let (x, y) = s
+        .split_once(',')
+        .ok_or_else(|| format!("{s}: expected X,Y, e.g. 6.6,0.0134"))?;
+    let num = |t: &str| {
+        t.trim()
+            .parse::<f64>()
+            .ok()
+            .filter(|v| v.is_finite())
+            .ok_or_else(|| format!("{s}: '{t}' is not a finite number"))
+    };
+    Ok((num(x)?, num(y)?))
+}
+
 /// `I/N` (whole numbers; the request checks 1 ≤ I ≤ N).
 fn shard(s: &str) -> Result<(usize, usize), String> {
     let (i, n) = s
@@ -644,6 +659,13 @@ pub struct PlotMapArgs {
     /// Draw this `map` output instead (CSV or JSON)
     #[arg(long, value_name = "FILE")]
     pub input: Option<std::path::PathBuf>,
+    /// Mark the optimum of this `optimize --json` output (repeatable); the
+    /// map's axes must be among its parameters
+    #[arg(long, value_name = "FILE")]
+    pub mark: Vec<std::path::PathBuf>,
+    /// Mark the point X,Y in the map's axes (repeatable)
+    #[arg(long, value_name = "X,Y", value_parser = point, allow_hyphen_values = true)]
+    pub mark_at: Vec<(f64, f64)>,
     /// In SI units: the abscissa in 1/s, a k or Γ axis in its unit, from
     /// Appendix C's nominal sail
     #[arg(long, conflicts_with = "input")]

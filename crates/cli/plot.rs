@@ -14,6 +14,7 @@ use sailstab_app::axis::{AxisRequest, Spacing};
 use sailstab_app::ensemble::{ensemble, EnsembleDocument, EnsembleRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::{map, MapDocument, MapRequest};
+use sailstab_app::optimize::{OptimizeDocument, Sense};
 use sailstab_app::simulate::{simulate, Series};
 use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
@@ -21,7 +22,7 @@ use sailstab_app::units::{si_factor, symbol_in, symbols};
 use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_plot::boxes::{BoxFigure, BoxStat};
 use sailstab_plot::eig::{Branch, EigColumn, EigFigure, Event};
-use sailstab_plot::map::{Boundary, MapFigure};
+use sailstab_plot::map::{Boundary, MapFigure, Mark as MapMark};
 use sailstab_plot::series::{Curve, Panel, PanelsFigure};
 use sailstab_plot::{render, Figure, Frame, ImageFormat, PlotError};
 use std::collections::BTreeMap;
@@ -476,8 +477,9 @@ fn boundaries(doc: &MapDocument) -> Vec<Boundary> {
 }
 
 /// A map figure from its document; `si`: the sail whose SI units the axes
-/// (a k or Γ axis) and the abscissa (1/s) take.
-pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>) -> MapFigure {
+/// (a k or Γ axis) and the abscissa (1/s) take; `marks` in the document's
+/// units.
+pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>, marks: &[MapMark]) -> MapFigure {
     let axis_unit = |name: &str| -> (f64, String) {
         let s = symbol_in(&doc.symbols, name);
         match si.and_then(|sail| si_factor(sail, name)) {
@@ -511,7 +513,53 @@ pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>) -> MapFigure {
         log_y: doc.y.spacing.is_log(),
         value_label,
         boundaries: bounds,
+        marks: marks
+            .iter()
+            .map(|m| MapMark {
+                label: m.label.clone(),
+                x: m.x * xs,
+                y: m.y * ys,
+            })
+            .collect(),
     }
+}
+
+/// The optimum of an `optimize` document in the map's axes, labelled by
+/// what it is; an error if the document lacks one of the axes' parameters.
+pub fn optimum_mark(doc: &OptimizeDocument, x: &str, y: &str) -> Result<MapMark, String> {
+    let value = |name: &str| -> Result<f64, String> {
+        let ratio = |abs: &str, min: &str| Some(doc.params.get(abs)? / doc.params.get(min)?);
+        doc.optimum
+            .params
+            .get(name)
+            .copied()
+            .or_else(|| doc.params.get(name))
+            .or_else(|| match name {
+                "k_ratio" => ratio("k", "k_min"),
+                "phi_ratio" => ratio("phi", "phi_min"),
+                _ => None,
+            })
+            .ok_or_else(|| {
+                let varied: Vec<&str> = doc.vary.iter().map(|v| v.name.as_str()).collect();
+                format!(
+                    "the optimum has no value of {name} (it varied {}, on the {} sail)",
+                    varied.join(", "),
+                    doc.model
+                )
+            })
+    };
+    let what = match doc.sense {
+        Sense::Minimize => "fastest decay",
+        Sense::Maximize => "slowest decay",
+    };
+    Ok(MapMark {
+        label: format!(
+            "{what}: max Re λ = {}",
+            sailstab_plot::tick(doc.optimum.value)
+        ),
+        x: value(x)?,
+        y: value(y)?,
+    })
 }
 
 /// The default number of points per axis of `plot map`.
@@ -529,8 +577,9 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                 ));
             }
             let doc = map_from_file(path, a.x.log, a.y.log)?;
+            let marks = map_marks(a, &doc)?;
             Ok((
-                map_figure(&doc, None),
+                map_figure(&doc, None, &marks),
                 format!("spectral abscissa from {}", path.display()),
             ))
         }
@@ -561,9 +610,54 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                     &[&doc.x.name, &doc.y.name]
                 )
             );
-            Ok((map_figure(&doc, a.dimensional.then_some(&sail)), caption))
+            let marks = map_marks(a, &doc)?;
+            Ok((
+                map_figure(&doc, a.dimensional.then_some(&sail), &marks),
+                caption,
+            ))
         }
     }
+}
+
+/// The marks `--mark` and `--mark-at` ask for, each inside the map.
+fn map_marks(a: &PlotMapArgs, doc: &MapDocument) -> Result<Vec<MapMark>, AppError> {
+    let mut marks = Vec::new();
+    for path in &a.mark {
+        let text = read(path)?;
+        let o: OptimizeDocument = serde_json::from_str(&text).map_err(|e| {
+            AppError::Usage(format!(
+                "--mark {}: not an optimize --json output ({e})",
+                path.display()
+            ))
+        })?;
+        let m = optimum_mark(&o, &doc.x.name, &doc.y.name)
+            .map_err(|e| AppError::Usage(format!("--mark {}: {e}", path.display())))?;
+        marks.push(m);
+    }
+    for &(x, y) in &a.mark_at {
+        marks.push(MapMark {
+            label: format!("{}, {}", sailstab_plot::tick(x), sailstab_plot::tick(y)),
+            x,
+            y,
+        });
+    }
+    let inside = |v: f64, axis: &[f64]| {
+        let (lo, hi) = axis
+            .iter()
+            .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &w| {
+                (a.min(w), b.max(w))
+            });
+        v >= lo && v <= hi
+    };
+    for m in &marks {
+        if !(inside(m.x, &doc.x.values) && inside(m.y, &doc.y.values)) {
+            return Err(AppError::Usage(format!(
+                "--mark: the point {} = {}, {} = {} lies outside the map",
+                doc.x.name, m.x, doc.y.name, m.y
+            )));
+        }
+    }
+    Ok(marks)
 }
 
 /// A `map` output: JSON ([`MapDocument`]) or CSV (drawn with the spacing

@@ -16,6 +16,14 @@ pub struct Boundary {
     pub points: Vec<(f64, f64)>,
 }
 
+/// A point marked on the map (an optimum), with its legend entry.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Mark {
+    pub label: String,
+    pub x: f64,
+    pub y: f64,
+}
+
 /// The map: `values[j][i]` at (xs[i], ys[j]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapFigure {
@@ -28,6 +36,7 @@ pub struct MapFigure {
     pub log_y: bool,
     pub value_label: String,
     pub boundaries: Vec<Boundary>,
+    pub marks: Vec<Mark>,
 }
 
 /// Colour levels on each side of zero: few enough that rows of cells merge
@@ -68,6 +77,9 @@ impl MapFigure {
         }
         for r in &self.values {
             finite(&self.value_label, r)?;
+        }
+        for m in &self.marks {
+            finite("mark", &[m.x, m.y])?;
         }
         for (log, v, n) in [(self.log_x, &self.xs, "x"), (self.log_y, &self.ys, "y")] {
             if log && v.iter().any(|x| *x <= 0.0) {
@@ -174,7 +186,30 @@ impl Figure for MapFigure {
                 PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
             });
         }
-        if !self.boundaries.is_empty() {
+        // Marks: a white-edged black star of five points over the cells.
+        for m in &self.marks {
+            let star = |size: i32, c: RGBColor| {
+                let pts: Vec<(i32, i32)> = (0..11)
+                    .map(|k| {
+                        let r = if k % 2 == 0 { size } else { size * 2 / 5 };
+                        let a = std::f64::consts::PI * (0.5 + 0.2 * k as f64);
+                        (
+                            (r as f64 * a.cos()).round() as i32,
+                            -(r as f64 * a.sin()).round() as i32,
+                        )
+                    })
+                    .collect();
+                Polygon::new(pts, c.filled())
+            };
+            chart
+                .draw_series(std::iter::once(
+                    EmptyElement::at((m.x, m.y)) + star(11, WHITE) + star(8, BLACK),
+                ))
+                .map_err(PlotError::draw)?
+                .label(m.label.clone())
+                .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, BLACK));
+        }
+        if !self.boundaries.is_empty() || !self.marks.is_empty() {
             crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
         }
         // The colour bar: lower half neg…0, upper half 0…pos.
