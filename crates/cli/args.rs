@@ -84,11 +84,14 @@ fn range(s: &str) -> Result<RangeRequest, String> {
     })
 }
 
-/// `X,Y`: two numbers.
-fn point(s: &str) -> Result<(f64, f64), String> {
-    let (x, y) = s
-        .split_once(',')
-        .ok_or_else(|| format!("{s}: expected X,Y, e.g. 6.6,0.0134"))?;
+/// `X,Y` or `X,Y,LABEL`: two numbers and the mark's legend entry.
+fn point(s: &str) -> Result<(f64, f64, Option<String>), String> {
+    let mut parts = s.splitn(3, ',');
+    let (Some(x), Some(y)) = (parts.next(), parts.next()) else {
+        return Err(format!(
+            "{s}: expected X,Y or X,Y,LABEL, e.g. 4.69,0.0125,coalescence"
+        ));
+    };
     let num = |t: &str| {
         t.trim()
             .parse::<f64>()
@@ -96,7 +99,11 @@ fn point(s: &str) -> Result<(f64, f64), String> {
             .filter(|v| v.is_finite())
             .ok_or_else(|| format!("{s}: '{t}' is not a finite number"))
     };
-    Ok((num(x)?, num(y)?))
+    let label = parts
+        .next()
+        .map(|l| l.trim().to_string())
+        .filter(|l| !l.is_empty());
+    Ok((num(x)?, num(y)?, label))
 }
 
 /// `I/N` (whole numbers; the request checks 1 ≤ I ≤ N).
@@ -663,9 +670,10 @@ pub struct PlotMapArgs {
     /// map's axes must be among its parameters
     #[arg(long, value_name = "FILE")]
     pub mark: Vec<std::path::PathBuf>,
-    /// Mark the point X,Y in the map's axes (repeatable)
-    #[arg(long, value_name = "X,Y", value_parser = point, allow_hyphen_values = true)]
-    pub mark_at: Vec<(f64, f64)>,
+    /// Mark the point X,Y in the map's axes, labelled LABEL in the legend
+    /// [default: its coordinates] (repeatable)
+    #[arg(long, value_name = "X,Y[,LABEL]", value_parser = point, allow_hyphen_values = true)]
+    pub mark_at: Vec<(f64, f64, Option<String>)>,
     /// In SI units: the abscissa in 1/s, a k or Γ axis in its unit, from
     /// Appendix C's nominal sail
     #[arg(long, conflicts_with = "input")]

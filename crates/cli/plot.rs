@@ -634,9 +634,12 @@ fn map_marks(a: &PlotMapArgs, doc: &MapDocument) -> Result<Vec<MapMark>, AppErro
             .map_err(|e| AppError::Usage(format!("--mark {}: {e}", path.display())))?;
         marks.push(m);
     }
-    for &(x, y) in &a.mark_at {
+    for (x, y, label) in &a.mark_at {
+        let (x, y) = (*x, *y);
         marks.push(MapMark {
-            label: format!("{}, {}", sailstab_plot::tick(x), sailstab_plot::tick(y)),
+            label: label.clone().unwrap_or_else(|| {
+                format!("{}, {}", sailstab_plot::tick(x), sailstab_plot::tick(y))
+            }),
             x,
             y,
         });

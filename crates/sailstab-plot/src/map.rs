@@ -186,8 +186,14 @@ impl Figure for MapFigure {
                 PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
             });
         }
-        // Marks: a white-edged black star of five points over the cells.
-        for m in &self.marks {
+        // Marks: white-edged stars of five points over the cells, black and
+        // then the palette's from its second (orange: seen on blue and red).
+        for (k, m) in self.marks.iter().enumerate() {
+            let colour = if k == 0 {
+                BLACK
+            } else {
+                crate::PALETTE[k % crate::PALETTE.len()]
+            };
             let star = |size: i32, c: RGBColor| {
                 let pts: Vec<(i32, i32)> = (0..11)
                     .map(|k| {
@@ -203,11 +209,11 @@ impl Figure for MapFigure {
             };
             chart
                 .draw_series(std::iter::once(
-                    EmptyElement::at((m.x, m.y)) + star(11, WHITE) + star(8, BLACK),
+                    EmptyElement::at((m.x, m.y)) + star(11, WHITE) + star(8, colour),
                 ))
                 .map_err(PlotError::draw)?
                 .label(m.label.clone())
-                .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, BLACK));
+                .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, colour));
         }
         if !self.boundaries.is_empty() || !self.marks.is_empty() {
             crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;

@@ -426,8 +426,8 @@ pub struct Scan {
 /// relative, where α changes by its own rounding. `spread` shows it: over
 /// the `agreeing_starts` searches that ended in the same basin (every
 /// parameter within 10⁻³ relative of the optimum's) at the same value
-/// (within α's radius), each parameter's largest relative distance from
-/// the optimum's.
+/// (within √tol relative, radii included, as modes tie), each parameter's
+/// largest relative distance from the optimum's.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Optimum {
     pub agreeing_starts: usize,
@@ -614,7 +614,7 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
     let (event, events_unchecked) = event_at(&spec, &sail.values());
     let agreeing: Vec<Vec<f64>> = runs
         .iter()
-        .filter(|m| (sign * m.value - abscissa.value).abs() <= abscissa.radius)
+        .filter(|m| (sign * m.value - abscissa.value).abs() <= tie)
         .map(|m| r.values_at(&m.x))
         .filter(|q| q.iter().zip(&p).all(|(a, b)| relative(*a, *b) <= 1e-3))
         .collect();
