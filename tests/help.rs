@@ -75,4 +75,19 @@ fn help_states_the_requests_defaults() {
     let c = CheckRequest::default();
     states(&["check"], "samples", c.samples);
     states(&["check"], "seed", c.seed);
+    use sailstab_app::optimize::OptimizeRequest;
+    states(
+        &["optimize"],
+        "starts",
+        format_args!(
+            "{} per varied parameter",
+            OptimizeRequest::STARTS_PER_PARAMETER
+        ),
+    );
+    states(&["optimize"], "seed", OptimizeRequest::SEED);
+    states(
+        &["optimize"],
+        "tol",
+        format_args!("{:e}", OptimizeRequest::TOL),
+    );
 }

@@ -340,6 +340,9 @@ def test_the_docstrings_defaults_are_the_requests():
     assert "(101 points by default)" in doc(sailstab.table)
     assert len(sailstab.table("gamma", 0.01, 0.1)["values"]) == 101
     assert "(12 samples, seed 20261213 by default)" in doc(sailstab.check)
+    assert "Defaults: 16 starts per varied parameter, seed 1, tol 1e-10" in doc(sailstab.optimize)
+    o = sailstab.optimize(vary={"gamma": (1e-3, 1.0, "log")})
+    assert (len(o["starts"]), o["seed"], o["tol"]) == (16 + 1, 1, 1e-10)
     c, d = sailstab.check(), sailstab.check(samples=12, seed=20261213)
     assert [x["max_rel_diff"] for x in c["checks"]] == [x["max_rel_diff"] for x in d["checks"]]
 

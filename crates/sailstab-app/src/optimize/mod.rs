@@ -237,17 +237,15 @@ impl OptimizeRequest {
                 return Err(usage(format!("{shown}: a log range needs LO > 0")));
             }
             for bound in [r.from, r.to] {
-                match spec.with(&name, bound).and_then(|s| s.resolve()) {
-                    Err(
-                        e @ (ParamError::OutOfRange { .. }
-                        | ParamError::NotFinite { .. }
-                        | ParamError::NoRelativeForm { .. }),
-                    ) => {
-                        return Err(usage(format!(
-                            "{shown}: the box leaves the allowed values ({e})"
-                        )))
-                    }
-                    _ => {}
+                if let Err(
+                    e @ (ParamError::OutOfRange { .. }
+                    | ParamError::NotFinite { .. }
+                    | ParamError::NoRelativeForm { .. }),
+                ) = spec.with(&name, bound).and_then(|s| s.resolve())
+                {
+                    return Err(usage(format!(
+                        "{shown}: the box leaves the allowed values ({e})"
+                    )));
                 }
             }
             out.push(Varied {
