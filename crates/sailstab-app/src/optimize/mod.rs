@@ -810,10 +810,11 @@ impl fmt::Display for OptimizeDocument {
                     p.gamma, p.lambda.re, p.lambda.im, p.distance
                 )?;
             }
-            _ => writeln!(
+            _ if self.events_unchecked.is_empty() => writeln!(
                 f,
                 "event: none within {EVENT_TOL:e} (exceptional points in gamma and coalescences in (k, gamma) checked)"
             )?,
+            _ => writeln!(f, "event: none found within {EVENT_TOL:e}")?,
         }
         for why in &self.events_unchecked {
             writeln!(f, "  not checked: {why}")?;
