@@ -19,20 +19,11 @@ sailstab=${1:-target/release/sailstab}
 runs=${2:-5}
 export RAYON_NUM_THREADS=1
 
-seconds() {
-    local s e
-    s=$(date +%s.%N)
-    "$@" >/dev/null
-    e=$(date +%s.%N)
-    echo "$e - $s" | bc
-}
+# shellcheck source=benches/timing.sh
+. "$(dirname "$0")/timing.sh"
 
 eig100() {
     for _ in $(seq 100); do "$sailstab" eig "$@" >/dev/null; done
-}
-
-best() {
-    sort -g | head -1
 }
 
 row() {

@@ -15,17 +15,8 @@ sailstab=${1:-target/release/sailstab}
 runs=${2:-5}
 export RAYON_NUM_THREADS=1
 
-seconds() {
-    local s e
-    s=$(date +%s.%N)
-    "$@" >/dev/null
-    e=$(date +%s.%N)
-    echo "$e - $s" | bc
-}
-
-best() {
-    sort -g | head -1
-}
+# shellcheck source=benches/timing.sh
+. "$(dirname "$0")/timing.sh"
 
 row() {
     local name=$1 x=$2 xf=$3 xt=$4 xlog=$5

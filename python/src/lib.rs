@@ -349,6 +349,25 @@ fn expanded<'py>(
     (z.into_pyarray(py), r.into_pyarray(py), m.into_pyarray(py))
 }
 
+/// `d["eigenvalues"]`, `d["radii"]`, `d["multiplicities"]` from a
+/// document's roots: arrays with each cluster repeated by its multiplicity.
+fn set_eigenvalues<'py>(
+    py: Python<'py>,
+    d: &Bound<'py, PyDict>,
+    roots: &[sailstab_app::analysis::RootJson],
+) -> PyResult<()> {
+    let (z, rad, m) = expanded(
+        py,
+        roots.iter().flat_map(|r| {
+            std::iter::repeat_n((r.value(), r.radius, r.multiplicity), r.multiplicity)
+        }),
+    );
+    d.set_item("eigenvalues", z)?;
+    d.set_item("radii", rad)?;
+    d.set_item("multiplicities", m)?;
+    Ok(())
+}
+
 // ------------------------------------------------------------ functions
 
 /// eig(*, model=None, preset=None, design=None, dimensional=False, **params) -> dict
@@ -397,15 +416,7 @@ fn eig<'py>(
             .ok_or_else(|| value_error("no equilibrium"))?,
     )?;
     array(py, &eq, "state", doc.equilibrium.equilibrium.state.clone())?;
-    let (z, rad, m) = expanded(
-        py,
-        doc.eigenvalues.iter().flat_map(|r| {
-            std::iter::repeat_n((r.value(), r.radius, r.multiplicity), r.multiplicity)
-        }),
-    );
-    d.set_item("eigenvalues", z)?;
-    d.set_item("radii", rad)?;
-    d.set_item("multiplicities", m)?;
+    set_eigenvalues(py, &d, &doc.eigenvalues)?;
     Ok(d)
 }
 
@@ -1052,15 +1063,7 @@ fn optimize<'py>(
         OptimizeRequest::new(s, &range_dict("vary", Some(vary))?, &options).map_err(app_error)?;
     let doc = interruptible(py, move |w| run_optimize(&r, w))?;
     let d = dict(to_py(py, &doc)?)?;
-    let (z, rad, m) = expanded(
-        py,
-        doc.eigenvalues.iter().flat_map(|r| {
-            std::iter::repeat_n((r.value(), r.radius, r.multiplicity), r.multiplicity)
-        }),
-    );
-    d.set_item("eigenvalues", z)?;
-    d.set_item("radii", rad)?;
-    d.set_item("multiplicities", m)?;
+    set_eigenvalues(py, &d, &doc.eigenvalues)?;
     Ok(d)
 }
 

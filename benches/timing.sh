@@ -1,0 +1,16 @@
+# Shared by the benchmark scripts (sourced): wall-clock seconds of one
+# command, and the least of a column of them.
+
+# The seconds `"$@"` takes, its stdout discarded.
+seconds() {
+    local s e
+    s=$(date +%s.%N)
+    "$@" >/dev/null
+    e=$(date +%s.%N)
+    echo "$e - $s" | bc
+}
+
+# The least number on stdin.
+best() {
+    sort -g | head -1
+}
