@@ -270,3 +270,128 @@ fn an_interrupted_write_leaves_no_file_behind() {
         assert!(!path.exists(), "{signal}: a partial file was left");
     }
 }
+
+#[test]
+fn one_format_rule_the_flag_else_the_extension_and_no_contradiction() {
+    let dir = scratch("rule");
+    let file = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    // The extension chooses where no --format is given.
+    let ens = file("e.json");
+    let plan = [
+        "ensemble",
+        "--vary",
+        "gamma",
+        "--values",
+        "2",
+        "--ic-points",
+        "1",
+    ];
+    let run = sailstab(&[&plan[..], &["--t-end", "50", "--output", &ens]].concat());
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    let text = std::fs::read_to_string(&ens).unwrap();
+    serde_json::from_str::<serde_json::Value>(&text).expect("ensemble --output e.json is JSON");
+    let png = file("e.png");
+    let plot = sailstab(&[
+        "plot", "ensemble", "--input", &ens, "--scale", "none", "--output", &png,
+    ]);
+    assert_eq!(plot.status, 0, "{}", plot.stderr);
+    for (args, first) in [
+        (
+            vec!["eig", "--output", &file("e.txt")][..].to_vec(),
+            "model: mm",
+        ),
+        (
+            vec![
+                "table",
+                "--x",
+                "gamma",
+                "--x-from",
+                "0.01",
+                "--x-to",
+                "1",
+                "--x-points",
+                "3",
+                "--output",
+                &file("t.json"),
+            ],
+            "{",
+        ),
+        (
+            vec!["roots", "1", "0", "-2", "--output", &file("r.csv")],
+            "line,",
+        ),
+    ] {
+        let r = sailstab(&args);
+        assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+        let out = args.last().unwrap();
+        let written = std::fs::read_to_string(out).unwrap();
+        assert!(written.starts_with(first), "{args:?}: {written}");
+    }
+    // An explicit --format wins over a name without a format's extension.
+    let r = sailstab(&["eig", "--format", "json", "--output", &file("e.out")]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(std::fs::read_to_string(file("e.out"))
+        .unwrap()
+        .starts_with('{'));
+    // A contradiction, or a form the command does not have, is refused
+    // before any work, and no file is left.
+    for (args, says) in [
+        (
+            vec![
+                "table",
+                "--x",
+                "gamma",
+                "--x-from",
+                "0.01",
+                "--x-to",
+                "1",
+                "--format",
+                "json",
+                "--output",
+                &file("bad.csv"),
+            ],
+            "conflicts with --output",
+        ),
+        (
+            vec![
+                "simulate",
+                "--init",
+                "x=0.1",
+                "--t-end",
+                "5",
+                "--format",
+                "csv",
+                "--output",
+                &file("bad.json"),
+            ],
+            "conflicts with --output",
+        ),
+        (
+            vec!["eig", "--output", &file("bad.csv")],
+            "eig has no csv form",
+        ),
+        (
+            vec![
+                "ensemble",
+                "--vary",
+                "gamma",
+                "--values",
+                "1",
+                "--ic-points",
+                "1",
+                "--json",
+                "--output",
+                &file("bad.md"),
+            ],
+            "conflicts with --output",
+        ),
+    ] {
+        let r = sailstab(&args);
+        r.assert_refused(2, &args);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+        assert!(
+            !Path::new(args.last().unwrap()).exists(),
+            "{args:?} left a file"
+        );
+    }
+}

@@ -379,3 +379,92 @@ fn the_readme_figures_regenerate() {
     check_png(&p(&dir, "fig3.png"), 1680);
     check_png(&p(&dir, "map.png"), 900);
 }
+
+#[test]
+fn flags_a_file_input_makes_meaningless_are_refused() {
+    let dir = scratch("input");
+    let f = |n: &str| p(&dir, n);
+    let (ts, map, ens) = (f("ts.csv"), f("m.json"), f("e.json"));
+    for args in [
+        vec![
+            "simulate", "--preset", "fig4", "--init", "x=0.5", "--t-end", "20", "--output", &ts,
+        ],
+        vec![
+            "map",
+            "--x",
+            "gamma",
+            "--x-from",
+            "0.01",
+            "--x-to",
+            "1",
+            "--x-points",
+            "3",
+            "--y",
+            "k_ratio",
+            "--y-from",
+            "1.1",
+            "--y-to",
+            "3",
+            "--y-points",
+            "3",
+            "--json",
+            "--output",
+            &map,
+        ],
+        vec![
+            "ensemble",
+            "--vary",
+            "gamma",
+            "--values",
+            "1",
+            "--ic-points",
+            "1",
+            "--t-end",
+            "20",
+            "--json",
+            "--output",
+            &ens,
+        ],
+    ] {
+        let r = sailstab(&args);
+        assert_eq!(r.status, 0, "{args:?}: {}", r.stderr);
+    }
+    let png = f("x.png");
+    for (args, flag) in [
+        (
+            vec!["plot", "heat", "--input", &ts, "--preset", "fig4"],
+            "--preset",
+        ),
+        (
+            vec!["plot", "time", "--input", &ts, "--init", "x=0.5"],
+            "--init x=0.5",
+        ),
+        (
+            vec!["plot", "time", "--input", &ts, "--rtol", "1e-8"],
+            "--rtol",
+        ),
+        (
+            vec!["plot", "map", "--input", &map, "--gamma", "0.1"],
+            "--gamma",
+        ),
+        (
+            vec!["plot", "ensemble", "--input", &ens, "--values", "3"],
+            "--values",
+        ),
+        (
+            vec!["plot", "ensemble", "--input", &ens, "--set", "gamma=0.1"],
+            "--set gamma=0.1",
+        ),
+    ] {
+        let all = [&args[..], &["--output", &png]].concat();
+        let r = sailstab(&all);
+        r.assert_refused(2, &all);
+        assert!(
+            r.stderr.contains(&format!("{flag} does not apply")),
+            "{all:?}: {}",
+            r.stderr
+        );
+    }
+    let ok = sailstab(&["plot", "heat", "--input", &ts, "--output", &png]);
+    assert_eq!(ok.status, 0, "{}", ok.stderr);
+}

@@ -290,6 +290,34 @@ impl SailArgs {
         .collect()
     }
 
+    /// The first sail flag given, if any (for a refusal where a file
+    /// brings its own sail).
+    pub fn named(&self) -> Option<String> {
+        let flag = |n: &str| format!("--{}", n.replace('_', "-"));
+        if self.model.is_some() {
+            return Some("--model".into());
+        }
+        if self.preset.is_some() {
+            return Some("--preset".into());
+        }
+        if self.design.is_some() {
+            return Some("--design".into());
+        }
+        let named = sailstab_model::any::given_values([
+            self.delta0,
+            self.epsilon,
+            self.phi,
+            self.phi_ratio,
+            self.k,
+            self.k_ratio,
+            self.gamma,
+            self.alpha0,
+        ])
+        .next()
+        .map(|(n, _)| flag(n));
+        named.or_else(|| self.set.first().map(|(n, v)| format!("--set {n}={v}")))
+    }
+
     /// The sail the flags describe ([`SailRequest::new`]).
     pub fn request(&self) -> Result<SailRequest, AppError> {
         SailRequest::new(
@@ -437,6 +465,19 @@ pub struct IntegratorArgs {
 }
 
 impl IntegratorArgs {
+    /// The first integrator flag given, if any.
+    pub fn named(&self) -> Option<String> {
+        [
+            self.rtol.map(|_| "--rtol"),
+            self.atol.map(|_| "--atol"),
+            self.max_steps.map(|_| "--max-steps"),
+        ]
+        .into_iter()
+        .flatten()
+        .next()
+        .map(String::from)
+    }
+
     pub fn request(&self) -> IntegratorRequest {
         IntegratorRequest {
             rtol: self.rtol,
@@ -469,6 +510,16 @@ pub struct SimRunArgs {
 }
 
 impl SimRunArgs {
+    /// The first flag of the run given, if any (a file brings its own run).
+    pub fn named(&self) -> Option<String> {
+        self.sail
+            .named()
+            .or_else(|| self.init.first().map(|(n, v)| format!("--init {n}={v}")))
+            .or_else(|| self.t_end.map(|_| "--t-end".into()))
+            .or_else(|| self.integrator.named())
+            .or_else(|| self.samples.map(|_| "--samples".into()))
+    }
+
     pub fn request(&self) -> Result<SimulateRequest, AppError> {
         SimulateRequest::new(
             self.sail.request()?,
@@ -549,6 +600,21 @@ pub struct EnsemblePlanArgs {
 }
 
 impl EnsemblePlanArgs {
+    /// The first flag of the plan given, if any (a file brings its own).
+    pub fn named(&self) -> Option<String> {
+        let given = |b: bool, f: &str| b.then(|| f.to_string());
+        self.sail
+            .named()
+            .or_else(|| given(self.vary.is_some(), "--vary"))
+            .or_else(|| given(self.values.is_some(), "--values"))
+            .or_else(|| given(!self.ranges.is_empty(), "--range"))
+            .or_else(|| given(self.ic.is_some(), "--ic"))
+            .or_else(|| given(self.ic_points.is_some(), "--ic-points"))
+            .or_else(|| given(self.ic_max.is_some(), "--ic-max"))
+            .or_else(|| given(self.t_end.is_some(), "--t-end"))
+            .or_else(|| self.integrator.named())
+    }
+
     pub fn request(&self) -> Result<EnsembleRequest, AppError> {
         EnsembleRequest::new(
             self.sail.request()?,

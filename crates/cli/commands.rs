@@ -6,7 +6,7 @@ use crate::args::{
     CheckArgs, DesignCheckArgs, EigArgs, EnsembleArgs, LocateCommand, MapArgs, MergeArgs,
     OptimizeArgs, RootsArgs, SimulateArgs, TableArgs, TraceArgs,
 };
-use crate::output::{emit, format_of, Bar, Sink};
+use crate::output::{chosen, emit, format_of, Bar, Sink};
 use sailstab_app::check::{check, CheckDocument};
 use sailstab_app::coalescence::{coalescence, CoalescenceDocument};
 use sailstab_app::design::{design_check, DesignDocument};
@@ -113,7 +113,7 @@ pub fn check_cmd(a: &CheckArgs) -> Result<(), AppError> {
     } else {
         a.out.asked()
     };
-    let format = format_of::<CheckDocument>(asked, "check")?;
+    let format = a.out.format_with::<CheckDocument>(asked, "check")?;
     let sink = Sink::open(a.out.output.as_deref())?;
     let doc = check(&a.request()?, &Watch::new().work())?;
     let disagree = doc.summary.disagrees;
@@ -188,6 +188,10 @@ pub fn simulate_cmd(a: &SimulateArgs) -> Result<(), AppError> {
     if format == Format::Markdown {
         return Err(AppError::Usage("simulate has no markdown form".into()));
     }
+    // --format csv is the time series, which --output names too.
+    if let (Format::Csv, Some(path)) = (format, &a.output) {
+        chosen(Some(Format::Csv), Some(path))?;
+    }
     let series = Sink::open(a.output.as_deref())?;
     let series_json = a
         .output
@@ -247,7 +251,7 @@ pub fn ensemble_cmd(a: &EnsembleArgs) -> Result<(), AppError> {
     }
     let format = match opts.shard {
         Some(_) => Format::Json,
-        None => format_of::<EnsembleDocument>(a.out.asked(), "ensemble")?,
+        None => a.out.format::<EnsembleDocument>("ensemble")?,
     };
     let sink = Sink::open(a.out.output.as_deref())?;
     let r = a.plan.request()?;

@@ -52,7 +52,8 @@ impl From<FormatArg> for Format {
 /// Where and how a command's document is written.
 #[derive(Debug, Clone, Args)]
 pub struct OutputArgs {
-    /// Output format [default: text; csv for table and map]
+    /// Output format [default: the --output file's extension (.json, .csv,
+    /// .md, .txt), else text; csv for table and map]
     #[arg(long, value_enum)]
     pub format: Option<FormatArg>,
     /// Same as --format json
@@ -79,6 +80,24 @@ pub fn format_of<D: Document>(asked: Option<Format>, command: &str) -> Result<Fo
     }
 }
 
+/// The one rule of every command's format: `asked` (`--format`, `--json`)
+/// if given, else the one the `--output` file's extension names (`.json`,
+/// `.csv`, `.md`, `.txt`), else none (the document's default). The two
+/// disagreeing is refused.
+pub fn chosen(asked: Option<Format>, output: Option<&Path>) -> Result<Option<Format>, AppError> {
+    let named = output.and_then(Format::from_extension);
+    match (asked, named, output) {
+        (Some(a), Some(n), Some(path)) if a != n => Err(AppError::Usage(format!(
+            "--format {} conflicts with --output {}, whose extension says {}: make them agree or give one",
+            a.name(),
+            path.display(),
+            n.name()
+        ))),
+        (Some(a), _, _) => Ok(Some(a)),
+        (None, n, _) => Ok(n),
+    }
+}
+
 impl OutputArgs {
     /// The format asked for (`--json` is `--format json`).
     pub fn asked(&self) -> Option<Format> {
@@ -89,10 +108,36 @@ impl OutputArgs {
         }
     }
 
+    /// The format by the one rule ([`chosen`]), checked against `D`'s.
+    pub fn format<D: Document>(&self, command: &str) -> Result<Format, AppError> {
+        self.format_with::<D>(self.asked(), command)
+    }
+
+    /// [`OutputArgs::format`] with `asked` in place of the flags' own.
+    pub fn format_with<D: Document>(
+        &self,
+        asked: Option<Format>,
+        command: &str,
+    ) -> Result<Format, AppError> {
+        let f = chosen(asked, self.output.as_deref())?;
+        match (asked, f, &self.output) {
+            (None, Some(f), Some(path)) if !D::FORMATS.contains(&f) => {
+                let names: Vec<&str> = D::FORMATS.iter().map(|f| f.name()).collect();
+                Err(AppError::Usage(format!(
+                    "--output {}: {command} has no {} form (it has {}); name the file for one of them or give --format",
+                    path.display(),
+                    f.name(),
+                    names.join(", ")
+                )))
+            }
+            _ => format_of::<D>(f, command),
+        }
+    }
+
     /// Checks the format and the output path before any work is done.
     pub fn prepare<D: Document>(&self, command: &str) -> Result<(Format, Sink), AppError> {
         Ok((
-            format_of::<D>(self.asked(), command)?,
+            self.format::<D>(command)?,
             Sink::open(self.output.as_deref())?,
         ))
     }

@@ -162,6 +162,17 @@ fn read(path: &Path) -> Result<String, AppError> {
         .map_err(|e| AppError::Usage(format!("--input {}: {e}", path.display())))
 }
 
+/// Refuses a flag that `--input` makes meaningless: the file holds its own
+/// sail and settings.
+fn file_brings_its_own(flag: Option<String>, what: &str) -> Result<(), AppError> {
+    match flag {
+        Some(f) => Err(AppError::Usage(format!(
+            "--input draws the file's {what}: {f} does not apply (the file holds its own sail and settings)"
+        ))),
+        None => Ok(()),
+    }
+}
+
 fn wrong_kind(path: &Path, what: &str, why: impl std::fmt::Display) -> AppError {
     AppError::Usage(format!(
         "--input {}: not {what} ({why}; see `sailstab plot --help`)",
@@ -283,6 +294,7 @@ fn eig(a: &PlotEigArgs) -> Result<(EigFigure, String), AppError> {
         );
         return Ok((eig_figure(&sources), caption));
     }
+    file_brings_its_own(a.sail.named(), "tables")?;
     if a.x.named() {
         return Err(AppError::Usage(
             "--input draws the files' data: --x, --x-from, --x-to and --x-points do not apply"
@@ -576,6 +588,7 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                         .into(),
                 ));
             }
+            file_brings_its_own(a.sail.named(), "map")?;
             let doc = map_from_file(path, a.x.log, a.y.log)?;
             let marks = map_marks(a, &doc)?;
             Ok((
@@ -776,6 +789,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
     let what = if heat { "heat" } else { "time" };
     match &a.input {
         Some(path) => {
+            file_brings_its_own(a.run.named(), "time series")?;
             let series = series_from_file(path)?;
             Ok((
                 time_figure(&series, heat, None)?,
@@ -938,10 +952,13 @@ fn ensemble_plot(a: &PlotEnsembleArgs) -> Result<(BoxFigure, String), AppError> 
                 "sailstab plot ensemble".to_string(),
             )
         }
-        Some(path) => (
-            ensemble_from_file(path)?,
-            format!("from {}", path.display()),
-        ),
+        Some(path) => {
+            file_brings_its_own(a.plan.named(), "ensemble")?;
+            (
+                ensemble_from_file(path)?,
+                format!("from {}", path.display()),
+            )
+        }
     };
     Ok((box_figure(&doc, &a.rows, a.scale, a.dimensional)?, caption))
 }
