@@ -334,3 +334,39 @@ fn help_and_version_succeed() {
         assert!(!run.stdout.is_empty());
     }
 }
+
+#[test]
+fn a_set_value_is_quoted_as_typed() {
+    for (args, says) in [
+        (
+            &["eig", "--set", "muu=0.1"][..],
+            "--set muu=0.1: muu does not apply",
+        ),
+        (
+            &["eig", "--set", "gamma=0.1", "--set", "gamma=0.2"],
+            "--set gamma=0.2 is given twice",
+        ),
+        (
+            &["eig", "--phi", "0.8", "--set", "phi_ratio=1.1"],
+            "--set phi_ratio=1.1 conflicts with --phi",
+        ),
+        (
+            &[
+                "table",
+                "--x",
+                "gamma",
+                "--x-from",
+                "0.1",
+                "--x-to",
+                "1",
+                "--set",
+                "gamma=0.2",
+            ],
+            "--set gamma=0.2 conflicts with --x gamma",
+        ),
+    ] {
+        let r = sailstab(args);
+        r.assert_refused(2, args);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+    }
+}

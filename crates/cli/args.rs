@@ -318,7 +318,9 @@ impl SailArgs {
         named.or_else(|| self.set.first().map(|(n, v)| format!("--set {n}={v}")))
     }
 
-    /// The sail the flags describe ([`SailRequest::new`]).
+    /// The sail the flags describe ([`SailRequest::new`]); a refusal of a
+    /// value given by `--set` quotes it as typed (`--set muu=0.1`), not as
+    /// a flag that was never given.
     pub fn request(&self) -> Result<SailRequest, AppError> {
         SailRequest::new(
             self.model.as_deref(),
@@ -326,6 +328,33 @@ impl SailArgs {
             self.design.as_deref(),
             self.given(),
         )
+        .map_err(|e| self.as_typed(e))
+        .map(|r| {
+            let typed = self
+                .set
+                .iter()
+                .map(|(n, v)| (n.clone(), format!("--set {n}={v}")))
+                .collect();
+            r.typed_as(typed)
+        })
+    }
+
+    fn as_typed(&self, e: AppError) -> AppError {
+        let rewrite = |m: &str| -> Option<String> {
+            self.set.iter().rev().find_map(|(n, v)| {
+                let rest = m.strip_prefix(&format!("--{}", n.replace('_', "-")))?;
+                rest.starts_with([':', ' '])
+                    .then(|| format!("--set {n}={v}{rest}"))
+            })
+        };
+        match e {
+            AppError::Usage(m) => AppError::Usage(rewrite(&m).unwrap_or(m)),
+            AppError::UnknownName { name, message } => AppError::UnknownName {
+                message: rewrite(&message).unwrap_or(message),
+                name,
+            },
+            other => other,
+        }
     }
 }
 

@@ -4,7 +4,7 @@
 //! [`sailstab_model::grid`]).
 
 use crate::error::{usage, AppError};
-use crate::sail::{flag, SailRequest};
+use crate::sail::SailRequest;
 use sailstab_model::any::canonical_name;
 pub use sailstab_model::grid::Spacing;
 use sailstab_model::grid::{spaced, GridError};
@@ -64,8 +64,8 @@ impl AxisRequest {
         })?;
         if let Some(given) = sail.sets(&info.name) {
             return Err(usage(format!(
-                "--{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
-                flag(given)
+                "{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
+                sail.quoted(given)
             )));
         }
         let values = grid(p, self.from, self.to, self.points, self.spacing)?;

@@ -22,6 +22,9 @@ pub struct SailRequest {
     given: Vec<(String, f64)>,
     /// `origin` with `settings` set.
     spec: SailSpec,
+    /// How a front end's user gave a value, by name, where it is not the
+    /// flag of that name (`--set gamma=0.2`), for messages.
+    typed: Vec<(String, String)>,
 }
 
 /// A parameter name as a flag (`phi_ratio` is `--phi-ratio`).
@@ -132,6 +135,7 @@ impl SailRequest {
             settings,
             given,
             spec,
+            typed: vec![],
         })
     }
 
@@ -148,6 +152,22 @@ impl SailRequest {
     /// The values the user gave, by name.
     pub fn given(&self) -> &[(String, f64)] {
         &self.given
+    }
+
+    /// The same request, with how the user typed some of the values
+    /// (`("gamma", "--set gamma=0.2")`), which messages then quote.
+    pub fn typed_as(mut self, typed: Vec<(String, String)>) -> SailRequest {
+        self.typed = typed;
+        self
+    }
+
+    /// A given value as the user typed it: `--set gamma=0.2`, or the flag
+    /// `--gamma`.
+    pub fn quoted(&self, name: &str) -> String {
+        self.typed
+            .iter()
+            .find(|(n, _)| n == name)
+            .map_or_else(|| format!("--{}", flag(name)), |(_, t)| t.clone())
     }
 
     /// Whether the user gave `name` or its other form (`phi` and
@@ -180,6 +200,7 @@ impl Default for SailRequest {
             settings: vec![],
             given: vec![],
             spec,
+            typed: vec![],
         }
     }
 }

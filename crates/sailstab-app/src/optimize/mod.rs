@@ -41,7 +41,7 @@ use crate::axis::{RangeRequest, Spacing};
 use crate::document::{count, Document};
 use crate::ep::double_roots;
 use crate::error::{numerical, usage, AppError};
-use crate::sail::{flag, SailRequest};
+use crate::sail::SailRequest;
 use crate::work::Work;
 use nelder_mead::{minimize, Ended, Settings};
 use rayon::prelude::*;
@@ -221,8 +221,8 @@ impl OptimizeRequest {
             }
             if let Some(given) = sail.sets(&info.name) {
                 return Err(usage(format!(
-                    "--{} conflicts with --vary {name}: the varied parameter takes the search's values",
-                    flag(given)
+                    "{} conflicts with --vary {name}: the varied parameter takes the search's values",
+                    sail.quoted(given)
                 )));
             }
             if !(r.from.is_finite() && r.to.is_finite()) {
