@@ -384,3 +384,41 @@ fn group_percentiles_are_those_of_the_trajectories() {
         .unwrap();
     assert_eq!(centre["flags"][0], "no_perturbation");
 }
+
+#[test]
+fn an_envelope_fit_past_the_horizon_is_flagged() {
+    // At t_end = 600 the slowest θ decays are fitted beyond the run: such
+    // a time is flagged horizon_too_short (and left out of the
+    // percentiles), as the last crossing is, so no unflagged envelope time
+    // reaches into the run's last 20 %.
+    let doc = sailstab(&[
+        "ensemble",
+        "--vary",
+        "gamma",
+        "--values",
+        "4",
+        "--ic-points",
+        "2",
+        "--t-end",
+        "600",
+        "--json",
+    ])
+    .json();
+    let mut flagged = 0;
+    for g in doc["groups"].as_array().unwrap() {
+        for (name, s) in g["stats"].as_object().unwrap() {
+            if !name.ends_with("_envelope") {
+                continue;
+            }
+            flagged += s["flagged"].as_u64().unwrap();
+            if let Some(p95) = s["p95"].as_f64() {
+                assert!(
+                    p95 <= 0.8 * 600.0,
+                    "{name} at gamma = {}: p95 {p95}",
+                    g["value"]
+                );
+            }
+        }
+    }
+    assert!(flagged > 0, "the case has fits past the horizon");
+}

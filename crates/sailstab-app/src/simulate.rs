@@ -8,7 +8,8 @@
 //! "outcome", "outcome_detail" {"t", "condition"} (null when completed),
 //! "t_end" (where the run ended), "steps", "accepted", "rejected",
 //! "rhs_evaluations", "peaks" {NAME: {"t", "value"}}, "damping_time" {NAME:
-//! {"last_crossing", "envelope_fit", "envelope_crossing", "flag"}}, "heat"
+//! {"last_crossing", "envelope_fit", "envelope_crossing", "flag",
+//! "envelope_flag"}}, "heat"
 //! {"W_gamma", "E_L", "r_H_final", "r_H_max", "r_H_max_t"} (null where the
 //! model defines no heat), "acceleration_y" {"y_over_t_squared",
 //! "half_equilibrium_acceleration"}}` with NAME over the state components
@@ -528,7 +529,15 @@ impl fmt::Display for SimulateDocument {
                 opt(d.last_crossing),
                 opt(d.envelope_fit),
                 opt(d.envelope_crossing),
-                d.flag.map_or("", |f| f.name())
+                match (d.flag, d.envelope_flag) {
+                    (f, e) if f == e => f.map_or(String::new(), |f| f.name().to_string()),
+                    (f, Some(e)) => format!(
+                        "{}envelope fit: {}",
+                        f.map_or(String::new(), |f| format!("{}; ", f.name())),
+                        e.name()
+                    ),
+                    (f, None) => f.map_or(String::new(), |f| f.name().to_string()),
+                }
             )?;
         }
         if let Some(h) = &self.heat {

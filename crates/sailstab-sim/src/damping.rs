@@ -60,15 +60,21 @@ pub struct Peak {
     pub value: f64,
 }
 
-/// The two damping-time estimates of g and the flag that qualifies them
-/// (None where an estimate does not exist: g never fell below g_p/e, or
-/// fewer than two maxima followed the peak, or their fit does not decay).
+/// The damping-time estimates of g and the flags that qualify them (None
+/// where an estimate does not exist: g never fell below g_p/e, or fewer
+/// than two maxima followed the peak, or their fit does not decay).
+/// `flag` qualifies `last_crossing` and `envelope_crossing` (both within
+/// the run), `envelope_flag` the envelope fit, an extrapolation that can
+/// lie past the horizon: `horizon_too_short` when the peak plus the fit's
+/// time falls in the last [`HORIZON_TAIL`] of the run or beyond it.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct DampingTime {
     pub last_crossing: Option<f64>,
     pub envelope_fit: Option<f64>,
     pub envelope_crossing: Option<f64>,
     pub flag: Option<Flag>,
+    #[serde(default)]
+    pub envelope_flag: Option<Flag>,
 }
 
 /// The peak and damping times of g.
@@ -116,6 +122,7 @@ pub fn analyse(
                 envelope_fit: None,
                 envelope_crossing: None,
                 flag: Some(Flag::NoPerturbation),
+                envelope_flag: Some(Flag::NoPerturbation),
             },
         };
     }
@@ -163,13 +170,22 @@ pub fn analyse(
             }
         }
     }
+    let envelope_fit = envelope_time(&maxima);
+    let envelope_flag = if !completed {
+        Some(Flag::RunEndedEarly)
+    } else if envelope_fit.is_some_and(|tau| peak.t + tau > tail_start) {
+        Some(Flag::HorizonTooShort)
+    } else {
+        None
+    };
     Decay {
         peak,
         damping_time: DampingTime {
             last_crossing: t_crossing.map(|t| t - peak.t),
-            envelope_fit: envelope_time(&maxima),
+            envelope_fit,
             envelope_crossing: envelope_crossing(peak, &maxima, threshold),
             flag,
+            envelope_flag,
         },
     }
 }
@@ -337,6 +353,27 @@ mod tests {
         // A run that ended early.
         let d = analyse(late, &ts, &vs, 100.0, false);
         assert_eq!(d.damping_time.flag, Some(Flag::RunEndedEarly));
+        assert_eq!(d.damping_time.envelope_flag, Some(Flag::RunEndedEarly));
+        // A fast first decay and a slow tail: the last crossing (about 5)
+        // stands, but the envelope fit over the whole run is dominated by
+        // the tail and lies in the run's last 20 %, so it is flagged.
+        let two =
+            |t: f64| (0.9 * (-t / 5.0).exp() + 0.1 * (-t / 2000.0).exp()) * (3.0 * t).cos().abs();
+        let vs: Vec<f64> = ts.iter().map(|&t| two(t)).collect();
+        let d = analyse(two, &ts, &vs, 100.0, true);
+        let fit = d.damping_time.envelope_fit.unwrap();
+        assert!(fit > 80.0, "{fit}");
+        assert!(d.damping_time.last_crossing.unwrap() < 20.0);
+        assert_eq!(d.damping_time.flag, None);
+        assert_eq!(d.damping_time.envelope_flag, Some(Flag::HorizonTooShort));
+        // The damped cosine's fit (τ = 50 in 400) is not flagged.
+        let g = |t: f64| (-t / 50.0).exp() * (1.3 * t).cos().abs();
+        let ts = grid(400.0, 4000);
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        assert_eq!(
+            analyse(g, &ts, &vs, 400.0, true).damping_time.envelope_flag,
+            None
+        );
     }
 
     #[test]

@@ -440,7 +440,7 @@ pub fn run_job(
                     } else {
                         t.last_crossing
                     });
-                    flags.push(t.flag);
+                    flags.push(if envelope { t.envelope_flag } else { t.flag });
                 }
                 None => {
                     values.push(None);
