@@ -366,17 +366,32 @@ def test_ctrl_c_interrupts_a_long_call():
     import sys
     import time
 
+    # Python's own SIGINT handler, even where the parent ignores SIGINT (a
+    # job started in the background of a non-interactive shell inherits
+    # SIG_IGN, and Python installs no handler then).
     code = (
+        "import signal\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "import sailstab\n"
+        "print('calling', flush=True)\n"
         "try:\n"
         "    sailstab.ensemble()\n"
         "except KeyboardInterrupt:\n"
         "    print('interrupted', flush=True)\n"
     )
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
-    time.sleep(1.5)
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    # The signal is sent once the call has begun, however long the start-up
+    # takes on a loaded machine.
+    assert p.stdout.readline() == "calling\n"
+    time.sleep(1.0)
     start = time.perf_counter()
     p.send_signal(signal.SIGINT)
-    out, _ = p.communicate(timeout=30)
-    assert "interrupted" in out
+    try:
+        out, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, err = p.communicate()
+        raise AssertionError(f"still running 30 s after SIGINT; stdout {out!r}, stderr {err!r}")
+    assert "interrupted" in out, err
     assert time.perf_counter() - start < 5.0
