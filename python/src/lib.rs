@@ -431,9 +431,21 @@ fn eig<'py>(
 /// and the verdicts as a 1-D array of str.
 #[pyfunction]
 fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
-    // A float64 array as it is; anything else through numpy.asarray.
+    // A float64 array as it is; anything else through numpy.asarray, but
+    // complex coefficients are refused, not cast (numpy would drop the
+    // imaginary parts with a warning and answer for another polynomial).
     let arr = match coeffs.cast::<PyArrayDyn<f64>>() {
         Ok(a) => a.clone(),
+        Err(_)
+            if py
+                .import("numpy")?
+                .call_method1("iscomplexobj", (coeffs,))?
+                .is_truthy()? =>
+        {
+            return Err(type_error(
+                "coeffs: complex coefficients are not supported (real polynomials only)",
+            ))
+        }
         Err(_) => py
             .import("numpy")?
             .call_method1("asarray", (coeffs, "float64"))

@@ -3,10 +3,14 @@ keys, the same values), against numpy.roots, against the paper's printed
 numbers, and on bad input (the CLI's rules and messages, Python's
 exception types)."""
 
+import contextlib
+import io
 import json
 import os
 import pathlib
+import re
 import subprocess
+import sys
 
 import numpy as np
 import pytest
@@ -18,13 +22,21 @@ BIN = os.environ.get("SAILSTAB_BIN", str(ROOT / "target" / "release" / "sailstab
 PENDULUM = ROOT / "data" / "designs" / "pendulum.toml"
 
 
+def need_cli():
+    """Skips a test that compares with the CLI when it is not built."""
+    if not pathlib.Path(BIN).is_file():
+        pytest.skip(f"no sailstab CLI at {BIN}: `cargo build --release` first, or set SAILSTAB_BIN")
+
+
 def cli(*args):
+    need_cli()
     out = subprocess.run([BIN, *args, "--json"], check=True, capture_output=True, text=True)
     return json.loads(out.stdout)
 
 
 def cli_refusal(*args):
     """The CLI's one-line message for a refused request (exit status 2)."""
+    need_cli()
     out = subprocess.run([BIN, *args], capture_output=True, text=True)
     assert out.returncode == 2, out
     return out.stderr.strip().removeprefix("sailstab: ")
@@ -288,6 +300,20 @@ def test_a_design_edited_between_calls_is_read_anew(tmp_path):
     assert sailstab.eig(design=f)["params"]["ell"] == 0.37
 
 
+def test_the_cli_s_absence_skips_with_a_reason(monkeypatch):
+    monkeypatch.setattr(sys.modules[__name__], "BIN", "/nonexistent/sailstab")
+    with pytest.raises(pytest.skip.Exception, match="cargo build --release"):
+        cli("eig")
+
+
+def test_complex_coefficients_are_refused():
+    with pytest.raises(TypeError, match="complex"):
+        sailstab.roots(np.array([1, 1j, 2]))
+    with pytest.raises(TypeError, match="complex"):
+        sailstab.roots([1.0, 2.0 + 0j])
+    assert sailstab.roots(np.array([1.0, 0.0, -2.0]))[3] == "unstable"
+
+
 def test_bad_input_raises_value_error():
     with pytest.raises(ValueError, match="epsilon"):
         sailstab.eig(epsilon=1.5)
@@ -354,8 +380,21 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
     assert len(blocks) >= 4
     monkeypatch.chdir(tmp_path)
     scope = {}
+    checked = 0
     for b in blocks:
         exec(compile(b, "docs/python.md", "exec"), scope)
+        # A print whose comment is numbers shows what it prints (evaluated
+        # again after its block).
+        for ln in b.splitlines():
+            code, _, said = ln.partition("#")
+            if ln.startswith("print(") and re.fullmatch(r"[-+0-9.e ]+", said.strip()):
+                out = io.StringIO()
+                with contextlib.redirect_stdout(out):
+                    exec(code, scope)
+                got = out.getvalue().strip()
+                assert got == said.strip(), f"docs/python.md says {said.strip()!r}, prints {got!r}"
+                checked += 1
+    assert checked >= 1
     assert (tmp_path / "fig3a.png").stat().st_size > 10_000
 
 
