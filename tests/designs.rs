@@ -452,6 +452,48 @@ fn bad_designs_are_refused_with_their_place() {
             &["validity region", "x below 0.2"],
         ),
         (
+            "unmoved.toml",
+            base.replacen("\"beta\"]", "\"beta\", \"zeta\"]", 1),
+            2,
+            &["unmoved.toml:3:43:", "coordinate 'zeta'"],
+        ),
+        (
+            "afterparams.toml",
+            base.replacen("dissipated_power = \"gamma*vbeta^2\"\n", "", 1)
+                + "dissipated_power = \"gamma*vbeta^2\"\n",
+            2,
+            &[
+                "afterparams.toml:23:",
+                "'dissipated_power' is a top-level key",
+                "above the first [table]",
+            ],
+        ),
+        (
+            "default.toml",
+            base.replacen(
+                "ell = { default = 0.2,",
+                "ell = { default = 0.5, min = 1.0,",
+                1,
+            ),
+            2,
+            &[
+                "default.toml:21:19:",
+                "default = 0.5 is outside its own range [1, inf]",
+            ],
+        ),
+        (
+            "massq.toml",
+            base.replacen("mass = \"epsilon\"", "mass = \"epsilon*(1 + theta)\"", 1),
+            2,
+            &["massq.toml:7:", "not on the coordinate 'theta'"],
+        ),
+        (
+            "paren.toml",
+            base.replacen("ell*sin(theta + beta)", "ell*sin((theta + beta)", 1),
+            2,
+            &["paren.toml:7:53:", "the '(' of sin is not closed"],
+        ),
+        (
             "nowhere.toml",
             base.replacen(
                 "q = \"-k*beta - gamma*vbeta\"",

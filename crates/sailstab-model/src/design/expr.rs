@@ -254,10 +254,18 @@ impl Parser<'_, '_> {
                 self.expr(3)
             }
             Token::Open => {
+                let open = self.at;
                 self.advance()?;
                 let e = self.expr(0)?;
                 if self.token != Token::Close {
-                    return self.error(format!("expected ')', found {}", self.found()));
+                    // At the '(' left open, not where the formula ran out.
+                    return Err(FormulaError {
+                        offset: open,
+                        message: format!(
+                            "this '(' is not closed: expected ')', found {}",
+                            self.found()
+                        ),
+                    });
                 }
                 self.advance()?;
                 Ok(e)
@@ -276,6 +284,7 @@ impl Parser<'_, '_> {
                             ),
                         });
                     };
+                    let open = self.at;
                     self.advance()?;
                     let mut args = vec![self.expr(0)?];
                     while self.token == Token::Comma {
@@ -283,10 +292,13 @@ impl Parser<'_, '_> {
                         args.push(self.expr(0)?);
                     }
                     if self.token != Token::Close {
-                        return self.error(format!(
-                            "expected ',' or ')' in the arguments of {name}, found {}",
-                            self.found()
-                        ));
+                        return Err(FormulaError {
+                            offset: open,
+                            message: format!(
+                                "the '(' of {name} is not closed: expected ',' or ')' in its arguments, found {}",
+                                self.found()
+                            ),
+                        });
                     }
                     self.advance()?;
                     if args.len() != arity {
@@ -702,6 +714,13 @@ mod tests {
         assert_eq!(e.offset, 3);
         let e = err("(1 + x");
         assert!(e.message.contains("expected ')'"), "{e}");
+        // An unclosed '(' is pointed at, not the formula's end.
+        let e = err("2*(1 + (x)");
+        assert_eq!(e.offset, 2, "{e}");
+        assert!(e.message.contains("this '(' is not closed"), "{e}");
+        let e = err("x + sin((theta + x)");
+        assert_eq!(e.offset, 7, "{e}");
+        assert!(e.message.contains("the '(' of sin is not closed"), "{e}");
         let e = err("foo(1)");
         assert!(e.message.contains("'foo' is not a function"), "{e}");
         let e = err("2 * q");

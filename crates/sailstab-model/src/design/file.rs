@@ -92,7 +92,7 @@ enum RawStart {
 #[derive(Deserialize)]
 #[serde(deny_unknown_fields)]
 struct RawParam {
-    default: f64,
+    default: Spanned<f64>,
     #[serde(default)]
     min: Option<f64>,
     #[serde(default)]
@@ -244,6 +244,65 @@ struct Printed<T> {
     phi_min: Option<T>,
 }
 
+/// "coordinate 'theta'" or "velocity 'vtheta'" for state slot `i` of `q`
+/// coordinates.
+fn state_word(i: usize, q: usize, name: &str) -> String {
+    if i < q {
+        format!("coordinate '{name}'")
+    } else {
+        format!("velocity '{name}'")
+    }
+}
+
+/// The keys of the file's top level, which TOML puts into a table when
+/// they follow its header.
+const TOP_LEVEL: [&str; 14] = [
+    "name",
+    "description",
+    "units",
+    "coordinates",
+    "parameters",
+    "mass",
+    "mirror",
+    "force",
+    "generalised_force",
+    "beam",
+    "dissipated_power",
+    "valid",
+    "start",
+    "printed",
+];
+
+/// A TOML error in the file's words: a top-level key read into the
+/// `[parameters]` table (TOML's rule: every key after a `[table]` header
+/// belongs to that table) is named and explained, not reported as the
+/// parser's internal type.
+fn toml_message(text: &str, offset: usize, message: &str) -> String {
+    if !message.contains("RawParam") {
+        return message.to_string();
+    }
+    let line_start = text[..offset.min(text.len())]
+        .rfind('\n')
+        .map_or(0, |i| i + 1);
+    let line = text[line_start..].lines().next().unwrap_or("");
+    let key = line
+        .split('=')
+        .next()
+        .unwrap_or("")
+        .trim()
+        .trim_matches('"');
+    if TOP_LEVEL.contains(&key) {
+        format!(
+            "'{key}' is a top-level key, but it follows the [parameters] table, into which \
+             TOML reads it: move it above the first [table] header (docs/designs.md)"
+        )
+    } else {
+        format!(
+            "parameter '{key}' must be a table such as {{ default = 0.1, min = 0 }} ({message})"
+        )
+    }
+}
+
 impl Design {
     /// Parses and checks the design file's `text`.
     pub fn parse(text: &str) -> Result<Design, DesignError> {
@@ -257,7 +316,7 @@ impl Design {
         };
         let raw: RawDesign = toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
-            at(offset, e.message().to_string())
+            at(offset, toml_message(text, offset, e.message()))
         })?;
         let q = raw.coordinates.len();
         if q == 0 || q > MAX_Q {
@@ -297,9 +356,20 @@ impl Design {
                         )
                     })?,
                 };
+                let default = *p.default.get_ref();
+                if p.min.is_some_and(|m| default < m) || p.max.is_some_and(|m| default > m) {
+                    return Err(at(
+                        p.default.span().start,
+                        format!(
+                            "parameter {name}: default = {default} is outside its own range [{}, {}]",
+                            p.min.unwrap_or(f64::NEG_INFINITY),
+                            p.max.unwrap_or(f64::INFINITY)
+                        ),
+                    ));
+                }
                 Ok(DesignParam {
                     name: name.clone(),
-                    default: p.default,
+                    default,
                     min: p.min,
                     max: p.max,
                     symbol: p.symbol.clone().unwrap_or_else(|| name.clone()),
@@ -340,12 +410,13 @@ impl Design {
             }
             mass_names.push(m.name.get_ref().clone());
             let mass = formula(&m.mass, &names_ref)?;
-            if mass.uses().iter().any(|&i| i < 2 * q) {
+            if let Some(&i) = mass.uses().iter().find(|&&i| i < 2 * q) {
                 return Err(at(
                     m.mass.span().start,
                     format!(
-                        "the mass of '{}' may depend on the parameters only",
-                        m.name.get_ref()
+                        "the mass of '{}' may depend on the parameters only, not on the {}",
+                        m.name.get_ref(),
+                        state_word(i, q, &names[i])
                     ),
                 ));
             }
@@ -468,20 +539,26 @@ impl Design {
                     formula(&Spanned::new(v.span(), text.clone()), &names_ref)?
                 }
             };
-            if f.uses().iter().any(|&i| i < 2 * q) {
+            if let Some(&i) = f.uses().iter().find(|&&i| i < 2 * q) {
                 return Err(at(
                     v.span().start,
-                    "a start value may depend on the parameters only".into(),
+                    format!(
+                        "a start value may depend on the parameters only, not on the {}",
+                        state_word(i, q, &names[i])
+                    ),
                 ));
             }
             start[k] = f;
         }
         let params_only = |f: &Spanned<String>, what: &str| -> Result<Formula, DesignError> {
             let g = formula(f, &names_ref)?;
-            if g.uses().iter().any(|&i| i < 2 * q) {
+            if let Some(&i) = g.uses().iter().find(|&&i| i < 2 * q) {
                 return Err(at(
                     f.span().start,
-                    format!("{what} may depend on the parameters only"),
+                    format!(
+                        "{what} may depend on the parameters only, not on the {}",
+                        state_word(i, q, &names[i])
+                    ),
                 ));
             }
             Ok(g)
@@ -521,7 +598,7 @@ impl Design {
                 .any(|m| m.x.uses().contains(&k) || m.y.uses().contains(&k))
             {
                 return Err(at(
-                    0,
+                    raw.coordinates[k].span().start,
                     format!("no mass's position depends on the coordinate '{cname}'"),
                 ));
             }
