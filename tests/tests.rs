@@ -7,6 +7,7 @@ mod bad_input;
 mod build;
 mod check;
 mod designs;
+mod docs;
 mod dynamics;
 mod eig;
 mod figures;

@@ -1,7 +1,8 @@
 #!/bin/bash
 # The README's figures, regenerated: Fig. 3 (the eigenvalues against Γ for
-# the three k/k_min of the paper), a stability map of the MM sail, and the
-# pendulum design's map (docs/designs.md).
+# the three k/k_min of the paper), Fig. 4 (the Sec. IV trajectory, its first
+# 200 time units), a stability map of the MM sail, and the pendulum design's
+# map (docs/designs.md).
 #
 #   tools/figures.sh [DIR] [SAILSTAB]    (defaults: docs/figures, target/release/sailstab)
 #
@@ -11,6 +12,8 @@ dir=${1:-docs/figures}
 sailstab=${2:-target/release/sailstab}
 mkdir -p "$dir"
 "$sailstab" plot eig --preset fig3a --output "$dir/fig3.png"
+"$sailstab" plot time --preset fig4 --init x=0.5 --init theta=0.35 --init vx=0.15 --init vtheta=0.15 \
+    --t-end 200 --output "$dir/fig4.png"
 "$sailstab" plot map --x phi_ratio --x-from 0.9 --x-to 1.3 --x-points 300 \
     --y k_ratio --y-from 0.5 --y-to 5 --y-points 300 --output "$dir/map.png"
 "$sailstab" plot map --design data/designs/pendulum.toml --x ell --x-from -1 --x-to 1 \
