@@ -1,6 +1,7 @@
 //! Bad input never panics: one line on stderr naming the problem, exit 2.
 
 use crate::util::sailstab;
+use std::path::Path;
 
 /// Each case: arguments and a word the message must contain.
 const CASES: &[(&[&str], &str)] = &[
@@ -369,4 +370,115 @@ fn a_set_value_is_quoted_as_typed() {
         r.assert_refused(2, args);
         assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
     }
+}
+
+#[test]
+fn counts_are_checked_against_memory_before_anything_is_allocated() {
+    for (args, says) in [
+        (
+            &[
+                "ensemble",
+                "--vary",
+                "gamma",
+                "--values",
+                "100000",
+                "--ic-points",
+                "100",
+            ][..],
+            "--values 100000 and --ic-points 100",
+        ),
+        (
+            &[
+                "ensemble",
+                "--vary",
+                "gamma",
+                "--values",
+                "1",
+                "--ic-points",
+                "100000",
+            ],
+            "GB",
+        ),
+        (
+            &[
+                "table",
+                "--x",
+                "gamma",
+                "--x-from",
+                "1e-4",
+                "--x-to",
+                "1",
+                "--x-points",
+                "1000000000000",
+            ],
+            "--x-points 1000000000000",
+        ),
+        (
+            &[
+                "map",
+                "--x",
+                "gamma",
+                "--x-from",
+                "0.01",
+                "--x-to",
+                "1",
+                "--x-points",
+                "100000",
+                "--y",
+                "k_ratio",
+                "--y-from",
+                "1.1",
+                "--y-to",
+                "3",
+                "--y-points",
+                "100000",
+            ],
+            "--x-points 100000 × --y-points 100000",
+        ),
+        (
+            &["simulate", "--samples", "1000000000000"],
+            "--samples 1000000000000",
+        ),
+    ] {
+        let r = sailstab(args);
+        r.assert_refused(2, args);
+        assert!(
+            r.stderr.contains(says) && r.stderr.contains("GB"),
+            "{args:?}: {}",
+            r.stderr
+        );
+    }
+}
+
+#[test]
+fn settings_and_outputs_are_checked_before_the_work() {
+    let dir = std::env::temp_dir().join(format!("sailstab-before-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let slash = format!("{}/new.png/", dir.display());
+    let cases: Vec<(Vec<&str>, &str)> = vec![
+        (vec!["eig", "--output", &slash], "ends in '/'"),
+        (
+            vec!["plot", "time", "--init", "x=0.1", "--output", &slash],
+            "ends in '/'",
+        ),
+        // A directory no file can be created in (even for root): found
+        // before the first trajectory, not after the run.
+        (
+            vec!["ensemble", "--output", "/proc/sailstab-e.json"],
+            "no file can be created",
+        ),
+        (vec!["simulate", "--rtol", "2"], "below 1"),
+        (
+            vec!["ensemble", "--vary", "gamma", "--ic-points", "1"],
+            "at least 2",
+        ),
+    ];
+    for (args, says) in cases {
+        let start = std::time::Instant::now();
+        let r = sailstab(&args);
+        r.assert_refused(2, &args);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+        assert!(start.elapsed().as_secs_f64() < 5.0, "{args:?} ran first");
+    }
+    assert!(!Path::new(slash.trim_end_matches('/')).exists());
 }

@@ -80,9 +80,9 @@ fn shown(doc: &str) -> Vec<(String, Vec<String>)> {
     out
 }
 
-/// The arguments of a shown command line (words; "…" quotes kept whole;
-/// `\` continuations joined), paths under data/ made absolute.
-fn words(cmd: &str) -> Vec<String> {
+/// The arguments of a shown command line (words; "…" quotes kept whole),
+/// paths under data/ made absolute and those under /tmp/ put in `scratch`.
+fn words(cmd: &str, scratch: &Path) -> Vec<String> {
     let root = env!("CARGO_MANIFEST_DIR");
     let mut out = Vec::new();
     let mut cur = String::new();
@@ -102,9 +102,14 @@ fn words(cmd: &str) -> Vec<String> {
         out.push(cur);
     }
     out.into_iter()
-        .map(|w| match w.strip_prefix("data/") {
-            Some(rest) => format!("{root}/data/{rest}"),
-            None => w,
+        .map(|w| {
+            if let Some(rest) = w.strip_prefix("data/") {
+                format!("{root}/data/{rest}")
+            } else if let Some(rest) = w.strip_prefix("/tmp/") {
+                scratch.join(rest).to_string_lossy().into_owned()
+            } else {
+                w
+            }
         })
         .collect()
 }
@@ -151,16 +156,9 @@ fn every_command_the_cli_reference_shows_runs() {
     let cmds = shown(&doc);
     assert!(cmds.len() >= 10, "{} commands", cmds.len());
     for (cmd, _) in cmds {
-        let w = words(&cmd);
+        let w = words(&cmd, &dir);
         assert_eq!(w[0], "sailstab", "{cmd}");
-        let args: Vec<String> = w[1..]
-            .iter()
-            .map(|a| match a.strip_prefix("/tmp/") {
-                Some(rest) => dir.join(rest).to_string_lossy().into_owned(),
-                None => a.clone(),
-            })
-            .collect();
-        let args: Vec<&str> = args.iter().map(String::as_str).collect();
+        let args: Vec<&str> = w[1..].iter().map(String::as_str).collect();
         let r = sailstab(&args);
         assert_eq!(r.status, 0, "{cmd}: {}", r.stderr);
     }
@@ -174,7 +172,7 @@ fn the_readme_s_commands_print_what_it_shows() {
     let dir = std::env::temp_dir().join(format!("sailstab-readme-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     for (cmd, lines) in cmds {
-        let mut w = words(&cmd);
+        let mut w = words(&cmd, &dir);
         assert_eq!(w[0], "sailstab", "{cmd}");
         // An output file goes to a scratch folder, not the checkout.
         if let Some(i) = w.iter().position(|a| a == "--output") {

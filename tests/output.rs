@@ -284,7 +284,7 @@ fn one_format_rule_the_flag_else_the_extension_and_no_contradiction() {
         "--values",
         "2",
         "--ic-points",
-        "1",
+        "2",
     ];
     let run = sailstab(&[&plan[..], &["--t-end", "50", "--output", &ens]].concat());
     assert_eq!(run.status, 0, "{}", run.stderr);
@@ -378,7 +378,7 @@ fn one_format_rule_the_flag_else_the_extension_and_no_contradiction() {
                 "--values",
                 "1",
                 "--ic-points",
-                "1",
+                "2",
                 "--json",
                 "--output",
                 &file("bad.md"),

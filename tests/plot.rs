@@ -418,7 +418,7 @@ fn flags_a_file_input_makes_meaningless_are_refused() {
             "--values",
             "1",
             "--ic-points",
-            "1",
+            "2",
             "--t-end",
             "20",
             "--json",

@@ -148,6 +148,23 @@ pub fn emit<D: Document>(doc: &D, format: Format, sink: Sink) -> Result<(), AppE
     sink.write(|w| doc.write(format, w))
 }
 
+/// Whether a file can be created in `dir` (where the complete output is
+/// written before it is renamed into place), tried before any work.
+fn writable(dir: &Path) -> Result<(), String> {
+    let probe = dir.join(format!(".sailstab-probe-{}", std::process::id()));
+    match std::fs::OpenOptions::new()
+        .write(true)
+        .create_new(true)
+        .open(&probe)
+    {
+        Ok(_) => {
+            let _ = std::fs::remove_file(&probe);
+            Ok(())
+        }
+        Err(e) => Err(format!("no file can be created in {}: {e}", dir.display())),
+    }
+}
+
 /// Where the output goes.
 #[derive(Debug)]
 pub enum Sink {
@@ -175,10 +192,16 @@ impl Sink {
             return Ok(Sink::Stdout);
         };
         let bad = |why: &str| AppError::Usage(format!("cannot write {}: {why}", path.display()));
+        if path.as_os_str().to_string_lossy().ends_with('/') {
+            return Err(bad("the name ends in '/', as a directory's does"));
+        }
         match std::fs::metadata(path) {
             Ok(m) if m.is_dir() => Err(bad("it is a directory")),
             Ok(m) if m.is_file() && !is_special(path) => {
                 let real = std::fs::canonicalize(path).map_err(|e| bad(&e.to_string()))?;
+                if let Some(dir) = real.parent() {
+                    writable(dir).map_err(|e| bad(&e))?;
+                }
                 Ok(Sink::Atomic(real))
             }
             Ok(_) => Ok(Sink::Direct(path.to_path_buf())),
@@ -199,6 +222,7 @@ impl Sink {
                 if !dir.is_dir() {
                     return Err(bad(&format!("{} is not a directory", dir.display())));
                 }
+                writable(&dir).map_err(|e| bad(&e))?;
                 Ok(Sink::Atomic(dir.join(name)))
             }
             Err(e) => Err(bad(&e.to_string())),

@@ -248,6 +248,15 @@ def test_sizes_are_whole_numbers_named_in_the_error():
                 f(**{kw: bad})
 
 
+def test_counts_are_checked_before_anything_is_allocated():
+    for call in (lambda: sailstab.table("gamma", 1e-4, 1.0, points=10**12),
+                 lambda: sailstab.ensemble(values=10**12, vary=["gamma"], ic_points=2),
+                 lambda: sailstab.ensemble(ic_points=10**7, vary=["gamma"], values=1),
+                 lambda: sailstab.simulate(samples=10**12)):
+        with pytest.raises(ValueError, match="GB"):
+            call()
+
+
 def test_ranges_and_vary_as_documented():
     with pytest.raises(ValueError, match="log"):
         sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1e-3, 1.0, "lg")})

@@ -5,6 +5,7 @@
 
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
+use crate::work::{too_many, MAX_POINTS};
 use sailstab_model::any::canonical_name;
 pub use sailstab_model::grid::Spacing;
 use sailstab_model::grid::{spaced, GridError};
@@ -77,8 +78,17 @@ impl AxisRequest {
     }
 }
 
-/// [`spaced`] with its errors in the flags' words (`p` their prefix).
+/// [`spaced`] with its errors in the flags' words (`p` their prefix); at
+/// most [`MAX_POINTS`] points, checked before anything is allocated.
 pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>, AppError> {
+    if n > MAX_POINTS {
+        return Err(too_many(
+            &format!("--{p}-points {n}"),
+            n as u128,
+            MAX_POINTS,
+            200,
+        ));
+    }
     spaced(from, to, n, spacing).map_err(|e| {
         usage(match e {
             GridError::NoPoints => format!("--{p}-points must be at least 1"),

@@ -13,7 +13,7 @@ use crate::document::{Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::simulate::{horizon, IntegratorRequest};
-use crate::work::Work;
+use crate::work::{too_many, Work, MAX_TRAJECTORIES};
 use sailstab_model::any::canonical_name;
 use sailstab_sim::ensemble::{
     run_jobs, statistics, EnsembleResult, Group, Plan, Record, Settings, Vary, PAPER_IC,
@@ -88,8 +88,11 @@ impl EnsembleRequest {
         if values == 0 {
             return Err(usage("--values must be at least 1"));
         }
-        if ic_points == 0 {
-            return Err(usage("--ic-points must be at least 1"));
+        if ic_points < 2 {
+            return Err(usage(format!(
+                "--ic-points {ic_points}: at least 2 (one point is the zero offset alone, where \
+                 every trajectory starts at the equilibrium)"
+            )));
         }
         let vary_names: Vec<String> = o
             .vary
@@ -113,6 +116,24 @@ impl EnsembleRequest {
             if vary_names[..i].contains(name) {
                 return Err(usage(format!("--vary: '{name}' is named twice")));
             }
+        }
+        let ic_names = o.ic.clone().unwrap_or_else(Self::default_ic);
+        let per_group = (ic_points as u128).checked_pow(ic_names.len() as u32);
+        let total = per_group
+            .and_then(|g| g.checked_mul(values as u128))
+            .and_then(|g| g.checked_mul(vary_names.len() as u128))
+            .unwrap_or(u128::MAX);
+        if total > MAX_TRAJECTORIES as u128 {
+            return Err(too_many(
+                &format!(
+                    "--values {values} and --ic-points {ic_points} ({} components, {} varied) give trajectories",
+                    ic_names.len(),
+                    vary_names.len()
+                ),
+                total,
+                MAX_TRAJECTORIES,
+                300,
+            ));
         }
         let ranges: Vec<RangeRequest> = o
             .ranges

@@ -21,7 +21,7 @@ use crate::axis::{Axis, AxisRequest, Spacing};
 use crate::document::{csv_reader, Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
-use crate::work::Work;
+use crate::work::{too_many, Work, MAX_POINTS};
 use rayon::prelude::*;
 use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_poly::poly::Poly;
@@ -46,6 +46,15 @@ impl MapRequest {
     /// The request, checked: both axes against the sail, and two different
     /// parameters.
     pub fn new(sail: SailRequest, x: &AxisRequest, y: &AxisRequest) -> Result<Self, AppError> {
+        let cells = x.points as u128 * y.points as u128;
+        if cells > MAX_POINTS as u128 {
+            return Err(too_many(
+                &format!("--x-points {} × --y-points {}", x.points, y.points),
+                cells,
+                MAX_POINTS,
+                100,
+            ));
+        }
         let base = sail.spec();
         let (xa, ya) = (x.resolve("x", &sail)?, y.resolve("y", &sail)?);
         let same = xa.name == ya.name

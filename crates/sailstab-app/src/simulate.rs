@@ -24,6 +24,7 @@
 use crate::document::{csv_reader, Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
+use crate::work::{too_many, MAX_POINTS};
 use sailstab_model::any::{AnySail, ParamValues, SiScales};
 use sailstab_sim::damping::{DampingTime, Peak};
 use sailstab_sim::dop853::{Dop853Params, Outcome, OutcomeKind};
@@ -103,6 +104,15 @@ impl SimulateRequest {
         let samples = samples.unwrap_or(Self::SAMPLES);
         if samples < 2 {
             return Err(usage("--samples must be at least 2"));
+        }
+        if samples > MAX_POINTS {
+            let each = 8 * (names.len() as u128 + 4);
+            return Err(too_many(
+                &format!("--samples {samples}"),
+                samples as u128,
+                MAX_POINTS,
+                each,
+            ));
         }
         Ok(SimulateRequest {
             sail,

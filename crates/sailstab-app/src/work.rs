@@ -13,6 +13,25 @@ use std::sync::atomic::{AtomicBool, Ordering};
 /// Sweeps and maps of this many points or more report their progress.
 pub const LONG: usize = 10_000;
 
+/// The most points a sweep, a map or a time series may have: each holds
+/// its results in memory (a table's point about 200 bytes), so 10⁷ is a
+/// few GB at most.
+pub const MAX_POINTS: usize = 10_000_000;
+
+/// The most trajectories an ensemble may have (each record about 300
+/// bytes; the paper's has 84,035).
+pub const MAX_TRAJECTORIES: usize = 10_000_000;
+
+/// The refusal of a count over its limit, before anything is allocated:
+/// `what` as the user gave it, `n` the count it makes, `bytes` the memory
+/// one item would need.
+pub fn too_many(what: &str, n: u128, max: usize, bytes: u128) -> AppError {
+    let gb = n.saturating_mul(bytes) as f64 / 1e9;
+    AppError::Usage(format!(
+        "{what}: {n} is more than the {max} allowed (it would need about {gb:.3e} GB)"
+    ))
+}
+
 /// Receives the progress of one piece of long work.
 pub trait Progress: Sync {
     /// The work has `len` steps of the kind `unit` (`points`,

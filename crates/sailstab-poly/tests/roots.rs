@@ -143,11 +143,19 @@ proptest! {
         };
         let p = Poly::new(&coeffs).unwrap();
         let r = p.roots().unwrap();
+        // The companion matrix's Frobenius norm: QR's backward error is a
+        // small multiple of u times it.
+        let lead = coeffs[0].abs();
+        let norm = ((coeffs.len() - 2) as f64
+            + coeffs[1..].iter().map(|c| (c / lead).powi(2)).sum::<f64>())
+        .sqrt();
         for z in companion_roots(&p).unwrap() {
             // Within a disc, inflated by the companion route's own accuracy:
-            // backward stable QR perturbs an m-fold root by about u^{1/m}.
+            // backward stable QR perturbs an m-fold root by about
+            // (u ‖C‖)^{1/m}.
             let ok = r.roots.iter().any(|x| {
-                let slack = 8.0 * (f64::EPSILON / 2.0).powf(1.0 / x.multiplicity as f64) * (1.0 + z.norm());
+                let m = x.multiplicity as f64;
+                let slack = 8.0 * (f64::EPSILON / 2.0 * (1.0 + norm)).powf(1.0 / m) * (1.0 + z.norm());
                 (x.value() - z).norm() <= x.radius + slack
             });
             prop_assert!(ok, "{z} outside every disc: {:?}", r.roots);

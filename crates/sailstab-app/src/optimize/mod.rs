@@ -162,9 +162,12 @@ impl OptimizeRequest {
     pub const TOL: f64 = 1e-10;
     /// The most starts a request may ask for.
     pub const MAX_STARTS: usize = 100_000;
+    /// The most parameters varied at once (the scan's 2⁸ corners and
+    /// centres stay small; a simplex in more dimensions is slow).
+    pub const MAX_VARIED: usize = 8;
 
     /// The request, checked: at least one varied parameter and at most
-    /// [`halton::MAX_DIMENSIONS`]; each the sail's, once (a ratio and its
+    /// [`Self::MAX_VARIED`]; each the sail's, once (a ratio and its
     /// absolute form are one parameter), not also set by a flag; finite
     /// bounds LO < HI, LO > 0 for a log range, both inside the parameter's
     /// allowed range; 1 ≤ starts ≤ [`Self::MAX_STARTS`]; 1e-15 ≤ tol ≤ 0.1.
@@ -180,10 +183,10 @@ impl OptimizeRequest {
                 "--vary: name at least one parameter and its range, e.g. --vary gamma=1e-3:1:log",
             ));
         }
-        if vary.len() > halton::MAX_DIMENSIONS {
+        if vary.len() > Self::MAX_VARIED {
             return Err(usage(format!(
                 "--vary: at most {} parameters, got {}",
-                halton::MAX_DIMENSIONS,
+                Self::MAX_VARIED,
                 vary.len()
             )));
         }
@@ -303,8 +306,8 @@ impl OptimizeRequest {
     }
 }
 
-/// The points a side of the scan has in `d` dimensions: about 10³ points
-/// in all, 101 on a line, at least 2 a side.
+/// The points a side of the scan has in `d` ≤ 8 dimensions: about 10³
+/// points in all, 101 on a line, at least 2 a side (2⁸ = 256 in eight).
 pub fn scan_side(d: usize) -> usize {
     match d {
         1 => 101,
@@ -959,6 +962,13 @@ mod tests {
         assert!(msg(req(&[("k", 0.01, 0.1, Linear)], &[("k_ratio", 2.0)]))
             .contains("--k-ratio conflicts with --vary k"));
         assert!(msg(req(&[], &[])).contains("name at least one"));
+        let nine: Vec<(&str, f64, f64, Spacing)> = ["delta0", "epsilon", "phi", "k", "gamma"]
+            .iter()
+            .cycle()
+            .take(9)
+            .map(|&n| (n, 0.1, 0.2, Linear))
+            .collect();
+        assert!(msg(req(&nine, &[])).contains("at most 8 parameters"));
         let r = req(&[("gamma", 1e-3, 1.0, Log)], &[]).unwrap();
         assert_eq!((r.starts, r.tol, r.seed), (16, 1e-10, 1));
         assert_eq!(r.vary[0].at(0.0), 1e-3);

@@ -111,9 +111,9 @@ impl Dop853Params {
     /// 10 ε, as `dop853.f` requires), at least one step, a positive step
     /// bound. The message names the setting.
     pub fn validate(&self) -> Result<(), String> {
-        if !(self.rtol.is_finite() && self.rtol >= 10.0 * f64::EPSILON) {
+        if !(self.rtol.is_finite() && self.rtol >= 10.0 * f64::EPSILON && self.rtol < 1.0) {
             return Err(format!(
-                "rtol = {} must be finite and at least 10 ε ≈ 2.2e-15",
+                "rtol = {:e} must be at least 10 ε ≈ 2.2e-15 and below 1 (a relative error)",
                 self.rtol
             ));
         }
