@@ -482,3 +482,23 @@ fn settings_and_outputs_are_checked_before_the_work() {
     }
     assert!(!Path::new(slash.trim_end_matches('/')).exists());
 }
+
+#[test]
+fn a_start_outside_the_valid_region_a_missing_shard_and_sample_counts() {
+    let r = sailstab(&["simulate", "--preset", "fig4", "--init", "theta=0.8"]);
+    r.assert_refused(2, &["simulate --init theta=0.8"]);
+    assert!(r.stderr.contains("eq:angle_restriction_mm"), "{}", r.stderr);
+    let r = sailstab(&["merge", "/nonexistent/shard-3.jsonl"]);
+    r.assert_refused(2, &["merge"]);
+    assert!(
+        r.stderr
+            .contains("/nonexistent/shard-3.jsonl: no such shard file"),
+        "{}",
+        r.stderr
+    );
+    for n in ["0", "1"] {
+        let r = sailstab(&["simulate", "--samples", n]);
+        r.assert_refused(2, &["simulate --samples", n]);
+        assert!(r.stderr.contains("must be at least 2"), "{n}: {}", r.stderr);
+    }
+}

@@ -34,6 +34,14 @@ fn count(s: &str) -> Result<usize, String> {
     }
 }
 
+/// A number of samples: a whole number of at least 2 (the two ends).
+fn two_or_more(s: &str) -> Result<usize, String> {
+    if s.trim().parse::<usize>().is_ok_and(|n| n < 2) {
+        return Err("must be at least 2 (the two ends)".into());
+    }
+    count(s)
+}
+
 /// `NAME=VALUE` with a number for VALUE (the name in its one spelling).
 fn name_value(s: &str) -> Result<(String, f64), String> {
     let (name, value) = s
@@ -534,7 +542,7 @@ pub struct SimRunArgs {
     pub integrator: IntegratorArgs,
     /// Samples of the time series, evenly spaced over [0, T] from the
     /// dense output, ends included [default: 10001]
-    #[arg(long, value_parser = count, allow_hyphen_values = true)]
+    #[arg(long, value_parser = two_or_more, allow_hyphen_values = true)]
     pub samples: Option<usize>,
 }
 

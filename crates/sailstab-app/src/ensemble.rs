@@ -334,6 +334,15 @@ pub fn ensemble(r: &EnsembleRequest, work: &Work) -> Result<EnsembleDocument, Ap
 /// result the unsharded run gives (shards of other settings, duplicates
 /// and missing ones refused).
 pub fn merge(shards: &[PathBuf]) -> Result<EnsembleDocument, AppError> {
+    // A shard file that is not there, or not a file, is bad input.
+    for p in shards {
+        if !p.is_file() {
+            return Err(usage(format!(
+                "{}: no such shard file (give the files `ensemble --shard I/N` wrote)",
+                p.display()
+            )));
+        }
+    }
     let (settings, records): (Settings, Vec<Record>) = read_shards(shards, |s: &Settings| {
         let plan = Plan::from_settings(s).map_err(|e| e.to_string())?;
         Ok(plan.jobs())

@@ -99,6 +99,17 @@ impl SimulateRequest {
         let resolved = sail.sail()?;
         let names = resolved.state_names();
         let offsets = offsets_by_name(&names, init).map_err(|e| usage(format!("--init: {e}")))?;
+        // A start already outside the valid region is bad input, not a run
+        // that left it at t = 0 (where the equilibrium cannot be found,
+        // the run reports that).
+        if let Ok(eq) = resolved.equilibrium() {
+            let z0: Vec<f64> = eq.state.iter().zip(&offsets).map(|(a, b)| a + b).collect();
+            if let Err(e) = resolved.rhs(&z0) {
+                return Err(usage(format!(
+                    "--init: the start (the equilibrium plus the offsets) is outside the sail's valid region: {e}"
+                )));
+            }
+        }
         let params = integrator.params()?;
         let t_end = horizon(t_end.unwrap_or(Self::T_END))?;
         let samples = samples.unwrap_or(Self::SAMPLES);
