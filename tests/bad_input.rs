@@ -452,8 +452,7 @@ fn counts_are_checked_against_memory_before_anything_is_allocated() {
 
 #[test]
 fn settings_and_outputs_are_checked_before_the_work() {
-    let dir = std::env::temp_dir().join(format!("sailstab-before-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = crate::util::scratch_dir("bad", "before");
     let slash = format!("{}/new.png/", dir.display());
     let cases: Vec<(Vec<&str>, &str)> = vec![
         (vec!["eig", "--output", &slash], "ends in '/'"),

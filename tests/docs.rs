@@ -3,7 +3,7 @@
 //! lists, and every command it shows runs; the README's commands print
 //! what the README says they print.
 
-use crate::util::sailstab;
+use crate::util::{sailstab, scratch_dir};
 use clap::CommandFactory;
 use sailstab_cli::args::Cli;
 use std::path::Path;
@@ -151,8 +151,7 @@ fn the_cli_reference_has_every_command_and_flag() {
 #[test]
 fn every_command_the_cli_reference_shows_runs() {
     let doc = read("docs/cli.md");
-    let dir = std::env::temp_dir().join(format!("sailstab-docs-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("docs", "cli");
     let cmds = shown(&doc);
     assert!(cmds.len() >= 10, "{} commands", cmds.len());
     for (cmd, _) in cmds {
@@ -169,8 +168,7 @@ fn the_readme_s_commands_print_what_it_shows() {
     let doc = read("README.md");
     let cmds = shown(&doc);
     assert!(cmds.len() >= 6, "{} commands", cmds.len());
-    let dir = std::env::temp_dir().join(format!("sailstab-readme-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = scratch_dir("docs", "readme");
     for (cmd, lines) in cmds {
         let mut w = words(&cmd, &dir);
         assert_eq!(w[0], "sailstab", "{cmd}");

@@ -15,7 +15,7 @@ use sailstab_app::ep::{EpCurveRequest, EpRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::MapRequest;
 use sailstab_app::optimize::{Objective, OptimizeOptions, OptimizeRequest, Sense};
-use sailstab_app::sail::SailRequest;
+use sailstab_app::sail::{flag, SailRequest};
 use sailstab_app::simulate::{IntegratorRequest, SimulateRequest};
 use sailstab_app::table::TableRequest;
 use sailstab_app::trace::TraceRequest;
@@ -301,7 +301,6 @@ impl SailArgs {
     /// The first sail flag given, if any (for a refusal where a file
     /// brings its own sail).
     pub fn named(&self) -> Option<String> {
-        let flag = |n: &str| format!("--{}", n.replace('_', "-"));
         if self.model.is_some() {
             return Some("--model".into());
         }
@@ -311,19 +310,12 @@ impl SailArgs {
         if self.design.is_some() {
             return Some("--design".into());
         }
-        let named = sailstab_model::any::given_values([
-            self.delta0,
-            self.epsilon,
-            self.phi,
-            self.phi_ratio,
-            self.k,
-            self.k_ratio,
-            self.gamma,
-            self.alpha0,
-        ])
-        .next()
-        .map(|(n, _)| flag(n));
-        named.or_else(|| self.set.first().map(|(n, v)| format!("--set {n}={v}")))
+        // given(): the named flags first, then every --set.
+        let given = self.given();
+        if given.len() > self.set.len() {
+            return Some(format!("--{}", flag(&given[0].0)));
+        }
+        self.set.first().map(|(n, v)| format!("--set {n}={v}"))
     }
 
     /// The sail the flags describe ([`SailRequest::new`]); a refusal of a
@@ -350,7 +342,7 @@ impl SailArgs {
     fn as_typed(&self, e: AppError) -> AppError {
         let rewrite = |m: &str| -> Option<String> {
             self.set.iter().rev().find_map(|(n, v)| {
-                let rest = m.strip_prefix(&format!("--{}", n.replace('_', "-")))?;
+                let rest = m.strip_prefix(&format!("--{}", flag(n)))?;
                 rest.starts_with([':', ' '])
                     .then(|| format!("--set {n}={v}{rest}"))
             })
