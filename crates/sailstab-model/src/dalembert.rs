@@ -50,6 +50,15 @@ pub trait Geometry<const Q: usize> {
     /// reflecting sides of the mirrors).
     fn check(&self, q: &[f64; Q]) -> Result<(), StateError>;
 
+    /// q̈ at (q, q̇): by default d'Alembert's engine ([`accelerations`]);
+    /// a geometry with a faster route to the same equations overrides it.
+    fn q_ddot<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q]
+    where
+        Self: Sized,
+    {
+        accelerations(self, q, v)
+    }
+
     /// The point to start the equilibrium search from (velocities zero).
     fn start(&self) -> [f64; Q] {
         [0.0; Q]
@@ -278,7 +287,7 @@ pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
 /// parts, generic over the scalar (the mass matrix is symmetric positive
 /// definite wherever the geometry is non-degenerate).
 #[allow(clippy::needless_range_loop)] // textbook elimination, rows and columns by index
-fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q] {
+pub(crate) fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q] {
     for col in 0..Q {
         let pivot = (col..Q)
             .max_by(|&r, &s| a[r][col].re().abs().total_cmp(&a[s][col].re().abs()))
@@ -358,7 +367,7 @@ macro_rules! engine_sail {
             fn rhs<D: $crate::sail::Scalar>(&self, z: &[D; $n]) -> [D; $n] {
                 let q: [D; $q] = std::array::from_fn(|i| z[i]);
                 let v: [D; $q] = std::array::from_fn(|i| z[$q + i]);
-                let a = $crate::dalembert::accelerations(&self.0, &q, &v);
+                let a = $crate::dalembert::Geometry::q_ddot(&self.0, &q, &v);
                 std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] })
             }
 

@@ -48,7 +48,7 @@ pub const FUNCTIONS: [(&str, usize); 12] = [
 pub const MAX_DEPTH: usize = 64;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Func {
+pub(super) enum Func {
     Sin,
     Cos,
     Tan,
@@ -62,7 +62,7 @@ enum Func {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
-enum Op {
+pub(super) enum Op {
     Const(f64),
     Var(usize),
     Add,
@@ -392,6 +392,11 @@ impl Formula {
             code,
             depth: deepest,
         }
+    }
+
+    /// The postfix code (for [`super::graph`], which rebuilds it as a graph).
+    pub(super) fn code(&self) -> &[Op] {
+        &self.code
     }
 
     /// The slots (indices into the names) the formula reads, ascending.

@@ -9,6 +9,7 @@
 //! parameters and, in the beam profile, `X` (the mirror's position across
 //! the beam).
 
+use super::compiled::{Compiled, Frames, Route};
 use super::expr::{line_col, Formula, FormulaError};
 use crate::any::{ParamInfo, UnitKind};
 use crate::dalembert::{Geometry, Vec2};
@@ -17,7 +18,7 @@ use crate::sail::{c, Scalar};
 use serde::Deserialize;
 use std::cell::RefCell;
 use std::collections::BTreeMap;
-use std::sync::Arc;
+use std::sync::{Arc, OnceLock};
 use toml::Spanned;
 
 /// What is wrong with a design file: where (line and column) and what.
@@ -180,24 +181,24 @@ pub struct DesignParam {
 }
 
 #[derive(Debug, Clone, PartialEq)]
-struct Mass {
-    name: String,
-    mass: Formula,
-    x: Formula,
-    y: Formula,
+pub(super) struct Mass {
+    pub(super) name: String,
+    pub(super) mass: Formula,
+    pub(super) x: Formula,
+    pub(super) y: Formula,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-struct Mirror {
-    mass: usize,
-    normal: [Formula; 2],
-    scale: Option<Formula>,
+pub(super) struct Mirror {
+    pub(super) mass: usize,
+    pub(super) normal: [Formula; 2],
+    pub(super) scale: Option<Formula>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
-struct Force {
-    mass: usize,
-    f: [Formula; 2],
+pub(super) struct Force {
+    pub(super) mass: usize,
+    pub(super) f: [Formula; 2],
 }
 
 /// A design, parsed and checked: formulas compiled, names resolved (owned:
@@ -225,15 +226,20 @@ pub struct Design {
     pub origin: String,
     /// Every formula with its place in the file, for messages.
     sites: Vec<Site>,
-    masses: Vec<Mass>,
-    mirrors: Vec<Mirror>,
-    forces: Vec<Force>,
-    generalised: Vec<(usize, Formula)>,
-    beam: Formula,
-    dissipated: Option<Formula>,
-    valid: Vec<(String, Formula)>,
+    pub(super) masses: Vec<Mass>,
+    pub(super) mirrors: Vec<Mirror>,
+    pub(super) forces: Vec<Force>,
+    pub(super) generalised: Vec<(usize, Formula)>,
+    pub(super) beam: Formula,
+    pub(super) dissipated: Option<Formula>,
+    pub(super) valid: Vec<(String, Formula)>,
     start: Vec<Formula>,
     printed: Printed<Formula>,
+    /// Which route evaluates the equations (the compiled programs unless
+    /// a cross-check asks for the reference).
+    pub route: Route,
+    /// The compiled programs, built on first use.
+    compiled: OnceLock<Arc<Compiled>>,
 }
 
 /// The printed closed forms, as formulas or as values at a point.
@@ -655,7 +661,20 @@ impl Design {
             valid,
             start,
             printed,
+            route: Route::Compiled,
+            compiled: OnceLock::new(),
         })
+    }
+
+    /// The design's compiled programs ([`Compiled`]), built on first use.
+    pub fn compiled(&self) -> &Arc<Compiled> {
+        self.compiled.get_or_init(|| Arc::new(Compiled::new(self)))
+    }
+
+    /// The design with its equations evaluated by `route`.
+    pub fn with_route(mut self, route: Route) -> Design {
+        self.route = route;
+        self
     }
 
     /// Reads and checks the design file at `path`; messages name it.
@@ -722,14 +741,67 @@ impl Design {
         self.dissipated.is_some()
     }
 
-    /// The formulas at the parameter point `values` (one per parameter,
-    /// checked against the ranges): parameters bound, constants folded.
+    /// The design at the parameter point `values` (one per parameter,
+    /// checked against the ranges): the constants (masses, start, printed
+    /// forms) evaluated, the compiled programs' parameter parts run on the
+    /// compiled route; the formulas are bound on first use
+    /// ([`Design::bind_formulas`]).
     fn bind(&self, values: &[f64]) -> Result<Bound, ParamError> {
         self.check_params(values)?;
         let q = self.coordinates.len();
-        let b = |f: &Formula| f.bind(2 * q, values);
+        // Slots: the state (zero: these formulas read none), the
+        // parameters, X.
+        let mut slots = vec![0.0; 2 * q];
+        slots.extend_from_slice(values);
+        slots.push(0.0);
+        let values_of: Vec<f64> = match self.route {
+            Route::Compiled => self.compiled().constants(values),
+            Route::Reference => self
+                .masses
+                .iter()
+                .map(|m| &m.mass)
+                .chain(&self.start)
+                .map(|f| f.eval::<f64>(&slots))
+                .collect(),
+        };
+        let (masses, start) = values_of.split_at(self.masses.len());
         Ok(Bound {
-            masses: self.masses.iter().map(|m| constant(&b(&m.mass))).collect(),
+            masses: masses.to_vec(),
+            start: start.to_vec(),
+            printed: OnceLock::new(),
+            frames: (self.route == Route::Compiled).then(|| self.compiled().frames(values)),
+            formulas: OnceLock::new(),
+        })
+    }
+
+    /// The start values' formulas, by coordinate.
+    pub(super) fn start_formulas(&self) -> &[Formula] {
+        &self.start
+    }
+
+    /// The printed forms at the parameter point `values`.
+    fn printed_at(&self, values: &[f64]) -> Printed<f64> {
+        let mut slots = vec![0.0; 2 * self.coordinates.len()];
+        slots.extend_from_slice(values);
+        slots.push(0.0);
+        let constant = |f: &Formula| f.eval::<f64>(&slots);
+        let p = &self.printed;
+        Printed {
+            char_poly: p
+                .char_poly
+                .as_ref()
+                .map(|c| std::iter::once(1.0).chain(c.iter().map(constant)).collect()),
+            k_min: p.k_min.as_ref().map(constant),
+            phi_min: p.phi_min.as_ref().map(constant),
+        }
+    }
+
+    /// The formulas at the parameter point `values`: parameters bound,
+    /// constants folded (the reference route's form).
+    fn bind_formulas(&self, values: &[f64]) -> Formulas {
+        let q = self.coordinates.len();
+        let b = |f: &Formula| f.bind(2 * q, values);
+        Formulas {
             positions: self.masses.iter().map(|m| [b(&m.x), b(&m.y)]).collect(),
             mirrors: self
                 .mirrors
@@ -752,17 +824,7 @@ impl Design {
             beam: b(&self.beam),
             dissipated: self.dissipated.as_ref().map(b),
             valid: self.valid.iter().map(|(_, f)| b(f)).collect(),
-            start: self.start.iter().map(|f| constant(&b(f))).collect(),
-            printed: Printed {
-                char_poly: self.printed.char_poly.as_ref().map(|c| {
-                    std::iter::once(1.0)
-                        .chain(c.iter().map(|f| constant(&b(f))))
-                        .collect()
-                }),
-                k_min: self.printed.k_min.as_ref().map(|f| constant(&b(f))),
-                phi_min: self.printed.phi_min.as_ref().map(|f| constant(&b(f))),
-            },
-        })
+        }
     }
 }
 
@@ -780,11 +842,24 @@ impl DesignParam {
 /// The most coordinates a design may have.
 pub const MAX_Q: usize = 8;
 
-/// A design's formulas at one parameter point (slots: the coordinates,
-/// their velocities, then X).
+/// A design at one parameter point: its constants, the compiled
+/// programs' parameter parts, and its formulas bound (on first use).
 #[derive(Debug, Clone, PartialEq)]
 struct Bound {
     masses: Vec<f64>,
+    start: Vec<f64>,
+    /// The printed forms, evaluated on first use (only the commands that
+    /// compare them read them).
+    printed: OnceLock<Printed<f64>>,
+    /// The compiled programs' parameter parts (on the compiled route).
+    frames: Option<Frames>,
+    formulas: OnceLock<Formulas>,
+}
+
+/// A design's formulas at one parameter point (slots: the coordinates,
+/// their velocities, then X).
+#[derive(Debug, Clone, PartialEq)]
+struct Formulas {
     positions: Vec<[Formula; 2]>,
     mirrors: Vec<Mirror>,
     forces: Vec<Force>,
@@ -792,26 +867,11 @@ struct Bound {
     beam: Formula,
     dissipated: Option<Formula>,
     valid: Vec<Formula>,
-    start: Vec<f64>,
-    printed: Printed<f64>,
 }
 
-/// Whether the bound constants (masses, start, printed forms) are finite.
+/// Whether the bound constants (masses, start) are finite.
 fn b_constants(b: &Bound) -> bool {
-    let p = &b.printed;
-    b.masses
-        .iter()
-        .chain(&b.start)
-        .chain(p.char_poly.iter().flatten())
-        .chain(&p.k_min)
-        .chain(&p.phi_min)
-        .all(|v| v.is_finite())
-}
-
-/// The value of a formula bound to a parameter point that reads no
-/// coordinate (checked at parse time).
-fn constant(f: &Formula) -> f64 {
-    f.eval::<f64>(&[0.0; 2 * MAX_Q + 1])
+    b.masses.iter().chain(&b.start).all(|v| v.is_finite())
 }
 
 /// A design at parameter values, as the engine's [`Geometry`] with `Q`
@@ -849,20 +909,68 @@ impl<const Q: usize> DesignGeometry<Q> {
         })
     }
 
+    fn printed(&self) -> &Printed<f64> {
+        self.bound
+            .printed
+            .get_or_init(|| self.design.printed_at(&self.values))
+    }
+
+    /// Whether the start point passes [`super::sail::DesignSail::new`]'s
+    /// checks on the compiled route: every formula and constant finite,
+    /// the validity conditions positive, the mass matrix's condition
+    /// number at most `max_condition`. `false` also off that route (the
+    /// reference checks then, and names what fails).
+    pub fn start_is_fine(&self, max_condition: f64) -> bool {
+        let Some(frames) = &self.bound.frames else {
+            return false;
+        };
+        if !b_constants(&self.bound) {
+            return false;
+        }
+        let q = self.start();
+        let (finite, conditions, mass) = self.design.compiled().start_check(frames, &q);
+        finite
+            && conditions.iter().all(|v| *v > 0.0)
+            && super::sail::condition_number(&mass) <= max_condition
+    }
+
+    /// The compiled programs and their parameter parts, on the compiled
+    /// route.
+    pub fn compiled_frames(&self) -> Option<(&Compiled, &Frames)> {
+        self.bound
+            .frames
+            .as_ref()
+            .map(|f| (self.design.compiled().as_ref(), f))
+    }
+
+    /// The formulas bound to the parameter point (the reference route's;
+    /// bound on first use).
+    fn formulas(&self) -> &Formulas {
+        self.bound
+            .formulas
+            .get_or_init(|| self.design.bind_formulas(&self.values))
+    }
+
     /// The first formula (as `FILE:LINE:COL: `text``) that is not finite at
     /// the coordinates `q` with the velocities zero (the beam at the first
     /// mirror's x).
     pub fn first_non_finite(&self, q: &[f64]) -> Option<String> {
         let q: [f64; Q] = std::array::from_fn(|k| q[k]);
+        let constants = b_constants(&self.bound);
+        if let Some(frames) = &self.bound.frames {
+            // The compiled route: every formula in one program run.
+            if constants && self.design.compiled().all_finite(frames, &q) {
+                return None;
+            }
+        }
         let v = [0.0; Q];
-        let x = self.bound.mirrors.first().map_or(0.0, |m| {
-            self.bound.positions[m.mass][0].eval_at(&q, &v, 0.0)
+        let x = self.formulas().mirrors.first().map_or(0.0, |m| {
+            self.formulas().positions[m.mass][0].eval_at(&q, &v, 0.0)
         });
         let mut s = [0.0; 2 * MAX_Q + 1];
         s[..Q].copy_from_slice(&q);
         s[2 * Q] = x;
-        let constants = b_constants(&self.bound);
-        let b = &self.bound;
+        let b = self.formulas();
         let all = b.positions.iter().flatten();
         let all = all.chain(
             b.mirrors
@@ -890,18 +998,25 @@ impl<const Q: usize> DesignGeometry<Q> {
     /// The printed characteristic polynomial (monic, descending), if the
     /// design has one.
     pub fn printed_char_poly(&self) -> Option<&[f64]> {
-        self.bound.printed.char_poly.as_deref()
+        self.printed().char_poly.as_deref()
     }
 
     /// The printed k_min and φ_min, where the design has them.
     pub fn printed_minima(&self) -> (Option<f64>, Option<f64>) {
-        (self.bound.printed.k_min, self.bound.printed.phi_min)
+        let p = self.printed();
+        (p.k_min, p.phi_min)
     }
 
     /// The validity conditions' values at q, in the file's order.
     pub fn conditions(&self, q: &[f64; Q]) -> Vec<f64> {
+        if let Some(frames) = &self.bound.frames {
+            let compiled = self.design.compiled();
+            let mut out = vec![0.0; compiled.condition_count()];
+            compiled.conditions(frames, q, &mut out);
+            return out;
+        }
         let v = [0.0; Q];
-        self.bound
+        self.formulas()
             .valid
             .iter()
             .map(|f| f.eval_at(q, &v, 0.0))
@@ -919,7 +1034,7 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<Vec2<S>> {
-        self.bound
+        self.formulas()
             .positions
             .iter()
             .map(|[x, y]| [x.eval_at(q, &[], S::zero()), y.eval_at(q, &[], S::zero())])
@@ -929,13 +1044,13 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<Vec2<S>> {
         let zero = S::zero();
         let mut f = vec![[S::zero(); 2]; self.bound.masses.len()];
-        for m in &self.bound.mirrors {
+        for m in &self.formulas().mirrors {
             let n = [
                 m.normal[0].eval_at(q, v, zero),
                 m.normal[1].eval_at(q, v, zero),
             ];
-            let x = self.bound.positions[m.mass][0].eval_at(q, &[], zero);
-            let intensity = self.bound.beam.eval_at(q, v, x);
+            let x = self.formulas().positions[m.mass][0].eval_at(q, &[], zero);
+            let intensity = self.formulas().beam.eval_at(q, v, x);
             let scale = m
                 .scale
                 .as_ref()
@@ -945,7 +1060,7 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
             f[m.mass][0] += k * n[0];
             f[m.mass][1] += k * n[1];
         }
-        for force in &self.bound.forces {
+        for force in &self.formulas().forces {
             f[force.mass][0] += force.f[0].eval_at(q, v, zero);
             f[force.mass][1] += force.f[1].eval_at(q, v, zero);
         }
@@ -954,13 +1069,38 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
 
     fn generalised_forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q] {
         let mut out = [S::zero(); Q];
-        for (k, g) in &self.bound.generalised {
+        for (k, g) in &self.formulas().generalised {
             out[*k] += g.eval_at(q, v, S::zero());
         }
         out
     }
 
+    fn q_ddot<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> [S; Q] {
+        match &self.bound.frames {
+            Some(frames) => self.design.compiled().accelerations(frames, q, v),
+            None => crate::dalembert::accelerations(self, q, v),
+        }
+    }
+
     fn check(&self, q: &[f64; Q]) -> Result<(), StateError> {
+        if let Some(frames) = &self.bound.frames {
+            // On the compiled route, without allocating.
+            let compiled = self.design.compiled();
+            let mut out = [0.0; 64];
+            let n = compiled.condition_count();
+            if n <= out.len() {
+                compiled.conditions(frames, q, &mut out[..n]);
+                match out[..n].iter().position(|v| v.is_nan() || *v <= 0.0) {
+                    None => return Ok(()),
+                    Some(i) => {
+                        return Err(StateError::Design {
+                            condition: self.design.valid[i].0.clone(),
+                            value: out[i],
+                        })
+                    }
+                }
+            }
+        }
         for ((name, _), value) in self.design.valid.iter().zip(self.conditions(q)) {
             if value.is_nan() || value <= 0.0 {
                 return Err(StateError::Design {
@@ -977,19 +1117,22 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
     }
 
     fn dissipated_power(&self, q: &[f64; Q], v: &[f64; Q]) -> Option<f64> {
-        self.bound.dissipated.as_ref().map(|d| d.eval_at(q, v, 0.0))
+        self.formulas()
+            .dissipated
+            .as_ref()
+            .map(|d| d.eval_at(q, v, 0.0))
     }
 
     fn intercepted_power(&self, q: &[f64; Q]) -> Option<f64> {
-        if self.bound.mirrors.is_empty() {
+        if self.formulas().mirrors.is_empty() {
             return None;
         }
         let v = [0.0; Q];
         let mut total = 0.0;
-        for m in &self.bound.mirrors {
+        for m in &self.formulas().mirrors {
             let ny = m.normal[1].eval_at(q, &v, 0.0);
-            let x = self.bound.positions[m.mass][0].eval_at(q, &[], 0.0);
-            total += self.bound.beam.eval_at(q, &v, x) * (-ny);
+            let x = self.formulas().positions[m.mass][0].eval_at(q, &[], 0.0);
+            total += self.formulas().beam.eval_at(q, &v, x) * (-ny);
         }
         Some(total)
     }
@@ -1008,6 +1151,22 @@ macro_rules! design_sail {
                     self.0.design.y
                 }
 
+                /// On the compiled route, one program run for q̈ and both
+                /// powers.
+                fn rhs_and_powers(&self, z: &[f64; $n]) -> ([f64; $n], Option<f64>, Option<f64>) {
+                    let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                    let v: [f64; $q] = std::array::from_fn(|i| z[$q + i]);
+                    let (a, dissipated, intercepted) = match &self.0.bound.frames {
+                        Some(frames) => self.0.design.compiled().accelerations_and_powers(frames, &q, &v),
+                        None => (
+                            crate::dalembert::accelerations(&self.0, &q, &v),
+                            Geometry::dissipated_power(&self.0, &q, &v),
+                            Geometry::intercepted_power(&self.0, &q),
+                        ),
+                    };
+                    (std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] }), dissipated, intercepted)
+                }
+
                 /// At rest (every velocity zero, as at every Newton iterate
                 /// of the equilibrium) by
                 /// [`crate::dalembert::rest_derivatives`]; elsewhere the AD
@@ -1017,7 +1176,10 @@ macro_rules! design_sail {
                         return crate::jacobian::jacobian(self, z);
                     }
                     let q: [f64; $q] = std::array::from_fn(|i| z[i]);
-                    let (a, da_dq, da_dv) = crate::dalembert::rest_derivatives(&self.0, &q);
+                    let (a, da_dq, da_dv) = match &self.0.bound.frames {
+                        Some(frames) => self.0.design.compiled().rest(frames, &q),
+                        None => crate::dalembert::rest_derivatives(&self.0, &q),
+                    };
                     let f = std::array::from_fn(|i| if i < $q { 0.0 } else { a[i - $q] });
                     let j = std::array::from_fn(|r| {
                         std::array::from_fn(|c| match (r < $q, c < $q) {

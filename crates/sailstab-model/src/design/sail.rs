@@ -128,6 +128,9 @@ impl DesignSail {
     }
 
     fn check_start(&self) -> Result<(), ParamError> {
+        if each_design!(self, s => s.0.start_is_fine(MAX_MASS_CONDITION)) {
+            return Ok(());
+        }
         let bad = |m: String| Err(ParamError::InvalidStart(m));
         let start = self.start_report();
         if let Some(site) = each_design!(self, s => s.0.first_non_finite(&start.coordinates)) {
@@ -179,15 +182,8 @@ fn point_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(
     g: &G,
     q: &[f64; Q],
 ) -> PointReport {
-    let m = mass_matrix(g, q);
-    let eig = SymmetricEigen::new(DMatrix::from_fn(Q, Q, |r, c| m[r][c]));
-    let (lo, hi) = eig
-        .eigenvalues
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &l| {
-            (lo.min(l), hi.max(l.abs()))
-        });
-    let mass_condition = if lo > 0.0 { hi / lo } else { f64::INFINITY };
+    let m = g.mass_at(q);
+    let mass_condition = condition_number(&m);
     PointReport {
         coordinates: q.to_vec(),
         mass_matrix: m.iter().map(|r| r.to_vec()).collect(),
@@ -196,12 +192,42 @@ fn point_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(
     }
 }
 
-/// The validity conditions' values, for [`point_report`].
+/// The condition number of a symmetric matrix (largest over smallest
+/// eigenvalue; infinite if it is not positive definite, NaN if an entry is
+/// NaN).
+pub fn condition_number<const Q: usize>(m: &[[f64; Q]; Q]) -> f64 {
+    if m.iter().flatten().any(|v| v.is_nan()) {
+        return f64::NAN;
+    }
+    let eig = SymmetricEigen::new(DMatrix::from_fn(Q, Q, |r, c| m[r][c]));
+    let (lo, hi) = eig
+        .eigenvalues
+        .iter()
+        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &l| {
+            (lo.min(l), hi.max(l.abs()))
+        });
+    if lo > 0.0 {
+        hi / lo
+    } else {
+        f64::INFINITY
+    }
+}
+
+/// The mass matrix and the validity conditions' values, for
+/// [`point_report`].
 trait ConditionSource<const Q: usize> {
     fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)>;
+    fn mass_at(&self, q: &[f64; Q]) -> [[f64; Q]; Q];
 }
 
 impl<const Q: usize> ConditionSource<Q> for DesignGeometry<Q> {
+    fn mass_at(&self, q: &[f64; Q]) -> [[f64; Q]; Q] {
+        match self.compiled_frames() {
+            Some((compiled, frames)) => compiled.mass_matrix(frames, q),
+            None => mass_matrix(self, q),
+        }
+    }
+
     fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)> {
         self.design
             .condition_names()

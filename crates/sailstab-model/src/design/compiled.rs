@@ -1,0 +1,714 @@
+//! A design's equations of motion compiled once into register programs
+//! ([`Compiled`]), the fast route beside the reference route (the
+//! d'Alembert engine pushing dual numbers through each formula,
+//! [`crate::dalembert`]).
+//!
+//! The same mathematics, written out symbolically on one expression graph
+//! ([`super::graph`]): with the positions x_i(q), their Jacobians
+//! J_i = ∂x_i/∂q and the Coriolis and centrifugal terms
+//! h_i = q̇ᵀ(∇²x_i)q̇ as derivative nodes, Eq. `eq:d_alembert` reads
+//!
+//! $$ M(q) = \sum_i m_i J_i^{\mathsf T} J_i, \qquad
+//!    F(q, \dot q) = Q_{\rm extra} + \sum_i J_i^{\mathsf T}\big(F_i - m_i h_i\big), \qquad
+//!    M\ddot q = F, $$
+//!
+//! with the mirrors' laser force of Eq. `eq:laser_force`. Three programs
+//! come out of the graph, their common subexpressions shared and the
+//! parameters' part run once per parameter point:
+//!
+//! - *motion*: M (upper triangle), F, and the dissipated and intercepted
+//!   powers, for the right-hand side over any scalar;
+//! - *rest*: at q̇ = 0, M, F and their exact derivatives ∂M/∂q_k,
+//!   ∂F/∂q_k, ∂F/∂q̇_k, for the Jacobian at rest
+//!   ([`crate::dalembert::rest_derivatives`]'s formula);
+//! - *valid*: the validity conditions.
+//!
+//! Tests hold every program to the reference route on random states of
+//! every shipped design.
+
+use super::file::Design;
+use super::graph::{Graph, Id};
+use super::program::Program;
+use crate::sail::Scalar;
+
+/// Which route evaluates a design's equations.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Route {
+    /// The compiled programs ([`Compiled`]).
+    #[default]
+    Compiled,
+    /// The d'Alembert engine over the formula interpreter, for
+    /// cross-checks.
+    Reference,
+}
+
+/// A design's programs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Compiled {
+    q: usize,
+    motion: Program,
+    rest: Program,
+    valid: Program,
+    /// Every formula at rest (velocities zero; the beam at the first
+    /// mirror's x), for the check that all are finite.
+    all: Program,
+    /// The parameter expressions: the masses, the start, the printed
+    /// forms (the file's order).
+    constants: Program,
+    dissipated: bool,
+    intercepted: bool,
+}
+
+/// The programs' parameter parts at one parameter point.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Frames {
+    motion: Vec<f64>,
+    rest: Vec<f64>,
+    valid: Vec<f64>,
+    all: Vec<f64>,
+}
+
+/// A matrix factored once as PA = LU (Gaussian elimination with partial
+/// pivoting, as [`crate::dalembert`]'s solve eliminates), for several
+/// right-hand sides.
+struct Lu<const Q: usize> {
+    lu: [[f64; Q]; Q],
+    perm: [usize; Q],
+}
+
+impl<const Q: usize> Lu<Q> {
+    #[allow(clippy::needless_range_loop)] // textbook elimination by index
+    fn new(mut a: [[f64; Q]; Q]) -> Lu<Q> {
+        let mut perm: [usize; Q] = std::array::from_fn(|i| i);
+        for col in 0..Q {
+            let pivot = (col..Q)
+                .max_by(|&r, &s| a[r][col].abs().total_cmp(&a[s][col].abs()))
+                .unwrap_or(col);
+            a.swap(col, pivot);
+            perm.swap(col, pivot);
+            for r in col + 1..Q {
+                let factor = a[r][col] / a[col][col];
+                a[r][col] = factor;
+                for k in col + 1..Q {
+                    a[r][k] -= a[col][k] * factor;
+                }
+            }
+        }
+        Lu { lu: a, perm }
+    }
+
+    #[allow(clippy::needless_range_loop)]
+    fn solve(&self, b: [f64; Q]) -> [f64; Q] {
+        let mut y: [f64; Q] = std::array::from_fn(|i| b[self.perm[i]]);
+        for r in 0..Q {
+            for k in 0..r {
+                y[r] -= self.lu[r][k] * y[k];
+            }
+        }
+        let mut x = [0.0; Q];
+        for r in (0..Q).rev() {
+            let mut s = y[r];
+            for k in r + 1..Q {
+                s -= self.lu[r][k] * x[k];
+            }
+            x[r] = s / self.lu[r][r];
+        }
+        x
+    }
+}
+
+/// Entries of the upper triangle of a q × q matrix, row by row.
+fn upper(q: usize) -> impl Iterator<Item = (usize, usize)> {
+    (0..q).flat_map(move |a| (a..q).map(move |b| (a, b)))
+}
+
+/// The graph's nodes for a design's M (upper triangle), F and powers.
+struct Equations {
+    mass: Vec<Id>,
+    force: Vec<Id>,
+    dissipated: Option<Id>,
+    intercepted: Option<Id>,
+}
+
+/// Builds a design's equations on `g` (inputs: q, q̇, then the
+/// parameters, as the formulas number their slots).
+fn equations(d: &Design, g: &mut Graph) -> Equations {
+    let q = d.coordinates.len();
+    let slots = 2 * q + d.params.len();
+    let input = |g: &mut Graph, s: usize| g.input(s as u32);
+    // Formulas read with the velocities zero (and X = 0), as the reference
+    // evaluates positions and the intercepted power.
+    let at_rest = |g: &mut Graph, s: usize| {
+        if (q..2 * q).contains(&s) {
+            g.constant(0.0)
+        } else {
+            g.input(s as u32)
+        }
+    };
+    let masses: Vec<Id> = d.masses.iter().map(|m| g.formula(&m.mass, input)).collect();
+    let positions: Vec<[Id; 2]> = d
+        .masses
+        .iter()
+        .map(|m| [g.formula(&m.x, at_rest), g.formula(&m.y, at_rest)])
+        .collect();
+    let jac: Vec<[Vec<Id>; 2]> = positions
+        .iter()
+        .map(|x| x.map(|c| (0..q).map(|k| g.diff(c, k as u32)).collect()))
+        .collect();
+    // h = Σ_k q̇_k ∂/∂q_k (Σ_j q̇_j ∂x/∂q_j).
+    let velocity = |g: &mut Graph, k: usize| g.input((q + k) as u32);
+    let h: Vec<[Id; 2]> = jac
+        .iter()
+        .map(|j| {
+            j.clone().map(|row| {
+                let terms: Vec<Id> = (0..q)
+                    .map(|k| {
+                        let v = velocity(g, k);
+                        g.mul(row[k], v)
+                    })
+                    .collect();
+                let along = g.sum(terms);
+                let terms: Vec<Id> = (0..q)
+                    .map(|k| {
+                        let d = g.diff(along, k as u32);
+                        let v = velocity(g, k);
+                        g.mul(d, v)
+                    })
+                    .collect();
+                g.sum(terms)
+            })
+        })
+        .collect();
+    // The point forces: the mirrors' laser force, then the listed ones.
+    let zero = g.constant(0.0);
+    let mut f: Vec<[Id; 2]> = vec![[zero; 2]; d.masses.len()];
+    let beam_at = |g: &mut Graph, x: Id, rest: bool| {
+        g.formula(&d.beam, |g, s| {
+            if s == slots {
+                x
+            } else if rest {
+                at_rest(g, s)
+            } else {
+                g.input(s as u32)
+            }
+        })
+    };
+    for m in &d.mirrors {
+        let n = [
+            g.formula(&m.normal[0], input),
+            g.formula(&m.normal[1], input),
+        ];
+        let intensity = beam_at(g, positions[m.mass][0], false);
+        let scale = match &m.scale {
+            Some(s) => g.formula(s, input),
+            None => g.constant(1.0),
+        };
+        // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
+        let k = g.mul(scale, intensity);
+        let k = g.mul(k, n[1]);
+        let k = g.mul(k, n[1]);
+        let k = g.neg(k);
+        for c in 0..2 {
+            let t = g.mul(k, n[c]);
+            f[m.mass][c] = g.add(f[m.mass][c], t);
+        }
+    }
+    for force in &d.forces {
+        for c in 0..2 {
+            let t = g.formula(&force.f[c], input);
+            f[force.mass][c] = g.add(f[force.mass][c], t);
+        }
+    }
+    let mut force: Vec<Id> = vec![zero; q];
+    for (k, gen) in &d.generalised {
+        let t = g.formula(gen, input);
+        force[*k] = g.add(force[*k], t);
+    }
+    let mut mass: Vec<Id> = vec![zero; q * (q + 1) / 2];
+    for i in 0..d.masses.len() {
+        let load: [Id; 2] = std::array::from_fn(|c| {
+            let t = g.mul(h[i][c], masses[i]);
+            g.sub(f[i][c], t)
+        });
+        for a in 0..q {
+            let (x, y) = (g.mul(jac[i][0][a], load[0]), g.mul(jac[i][1][a], load[1]));
+            let t = g.add(x, y);
+            force[a] = g.add(force[a], t);
+        }
+        for (e, (a, b)) in upper(q).enumerate() {
+            let x = g.mul(jac[i][0][a], jac[i][0][b]);
+            let y = g.mul(jac[i][1][a], jac[i][1][b]);
+            let t = g.add(x, y);
+            let t = g.mul(t, masses[i]);
+            mass[e] = g.add(mass[e], t);
+        }
+    }
+    let dissipated = d.dissipated.as_ref().map(|p| g.formula(p, input));
+    let intercepted = (!d.mirrors.is_empty()).then(|| {
+        let mut total = zero;
+        for m in &d.mirrors {
+            let ny = g.formula(&m.normal[1], at_rest);
+            let intensity = beam_at(g, positions[m.mass][0], true);
+            let ny = g.neg(ny);
+            let t = g.mul(intensity, ny);
+            total = g.add(total, t);
+        }
+        total
+    });
+    Equations {
+        mass,
+        force,
+        dissipated,
+        intercepted,
+    }
+}
+
+/// Every formula of the design as a node (the beam at the first mirror's
+/// x, X = 0 elsewhere), in the reference check's order.
+fn every_formula(d: &Design, g: &mut Graph) -> Vec<Id> {
+    let q = d.coordinates.len();
+    let slots = 2 * q + d.params.len();
+    let at_rest = |g: &mut Graph, s: usize| {
+        if (q..2 * q).contains(&s) {
+            g.constant(0.0)
+        } else {
+            g.input(s as u32)
+        }
+    };
+    let mut all = Vec::new();
+    for m in &d.masses {
+        all.push(g.formula(&m.x, at_rest));
+        all.push(g.formula(&m.y, at_rest));
+    }
+    for m in &d.mirrors {
+        for f in m.normal.iter().chain(&m.scale) {
+            all.push(g.formula(f, at_rest));
+        }
+    }
+    for f in &d.forces {
+        all.push(g.formula(&f.f[0], at_rest));
+        all.push(g.formula(&f.f[1], at_rest));
+    }
+    for (_, f) in &d.generalised {
+        all.push(g.formula(f, at_rest));
+    }
+    let x = match d.mirrors.first() {
+        Some(m) => g.formula(&d.masses[m.mass].x, at_rest),
+        None => g.constant(0.0),
+    };
+    all.push(g.formula(&d.beam, |g, s| if s == slots { x } else { at_rest(g, s) }));
+    for f in d.dissipated.iter().chain(d.valid.iter().map(|(_, f)| f)) {
+        all.push(g.formula(f, at_rest));
+    }
+    all
+}
+
+impl Compiled {
+    /// Compiles a design's equations.
+    pub fn new(d: &Design) -> Compiled {
+        let q = d.coordinates.len();
+        let mut g = Graph::new();
+        let eq = equations(d, &mut g);
+        let mut motion: Vec<Id> = eq.mass.iter().chain(&eq.force).copied().collect();
+        motion.extend(eq.dissipated.iter().chain(&eq.intercepted));
+        // At rest: M, F, ∂M/∂q_k, ∂F/∂q_k, ∂F/∂q̇_k, with q̇ = 0 after
+        // differentiating.
+        let mut rest: Vec<Id> = eq.mass.iter().chain(&eq.force).copied().collect();
+        for k in 0..q {
+            for &m in &eq.mass {
+                rest.push(g.diff(m, k as u32));
+            }
+        }
+        for &f in &eq.force {
+            for k in 0..q {
+                rest.push(g.diff(f, k as u32));
+            }
+        }
+        for &f in &eq.force {
+            for k in 0..q {
+                rest.push(g.diff(f, (q + k) as u32));
+            }
+        }
+        let still =
+            |g: &mut Graph, i: u32| ((q..2 * q).contains(&(i as usize))).then(|| g.constant(0.0));
+        let rest = g.substitute_all(&rest, &still);
+        let valid: Vec<Id> = d
+            .valid
+            .iter()
+            .map(|(_, f)| {
+                let v = g.formula(f, |g, s| g.input(s as u32));
+                g.substitute(v, &still)
+            })
+            .collect();
+        let mut all = every_formula(d, &mut g);
+        all.extend(&eq.mass);
+        let all = g.substitute_all(&all, &still);
+        let param_only =
+            |g: &mut Graph, f: &super::expr::Formula| g.formula(f, |g, s| g.input(s as u32));
+        let mut constants: Vec<Id> = d
+            .masses
+            .iter()
+            .map(|m| param_only(&mut g, &m.mass))
+            .collect();
+        for f in d.start_formulas() {
+            constants.push(param_only(&mut g, f));
+        }
+        Compiled {
+            q,
+            constants: Program::new(&g, 2 * q, &constants),
+            all: Program::new(&g, 2 * q, &all),
+            motion: Program::new(&g, 2 * q, &motion),
+            rest: Program::new(&g, 2 * q, &rest),
+            valid: Program::new(&g, 2 * q, &valid),
+            dissipated: eq.dissipated.is_some(),
+            intercepted: eq.intercepted.is_some(),
+        }
+    }
+
+    /// The programs' parameter parts at `params` (one per parameter).
+    pub fn frames(&self, params: &[f64]) -> Frames {
+        Frames {
+            motion: self.motion.frame(params),
+            rest: self.rest.frame(params),
+            valid: self.valid.frame(params),
+            all: self.all.frame(params),
+        }
+    }
+
+    /// The masses, then the start values, at `params`.
+    pub fn constants(&self, params: &[f64]) -> Vec<f64> {
+        let frame = self.constants.frame(params);
+        let mut out = vec![0.0; self.constants.outputs()];
+        self.constants
+            .run::<f64>(&frame, &[0.0; 16][..2 * self.q], &mut out);
+        out
+    }
+
+    /// The number of instructions each evaluation runs: motion, rest,
+    /// valid.
+    pub fn sizes(&self) -> [usize; 3] {
+        [self.motion.len(), self.rest.len(), self.valid.len()]
+    }
+
+    /// M and F at (q, q̇), and the powers where defined (f64 only: 0 in
+    /// any other scalar's derivative parts).
+    #[allow(clippy::type_complexity)]
+    fn motion<D: Scalar, const Q: usize>(
+        &self,
+        frames: &Frames,
+        q: &[D; Q],
+        v: &[D; Q],
+    ) -> ([[D; Q]; Q], [D; Q], Option<D>, Option<D>) {
+        debug_assert_eq!(Q, self.q);
+        let mut state = [D::zero(); 16];
+        state[..Q].copy_from_slice(q);
+        state[Q..2 * Q].copy_from_slice(v);
+        let mut out = [D::zero(); 48];
+        self.motion.run(&frames.motion, &state[..2 * Q], &mut out);
+        let mut m = [[D::zero(); Q]; Q];
+        for (e, (a, b)) in upper(Q).enumerate() {
+            m[a][b] = out[e];
+            m[b][a] = out[e];
+        }
+        let u = Q * (Q + 1) / 2;
+        let f = std::array::from_fn(|a| out[u + a]);
+        let mut next = u + Q;
+        let mut take = |defined: bool| {
+            defined.then(|| {
+                next += 1;
+                out[next - 1]
+            })
+        };
+        let dissipated = take(self.dissipated);
+        let intercepted = take(self.intercepted);
+        (m, f, dissipated, intercepted)
+    }
+
+    /// The mass matrix M(q).
+    pub fn mass_matrix<const Q: usize>(&self, frames: &Frames, q: &[f64; Q]) -> [[f64; Q]; Q] {
+        self.motion(frames, q, &[0.0; Q]).0
+    }
+
+    /// q̈ at (q, q̇) (Eq. `eq:d_alembert`).
+    pub fn accelerations<D: Scalar, const Q: usize>(
+        &self,
+        frames: &Frames,
+        q: &[D; Q],
+        v: &[D; Q],
+    ) -> [D; Q] {
+        let (m, f, _, _) = self.motion(frames, q, v);
+        crate::dalembert::solve(m, f)
+    }
+
+    /// q̈ at (q, q̇), with the dissipated and intercepted powers where the
+    /// design defines them.
+    pub fn accelerations_and_powers<const Q: usize>(
+        &self,
+        frames: &Frames,
+        q: &[f64; Q],
+        v: &[f64; Q],
+    ) -> ([f64; Q], Option<f64>, Option<f64>) {
+        let (m, f, dissipated, intercepted) = self.motion(frames, q, v);
+        (crate::dalembert::solve(m, f), dissipated, intercepted)
+    }
+
+    /// q̈, ∂q̈/∂q and ∂q̈/∂q̇ at rest (q̇ = 0), rows by the component of q̈,
+    /// as [`crate::dalembert::rest_derivatives`] defines them:
+    /// q̈ = M⁻¹F, ∂q̈/∂q_k = M⁻¹(∂F/∂q_k − (∂M/∂q_k) q̈),
+    /// ∂q̈/∂q̇_k = M⁻¹ ∂F/∂q̇_k.
+    #[allow(clippy::type_complexity, clippy::needless_range_loop)]
+    pub fn rest<const Q: usize>(
+        &self,
+        frames: &Frames,
+        q: &[f64; Q],
+    ) -> ([f64; Q], [[f64; Q]; Q], [[f64; Q]; Q]) {
+        let mut state = [0.0; 16];
+        state[..Q].copy_from_slice(q);
+        let mut out = vec![0.0; self.rest.outputs()];
+        self.rest.run(&frames.rest, &state[..2 * Q], &mut out);
+        let u = Q * (Q + 1) / 2;
+        let sym = |block: &[f64]| {
+            let mut m = [[0.0; Q]; Q];
+            for (e, (a, b)) in upper(Q).enumerate() {
+                m[a][b] = block[e];
+                m[b][a] = block[e];
+            }
+            m
+        };
+        let lu = Lu::new(sym(&out[..u]));
+        let force: [f64; Q] = std::array::from_fn(|a| out[u + a]);
+        let acc = lu.solve(force);
+        let dm = u + Q;
+        let dfq = dm + Q * u;
+        let dfv = dfq + Q * Q;
+        let mut da_dq = [[0.0; Q]; Q];
+        let mut da_dv = [[0.0; Q]; Q];
+        for k in 0..Q {
+            let dmk = sym(&out[dm + k * u..dm + (k + 1) * u]);
+            let rhs_q: [f64; Q] = std::array::from_fn(|a| {
+                out[dfq + a * Q + k] - (0..Q).map(|b| dmk[a][b] * acc[b]).sum::<f64>()
+            });
+            let dq = lu.solve(rhs_q);
+            let dv = lu.solve(std::array::from_fn(|a| out[dfv + a * Q + k]));
+            for a in 0..Q {
+                da_dq[a][k] = dq[a];
+                da_dv[a][k] = dv[a];
+            }
+        }
+        (acc, da_dq, da_dv)
+    }
+
+    /// The validity conditions' values at q (velocities zero), in the
+    /// file's order, into `out`.
+    pub fn conditions<const Q: usize>(&self, frames: &Frames, q: &[f64; Q], out: &mut [f64]) {
+        let mut state = [0.0; 16];
+        state[..Q].copy_from_slice(q);
+        self.valid.run(&frames.valid, &state[..2 * Q], out);
+    }
+
+    /// Whether every formula is finite at q with the velocities zero (the
+    /// beam at the first mirror's x).
+    pub fn all_finite<const Q: usize>(&self, frames: &Frames, q: &[f64; Q]) -> bool {
+        self.start_check(frames, q).0
+    }
+
+    /// At q with the velocities zero: whether every formula is finite
+    /// (the beam at the first mirror's x), the validity conditions, and
+    /// the mass matrix.
+    pub fn start_check<const Q: usize>(
+        &self,
+        frames: &Frames,
+        q: &[f64; Q],
+    ) -> (bool, Vec<f64>, [[f64; Q]; Q]) {
+        let mut state = [0.0; 16];
+        state[..Q].copy_from_slice(q);
+        let mut out = vec![0.0; self.all.outputs()];
+        self.all.run(&frames.all, &state[..2 * Q], &mut out);
+        let u = Q * (Q + 1) / 2;
+        let (formulas, mass) = out.split_at(out.len() - u);
+        let mut m = [[0.0; Q]; Q];
+        for (e, (a, b)) in upper(Q).enumerate() {
+            m[a][b] = mass[e];
+            m[b][a] = mass[e];
+        }
+        let conditions = formulas[formulas.len() - self.valid.outputs()..].to_vec();
+        (formulas.iter().all(|v| v.is_finite()), conditions, m)
+    }
+
+    /// The number of validity conditions.
+    pub fn condition_count(&self) -> usize {
+        self.valid.outputs()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::dalembert::{accelerations, rest_derivatives, Geometry};
+    use crate::design::file::DesignGeometry;
+    use num_dual::DualSVec64;
+    use sailstab_testkit::{rel_diff, Stream};
+    use std::sync::Arc;
+
+    /// The shipped designs.
+    const SHIPPED: [&str; 6] = [
+        "mm.toml",
+        "ma.toml",
+        "ma-internal.toml",
+        "pendulum.toml",
+        "simple.toml",
+        "cross-mass.toml",
+    ];
+
+    fn shipped(name: &str) -> Design {
+        let path = format!("{}/../../data/designs/{name}", env!("CARGO_MANIFEST_DIR"));
+        Design::parse(&std::fs::read_to_string(path).unwrap()).unwrap()
+    }
+
+    /// The largest difference between two vectors relative to the larger
+    /// one's largest entry (rounding in one entry is relative to the scale
+    /// of the terms that made it, which is at most that of the vector).
+    fn scaled_diff(a: &[f64], b: &[f64]) -> f64 {
+        let scale = a.iter().chain(b).fold(0.0f64, |m, v| m.max(v.abs()));
+        a.iter()
+            .zip(b)
+            .map(|(x, y)| rel_diff(*x, *y, scale))
+            .fold(0.0, f64::max)
+    }
+
+    /// The compiled route against the reference route (the d'Alembert
+    /// engine over the formula interpreter) at random states and
+    /// parameter points of every shipped design with 4 coordinates.
+    fn compare<const Q: usize>(name: &str, seed: u64) -> [f64; 5] {
+        let design = shipped(name);
+        assert_eq!(design.coordinates.len(), Q, "{name}");
+        let reference = Arc::new(design.clone().with_route(Route::Reference));
+        let compiled = Arc::new(design);
+        let mut s = Stream::new(seed);
+        let mut worst = [0.0f64; 5];
+        let mut tried = 0;
+        while tried < 40 {
+            // Parameters within 20 % of the defaults (and their ranges).
+            let values: Vec<f64> = compiled
+                .params
+                .iter()
+                .map(|p| {
+                    let v = p.default * (1.0 + 0.2 * s.signed());
+                    v.clamp(p.min.unwrap_or(f64::MIN), p.max.unwrap_or(f64::MAX))
+                })
+                .collect();
+            let (Ok(a), Ok(b)) = (
+                DesignGeometry::<Q>::new(compiled.clone(), values.clone()),
+                DesignGeometry::<Q>::new(reference.clone(), values),
+            ) else {
+                continue;
+            };
+            let start = a.start();
+            let q: [f64; Q] = std::array::from_fn(|k| start[k] + 0.05 * s.signed());
+            let v: [f64; Q] = std::array::from_fn(|_| 0.3 * s.signed());
+            if b.check(&q).is_err() {
+                continue;
+            }
+            tried += 1;
+            assert!(
+                a.check(&q).is_ok(),
+                "{name}: the routes' validity differs at {q:?}"
+            );
+            // q̈ and the powers.
+            let (fast, e1, p1) = a
+                .compiled_frames()
+                .map(|(c, f)| c.accelerations_and_powers(f, &q, &v))
+                .unwrap();
+            let slow = accelerations(&b, &q, &v);
+            worst[0] = worst[0].max(scaled_diff(&fast, &slow));
+            let e2 = b.dissipated_power(&q, &v);
+            let p2 = b.intercepted_power(&q);
+            assert_eq!((e1.is_some(), p1.is_some()), (e2.is_some(), p2.is_some()));
+            let powers = |e: Option<f64>, p: Option<f64>| [e.unwrap_or(0.0), p.unwrap_or(0.0)];
+            worst[1] = worst[1].max(scaled_diff(&powers(e1, p1), &powers(e2, p2)));
+            // At rest: q̈ and its derivatives.
+            let (a1, dq1, dv1) = a.compiled_frames().map(|(c, f)| c.rest(f, &q)).unwrap();
+            let (a2, dq2, dv2) = rest_derivatives(&b, &q);
+            let flat = |a: [f64; Q], dq: [[f64; Q]; Q], dv: [[f64; Q]; Q]| {
+                let mut out = a.to_vec();
+                out.extend(dq.iter().flatten());
+                out.extend(dv.iter().flatten());
+                out
+            };
+            worst[2] = worst[2].max(scaled_diff(&flat(a1, dq1, dv1), &flat(a2, dq2, dv2)));
+            // The validity conditions.
+            worst[3] = worst[3].max(scaled_diff(&a.conditions(&q), &b.conditions(&q)));
+            // Dual numbers through the compiled route: the Jacobian of q̈ in
+            // (q, q̇) away from rest against the reference's.
+            let seed = |x: &[f64; Q], off: usize| -> [DualSVec64<8>; Q] {
+                std::array::from_fn(|k| {
+                    let d = DualSVec64::<8>::from_re(x[k]);
+                    if off + k < 8 {
+                        d.derivative(off + k)
+                    } else {
+                        d
+                    }
+                })
+            };
+            let (dq, dv) = (seed(&q, 0), seed(&v, Q));
+            let jf = a.q_ddot(&dq, &dv);
+            let js = accelerations(&b, &dq, &dv);
+            let grads = |j: &[DualSVec64<8>; Q]| -> Vec<f64> {
+                j.iter()
+                    .flat_map(|d| {
+                        let e = d.eps.unwrap_generic(nalgebra::Const::<8>, nalgebra::U1);
+                        (0..8).map(move |i| e[i])
+                    })
+                    .collect()
+            };
+            worst[4] = worst[4].max(scaled_diff(&grads(&jf), &grads(&js)));
+        }
+        worst
+    }
+
+    /// Every shipped design, 40 states each: q̈, q̈'s derivatives at rest
+    /// and its dual-number Jacobian away from rest to 1e-15 of their scale
+    /// (other operations in another order: measured 6e-16 at most); the
+    /// powers and the validity conditions bit for bit (the same operations).
+    #[test]
+    fn the_compiled_route_is_the_reference_route() {
+        for name in SHIPPED {
+            let q = shipped(name).coordinates.len();
+            let worst = match q {
+                3 => compare::<3>(name, 11),
+                4 => compare::<4>(name, 11),
+                _ => panic!("{name}: {q} coordinates"),
+            };
+            let shown = worst.map(|w| format!("{w:.1e}"));
+            assert!(worst[0] <= 1e-15, "{name}: q̈ {shown:?}");
+            assert!(worst[2] <= 1e-15, "{name}: at rest {shown:?}");
+            assert!(worst[4] <= 1e-15, "{name}: dual Jacobian {shown:?}");
+            assert_eq!([worst[1], worst[3]], [0.0, 0.0], "{name}: {shown:?}");
+        }
+    }
+
+    /// The design sail on the compiled route and on the reference route:
+    /// the same characteristic polynomial at the equilibrium.
+    #[test]
+    fn both_routes_give_the_same_linearisation() {
+        use crate::design::sail::DesignSail;
+        for name in SHIPPED {
+            let design = shipped(name);
+            let values = design.defaults();
+            let fast = DesignSail::new(Arc::new(design.clone()), values.clone()).unwrap();
+            let slow =
+                DesignSail::new(Arc::new(design.with_route(Route::Reference)), values).unwrap();
+            let (a, b) = (
+                crate::any::AnySail::Design(fast).linearise().unwrap(),
+                crate::any::AnySail::Design(slow).linearise().unwrap(),
+            );
+            assert!(
+                sailstab_testkit::max_rel_diff(&a.char_poly, &b.char_poly, 1e-12) <= 1e-12,
+                "{name}: {:?} against {:?}",
+                a.char_poly,
+                b.char_poly
+            );
+        }
+    }
+}

@@ -1,0 +1,611 @@
+//! A design's formulas as one expression graph with shared subexpressions,
+//! and its exact symbolic derivatives ([`Graph`]).
+//!
+//! Every node is hash-consed: building `cos(theta)` twice gives the same
+//! node, so the formulas of a design (where cos θ and sin θ recur in every
+//! position and force) and the derivatives taken from them share their
+//! common parts. The builder simplifies as it goes, with rules that are
+//! exact in floating point for finite operands: constants fold (with the
+//! same f64 operations an evaluation runs), x + 0 = x, x·1 = x, x·0 = 0,
+//! x − x = 0, −(−x) = x, x⁰ = 1, x¹ = x, and the operands of + and · are put
+//! in a canonical order (both are commutative in IEEE arithmetic).
+//!
+//! [`Graph::diff`] is forward-mode differentiation done once on the graph
+//! instead of at every evaluation: the chain rule on each node, memoised,
+//! its results again hash-consed. Evaluated at a point, a derivative node
+//! is the derivative of the formula's value there, up to rounding (the
+//! operations are those of the dual numbers' rules, in another order).
+//! [`super::program`] schedules a graph's nodes as a straight-line
+//! program.
+
+use super::expr::{Formula, Func, Op};
+use crate::sail::{c, Scalar};
+use std::collections::HashMap;
+
+/// A node's index in its graph.
+pub type Id = u32;
+
+/// A function of one argument.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Un {
+    Neg,
+    Sin,
+    Cos,
+    Tan,
+    Asin,
+    Acos,
+    Atan,
+    Sqrt,
+    Exp,
+    Ln,
+    Abs,
+    /// −1 where the argument is negative, else 1 (the derivative of |x|,
+    /// as the formulas' `abs` takes it); its own derivative is 0.
+    Sign,
+}
+
+/// A function of two arguments.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Bin {
+    Add,
+    Sub,
+    Mul,
+    Div,
+    /// x^y.
+    Pow,
+    /// atan2(y, x).
+    Atan2,
+}
+
+/// One node of a graph; children have smaller ids than their parents.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub enum Node {
+    Const(f64),
+    /// Input slot i (the caller's numbering).
+    Input(u32),
+    Un(Un, Id),
+    Bin(Bin, Id, Id),
+    /// x^n for a constant integer n.
+    PowI(Id, i32),
+    /// x^a for a constant a.
+    PowF(Id, f64),
+}
+
+/// A node as a hash key (constants by their bits).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+enum Key {
+    Const(u64),
+    Input(u32),
+    Un(Un, Id),
+    Bin(Bin, Id, Id),
+    PowI(Id, i32),
+    PowF(Id, u64),
+}
+
+impl From<Node> for Key {
+    fn from(n: Node) -> Key {
+        match n {
+            Node::Const(v) => Key::Const(v.to_bits()),
+            Node::Input(i) => Key::Input(i),
+            Node::Un(f, a) => Key::Un(f, a),
+            Node::Bin(f, a, b) => Key::Bin(f, a, b),
+            Node::PowI(a, n) => Key::PowI(a, n),
+            Node::PowF(a, e) => Key::PowF(a, e.to_bits()),
+        }
+    }
+}
+
+/// f(x) over any scalar, as a formula's evaluation computes it.
+#[inline]
+pub fn un<D: Scalar>(f: Un, x: D) -> D {
+    match f {
+        Un::Neg => -x,
+        Un::Sin => x.sin(),
+        Un::Cos => x.cos(),
+        Un::Tan => x.tan(),
+        Un::Asin => x.asin(),
+        Un::Acos => x.acos(),
+        Un::Atan => x.atan(),
+        Un::Sqrt => x.sqrt(),
+        Un::Exp => x.exp(),
+        Un::Ln => x.ln(),
+        Un::Abs => {
+            if x.re() < 0.0 {
+                -x
+            } else {
+                x
+            }
+        }
+        Un::Sign => c(if x.re() < 0.0 { -1.0 } else { 1.0 }),
+    }
+}
+
+/// f(a, b) over any scalar, as a formula's evaluation computes it.
+#[inline]
+pub fn bin<D: Scalar>(f: Bin, a: D, b: D) -> D {
+    match f {
+        Bin::Add => a + b,
+        Bin::Sub => a - b,
+        Bin::Mul => a * b,
+        Bin::Div => a / b,
+        Bin::Pow => a.powd(b),
+        Bin::Atan2 => a.atan2(b),
+    }
+}
+
+/// An expression graph: nodes, their index, and the derivatives taken.
+#[derive(Debug, Clone, Default)]
+pub struct Graph {
+    nodes: Vec<Node>,
+    index: HashMap<Key, Id>,
+    derivatives: HashMap<(Id, u32), Id>,
+}
+
+impl Graph {
+    pub fn new() -> Graph {
+        Graph::default()
+    }
+
+    /// The nodes, children before parents.
+    pub fn nodes(&self) -> &[Node] {
+        &self.nodes
+    }
+
+    fn intern(&mut self, n: Node) -> Id {
+        let key = Key::from(n);
+        if let Some(&id) = self.index.get(&key) {
+            return id;
+        }
+        let id = self.nodes.len() as Id;
+        self.nodes.push(n);
+        self.index.insert(key, id);
+        id
+    }
+
+    fn value(&self, id: Id) -> Option<f64> {
+        match self.nodes[id as usize] {
+            Node::Const(v) => Some(v),
+            _ => None,
+        }
+    }
+
+    fn is(&self, id: Id, v: f64) -> bool {
+        self.value(id) == Some(v)
+    }
+
+    pub fn constant(&mut self, v: f64) -> Id {
+        self.intern(Node::Const(v))
+    }
+
+    pub fn input(&mut self, i: u32) -> Id {
+        self.intern(Node::Input(i))
+    }
+
+    pub fn un(&mut self, f: Un, a: Id) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.constant(un(f, x));
+        }
+        match (f, self.nodes[a as usize]) {
+            (Un::Neg, Node::Un(Un::Neg, x)) => x,
+            (Un::Sign, Node::Un(Un::Sign, _)) => a,
+            _ => self.intern(Node::Un(f, a)),
+        }
+    }
+
+    pub fn neg(&mut self, a: Id) -> Id {
+        self.un(Un::Neg, a)
+    }
+
+    pub fn bin(&mut self, f: Bin, a: Id, b: Id) -> Id {
+        if let (Some(x), Some(y)) = (self.value(a), self.value(b)) {
+            return self.constant(bin(f, x, y));
+        }
+        let zero = |g: &Self, i| g.is(i, 0.0);
+        let one = |g: &Self, i| g.is(i, 1.0);
+        match f {
+            Bin::Add if zero(self, a) => return b,
+            Bin::Add | Bin::Sub if zero(self, b) => return a,
+            Bin::Sub if zero(self, a) => return self.neg(b),
+            Bin::Sub if a == b => return self.constant(0.0),
+            Bin::Mul if zero(self, a) || zero(self, b) => return self.constant(0.0),
+            Bin::Mul if one(self, a) => return b,
+            Bin::Mul | Bin::Div if one(self, b) => return a,
+            Bin::Mul if self.is(a, -1.0) => return self.neg(b),
+            Bin::Mul if self.is(b, -1.0) => return self.neg(a),
+            Bin::Div if zero(self, a) => return self.constant(0.0),
+            Bin::Pow => {
+                if let Some(e) = self.value(b) {
+                    return self.pow_const(a, e);
+                }
+            }
+            _ => {}
+        }
+        let (a, b) = match f {
+            Bin::Add | Bin::Mul if b < a => (b, a),
+            _ => (a, b),
+        };
+        self.intern(Node::Bin(f, a, b))
+    }
+
+    pub fn add(&mut self, a: Id, b: Id) -> Id {
+        self.bin(Bin::Add, a, b)
+    }
+
+    pub fn sub(&mut self, a: Id, b: Id) -> Id {
+        self.bin(Bin::Sub, a, b)
+    }
+
+    pub fn mul(&mut self, a: Id, b: Id) -> Id {
+        self.bin(Bin::Mul, a, b)
+    }
+
+    pub fn div(&mut self, a: Id, b: Id) -> Id {
+        self.bin(Bin::Div, a, b)
+    }
+
+    /// a^e for a constant e, as the formulas compile it (an integer power
+    /// where e is an integer of at most 64 in size).
+    fn pow_const(&mut self, a: Id, e: f64) -> Id {
+        if e == e.trunc() && e.abs() <= 64.0 {
+            self.powi(a, e as i32)
+        } else {
+            self.powf(a, e)
+        }
+    }
+
+    pub fn powi(&mut self, a: Id, n: i32) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.constant(x.powi(n));
+        }
+        match n {
+            0 => self.constant(1.0),
+            1 => a,
+            _ => self.intern(Node::PowI(a, n)),
+        }
+    }
+
+    pub fn powf(&mut self, a: Id, e: f64) -> Id {
+        if let Some(x) = self.value(a) {
+            return self.constant(x.powf(e));
+        }
+        self.intern(Node::PowF(a, e))
+    }
+
+    /// The sum of `terms` from the left, as a loop `s += t` from 0 sums.
+    pub fn sum(&mut self, terms: impl IntoIterator<Item = Id>) -> Id {
+        let zero = self.constant(0.0);
+        terms.into_iter().fold(zero, |s, t| self.add(s, t))
+    }
+
+    /// The formula `f` with its slot i read from the node `slot(i)`.
+    pub fn formula(&mut self, f: &Formula, slot: impl Fn(&mut Graph, usize) -> Id) -> Id {
+        let mut stack: Vec<Id> = Vec::with_capacity(16);
+        for op in f.code() {
+            let top = match *op {
+                Op::Const(v) => self.constant(v),
+                Op::Var(i) => slot(self, i),
+                Op::Neg | Op::PowI(_) | Op::PowF(_) | Op::Call(_) => {
+                    let a = stack.pop().expect("a compiled formula is well formed");
+                    match *op {
+                        Op::Neg => self.neg(a),
+                        Op::PowI(n) => self.powi(a, n),
+                        Op::PowF(e) => self.powf(a, e),
+                        Op::Call(f) => self.un(func(f), a),
+                        _ => unreachable!(),
+                    }
+                }
+                Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
+                    let b = stack.pop().expect("a compiled formula is well formed");
+                    let a = stack.pop().expect("a compiled formula is well formed");
+                    let f = match *op {
+                        Op::Add => Bin::Add,
+                        Op::Sub => Bin::Sub,
+                        Op::Mul => Bin::Mul,
+                        Op::Div => Bin::Div,
+                        Op::Pow => Bin::Pow,
+                        _ => Bin::Atan2,
+                    };
+                    self.bin(f, a, b)
+                }
+            };
+            stack.push(top);
+        }
+        stack.pop().expect("a compiled formula has a value")
+    }
+
+    /// ∂(node)/∂(input k), memoised.
+    pub fn diff(&mut self, id: Id, k: u32) -> Id {
+        if let Some(&d) = self.derivatives.get(&(id, k)) {
+            return d;
+        }
+        let d = match self.nodes[id as usize] {
+            Node::Const(_) => self.constant(0.0),
+            Node::Input(i) => self.constant(if i == k { 1.0 } else { 0.0 }),
+            Node::Un(f, a) => {
+                let da = self.diff(a, k);
+                if self.is(da, 0.0) || f == Un::Sign {
+                    self.constant(0.0)
+                } else {
+                    self.diff_un(f, id, a, da)
+                }
+            }
+            Node::Bin(f, a, b) => {
+                let (da, db) = (self.diff(a, k), self.diff(b, k));
+                self.diff_bin(f, id, a, b, da, db)
+            }
+            Node::PowI(a, n) => {
+                let da = self.diff(a, k);
+                let p = self.powi(a, n - 1);
+                let n = self.constant(f64::from(n));
+                let t = self.mul(n, p);
+                self.mul(t, da)
+            }
+            Node::PowF(a, e) => {
+                let da = self.diff(a, k);
+                let p = self.powf(a, e - 1.0);
+                let e = self.constant(e);
+                let t = self.mul(e, p);
+                self.mul(t, da)
+            }
+        };
+        self.derivatives.insert((id, k), d);
+        d
+    }
+
+    /// d f(a) from da, with `id` the node f(a).
+    fn diff_un(&mut self, f: Un, id: Id, a: Id, da: Id) -> Id {
+        let one = self.constant(1.0);
+        match f {
+            Un::Neg => self.neg(da),
+            Un::Sin => {
+                let c = self.un(Un::Cos, a);
+                self.mul(c, da)
+            }
+            Un::Cos => {
+                let s = self.un(Un::Sin, a);
+                let t = self.mul(s, da);
+                self.neg(t)
+            }
+            Un::Tan => {
+                let t2 = self.mul(id, id);
+                let s = self.add(one, t2);
+                self.mul(s, da)
+            }
+            Un::Asin | Un::Acos => {
+                let a2 = self.mul(a, a);
+                let r = self.sub(one, a2);
+                let r = self.un(Un::Sqrt, r);
+                let d = self.div(da, r);
+                if f == Un::Acos {
+                    self.neg(d)
+                } else {
+                    d
+                }
+            }
+            Un::Atan => {
+                let a2 = self.mul(a, a);
+                let r = self.add(one, a2);
+                self.div(da, r)
+            }
+            Un::Sqrt => {
+                let two = self.constant(2.0);
+                let r = self.mul(two, id);
+                self.div(da, r)
+            }
+            Un::Exp => self.mul(id, da),
+            Un::Ln => self.div(da, a),
+            Un::Abs => {
+                let s = self.un(Un::Sign, a);
+                self.mul(s, da)
+            }
+            Un::Sign => self.constant(0.0),
+        }
+    }
+
+    /// d f(a, b) from da and db, with `id` the node f(a, b).
+    fn diff_bin(&mut self, f: Bin, id: Id, a: Id, b: Id, da: Id, db: Id) -> Id {
+        match f {
+            Bin::Add => self.add(da, db),
+            Bin::Sub => self.sub(da, db),
+            Bin::Mul => {
+                let (x, y) = (self.mul(da, b), self.mul(a, db));
+                self.add(x, y)
+            }
+            Bin::Div => {
+                // (da − (a/b)·db)/b
+                let t = self.mul(id, db);
+                let n = self.sub(da, t);
+                self.div(n, b)
+            }
+            Bin::Pow => {
+                // a^b (db ln a + b da/a)
+                let l = self.un(Un::Ln, a);
+                let x = self.mul(db, l);
+                let r = self.div(da, a);
+                let y = self.mul(b, r);
+                let s = self.add(x, y);
+                self.mul(id, s)
+            }
+            Bin::Atan2 => {
+                // atan2(a, b): (b da − a db)/(a² + b²)
+                let (x, y) = (self.mul(b, da), self.mul(a, db));
+                let n = self.sub(x, y);
+                let (a2, b2) = (self.mul(a, a), self.mul(b, b));
+                let r = self.add(a2, b2);
+                self.div(n, r)
+            }
+        }
+    }
+
+    /// The node `id` with every input i for which `map(i)` is some node
+    /// replaced by it, rebuilt through the simplifying builder.
+    pub fn substitute(&mut self, id: Id, map: &impl Fn(&mut Graph, u32) -> Option<Id>) -> Id {
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        self.substitute_memo(id, map, &mut memo)
+    }
+
+    /// [`Graph::substitute`] over several nodes, sharing the rebuilt parts.
+    pub fn substitute_all(
+        &mut self,
+        ids: &[Id],
+        map: &impl Fn(&mut Graph, u32) -> Option<Id>,
+    ) -> Vec<Id> {
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        ids.iter()
+            .map(|&id| self.substitute_memo(id, map, &mut memo))
+            .collect()
+    }
+
+    fn substitute_memo(
+        &mut self,
+        id: Id,
+        map: &impl Fn(&mut Graph, u32) -> Option<Id>,
+        memo: &mut HashMap<Id, Id>,
+    ) -> Id {
+        if let Some(&s) = memo.get(&id) {
+            return s;
+        }
+        let s = match self.nodes[id as usize] {
+            Node::Const(_) => id,
+            Node::Input(i) => map(self, i).unwrap_or(id),
+            Node::Un(f, a) => {
+                let a = self.substitute_memo(a, map, memo);
+                self.un(f, a)
+            }
+            Node::Bin(f, a, b) => {
+                let a = self.substitute_memo(a, map, memo);
+                let b = self.substitute_memo(b, map, memo);
+                self.bin(f, a, b)
+            }
+            Node::PowI(a, n) => {
+                let a = self.substitute_memo(a, map, memo);
+                self.powi(a, n)
+            }
+            Node::PowF(a, e) => {
+                let a = self.substitute_memo(a, map, memo);
+                self.powf(a, e)
+            }
+        };
+        memo.insert(id, s);
+        s
+    }
+
+    /// The value of node `id` with input i = `inputs[i]` (the reference
+    /// evaluation, a node at a time, for tests).
+    pub fn eval<D: Scalar>(&self, id: Id, inputs: &[D]) -> D {
+        let mut values: Vec<D> = Vec::with_capacity(id as usize + 1);
+        for n in &self.nodes[..=id as usize] {
+            let v = match *n {
+                Node::Const(v) => c(v),
+                Node::Input(i) => inputs[i as usize],
+                Node::Un(f, a) => un(f, values[a as usize]),
+                Node::Bin(f, a, b) => bin(f, values[a as usize], values[b as usize]),
+                Node::PowI(a, n) => values[a as usize].powi(n),
+                Node::PowF(a, e) => values[a as usize].powf(e),
+            };
+            values.push(v);
+        }
+        values[id as usize]
+    }
+}
+
+fn func(f: Func) -> Un {
+    match f {
+        Func::Sin => Un::Sin,
+        Func::Cos => Un::Cos,
+        Func::Tan => Un::Tan,
+        Func::Asin => Un::Asin,
+        Func::Acos => Un::Acos,
+        Func::Atan => Un::Atan,
+        Func::Sqrt => Un::Sqrt,
+        Func::Exp => Un::Exp,
+        Func::Ln => Un::Ln,
+        Func::Abs => Un::Abs,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_dual::Dual64;
+    use sailstab_testkit::{assert_close, Stream};
+
+    const FORMULAS: [&str; 8] = [
+        "x^3 + sin(x)*exp(y) - x^y",
+        "cos(x - y)*(1 + 0.5*x)/(2 - sin(y))",
+        "atan2(x, 1 + y^2) + atan(x*y) + tan(0.3*x)",
+        "sqrt(1 + x^2)*ln(2 + y) + abs(x - y)",
+        "asin(0.4*x) - acos(0.3*y) + x^0.5",
+        "(x*y - x*y) + 0*sin(x) + 1*x^1 - -y",
+        "pow(1 + x, 2 + y) + x^-2",
+        "x/(1 + y)/(2 + x)",
+    ];
+
+    /// The graph of a formula has the formula's value, and its symbolic
+    /// derivative the dual numbers' derivative, at random points.
+    #[test]
+    fn values_and_derivatives_are_the_formulas() {
+        let mut s = Stream::new(7);
+        for text in FORMULAS {
+            let f = Formula::parse(text, &["x", "y"]).unwrap();
+            let mut g = Graph::new();
+            let root = g.formula(&f, |g, i| g.input(i as u32));
+            let (dx, dy) = (g.diff(root, 0), g.diff(root, 1));
+            let dxy = g.diff(dx, 1);
+            for _ in 0..20 {
+                let (x, y) = (0.1 + 0.8 * s.unit(), 0.1 + 0.8 * s.unit());
+                assert_close!(g.eval(root, &[x, y]), f.eval(&[x, y]), 4e-16, 1.0);
+                for (k, d) in [(0, dx), (1, dy)] {
+                    let seed = |j: usize, v: f64| Dual64::new(v, f64::from(u8::from(j == k)));
+                    let dual = f.eval(&[seed(0, x), seed(1, y)]).eps;
+                    assert_close!(g.eval(d, &[x, y]), dual, 1e-14, 1.0);
+                }
+                // The mixed second derivative against a central difference of dx.
+                let h = 1e-5;
+                let fd = (g.eval(dx, &[x, y + h]) - g.eval(dx, &[x, y - h])) / (2.0 * h);
+                assert_close!(g.eval(dxy, &[x, y]), fd, 1e-6, 1.0);
+            }
+        }
+    }
+
+    /// Common subexpressions are one node, and the simplifications hold.
+    #[test]
+    fn common_parts_are_shared_and_trivial_ones_vanish() {
+        let names = ["x", "y"];
+        let mut g = Graph::new();
+        let slot = |g: &mut Graph, i: usize| g.input(i as u32);
+        let a = g.formula(&Formula::parse("cos(x)*y", &names).unwrap(), slot);
+        let n = g.nodes().len();
+        let b = g.formula(&Formula::parse("y*cos(x)", &names).unwrap(), slot);
+        assert_eq!((a, g.nodes().len()), (b, n));
+        let z = g.formula(
+            &Formula::parse("(x*y - x*y) + 0*sin(x)", &names).unwrap(),
+            slot,
+        );
+        assert_eq!(g.nodes()[z as usize], Node::Const(0.0));
+        let x = g.formula(
+            &Formula::parse("--(1*x^1 - 0)*1 + 0*y", &names).unwrap(),
+            slot,
+        );
+        assert_eq!(g.nodes()[x as usize], Node::Input(0));
+        // y does not depend on x.
+        let y = g.input(1);
+        let d = g.diff(y, 0);
+        assert_eq!(g.nodes()[d as usize], Node::Const(0.0));
+    }
+
+    /// Substituting an input rebuilds through the simplifications.
+    #[test]
+    fn substitution_simplifies() {
+        let mut g = Graph::new();
+        let f = Formula::parse("x*sin(y) + y^2*cos(x)", &["x", "y"]).unwrap();
+        let root = g.formula(&f, |g, i| g.input(i as u32));
+        let zero = |g: &mut Graph, i: u32| (i == 1).then(|| g.constant(0.0));
+        let s = g.substitute(root, &zero);
+        assert_eq!(g.nodes()[s as usize], Node::Const(0.0));
+        let two = |g: &mut Graph, i: u32| (i == 1).then(|| g.constant(2.0));
+        let s = g.substitute(root, &two);
+        let want = f.eval(&[0.3, 2.0]);
+        assert_close!(g.eval(s, &[0.3, 99.0]), want, 1e-15);
+    }
+}

@@ -1,0 +1,564 @@
+//! Nodes of an expression graph ([`super::graph`]) scheduled as a
+//! straight-line register program ([`Program`]), in two parts:
+//!
+//! - the *prelude*, the nodes that read no state input (the parameters
+//!   and every subexpression of them alone, such as (1 − ε)/2 or cos φ),
+//!   run once per parameter point in f64 ([`Program::frame`]);
+//! - the *body*, the nodes that read the state, run at every evaluation
+//!   over any scalar ([`Program::run`]), reading the prelude's values it
+//!   needs from that frame.
+//!
+//! The body is a sequence of *batches*: runs of one operation (say 14
+//! multiplications) whose operands are all ready when the run starts, so
+//! that the evaluation dispatches once per batch, not once per operation,
+//! and the operations of a batch, independent of each other, overlap in
+//! the processor. The schedule is greedy: of the operations whose
+//! operands are computed, all those of the most common kind form the next
+//! batch. sin and cos of one argument are computed together (`sin_cos`).
+//! The body's registers are reused once a value is dead (the last read
+//! of each value is known ahead), so a program of some hundred nodes runs
+//! in a few dozen registers on the stack.
+
+use super::graph::{bin, un, Bin, Graph, Id, Node, Un};
+use crate::sail::{c, Scalar};
+use std::collections::HashMap;
+
+/// A register index.
+type Reg = u32;
+
+/// The body's loop over the registers `$r`, indexed through `$at`.
+macro_rules! body {
+    ($self:ident, $r:ident, $ops:expr, $at:expr, $at1:expr) => {{
+        let ops = $ops;
+        for b in &$self.batches {
+            let at = $at;
+            let (s, e) = (b.start as usize, b.end as usize);
+            match b.kind {
+                Kind::Mul => {
+                    for &[d, x, y] in &ops[s..e] {
+                        $r[at(d)] = $r[at(x)] * $r[at(y)];
+                    }
+                }
+                Kind::Add => {
+                    for &[d, x, y] in &ops[s..e] {
+                        $r[at(d)] = $r[at(x)] + $r[at(y)];
+                    }
+                }
+                Kind::Sub => {
+                    for &[d, x, y] in &ops[s..e] {
+                        $r[at(d)] = $r[at(x)] - $r[at(y)];
+                    }
+                }
+                Kind::Neg => {
+                    for &[d, x, _] in &ops[s..e] {
+                        $r[at(d)] = -$r[at(x)];
+                    }
+                }
+                Kind::Div => {
+                    for &[d, x, y] in &ops[s..e] {
+                        $r[at(d)] = $r[at(x)] / $r[at(y)];
+                    }
+                }
+                Kind::Square => {
+                    for &[d, x, _] in &ops[s..e] {
+                        $r[at(d)] = $r[at(x)] * $r[at(x)];
+                    }
+                }
+                Kind::Other => {
+                    let at = $at1;
+                    for single in &$self.singles[s..e] {
+                        match *single {
+                            Single::Un(f, d, a) => $r[at(d)] = un(f, $r[at(a)]),
+                            Single::Bin(f, d, a, b) => $r[at(d)] = bin(f, $r[at(a)], $r[at(b)]),
+                            Single::PowI(d, a, n) => $r[at(d)] = $r[at(a)].powi(n),
+                            Single::PowF(d, a, n) => $r[at(d)] = $r[at(a)].powf(n),
+                            Single::SinCos(ds, dc, a) => {
+                                let (sin, cos) = $r[at(a)].sin_cos();
+                                $r[at(ds)] = sin;
+                                $r[at(dc)] = cos;
+                            }
+                        }
+                    }
+                }
+            }
+        }
+    }};
+}
+
+/// The kinds of batch: one operation each, the last any operation.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+enum Kind {
+    Mul,
+    Add,
+    Sub,
+    Neg,
+    Div,
+    Square,
+    Other,
+}
+
+const KINDS: [Kind; 7] = [
+    Kind::Mul,
+    Kind::Add,
+    Kind::Sub,
+    Kind::Neg,
+    Kind::Div,
+    Kind::Square,
+    Kind::Other,
+];
+
+/// An operation outside the batched kinds.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Single {
+    Un(Un, Reg, Reg),
+    Bin(Bin, Reg, Reg, Reg),
+    PowI(Reg, Reg, i32),
+    PowF(Reg, Reg, f64),
+    /// (sin a, cos a) into two registers.
+    SinCos(Reg, Reg, Reg),
+}
+
+/// A run of operations of one kind: `ops[start..end]` (dst, a, b) for the
+/// arithmetic kinds, `singles[start..end]` for `Other`.
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct Batch {
+    kind: Kind,
+    start: u32,
+    end: u32,
+}
+
+/// One prelude step, into register i for step i.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Step {
+    Const(f64),
+    /// Parameter j (input `state + j`).
+    Param(u32),
+    Un(Un, Reg),
+    Bin(Bin, Reg, Reg),
+    PowI(Reg, i32),
+    PowF(Reg, f64),
+}
+
+/// A compiled straight-line program over the inputs: `state` state inputs
+/// (0..state) and parameters (state..), with some outputs.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Program {
+    state: usize,
+    prelude: Vec<Step>,
+    /// The prelude registers the body reads, in frame order.
+    frame_from: Vec<Reg>,
+    batches: Vec<Batch>,
+    ops: Vec<[Reg; 3]>,
+    /// `ops` with one-byte registers, where the body has at most 256.
+    ops8: Vec<[u8; 3]>,
+    singles: Vec<Single>,
+    /// Body registers: the state, the frame, then temporaries.
+    registers: usize,
+    outputs: Vec<Reg>,
+}
+
+fn children(n: &Node) -> [Option<Id>; 2] {
+    match *n {
+        Node::Const(_) | Node::Input(_) => [None, None],
+        Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => [Some(a), None],
+        Node::Bin(_, a, b) => [Some(a), Some(b)],
+    }
+}
+
+fn kind(n: &Node) -> Kind {
+    match *n {
+        Node::Bin(Bin::Mul, ..) => Kind::Mul,
+        Node::Bin(Bin::Add, ..) => Kind::Add,
+        Node::Bin(Bin::Sub, ..) => Kind::Sub,
+        Node::Bin(Bin::Div, ..) => Kind::Div,
+        Node::Un(Un::Neg, _) => Kind::Neg,
+        Node::PowI(_, 2) => Kind::Square,
+        _ => Kind::Other,
+    }
+}
+
+impl Program {
+    /// The program computing `outputs` of `graph`, whose inputs below
+    /// `state` are the state and the rest parameters.
+    pub fn new(graph: &Graph, state: usize, outputs: &[Id]) -> Program {
+        let nodes = graph.nodes();
+        // The nodes the outputs need, and which of them read the state.
+        let mut needed = vec![false; nodes.len()];
+        for &o in outputs {
+            needed[o as usize] = true;
+        }
+        for id in (0..nodes.len()).rev() {
+            if needed[id] {
+                for ch in children(&nodes[id]).into_iter().flatten() {
+                    needed[ch as usize] = true;
+                }
+            }
+        }
+        let mut live = vec![false; nodes.len()];
+        for (id, n) in nodes.iter().enumerate() {
+            live[id] = match *n {
+                Node::Input(i) => (i as usize) < state,
+                _ => children(n)
+                    .into_iter()
+                    .flatten()
+                    .any(|ch| live[ch as usize]),
+            };
+        }
+        // The prelude, one register per node.
+        let mut prelude = Vec::new();
+        let mut pre_reg = vec![Reg::MAX; nodes.len()];
+        for (id, n) in nodes.iter().enumerate() {
+            if !needed[id] || live[id] {
+                continue;
+            }
+            let r = |ch: Id| pre_reg[ch as usize];
+            prelude.push(match *n {
+                Node::Const(v) => Step::Const(v),
+                Node::Input(i) => Step::Param(i - state as u32),
+                Node::Un(f, a) => Step::Un(f, r(a)),
+                Node::Bin(f, a, b) => Step::Bin(f, r(a), r(b)),
+                Node::PowI(a, n) => Step::PowI(r(a), n),
+                Node::PowF(a, e) => Step::PowF(r(a), e),
+            });
+            pre_reg[id] = (prelude.len() - 1) as Reg;
+        }
+        let in_body = |id: usize| needed[id] && live[id] && !matches!(nodes[id], Node::Input(_));
+        let groups = schedule(nodes, &in_body);
+        // Each value's last reader, in the scheduled order (outputs: never).
+        let mut last = vec![0usize; nodes.len()];
+        let mut at = 0usize;
+        for (_, items) in &groups {
+            for item in items {
+                for &id in item {
+                    for ch in children(&nodes[id as usize]).into_iter().flatten() {
+                        last[ch as usize] = at;
+                    }
+                }
+                at += 1;
+            }
+        }
+        for &o in outputs {
+            last[o as usize] = usize::MAX;
+        }
+        // Registers: the state, then the frame (prelude values the body or
+        // the outputs read), then temporaries.
+        let mut reg = vec![Reg::MAX; nodes.len()];
+        for (id, n) in nodes.iter().enumerate() {
+            if let Node::Input(i) = *n {
+                if (i as usize) < state {
+                    reg[id] = i;
+                }
+            }
+        }
+        let mut frame_from = Vec::new();
+        let mut to_frame = |id: usize, reg: &mut Vec<Reg>| {
+            if reg[id] == Reg::MAX && !live[id] {
+                reg[id] = (state + frame_from.len()) as Reg;
+                frame_from.push(pre_reg[id]);
+            }
+        };
+        for (_, items) in &groups {
+            for &id in items.iter().flatten() {
+                for ch in children(&nodes[id as usize]).into_iter().flatten() {
+                    to_frame(ch as usize, &mut reg);
+                }
+            }
+        }
+        for &o in outputs {
+            to_frame(o as usize, &mut reg);
+        }
+        let pinned = state + frame_from.len();
+        let mut free: Vec<Reg> = Vec::new();
+        let mut registers = pinned;
+        let (mut batches, mut ops, mut singles) = (Vec::new(), Vec::new(), Vec::new());
+        let mut at = 0usize;
+        for (k, items) in &groups {
+            let start = if *k == Kind::Other {
+                singles.len()
+            } else {
+                ops.len()
+            };
+            for item in items {
+                let operands: Vec<Id> = children(&nodes[item[0] as usize])
+                    .into_iter()
+                    .flatten()
+                    .collect();
+                let r: Vec<Reg> = operands.iter().map(|&ch| reg[ch as usize]).collect();
+                // Operands read for the last time free their registers
+                // first, so that a result may take one of them.
+                let mut seen: Vec<Id> = Vec::new();
+                for &ch in &operands {
+                    let r = reg[ch as usize];
+                    if last[ch as usize] == at && r as usize >= pinned && !seen.contains(&ch) {
+                        free.push(r);
+                        seen.push(ch);
+                    }
+                }
+                let dst: Vec<Reg> = item
+                    .iter()
+                    .map(|&id| {
+                        let d = free.pop().unwrap_or_else(|| {
+                            registers += 1;
+                            (registers - 1) as Reg
+                        });
+                        reg[id as usize] = d;
+                        d
+                    })
+                    .collect();
+                at += 1;
+                if *k != Kind::Other {
+                    ops.push([dst[0], r[0], r.get(1).copied().unwrap_or(r[0])]);
+                    continue;
+                }
+                singles.push(match (nodes[item[0] as usize], item.len()) {
+                    (Node::Un(_, _), 2) => Single::SinCos(dst[0], dst[1], r[0]),
+                    (Node::Un(f, _), _) => Single::Un(f, dst[0], r[0]),
+                    (Node::Bin(f, _, _), _) => Single::Bin(f, dst[0], r[0], r[1]),
+                    (Node::PowI(_, e), _) => Single::PowI(dst[0], r[0], e),
+                    (Node::PowF(_, e), _) => Single::PowF(dst[0], r[0], e),
+                    (Node::Const(_) | Node::Input(_), _) => unreachable!("not in the body"),
+                });
+            }
+            let end = if *k == Kind::Other {
+                singles.len()
+            } else {
+                ops.len()
+            };
+            batches.push(Batch {
+                kind: *k,
+                start: start as u32,
+                end: end as u32,
+            });
+        }
+        let ops8 = if registers <= 256 {
+            ops.iter().map(|o| o.map(|r| r as u8)).collect()
+        } else {
+            Vec::new()
+        };
+        Program {
+            state,
+            prelude,
+            frame_from,
+            batches,
+            ops,
+            ops8,
+            singles,
+            registers,
+            outputs: outputs.iter().map(|&o| reg[o as usize]).collect(),
+        }
+    }
+
+    /// The number of registers the body runs in.
+    pub fn registers(&self) -> usize {
+        self.registers
+    }
+
+    /// The number of outputs.
+    pub fn outputs(&self) -> usize {
+        self.outputs.len()
+    }
+
+    /// The number of body operations (run at every evaluation).
+    pub fn len(&self) -> usize {
+        self.ops.len() + self.singles.len()
+    }
+
+    /// Whether the body is empty (every output a parameter expression).
+    pub fn is_empty(&self) -> bool {
+        self.len() == 0
+    }
+
+    /// The number of batches the body runs in.
+    pub fn batches(&self) -> usize {
+        self.batches.len()
+    }
+
+    /// The prelude's values the body reads, at the parameters `params`.
+    pub fn frame(&self, params: &[f64]) -> Vec<f64> {
+        let mut r: Vec<f64> = Vec::with_capacity(self.prelude.len());
+        for s in &self.prelude {
+            let v = match *s {
+                Step::Const(v) => v,
+                Step::Param(j) => params[j as usize],
+                Step::Un(f, a) => un(f, r[a as usize]),
+                Step::Bin(f, a, b) => bin(f, r[a as usize], r[b as usize]),
+                Step::PowI(a, n) => r[a as usize].powi(n),
+                Step::PowF(a, e) => r[a as usize].powf(e),
+            };
+            r.push(v);
+        }
+        self.frame_from.iter().map(|&i| r[i as usize]).collect()
+    }
+
+    /// Runs the body at the state `state` with the prelude's `frame`, and
+    /// writes the outputs into `out` (as many as [`Program::outputs`]).
+    pub fn run<D: Scalar>(&self, frame: &[f64], state: &[D], out: &mut [D]) {
+        match self.registers {
+            0..=64 => self.run_in(&mut [D::zero(); 64], frame, state, out),
+            65..=128 => self.run_in(&mut [D::zero(); 128], frame, state, out),
+            129..=256 => self.run_in(&mut [D::zero(); 256], frame, state, out),
+            _ => {
+                let mut r = vec![D::zero(); self.registers];
+                self.load(&mut r, frame, state);
+                body!(self, r, &self.ops, |i: Reg| i as usize, |i: Reg| i as usize);
+                for (o, &reg) in out.iter_mut().zip(&self.outputs) {
+                    *o = r[reg as usize];
+                }
+            }
+        }
+    }
+
+    /// [`Program::run`] in `M` registers, M a power of two no smaller than
+    /// the program's count, with one-byte register numbers: an index
+    /// masked by M − 1 is the index itself, and needs no bounds check.
+    #[inline(always)]
+    fn run_in<D: Scalar, const M: usize>(
+        &self,
+        r: &mut [D; M],
+        frame: &[f64],
+        state: &[D],
+        out: &mut [D],
+    ) {
+        self.load(r, frame, state);
+        body!(
+            self,
+            r,
+            &self.ops8,
+            |i: u8| usize::from(i) & (M - 1),
+            |i: Reg| i as usize & (M - 1)
+        );
+        for (o, &reg) in out.iter_mut().zip(&self.outputs) {
+            *o = r[reg as usize & (M - 1)];
+        }
+    }
+
+    fn load<D: Scalar>(&self, r: &mut [D], frame: &[f64], state: &[D]) {
+        r[..self.state].copy_from_slice(&state[..self.state]);
+        for (slot, &v) in r[self.state..].iter_mut().zip(frame) {
+            *slot = c(v);
+        }
+    }
+}
+
+/// The body's nodes in batches: (kind, items), an item one node or a
+/// (sin, cos) pair of one argument. Greedy: of the ready nodes, those of
+/// the most common kind go next (ties to the first in [`KINDS`]).
+fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<Vec<Id>>)> {
+    let n = nodes.len();
+    let mut waiting = vec![0u32; n];
+    let mut readers: Vec<Vec<Id>> = vec![Vec::new(); n];
+    for id in (0..n).filter(|&id| in_body(id)) {
+        let mut seen: Option<Id> = None;
+        for ch in children(&nodes[id]).into_iter().flatten() {
+            if in_body(ch as usize) && seen != Some(ch) {
+                waiting[id] += 1;
+                readers[ch as usize].push(id as Id);
+                seen = Some(ch);
+            }
+        }
+    }
+    // sin(a) and cos(a) in the body: one sin_cos.
+    let mut cos_of: HashMap<Id, Id> = HashMap::new();
+    for id in (0..n).filter(|&id| in_body(id)) {
+        if let Node::Un(Un::Cos, a) = nodes[id] {
+            cos_of.insert(a, id as Id);
+        }
+    }
+    let mut ready: HashMap<Kind, Vec<Id>> = HashMap::new();
+    for id in (0..n).filter(|&id| in_body(id) && waiting[id] == 0) {
+        ready.entry(kind(&nodes[id])).or_default().push(id as Id);
+    }
+    let mut done = vec![false; n];
+    let mut groups = Vec::new();
+    loop {
+        let Some(k) = KINDS
+            .iter()
+            .copied()
+            .filter(|k| ready.get(k).is_some_and(|v| !v.is_empty()))
+            .max_by_key(|k| (ready[k].len(), std::cmp::Reverse(*k)))
+        else {
+            break;
+        };
+        let mut batch = ready.remove(&k).unwrap_or_default();
+        batch.sort_unstable();
+        let mut items: Vec<Vec<Id>> = Vec::new();
+        for &id in &batch {
+            if done[id as usize] {
+                continue;
+            }
+            let mut item = vec![id];
+            if let Node::Un(Un::Sin, a) = nodes[id as usize] {
+                if let Some(&cos) = cos_of.get(&a).filter(|&&cos| !done[cos as usize]) {
+                    item.push(cos);
+                }
+            }
+            for &i in &item {
+                done[i as usize] = true;
+            }
+            items.push(item);
+        }
+        for &id in items.iter().flatten() {
+            for &r in &readers[id as usize] {
+                waiting[r as usize] -= 1;
+                if waiting[r as usize] == 0 {
+                    ready.entry(kind(&nodes[r as usize])).or_default().push(r);
+                }
+            }
+        }
+        if !items.is_empty() {
+            groups.push((k, items));
+        }
+    }
+    groups
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::expr::Formula;
+    use num_dual::Dual64;
+    use sailstab_testkit::{assert_close, Stream};
+
+    /// The program's outputs are the graph's nodes, bit for bit (the same
+    /// operations in the same order), in f64 and in dual numbers, at
+    /// random states and parameters; and it runs in fewer registers than
+    /// it has nodes.
+    #[test]
+    fn the_program_computes_the_graph() {
+        let names = ["x", "v", "a", "b"];
+        let texts = [
+            "x*cos(a) + v*sin(b)^2 + (1 - a)/2",
+            "sqrt(1 + (x*a)^2) * exp(-b*v) - atan2(x, 1 + a)",
+            "a*b + cos(b)",
+            "x",
+        ];
+        let mut g = Graph::new();
+        let mut roots: Vec<Id> = texts
+            .iter()
+            .map(|t| {
+                let f = Formula::parse(t, &names).unwrap();
+                g.formula(&f, |g, i| g.input(i as u32))
+            })
+            .collect();
+        let d: Vec<Id> = roots.iter().map(|&r| g.diff(r, 0)).collect();
+        roots.extend(d);
+        let p = Program::new(&g, 2, &roots);
+        assert!(p.registers < g.nodes().len(), "{} registers", p.registers);
+        let mut s = Stream::new(3);
+        for _ in 0..50 {
+            let v: [f64; 4] = std::array::from_fn(|_| s.signed());
+            let frame = p.frame(&v[2..]);
+            let mut out = vec![0.0; p.outputs()];
+            p.run(&frame, &v[..2], &mut out);
+            for (o, &r) in out.iter().zip(&roots) {
+                assert_eq!(o.to_bits(), g.eval(r, &v).to_bits());
+            }
+            let dual = [Dual64::new(v[0], 1.0), Dual64::new(v[1], 0.0)];
+            let mut dout = vec![Dual64::from(0.0); p.outputs()];
+            p.run(&frame, &dual, &mut dout);
+            for (k, o) in dout[..texts.len()].iter().enumerate() {
+                assert_close!(o.eps, out[texts.len() + k], 1e-14, 1.0);
+            }
+        }
+    }
+}
