@@ -42,6 +42,7 @@ def eig(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     dimensional: bool = False,
     **params: float,
 ) -> dict[str, Any]:
@@ -79,6 +80,7 @@ def simulate(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Integrate the full nonlinear equations from the equilibrium plus the
@@ -102,6 +104,7 @@ def table(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Eigenvalues against one swept parameter, every branch tracked, as
@@ -123,6 +126,7 @@ def trace(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The events along a sweep, as `sailstab trace --json` gives them.
@@ -145,6 +149,7 @@ def map(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """A stability map over two parameters, as `sailstab map --json` gives it.
@@ -158,6 +163,7 @@ def locate_ep(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """Every exceptional point in Γ > 0, as `sailstab locate ep --json`.
@@ -174,6 +180,7 @@ def locate_ep_curve(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The exceptional points in Γ along another parameter, as `sailstab
@@ -189,6 +196,7 @@ def locate_coalescence(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """A coalescence point by Newton, as `sailstab locate coalescence --json`.
@@ -223,6 +231,7 @@ def ensemble(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The Sec. VI ensemble, as `sailstab ensemble --json`.
@@ -242,6 +251,7 @@ def optimize(
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
+    design_route: Optional[str] = None,
     **params: float,
 ) -> dict[str, Any]:
     """The fastest (or, maximize=True, slowest) decay over a box of

@@ -278,6 +278,28 @@ pub struct SailArgs {
     /// the flags above)
     #[arg(long = "set", value_name = "NAME=VALUE", value_parser = name_value, allow_hyphen_values = true)]
     pub set: Vec<(String, f64)>,
+    /// How a design's equations are evaluated: compiled (programs built
+    /// once from the formulas, with exact symbolic derivatives) or
+    /// reference (the formula interpreter through the d'Alembert engine,
+    /// for cross-checks; the same equations, slower)
+    #[arg(long, value_enum, default_value = "compiled", value_name = "ROUTE")]
+    pub design_route: DesignRouteArg,
+}
+
+/// `--design-route`.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, clap::ValueEnum)]
+pub enum DesignRouteArg {
+    Compiled,
+    Reference,
+}
+
+impl From<DesignRouteArg> for sailstab_model::design::compiled::Route {
+    fn from(r: DesignRouteArg) -> Self {
+        match r {
+            DesignRouteArg::Compiled => Self::Compiled,
+            DesignRouteArg::Reference => Self::Reference,
+        }
+    }
 }
 
 impl SailArgs {
@@ -310,6 +332,9 @@ impl SailArgs {
         if self.design.is_some() {
             return Some("--design".into());
         }
+        if self.design_route != DesignRouteArg::Compiled {
+            return Some("--design-route".into());
+        }
         // given(): the named flags first, then every --set.
         let given = self.given();
         if given.len() > self.set.len() {
@@ -328,6 +353,7 @@ impl SailArgs {
             self.design.as_deref(),
             self.given(),
         )
+        .and_then(|r| r.with_design_route(self.design_route.into()))
         .map_err(|e| self.as_typed(e))
         .map(|r| {
             let typed = self

@@ -38,6 +38,7 @@ use sailstab_app::simulate::{simulate as run_simulate, IntegratorRequest, Simula
 use sailstab_app::table::{table as run_table, TableRequest};
 use sailstab_app::trace::{trace as run_trace, TraceRequest};
 use sailstab_app::work::{Silent, Work};
+use sailstab_model::design::compiled::Route;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Kernel;
 use std::path::PathBuf;
@@ -136,8 +137,18 @@ fn sail(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'_, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'_, PyDict>>,
 ) -> PyResult<SailRequest> {
+    let route = match design_route {
+        None | Some("compiled") => Route::Compiled,
+        Some("reference") => Route::Reference,
+        Some(other) => {
+            return Err(PyValueError::new_err(format!(
+                "design_route: '{other}' is not a route (compiled or reference)"
+            )))
+        }
+    };
     let design: Option<PathBuf> = match design.filter(|d| !d.is_none()) {
         None => None,
         Some(d) => Some(
@@ -164,7 +175,10 @@ fn sail(
             given.push((name, number(&key, &v)?));
         }
     }
-    origin.with(given).map_err(app_error)
+    origin
+        .with(given)
+        .and_then(|r| r.with_design_route(route))
+        .map_err(app_error)
 }
 
 /// An axis from the positional sweep arguments.
@@ -370,7 +384,7 @@ fn set_eigenvalues<'py>(
 
 // ------------------------------------------------------------ functions
 
-/// eig(*, model=None, preset=None, design=None, dimensional=False, **params) -> dict
+/// eig(*, model=None, preset=None, design=None, design_route=None, dimensional=False, **params) -> dict
 ///
 /// Linearise a sail about its equilibrium, as `sailstab eig --json` does:
 /// every key of its JSON, with numpy arrays for the numbers.
@@ -387,17 +401,18 @@ fn set_eigenvalues<'py>(
 /// spectral_abscissa {value, radius}, and with dimensional=True
 /// dimensional {eigenvalues, k, gamma, scales, spectral_abscissa_per_s}.
 #[pyfunction]
-#[pyo3(signature = (*, model=None, preset=None, design=None, dimensional=false, **params))]
+#[pyo3(signature = (*, model=None, preset=None, design=None, design_route=None, dimensional=false, **params))]
 fn eig<'py>(
     py: Python<'py>,
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     dimensional: bool,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
     let r = EigRequest {
-        sail: sail("eig", model, preset, design, params)?,
+        sail: sail("eig", model, preset, design, design_route, params)?,
         dimensional,
     };
     let doc = interruptible(py, move |_| run_eig(&r))?;
@@ -514,7 +529,7 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
 }
 
 /// simulate(*, init=None, t_end=None, rtol=None, atol=None, samples=None,
-/// max_steps=None, model=None, preset=None, design=None, **params) -> dict
+/// max_steps=None, model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// Integrate the full nonlinear equations from the equilibrium plus the
 /// offsets `init` ({state name: offset}, names as eig's state_names), as
@@ -529,7 +544,7 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
 /// states {name: array}, W_gamma, E_L, r_H (arrays, None where the model
 /// defines no heat).
 #[pyfunction]
-#[pyo3(signature = (*, init=None, t_end=None, rtol=None, atol=None, samples=None, max_steps=None, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, init=None, t_end=None, rtol=None, atol=None, samples=None, max_steps=None, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn simulate<'py>(
     py: Python<'py>,
@@ -542,9 +557,10 @@ fn simulate<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail("simulate", model, preset, design, params)?;
+    let s = sail("simulate", model, preset, design, design_route, params)?;
     let mut given = Vec::new();
     if let Some(init) = init {
         for (k, v) in init.iter() {
@@ -589,7 +605,7 @@ fn simulate<'py>(
 }
 
 /// table(over, start, stop, *, points=None, log=False, dimensional=False,
-/// model=None, preset=None, design=None, **params) -> dict
+/// model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// Eigenvalues against one swept parameter, every branch tracked, as
 /// `sailstab table --json` gives them (101 points by default).
@@ -601,7 +617,7 @@ fn simulate<'py>(
 /// `pandas.DataFrame(t["branches"], index=t["values"], columns=t["labels"])`
 /// is the table.
 #[pyfunction]
-#[pyo3(signature = (over, start, stop, *, points=None, log=false, dimensional=false, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (over, start, stop, *, points=None, log=false, dimensional=false, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn table<'py>(
     py: Python<'py>,
@@ -614,9 +630,10 @@ fn table<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail("table", model, preset, design, params)?;
+    let s = sail("table", model, preset, design, design_route, params)?;
     let x = axis(
         over,
         start,
@@ -662,7 +679,7 @@ fn table<'py>(
 
 /// trace(over, start, stop, *, points=None, log=False,
 /// coalescence_distance=None, dimensional=False, model=None, preset=None,
-/// design=None, **params) -> dict
+/// design=None, design_route=None, **params) -> dict
 ///
 /// The events along a sweep (exceptional points, coalescences, stability
 /// changes), each refined, as `sailstab trace --json` gives them (101
@@ -672,7 +689,7 @@ fn table<'py>(
 /// parameter, value, lambda (complex128), branches, residual, …}], units
 /// (with dimensional=True).
 #[pyfunction]
-#[pyo3(signature = (over, start, stop, *, points=None, log=false, coalescence_distance=None, dimensional=false, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (over, start, stop, *, points=None, log=false, coalescence_distance=None, dimensional=false, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn trace<'py>(
     py: Python<'py>,
@@ -686,9 +703,10 @@ fn trace<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = sail("trace", model, preset, design, params)?;
+    let s = sail("trace", model, preset, design, design_route, params)?;
     let x = axis(
         over,
         start,
@@ -703,7 +721,7 @@ fn trace<'py>(
 }
 
 /// map(x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None,
-/// x_log=False, y_log=False, model=None, preset=None, design=None,
+/// x_log=False, y_log=False, model=None, preset=None, design=None, design_route=None,
 /// **params) -> dict
 ///
 /// A stability map over two parameters, as `sailstab map --json` gives it
@@ -714,7 +732,7 @@ fn trace<'py>(
 /// unstable_roots, axis_roots, phi_min_printed, k_min_printed, phi_min,
 /// k_min (NaN where the model has no such formula).
 #[pyfunction]
-#[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn map<'py>(
     py: Python<'py>,
@@ -731,9 +749,10 @@ fn map<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail("map", model, preset, design, params)?;
+    let s = sail("map", model, preset, design, design_route, params)?;
     let xa = axis(
         x,
         x_from,
@@ -779,36 +798,37 @@ fn map<'py>(
     Ok(d)
 }
 
-/// locate_ep(*, model=None, preset=None, design=None, **params) -> dict
+/// locate_ep(*, model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// Every exceptional point in Γ > 0 at once, as `sailstab locate ep
 /// --json` gives them. Keys: model, params, points [{gamma, lambda
 /// (complex128), radius, kind, residual}], crossings (the same).
 #[pyfunction]
-#[pyo3(signature = (*, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, model=None, preset=None, design=None, design_route=None, **params))]
 fn locate_ep<'py>(
     py: Python<'py>,
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
     let r = EpRequest {
-        sail: sail("locate_ep", model, preset, design, params)?,
+        sail: sail("locate_ep", model, preset, design, design_route, params)?,
     };
     let doc = interruptible(py, move |_| ep(&r))?;
     to_py(py, &doc)
 }
 
 /// locate_ep_curve(*, x=None, x_from, x_to, points=None, log=False,
-/// model=None, preset=None, design=None, **params) -> dict
+/// model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// The exceptional points in Γ as another parameter (k_ratio by default)
 /// runs from x_from to x_to (21 points by default), as `sailstab locate
 /// ep-curve --json` gives them. Keys: model, x, curve [a row per value],
 /// points [every exceptional point with its row's values].
 #[pyfunction]
-#[pyo3(signature = (*, x_from, x_to, x=None, points=None, log=false, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, x_from, x_to, x=None, points=None, log=false, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn locate_ep_curve<'py>(
     py: Python<'py>,
@@ -820,9 +840,17 @@ fn locate_ep_curve<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = sail("locate_ep_curve", model, preset, design, params)?;
+    let s = sail(
+        "locate_ep_curve",
+        model,
+        preset,
+        design,
+        design_route,
+        params,
+    )?;
     let xa = axis(
         x.unwrap_or(EpCurveRequest::X),
         x_from,
@@ -837,7 +865,7 @@ fn locate_ep_curve<'py>(
 }
 
 /// locate_coalescence(*, near_k_ratio=None, near_k=None, near_gamma=None,
-/// model=None, preset=None, design=None, **params) -> dict
+/// model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// A coalescence point (a complex double root in the (k, Γ) plane) by
 /// Newton, as `sailstab locate coalescence --json` gives it. Keys: model,
@@ -845,7 +873,7 @@ fn locate_ep_curve<'py>(
 /// start {k, gamma, lambda}, cluster {re, im, radius, multiplicity},
 /// double_root_confirmed.
 #[pyfunction]
-#[pyo3(signature = (*, near_k_ratio=None, near_k=None, near_gamma=None, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, near_k_ratio=None, near_k=None, near_gamma=None, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn locate_coalescence<'py>(
     py: Python<'py>,
@@ -855,9 +883,17 @@ fn locate_coalescence<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyAny>> {
-    let s = sail("locate_coalescence", model, preset, design, params)?;
+    let s = sail(
+        "locate_coalescence",
+        model,
+        preset,
+        design,
+        design_route,
+        params,
+    )?;
     let r = CoalescenceRequest::new(s, near_k, near_k_ratio, near_gamma).map_err(app_error)?;
     let doc = interruptible(py, move |_| coalescence(&r))?;
     to_py(py, &doc)
@@ -913,7 +949,7 @@ fn design_check<'py>(
 
 /// ensemble(*, vary=None, values=None, ranges=None, ic=None,
 /// ic_points=None, ic_max=None, t_end=None, rtol=None, atol=None,
-/// max_steps=None, model=None, preset=None, design=None, **params) -> dict
+/// max_steps=None, model=None, preset=None, design=None, design_route=None, **params) -> dict
 ///
 /// The Sec. VI ensemble (the paper's design by default: 84,035
 /// trajectories, minutes on a laptop), as `sailstab ensemble --json`
@@ -928,7 +964,7 @@ fn design_check<'py>(
 /// QUANTITY: {p5, p25, p50, p75, p95, count, flagged, undefined: arrays
 /// over the groups, NaN where undefined}}.
 #[pyfunction]
-#[pyo3(signature = (*, vary=None, values=None, ranges=None, ic=None, ic_points=None, ic_max=None, t_end=None, rtol=None, atol=None, max_steps=None, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, vary=None, values=None, ranges=None, ic=None, ic_points=None, ic_max=None, t_end=None, rtol=None, atol=None, max_steps=None, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn ensemble<'py>(
     py: Python<'py>,
@@ -945,9 +981,10 @@ fn ensemble<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail("ensemble", model, preset, design, params)?;
+    let s = sail("ensemble", model, preset, design, design_route, params)?;
     let range_list = range_dict("ranges", ranges)?;
     let options = EnsembleOptions {
         vary: vary
@@ -1006,7 +1043,7 @@ fn ensemble<'py>(
 }
 
 /// optimize(*, vary, maximize=False, objective="spectral_abscissa",
-/// starts=None, seed=None, tol=None, model=None, preset=None, design=None,
+/// starts=None, seed=None, tol=None, model=None, preset=None, design=None, design_route=None,
 /// **params) -> dict
 ///
 /// The point of a box where the decay is fastest (the least spectral
@@ -1026,7 +1063,7 @@ fn ensemble<'py>(
 /// restarts, termination}], scan {points, best, value}, model, params,
 /// symbols, objective, sense, seed, tol, vary.
 #[pyfunction]
-#[pyo3(signature = (*, vary, maximize=false, objective="spectral_abscissa", starts=None, seed=None, tol=None, model=None, preset=None, design=None, **params))]
+#[pyo3(signature = (*, vary, maximize=false, objective="spectral_abscissa", starts=None, seed=None, tol=None, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn optimize<'py>(
     py: Python<'py>,
@@ -1039,9 +1076,10 @@ fn optimize<'py>(
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
+    design_route: Option<&str>,
     params: Option<&Bound<'py, PyDict>>,
 ) -> PyResult<Bound<'py, PyDict>> {
-    let s = sail("optimize", model, preset, design, params)?;
+    let s = sail("optimize", model, preset, design, design_route, params)?;
     let vary = vary
         .cast::<PyDict>()
         .map_err(|_| type_error("vary: expected a dict {name: (lo, hi) or (lo, hi, \"log\")}"))?;

@@ -309,6 +309,16 @@ def test_a_design_edited_between_calls_is_read_anew(tmp_path):
     assert sailstab.eig(design=f)["params"]["ell"] == 0.37
 
 
+def test_the_design_route_is_chosen_by_keyword():
+    fast = sailstab.eig(design=PENDULUM)
+    slow = sailstab.eig(design=PENDULUM, design_route="reference")
+    np.testing.assert_allclose(slow["char_poly"], fast["char_poly"], rtol=1e-12)
+    with pytest.raises(ValueError, match="compiled or reference"):
+        sailstab.eig(design=PENDULUM, design_route="fast")
+    with pytest.raises(ValueError, match="design files"):
+        sailstab.eig(design_route="reference")
+
+
 def test_the_cli_s_absence_skips_with_a_reason(monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "BIN", "/nonexistent/sailstab")
     with pytest.raises(pytest.skip.Exception, match="cargo build --release"):

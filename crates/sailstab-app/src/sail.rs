@@ -4,6 +4,7 @@
 
 use crate::error::{usage, AppError};
 use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
+use sailstab_model::design::compiled::Route;
 use sailstab_model::design::file::Design;
 use sailstab_model::presets::preset;
 use std::path::Path;
@@ -86,6 +87,27 @@ impl SailRequest {
         let preset: Vec<(String, f64)> =
             self.settings[..self.settings.len() - self.given.len()].to_vec();
         SailRequest::over(self.origin, preset, all)
+    }
+
+    /// The same sail with a design's equations evaluated by `route`
+    /// (`Route::Reference`: the formula interpreter, for cross-checks).
+    /// Refused for a built-in model unless `route` is the default.
+    pub fn with_design_route(mut self, route: Route) -> Result<SailRequest, AppError> {
+        match (
+            self.origin.with_design_route(route),
+            self.spec.with_design_route(route),
+        ) {
+            (Some(origin), Some(spec)) => {
+                self.origin = origin;
+                self.spec = spec;
+                Ok(self)
+            }
+            _ if route == Route::Compiled => Ok(self),
+            _ => Err(usage(
+                "--design-route applies to design files (--design): the built-in models have \
+                 one route",
+            )),
+        }
     }
 
     /// The sail of an already read design file with the values given.

@@ -317,6 +317,19 @@ impl SailSpec {
         SailSpec(Spec::Design(design, values))
     }
 
+    /// The same design with its equations evaluated by `route` (the
+    /// compiled programs or the reference interpreter); `None` for a
+    /// built-in model.
+    pub fn with_design_route(&self, route: crate::design::compiled::Route) -> Option<SailSpec> {
+        match &self.0 {
+            Spec::Design(d, values) => {
+                let design = Arc::new(Design::clone(d).with_route(route));
+                Some(SailSpec(Spec::Design(design, values.clone())))
+            }
+            _ => None,
+        }
+    }
+
     /// The built-in model, if it is one (not a design).
     pub fn model(&self) -> Option<Model> {
         match self.0 {
