@@ -13,6 +13,10 @@
 #   table k        `table --over k --points 100000` (a linearisation per
 #                  point for the design; the closed form for the MM model,
 #                  the AD route through the hand-typed equations for MA)
+#   simulate       one trajectory, x = θ = ẋ = θ̇ = 0.15 off the
+#                  equilibrium to t = 1000 (the process's own time,
+#                  `--timing --timing-runs 10`), and the same on the
+#                  reference route (`--design-route reference`)
 # Every table is written to /dev/shm, one thread.
 set -euo pipefail
 sailstab=${1:-target/release/sailstab}
@@ -50,6 +54,22 @@ row() {
     rm -f "$a" "$b"
 }
 
+# The milliseconds `simulate "$@" --timing` reports.
+sim_ms() {
+    "$sailstab" simulate "$@" --init x=0.15 --init theta=0.15 --init vx=0.15 --init vtheta=0.15 \
+        --t-end 1000 --timing --timing-runs 10 --output /dev/shm/design_ratio.json 2>&1 |
+        sed -n 's/.*simulate took \([0-9.]*\) ms.*/\1/p'
+}
+
+sim_row() {
+    local model=$1 a b c
+    a=$(sim_ms --model "$model")
+    b=$(sim_ms --design "data/designs/$model.toml")
+    c=$(sim_ms --design "data/designs/$model.toml" --design-route reference)
+    printf '%-12s %-3s built-in %8.3f ms design %8.3f ms ratio %6.2f  (reference route %8.3f ms, ratio %6.2f)\n' \
+        simulate "$model" "$a" "$b" "$(echo "$b / $a" | bc -l)" "$c" "$(echo "$c / $a" | bc -l)"
+}
+
 echo "# $(date -u +%F) $(git rev-parse --short HEAD) best of $runs, one thread"
 row eig mm
 row eig ma
@@ -57,4 +77,5 @@ row "table gamma" mm --over gamma --from 1e-4 --to 1 --log --points 100000
 row "table gamma" ma --over gamma --from 1e-4 --to 1 --log --points 100000
 row "table k" mm --over k --from 0.004 --to 0.1 --points 100000
 row "table k" ma --over k --from 0.5 --to 2 --points 100000
-rm -f /dev/shm/design_ratio.csv
+sim_row mm
+rm -f /dev/shm/design_ratio.csv /dev/shm/design_ratio.json

@@ -215,8 +215,8 @@ fn equations(d: &Design, g: &mut Graph) -> Equations {
         }
     }
     for force in &d.forces {
-        for c in 0..2 {
-            let t = g.formula(&force.f[c], input);
+        for (c, formula) in force.f.iter().enumerate() {
+            let t = g.formula(formula, input);
             f[force.mass][c] = g.add(f[force.mass][c], t);
         }
     }

@@ -470,15 +470,12 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
     }
     let mut done = vec![false; n];
     let mut groups = Vec::new();
-    loop {
-        let Some(k) = KINDS
-            .iter()
-            .copied()
-            .filter(|k| ready.get(k).is_some_and(|v| !v.is_empty()))
-            .max_by_key(|k| (ready[k].len(), std::cmp::Reverse(*k)))
-        else {
-            break;
-        };
+    while let Some(k) = KINDS
+        .iter()
+        .copied()
+        .filter(|k| ready.get(k).is_some_and(|v| !v.is_empty()))
+        .max_by_key(|k| (ready[k].len(), std::cmp::Reverse(*k)))
+    {
         let mut batch = ready.remove(&k).unwrap_or_default();
         batch.sort_unstable();
         let mut items: Vec<Vec<Id>> = Vec::new();
