@@ -239,7 +239,31 @@ pub struct Design {
     /// a cross-check asks for the reference).
     pub route: Route,
     /// The compiled programs, built on first use.
-    compiled: OnceLock<Arc<Compiled>>,
+    compiled: Cache<Arc<Compiled>>,
+}
+
+/// A value computed on first use from the rest of its owner, so that it
+/// takes no part in the owner's equality (a design compiled and the same
+/// design not yet compiled are equal).
+#[derive(Debug, Clone)]
+struct Cache<T>(OnceLock<T>);
+
+impl<T> Default for Cache<T> {
+    fn default() -> Self {
+        Cache(OnceLock::new())
+    }
+}
+
+impl<T> PartialEq for Cache<T> {
+    fn eq(&self, _: &Self) -> bool {
+        true
+    }
+}
+
+impl<T> Cache<T> {
+    fn get_or_init(&self, f: impl FnOnce() -> T) -> &T {
+        self.0.get_or_init(f)
+    }
 }
 
 /// The printed closed forms, as formulas or as values at a point.
@@ -662,7 +686,7 @@ impl Design {
             start,
             printed,
             route: Route::Compiled,
-            compiled: OnceLock::new(),
+            compiled: Cache::default(),
         })
     }
 
@@ -768,9 +792,9 @@ impl Design {
         Ok(Bound {
             masses: masses.to_vec(),
             start: start.to_vec(),
-            printed: OnceLock::new(),
+            printed: Cache::default(),
             frames: (self.route == Route::Compiled).then(|| self.compiled().frames(values)),
-            formulas: OnceLock::new(),
+            formulas: Cache::default(),
         })
     }
 
@@ -850,10 +874,10 @@ struct Bound {
     start: Vec<f64>,
     /// The printed forms, evaluated on first use (only the commands that
     /// compare them read them).
-    printed: OnceLock<Printed<f64>>,
+    printed: Cache<Printed<f64>>,
     /// The compiled programs' parameter parts (on the compiled route).
     frames: Option<Frames>,
-    formulas: OnceLock<Formulas>,
+    formulas: Cache<Formulas>,
 }
 
 /// A design's formulas at one parameter point (slots: the coordinates,

@@ -558,4 +558,28 @@ mod tests {
             }
         }
     }
+
+    /// A program with more live values than 256 registers runs on the
+    /// heap, with the same values.
+    #[test]
+    fn a_large_program_runs_in_more_registers() {
+        let mut g = Graph::new();
+        let (x, v) = (g.input(0), g.input(1));
+        let outputs: Vec<Id> = (0..300)
+            .map(|i| {
+                let c = g.constant(1.0 + f64::from(i) / 300.0);
+                let t = g.mul(x, c);
+                let s = g.un(Un::Sin, t);
+                g.add(s, v)
+            })
+            .collect();
+        let p = Program::new(&g, 2, &outputs);
+        assert!(p.registers() > 256, "{} registers", p.registers());
+        let state: [f64; 2] = [0.3, -0.7];
+        let mut out = vec![0.0f64; p.outputs()];
+        p.run(&p.frame(&[]), &state, &mut out);
+        for (o, &r) in out.iter().zip(&outputs) {
+            assert_eq!(o.to_bits(), g.eval(r, &state).to_bits());
+        }
+    }
 }
