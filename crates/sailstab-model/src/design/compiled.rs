@@ -180,9 +180,9 @@ fn equations(d: &Design, g: &mut Graph) -> Equations {
             })
         })
         .collect();
-    // The point forces: the mirrors' laser force, then the listed ones.
-    let zero = g.constant(0.0);
-    let mut f: Vec<[Id; 2]> = vec![[zero; 2]; d.masses.len()];
+    // The point forces: the mirrors' laser force, then the listed ones
+    // (each total summed pairwise at the end, as every sum here).
+    let mut f_terms: Vec<[Vec<Id>; 2]> = vec![[Vec::new(), Vec::new()]; d.masses.len()];
     let beam_at = |g: &mut Graph, x: Id, rest: bool| {
         g.formula(&d.beam, |g, s| {
             if s == slots {
@@ -209,52 +209,57 @@ fn equations(d: &Design, g: &mut Graph) -> Equations {
         let k = g.mul(k, n[1]);
         let k = g.mul(k, n[1]);
         let k = g.neg(k);
-        for c in 0..2 {
-            let t = g.mul(k, n[c]);
-            f[m.mass][c] = g.add(f[m.mass][c], t);
+        for (c, terms) in f_terms[m.mass].iter_mut().enumerate() {
+            terms.push(g.mul(k, n[c]));
         }
     }
     for force in &d.forces {
         for (c, formula) in force.f.iter().enumerate() {
             let t = g.formula(formula, input);
-            f[force.mass][c] = g.add(f[force.mass][c], t);
+            f_terms[force.mass][c].push(t);
         }
     }
-    let mut force: Vec<Id> = vec![zero; q];
+    let f: Vec<[Id; 2]> = f_terms
+        .into_iter()
+        .map(|[x, y]| [g.sum(x), g.sum(y)])
+        .collect();
+    let mut force_terms: Vec<Vec<Id>> = vec![Vec::new(); q];
     for (k, gen) in &d.generalised {
         let t = g.formula(gen, input);
-        force[*k] = g.add(force[*k], t);
+        force_terms[*k].push(t);
     }
-    let mut mass: Vec<Id> = vec![zero; q * (q + 1) / 2];
+    let mut mass_terms: Vec<Vec<Id>> = vec![Vec::new(); q * (q + 1) / 2];
     for i in 0..d.masses.len() {
         let load: [Id; 2] = std::array::from_fn(|c| {
             let t = g.mul(h[i][c], masses[i]);
             g.sub(f[i][c], t)
         });
-        for a in 0..q {
+        for (a, terms) in force_terms.iter_mut().enumerate() {
             let (x, y) = (g.mul(jac[i][0][a], load[0]), g.mul(jac[i][1][a], load[1]));
-            let t = g.add(x, y);
-            force[a] = g.add(force[a], t);
+            terms.push(g.add(x, y));
         }
         for (e, (a, b)) in upper(q).enumerate() {
             let x = g.mul(jac[i][0][a], jac[i][0][b]);
             let y = g.mul(jac[i][1][a], jac[i][1][b]);
             let t = g.add(x, y);
-            let t = g.mul(t, masses[i]);
-            mass[e] = g.add(mass[e], t);
+            mass_terms[e].push(g.mul(t, masses[i]));
         }
     }
+    let force: Vec<Id> = force_terms.into_iter().map(|t| g.sum(t)).collect();
+    let mass: Vec<Id> = mass_terms.into_iter().map(|t| g.sum(t)).collect();
     let dissipated = d.dissipated.as_ref().map(|p| g.formula(p, input));
     let intercepted = (!d.mirrors.is_empty()).then(|| {
-        let mut total = zero;
+        let mut terms = Vec::new();
         for m in &d.mirrors {
             let ny = g.formula(&m.normal[1], at_rest);
             let intensity = beam_at(g, positions[m.mass][0], true);
             let ny = g.neg(ny);
-            let t = g.mul(intensity, ny);
-            total = g.add(total, t);
+            terms.push(g.mul(intensity, ny));
         }
-        total
+        // From the left, as the reference adds them: the powers agree bit
+        // for bit.
+        let zero = g.constant(0.0);
+        terms.into_iter().fold(zero, |s, t| g.add(s, t))
     });
     Equations {
         mass,

@@ -271,10 +271,25 @@ impl Graph {
         self.intern(Node::PowF(a, e))
     }
 
-    /// The sum of `terms` from the left, as a loop `s += t` from 0 sums.
+    /// The sum of `terms`, pairwise (a balanced tree: its depth grows with
+    /// the logarithm of the count, so that a program runs more of its
+    /// additions side by side); 0 for none.
     pub fn sum(&mut self, terms: impl IntoIterator<Item = Id>) -> Id {
-        let zero = self.constant(0.0);
-        terms.into_iter().fold(zero, |s, t| self.add(s, t))
+        let mut level: Vec<Id> = terms.into_iter().collect();
+        if level.is_empty() {
+            return self.constant(0.0);
+        }
+        while level.len() > 1 {
+            level = level
+                .chunks(2)
+                .map(|p| match *p {
+                    [a, b] => self.add(a, b),
+                    [a] => a,
+                    _ => unreachable!("chunks of two"),
+                })
+                .collect();
+        }
+        level[0]
     }
 
     /// The formula `f` with its slot i read from the node `slot(i)`.

@@ -12,9 +12,11 @@
 //! multiplications) whose operands are all ready when the run starts, so
 //! that the evaluation dispatches once per batch, not once per operation,
 //! and the operations of a batch, independent of each other, overlap in
-//! the processor. The schedule is greedy: of the operations whose
-//! operands are computed, all those of the most common kind form the next
-//! batch. sin and cos of one argument are computed together (`sin_cos`).
+//! the processor. The schedule is a list schedule along the critical
+//! path: of the operations whose operands are computed, all those of the
+//! kind of the one with the longest chain after it form the next batch
+//! (`mm.toml`'s q̈: 213 operations, 16 deep, in 25 batches). sin and cos
+//! of one argument are computed together (`sin_cos`).
 //! The body's registers are reused once a value is dead (the last read
 //! of each value is known ahead), so a program of some hundred nodes runs
 //! in a few dozen registers on the stack.
@@ -441,8 +443,9 @@ impl Program {
 }
 
 /// The body's nodes in batches: (kind, items), an item one node or a
-/// (sin, cos) pair of one argument. Greedy: of the ready nodes, those of
-/// the most common kind go next (ties to the first in [`KINDS`]).
+/// (sin, cos) pair of one argument. Of the ready nodes, those of the kind
+/// of the tallest (the longest chain of readers after it) go next; ties
+/// to the kind with more ready, then to the first in [`KINDS`].
 fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<Vec<Id>>)> {
     let n = nodes.len();
     let mut waiting = vec![0u32; n];
@@ -470,11 +473,25 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
     }
     let mut done = vec![false; n];
     let mut groups = Vec::new();
+    // Each node's height: the longest chain of body nodes from it to the
+    // end (its readers come after it).
+    let mut height = vec![0u32; n];
+    for id in (0..n).rev().filter(|&id| in_body(id)) {
+        height[id] = 1 + readers[id]
+            .iter()
+            .map(|&r| height[r as usize])
+            .max()
+            .unwrap_or(0);
+    }
     while let Some(k) = KINDS
         .iter()
         .copied()
         .filter(|k| ready.get(k).is_some_and(|v| !v.is_empty()))
-        .max_by_key(|k| (ready[k].len(), std::cmp::Reverse(*k)))
+        .max_by_key(|k| {
+            let v = &ready[k];
+            let tallest = v.iter().map(|&id| height[id as usize]).max().unwrap_or(0);
+            (tallest, v.len(), std::cmp::Reverse(*k))
+        })
     {
         let mut batch = ready.remove(&k).unwrap_or_default();
         batch.sort_unstable();
