@@ -164,6 +164,27 @@ fn a_symlink_keeps_pointing_at_its_target_which_is_replaced() {
     assert!(leftovers(&dir).is_empty());
 }
 
+/// A file in /dev/shm (tmpfs) is a file: a shorter output replaces a
+/// longer one whole, with no tail of the old left behind.
+#[test]
+fn a_file_in_dev_shm_is_replaced_whole() {
+    let dir = std::path::Path::new("/dev/shm");
+    if !dir.is_dir() {
+        return;
+    }
+    let path = dir.join(format!("sailstab-test-{}.csv", std::process::id()));
+    let p = path.to_str().unwrap();
+    std::fs::write(&path, "old\n".repeat(1000)).unwrap();
+    let mut a = TABLE.to_vec();
+    a.extend(["--output", p]);
+    let run = sailstab(&a);
+    let text = std::fs::read_to_string(&path).unwrap();
+    let _ = std::fs::remove_file(&path);
+    assert_eq!(run.status, 0, "{}", run.stderr);
+    assert!(text.starts_with("gamma,re1,im1"), "{text}");
+    assert_eq!(text.lines().count(), 10, "{text}");
+}
+
 #[test]
 fn a_named_pipe_is_written_into_not_replaced() {
     let dir = scratch("fifo");

@@ -290,9 +290,10 @@ impl Sink {
 }
 
 /// Paths that name a stream rather than a file (`/dev/stdout` resolves to
-/// whatever fd 1 is, which may be a regular file the shell opened).
+/// whatever fd 1 is, which may be a regular file the shell opened). Files
+/// in /dev/shm (a tmpfs of ordinary files) are files: replaced whole.
 fn is_special(path: &Path) -> bool {
-    path.starts_with("/dev") || path.starts_with("/proc")
+    (path.starts_with("/dev") && !path.starts_with("/dev/shm")) || path.starts_with("/proc")
 }
 
 fn written(path: &Path, e: io::Error) -> AppError {

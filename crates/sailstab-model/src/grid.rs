@@ -1,8 +1,10 @@
 //! The values of a swept parameter: `n` points from `from` to `to`, evenly
 //! spaced or evenly in the logarithm ([`Spacing`]), the ends exactly as
-//! given and, on a logarithmic grid between powers of ten, the points that
-//! fall on a decade exactly 10^k. The one grid of every sweep, map and
-//! ensemble.
+//! given; on a logarithmic grid between powers of ten, the points that
+//! fall on a decade exactly 10^k; on an even grid between two short
+//! decimals, a point whose exact value is a decimal as that decimal (0.1
+//! to 0.4 in 7 points is 0.1, 0.15, …, 0.3, 0.35, 0.4, not
+//! 0.30000000000000004). The one grid of every sweep, map and ensemble.
 
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -66,6 +68,23 @@ pub fn spaced(from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>
         (true, Some(p), Some(q)) => Some((p, q)),
         _ => None,
     };
+    // The ends as integers over one power of ten, where both are short
+    // decimals: from = f/10^d, to = t/10^d.
+    let decimal = match (log, short_decimal(from), short_decimal(to)) {
+        (false, Some((f, a)), Some((t, b))) => {
+            let d = a.max(b);
+            Some((f * 10i128.pow(d - a), t * 10i128.pow(d - b), d))
+        }
+        _ => None,
+    };
+    // n − 1 without its factors 2 and 5: 10^e supplies only those, so the
+    // rest must divide a point's numerator for it to be a decimal.
+    let mut odd = (n.max(2) - 1) as i128;
+    for p in [2, 5] {
+        while odd % p == 0 {
+            odd /= p;
+        }
+    }
     Ok((0..n)
         .map(|i| {
             if i == 0 {
@@ -81,6 +100,20 @@ pub fn spaced(from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>
                     return exact_power_of_ten(p + (num / den) as i32);
                 }
             }
+            if let Some((f, to_int, d)) = decimal {
+                // Exactly (f(n − 1 − i) + t·i) / ((n − 1) 10^d).
+                // A decimal where num·10^e / (n − 1) is whole for some e.
+                let (m, i) = ((n - 1) as i128, i as i128);
+                let num = f * (m - i) + to_int * i;
+                let mut scaled = (num % odd == 0).then_some(num);
+                for e in 0..=12 {
+                    match scaled {
+                        Some(v) if v % m == 0 => return decimal_value(v / m, d + e),
+                        Some(v) => scaled = v.checked_mul(10),
+                        None => break,
+                    }
+                }
+            }
             if log {
                 (from.ln() + t * (to.ln() - from.ln())).exp()
             } else {
@@ -88,6 +121,29 @@ pub fn spaced(from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>
             }
         })
         .collect())
+}
+
+/// `x` as f·10^−d with integers, where its shortest decimal form has at
+/// most 15 significant digits and no exponent (`0.15` is (15, 2)).
+fn short_decimal(x: f64) -> Option<(i128, u32)> {
+    let text = format!("{x}");
+    if text.contains(['e', 'E']) || text.len() > 18 {
+        return None;
+    }
+    let (whole, frac) = text.split_once('.').unwrap_or((&text, ""));
+    let digits: String = whole.chars().chain(frac.chars()).collect();
+    let significant = digits.trim_start_matches(['-', '0']).len();
+    (significant <= 15)
+        .then(|| digits.parse::<i128>().ok().map(|v| (v, frac.len() as u32)))
+        .flatten()
+}
+
+/// The f64 nearest to v·10^−d (the value of that decimal literal).
+fn decimal_value(v: i128, d: u32) -> f64 {
+    let sign = if v < 0 { "-" } else { "" };
+    let digits = format!("{:0>width$}", v.unsigned_abs(), width = d as usize + 1);
+    let (whole, frac) = digits.split_at(digits.len() - d as usize);
+    format!("{sign}{whole}.{frac}0").parse().unwrap_or(f64::NAN)
 }
 
 /// 10^k correctly rounded (the value of the literal `1e{k}`).
@@ -118,6 +174,32 @@ mod tests {
             vec![2.0, 1.5, 1.0]
         );
         assert_eq!(spaced(5.0, 5.0, 1, Spacing::Log).unwrap(), vec![5.0]);
+    }
+
+    /// Between short decimals, the points that are decimals exactly are
+    /// those decimals (where plain arithmetic gives 0.30000000000000004);
+    /// the others are computed as before.
+    #[test]
+    fn decimal_steps_are_decimals() {
+        let g = spaced(0.1, 0.4, 7, Spacing::Linear).unwrap();
+        assert_eq!(g, vec![0.1, 0.15, 0.2, 0.25, 0.3, 0.35, 0.4]);
+        let h = spaced(0.0, 0.3, 4, Spacing::Linear).unwrap();
+        assert_eq!(h, vec![0.0, 0.1, 0.2, 0.3]);
+        let n = spaced(-0.5, 0.25, 4, Spacing::Linear).unwrap();
+        assert_eq!(n, vec![-0.5, -0.25, 0.0, 0.25]);
+        assert_eq!(
+            spaced(1.05, 1.2, 4, Spacing::Linear).unwrap(),
+            vec![1.05, 1.1, 1.15, 1.2]
+        );
+        // A third is no decimal: from + t(to − from), as before.
+        let t = spaced(0.0, 1.0, 4, Spacing::Linear).unwrap();
+        assert_eq!(t[1], 1.0 / 3.0);
+        // Ends that are not short decimals: unchanged arithmetic.
+        let p = spaced(0.0, std::f64::consts::PI, 3, Spacing::Linear).unwrap();
+        assert_eq!(p[1], std::f64::consts::PI / 2.0);
+        assert_eq!(decimal_value(-5, 3), -0.005);
+        assert_eq!(short_decimal(0.15), Some((15, 2)));
+        assert_eq!(short_decimal(1e-30), None);
     }
 
     #[test]
