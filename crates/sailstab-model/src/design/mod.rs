@@ -13,3 +13,4 @@ pub mod file;
 pub mod graph;
 pub mod program;
 pub mod sail;
+pub mod table;
