@@ -67,6 +67,38 @@ pub struct BoundaryCheck {
     pub confirmed: bool,
 }
 
+/// A mirror's response table, as `design check` lists it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableJson {
+    /// The file, as the design names it.
+    pub file: String,
+    pub rows: usize,
+    pub angles: usize,
+    /// [first, last] angle (rad).
+    pub angle_range: [f64; 2],
+    /// The wavelengths, on a two-axis table.
+    pub wavelengths: Option<usize>,
+    pub wavelength_range: Option<[f64; 2]>,
+    /// The spline of every other point against the points it leaves out
+    /// (largest difference in f_x or f_y); the table's own interpolation
+    /// error is about 1/16 of it. `None` below 7 points on every axis.
+    pub half_resolution_error: Option<f64>,
+    /// Where the mirrors read it at the equilibrium.
+    pub reads: Vec<TableReadJson>,
+}
+
+/// Where a mirror reads its table at the equilibrium.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct TableReadJson {
+    /// 1-based, in the file's order.
+    pub mirror: usize,
+    pub angle: f64,
+    pub wavelength: Option<f64>,
+    /// The read's place in the angle range, 0 at its first angle, 1 at
+    /// its last.
+    pub angle_fraction: f64,
+}
+
 /// The relative distance from a printed boundary at which the verdicts on
 /// its two sides are taken.
 pub const BOUNDARY_STEP: f64 = 1e-4;
@@ -91,6 +123,9 @@ pub struct DesignDocument {
     /// The same at the equilibrium.
     pub at_equilibrium: PointReport,
     pub boundaries: Vec<BoundaryCheck>,
+    /// The mirrors' response tables.
+    #[serde(default)]
+    pub tables: Vec<TableJson>,
     /// The linearisation, as `eig` reports it.
     pub eig: EigDocument,
 }
@@ -134,6 +169,34 @@ pub fn design_check(r: &DesignCheckRequest) -> Result<DesignDocument, AppError> 
             confirmed: below != above,
         });
     }
+    let reads = d.table_reads(&eig.equilibrium.equilibrium.state);
+    let tables = design
+        .tables()
+        .iter()
+        .enumerate()
+        .map(|(i, t)| {
+            let (lo, hi) = t.angle_range();
+            TableJson {
+                file: t.origin.clone(),
+                rows: t.rows,
+                angles: t.angles.len(),
+                angle_range: [lo, hi],
+                wavelengths: t.wavelengths.as_ref().map(Vec::len),
+                wavelength_range: t.wavelength_range().map(|(a, b)| [a, b]),
+                half_resolution_error: t.half_resolution_error(),
+                reads: reads
+                    .iter()
+                    .filter(|r| r.table == i)
+                    .map(|r| TableReadJson {
+                        mirror: r.mirror,
+                        angle: r.angle,
+                        wavelength: r.wavelength,
+                        angle_fraction: (r.angle - lo) / (hi - lo),
+                    })
+                    .collect(),
+            }
+        })
+        .collect();
     Ok(DesignDocument {
         file: design.origin.clone(),
         name: design.name.to_string(),
@@ -171,6 +234,7 @@ pub fn design_check(r: &DesignCheckRequest) -> Result<DesignDocument, AppError> 
         start: d.start_report(),
         at_equilibrium,
         boundaries,
+        tables,
         eig,
     })
 }
@@ -238,6 +302,37 @@ impl fmt::Display for DesignDocument {
                 "not defined"
             }
         )?;
+        for t in &self.tables {
+            write!(
+                f,
+                "table {}: {} rows, {} angles in [{:.6}, {:.6}] rad",
+                t.file, t.rows, t.angles, t.angle_range[0], t.angle_range[1]
+            )?;
+            if let (Some(n), Some([a, b])) = (t.wavelengths, t.wavelength_range) {
+                write!(f, " x {n} wavelengths in [{a:.6e}, {b:.6e}]")?;
+            }
+            match t.half_resolution_error {
+                Some(e) => writeln!(
+                    f,
+                    "; at half resolution it errs by {e:.2e} (its own error about {:.1e})",
+                    e / 16.0
+                )?,
+                None => writeln!(f, "; too few points for an error estimate")?,
+            }
+            for r in &t.reads {
+                write!(
+                    f,
+                    "  mirror {} reads it at the equilibrium at angle {:.6} ({:.1} % into its range)",
+                    r.mirror,
+                    r.angle,
+                    100.0 * r.angle_fraction
+                )?;
+                match r.wavelength {
+                    Some(w) => writeln!(f, ", wavelength {w:.6e}")?,
+                    None => writeln!(f)?,
+                }
+            }
+        }
         writeln!(f, "start of the equilibrium search:")?;
         point(f, &self.coordinates, &self.start)?;
         let eq = &self.eig.equilibrium.equilibrium;

@@ -27,7 +27,7 @@
 //! every shipped design.
 
 use super::file::Design;
-use super::graph::{Graph, Id};
+use super::graph::{Bin, Graph, Id, Read};
 use super::program::Program;
 use crate::sail::Scalar;
 
@@ -204,13 +204,37 @@ fn equations(d: &Design, g: &mut Graph) -> Equations {
             Some(s) => g.formula(s, input),
             None => g.constant(1.0),
         };
-        // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
-        let k = g.mul(scale, intensity);
-        let k = g.mul(k, n[1]);
-        let k = g.mul(k, n[1]);
-        let k = g.neg(k);
-        for (c, terms) in f_terms[m.mass].iter_mut().enumerate() {
-            terms.push(g.mul(k, n[c]));
+        match &m.response {
+            // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
+            None => {
+                let k = g.mul(scale, intensity);
+                let k = g.mul(k, n[1]);
+                let k = g.mul(k, n[1]);
+                let k = g.neg(k);
+                for (c, terms) in f_terms[m.mass].iter_mut().enumerate() {
+                    terms.push(g.mul(k, n[c]));
+                }
+            }
+            // F = s Ī(x) (f_x(ϑ), f_y(ϑ)), ϑ = atan2(n_x, −n_y).
+            Some(r) => {
+                let minus_ny = g.neg(n[1]);
+                let angle = g.bin(Bin::Atan2, n[0], minus_ny);
+                let lambda = match &r.wavelength {
+                    Some(w) => g.formula(w, input),
+                    None => g.constant(0.0),
+                };
+                let k = g.mul(scale, intensity);
+                for (c, terms) in f_terms[m.mass].iter_mut().enumerate() {
+                    let read = Read {
+                        table: r.table as u16,
+                        comp: c as u8,
+                        da: 0,
+                        dw: 0,
+                    };
+                    let f = g.table(read, angle, lambda);
+                    terms.push(g.mul(k, f));
+                }
+            }
         }
     }
     for force in &d.forces {
@@ -287,7 +311,8 @@ fn every_formula(d: &Design, g: &mut Graph) -> Vec<Id> {
         all.push(g.formula(&m.y, at_rest));
     }
     for m in &d.mirrors {
-        for f in m.normal.iter().chain(&m.scale) {
+        let wavelength = m.response.iter().flat_map(|r| &r.wavelength);
+        for f in m.normal.iter().chain(&m.scale).chain(wavelength) {
             all.push(g.formula(f, at_rest));
         }
     }
@@ -313,7 +338,7 @@ impl Compiled {
     /// Compiles a design's equations.
     pub fn new(d: &Design) -> Compiled {
         let q = d.coordinates.len();
-        let mut g = Graph::new();
+        let mut g = Graph::with_tables(d.tables.clone());
         let eq = equations(d, &mut g);
         let mut motion: Vec<Id> = eq.mass.iter().chain(&eq.force).copied().collect();
         motion.extend(eq.dissipated.iter().chain(&eq.intercepted));

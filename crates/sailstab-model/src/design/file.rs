@@ -11,6 +11,7 @@
 
 use super::compiled::{Compiled, Frames, Route};
 use super::expr::{line_col, Formula, FormulaError};
+use super::table::Table;
 use crate::any::{ParamInfo, UnitKind};
 use crate::dalembert::{Geometry, Vec2};
 use crate::error::{ParamError, StateError};
@@ -122,6 +123,19 @@ struct RawMirror {
     normal: [Spanned<String>; 2],
     #[serde(default)]
     scale: Option<Spanned<String>>,
+    #[serde(default)]
+    response: Option<RawResponse>,
+}
+
+/// A mirror's optical response from a table, in place of the ideal law.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct RawResponse {
+    /// The CSV file, relative to the design file.
+    table: Spanned<String>,
+    /// The wavelength it is read at (a two-axis table's), a formula.
+    #[serde(default)]
+    wavelength: Option<Spanned<String>>,
 }
 
 #[derive(Deserialize)]
@@ -193,6 +207,16 @@ pub(super) struct Mirror {
     pub(super) mass: usize,
     pub(super) normal: [Formula; 2],
     pub(super) scale: Option<Formula>,
+    /// Its response table, where it has one in place of the ideal law.
+    pub(super) response: Option<Response>,
+}
+
+/// A mirror's response: its table (an index into the design's tables)
+/// and the wavelength formula it is read at (a two-axis table's).
+#[derive(Debug, Clone, PartialEq)]
+pub(super) struct Response {
+    pub(super) table: usize,
+    pub(super) wavelength: Option<Formula>,
 }
 
 #[derive(Debug, Clone, PartialEq)]
@@ -233,6 +257,11 @@ pub struct Design {
     pub(super) beam: Formula,
     pub(super) dissipated: Option<Formula>,
     pub(super) valid: Vec<(String, Formula)>,
+    /// The mirrors' response tables, each read once.
+    pub(super) tables: Vec<Arc<Table>>,
+    /// Each table's path as the file names it, and its text (an
+    /// ensemble's settings carry them with [`Design::source`]).
+    pub table_texts: Vec<(String, String)>,
     start: Vec<Formula>,
     printed: Printed<Formula>,
     /// Which route evaluates the equations (the compiled programs unless
@@ -333,9 +362,26 @@ fn toml_message(text: &str, offset: usize, message: &str) -> String {
     }
 }
 
+/// Where a design's tables come from: a table's path as the file names it
+/// → its text, or why it cannot be had.
+pub type TableSource<'a> = &'a dyn Fn(&str) -> Result<String, String>;
+
 impl Design {
-    /// Parses and checks the design file's `text`.
+    /// Parses and checks the design file's `text`; a design given as text
+    /// reads no table files ([`Design::parse_with`] and [`Design::read`]
+    /// do).
     pub fn parse(text: &str) -> Result<Design, DesignError> {
+        Design::parse_with(text, &|path| {
+            Err(format!(
+                "table '{path}': a design given as text reads no files; read the design from \
+                 its file, whose directory the table's path is relative to"
+            ))
+        })
+    }
+
+    /// Parses and checks the design file's `text`, its response tables'
+    /// texts from `tables`.
+    pub fn parse_with(text: &str, tables: TableSource) -> Result<Design, DesignError> {
         let at = |offset: usize, message: String| {
             let (line, column) = line_col(text, offset);
             DesignError {
@@ -487,24 +533,106 @@ impl Design {
                     )
                 })
         };
-        let mirrors = raw
-            .mirrors
-            .iter()
-            .map(|m| {
-                Ok(Mirror {
-                    mass: mass_index(&m.mass)?,
-                    normal: [
-                        formula(&m.normal[0], &names_ref)?,
-                        formula(&m.normal[1], &names_ref)?,
-                    ],
-                    scale: m
-                        .scale
-                        .as_ref()
-                        .map(|s| formula(s, &names_ref))
-                        .transpose()?,
-                })
-            })
-            .collect::<Result<Vec<_>, DesignError>>()?;
+        let mut table_list: Vec<Arc<Table>> = Vec::new();
+        let mut table_texts: Vec<(String, String)> = Vec::new();
+        // Validity conditions that keep each table's reads inside it.
+        let mut table_valid: Vec<(String, Formula)> = Vec::new();
+        let mut mirrors = Vec::new();
+        for (number, m) in raw.mirrors.iter().enumerate() {
+            let mass = mass_index(&m.mass)?;
+            let normal = [
+                formula(&m.normal[0], &names_ref)?,
+                formula(&m.normal[1], &names_ref)?,
+            ];
+            let scale = m
+                .scale
+                .as_ref()
+                .map(|s| formula(s, &names_ref))
+                .transpose()?;
+            let response = match &m.response {
+                None => None,
+                Some(r) => {
+                    let path = r.table.get_ref();
+                    let index = match table_texts.iter().position(|(p, _)| p == path) {
+                        Some(i) => i,
+                        None => {
+                            let csv = tables(path).map_err(|e| at(r.table.span().start, e))?;
+                            let t = Table::parse(&csv, path).map_err(|e| {
+                                at(
+                                    r.table.span().start,
+                                    if e.line == 0 {
+                                        format!("table '{path}': {}", e.message)
+                                    } else {
+                                        format!("table '{path}':{}: {}", e.line, e.message)
+                                    },
+                                )
+                            })?;
+                            table_list.push(Arc::new(t));
+                            table_texts.push((path.clone(), csv));
+                            table_list.len() - 1
+                        }
+                    };
+                    let table = &table_list[index];
+                    let wavelength = match (&r.wavelength, table.has_wavelength()) {
+                        (Some(w), true) => Some(formula(w, &names_ref)?),
+                        (None, false) => None,
+                        (Some(w), false) => {
+                            return Err(at(
+                                w.span().start,
+                                format!(
+                                    "table '{path}' has no wavelength column, so the mirror \
+                                     reads it at no wavelength: remove 'wavelength'"
+                                ),
+                            ))
+                        }
+                        (None, true) => {
+                            return Err(at(
+                                r.table.span().start,
+                                format!(
+                                    "table '{path}' has a wavelength axis: say where it is \
+                                     read, response = {{ table = \"{path}\", wavelength = \
+                                     \"...\" }}"
+                                ),
+                            ))
+                        }
+                    };
+                    // ϑ = atan2(n_x, −n_y), the angle from −ŷ to n̂.
+                    let angle = format!(
+                        "atan2(({}), -({}))",
+                        m.normal[0].get_ref(),
+                        m.normal[1].get_ref()
+                    );
+                    let (lo, hi) = table.angle_range();
+                    let mut keep = vec![
+                        (format!("{angle} - ({lo:e})"), format!("ϑ ≥ {lo:.6}")),
+                        (format!("({hi:e}) - {angle}"), format!("ϑ ≤ {hi:.6}")),
+                    ];
+                    if let (Some(w), Some((lo, hi))) = (&r.wavelength, table.wavelength_range()) {
+                        let w = w.get_ref();
+                        keep.push((format!("({w}) - ({lo:e})"), format!("λ ≥ {lo:.6}")));
+                        keep.push((format!("({hi:e}) - ({w})"), format!("λ ≤ {hi:.6}")));
+                    }
+                    for (text, bound) in keep {
+                        let f = Formula::parse(&text, &names_ref)
+                            .map_err(|e| at(r.table.span().start, e.message))?;
+                        table_valid.push((
+                            format!("mirror {} inside table {path} ({bound})", number + 1),
+                            f,
+                        ));
+                    }
+                    Some(Response {
+                        table: index,
+                        wavelength,
+                    })
+                }
+            };
+            mirrors.push(Mirror {
+                mass,
+                normal,
+                scale,
+                response,
+            });
+        }
         let forces = raw
             .forces
             .iter()
@@ -545,11 +673,12 @@ impl Design {
             .as_ref()
             .map(|d| formula(d, &names_ref))
             .transpose()?;
-        let valid = raw
+        let mut valid = raw
             .valid
             .iter()
             .map(|v| Ok((v.name.clone(), formula(&v.positive, &names_ref)?)))
             .collect::<Result<Vec<_>, DesignError>>()?;
+        valid.extend(table_valid);
         let zero = Formula::parse("0", &names_ref).map_err(|e| at(0, e.message))?;
         let mut start = vec![zero; q];
         for (name, v) in &raw.start {
@@ -683,6 +812,8 @@ impl Design {
             beam,
             dissipated,
             valid,
+            tables: table_list,
+            table_texts,
             start,
             printed,
             route: Route::Compiled,
@@ -708,10 +839,16 @@ impl Design {
             path: shown.clone(),
             source,
         })?;
-        let mut d = Design::parse(&text).map_err(|error| DesignFileError::Parse {
-            path: shown.clone(),
-            error,
-        })?;
+        let dir = path.parent().unwrap_or(std::path::Path::new(""));
+        let tables = |p: &str| {
+            let at = dir.join(p);
+            std::fs::read_to_string(&at).map_err(|e| format!("table '{p}': {}: {e}", at.display()))
+        };
+        let mut d =
+            Design::parse_with(&text, &tables).map_err(|error| DesignFileError::Parse {
+                path: shown.clone(),
+                error,
+            })?;
         d.origin = shown;
         Ok(d)
     }
@@ -758,6 +895,12 @@ impl Design {
             self.forces.len(),
             self.generalised.len(),
         )
+    }
+
+    /// The mirrors' response tables, each once, in the order the mirrors
+    /// first name them.
+    pub fn tables(&self) -> &[Arc<Table>] {
+        &self.tables
     }
 
     /// Whether the design defines the dampers' dissipated power.
@@ -834,6 +977,10 @@ impl Design {
                     mass: m.mass,
                     normal: [b(&m.normal[0]), b(&m.normal[1])],
                     scale: m.scale.as_ref().map(b),
+                    response: m.response.as_ref().map(|r| Response {
+                        table: r.table,
+                        wavelength: r.wavelength.as_ref().map(b),
+                    }),
                 })
                 .collect(),
             forces: self
@@ -861,6 +1008,17 @@ impl DesignParam {
             self.max.map_or("inf".into(), |m| m.to_string())
         )
     }
+}
+
+/// Where a mirror reads its response table: the mirror (1-based, the
+/// file's order), the table (an index into [`Design::tables`]), the angle
+/// ϑ = atan2(n_x, −n_y) and the wavelength.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TableRead {
+    pub mirror: usize,
+    pub table: usize,
+    pub angle: f64,
+    pub wavelength: Option<f64>,
 }
 
 /// The most coordinates a design may have.
@@ -999,7 +1157,12 @@ impl<const Q: usize> DesignGeometry<Q> {
         let all = all.chain(
             b.mirrors
                 .iter()
-                .flat_map(|m| m.normal.iter().chain(&m.scale)),
+                .flat_map(|m| {
+                    m.normal
+                        .iter()
+                        .chain(&m.scale)
+                        .chain(m.response.iter().flat_map(|r| &r.wavelength))
+                }),
         );
         let all = all.chain(b.forces.iter().flat_map(|f| &f.f));
         let all = all.chain(b.generalised.iter().map(|(_, g)| g));
@@ -1029,6 +1192,30 @@ impl<const Q: usize> DesignGeometry<Q> {
     pub fn printed_minima(&self) -> (Option<f64>, Option<f64>) {
         let p = self.printed();
         (p.k_min, p.phi_min)
+    }
+
+    /// Where each mirror with a response table reads it at the
+    /// coordinates `q` (velocities zero).
+    pub fn table_reads(&self, q: &[f64; Q]) -> Vec<TableRead> {
+        let v = [0.0; Q];
+        self.formulas()
+            .mirrors
+            .iter()
+            .enumerate()
+            .filter_map(|(i, m)| {
+                let r = m.response.as_ref()?;
+                let n = [
+                    m.normal[0].eval_at(q, &v, 0.0),
+                    m.normal[1].eval_at(q, &v, 0.0),
+                ];
+                Some(TableRead {
+                    mirror: i + 1,
+                    table: r.table,
+                    angle: n[0].atan2(-n[1]),
+                    wavelength: r.wavelength.as_ref().map(|w| w.eval_at(q, &v, 0.0)),
+                })
+            })
+            .collect()
     }
 
     /// The validity conditions' values at q, in the file's order.
@@ -1079,10 +1266,26 @@ impl<const Q: usize> Geometry<Q> for DesignGeometry<Q> {
                 .scale
                 .as_ref()
                 .map_or(c::<S>(1.0), |k| k.eval_at(q, v, zero));
-            // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
-            let k = -(scale * intensity * n[1] * n[1]);
-            f[m.mass][0] += k * n[0];
-            f[m.mass][1] += k * n[1];
+            match &m.response {
+                // Eq. `eq:laser_force`: F = −s Ī(x)(n̂·ŷ)² n̂.
+                None => {
+                    let k = -(scale * intensity * n[1] * n[1]);
+                    f[m.mass][0] += k * n[0];
+                    f[m.mass][1] += k * n[1];
+                }
+                // F = s Ī(x) (f_x(ϑ), f_y(ϑ)), ϑ = atan2(n_x, −n_y).
+                Some(r) => {
+                    let angle = n[0].atan2(-n[1]);
+                    let lambda = r
+                        .wavelength
+                        .as_ref()
+                        .map_or(zero, |w| w.eval_at(q, v, zero));
+                    let t = &self.design.tables[r.table];
+                    let k = scale * intensity;
+                    f[m.mass][0] += k * t.at(0, 0, 0, angle, lambda);
+                    f[m.mass][1] += k * t.at(1, 0, 0, angle, lambda);
+                }
+            }
         }
         for force in &self.formulas().forces {
             f[force.mass][0] += force.f[0].eval_at(q, v, zero);

@@ -19,8 +19,10 @@
 //! program.
 
 use super::expr::{Formula, Func, Op};
+use super::table::Table;
 use crate::sail::{c, Scalar};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A node's index in its graph.
 pub type Id = u32;
@@ -57,6 +59,17 @@ pub enum Bin {
     Atan2,
 }
 
+/// A read of a design's response table ([`Table::at`]): which table,
+/// which component (0: f_x, 1: f_y), and the derivative orders along the
+/// angle and the wavelength.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Read {
+    pub table: u16,
+    pub comp: u8,
+    pub da: u8,
+    pub dw: u8,
+}
+
 /// One node of a graph; children have smaller ids than their parents.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Node {
@@ -69,6 +82,9 @@ pub enum Node {
     PowI(Id, i32),
     /// x^a for a constant a.
     PowF(Id, f64),
+    /// A table read at (angle, wavelength) (the wavelength a constant 0
+    /// on a one-axis table).
+    Table(Read, Id, Id),
 }
 
 /// A node as a hash key (constants by their bits).
@@ -80,6 +96,7 @@ enum Key {
     Bin(Bin, Id, Id),
     PowI(Id, i32),
     PowF(Id, u64),
+    Table(Read, Id, Id),
 }
 
 impl From<Node> for Key {
@@ -91,6 +108,7 @@ impl From<Node> for Key {
             Node::Bin(f, a, b) => Key::Bin(f, a, b),
             Node::PowI(a, n) => Key::PowI(a, n),
             Node::PowF(a, e) => Key::PowF(a, e.to_bits()),
+            Node::Table(r, a, w) => Key::Table(r, a, w),
         }
     }
 }
@@ -133,17 +151,47 @@ pub fn bin<D: Scalar>(f: Bin, a: D, b: D) -> D {
     }
 }
 
-/// An expression graph: nodes, their index, and the derivatives taken.
+/// An expression graph: nodes, their index, the derivatives taken, and
+/// the tables its [`Node::Table`] reads.
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Key, Id>,
     derivatives: HashMap<(Id, u32), Id>,
+    tables: Vec<Arc<Table>>,
 }
 
 impl Graph {
     pub fn new() -> Graph {
         Graph::default()
+    }
+
+    /// A graph whose table reads read `tables` (by index).
+    pub fn with_tables(tables: Vec<Arc<Table>>) -> Graph {
+        Graph {
+            tables,
+            ..Graph::default()
+        }
+    }
+
+    /// The tables its reads read.
+    pub fn tables(&self) -> &[Arc<Table>] {
+        &self.tables
+    }
+
+    /// The read `r` of its table at (angle, wavelength); a derivative past
+    /// the cubic's third (or along the wavelength of a one-axis table) is
+    /// 0; constant operands fold.
+    pub fn table(&mut self, r: Read, angle: Id, wavelength: Id) -> Id {
+        let t = &self.tables[r.table as usize];
+        if r.da > 3 || r.dw > 3 || (r.dw > 0 && !t.has_wavelength()) {
+            return self.constant(0.0);
+        }
+        if let (Some(a), Some(w)) = (self.value(angle), self.value(wavelength)) {
+            let v = t.at::<f64>(r.comp as usize, r.da, r.dw, a, w);
+            return self.constant(v);
+        }
+        self.intern(Node::Table(r, angle, wavelength))
     }
 
     /// The nodes, children before parents.
@@ -362,6 +410,14 @@ impl Graph {
                 let t = self.mul(e, p);
                 self.mul(t, da)
             }
+            Node::Table(r, a, w) => {
+                // ∂_ϑ T · dϑ + ∂_λ T · dλ.
+                let (da, dw) = (self.diff(a, k), self.diff(w, k));
+                let ta = self.table(Read { da: r.da + 1, ..r }, a, w);
+                let tw = self.table(Read { dw: r.dw + 1, ..r }, a, w);
+                let (x, y) = (self.mul(ta, da), self.mul(tw, dw));
+                self.add(x, y)
+            }
         };
         self.derivatives.insert((id, k), d);
         d
@@ -500,6 +556,11 @@ impl Graph {
                 let a = self.substitute_memo(a, map, memo);
                 self.powf(a, e)
             }
+            Node::Table(r, a, w) => {
+                let a = self.substitute_memo(a, map, memo);
+                let w = self.substitute_memo(w, map, memo);
+                self.table(r, a, w)
+            }
         };
         memo.insert(id, s);
         s
@@ -517,6 +578,13 @@ impl Graph {
                 Node::Bin(f, a, b) => bin(f, values[a as usize], values[b as usize]),
                 Node::PowI(a, n) => values[a as usize].powi(n),
                 Node::PowF(a, e) => values[a as usize].powf(e),
+                Node::Table(r, a, w) => self.tables[r.table as usize].at(
+                    r.comp as usize,
+                    r.da,
+                    r.dw,
+                    values[a as usize],
+                    values[w as usize],
+                ),
             };
             values.push(v);
         }

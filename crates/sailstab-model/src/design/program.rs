@@ -21,9 +21,11 @@
 //! of each value is known ahead), so a program of some hundred nodes runs
 //! in a few dozen registers on the stack.
 
-use super::graph::{bin, un, Bin, Graph, Id, Node, Un};
+use super::graph::{bin, un, Bin, Graph, Id, Node, Read, Un};
+use super::table::Table;
 use crate::sail::{c, Scalar};
 use std::collections::HashMap;
+use std::sync::Arc;
 
 /// A register index.
 type Reg = u32;
@@ -79,6 +81,15 @@ macro_rules! body {
                                 $r[at(ds)] = sin;
                                 $r[at(dc)] = cos;
                             }
+                            Single::Table(t, d, a, w) => {
+                                $r[at(d)] = $self.tables[t.table as usize].at(
+                                    t.comp as usize,
+                                    t.da,
+                                    t.dw,
+                                    $r[at(a)],
+                                    $r[at(w)],
+                                )
+                            }
                         }
                     }
                 }
@@ -118,6 +129,8 @@ enum Single {
     PowF(Reg, Reg, f64),
     /// (sin a, cos a) into two registers.
     SinCos(Reg, Reg, Reg),
+    /// A table read into d at (a, w).
+    Table(Read, Reg, Reg, Reg),
 }
 
 /// A run of operations of one kind: `ops[start..end]` (dst, a, b) for the
@@ -139,6 +152,7 @@ enum Step {
     Bin(Bin, Reg, Reg),
     PowI(Reg, i32),
     PowF(Reg, f64),
+    Table(Read, Reg, Reg),
 }
 
 /// A compiled straight-line program over the inputs: `state` state inputs
@@ -157,13 +171,15 @@ pub struct Program {
     /// Body registers: the state, the frame, then temporaries.
     registers: usize,
     outputs: Vec<Reg>,
+    /// The tables its reads read.
+    tables: Vec<Arc<Table>>,
 }
 
 fn children(n: &Node) -> [Option<Id>; 2] {
     match *n {
         Node::Const(_) | Node::Input(_) => [None, None],
         Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => [Some(a), None],
-        Node::Bin(_, a, b) => [Some(a), Some(b)],
+        Node::Bin(_, a, b) | Node::Table(_, a, b) => [Some(a), Some(b)],
     }
 }
 
@@ -221,6 +237,7 @@ impl Program {
                 Node::Bin(f, a, b) => Step::Bin(f, r(a), r(b)),
                 Node::PowI(a, n) => Step::PowI(r(a), n),
                 Node::PowF(a, e) => Step::PowF(r(a), e),
+                Node::Table(t, a, w) => Step::Table(t, r(a), r(w)),
             });
             pre_reg[id] = (prelude.len() - 1) as Reg;
         }
@@ -318,6 +335,7 @@ impl Program {
                     (Node::Bin(f, _, _), _) => Single::Bin(f, dst[0], r[0], r[1]),
                     (Node::PowI(_, e), _) => Single::PowI(dst[0], r[0], e),
                     (Node::PowF(_, e), _) => Single::PowF(dst[0], r[0], e),
+                    (Node::Table(t, _, _), _) => Single::Table(t, dst[0], r[0], r[1]),
                     (Node::Const(_) | Node::Input(_), _) => unreachable!("not in the body"),
                 });
             }
@@ -347,6 +365,7 @@ impl Program {
             singles,
             registers,
             outputs: outputs.iter().map(|&o| reg[o as usize]).collect(),
+            tables: graph.tables().to_vec(),
         }
     }
 
@@ -386,6 +405,13 @@ impl Program {
                 Step::Bin(f, a, b) => bin(f, r[a as usize], r[b as usize]),
                 Step::PowI(a, n) => r[a as usize].powi(n),
                 Step::PowF(a, e) => r[a as usize].powf(e),
+                Step::Table(t, a, w) => self.tables[t.table as usize].at(
+                    t.comp as usize,
+                    t.da,
+                    t.dw,
+                    r[a as usize],
+                    r[w as usize],
+                ),
             };
             r.push(v);
         }

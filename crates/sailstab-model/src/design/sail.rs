@@ -122,6 +122,15 @@ impl DesignSail {
         })
     }
 
+    /// Where each mirror with a response table reads it at the
+    /// coordinates `q` (as many as the design has; missing ones are 0).
+    pub fn table_reads(&self, q: &[f64]) -> Vec<super::file::TableRead> {
+        each_design!(self, s => {
+            let q = std::array::from_fn(|k| q.get(k).copied().unwrap_or(0.0));
+            s.0.table_reads(&q)
+        })
+    }
+
     /// The point masses' masses, in the file's order.
     pub fn masses(&self) -> Vec<f64> {
         each_design!(self, s => s.0.masses())

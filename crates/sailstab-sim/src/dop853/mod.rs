@@ -305,6 +305,29 @@ struct Stages<const N: usize, const Q: usize> {
     kq: [[f64; Q]; STAGES_EXTENDED],
 }
 
+/// The step length below which an exit from the valid region found at a
+/// stage (where the equations are undefined outside) is reported at that
+/// stage's time rather than approached by a shorter step (relative to
+/// the time, and at least 1e-9).
+fn exit_tol(t: f64) -> f64 {
+    1e-9 * t.abs().max(1.0)
+}
+
+/// The first stage point of a step of length h from y (its stage
+/// derivatives `k`) outside the problem's valid region: the stage's node
+/// c and the condition it fails.
+fn first_invalid<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
+    problem: &P,
+    y: &[f64; N],
+    h: f64,
+    k: &[[f64; N]; STAGES_EXTENDED],
+) -> Option<(f64, String)> {
+    (1..STAGES).find_map(|s| {
+        let ys = combine(y, h, k, &A[s], s);
+        problem.check(&ys).err().map(|c| (C[s], c))
+    })
+}
+
 /// Integrates `problem` from (t0, y0) to t_end (> t0), its quadratures
 /// from 0, calling `on_step` with each accepted step (its dense output,
 /// see [`DenseStep`]).
@@ -368,7 +391,23 @@ pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
         let y_new = combine(&y, h, &st.k, &B, STAGES);
         let w_new = combine(&w, h, &st.kq, &B, STAGES);
         if !finite(&y_new) || !finite(&w_new) {
-            return end(Outcome::Diverged { t }, t, y, w, stats);
+            // A stage outside the valid region (where the equations may be
+            // undefined: a response table's edge): a shorter step, until
+            // the exit is pinned to EXIT_TOL.
+            match first_invalid(problem, &y, h, &st.k) {
+                Some((c, condition)) => {
+                    if h <= exit_tol(t) {
+                        let outcome = Outcome::LeftValidRegion {
+                            t: t + c * h,
+                            condition,
+                        };
+                        return end(outcome, t, y, w, stats);
+                    }
+                    (h, reject, last) = (0.25 * h, true, false);
+                    continue;
+                }
+                None => return end(Outcome::Diverged { t }, t, y, w, stats),
+            }
         }
         let err = error_norm(&st, h, (&y, &y_new), (&w, &w_new), params);
         // Hairer's control: fac = err^{1/8}/safe, clamped to [1/6, 3].
@@ -380,6 +419,16 @@ pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
             let t_new = t + h;
             let k13 = f(t_new, &y_new, &mut stats);
             if !finite(&k13.0) || !finite(&k13.1) {
+                if let Err(condition) = problem.check(&y_new) {
+                    // As for a stage outside: a shorter step.
+                    if h <= exit_tol(t) {
+                        let outcome = Outcome::LeftValidRegion { t: t_new, condition };
+                        return end(outcome, t, y, w, stats);
+                    }
+                    stats.accepted -= 1;
+                    (h, reject, last) = (0.25 * h, true, false);
+                    continue;
+                }
                 return end(Outcome::Diverged { t }, t, y, w, stats);
             }
             let mut step = DenseStep {
