@@ -155,6 +155,10 @@ pub struct Settings {
     /// A design's file text, so that shards merge without the file.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub design: Option<String>,
+    /// The design's response tables (its path for each as the file names
+    /// it, and the table's text), for the same reason.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub design_tables: Vec<(String, String)>,
     pub ic_max: f64,
     pub ic_names: Vec<String>,
     pub ic_points: usize,
@@ -225,7 +229,14 @@ impl Plan {
     pub fn from_settings(v: &Settings) -> Result<Plan, SimError> {
         let origin = match &v.design {
             Some(text) => {
-                let d = Design::parse(text)
+                let tables = |path: &str| {
+                    v.design_tables
+                        .iter()
+                        .find(|(p, _)| p == path)
+                        .map(|(_, text)| text.clone())
+                        .ok_or_else(|| format!("table '{path}' is not in the settings"))
+                };
+                let d = Design::parse_with(text, &tables)
                     .map_err(|e| SimError::Settings(format!("settings: the design: {e}")))?;
                 SailSpec::design(Arc::new(d))
             }
@@ -329,15 +340,19 @@ impl Plan {
             .base_spec()?
             .resolve()
             .map_err(|e| SimError::Settings(format!("the base point: {e}")))?;
-        let design = match &base {
-            AnySail::Design(d) => Some(d.design().source.clone()),
-            _ => None,
+        let (design, design_tables) = match &base {
+            AnySail::Design(d) => (
+                Some(d.design().source.clone()),
+                d.design().table_texts.clone(),
+            ),
+            _ => (None, Vec::new()),
         };
         Ok(Settings {
             atol: self.params.atol,
             base: base.values().0,
             base_given: self.base.clone(),
             design,
+            design_tables,
             ic_max: self.ic_max,
             ic_names: self.ic_names.clone(),
             ic_points: self.ic_points,

@@ -582,18 +582,21 @@ mod tests {
     use std::sync::Arc;
 
     /// The shipped designs.
-    const SHIPPED: [&str; 6] = [
+    const SHIPPED: [&str; 9] = [
         "mm.toml",
         "ma.toml",
         "ma-internal.toml",
         "pendulum.toml",
         "simple.toml",
         "cross-mass.toml",
+        "mm-table.toml",
+        "grating-table.toml",
+        "grating.toml",
     ];
 
     fn shipped(name: &str) -> Design {
         let path = format!("{}/../../data/designs/{name}", env!("CARGO_MANIFEST_DIR"));
-        Design::parse(&std::fs::read_to_string(path).unwrap()).unwrap()
+        Design::read(std::path::Path::new(&path)).unwrap()
     }
 
     /// The largest difference between two vectors relative to the larger

@@ -128,10 +128,23 @@ pub fn not_a_knot(x: &[f64], y: &[f64]) -> Vec<[f64; 4]> {
         .collect()
 }
 
-/// The interval of `grid` that holds `x` (the last for the right end);
-/// `None` outside the grid or at NaN.
-fn interval(grid: &[f64], x: f64) -> Option<usize> {
+/// How far past its ends a grid still holds a read, relative to its
+/// range: the ends count as inside, to rounding (a parameter range that
+/// ends at a table's last wavelength reads it there).
+pub const EDGE: f64 = 1e-12;
+
+/// The range [first − e, last + e] of `grid` that reads are taken in,
+/// e = [`EDGE`] × (last − first).
+pub fn read_range(grid: &[f64]) -> (f64, f64) {
     let (first, last) = (grid[0], grid[grid.len() - 1]);
+    let e = EDGE * (last - first);
+    (first - e, last + e)
+}
+
+/// The interval of `grid` that holds `x` (the first and last past the
+/// ends, within [`read_range`]); `None` outside or at NaN.
+fn interval(grid: &[f64], x: f64) -> Option<usize> {
+    let (first, last) = read_range(grid);
     if !(x >= first && x <= last) {
         return None;
     }
@@ -489,6 +502,16 @@ impl Table {
         self.values[comp][i * nw + j]
     }
 
+    /// The range reads of the angle are taken in ([`read_range`]).
+    pub fn angle_read_range(&self) -> (f64, f64) {
+        read_range(&self.angles)
+    }
+
+    /// The range reads of the wavelength are taken in, on two axes.
+    pub fn wavelength_read_range(&self) -> Option<(f64, f64)> {
+        self.wavelengths.as_deref().map(read_range)
+    }
+
     /// The table's [min, max] angles.
     pub fn angle_range(&self) -> (f64, f64) {
         (self.angles[0], self.angles[self.angles.len() - 1])
@@ -652,7 +675,8 @@ mod tests {
         }
     }
 
-    /// Outside the table (or at NaN) a read is NaN, never extrapolated.
+    /// Outside the table (or at NaN) a read is NaN, never extrapolated
+    /// (past the ends by more than [`EDGE`] of the range).
     #[test]
     fn reads_outside_are_nan() {
         let t = Table::parse(&csv((0..5).map(|i| (i as f64, 1.0, 2.0))), "t").unwrap();
@@ -661,6 +685,9 @@ mod tests {
         assert!(t.at::<f64>(0, 0, 0, f64::NAN, 0.0).is_nan());
         assert_eq!(t.at::<f64>(1, 0, 0, 4.0, 0.0), 2.0);
         assert_eq!(t.at::<f64>(1, 0, 0, 0.0, 0.0), 2.0);
+        // The ends count as inside, to rounding.
+        assert_eq!(t.at::<f64>(1, 0, 0, 4.0 + 1e-12, 0.0), 2.0);
+        assert!(t.at::<f64>(1, 0, 0, 4.0 + 1e-11, 0.0).is_nan());
     }
 
     /// Each malformed table is refused at its line.
