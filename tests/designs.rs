@@ -121,6 +121,9 @@ fn every_shipped_design_passes_design_check() {
         "ma-internal.toml",
         "cross-mass.toml",
         "pendulum.toml",
+        "mm-table.toml",
+        "grating-table.toml",
+        "grating.toml",
     ] {
         let r = sailstab(&["design", "check", &design(file), "--json"]).json();
         assert!(
@@ -543,4 +546,166 @@ fn bad_designs_are_refused_with_their_place() {
         r.assert_refused(2, &args);
         assert!(r.stderr.contains(word), "{set}: {}", r.stderr);
     }
+}
+
+/// The rows of a `table --json`: per branch, per point, (x, re, im).
+fn branches(v: &Value) -> Vec<Vec<[f64; 3]>> {
+    v["branches"]
+        .as_array()
+        .expect("branches")
+        .iter()
+        .map(|b| {
+            b["points"]
+                .as_array()
+                .expect("points")
+                .iter()
+                .map(|p| {
+                    let f = floats(p);
+                    [f[0], f[1], f[2]]
+                })
+                .collect()
+        })
+        .collect()
+}
+
+/// grating-table.toml (its mirrors on tables/grating.csv) against its
+/// formula twin grating.toml through the commands: a table over Γ to the
+/// spline's accuracy (5e-6; the model's tests measure 6e-7), and a
+/// trajectory whose damping times and heat agree to 1e-5.
+#[test]
+fn the_grating_table_is_its_formula_twin_in_table_and_simulate() {
+    let (table, twin) = (design("grating-table.toml"), design("grating.toml"));
+    let sweep = |file: &str| {
+        branches(
+            &sailstab(&[
+                "table", "--design", file, "--over", "gamma", "--from", "0.001", "--to", "1",
+                "--log", "--points", "25", "--json",
+            ])
+            .json(),
+        )
+    };
+    let (a, b) = (sweep(&table), sweep(&twin));
+    assert_eq!(a.len(), b.len());
+    for (x, y) in a.iter().zip(&b) {
+        for (p, q) in x.iter().zip(y) {
+            assert_eq!(p[0], q[0]);
+            let d = ((p[1] - q[1]).powi(2) + (p[2] - q[2]).powi(2)).sqrt();
+            assert!(d < 5e-6, "Γ = {}: {p:?} against {q:?}", p[0]);
+        }
+    }
+    let run = |file: &str| {
+        sailstab(&[
+            "simulate", "--design", file, "--init", "x=0.05", "--init", "theta=0.05", "--t-end",
+            "1000", "--json",
+        ])
+        .json()
+    };
+    let (a, b) = (run(&table), run(&twin));
+    assert_eq!(a["outcome"], "completed");
+    assert_eq!(b["outcome"], "completed");
+    for name in ["x", "theta"] {
+        let (p, q) = (&a["damping_time"][name], &b["damping_time"][name]);
+        let (p, q) = (p["last_crossing"].as_f64(), q["last_crossing"].as_f64());
+        let (p, q) = (p.expect("a crossing"), q.expect("a crossing"));
+        assert!((p - q).abs() <= 1e-5 * q, "{name}: {p} against {q}");
+    }
+    let (p, q) = (
+        a["heat"]["W_gamma"].as_f64().unwrap(),
+        b["heat"]["W_gamma"].as_f64().unwrap(),
+    );
+    assert!((p - q).abs() <= 1e-5 * q, "W_Γ: {p} against {q}");
+}
+
+/// Every command that takes a design takes one whose mirrors read a
+/// table.
+#[test]
+fn every_command_takes_a_design_with_tables() {
+    let dir = scratch("tables-commands");
+    let p = design("grating-table.toml");
+    let svg = dir.join("e.svg").to_string_lossy().into_owned();
+    let runs: Vec<Vec<&str>> = vec![
+        vec!["eig"],
+        vec!["table", "--over", "k", "--from", "0.004", "--to", "0.01", "--points", "5"],
+        vec![
+            "trace", "--over", "gamma", "--from", "0.001", "--to", "1", "--log", "--points", "30",
+        ],
+        vec![
+            "map", "--x", "k", "--x-from", "0.004", "--x-to", "0.01", "--x-points", "3", "--y",
+            "phi", "--y-from", "0.8", "--y-to", "0.9", "--y-points", "3",
+        ],
+        vec!["simulate", "--init", "theta=0.05", "--t-end", "50"],
+        vec![
+            "ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2", "--t-end", "20",
+        ],
+        vec!["plot", "eig", "--x-points", "30", "--output", &svg],
+        vec!["optimize", "--vary", "gamma=0.001:1:log", "--starts", "2"],
+    ];
+    for r in runs {
+        let mut args = r.clone();
+        args.extend(["--design", &p, "--json"]);
+        if r[0] == "plot" {
+            args.pop();
+        }
+        let run = sailstab(&args);
+        assert_eq!(run.status, 0, "{args:?}: {}", run.stderr);
+    }
+}
+
+/// A design whose table does not cover where the sail goes: `eig`
+/// refuses (exit 2, naming the table), a run that reaches the table's
+/// edge ends `left_valid_region` naming it; a malformed table is refused
+/// with the table's line.
+#[test]
+fn a_table_too_small_or_malformed_is_named() {
+    let dir = scratch("tables-edges");
+    std::fs::create_dir_all(dir.join("tables")).unwrap();
+    std::fs::copy(design("mm-table.toml"), dir.join("mm-table.toml")).unwrap();
+    let full = std::fs::read_to_string(design("tables/mm-ideal.csv")).unwrap();
+    let within = |limit: f64| -> String {
+        full.lines()
+            .filter(|l| {
+                l.split(',')
+                    .next()
+                    .and_then(|a| a.parse::<f64>().ok())
+                    .is_none_or(|a| a.abs() < limit)
+            })
+            .map(|l| format!("{l}\n"))
+            .collect()
+    };
+    let file = dir.join("mm-table.toml").to_string_lossy().into_owned();
+    let table = dir.join("tables/mm-ideal.csv");
+    // ±30°: the equilibrium's ±46° are outside.
+    std::fs::write(&table, within(0.53)).unwrap();
+    let r = sailstab(&["eig", "--design", &file]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("table tables/mm-ideal.csv (ϑ ≥ -0.523599)"),
+        "{}",
+        r.stderr
+    );
+    // ±50°: an unstable sail (k below k_min) swings out of it.
+    std::fs::write(&table, within(0.88)).unwrap();
+    let r = sailstab(&[
+        "simulate", "--design", &file, "--k", "0.003", "--init", "theta=0.03", "--t-end", "3000",
+        "--json",
+    ])
+    .json();
+    assert_eq!(r["outcome"], "left_valid_region", "{}", r["outcome_detail"]);
+    let detail = r["outcome_detail"]["condition"].as_str().unwrap();
+    assert!(detail.contains("table tables/mm-ideal.csv"), "{detail}");
+    let t = r["outcome_detail"]["t"].as_f64().unwrap();
+    assert!(t > 100.0 && t < 3000.0, "{t}");
+    // A malformed row: the design's line, then the table's.
+    std::fs::write(&table, full.replacen("\n-1.553", "\n-1.553,0", 1)).unwrap();
+    let r = sailstab(&["eig", "--design", &file]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("table 'tables/mm-ideal.csv':5: 4 fields where the header has 3"),
+        "{}",
+        r.stderr
+    );
+    std::fs::remove_file(&table).unwrap();
+    let r = sailstab(&["eig", "--design", &file]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(r.stderr.contains("tables/mm-ideal.csv"), "{}", r.stderr);
 }
