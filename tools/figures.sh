@@ -18,3 +18,5 @@ mkdir -p "$dir"
     --y k_ratio --y-from 0.5 --y-to 5 --y-points 300 --output "$dir/map.png"
 "$sailstab" plot map --design data/designs/pendulum.toml --x ell --x-from -1 --x-to 1 \
     --y phi --y-from 0.5 --y-to 1.5 --x-points 200 --y-points 200 --output "$dir/pendulum-map.png"
+"$sailstab" plot map --design data/designs/grating-table.toml --x gamma --x-from 0.001 --x-to 1 \
+    --x-log --y phi --y-from 0.75 --y-to 1.4 --x-points 150 --y-points 150 --output "$dir/grating-map.png"
