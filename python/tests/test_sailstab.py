@@ -319,6 +319,29 @@ def test_the_design_route_is_chosen_by_keyword():
         sailstab.eig(design_route="reference")
 
 
+def test_a_design_on_response_tables_works_like_any_other(tmp_path):
+    designs = ROOT / "data" / "designs"
+    table = sailstab.eig(design=designs / "grating-table.toml")
+    twin = sailstab.eig(design=designs / "grating.toml")
+    np.testing.assert_allclose(table["char_poly"], twin["char_poly"], rtol=1e-5)
+    check = sailstab.design_check(designs / "grating-table.toml")
+    assert [t["file"] for t in check["tables"]] == ["tables/grating.csv"]
+    assert [r["mirror"] for r in check["tables"][0]["reads"]] == [1, 2]
+    run = sailstab.simulate(
+        design=designs / "grating-table.toml", init={"theta": 0.05}, t_end=50
+    )
+    assert run["outcome"] == "completed"
+    # A table that is not there, or malformed: ValueError naming it.
+    (tmp_path / "tables").mkdir()
+    f = tmp_path / "g.toml"
+    f.write_text((designs / "grating-table.toml").read_text())
+    with pytest.raises(ValueError, match="tables/grating.csv"):
+        sailstab.eig(design=f)
+    (tmp_path / "tables" / "grating.csv").write_text("angle,fx,fy\n0,0,1\n")
+    with pytest.raises(ValueError, match="at least 4 angles"):
+        sailstab.eig(design=f)
+
+
 def test_the_cli_s_absence_skips_with_a_reason(monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "BIN", "/nonexistent/sailstab")
     with pytest.raises(pytest.skip.Exception, match="cargo build --release"):
