@@ -595,8 +595,16 @@ fn the_grating_table_is_its_formula_twin_in_table_and_simulate() {
     }
     let run = |file: &str| {
         sailstab(&[
-            "simulate", "--design", file, "--init", "x=0.05", "--init", "theta=0.05", "--t-end",
-            "1000", "--json",
+            "simulate",
+            "--design",
+            file,
+            "--init",
+            "x=0.05",
+            "--init",
+            "theta=0.05",
+            "--t-end",
+            "1000",
+            "--json",
         ])
         .json()
     };
@@ -625,17 +633,42 @@ fn every_command_takes_a_design_with_tables() {
     let svg = dir.join("e.svg").to_string_lossy().into_owned();
     let runs: Vec<Vec<&str>> = vec![
         vec!["eig"],
-        vec!["table", "--over", "k", "--from", "0.004", "--to", "0.01", "--points", "5"],
+        vec![
+            "table", "--over", "k", "--from", "0.004", "--to", "0.01", "--points", "5",
+        ],
         vec![
             "trace", "--over", "gamma", "--from", "0.001", "--to", "1", "--log", "--points", "30",
         ],
         vec![
-            "map", "--x", "k", "--x-from", "0.004", "--x-to", "0.01", "--x-points", "3", "--y",
-            "phi", "--y-from", "0.8", "--y-to", "0.9", "--y-points", "3",
+            "map",
+            "--x",
+            "k",
+            "--x-from",
+            "0.004",
+            "--x-to",
+            "0.01",
+            "--x-points",
+            "3",
+            "--y",
+            "phi",
+            "--y-from",
+            "0.8",
+            "--y-to",
+            "0.9",
+            "--y-points",
+            "3",
         ],
         vec!["simulate", "--init", "theta=0.05", "--t-end", "50"],
         vec![
-            "ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2", "--t-end", "20",
+            "ensemble",
+            "--vary",
+            "gamma",
+            "--values",
+            "2",
+            "--ic-points",
+            "2",
+            "--t-end",
+            "20",
         ],
         vec!["plot", "eig", "--x-points", "30", "--output", &svg],
         vec!["optimize", "--vary", "gamma=0.001:1:log", "--starts", "2"],
@@ -679,14 +712,23 @@ fn a_table_too_small_or_malformed_is_named() {
     let r = sailstab(&["eig", "--design", &file]);
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(
-        r.stderr.contains("table tables/mm-ideal.csv (ϑ ≥ -0.523599)"),
+        r.stderr
+            .contains("table tables/mm-ideal.csv (ϑ ≥ -0.523599)"),
         "{}",
         r.stderr
     );
     // ±50°: an unstable sail (k below k_min) swings out of it.
     std::fs::write(&table, within(0.88)).unwrap();
     let r = sailstab(&[
-        "simulate", "--design", &file, "--k", "0.003", "--init", "theta=0.03", "--t-end", "3000",
+        "simulate",
+        "--design",
+        &file,
+        "--k",
+        "0.003",
+        "--init",
+        "theta=0.03",
+        "--t-end",
+        "3000",
         "--json",
     ])
     .json();
@@ -700,7 +742,8 @@ fn a_table_too_small_or_malformed_is_named() {
     let r = sailstab(&["eig", "--design", &file]);
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(
-        r.stderr.contains("table 'tables/mm-ideal.csv':5: 4 fields where the header has 3"),
+        r.stderr
+            .contains("table 'tables/mm-ideal.csv':5: 4 fields where the header has 3"),
         "{}",
         r.stderr
     );

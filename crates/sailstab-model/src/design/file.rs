@@ -850,11 +850,10 @@ impl Design {
             let at = dir.join(p);
             std::fs::read_to_string(&at).map_err(|e| format!("table '{p}': {}: {e}", at.display()))
         };
-        let mut d =
-            Design::parse_with(&text, &tables).map_err(|error| DesignFileError::Parse {
-                path: shown.clone(),
-                error,
-            })?;
+        let mut d = Design::parse_with(&text, &tables).map_err(|error| DesignFileError::Parse {
+            path: shown.clone(),
+            error,
+        })?;
         d.origin = shown;
         Ok(d)
     }
@@ -1160,16 +1159,12 @@ impl<const Q: usize> DesignGeometry<Q> {
         s[2 * Q] = x;
         let b = self.formulas();
         let all = b.positions.iter().flatten();
-        let all = all.chain(
-            b.mirrors
+        let all = all.chain(b.mirrors.iter().flat_map(|m| {
+            m.normal
                 .iter()
-                .flat_map(|m| {
-                    m.normal
-                        .iter()
-                        .chain(&m.scale)
-                        .chain(m.response.iter().flat_map(|r| &r.wavelength))
-                }),
-        );
+                .chain(&m.scale)
+                .chain(m.response.iter().flat_map(|r| &r.wavelength))
+        }));
         let all = all.chain(b.forces.iter().flat_map(|f| &f.f));
         let all = all.chain(b.generalised.iter().map(|(_, g)| g));
         let all = all.chain([&b.beam]).chain(&b.dissipated).chain(&b.valid);
@@ -1843,7 +1838,11 @@ mod response_tables {
     fn distance(a: &[Complex64], b: &[Complex64]) -> f64 {
         let scale = b.iter().map(|z| z.norm()).fold(0.0, f64::max);
         a.iter()
-            .map(|z| b.iter().map(|w| (z - w).norm()).fold(f64::INFINITY, f64::min))
+            .map(|z| {
+                b.iter()
+                    .map(|w| (z - w).norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
             .fold(0.0, f64::max)
             / scale
     }
@@ -1914,12 +1913,17 @@ mod response_tables {
         }
         // Varying in λ: f_x = cos²ϑ (0.05 λ − sin ϑ) against the formulas.
         let param = "[parameters]\nlambda = { default = 1.0, min = 0.8, max = 1.3 }\n";
-        let table = text("grating-table.toml").replacen("[parameters]\n", param, 1).replace(
-            "response = { table = \"tables/grating.csv\" }",
-            "response = { table = \"tables/grating-2d.csv\", wavelength = \"lambda\" }",
-        );
+        let table = text("grating-table.toml")
+            .replacen("[parameters]\n", param, 1)
+            .replace(
+                "response = { table = \"tables/grating.csv\" }",
+                "response = { table = \"tables/grating-2d.csv\", wavelength = \"lambda\" }",
+            );
         let law = |a: f64, w: f64| grating(0.05 * w)(a);
-        let table = with_tables(&table, &[("tables/grating-2d.csv", two_axes(&lambdas, &law))]);
+        let table = with_tables(
+            &table,
+            &[("tables/grating-2d.csv", two_axes(&lambdas, &law))],
+        );
         let twin = text("grating.toml")
             .replacen("[parameters]\n", param, 1)
             .replace("(0.05 - sin", "(0.05*lambda - sin");
@@ -1930,7 +1934,10 @@ mod response_tables {
         for lambda in [0.85, 1.0, 1.17, 1.3] {
             let given = [("lambda", lambda)];
             let d = distance(&eigenvalues(&table, &given), &eigenvalues(&twin, &given));
-            assert!(d <= tolerance, "λ = {lambda}: {d:.2e} (tolerance {tolerance:.2e})");
+            assert!(
+                d <= tolerance,
+                "λ = {lambda}: {d:.2e} (tolerance {tolerance:.2e})"
+            );
         }
         assert!(tolerance < 1e-4, "{tolerance:.2e}");
     }
@@ -1964,10 +1971,15 @@ mod response_tables {
         let lookup = |_: &str| Ok::<_, String>(bad.clone());
         let e = Design::parse_with(&source, &lookup).unwrap_err();
         assert!(
-            e.message.starts_with("table 'tables/mm-ideal.csv':3: angle = '-1.5533"),
+            e.message
+                .starts_with("table 'tables/mm-ideal.csv':3: angle = '-1.5533"),
             "{e}"
         );
-        let line = source.lines().position(|l| l.contains("response = {")).unwrap() + 1;
+        let line = source
+            .lines()
+            .position(|l| l.contains("response = {"))
+            .unwrap()
+            + 1;
         assert_eq!(e.line, line, "{e}");
         let e = Design::parse(&source).unwrap_err();
         assert!(e.message.contains("reads no files"), "{e}");

@@ -148,7 +148,11 @@ fn interval(grid: &[f64], x: f64) -> Option<usize> {
     if !(x >= first && x <= last) {
         return None;
     }
-    Some(grid.partition_point(|&g| g <= x).saturating_sub(1).min(grid.len() - 2))
+    Some(
+        grid.partition_point(|&g| g <= x)
+            .saturating_sub(1)
+            .min(grid.len() - 2),
+    )
 }
 
 /// The falling factorial m (m − 1) … (m − d + 1).
@@ -331,7 +335,8 @@ impl Table {
         let w = |r: &Row| r.wavelength.unwrap_or(f64::NAN);
         // Which axis runs inside: the one that changes between rows 1 and 2.
         let angle_inside = w(&rows[0]) == w(&rows[1]);
-        let (outer, inner): (fn(&Row) -> f64, fn(&Row) -> f64) = if angle_inside {
+        type Axis = fn(&Row) -> f64;
+        let (outer, inner): (Axis, Axis) = if angle_inside {
             (|r| r.wavelength.unwrap_or(f64::NAN), |r| r.angle)
         } else {
             (|r| r.angle, |r| r.wavelength.unwrap_or(f64::NAN))
@@ -376,7 +381,8 @@ impl Table {
                     ),
                 );
             }
-            if inner(r) != inner_grid[at] || (block == 0 && at > 0 && inner(r) <= inner_grid[at - 1])
+            if inner(r) != inner_grid[at]
+                || (block == 0 && at > 0 && inner(r) <= inner_grid[at - 1])
             {
                 return fail(
                     r.line,
@@ -390,7 +396,7 @@ impl Table {
                 );
             }
         }
-        if rows.len() % n_inner != 0 {
+        if !rows.len().is_multiple_of(n_inner) {
             return fail(
                 last_line,
                 format!(
@@ -519,9 +525,7 @@ impl Table {
 
     /// The table's [min, max] wavelengths, on two axes.
     pub fn wavelength_range(&self) -> Option<(f64, f64)> {
-        self.wavelengths
-            .as_ref()
-            .map(|g| (g[0], g[g.len() - 1]))
+        self.wavelengths.as_ref().map(|g| (g[0], g[g.len() - 1]))
     }
 
     /// An estimate of the interpolation error: the spline of every other
@@ -532,13 +536,19 @@ impl Table {
     pub fn half_resolution_error(&self) -> Option<f64> {
         let nw = self.wavelengths.as_ref().map_or(1, Vec::len);
         let keep = |n: usize| n >= 2 * MIN_POINTS - 1;
-        let (na, thin_w) = (self.angles.len(), self.wavelengths.as_ref().is_some_and(|g| keep(g.len())));
+        let (na, thin_w) = (
+            self.angles.len(),
+            self.wavelengths.as_ref().is_some_and(|g| keep(g.len())),
+        );
         if !keep(na) && !thin_w {
             return None;
         }
         let every_other = |n: usize, thin: bool| -> Vec<usize> {
             if thin {
-                (0..n).step_by(2).chain((n % 2 == 0).then_some(n - 1)).collect()
+                (0..n)
+                    .step_by(2)
+                    .chain(n.is_multiple_of(2).then_some(n - 1))
+                    .collect()
             } else {
                 (0..n).collect()
             }
@@ -641,8 +651,11 @@ mod tests {
     /// mixed derivatives too, and either axis order reads the same.
     #[test]
     fn two_axes_reproduce_bicubics_in_either_order() {
-        let p = |a: f64, w: f64| (1.0 + a - 0.5 * a.powi(3)) * (0.2 - w + 0.3 * w.powi(2) + 0.1 * w.powi(3));
-        let pa = |a: f64, w: f64| (1.0 - 1.5 * a * a) * (0.2 - w + 0.3 * w.powi(2) + 0.1 * w.powi(3));
+        let p = |a: f64, w: f64| {
+            (1.0 + a - 0.5 * a.powi(3)) * (0.2 - w + 0.3 * w.powi(2) + 0.1 * w.powi(3))
+        };
+        let pa =
+            |a: f64, w: f64| (1.0 - 1.5 * a * a) * (0.2 - w + 0.3 * w.powi(2) + 0.1 * w.powi(3));
         let paw = |a: f64, w: f64| (1.0 - 1.5 * a * a) * (-1.0 + 0.6 * w + 0.3 * w * w);
         let angles = [-0.5, -0.2, 0.0, 0.1, 0.4];
         let waves = [1.0, 1.1, 1.3, 1.35, 1.6, 2.0];
@@ -703,8 +716,16 @@ mod tests {
             ("angle,fx,fy\n0,0,1\n0.1,zero,1\n", 3, "not a number"),
             ("angle,fx,fy\n0,0,1\n0.1,0,inf\n", 3, "not finite"),
             ("angle,fx,fy\n0,0,1\n0.1,0,NaN\n", 3, "not finite"),
-            ("angle,fx,fy\n0,0,1\n0.2,0,1\n0.1,0,1\n0.3,0,1\n", 4, "below"),
-            ("angle,fx,fy\n0,0,1\n0.1,0,1\n# c\n0.1,0,1\n0.3,0,1\n", 5, "repeats"),
+            (
+                "angle,fx,fy\n0,0,1\n0.2,0,1\n0.1,0,1\n0.3,0,1\n",
+                4,
+                "below",
+            ),
+            (
+                "angle,fx,fy\n0,0,1\n0.1,0,1\n# c\n0.1,0,1\n0.3,0,1\n",
+                5,
+                "repeats",
+            ),
             ("angle,fx,fy\n0,0,1\n0.1,0,1\n0.2,0,1\n", 4, "at least 4"),
         ] {
             let e = Table::parse(text, "t").unwrap_err();
@@ -721,7 +742,10 @@ mod tests {
                     if Some(k) == skip {
                         continue;
                     }
-                    let (a, w) = (0.1 * i as f64, if swap && k == 7 { 9.0 } else { 1.0 + j as f64 });
+                    let (a, w) = (
+                        0.1 * i as f64,
+                        if swap && k == 7 { 9.0 } else { 1.0 + j as f64 },
+                    );
                     t.push_str(&format!("{a},{w},0,1\n"));
                 }
             }
@@ -731,7 +755,10 @@ mod tests {
         let e = Table::parse(&grid(Some(20), false), "g").unwrap_err();
         assert!(e.message.contains("ragged"), "{e}");
         let e = Table::parse(&grid(Some(6), false), "g").unwrap_err();
-        assert!(e.message.contains("belongs") || e.message.contains("cut short"), "{e}");
+        assert!(
+            e.message.contains("belongs") || e.message.contains("cut short"),
+            "{e}"
+        );
         let e = Table::parse(&grid(None, true), "g").unwrap_err();
         assert_eq!(e.line, 8, "{e}");
         let e = Table::parse("angle,wavelength,fx,fy\n0,1,0,1\n0,2,0,1\n", "g").unwrap_err();

@@ -422,7 +422,10 @@ pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
                 if let Err(condition) = problem.check(&y_new) {
                     // As for a stage outside: a shorter step.
                     if h <= exit_tol(t) {
-                        let outcome = Outcome::LeftValidRegion { t: t_new, condition };
+                        let outcome = Outcome::LeftValidRegion {
+                            t: t_new,
+                            condition,
+                        };
                         return end(outcome, t, y, w, stats);
                     }
                     stats.accepted -= 1;
