@@ -752,3 +752,126 @@ fn a_table_too_small_or_malformed_is_named() {
     assert_eq!(r.status, 2, "{}", r.stderr);
     assert!(r.stderr.contains("tables/mm-ideal.csv"), "{}", r.stderr);
 }
+
+/// One point that cannot be computed does not lose a sweep (the
+/// pendulum's ℓ = 0 has a singular mass matrix; a design's response table
+/// ends): its row or cell says why, with NaN values, stderr counts the
+/// failures, the figures leave them blank, the files read back; a sweep
+/// where no point can be computed is a numerical failure (exit 1); a value
+/// outside its parameter's range is still bad input (exit 2).
+#[test]
+fn a_point_that_cannot_be_computed_does_not_lose_the_sweep() {
+    let dir = scratch("point-status");
+    let p = design("pendulum.toml");
+    let csv = dir.join("m.csv").to_string_lossy().into_owned();
+    let map = [
+        "map",
+        "--design",
+        &p,
+        "--x",
+        "ell",
+        "--x-from",
+        "-1",
+        "--x-to",
+        "1",
+        "--x-points",
+        "5",
+        "--y",
+        "phi",
+        "--y-from",
+        "0.9",
+        "--y-to",
+        "1.1",
+        "--y-points",
+        "2",
+    ];
+    let mut args = map.to_vec();
+    args.extend(["--output", &csv]);
+    let r = sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("2 of 10 points could not be computed"),
+        "{}",
+        r.stderr
+    );
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let failed: Vec<&str> = text.lines().filter(|l| l.contains("singular")).collect();
+    assert_eq!(failed.len(), 2, "{text}");
+    assert!(
+        failed
+            .iter()
+            .all(|l| l.starts_with("0.0,") && l.contains(",NaN,")),
+        "{text}"
+    );
+    let mut args = map.to_vec();
+    args.push("--json");
+    let j = sailstab(&args).json();
+    assert_eq!(j["failed"].as_array().unwrap().len(), 2, "{j}");
+    assert_eq!(j["failed"][0]["x_index"], 2);
+    assert!(j["spectral_abscissa"][0][2].is_null(), "{j}");
+    let png = dir.join("m.png").to_string_lossy().into_owned();
+    let r = sailstab(&["plot", "map", "--input", &csv, "--output", &png]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    // A table over ℓ through 0.
+    let t = [
+        "table", "--design", &p, "--over", "ell", "--from", "-0.2", "--to", "0.2", "--points", "5",
+    ];
+    let tcsv = dir.join("t.csv").to_string_lossy().into_owned();
+    let mut args = t.to_vec();
+    args.extend(["--output", &tcsv]);
+    let r = sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("1 of 5 points"), "{}", r.stderr);
+    let text = std::fs::read_to_string(&tcsv).unwrap();
+    let rows: Vec<&str> = text.lines().collect();
+    assert!(
+        rows[0].ends_with(",spectral_abscissa,status"),
+        "{}",
+        rows[0]
+    );
+    assert!(
+        rows[3].starts_with("0.0,NaN,") && rows[3].contains("singular"),
+        "{text}"
+    );
+    assert!(
+        rows[2].ends_with(','),
+        "a computed row's status is empty: {}",
+        rows[2]
+    );
+    let mut args = t.to_vec();
+    args.push("--json");
+    let j = sailstab(&args).json();
+    assert_eq!(j["failed"][0]["index"], 2, "{j}");
+    assert!(j["branches"][0]["points"][2][1].is_null(), "{j}");
+    assert!(j["branches"][0]["points"][3][1].is_f64(), "{j}");
+    let tjson = dir.join("t.json").to_string_lossy().into_owned();
+    std::fs::write(&tjson, j.to_string()).unwrap();
+    for input in [&tcsv, &tjson] {
+        let png = dir.join("e.png").to_string_lossy().into_owned();
+        let r = sailstab(&["plot", "eig", "--input", input, "--output", &png]);
+        assert_eq!(r.status, 0, "{input}: {}", r.stderr);
+    }
+    let png = dir.join("e2.png").to_string_lossy().into_owned();
+    let mut args = vec![
+        "plot", "eig", "--design", &p, "--x", "ell", "--from", "-0.2",
+    ];
+    args.extend(["--to", "0.2", "--points", "5", "--output", &png]);
+    let r = sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    // No point at all: exit 1.
+    let r = sailstab(&[
+        "table", "--design", &p, "--over", "ell", "--from", "0", "--to", "0", "--points", "1",
+    ]);
+    assert_eq!(r.status, 1, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("no point could be computed"),
+        "{}",
+        r.stderr
+    );
+    // Out of the parameter's range: bad input, as before.
+    let r = sailstab(&[
+        "map", "--x", "k", "--x-from", "-1", "--x-to", "1", "--y", "gamma", "--y-from", "0",
+        "--y-to", "1",
+    ]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+}

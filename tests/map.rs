@@ -90,7 +90,7 @@ fn csv_has_a_row_per_grid_point_and_ma_has_no_printed_boundaries() {
     let lines: Vec<&str> = run.stdout.lines().collect();
     assert_eq!(
         lines[0],
-        "gamma,k,spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed,phi_min,k_min"
+        "gamma,k,spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed,phi_min,k_min,status"
     );
     assert_eq!(lines.len(), 1 + 6);
     for l in &lines[1..] {

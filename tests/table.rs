@@ -7,11 +7,17 @@ use crate::util::sailstab;
 fn parse(csv: &str) -> (Vec<f64>, Vec<Vec<(f64, f64)>>) {
     let mut lines = csv.lines();
     let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let nb = (header.len() - 2) / 2;
+    assert_eq!(header.last(), Some(&"status"));
+    let nb = (header.len() - 3) / 2;
     let mut values = Vec::new();
     let mut branches = vec![Vec::new(); nb];
     for l in lines {
-        let f: Vec<f64> = l.split(',').map(|x| x.parse().unwrap()).collect();
+        let fields: Vec<&str> = l.split(',').collect();
+        assert_eq!(fields.last(), Some(&""), "a computed point: {l}");
+        let f: Vec<f64> = fields[..fields.len() - 1]
+            .iter()
+            .map(|x| x.parse().unwrap())
+            .collect();
         values.push(f[0]);
         for (b, branch) in branches.iter_mut().enumerate() {
             branch.push((f[1 + 2 * b], f[2 + 2 * b]));
@@ -30,7 +36,7 @@ fn header_and_rows() {
     let first = run.stdout.lines().next().unwrap();
     assert_eq!(
         first,
-        "gamma,re1,im1,re2,im2,re3,im3,re4,im4,re5,im5,re6,im6,spectral_abscissa"
+        "gamma,re1,im1,re2,im2,re3,im3,re4,im4,re5,im5,re6,im6,spectral_abscissa,status"
     );
     assert_eq!(run.stdout.lines().count(), 8);
 }
@@ -86,7 +92,7 @@ fn every_value_lies_in_a_disc_that_eig_reports_at_its_point() {
             .nth(i + 1)
             .unwrap()
             .rsplit(',')
-            .next()
+            .nth(1)
             .unwrap()
             .parse()
             .unwrap();

@@ -76,15 +76,20 @@ fn table_and_trace_convert_their_values() {
         header.starts_with("gamma_kg_per_s,re1_per_s,im1_rad_per_s,"),
         "{header}"
     );
-    assert!(header.ends_with(",spectral_abscissa_per_s"), "{header}");
+    assert!(
+        header.ends_with(",spectral_abscissa_per_s,status"),
+        "{header}"
+    );
     let eig = sailstab(&["eig", "--json", "--dimensional"]).json();
     let (t_s, g_s) = (
         eig["dimensional"]["scales"]["t_s"].as_f64().unwrap(),
         eig["dimensional"]["scales"]["gamma_s"].as_f64().unwrap(),
     );
     for (p, s) in plain.stdout.lines().zip(si.stdout.lines()).skip(1) {
-        let p: Vec<f64> = p.split(',').map(|x| x.parse().unwrap()).collect();
-        let s: Vec<f64> = s.split(',').map(|x| x.parse().unwrap()).collect();
+        // The last column is the status (empty: computed).
+        let number = |x: &str| x.parse::<f64>().unwrap();
+        let p: Vec<f64> = p.trim_end_matches(',').split(',').map(number).collect();
+        let s: Vec<f64> = s.trim_end_matches(',').split(',').map(number).collect();
         assert!(close(s[0], p[0] * g_s), "{} {}", s[0], p[0] * g_s);
         for (x, y) in p[1..].iter().zip(&s[1..]) {
             assert!(close(*y, x / t_s), "{y} {}", x / t_s);

@@ -1,8 +1,8 @@
 #!/bin/bash
 # The README's figures, regenerated: Fig. 3 (the eigenvalues against Γ for
 # the three k/k_min of the paper), Fig. 4 (the Sec. IV trajectory, its first
-# 200 time units), a stability map of the MM sail, and the pendulum design's
-# map (docs/designs.md).
+# 200 time units), a stability map of the MM sail, and the pendulum and
+# grating designs' maps (docs/designs.md).
 #
 #   tools/figures.sh [DIR] [SAILSTAB]    (defaults: docs/figures, target/release/sailstab)
 #
@@ -18,5 +18,5 @@ mkdir -p "$dir"
     --y k_ratio --y-from 0.5 --y-to 5 --y-points 300 --output "$dir/map.png"
 "$sailstab" plot map --design data/designs/pendulum.toml --x ell --x-from -1 --x-to 1 \
     --y phi --y-from 0.5 --y-to 1.5 --x-points 200 --y-points 200 --output "$dir/pendulum-map.png"
-"$sailstab" plot map --design data/designs/grating-table.toml --x gamma --x-from 0.001 --x-to 1 \
-    --x-log --y phi --y-from 0.75 --y-to 1.4 --x-points 150 --y-points 150 --output "$dir/grating-map.png"
+"$sailstab" plot map --design data/designs/grating-table.toml --x phi --x-from 0.3 --x-to 1.4 \
+    --y k --y-from 0 --y-to 0.02 --x-points 150 --y-points 150 --output "$dir/grating-map.png"

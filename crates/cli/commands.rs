@@ -65,7 +65,11 @@ pub fn eig_cmd(a: &EigArgs) -> Result<(), AppError> {
 pub fn table_cmd(a: &TableArgs) -> Result<(), AppError> {
     let (format, sink) = a.out.prepare::<TableDocument>("table")?;
     let r = a.request()?;
-    emit(&table(&r, &Watch::new().work())?, format, sink)
+    let doc = table(&r, &Watch::new().work())?;
+    if let Some(line) = doc.failure_summary() {
+        eprintln!("sailstab: {line}");
+    }
+    emit(&doc, format, sink)
 }
 
 pub fn trace_cmd(a: &TraceArgs) -> Result<(), AppError> {
@@ -77,7 +81,11 @@ pub fn trace_cmd(a: &TraceArgs) -> Result<(), AppError> {
 pub fn map_cmd(a: &MapArgs) -> Result<(), AppError> {
     let (format, sink) = a.out.prepare::<MapDocument>("map")?;
     let r = a.request()?;
-    emit(&map(&r, &Watch::new().work())?, format, sink)
+    let doc = map(&r, &Watch::new().work())?;
+    if let Some(line) = doc.failure_summary() {
+        eprintln!("sailstab: {line}");
+    }
+    emit(&doc, format, sink)
 }
 
 pub fn optimize_cmd(a: &OptimizeArgs) -> Result<(), AppError> {

@@ -377,6 +377,9 @@ pub fn eig_live(a: &PlotEigArgs) -> Result<Vec<EigSource>, AppError> {
         };
         let req = TableRequest::new(col.clone(), &x, false)?;
         let mut doc = table(&req, &watch.work())?;
+        if let Some(line) = doc.failure_summary() {
+            eprintln!("sailstab: {line}");
+        }
         // The events are marks on the figure: where one cannot be refined
         // the figure is drawn without them, and says so on stderr.
         let mut found = match marks(col.spec(), &req.x.name, &doc.tracked) {

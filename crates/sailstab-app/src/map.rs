@@ -9,12 +9,15 @@
 //! k_min there (a ratio axis' scale). Rows run in parallel (rayon).
 //!
 //! CSV: header `{x},{y},spectral_abscissa,unstable_roots,axis_roots,
-//! phi_min_printed,k_min_printed,phi_min,k_min` (empty where the model has
-//! no such formula), x fastest, read back by [`MapDocument::read_csv`].
+//! phi_min_printed,k_min_printed,phi_min,k_min,status` (empty where the
+//! model has no such formula; `status` empty where the point was computed,
+//! else why not, its abscissa NaN), x fastest, read back by
+//! [`MapDocument::read_csv`].
 //! JSON: `{"model", "params", "x", "y", "x_values", "y_values",
 //! "x_spacing", "y_spacing", "spectral_abscissa", "unstable_roots",
-//! "axis_roots", "phi_min_printed", "k_min_printed", "phi_min", "k_min"}`,
-//! each grid a list of rows (one per y value), read back by
+//! "axis_roots", "phi_min_printed", "k_min_printed", "phi_min", "k_min",
+//! "failed": [{"x_index", "y_index", "reason"}]}`, each grid a list of rows
+//! (one per y value; a failed cell's abscissa null), read back by
 //! [`MapDocument`]'s `Deserialize`.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
@@ -85,15 +88,35 @@ pub struct Cell {
     pub resolved_k_min: Option<f64>,
 }
 
-fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, AppError> {
+/// The cell at (x, y): Err(bad input: a value outside its parameter's
+/// range), Ok(Err(why this point failed: no sail there, no equilibrium, a
+/// numerical failure)), or the cell.
+fn cell(
+    base: &SailSpec,
+    x: (&str, f64),
+    y: (&str, f64),
+) -> Result<Result<Cell, AppError>, AppError> {
     let at = format!("at {} = {}, {} = {}", x.0, x.1, y.0, y.1);
-    let sail = base
+    let sail = match base
         .with(x.0, x.1)
         .and_then(|s| s.with(y.0, y.1))
         .and_then(|s| s.resolve())
-        .map_err(|e| AppError::from(e).at(&at))?;
-    let poly = Poly::new(&sail.char_poly(CharPolyRoute::Default)?)?;
-    let roots = poly.roots().map_err(|e| AppError::from(e).at(&at))?;
+    {
+        Ok(s) => s,
+        Err(e) if crate::sweep::is_point_failure(&e) => return Ok(Err(AppError::from(e).at(&at))),
+        Err(e) => return Err(AppError::from(e).at(&at)),
+    };
+    Ok(analysed(&sail, &at))
+}
+
+/// The cell of `sail` (at `at`, for messages).
+fn analysed(sail: &sailstab_model::any::AnySail, at: &str) -> Result<Cell, AppError> {
+    let poly = sail
+        .char_poly(CharPolyRoute::Default)
+        .map_err(AppError::from)
+        .and_then(|p| Ok(Poly::new(&p)?))
+        .map_err(|e| e.at(at))?;
+    let roots = poly.roots().map_err(|e| AppError::from(e).at(at))?;
     let (mut unstable, mut axis) = (0, 0);
     for r in &roots.roots {
         if r.re - r.radius > 0.0 {
@@ -115,6 +138,29 @@ fn cell(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Result<Cell, AppErro
     })
 }
 
+/// A grid point that could not be computed, and why.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
+pub struct MapFailure {
+    pub x_index: usize,
+    pub y_index: usize,
+    pub reason: String,
+}
+
+impl Cell {
+    /// A point that could not be computed: abscissa NaN, no roots counted.
+    pub fn failed() -> Cell {
+        Cell {
+            abscissa: f64::NAN,
+            unstable: 0,
+            axis: 0,
+            phi_min: None,
+            k_min: None,
+            resolved_phi_min: None,
+            resolved_k_min: None,
+        }
+    }
+}
+
 /// The document of `sailstab map`.
 #[derive(Debug, Clone, PartialEq)]
 pub struct MapDocument {
@@ -127,9 +173,33 @@ pub struct MapDocument {
     pub y: Axis,
     /// One row per y value.
     pub grid: Vec<Vec<Cell>>,
+    /// The points that could not be computed ([`Cell::failed`] in the
+    /// grid), y then x.
+    pub failed: Vec<MapFailure>,
 }
 
 impl MapDocument {
+    /// Why the point (x index i, y index j) failed, if it did.
+    pub fn failure(&self, i: usize, j: usize) -> Option<&str> {
+        self.failed
+            .binary_search_by_key(&(j, i), |f| (f.y_index, f.x_index))
+            .ok()
+            .map(|k| self.failed[k].reason.as_str())
+    }
+
+    /// One line on the points that failed, for stderr: how many, the
+    /// first and why; `None` when every point was computed.
+    pub fn failure_summary(&self) -> Option<String> {
+        let first = self.failed.first()?;
+        Some(format!(
+            "{} of {} points could not be computed (their cells are blank, their rows say \
+             why); the first {}",
+            self.failed.len(),
+            self.x.values.len() * self.y.values.len(),
+            first.reason
+        ))
+    }
+
     fn column<T: Serialize>(&self, f: impl Fn(&Cell) -> T) -> Vec<Vec<T>> {
         self.grid
             .iter()
@@ -152,6 +222,8 @@ struct CsvRow {
     phi_min: Option<f64>,
     #[serde(default)]
     k_min: Option<f64>,
+    #[serde(default)]
+    status: Option<String>,
 }
 
 impl MapDocument {
@@ -188,6 +260,18 @@ impl MapDocument {
             ));
         }
         let ys: Vec<f64> = rows.iter().step_by(nx).map(|r| r.y).collect();
+        let failed: Vec<MapFailure> = rows
+            .iter()
+            .enumerate()
+            .filter_map(|(k, r)| {
+                let reason = r.status.as_ref().filter(|s| !s.is_empty())?;
+                Some(MapFailure {
+                    x_index: k % nx,
+                    y_index: k / nx,
+                    reason: reason.clone(),
+                })
+            })
+            .collect();
         let grid: Vec<Vec<Cell>> = rows
             .chunks(nx)
             .enumerate()
@@ -231,6 +315,7 @@ impl MapDocument {
                 spacing: y_spacing,
             },
             grid,
+            failed,
         })
     }
 }
@@ -238,8 +323,9 @@ impl MapDocument {
 /// One grid per quantity, as the JSON form holds them.
 impl Serialize for MapDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
-        let mut doc = s.serialize_struct("MapDocument", 16)?;
+        let mut doc = s.serialize_struct("MapDocument", 17)?;
         doc.serialize_field("axis_roots", &self.column(|c| c.axis))?;
+        doc.serialize_field("failed", &self.failed)?;
         doc.serialize_field("k_min", &self.column(|c| c.resolved_k_min))?;
         doc.serialize_field("k_min_printed", &self.column(|c| c.k_min))?;
         doc.serialize_field("model", &self.model)?;
@@ -264,6 +350,8 @@ impl Serialize for MapDocument {
 struct MapJson {
     axis_roots: Vec<Vec<usize>>,
     #[serde(default)]
+    failed: Vec<MapFailure>,
+    #[serde(default)]
     k_min: Option<Vec<Vec<Option<f64>>>>,
     k_min_printed: Vec<Vec<Option<f64>>>,
     model: String,
@@ -272,7 +360,8 @@ struct MapJson {
     #[serde(default)]
     phi_min: Option<Vec<Vec<Option<f64>>>>,
     phi_min_printed: Vec<Vec<Option<f64>>>,
-    spectral_abscissa: Vec<Vec<f64>>,
+    /// A failed cell's is null.
+    spectral_abscissa: Vec<Vec<Option<f64>>>,
     #[serde(default)]
     symbols: BTreeMap<String, String>,
     unstable_roots: Vec<Vec<usize>>,
@@ -296,10 +385,9 @@ impl<'de> Deserialize<'de> for MapDocument {
         let j = MapJson::deserialize(d)?;
         let (nx, ny) = (j.x_values.len(), j.y_values.len());
         let shaped = |rows: usize, cols: &[usize]| rows == ny && cols.iter().all(|&c| c == nx);
-        let lens = |g: &[Vec<f64>]| g.iter().map(Vec::len).collect::<Vec<_>>();
         let lens_u = |g: &[Vec<usize>]| g.iter().map(Vec::len).collect::<Vec<_>>();
         let lens_o = |g: &[Vec<Option<f64>>]| g.iter().map(Vec::len).collect::<Vec<_>>();
-        let ok = shaped(j.spectral_abscissa.len(), &lens(&j.spectral_abscissa))
+        let ok = shaped(j.spectral_abscissa.len(), &lens_o(&j.spectral_abscissa))
             && shaped(j.axis_roots.len(), &lens_u(&j.axis_roots))
             && shaped(j.unstable_roots.len(), &lens_u(&j.unstable_roots))
             && shaped(j.phi_min_printed.len(), &lens_o(&j.phi_min_printed))
@@ -316,7 +404,7 @@ impl<'de> Deserialize<'de> for MapDocument {
             .map(|r| {
                 (0..nx)
                     .map(|c| Cell {
-                        abscissa: j.spectral_abscissa[r][c],
+                        abscissa: j.spectral_abscissa[r][c].unwrap_or(f64::NAN),
                         unstable: j.unstable_roots[r][c],
                         axis: j.axis_roots[r][c],
                         phi_min: j.phi_min_printed[r][c],
@@ -342,6 +430,7 @@ impl<'de> Deserialize<'de> for MapDocument {
                 spacing: j.y_spacing,
             },
             grid,
+            failed: j.failed,
         })
     }
 }
@@ -389,20 +478,21 @@ impl Document for MapDocument {
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
         writeln!(
             w,
-            "{},{},spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed,phi_min,k_min",
+            "{},{},spectral_abscissa,unstable_roots,axis_roots,phi_min_printed,k_min_printed,phi_min,k_min,status",
             self.x.name, self.y.name
         )?;
         let rows: Vec<String> = self
             .grid
             .par_iter()
             .zip(&self.y.values)
-            .map(|(row, y)| {
+            .enumerate()
+            .map(|(j, (row, y))| {
                 let mut buf = zmij::Buffer::new();
                 let mut s = String::with_capacity(row.len() * 96);
                 let opt = |v: Option<f64>, buf: &mut zmij::Buffer| {
                     v.map_or(String::new(), |x| buf.format(x).to_string())
                 };
-                for (c, x) in row.iter().zip(&self.x.values) {
+                for (i, (c, x)) in row.iter().zip(&self.x.values).enumerate() {
                     s.push_str(buf.format(*x));
                     s.push(',');
                     s.push_str(buf.format(*y));
@@ -416,6 +506,12 @@ impl Document for MapDocument {
                     s.push_str(&opt(c.resolved_phi_min, &mut buf));
                     s.push(',');
                     s.push_str(&opt(c.resolved_k_min, &mut buf));
+                    s.push(',');
+                    if let Some(f) = self.failure(i, j) {
+                        s.push('"');
+                        s.push_str(&f.replace('"', "\"\""));
+                        s.push('"');
+                    }
                     s.push('\n');
                 }
                 s
@@ -434,20 +530,41 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
     let sail = r.sail.sail()?;
     let (x, y) = (&r.x, &r.y);
     let steps = work.steps(x.values.len() * y.values.len(), "points");
-    let grid: Vec<Vec<Cell>> = y
+    // A point that cannot be computed is a failure in its cell; the map
+    // goes on (an interrupt stops it).
+    let rows: Vec<(Vec<Cell>, Vec<MapFailure>)> = y
         .values
         .par_iter()
-        .map(|&yv| {
+        .enumerate()
+        .map(|(j, &yv)| {
             work.check()?;
-            let row = x
-                .values
-                .iter()
-                .map(|&xv| cell(base, (&x.name, xv), (&y.name, yv)))
-                .collect::<Result<Vec<Cell>, AppError>>();
+            let mut failed = Vec::new();
+            let mut row = Vec::with_capacity(x.values.len());
+            for (i, &xv) in x.values.iter().enumerate() {
+                row.push(match cell(base, (&x.name, xv), (&y.name, yv))? {
+                    Ok(c) => c,
+                    Err(e) => {
+                        failed.push(MapFailure {
+                            x_index: i,
+                            y_index: j,
+                            reason: e.message(),
+                        });
+                        Cell::failed()
+                    }
+                });
+            }
             steps.advance(x.values.len());
-            row
+            Ok((row, failed))
         })
-        .collect::<Result<_, _>>()?;
+        .collect::<Result<_, AppError>>()?;
+    let (grid, failed): (Vec<Vec<Cell>>, Vec<Vec<MapFailure>>) = rows.into_iter().unzip();
+    let failed: Vec<MapFailure> = failed.into_iter().flatten().collect();
+    if failed.len() == x.values.len() * y.values.len() {
+        let first = failed.first().map_or(String::new(), |f| f.reason.clone());
+        return Err(AppError::Numerical(format!(
+            "no point of the map could be computed: the first {first}"
+        )));
+    }
     Ok(MapDocument {
         model: sail.name().to_string(),
         params: sail.values(),
@@ -455,5 +572,6 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
         x: x.clone(),
         y: y.clone(),
         grid,
+        failed,
     })
 }

@@ -2,11 +2,14 @@
 //! tracked (`sailstab-trace`). The values are converged approximations
 //! (no radii: see [`crate::sweep::sweep`]).
 //!
-//! CSV: header `{over},re1,im1,…,reN,imN,spectral_abscissa`, one row per
-//! value. JSON: `{"over", "spacing", "model", "params", "values",
+//! CSV: header `{over},re1,im1,…,reN,imN,spectral_abscissa,status`, one
+//! row per value, `status` empty where the point was computed and the
+//! reason where it could not be (its values NaN). JSON: `{"over",
+//! "spacing", "model", "params", "values",
 //! "branches": [{"label", "points": [[value, re, im], …]}],
 //! "spectral_abscissa": [[value, s], …], "refined_steps",
-//! "unresolved_steps"}` (and `"units"` in SI), read back by
+//! "unresolved_steps", "failed": [{"index", "value", "reason"}]}` (and
+//! `"units"` in SI; a failed point's numbers are null), read back by
 //! [`TableDocument`]'s `Deserialize`. Labels: `lambda1` … in the paper's
 //! order at the first value (largest real part first, positive imaginary part
 //! first within a pair). The sweep runs in one piece per thread (one per
@@ -16,7 +19,7 @@ use crate::axis::{Axis, AxisRequest, Spacing};
 use crate::document::{csv_reader, push_num, Document, Format};
 use crate::error::AppError;
 use crate::sail::SailRequest;
-use crate::sweep::sweep;
+use crate::sweep::{sweep_points, Failure};
 use crate::units::{si_factor, symbols};
 use crate::work::Work;
 use num_complex::Complex64;
@@ -49,18 +52,42 @@ impl TableRequest {
     }
 }
 
+/// max Re λ at point i (NaN at a point that failed).
 fn spectral_abscissa(t: &Tracked, i: usize) -> f64 {
+    if t.branches.first().is_some_and(|b| b[i].re.is_nan()) {
+        return f64::NAN;
+    }
     t.branches
         .iter()
         .map(|b| b[i].re)
         .fold(f64::NEG_INFINITY, f64::max)
 }
 
+/// The reason point i failed, if it did (`failed` sorted by index).
+fn failure(failed: &[Failure], i: usize) -> Option<&str> {
+    failed
+        .binary_search_by_key(&i, |f| f.index)
+        .ok()
+        .map(|k| failed[k].reason.as_str())
+}
+
+/// A CSV field: quoted, with its quotes doubled.
+fn csv_field(s: &mut Vec<u8>, text: &str) {
+    s.push(b'"');
+    s.extend_from_slice(text.replace('"', "\"\"").as_bytes());
+    s.push(b'"');
+}
+
 /// Writes the CSV table: the header, then the rows formatted in parallel
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole). The blocks' buffers are reused from batch
 /// to batch.
-fn write_csv(t: &Tracked, header: &str, w: &mut dyn Write) -> std::io::Result<()> {
+fn write_csv(
+    t: &Tracked,
+    failed: &[Failure],
+    header: &str,
+    w: &mut dyn Write,
+) -> std::io::Result<()> {
     use rayon::prelude::*;
     w.write_all(header.as_bytes())?;
     const BLOCK: usize = 4096;
@@ -71,7 +98,7 @@ fn write_csv(t: &Tracked, header: &str, w: &mut dyn Write) -> std::io::Result<()
         let end = (batch + BATCH * BLOCK).min(n);
         blocks.par_iter_mut().enumerate().for_each(|(k, s)| {
             let a = (batch + k * BLOCK).min(end);
-            format_rows(t, a, (a + BLOCK).min(end), s);
+            format_rows(t, failed, a, (a + BLOCK).min(end), s);
         });
         for b in &blocks {
             w.write_all(b)?;
@@ -84,7 +111,7 @@ fn write_csv(t: &Tracked, header: &str, w: &mut dyn Write) -> std::io::Result<()
 /// the one before reuses its digits (the imaginary part with the sign
 /// flipped), and the spectral abscissa reuses the largest real part's:
 /// formatting dominated large tables. The rows replace the contents of `s`.
-fn format_rows(t: &Tracked, a: usize, b: usize, s: &mut Vec<u8>) {
+fn format_rows(t: &Tracked, failed: &[Failure], a: usize, b: usize, s: &mut Vec<u8>) {
     let nb = t.branches.len();
     let mut buf = zmij::Buffer::new();
     s.clear();
@@ -130,6 +157,10 @@ fn format_rows(t: &Tracked, a: usize, b: usize, s: &mut Vec<u8>) {
                 push_num(s, &mut buf, spectral_abscissa(t, i));
             }
         }
+        s.push(b',');
+        if let Some(reason) = failure(failed, i) {
+            csv_field(s, reason);
+        }
         s.push(b'\n');
     }
 }
@@ -146,6 +177,8 @@ pub struct TableDocument {
     /// The parameters' symbols, by name (figures label them so).
     pub symbols: BTreeMap<String, String>,
     pub tracked: Tracked,
+    /// The points that could not be computed (their roots NaN), by index.
+    pub failed: Vec<Failure>,
     /// With `--dimensional`: the values are in SI units.
     pub units: Option<Units>,
 }
@@ -209,7 +242,7 @@ impl TableDocument {
         for b in 1..=self.tracked.branches.len() {
             let _ = write!(h, ",re{b}{re},im{b}{im}");
         }
-        let _ = writeln!(h, ",spectral_abscissa{sa}");
+        let _ = writeln!(h, ",spectral_abscissa{sa},status");
         h
     }
 }
@@ -240,7 +273,7 @@ struct Branch<P> {
 impl Serialize for TableDocument {
     fn serialize<S: Serializer>(&self, s: S) -> Result<S::Ok, S::Error> {
         let t = &self.tracked;
-        let mut doc = s.serialize_struct("TableDocument", 11)?;
+        let mut doc = s.serialize_struct("TableDocument", 12)?;
         let branches = Items(|| {
             t.branches.iter().enumerate().map(|(b, z)| Branch {
                 label: format!("lambda{}", b + 1),
@@ -248,6 +281,7 @@ impl Serialize for TableDocument {
             })
         });
         doc.serialize_field("branches", &branches)?;
+        doc.serialize_field("failed", &self.failed)?;
         doc.serialize_field("model", &self.model)?;
         doc.serialize_field("over", &self.over)?;
         doc.serialize_field("params", &self.params)?;
@@ -278,23 +312,40 @@ impl TableDocument {
         } else {
             ("re1", "im1")
         };
-        let n = header.len();
+        // The status column (absent from files written before it).
+        let status = header.last().map(String::as_str) == Some("status");
+        let n = header.len() - usize::from(status);
         if n < 4
             || header[1] != re1
             || header[2] != im1
             || !header[n - 1].starts_with("spectral_abscissa")
             || !(n - 2).is_multiple_of(2)
         {
-            return Err("not a table CSV output (NAME,re1,im1,…,spectral_abscissa)".into());
+            return Err("not a table CSV output (NAME,re1,im1,…,spectral_abscissa,status)".into());
         }
         let branches = (n - 2) / 2;
         let mut values = Vec::new();
+        let mut failed = Vec::new();
         let mut z: Vec<Vec<Complex64>> = vec![Vec::new(); branches];
-        for (k, row) in rdr.deserialize::<Vec<f64>>().enumerate() {
-            let row = row.map_err(|e| format!("line {}: {e}", k + 2))?;
-            values.push(row[0]);
+        for (k, row) in rdr.records().enumerate() {
+            let line = k + 2;
+            let row = row.map_err(|e| format!("line {line}: {e}"))?;
+            let num = |i: usize| -> Result<f64, String> {
+                let f = row.get(i).unwrap_or("");
+                f.trim()
+                    .parse()
+                    .map_err(|_| format!("line {line}: '{f}' is not a number"))
+            };
+            values.push(num(0)?);
             for (b, zb) in z.iter_mut().enumerate() {
-                zb.push(Complex64::new(row[1 + 2 * b], row[2 + 2 * b]));
+                zb.push(Complex64::new(num(1 + 2 * b)?, num(2 + 2 * b)?));
+            }
+            if let Some(reason) = row.get(n).filter(|r| status && !r.is_empty()) {
+                failed.push(Failure {
+                    index: k,
+                    value: values[k],
+                    reason: reason.to_string(),
+                });
             }
         }
         Ok(TableDocument {
@@ -309,6 +360,7 @@ impl TableDocument {
                 refined_steps: 0,
                 unresolved_steps: 0,
             },
+            failed,
             units: si.then(|| Units {
                 lambda: "1/s (real parts), rad/s (imaginary parts)".into(),
                 t_s: f64::NAN,
@@ -321,7 +373,10 @@ impl TableDocument {
 /// The JSON form as it is read.
 #[derive(Deserialize)]
 struct TableJson {
-    branches: Vec<Branch<Vec<[f64; 3]>>>,
+    /// A failed point's numbers are null.
+    branches: Vec<Branch<Vec<[Option<f64>; 3]>>>,
+    #[serde(default)]
+    failed: Vec<Failure>,
     model: String,
     over: String,
     #[serde(default = "no_params")]
@@ -356,9 +411,10 @@ impl<'de> Deserialize<'de> for TableDocument {
                         b.points.len()
                     )));
                 }
+                let nan = |x: Option<f64>| x.unwrap_or(f64::NAN);
                 Ok(b.points
                     .iter()
-                    .map(|p| Complex64::new(p[1], p[2]))
+                    .map(|p| Complex64::new(nan(p[1]), nan(p[2])))
                     .collect())
             })
             .collect::<Result<Vec<Vec<Complex64>>, D::Error>>()?;
@@ -374,6 +430,7 @@ impl<'de> Deserialize<'de> for TableDocument {
                 refined_steps: j.refined_steps,
                 unresolved_steps: j.unresolved_steps,
             },
+            failed: j.failed,
             units: j.units,
         })
     }
@@ -408,7 +465,11 @@ impl fmt::Display for TableDocument {
             for br in &t.branches {
                 write!(f, " {:>11.4e}{:>+11.4e}i", br[i].re + 0.0, br[i].im + 0.0)?;
             }
-            writeln!(f, " {:>11.4e}", spectral_abscissa(t, i))?;
+            write!(f, " {:>11.4e}", spectral_abscissa(t, i))?;
+            match failure(&self.failed, i) {
+                Some(reason) => writeln!(f, "  failed: {reason}")?,
+                None => writeln!(f)?,
+            }
         }
         Ok(())
     }
@@ -418,7 +479,7 @@ impl Document for TableDocument {
     const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
 
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        write_csv(&self.tracked, &self.header(), w)
+        write_csv(&self.tracked, &self.failed, &self.header(), w)
     }
 }
 
@@ -426,7 +487,7 @@ impl Document for TableDocument {
 pub fn table(r: &TableRequest, work: &Work) -> Result<TableDocument, AppError> {
     let base = r.sail.spec();
     let sail = r.sail.sail()?;
-    let tracked = sweep(base, &r.x, work)?;
+    let (tracked, failed) = sweep_points(base, &r.x, work)?;
     let mut doc = TableDocument {
         over: r.x.name.clone(),
         spacing: r.x.spacing,
@@ -434,6 +495,7 @@ pub fn table(r: &TableRequest, work: &Work) -> Result<TableDocument, AppError> {
         params: sail.values(),
         symbols: symbols(&sail),
         tracked,
+        failed,
         units: None,
     };
     if r.dimensional {
@@ -443,12 +505,28 @@ pub fn table(r: &TableRequest, work: &Work) -> Result<TableDocument, AppError> {
 }
 
 impl TableDocument {
+    /// One line on the points that failed, for stderr: how many, the
+    /// first and why; `None` when every point was computed.
+    pub fn failure_summary(&self) -> Option<String> {
+        let first = self.failed.first()?;
+        Some(format!(
+            "{} of {} points could not be computed (their rows say why, their values are NaN); \
+             the first {}",
+            self.failed.len(),
+            self.tracked.values.len(),
+            first.reason
+        ))
+    }
+
     /// Converts a non-dimensional table of `sail` into SI units
     /// (eigenvalues divided by t_s, a swept parameter with a unit
     /// multiplied by it) and returns the swept parameter's factor.
     pub fn to_si(&mut self, sail: &AnySail) -> f64 {
         let factor = si_factor(sail, &self.over).map_or(1.0, |f| f.0);
         self.units = Some(Units::new(sail, &self.over, &mut self.tracked));
+        for f in &mut self.failed {
+            f.value *= factor;
+        }
         factor
     }
 }

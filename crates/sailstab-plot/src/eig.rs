@@ -46,7 +46,9 @@ pub struct EigFigure {
 
 impl EigFigure {
     /// Checks the data: at least one column, each with x values and
-    /// branches of the same length, all finite; a log axis needs positive x.
+    /// branches of the same length, the x values finite, the branches'
+    /// finite or NaN (a point not computed: a gap in the curve); a log
+    /// axis needs positive x.
     pub fn validate(&self) -> Result<(), PlotError> {
         if self.columns.is_empty() {
             return Err(PlotError::Data("no columns to draw".into()));
@@ -79,8 +81,20 @@ impl EigFigure {
                         c.x.len()
                     )));
                 }
-                finite(&format!("{}: {}", c.title, b.label), &b.re)?;
-                finite(&format!("{}: {}", c.title, b.label), &b.im)?;
+                for v in [&b.re, &b.im] {
+                    if let Some(x) = v.iter().find(|x| x.is_infinite()) {
+                        return Err(PlotError::Data(format!(
+                            "{}: {}: a value is {x}",
+                            c.title, b.label
+                        )));
+                    }
+                }
+                if b.re.iter().all(|x| x.is_nan()) {
+                    return Err(PlotError::Data(format!(
+                        "{}: {}: no point was computed",
+                        c.title, b.label
+                    )));
+                }
             }
         }
         Ok(())
@@ -209,21 +223,30 @@ fn draw_pairs<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
             let points: Vec<(f64, f64)> =
                 c.x.iter().copied().zip(part(b).iter().copied()).collect();
             let style = colour.stroke_width(2);
-            let series = match k % 3 {
-                0 => chart.draw_series(LineSeries::new(points, style)),
-                1 => chart.draw_series(DashedLineSeries::new(points, 9, 5, style)),
-                _ => chart.draw_series(DashedLineSeries::new(points, 3, 4, style)),
-            }
-            .map_err(PlotError::draw)?;
-            if legend && m == 0 {
-                let dash = k % 3;
-                series.label(name.clone()).legend(move |(x, y)| {
-                    let s = colour.stroke_width(2);
-                    match dash {
-                        0 => PathElement::new(vec![(x, y), (x + 22, y)], s),
-                        _ => PathElement::new(vec![(x, y), (x + 8, y)], s),
-                    }
-                });
+            // Each run of computed points its own curve: a point not
+            // computed (NaN) is a gap.
+            let runs: Vec<Vec<(f64, f64)>> = points
+                .split(|p| p.1.is_nan())
+                .filter(|r| !r.is_empty())
+                .map(<[(f64, f64)]>::to_vec)
+                .collect();
+            for (r, run) in runs.into_iter().enumerate() {
+                let series = match k % 3 {
+                    0 => chart.draw_series(LineSeries::new(run, style)),
+                    1 => chart.draw_series(DashedLineSeries::new(run, 9, 5, style)),
+                    _ => chart.draw_series(DashedLineSeries::new(run, 3, 4, style)),
+                }
+                .map_err(PlotError::draw)?;
+                if legend && m == 0 && r == 0 {
+                    let dash = k % 3;
+                    series.label(name.clone()).legend(move |(x, y)| {
+                        let s = colour.stroke_width(2);
+                        match dash {
+                            0 => PathElement::new(vec![(x, y), (x + 22, y)], s),
+                            _ => PathElement::new(vec![(x, y), (x + 8, y)], s),
+                        }
+                    });
+                }
             }
         }
     }

@@ -62,6 +62,18 @@ pub fn diverging(v: f64, neg: f64, pos: f64) -> RGBColor {
     RGBColor(mix(end.0), mix(end.1), mix(end.2))
 }
 
+/// The grey of a point that could not be computed.
+pub const NOT_COMPUTED: RGBColor = RGBColor(170, 170, 170);
+
+/// A cell's colour: [`diverging`], or [`NOT_COMPUTED`] at NaN.
+fn cell_colour(v: f64, neg: f64, pos: f64) -> RGBColor {
+    if v.is_nan() {
+        NOT_COMPUTED
+    } else {
+        diverging(v, neg, pos)
+    }
+}
+
 impl MapFigure {
     pub fn validate(&self) -> Result<(), PlotError> {
         finite("x", &self.xs)?;
@@ -75,8 +87,14 @@ impl MapFigure {
                 self.ys.len()
             )));
         }
+        // NaN: a point not computed (drawn grey); ±∞ is refused.
         for r in &self.values {
-            finite(&self.value_label, r)?;
+            if let Some(v) = r.iter().find(|v| v.is_infinite()) {
+                return Err(PlotError::Data(format!(
+                    "{}: {v} is not finite",
+                    self.value_label
+                )));
+            }
         }
         for m in &self.marks {
             finite("mark", &[m.x, m.y])?;
@@ -152,9 +170,9 @@ impl Figure for MapFigure {
         for (j, row) in self.values.iter().enumerate() {
             let mut i = 0;
             while i < row.len() {
-                let c = diverging(row[i], neg, pos);
+                let c = cell_colour(row[i], neg, pos);
                 let mut k = i + 1;
-                while k < row.len() && diverging(row[k], neg, pos) == c {
+                while k < row.len() && cell_colour(row[k], neg, pos) == c {
                     k += 1;
                 }
                 rects.push(Rectangle::new(
