@@ -70,7 +70,7 @@ pub fn sweep(base: &SailSpec, axis: &Axis, work: &Work) -> Result<Tracked, AppEr
         None => Ok(tracked),
         Some(f) => Err(poly_at(base, &axis.name, f.value)
             .err()
-            .unwrap_or_else(|| AppError::Numerical(f.reason))),
+            .unwrap_or(AppError::Numerical(f.reason))),
     }
 }
 
