@@ -112,7 +112,9 @@ def table(
 
     Keys: over, spacing, model, params, values (array), branches (complex128
     array, points × branches), labels, spectral_abscissa (array),
-    refined_steps, unresolved_steps, units (with dimensional=True)."""
+    refined_steps, unresolved_steps, failed (the points that could not be
+    computed, their values NaN: [{index, value, reason}]), units (with
+    dimensional=True)."""
 
 def trace(
     over: str,
@@ -156,7 +158,8 @@ def map(
 
     Keys: model, params, x, y, x_values, y_values, x_spacing, y_spacing, and
     2-D arrays spectral_abscissa, unstable_roots, axis_roots,
-    phi_min_printed, k_min_printed, phi_min, k_min."""
+    phi_min_printed, k_min_printed, phi_min, k_min; failed (the points that
+    could not be computed, their abscissa NaN: [{x_index, y_index, reason}])."""
 
 def locate_ep(
     *,

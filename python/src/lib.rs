@@ -613,7 +613,9 @@ fn simulate<'py>(
 /// Keys: every key of the CLI's JSON: over, spacing, model, params,
 /// symbols, values (array), branches (complex128 array, points × branches: column
 /// b is labels[b]), spectral_abscissa (array), refined_steps,
-/// unresolved_steps, units (with dimensional=True); and labels (lambda1…).
+/// unresolved_steps, failed (the points that could not be computed, their
+/// values NaN: [{index, value, reason}]), units (with dimensional=True);
+/// and labels (lambda1…).
 /// `pandas.DataFrame(t["branches"], index=t["values"], columns=t["labels"])`
 /// is the table.
 #[pyfunction]
@@ -662,6 +664,9 @@ fn table<'py>(
     d.set_item("labels", labels)?;
     let abscissa: Vec<f64> = (0..n)
         .map(|i| {
+            if t.branches.first().is_some_and(|b| b[i].re.is_nan()) {
+                return f64::NAN;
+            }
             t.branches
                 .iter()
                 .map(|b| b[i].re)
@@ -669,6 +674,7 @@ fn table<'py>(
         })
         .collect();
     array(py, &d, "spectral_abscissa", abscissa)?;
+    d.set_item("failed", to_py(py, &doc.failed)?)?;
     d.set_item("refined_steps", t.refined_steps)?;
     d.set_item("unresolved_steps", t.unresolved_steps)?;
     if let Some(u) = &doc.units {
@@ -730,7 +736,8 @@ fn trace<'py>(
 /// Keys: model, params, symbols, x, y, x_values, y_values (arrays), x_spacing,
 /// y_spacing, and 2-D arrays (one row per y value) spectral_abscissa,
 /// unstable_roots, axis_roots, phi_min_printed, k_min_printed, phi_min,
-/// k_min (NaN where the model has no such formula).
+/// k_min (NaN where the model has no such formula); failed (the points that
+/// could not be computed, their abscissa NaN: [{x_index, y_index, reason}]).
 #[pyfunction]
 #[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
@@ -795,6 +802,7 @@ fn map<'py>(
     d.set_item("k_min_printed", grid(&|c| opt(c.k_min))?)?;
     d.set_item("phi_min", grid(&|c| opt(c.resolved_phi_min))?)?;
     d.set_item("k_min", grid(&|c| opt(c.resolved_k_min))?)?;
+    d.set_item("failed", to_py(py, &doc.failed)?)?;
     Ok(d)
 }
 

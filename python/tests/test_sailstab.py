@@ -342,6 +342,19 @@ def test_a_design_on_response_tables_works_like_any_other(tmp_path):
         sailstab.eig(design=f)
 
 
+def test_a_point_that_cannot_be_computed_does_not_lose_the_sweep():
+    t = sailstab.table("ell", -0.2, 0.2, points=5, design=PENDULUM)
+    assert [f["index"] for f in t["failed"]] == [2]
+    assert "singular" in t["failed"][0]["reason"]
+    assert np.isnan(t["branches"][2]).all() and np.isfinite(t["branches"][3]).all()
+    assert np.isnan(t["spectral_abscissa"][2])
+    m = sailstab.map("ell", -1, 1, "phi", 0.9, 1.1, x_points=5, y_points=2, design=PENDULUM)
+    assert [(f["x_index"], f["y_index"]) for f in m["failed"]] == [(2, 0), (2, 1)]
+    assert np.isnan(m["spectral_abscissa"][:, 2]).all()
+    with pytest.raises(sailstab.NumericalError, match="no point could be computed"):
+        sailstab.table("ell", 0, 0, points=1, design=PENDULUM)
+
+
 def test_the_cli_s_absence_skips_with_a_reason(monkeypatch):
     monkeypatch.setattr(sys.modules[__name__], "BIN", "/nonexistent/sailstab")
     with pytest.raises(pytest.skip.Exception, match="cargo build --release"):
