@@ -8,7 +8,7 @@ of Eq. (eq:beam_profile); the damper's heat W_Γ = 2Γ∫ξ̇²dt
 (eq:heat_generated) and the laser energy E_L (eq:energy_absorbed) are two
 more components, as sailstab integrates them. Both integrate the Sec. IV
 case (the fig4 preset; x0 = 0.5, θ0 = 0.35, ẋ0 = θ̇0 = 0.15) at the same
-tolerances over the same horizon.
+tolerances over the same horizon, or another MM case (--preset, --init).
 
 Checks (exit status 1 if one fails):
   - the states agree at t = 100 to 1e-8 (absolute), and at every sample
@@ -26,7 +26,8 @@ ratio (the benchmark's figure), and the whole `sailstab simulate` process
 for comparison.
 
 Usage: python3 benches/scipy_simulate.py [--binary target/release/sailstab]
-       [--t-end 1000] [--repeat 3]
+       [--t-end 1000] [--repeat 3] [--preset NAME] [--init NAME=V ...]
+       [--write-reference FILE]
 Needs numpy and scipy.
 """
 
@@ -78,11 +79,17 @@ def mm_rhs(p):
     return f
 
 
-def run_sailstab(binary, t_end, samples):
-    args = [binary, "simulate", "--preset", "fig4", "--t-end", str(t_end),
-            "--samples", str(samples), "--json", "--output", "/dev/stdout"]
-    for n, v in INIT.items():
+def case_args(a):
+    """The preset (none: the Sec. VI defaults) and the offsets."""
+    args = ["--preset", a.preset] if a.preset else []
+    for n, v in a.init.items():
         args += ["--init", f"{n}={v}"]
+    return args
+
+
+def run_sailstab(a, samples):
+    args = [a.binary, "simulate", *case_args(a), "--t-end", str(a.t_end),
+            "--samples", str(samples), "--json", "--output", "/dev/stdout"]
     # The time series goes to /dev/stdout first, then the summary line.
     t0 = time.perf_counter()
     out = subprocess.run(args, check=True, capture_output=True, text=True).stdout
@@ -114,11 +121,12 @@ def write_reference(a, p, z0, eq):
         t_c = brentq(f, ts[k], ts[k + 1], xtol=1e-12)
         ref[n] = {"peak_t": t_p, "peak": peak, "last_crossing": t_c - t_p}
     doc = {
-        "about": "The Sec. IV case (fig4 preset; x0 = 0.5, theta0 = 0.35, vx0 = vtheta0 = 0.15) "
-                 "to t = %g by SciPy's solve_ivp(method='DOP853', rtol=1e-10, atol=1e-12) on "
-                 "the MM equations transcribed independently from the paper; written by "
-                 "`python3 benches/scipy_simulate.py --write-reference %s` with SciPy %s, "
-                 "NumPy %s." % (a.t_end, a.write_reference, scipy.__version__, np.__version__),
+        "about": "The case `sailstab simulate %s` to t = %g by SciPy's "
+                 "solve_ivp(method='DOP853', rtol=1e-10, atol=1e-12) on the MM equations "
+                 "transcribed independently from the paper; written by "
+                 "`python3 benches/scipy_simulate.py %s--write-reference %s` with SciPy %s, "
+                 "NumPy %s." % (" ".join(case_args(a)), a.t_end, a.flags, a.write_reference,
+                                scipy.__version__, np.__version__),
         "t_end": a.t_end,
         "W_gamma": float(sol.y[8, -1]),
         "E_L": float(sol.y[9, -1]),
@@ -136,22 +144,32 @@ def main():
     ap.add_argument("--t-end", type=float, default=1000.0)
     ap.add_argument("--repeat", type=int, default=3)
     ap.add_argument("--write-reference", metavar="FILE")
+    ap.add_argument("--preset", default="fig4",
+                    help="the sail (default fig4, the Sec. IV case; '' for the Sec. VI defaults)")
+    ap.add_argument("--init", action="append", metavar="NAME=V",
+                    help="an offset from the equilibrium (default the Sec. IV case's)")
     a = ap.parse_args()
+    a.flags = ""
+    if a.preset != "fig4":
+        a.flags += f"--preset '{a.preset}' "
+    if a.init:
+        a.flags += "".join(f"--init {i} " for i in a.init)
+        a.init = {n: float(v) for n, v in (i.split("=") for i in a.init)}
+    else:
+        a.init = INIT
     samples = int(a.t_end) + 1  # one per unit of time: t = 100 is a sample
     best_ours = math.inf
     for _ in range(a.repeat):
-        summary, rows, wall = run_sailstab(a.binary, a.t_end, samples)
+        summary, rows, wall = run_sailstab(a, samples)
         best_ours = min(best_ours, wall)
-    timing = [a.binary, "simulate", "--preset", "fig4", "--t-end", str(a.t_end),
+    timing = [a.binary, "simulate", *case_args(a), "--t-end", str(a.t_end),
               "--samples", str(samples), "--timing", "--timing-runs", str(20 * a.repeat)]
-    for n, v in INIT.items():
-        timing += ["--init", f"{n}={v}"]
     err = subprocess.run(timing, check=True, capture_output=True, text=True).stderr
     in_process = float(err.split("took ")[1].split(" ms")[0]) * 1e-3
     p = dict(summary["params"])
     p["laser_energy"] = summary["settings"]["scales"]["laser_energy"]
     eq = summary["equilibrium"]
-    z0 = [eq[n] + INIT.get(n, 0.0) for n in NAMES] + [0.0, 0.0]
+    z0 = [eq[n] + a.init.get(n, 0.0) for n in NAMES] + [0.0, 0.0]
     t_eval = np.array([float(r["t"]) for r in rows])
     best_scipy = math.inf
     for _ in range(a.repeat):

@@ -49,6 +49,50 @@ const SEC4: &[&str] = &[
     "vtheta=0.15",
 ];
 
+/// The Sec. VI sail from offsets x = θ = ẋ = θ̇ = −0.15 against SciPy's
+/// solve_ivp(DOP853) (data/sec6_offsets_scipy_reference.json, written by
+/// benches/scipy_simulate.py from a scan of its dense output at Δt = 1e-3):
+/// every peak and last crossing. Here |ẋ| rises above peak/e once more
+/// between two samples of the summary's grid (a local maximum at
+/// t ≈ 355.42 exceeds the threshold by 0.027 %), so the last crossing is
+/// 350.05 after the peak; a scan of grid values alone gives 345.17.
+#[test]
+fn the_last_crossing_misses_no_excursion_between_samples() {
+    let s = sailstab(&[
+        "simulate",
+        "--init",
+        "x=-0.15",
+        "--init",
+        "theta=-0.15",
+        "--init",
+        "vx=-0.15",
+        "--init",
+        "vtheta=-0.15",
+        "--t-end",
+        "1000",
+        "--json",
+    ])
+    .json();
+    assert_eq!(s["outcome"], "completed");
+    let reference = read_json("data/sec6_offsets_scipy_reference.json");
+    for (name, r) in reference["quantities"].as_object().unwrap() {
+        let (peak, dt) = (&s["peaks"][name], &s["damping_time"][name]);
+        let t_peak = peak["t"].as_f64().unwrap();
+        assert!(
+            (t_peak - r["peak_t"].as_f64().unwrap()).abs() < 1e-6,
+            "{name}"
+        );
+        let ours = dt["last_crossing"].as_f64().unwrap();
+        let theirs = r["last_crossing"].as_f64().unwrap();
+        assert!(
+            (ours - theirs).abs() < 1e-6,
+            "{name}: {ours} against {theirs}"
+        );
+    }
+    let vx = s["damping_time"]["vx"]["last_crossing"].as_f64().unwrap();
+    assert!((vx - 350.05).abs() < 0.01, "{vx}");
+}
+
 /// The Sec. IV case against SciPy's solve_ivp(DOP853) on an independent
 /// transcription of the equations (data/sec4_scipy_reference.json, written
 /// by benches/scipy_simulate.py): every peak and last-crossing damping time

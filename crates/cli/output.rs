@@ -303,36 +303,106 @@ fn written(path: &Path, e: io::Error) -> AppError {
     ))
 }
 
-/// The progress of long work as a bar on stderr, only when stderr is a
-/// terminal ([`Progress`]: the application layer says what is long).
+/// The progress of long work on stderr ([`Progress`]: the application
+/// layer says what is long): a bar where stderr is a terminal; elsewhere
+/// (a batch job's log) a plain line at every tenth of the work and at
+/// least every [`LINE_EVERY`]. Rates and ETAs count this run's steps only
+/// (a resumed run's earlier ones are where it starts).
 #[derive(Default)]
-pub struct Bar(Mutex<Option<ProgressBar>>);
+pub struct Bar(Mutex<Option<Shown>>);
+
+/// How often a plain progress line is printed at the least.
+pub const LINE_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
+
+enum Shown {
+    Bar(ProgressBar),
+    Lines(Lines),
+}
+
+/// The state of plain progress lines.
+struct Lines {
+    len: u64,
+    unit: &'static str,
+    /// Where this run started (a resumed run's earlier steps).
+    from: u64,
+    done: u64,
+    started: std::time::Instant,
+    printed: std::time::Instant,
+    /// The last tenth printed.
+    tenth: u64,
+}
+
+impl Lines {
+    /// "done/len unit (p %), rate/s, ETA s" for this run's pace.
+    fn line(&self) -> String {
+        let elapsed = self.started.elapsed().as_secs_f64();
+        let ran = self.done.saturating_sub(self.from) as f64;
+        let rate = if elapsed > 0.0 { ran / elapsed } else { 0.0 };
+        let left = self.len.saturating_sub(self.done) as f64;
+        let eta = if rate > 0.0 {
+            format!("ETA {:.0} s", left / rate)
+        } else {
+            "ETA unknown".into()
+        };
+        format!(
+            "sailstab: {}/{} {} ({:.0} %), {:.1}/s, {eta}",
+            self.done,
+            self.len,
+            self.unit,
+            100.0 * self.done as f64 / self.len.max(1) as f64,
+            rate
+        )
+    }
+}
 
 impl Progress for Bar {
     fn start(&self, len: u64, done: u64, unit: &'static str) {
-        if !io::stderr().is_terminal() {
-            return;
-        }
-        let b = ProgressBar::new(len);
-        let template = match unit {
-            "trajectories" => "{bar:40} {pos}/{len} trajectories, {per_sec}, ETA {eta}",
-            _ => "{bar:40} {pos}/{len} {eta}",
+        let shown = if io::stderr().is_terminal() {
+            let b = ProgressBar::new(len);
+            let template = match unit {
+                "trajectories" => "{bar:40} {pos}/{len} trajectories, {per_sec}, ETA {eta}",
+                _ => "{bar:40} {pos}/{len} {eta}",
+            };
+            if let Ok(style) = ProgressStyle::with_template(template) {
+                b.set_style(style);
+            }
+            b.set_position(done);
+            // The rate from this run's steps, not the resumed ones.
+            b.reset_eta();
+            Shown::Bar(b)
+        } else {
+            let now = std::time::Instant::now();
+            Shown::Lines(Lines {
+                len,
+                unit,
+                from: done,
+                done,
+                started: now,
+                printed: now,
+                tenth: done * 10 / len.max(1),
+            })
         };
-        if let Ok(style) = ProgressStyle::with_template(template) {
-            b.set_style(style);
-        }
-        b.set_position(done);
-        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(b);
+        *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(shown);
     }
 
     fn advance(&self, n: u64) {
-        if let Some(b) = self.0.lock().unwrap_or_else(|e| e.into_inner()).as_ref() {
-            b.inc(n);
+        match self.0.lock().unwrap_or_else(|e| e.into_inner()).as_mut() {
+            Some(Shown::Bar(b)) => b.inc(n),
+            Some(Shown::Lines(l)) => {
+                l.done = (l.done + n).min(l.len);
+                let tenth = l.done * 10 / l.len.max(1);
+                if tenth > l.tenth || l.printed.elapsed() >= LINE_EVERY {
+                    l.tenth = tenth;
+                    l.printed = std::time::Instant::now();
+                    eprintln!("{}", l.line());
+                }
+            }
+            None => {}
         }
     }
 
     fn finish(&self) {
-        if let Some(b) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
+        if let Some(Shown::Bar(b)) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
             b.finish_and_clear();
         }
     }

@@ -144,7 +144,9 @@ pub fn sweep_points(
         let i = values.iter().position(|x| x.to_bits() == v.to_bits())?;
         polys[i].as_ref().ok()
     };
-    let steps = work.steps(values.len(), "points");
+    // One bar: the polynomials' where they were made first, else the
+    // tracking's.
+    let steps = work.steps(if made.is_some() { 0 } else { values.len() }, "points");
     let roots_at = |v: f64, start: Option<&[Complex64]>| -> Result<Vec<Complex64>, AppError> {
         work.check()?;
         // A refinement's midpoint: bad input stays bad input, the point's

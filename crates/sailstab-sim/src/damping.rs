@@ -127,12 +127,44 @@ pub fn analyse(
         };
     }
     let threshold = peak.value / std::f64::consts::E;
+    // The local maxima after the peak, each refined between its grid
+    // neighbours.
+    let mut maxima: Vec<(f64, f64)> = Vec::new();
+    for j in j_peak + 1..last {
+        if values[j] > values[j - 1] && values[j] >= values[j + 1] {
+            let (a, b) = bracket(j);
+            let (t, v) = maximise(&g, a, b);
+            let (t, v) = if v >= values[j] {
+                (t, v)
+            } else {
+                (grid[j], values[j])
+            };
+            if v > 0.0 && t > maxima.last().map_or(peak.t, |m| m.0) {
+                maxima.push((t, v));
+            }
+        }
+    }
+    // The last time g is at the threshold: after the last grid value at or
+    // above it, or after the last refined maximum at or above it where that
+    // maximum lies between grid values below it (an excursion the grid
+    // does not see).
     let j_last = (j_peak..=last)
         .rev()
         .find(|&j| values[j] >= threshold)
         .unwrap_or(j_peak);
-    let t_crossing = (j_last < last).then(|| {
-        let (mut lo, mut hi) = (grid[j_last].max(peak.t), grid[j_last + 1]);
+    let hidden = maxima
+        .iter()
+        .rev()
+        .find(|m| m.1 >= threshold)
+        .filter(|m| m.0 > grid[j_last]);
+    let bracket_after = match hidden {
+        Some(&(t_max, _)) => {
+            let k = grid.partition_point(|&t| t <= t_max);
+            (k <= last).then(|| (t_max, grid[k]))
+        }
+        None => (j_last < last).then(|| (grid[j_last].max(peak.t), grid[j_last + 1])),
+    };
+    let t_crossing = bracket_after.map(|(mut lo, mut hi)| {
         while hi - lo > CROSSING_TOLERANCE {
             let mid = 0.5 * (lo + hi);
             if mid <= lo || mid >= hi {
@@ -155,21 +187,6 @@ pub fn analyse(
     } else {
         None
     };
-    let mut maxima: Vec<(f64, f64)> = Vec::new();
-    for j in j_peak + 1..last {
-        if values[j] > values[j - 1] && values[j] >= values[j + 1] {
-            let (a, b) = bracket(j);
-            let (t, v) = maximise(&g, a, b);
-            let (t, v) = if v >= values[j] {
-                (t, v)
-            } else {
-                (grid[j], values[j])
-            };
-            if v > 0.0 && t > maxima.last().map_or(peak.t, |m| m.0) {
-                maxima.push((t, v));
-            }
-        }
-    }
     let envelope_fit = envelope_time(&maxima);
     let envelope_flag = if !completed {
         Some(Flag::RunEndedEarly)
@@ -306,6 +323,36 @@ mod tests {
 
     fn grid(t_end: f64, n: usize) -> Vec<f64> {
         (0..=n).map(|k| t_end * k as f64 / n as f64).collect()
+    }
+
+    /// A last excursion above g_p/e between grid points: g = e^{−t/10}
+    /// plus a narrow bump at t = 31.05 whose top exceeds 1/e by 1e-4 while
+    /// the grid values beside it (31.0, 31.1) lie far below. The last
+    /// crossing is on the bump's falling side, at 31.05 + σ√(2 ln(h/θ))
+    /// for the bump's height h over the threshold θ (the base's 0.045
+    /// there added and solved for exactly by bisection on g, independent
+    /// of the grid), not the base's crossing at t = 10.
+    #[test]
+    fn an_excursion_between_grid_points_is_not_missed() {
+        let threshold = (-1.0f64).exp();
+        let (centre, sigma) = (31.05, 0.03);
+        let height = threshold * (1.0 + 1e-4);
+        let bump = move |t: f64| height * (-(t - centre).powi(2) / (2.0 * sigma * sigma)).exp();
+        let g = move |t: f64| (-t / 10.0).exp().max(bump(t));
+        let ts = grid(60.0, 600);
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        assert!(vs.iter().skip(101).all(|v| *v < threshold));
+        let d = analyse(g, &ts, &vs, 60.0, true);
+        assert_eq!(d.peak.t, 0.0);
+        let lc = d.damping_time.last_crossing.unwrap();
+        // The crossing of the bump alone, where e^{−t/10} < bump.
+        let exact = centre + sigma * (2.0 * (height / threshold).ln()).sqrt();
+        assert!((lc - exact).abs() < 1e-9, "{lc} against {exact}");
+        // Without the bump: the base's crossing at 10.
+        let base = |t: f64| (-t / 10.0).exp();
+        let vs: Vec<f64> = ts.iter().map(|&t| base(t)).collect();
+        let d = analyse(base, &ts, &vs, 60.0, true);
+        assert!((d.damping_time.last_crossing.unwrap() - 10.0).abs() < 1e-9);
     }
 
     /// g = e^{−t/τ}|cos ωt| from its peak at t = 0: the maxima after it,

@@ -211,6 +211,54 @@ fn leaving_the_valid_region_is_located_and_reported() {
     assert_eq!(run.y, step.eval(*t));
 }
 
+/// Where the equations are undefined past the boundary (NaN beyond it, as
+/// a design's response table ends), the exit is still `left_valid_region`
+/// at the crossing, to the exit tolerance, not `diverged`: y = sin t with
+/// f NaN for y ≥ 1/2 leaves at π/6.
+#[test]
+fn leaving_where_the_equations_end_is_a_validity_exit() {
+    struct Edge;
+    impl Problem<2> for Edge {
+        fn rhs(&self, _t: f64, y: &[f64; 2]) -> [f64; 2] {
+            if y[0] < 0.5 {
+                [y[1], -y[0]]
+            } else {
+                [f64::NAN; 2]
+            }
+        }
+        fn check(&self, y: &[f64; 2]) -> Result<(), String> {
+            if y[0] < 0.5 {
+                Ok(())
+            } else {
+                Err("y < 1/2".into())
+            }
+        }
+    }
+    let run = integrate(
+        &Edge,
+        0.0,
+        [0.0, 1.0],
+        10.0,
+        &Dop853Params::default(),
+        |_| {},
+    );
+    let Outcome::LeftValidRegion { t, condition } = &run.outcome else {
+        panic!("{:?}", run.outcome)
+    };
+    assert_eq!(condition, "y < 1/2");
+    let pi6 = std::f64::consts::FRAC_PI_6;
+    assert!((t - pi6).abs() < 1e-8, "{t} against {pi6}");
+    assert!(run.y[0] < 0.5 && run.t <= *t, "{:?} at {}", run.y, run.t);
+    // A NaN inside the region is still a divergence.
+    let inside = |_t: f64, y: &[f64; 1]| if y[0] > 1.5 { [f64::NAN] } else { [1.0] };
+    let run = integrate(&inside, 0.0, [1.0], 2.0, &Dop853Params::default(), |_| {});
+    assert!(
+        matches!(run.outcome, Outcome::Diverged { .. }),
+        "{:?}",
+        run.outcome
+    );
+}
+
 #[test]
 fn a_blow_up_ends_as_diverged_or_too_small_a_step_never_quietly() {
     // y′ = y², y(0) = 1: y = 1/(1 − t) blows up at t = 1.
