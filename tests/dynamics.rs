@@ -466,3 +466,72 @@ fn an_envelope_fit_past_the_horizon_is_flagged() {
     }
     assert!(flagged > 0, "the case has fits past the horizon");
 }
+
+/// The numbers of one progress line, "sailstab: D/N UNIT (P %), R/s, ETA …".
+fn progress(line: &str) -> Option<(u64, u64, f64)> {
+    let rest = line.strip_prefix("sailstab: ")?;
+    let (counts, tail) = rest.split_once(' ')?;
+    let (d, n) = counts.split_once('/')?;
+    let rate = tail.split(", ").nth(1)?.strip_suffix("/s")?;
+    Some((d.parse().ok()?, n.parse().ok()?, rate.parse().ok()?))
+}
+
+/// Where stderr is not a terminal (a batch job's log), long work prints a
+/// plain line at every tenth: done/total, the rate, the ETA. A resumed
+/// ensemble counts on from the journal's trajectories (its rate from this
+/// run's alone: the unit test of `Lines` in crates/cli/output.rs).
+#[test]
+fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
+    let dir = scratch("progress");
+    let out = dir.join("t.csv");
+    let r = sailstab(&[
+        "table",
+        "--preset",
+        "fig3a",
+        "--over",
+        "gamma",
+        "--from",
+        "1e-4",
+        "--to",
+        "1",
+        "--log",
+        "--points",
+        "20000",
+        "--output",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    let lines: Vec<(u64, u64, f64)> = r.stderr.lines().filter_map(progress).collect();
+    assert!((5..=12).contains(&lines.len()), "{}", r.stderr);
+    assert!(lines.iter().all(|l| l.1 == 20000), "{}", r.stderr);
+    assert_eq!(lines.last().map(|l| l.0), Some(20000), "{}", r.stderr);
+    assert!(
+        r.stderr.contains("20000/20000 points (100 %)"),
+        "{}",
+        r.stderr
+    );
+    // An ensemble killed and resumed: its first line's rate is this run's.
+    let journal = dir.join("j.jsonl");
+    let j = journal.to_str().unwrap().to_string();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_sailstab"))
+        .args(small(&["--json", "--trajectories", &j]))
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(150));
+    let _ = child.kill();
+    let _ = child.wait();
+    let before = std::fs::read_to_string(&journal).unwrap_or_default();
+    let done = before.lines().count().saturating_sub(1) as u64;
+    let resumed = run(&small(&["--json", "--trajectories", &j, "--resume"]));
+    assert_eq!(resumed.status, 0, "{}", resumed.stderr);
+    let lines: Vec<(u64, u64, f64)> = resumed.stderr.lines().filter_map(progress).collect();
+    assert!(!lines.is_empty(), "{}", resumed.stderr);
+    assert!(
+        lines.iter().all(|l| l.1 == 324 && l.0 >= done),
+        "{}",
+        resumed.stderr
+    );
+    assert!(lines.iter().all(|l| l.2.is_finite()), "{}", resumed.stderr);
+}

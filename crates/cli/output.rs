@@ -407,3 +407,32 @@ impl Progress for Bar {
         }
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::time::{Duration, Instant};
+
+    /// A resumed run's line: 1010 of 2000 done, 1000 of them by an earlier
+    /// run, 10 in this run's 2 s: 5/s and 198 s to go, not 505/s.
+    #[test]
+    fn a_resumed_runs_rate_counts_its_own_steps() {
+        let Some(started) = Instant::now().checked_sub(Duration::from_secs(2)) else {
+            return;
+        };
+        let l = Lines {
+            len: 2000,
+            unit: "trajectories",
+            from: 1000,
+            done: 1010,
+            started,
+            printed: started,
+            tenth: 5,
+        };
+        let line = l.line();
+        assert!(
+            line.starts_with("sailstab: 1010/2000 trajectories (50 %), 5.0/s, ETA 19"),
+            "{line}"
+        );
+    }
+}
