@@ -427,6 +427,49 @@ fn group_percentiles_are_those_of_the_trajectories() {
         .find(|r| r["group"] == 0 && r["ic"] == 40)
         .unwrap();
     assert_eq!(centre["flags"][0], "no_perturbation");
+    // The group's flag counts: per trajectory (any of its quantities)
+    // against per quantity value, as the journal has them.
+    for (gi, g) in doc["groups"].as_array().unwrap().iter().enumerate() {
+        let mine: Vec<&serde_json::Value> = records.iter().filter(|r| r["group"] == gi).collect();
+        for (flag, n) in g["flagged_trajectories"].as_object().unwrap() {
+            let trajectories = mine
+                .iter()
+                .filter(|r| r["flags"].as_array().unwrap().iter().any(|f| f == flag))
+                .count();
+            let values: usize = mine
+                .iter()
+                .map(|r| {
+                    r["flags"]
+                        .as_array()
+                        .unwrap()
+                        .iter()
+                        .filter(|f| *f == flag)
+                        .count()
+                })
+                .sum();
+            assert_eq!(
+                n.as_u64().unwrap() as usize,
+                trajectories,
+                "group {gi} {flag}"
+            );
+            assert_eq!(
+                g["flags"][flag].as_u64().unwrap() as usize,
+                values,
+                "group {gi} {flag}"
+            );
+        }
+    }
+    // The text says trajectories out of the group's.
+    let text = run(&small(&[]));
+    let n = doc["groups"][0]["trajectories"].as_u64().unwrap();
+    let np = doc["groups"][0]["flagged_trajectories"]["no_perturbation"]
+        .as_u64()
+        .unwrap();
+    assert!(
+        text.stdout.contains(&format!("no_perturbation {np}/{n}")),
+        "{}",
+        text.stdout
+    );
 }
 
 #[test]

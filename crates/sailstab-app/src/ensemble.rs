@@ -402,7 +402,7 @@ impl fmt::Display for EnsembleDocument {
         for q in &shown {
             write!(f, " {q:>11}")?;
         }
-        writeln!(f, "  flagged, outcomes")?;
+        writeln!(f, "  flagged trajectories (in which quantities); outcomes")?;
         for g in &self.0.groups {
             write!(f, "{:<10} {:>2} {:>11.5e}", g.vary, g.index, g.value)?;
             for q in &shown {
@@ -411,11 +411,22 @@ impl fmt::Display for EnsembleDocument {
                     None => write!(f, " {:>11}", "-")?,
                 }
             }
-            let flags: Vec<String> = g
-                .flags
+            // Trajectories by flag, then the quantities flagged (counts of
+            // trajectories each).
+            let mut flags: Vec<String> = g
+                .flagged_trajectories
                 .iter()
-                .map(|(k, v)| format!("{} {v}", k.name()))
+                .map(|(k, v)| format!("{} {v}/{}", k.name(), g.trajectories))
                 .collect();
+            let quantities: Vec<String> = g
+                .stats
+                .iter()
+                .filter(|(_, s)| s.flagged > 0)
+                .map(|(q, s)| format!("{q} {}", s.flagged))
+                .collect();
+            if !quantities.is_empty() {
+                flags.push(format!("({})", quantities.join(", ")));
+            }
             let outcomes: Vec<String> = g
                 .outcomes
                 .iter()
@@ -427,7 +438,7 @@ impl fmt::Display for EnsembleDocument {
                 if flags.is_empty() {
                     "none".into()
                 } else {
-                    flags.join(", ")
+                    flags.join(" ")
                 },
                 outcomes.join(", ")
             )?;

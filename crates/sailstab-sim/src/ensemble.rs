@@ -543,8 +543,12 @@ pub struct GroupStats {
     pub params: BTreeMap<String, Option<f64>>,
     pub trajectories: usize,
     pub outcomes: BTreeMap<OutcomeKind, usize>,
-    /// Flags by name, over every quantity.
+    /// Flags by name, over every quantity (a trajectory flagged in three
+    /// quantities counts three).
     pub flags: BTreeMap<Flag, usize>,
+    /// By flag, the trajectories flagged so in at least one quantity.
+    #[serde(default)]
+    pub flagged_trajectories: BTreeMap<Flag, usize>,
     pub rhs_evaluations: usize,
     /// By quantity ([`Plan::quantities`]).
     pub stats: BTreeMap<String, Stat>,
@@ -582,10 +586,18 @@ pub fn statistics(
             rs.sort_by_key(|r| r.job);
             let mut outcomes = BTreeMap::new();
             let mut flags = BTreeMap::new();
+            let mut flagged_trajectories = BTreeMap::new();
             for r in &rs {
                 *outcomes.entry(r.outcome).or_insert(0) += 1;
+                let mut kinds: Vec<Flag> = Vec::new();
                 for f in r.flags.iter().flatten() {
                     *flags.entry(*f).or_insert(0) += 1;
+                    if !kinds.contains(f) {
+                        kinds.push(*f);
+                    }
+                }
+                for f in kinds {
+                    *flagged_trajectories.entry(f).or_insert(0) += 1;
                 }
             }
             let stats = names
@@ -624,6 +636,7 @@ pub fn statistics(
                 trajectories: rs.len(),
                 outcomes,
                 flags,
+                flagged_trajectories,
                 rhs_evaluations: rs.iter().map(|r| r.rhs_evaluations).sum(),
                 stats,
             }
