@@ -220,6 +220,21 @@ fn the_time_series_starts_at_the_offsets_and_accelerates_as_printed() {
         .as_f64()
         .unwrap();
     assert!(rel_diff(2.0 * half, printed, 0.0) < 1e-12);
+    // The summary's late ÿ is the samples' (v_y(T) − v_y(T/2))/(T/2), and
+    // the text prints it beside the equilibrium's.
+    let a = &s["acceleration_y"];
+    assert!(rel_diff(a["late"].as_f64().unwrap(), late, 0.0) < 1e-12);
+    assert!(rel_diff(a["equilibrium"].as_f64().unwrap(), printed, 0.0) < 1e-12);
+    let mut text_args: Vec<&str> = SEC4.to_vec();
+    text_args.extend(["--samples", "1001"]);
+    let text = sailstab(&text_args);
+    assert!(
+        text.stdout.contains(&format!(
+            "late d2y/dt2 {late:.6} (v_y over the run's second half)"
+        )),
+        "{}",
+        text.stdout
+    );
     // The last row is the summary's final state; r_H = W_Γ / E_L.
     let last = &rows[1000];
     assert!(rel_diff(last[11], last[9] / last[10], 0.0) < 1e-15);

@@ -131,6 +131,25 @@ fn ma_reports_the_paper_point_is_no_equilibrium() {
     let alpha = floats(&eq["state"])[3];
     assert!(alpha > 0.2 && alpha < 1.0, "alpha* = {alpha}");
     assert_eq!(floats(&doc["char_poly"]).len(), 7);
+    // Under the printed (non-internal) spring forces the beam pushes the
+    // sail backwards at its equilibrium; with the internal spring it does
+    // not (docs/errata.md E6); eig warns only for the first.
+    let y = doc["equilibrium"]["acceleration_y"].as_f64().unwrap();
+    assert!(y < 0.0, "{y}");
+    let text = sailstab(&["eig", "--model", "ma"]);
+    assert!(
+        text.stdout.contains("warning: d2y/dt2 < 0"),
+        "{}",
+        text.stdout
+    );
+    let internal = format!(
+        "{}/data/designs/ma-internal.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc = sailstab(&["eig", "--design", &internal, "--json"]).json();
+    assert!(doc["equilibrium"]["acceleration_y"].as_f64().unwrap() > 0.0);
+    let text = sailstab(&["eig", "--design", &internal]);
+    assert!(!text.stdout.contains("warning"), "{}", text.stdout);
 }
 
 #[test]

@@ -220,6 +220,13 @@ impl fmt::Display for EigDocument {
             writeln!(f, "  {n:<16} {}", num(Some(*v)))?;
         }
         writeln!(f, "  {:<16} {}", "d2y/dt2", num(Some(eq.acceleration_y)))?;
+        if eq.acceleration_y < 0.0 {
+            writeln!(
+                f,
+                "  warning: d2y/dt2 < 0: at its equilibrium the sail accelerates against the \
+                 beam (for the MA sail's printed forces, docs/errata.md E6)"
+            )?;
+        }
         writeln!(f, "jacobian:")?;
         for row in &self.jacobian {
             // + 0.0 prints an exact −0 as 0.

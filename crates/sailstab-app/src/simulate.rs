@@ -12,7 +12,7 @@
 //! "envelope_flag"}}, "heat"
 //! {"W_gamma", "E_L", "r_H_final", "r_H_max", "r_H_max_t"} (null where the
 //! model defines no heat), "acceleration_y" {"y_over_t_squared",
-//! "half_equilibrium_acceleration"}}` with NAME over the state components
+//! "half_equilibrium_acceleration", "late", "equilibrium"}}` with NAME over the state components
 //! but y and vy, then r_H; the peaks are of |q − q_eq|. `docs/dynamics.md`
 //! defines each quantity.
 //!
@@ -189,6 +189,14 @@ pub struct AccelerationY {
     /// Half the equilibrium's ÿ: what y/t² tends to while the lateral
     /// motion stays small.
     pub half_equilibrium_acceleration: f64,
+    /// The late acceleration (v_y(T) − v_y(t_m))/(T − t_m), t_m the sample
+    /// nearest T/2: what the equilibrium's ÿ is once the lateral motion
+    /// has died down (docs/dynamics.md, "late ÿ").
+    #[serde(default)]
+    pub late: Option<f64>,
+    /// The equilibrium's ÿ.
+    #[serde(default)]
+    pub equilibrium: Option<f64>,
 }
 
 /// The time series of a run: the sample times, every state component
@@ -426,9 +434,25 @@ fn document(r: &SimulateRequest, run: Trajectory) -> SimulateDocument {
         let a = sail.equilibrium().ok()?.acceleration_y;
         let y = run.states.last()?[iy];
         let t = *run.times.last()?;
+        let ivy = names.iter().position(|n| *n == "vy");
+        let late = ivy.and_then(|ivy| {
+            let t0 = *run.times.first()?;
+            let half = 0.5 * (t0 + t);
+            let m = run
+                .times
+                .iter()
+                .enumerate()
+                .min_by(|a, b| (a.1 - half).abs().total_cmp(&(b.1 - half).abs()))?
+                .0;
+            let dt = t - run.times[m];
+            let end = run.states.last()?[ivy];
+            (dt > 0.0).then(|| (end - run.states[m][ivy]) / dt)
+        });
         Some(AccelerationY {
             y_over_t_squared: y / (t * t),
             half_equilibrium_acceleration: 0.5 * a,
+            late,
+            equilibrium: Some(a),
         })
     });
     SimulateDocument {
@@ -576,11 +600,25 @@ impl fmt::Display for SimulateDocument {
             writeln!(f, "heat: not defined for this model")?;
         }
         if let Some(a) = &self.acceleration_y {
-            writeln!(
-                f,
-                "y/t^2 at the end {:.6}, half the equilibrium acceleration {:.6}",
-                a.y_over_t_squared, a.half_equilibrium_acceleration
-            )?;
+            match (a.late, a.equilibrium) {
+                (Some(late), Some(eq)) => writeln!(
+                    f,
+                    "acceleration along the beam: late d2y/dt2 {late:.6} (v_y over the run's \
+                     second half), the equilibrium's {eq:.6}"
+                )?,
+                _ => writeln!(
+                    f,
+                    "y/t^2 at the end {:.6}, half the equilibrium acceleration {:.6}",
+                    a.y_over_t_squared, a.half_equilibrium_acceleration
+                )?,
+            }
+            if a.equilibrium.is_some_and(|e| e < 0.0) {
+                writeln!(
+                    f,
+                    "warning: the equilibrium's acceleration along the beam is negative: the \
+                     beam pushes the sail backwards"
+                )?;
+            }
         }
         Ok(())
     }

@@ -380,9 +380,22 @@ pub fn read_shards<S: DeserializeOwned>(
         .map(|i| format!("{i}/{n}"))
         .collect();
     if !missing.is_empty() {
+        // Named by what was given, not by one of the files given.
+        let given: Vec<String> = seen
+            .iter()
+            .enumerate()
+            .filter_map(|(i, p)| {
+                p.as_ref()
+                    .map(|p| format!("{}/{n} in {}", i + 1, p.display()))
+            })
+            .collect();
         return Err(invalid(
-            &p0,
-            format!("shards missing: {}", missing.join(", ")),
+            Path::new("merge"),
+            format!(
+                "shards missing: {} (given: {})",
+                missing.join(", "),
+                given.join(", ")
+            ),
         ));
     }
     let settings: S = serde_json::from_value(settings).map_err(|e| {
@@ -491,7 +504,12 @@ mod tests {
             read_shards(&[c.clone(), a.clone(), b.clone()], jobs_of).unwrap();
         assert_eq!(records, (0..7).map(record).collect::<Vec<_>>());
         let err = |paths: &[PathBuf]| read_shards(paths, jobs_of).unwrap_err().to_string();
-        assert!(err(&[a.clone(), b.clone()]).contains("shards missing: 3/3"));
+        let e = err(&[a.clone(), b.clone()]);
+        assert!(
+            e.starts_with("merge: shards missing: 3/3 (given: 1/3 in "),
+            "{e}"
+        );
+        assert!(!e.starts_with(&a.display().to_string()), "{e}");
         assert!(err(&[a.clone(), a.clone(), b.clone()]).contains("also given"));
         let d = write("other.jsonl", (3, 3), &serde_json::json!({"jobs": 8}));
         assert!(err(&[a.clone(), b.clone(), d]).contains("other settings"));
