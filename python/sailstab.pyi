@@ -91,7 +91,8 @@ def simulate(
     settings, outcome, outcome_detail, t_end, steps, accepted, rejected,
     rhs_evaluations, peaks, damping_time, heat, acceleration_y) and the
     time series: names, t, states {name: array}, W_gamma, E_L, r_H (arrays,
-    None without heat)."""
+    None without heat). Reaching max_steps returns the run so far (outcome
+    max_steps_reached) with a RuntimeWarning."""
 
 def table(
     over: str,

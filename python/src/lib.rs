@@ -34,7 +34,7 @@ use sailstab_app::optimize::{
 };
 use sailstab_app::roots::{roots as run_roots, RootsLine, RootsRequest};
 use sailstab_app::sail::SailRequest;
-use sailstab_app::simulate::{simulate as run_simulate, IntegratorRequest, SimulateRequest};
+use sailstab_app::simulate::{simulate_until as run_simulate, IntegratorRequest, SimulateRequest};
 use sailstab_app::table::{table as run_table, TableRequest};
 use sailstab_app::trace::{trace as run_trace, TraceRequest};
 use sailstab_app::work::{Silent, Work};
@@ -542,7 +542,9 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
 /// damping_time {name: {last_crossing, envelope_fit, envelope_crossing,
 /// flag}}, heat, acceleration_y), and the time series: names, t (array),
 /// states {name: array}, W_gamma, E_L, r_H (arrays, None where the model
-/// defines no heat).
+/// defines no heat). Reaching max_steps returns the run so far (outcome
+/// max_steps_reached) with a RuntimeWarning; Ctrl-C stops the integration
+/// within a step (KeyboardInterrupt).
 #[pyfunction]
 #[pyo3(signature = (*, init=None, t_end=None, rtol=None, atol=None, samples=None, max_steps=None, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
@@ -576,9 +578,19 @@ fn simulate<'py>(
         size("samples", samples, 2)?,
     )
     .map_err(app_error)?;
-    let doc = interruptible(py, move |_| run_simulate(&r))?;
+    let doc = interruptible(py, move |w| run_simulate(&r, w))?;
+    // Reaching max_steps is a partial run, returned with its outcome (as
+    // the command line prints it) and a warning; other failures raise.
     if let Some(why) = doc.failure() {
-        return Err(NumericalError::new_err(why));
+        if doc.outcome != sailstab_sim::dop853::OutcomeKind::MaxStepsReached {
+            return Err(NumericalError::new_err(why));
+        }
+        let warning = py.get_type::<pyo3::exceptions::PyRuntimeWarning>();
+        let message = std::ffi::CString::new(format!(
+            "{why}: the run so far is returned (outcome 'max_steps_reached'); raise max_steps"
+        ))
+        .unwrap_or_default();
+        PyErr::warn(py, &warning, &message, 1)?;
     }
     let d = dict(to_py(py, &doc)?)?;
     let series = &doc.series;

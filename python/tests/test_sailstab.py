@@ -388,8 +388,10 @@ def test_bad_input_raises_value_error():
 
 def test_numerical_error_is_a_runtime_error():
     assert issubclass(sailstab.NumericalError, RuntimeError)
+    # A sweep where no point can be computed (ℓ = 0: a singular mass
+    # matrix); reaching max_steps is a partial run, not an error.
     with pytest.raises(sailstab.NumericalError):
-        sailstab.simulate(init={"x": 0.5}, t_end=1000.0, max_steps=10, preset="fig4")
+        sailstab.table("ell", 0, 0, points=1, design=PENDULUM)
 
 
 def test_the_module_says_its_version_and_names():
@@ -451,6 +453,54 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
                 checked += 1
     assert checked >= 1
     assert (tmp_path / "fig3a.png").stat().st_size > 10_000
+
+
+def test_ctrl_c_interrupts_a_long_simulate_as_its_first_call():
+    """SIGINT 1 s into one long trajectory (the first call of the process)
+    raises KeyboardInterrupt at once, and the integration stops with it:
+    the process's CPU time after the interrupt is a fraction of a second."""
+    import signal
+    import sys
+    import time
+
+    code = (
+        "import signal, resource, time\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        "import sailstab\n"
+        "print('calling', flush=True)\n"
+        "try:\n"
+        "    sailstab.simulate(init={'x': 0.1}, t_end=1e6, samples=11)\n"
+        "except KeyboardInterrupt:\n"
+        "    cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
+        "    time.sleep(1.0)\n"
+        "    later = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
+        "    print('interrupted', later - cpu, flush=True)\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    assert p.stdout.readline() == "calling\n"
+    time.sleep(1.0)
+    start = time.perf_counter()
+    p.send_signal(signal.SIGINT)
+    try:
+        out, err = p.communicate(timeout=30)
+    except subprocess.TimeoutExpired:
+        p.kill()
+        out, err = p.communicate()
+        raise AssertionError(f"still running 30 s after SIGINT; stdout {out!r}, stderr {err!r}")
+    assert "interrupted" in out, err
+    assert "PanicException" not in err, err
+    assert time.perf_counter() - start < 3.0
+    # The integration thread stopped: no CPU spent in the second after.
+    assert float(out.split()[1]) < 0.3, out
+
+
+def test_max_steps_returns_the_partial_run_with_a_warning():
+    with pytest.warns(RuntimeWarning, match="max_steps_reached"):
+        r = sailstab.simulate(init={"x": 0.1}, t_end=1000.0, max_steps=10)
+    assert r["outcome"] == "max_steps_reached"
+    assert 0.0 < r["t_end"] < 1000.0
+    assert r["steps"] == 10
 
 
 def test_ctrl_c_interrupts_a_long_call():

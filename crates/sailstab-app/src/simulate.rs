@@ -29,7 +29,7 @@ use sailstab_model::any::{AnySail, ParamValues, SiScales};
 use sailstab_sim::damping::{DampingTime, Peak};
 use sailstab_sim::dop853::{Dop853Params, Outcome, OutcomeKind};
 use sailstab_sim::ensemble::check_horizon;
-use sailstab_sim::sail::{offsets_by_name, simulate as run_simulation, Trajectory};
+use sailstab_sim::sail::{offsets_by_name, simulate_until as run_simulation, Trajectory};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -422,7 +422,20 @@ pub struct SimulateDocument {
 
 /// Runs the request.
 pub fn simulate(r: &SimulateRequest) -> Result<SimulateDocument, AppError> {
-    let run = run_simulation(&r.resolved, &r.offsets, r.t_end, &r.params, r.samples)?;
+    simulate_until(r, &crate::work::Work::quiet())
+}
+
+/// [`simulate`], stopped within an integration step when `work` is
+/// cancelled ([`AppError::Cancelled`]).
+pub fn simulate_until(
+    r: &SimulateRequest,
+    work: &crate::work::Work,
+) -> Result<SimulateDocument, AppError> {
+    let stop = Some(work.cancel);
+    let run = run_simulation(&r.resolved, &r.offsets, r.t_end, &r.params, r.samples, stop)?;
+    if run.outcome.kind() == OutcomeKind::Interrupted {
+        return Err(AppError::Cancelled);
+    }
     Ok(document(r, run))
 }
 

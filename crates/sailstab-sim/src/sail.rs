@@ -13,6 +13,7 @@ use sailstab_model::any::{AnySail, SailVisitor};
 use sailstab_model::equilibrium::{solve, NewtonParams};
 use sailstab_model::error::ModelError;
 use sailstab_model::sail::Sail;
+use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
 /// Why a run could not start.
@@ -257,12 +258,26 @@ pub fn simulate(
     params: &Dop853Params,
     samples: usize,
 ) -> Result<Trajectory, SimError> {
+    simulate_until(sail, offsets, t_end, params, samples, None)
+}
+
+/// [`simulate`], ending as [`Outcome::Interrupted`] within a step of
+/// `stop` being set (a caller's interrupt).
+pub fn simulate_until(
+    sail: &AnySail,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    samples: usize,
+    stop: Option<&AtomicBool>,
+) -> Result<Trajectory, SimError> {
     sail.visit(Simulate {
         laser_factor: sail.si_scales().laser_energy,
         offsets,
         t_end,
         params,
         samples,
+        stop,
     })
 }
 
@@ -277,6 +292,19 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     t_end: f64,
     params: &Dop853Params,
     samples: usize,
+) -> Result<Trajectory, SimError> {
+    simulate_sail_until(sail, laser_factor, offsets, t_end, params, samples, None)
+}
+
+/// [`simulate_sail`], stopped within a step of `stop` being set.
+pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
+    sail: &S,
+    laser_factor: f64,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    samples: usize,
+    stop: Option<&AtomicBool>,
 ) -> Result<Trajectory, SimError> {
     crate::ensemble::check_horizon(t_end)?;
     params.validate().map_err(SimError::Settings)?;
@@ -298,19 +326,27 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     let (run, summary) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
         let Scratch { sol, grid, rows } = &mut *scratch;
-        let mut run = run(sail, z0, t_end, params, samples, laser_factor, sol);
+        let mut run = run(sail, z0, t_end, params, samples, (laser_factor, stop), sol);
         if !heat_defined {
             run.energies = None;
         }
-        let summary = summarise(
-            sol,
-            (grid, rows),
-            &names,
-            &equilibrium,
-            t_end,
-            run.outcome == Outcome::Completed,
-            heat_defined,
-        );
+        // An interrupted run is not summarised: the caller stopped it.
+        let summary = if matches!(run.outcome, Outcome::Interrupted { .. }) {
+            Summary {
+                decays: Vec::new(),
+                heat: None,
+            }
+        } else {
+            summarise(
+                sol,
+                (grid, rows),
+                &names,
+                &equilibrium,
+                t_end,
+                run.outcome == Outcome::Completed,
+                heat_defined,
+            )
+        };
         (run, summary)
     });
     Ok(Trajectory {
@@ -328,27 +364,31 @@ struct Simulate<'a> {
     t_end: f64,
     params: &'a Dop853Params,
     samples: usize,
+    stop: Option<&'a AtomicBool>,
 }
 
 impl SailVisitor for Simulate<'_> {
     type Output = Result<Trajectory, SimError>;
 
     fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output {
-        simulate_sail(
+        simulate_sail_until(
             sail,
             self.laser_factor,
             self.offsets,
             self.t_end,
             self.params,
             self.samples,
+            self.stop,
         )
     }
 }
 
-/// A sail as a [`Problem`] with the two quadratures [W_Γ, E_L].
+/// A sail as a [`Problem`] with the two quadratures [W_Γ, E_L], stopped
+/// when `stop` is set.
 struct SailProblem<'a, S> {
     sail: &'a S,
     laser_factor: f64,
+    stop: Option<&'a AtomicBool>,
 }
 
 impl<S: Sail<N>, const N: usize> Problem<N, 2> for SailProblem<'_, S> {
@@ -377,6 +417,10 @@ impl<S: Sail<N>, const N: usize> Problem<N, 2> for SailProblem<'_, S> {
     fn check(&self, y: &[f64; N]) -> Result<(), String> {
         self.sail.check_state(y).map_err(|e| e.to_string())
     }
+
+    fn stopped(&self) -> bool {
+        self.stop.is_some_and(|s| s.load(Ordering::Relaxed))
+    }
 }
 
 /// The run itself: the samples, and every step's interpolant into `sol`.
@@ -386,11 +430,15 @@ fn run<S: Sail<N>, const N: usize>(
     t_end: f64,
     params: &Dop853Params,
     samples: usize,
-    laser_factor: f64,
+    (laser_factor, stop): (f64, Option<&AtomicBool>),
     sol: &mut DenseSolution,
 ) -> Trajectory {
     {
-        let problem = SailProblem { sail, laser_factor };
+        let problem = SailProblem {
+            sail,
+            laser_factor,
+            stop,
+        };
         let n = samples;
         let at = |k: usize| t_end * k as f64 / (n - 1) as f64;
         let (mut times, mut states, mut heat, mut laser) =
@@ -480,6 +528,32 @@ mod tests {
         let en = run.energies.as_ref().unwrap();
         let (w, e) = (*en.w_gamma.last().unwrap(), *en.e_l.last().unwrap());
         assert!(w > 0.0 && e > 0.0 && w < 1e-6 * e, "{w} {e}");
+    }
+
+    /// A run asked to stop ends within a step as `interrupted`, wherever
+    /// it is: set before it starts, at its start; set from another thread
+    /// while it runs, long before its horizon.
+    #[test]
+    fn a_stopped_run_ends_as_interrupted() {
+        let sail = SailSpec::preset("sec6-default").unwrap().resolve().unwrap();
+        let offsets = [0.1, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0];
+        let params = Dop853Params::default();
+        let stop = AtomicBool::new(true);
+        let run = simulate_until(&sail, &offsets, 100.0, &params, 11, Some(&stop)).unwrap();
+        assert_eq!(run.outcome, Outcome::Interrupted { t: 0.0 });
+        let stop = std::sync::Arc::new(AtomicBool::new(false));
+        let flag = stop.clone();
+        let setter = std::thread::spawn(move || {
+            std::thread::sleep(std::time::Duration::from_millis(30));
+            flag.store(true, Ordering::Relaxed);
+        });
+        // A horizon that takes seconds to reach.
+        let run = simulate_until(&sail, &offsets, 1e6, &params, 11, Some(&stop)).unwrap();
+        setter.join().unwrap();
+        let Outcome::Interrupted { t } = run.outcome else {
+            panic!("{:?}", run.outcome)
+        };
+        assert!(t > 0.0 && t < 1e6, "{t}");
     }
 
     /// The d'Alembert engine's MM geometry, which derives its equations,

@@ -66,6 +66,13 @@ pub trait Problem<const N: usize, const Q: usize = 0> {
     fn check(&self, _y: &[f64; N]) -> Result<(), String> {
         Ok(())
     }
+
+    /// Whether the caller asks the run to stop (read once a step: an
+    /// interrupt ends the run as [`Outcome::Interrupted`] within a step;
+    /// never by default).
+    fn stopped(&self) -> bool {
+        false
+    }
 }
 
 impl<const N: usize, F: Fn(f64, &[f64; N]) -> [f64; N]> Problem<N> for F {
@@ -149,6 +156,8 @@ pub enum Outcome {
     StepSizeTooSmall { t: f64, h: f64 },
     /// [`Dop853Params::max_steps`] steps were taken.
     MaxStepsReached { t: f64 },
+    /// The caller asked the run to stop ([`Problem::stopped`]).
+    Interrupted { t: f64 },
 }
 
 /// How a run ended, without its details ([`Outcome`]'s kind): what an
@@ -163,6 +172,7 @@ pub enum OutcomeKind {
     Diverged,
     StepSizeTooSmall,
     MaxStepsReached,
+    Interrupted,
 }
 
 impl OutcomeKind {
@@ -174,6 +184,7 @@ impl OutcomeKind {
             OutcomeKind::Diverged => "diverged",
             OutcomeKind::StepSizeTooSmall => "step_size_too_small",
             OutcomeKind::MaxStepsReached => "max_steps_reached",
+            OutcomeKind::Interrupted => "interrupted",
         }
     }
 }
@@ -187,6 +198,7 @@ impl Outcome {
             Outcome::Diverged { .. } => OutcomeKind::Diverged,
             Outcome::StepSizeTooSmall { .. } => OutcomeKind::StepSizeTooSmall,
             Outcome::MaxStepsReached { .. } => OutcomeKind::MaxStepsReached,
+            Outcome::Interrupted { .. } => OutcomeKind::Interrupted,
         }
     }
 
@@ -202,7 +214,8 @@ impl Outcome {
             Outcome::LeftValidRegion { t, .. }
             | Outcome::Diverged { t }
             | Outcome::StepSizeTooSmall { t, .. }
-            | Outcome::MaxStepsReached { t } => Some(*t),
+            | Outcome::MaxStepsReached { t }
+            | Outcome::Interrupted { t } => Some(*t),
         }
     }
 }
@@ -374,6 +387,9 @@ pub fn integrate<P: Problem<N, Q> + ?Sized, const N: usize, const Q: usize>(
     loop {
         if stats.steps >= params.max_steps {
             return end(Outcome::MaxStepsReached { t }, t, y, w, stats);
+        }
+        if problem.stopped() {
+            return end(Outcome::Interrupted { t }, t, y, w, stats);
         }
         if 0.1 * h.abs() <= t.abs() * UROUND {
             return end(Outcome::StepSizeTooSmall { t, h }, t, y, w, stats);
