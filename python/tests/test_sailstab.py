@@ -456,9 +456,10 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
 
 
 def test_ctrl_c_interrupts_a_long_simulate_as_its_first_call():
-    """SIGINT 1 s into one long trajectory (the first call of the process)
-    raises KeyboardInterrupt at once, and the integration stops with it:
-    the process's CPU time after the interrupt is a fraction of a second."""
+    """SIGINT 1 s into one long trajectory (the first call of the process;
+    its integration alone would take some 10 s) raises KeyboardInterrupt at
+    once, and the integration stops with it: the process's CPU time in the
+    second after the interrupt is a fraction of that second."""
     import signal
     import sys
     import time
@@ -469,7 +470,7 @@ def test_ctrl_c_interrupts_a_long_simulate_as_its_first_call():
         "import sailstab\n"
         "print('calling', flush=True)\n"
         "try:\n"
-        "    sailstab.simulate(init={'x': 0.1}, t_end=1e6, samples=11)\n"
+        "    sailstab.simulate(init={'x': 0.1}, t_end=1e7, samples=11)\n"
         "except KeyboardInterrupt:\n"
         "    cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
         "    time.sleep(1.0)\n"

@@ -159,7 +159,9 @@ fn summarise(
     t_end: f64,
     completed: bool,
     heat_defined: bool,
-) -> Summary {
+    stop: Option<&AtomicBool>,
+) -> Option<Summary> {
+    let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
     let dim = sol.dim();
     let n = names.len();
     // The grid and every component there, row after row (dim per point).
@@ -167,6 +169,9 @@ fn summarise(
     rows.clear();
     let mut z = vec![0.0; dim];
     for s in 0..sol.steps() {
+        if s % 4096 == 0 && stopped() {
+            return None;
+        }
         let (a, b) = sol.step_interval(s);
         let points = if s + 1 == sol.steps() {
             GRID_PER_STEP + 1
@@ -182,9 +187,12 @@ fn summarise(
     }
     let mut decays = Vec::new();
     if grid.is_empty() {
-        return Summary { decays, heat: None };
+        return Some(Summary { decays, heat: None });
     }
     for i in decaying_components(names) {
+        if stopped() {
+            return None;
+        }
         let hint = std::cell::Cell::new(0);
         let g = |t: f64| {
             let s = sol.step_near(t, hint.get());
@@ -222,7 +230,7 @@ fn summarise(
             r_h_max_t: d.peak.t,
         }
     });
-    Summary { decays, heat }
+    Some(Summary { decays, heat })
 }
 
 /// The offsets vector from `NAME=VALUE` pairs over the sail's state names
@@ -330,12 +338,10 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
         if !heat_defined {
             run.energies = None;
         }
-        // An interrupted run is not summarised: the caller stopped it.
+        // An interrupted run is not summarised, and a summary stopped
+        // part way makes the run interrupted: the caller stopped it.
         let summary = if matches!(run.outcome, Outcome::Interrupted { .. }) {
-            Summary {
-                decays: Vec::new(),
-                heat: None,
-            }
+            None
         } else {
             summarise(
                 sol,
@@ -345,8 +351,16 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
                 t_end,
                 run.outcome == Outcome::Completed,
                 heat_defined,
+                stop,
             )
         };
+        let summary = summary.unwrap_or_else(|| {
+            run.outcome = Outcome::Interrupted { t: run.t };
+            Summary {
+                decays: Vec::new(),
+                heat: None,
+            }
+        });
         (run, summary)
     });
     Ok(Trajectory {
