@@ -157,8 +157,7 @@ fn summarise(
     names: &[&str],
     equilibrium: &[f64],
     t_end: f64,
-    completed: bool,
-    heat_defined: bool,
+    (completed, heat_defined): (bool, bool),
     stop: Option<&AtomicBool>,
 ) -> Option<Summary> {
     let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
@@ -349,8 +348,7 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
                 &names,
                 &equilibrium,
                 t_end,
-                run.outcome == Outcome::Completed,
-                heat_defined,
+                (run.outcome == Outcome::Completed, heat_defined),
                 stop,
             )
         };
