@@ -494,7 +494,16 @@ fn boundaries(doc: &MapDocument) -> Vec<Boundary> {
 /// A map figure from its document; `si`: the sail whose SI units the axes
 /// (a k or Γ axis) and the abscissa (1/s) take; `marks` in the document's
 /// units.
-pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>, marks: &[MapMark]) -> MapFigure {
+/// The map's figure; `abscissa(x, y)` (the doc's units), where the sail is
+/// at hand, locates each crossing of the stability boundary on its cell
+/// edge by bisection, else the crossings are interpolated linearly (in
+/// the axis' own scale).
+pub fn map_figure(
+    doc: &MapDocument,
+    si: Option<&AnySail>,
+    marks: &[MapMark],
+    abscissa: Option<&dyn Fn(f64, f64) -> f64>,
+) -> MapFigure {
     let axis_unit = |name: &str| -> (f64, String) {
         let s = symbol_in(&doc.symbols, name);
         match si.and_then(|sail| si_factor(sail, name)) {
@@ -514,6 +523,37 @@ pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>, marks: &[MapMark]) ->
         Some(s) => (1.0 / s.si_scales().t_s, "max Re λ (1/s)".to_string()),
         None => (1.0, "max Re λ".to_string()),
     };
+    let values: Vec<Vec<f64>> = doc
+        .grid
+        .iter()
+        .map(|r| r.iter().map(|c| c.abscissa).collect())
+        .collect();
+    let (gx, gy) = (&doc.x.values, &doc.y.values);
+    let (lx, ly) = (doc.x.spacing.is_log(), doc.y.spacing.is_log());
+    let lerp = |a: f64, b: f64, t: f64, log: bool| {
+        if log && a > 0.0 && b > 0.0 {
+            (a.ln() + t * (b.ln() - a.ln())).exp()
+        } else {
+            a + t * (b - a)
+        }
+    };
+    let contour = sailstab_plot::contour::zero_segments(&values, |a, b, va, vb| {
+        let t = va / (va - vb);
+        let (x, y) = (lerp(gx[a.0], gx[b.0], t, lx), lerp(gy[a.1], gy[b.1], t, ly));
+        let (x, y) = match abscissa {
+            // To 1e-4 of the cell's edge: below a pixel.
+            Some(f) if a.1 == b.1 => (
+                sailstab_plot::contour::bisect(|x| f(x, gy[a.1]), gx[a.0], gx[b.0], 1e-4),
+                y,
+            ),
+            Some(f) => (
+                x,
+                sailstab_plot::contour::bisect(|y| f(gx[a.0], y), gy[a.1], gy[b.1], 1e-4),
+            ),
+            None => (x, y),
+        };
+        (x * xs, y * ys)
+    });
     MapFigure {
         xs: doc.x.values.iter().map(|v| v * xs).collect(),
         ys: doc.y.values.iter().map(|v| v * ys).collect(),
@@ -536,6 +576,7 @@ pub fn map_figure(doc: &MapDocument, si: Option<&AnySail>, marks: &[MapMark]) ->
                 y: m.y * ys,
             })
             .collect(),
+        contour,
     }
 }
 
@@ -595,7 +636,7 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
             let doc = map_from_file(path, a.x.log, a.y.log)?;
             let marks = map_marks(a, &doc)?;
             Ok((
-                map_figure(&doc, None, &marks),
+                map_figure(&doc, None, &marks, None),
                 format!("spectral abscissa from {}", path.display()),
             ))
         }
@@ -627,8 +668,13 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                 )
             );
             let marks = map_marks(a, &doc)?;
+            let base = r.sail.spec();
+            let at = |x: f64, y: f64| {
+                sailstab_app::map::abscissa_at(base, (&doc.x.name, x), (&doc.y.name, y))
+                    .unwrap_or(f64::NAN)
+            };
             Ok((
-                map_figure(&doc, a.dimensional.then_some(&sail), &marks),
+                map_figure(&doc, a.dimensional.then_some(&sail), &marks, Some(&at)),
                 caption,
             ))
         }

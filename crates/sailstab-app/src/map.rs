@@ -109,6 +109,15 @@ fn cell(
     Ok(analysed(&sail, &at))
 }
 
+/// The spectral abscissa at (x, y), where the point can be computed (the
+/// figure's refinement of the stability boundary).
+pub fn abscissa_at(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Option<f64> {
+    match cell(base, x, y) {
+        Ok(Ok(c)) => Some(c.abscissa),
+        _ => None,
+    }
+}
+
 /// The cell of `sail` (at `at`, for messages).
 fn analysed(sail: &sailstab_model::any::AnySail, at: &str) -> Result<Cell, AppError> {
     let poly = sail

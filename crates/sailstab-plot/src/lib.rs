@@ -5,6 +5,7 @@
 //! set in DejaVu Sans, embedded, so no system font is needed.
 
 pub mod boxes;
+pub mod contour;
 pub mod eig;
 pub mod map;
 pub mod series;

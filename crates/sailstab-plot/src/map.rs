@@ -1,8 +1,9 @@
 //! A stability map: the spectral abscissa on a grid of two parameters as a
 //! heat map in a diverging colour map centred on 0 (blue: stable, red:
 //! unstable; each side scaled to its own extreme, so a small negative
-//! abscissa beside a large positive one still shows), a colour bar, and
-//! boundary curves (the printed φ_min and k_min) drawn over it.
+//! abscissa beside a large positive one still shows), a colour bar, the
+//! stability boundary (the abscissa's zero contour, [`crate::contour`])
+//! and boundary curves (the printed φ_min and k_min) drawn over it.
 
 use crate::series::{nice_ticks, XAxis};
 use crate::{finite, tick, Figure, PlotError, FONT};
@@ -37,6 +38,8 @@ pub struct MapFigure {
     pub value_label: String,
     pub boundaries: Vec<Boundary>,
     pub marks: Vec<Mark>,
+    /// The stability boundary: segments of the abscissa's zero contour.
+    pub contour: Vec<[(f64, f64); 2]>,
 }
 
 /// Colour levels on each side of zero: few enough that rows of cells merge
@@ -183,6 +186,23 @@ impl Figure for MapFigure {
             }
         }
         chart.draw_series(rects).map_err(PlotError::draw)?;
+        // The stability boundary: a wide orange band (seen on blue, red and
+        // white), under the printed boundaries, which then show inside it
+        // where they agree.
+        if !self.contour.is_empty() {
+            let finite = |p: &(f64, f64)| p.0.is_finite() && p.1.is_finite();
+            let band = RGBColor(230, 159, 0).stroke_width(6);
+            chart
+                .draw_series(
+                    self.contour
+                        .iter()
+                        .filter(|s| s.iter().all(finite))
+                        .map(|s| PathElement::new(s.to_vec(), band)),
+                )
+                .map_err(PlotError::draw)?
+                .label("stability boundary (max Re λ = 0)")
+                .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], band));
+        }
         for (k, b) in self.boundaries.iter().enumerate() {
             let colour = [RGBColor(0, 0, 0), RGBColor(60, 60, 60)][k % 2];
             let style = colour.stroke_width(2);
@@ -233,7 +253,7 @@ impl Figure for MapFigure {
                 .label(m.label.clone())
                 .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, colour));
         }
-        if !self.boundaries.is_empty() || !self.marks.is_empty() {
+        if !self.boundaries.is_empty() || !self.marks.is_empty() || !self.contour.is_empty() {
             crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
         }
         // The colour bar: lower half neg…0, upper half 0…pos.
