@@ -22,6 +22,18 @@ fn run(args: &[&str]) {
 }
 
 /// The figure `plot KIND ARGS` draws (the output name is not written).
+/// A map's figure without its stability boundary, which only the live
+/// route refines (a file's is interpolated between its grid points).
+fn without_contour(d: Drawn) -> Drawn {
+    match d {
+        Drawn::Map(mut m) => {
+            m.contour.clear();
+            Drawn::Map(m)
+        }
+        other => other,
+    }
+}
+
 fn drawn(kind: &str, args: &[&str]) -> Drawn {
     let mut all = vec!["sailstab", "plot", kind];
     all.extend_from_slice(args);
@@ -176,8 +188,30 @@ fn a_map_from_its_file_is_the_live_map() {
     let (json, csv) = (p(&dir, "m.json"), p(&dir, "m.csv"));
     write(&["map"], MAP, &json);
     write(&["map"], MAP, &csv);
-    assert_eq!(drawn("map", &["--input", &json]), live);
-    assert_eq!(drawn("map", &["--input", &csv, "--y-log"]), live);
+    // The stability boundary: live, each crossing of k = k_min bisected on
+    // its cell edge (to 1e-4 of the edge, on the log axis 0.7 … 1.08); from
+    // the file the same segments, interpolated (log-linearly) between
+    // the grid values.
+    let from_file = drawn("map", &["--input", &json]);
+    let (Drawn::Map(a), Drawn::Map(b)) = (&live, &from_file) else {
+        panic!("not maps")
+    };
+    assert_eq!(a.contour.len(), b.contour.len());
+    let on_k_min = |c: &Vec<[(f64, f64); 2]>| {
+        c.iter()
+            .flatten()
+            .filter(|p| p.0 > 1.01)
+            .map(|p| (p.1 - 1.0).abs())
+            .fold(0.0, f64::max)
+    };
+    assert!(on_k_min(&a.contour) < 1e-4 * 0.4, "{:?}", a.contour);
+    assert!(on_k_min(&b.contour) > 1e-3, "{:?}", b.contour);
+    let live = without_contour(live);
+    assert_eq!(without_contour(from_file), live);
+    assert_eq!(
+        without_contour(drawn("map", &["--input", &csv, "--y-log"])),
+        live
+    );
     let other = [
         "--model",
         "simple",
@@ -337,7 +371,10 @@ fn an_optimum_is_marked_where_optimize_put_it_live_and_from_a_file() {
     );
     let json = p(&dir, "m.json");
     write(&["map"], MAP, &json);
-    assert_eq!(drawn("map", &["--input", &json, "--mark", &opt]), live);
+    assert_eq!(
+        without_contour(drawn("map", &["--input", &json, "--mark", &opt])),
+        without_contour(live)
+    );
     // A map in other axes, or a point outside it, is refused.
     for (extra, says) in [
         (vec!["--mark-at", "2,0.7"], "outside the map"),
