@@ -26,10 +26,6 @@ export RAYON_NUM_THREADS=1
 # shellcheck source=benches/timing.sh
 . "$(dirname "$0")/timing.sh"
 
-eig100() {
-    for _ in $(seq 100); do "$sailstab" eig "$@" >/dev/null; done
-}
-
 row() {
     local name=$1 model=$2
     shift 2

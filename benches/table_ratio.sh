@@ -26,10 +26,6 @@ formulas=data/designs/grating.toml
 # shellcheck source=benches/timing.sh
 . "$(dirname "$0")/timing.sh"
 
-eig100() {
-    for _ in $(seq 100); do "$sailstab" eig "$@" >/dev/null; done
-}
-
 row() {
     local name=$1
     shift

@@ -14,3 +14,8 @@ seconds() {
 best() {
     sort -g | head -1
 }
+
+# 100 `$sailstab eig "$@"` processes in a row (the caller sets $sailstab).
+eig100() {
+    for _ in $(seq 100); do "$sailstab" eig "$@" >/dev/null; done
+}
