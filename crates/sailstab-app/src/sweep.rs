@@ -139,10 +139,19 @@ pub fn sweep_points(
             }
         }
     }
+    // A grid value's index, to reuse its polynomial (a refinement's
+    // midpoint has none).
+    let index: std::collections::HashMap<u64, usize> = match &made {
+        Some(_) => values
+            .iter()
+            .enumerate()
+            .map(|(i, v)| (v.to_bits(), i))
+            .collect(),
+        None => Default::default(),
+    };
     let known = |v: f64| -> Option<&Vec<f64>> {
         let polys = made.as_ref()?;
-        let i = values.iter().position(|x| x.to_bits() == v.to_bits())?;
-        polys[i].as_ref().ok()
+        polys[*index.get(&v.to_bits())?].as_ref().ok()
     };
     // One bar: the polynomials' where they were made first, else the
     // tracking's.
