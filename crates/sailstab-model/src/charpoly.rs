@@ -74,6 +74,54 @@ pub fn la_budde(h: &DMatrix<f64>) -> Vec<f64> {
     p.pop().unwrap_or_default().into_iter().rev().collect()
 }
 
+/// det(λI − A) of a square matrix (rows) over any commutative ring, by the
+/// Samuelson–Berkowitz recursion (Berkowitz, "On computing the determinant
+/// in small parallel time using a small number of processors", IPL 18,
+/// 1984): division-free, so in ball arithmetic
+/// ([`sailstab_poly::ball::Ball`]) it encloses the exact coefficients of
+/// every matrix inside the balls. Descending coefficients, leading 1.
+///
+/// With A_{k+1} = [[A_k, c], [rᵀ, a]], det(λI − A_{k+1}) = T·det(λI − A_k)
+/// for the lower-triangular Toeplitz T with first column
+/// (1, −a, −rᵀc, −rᵀA_k c, …, −rᵀA_k^{k−1}c).
+///
+/// ```
+/// use sailstab_model::charpoly::berkowitz;
+/// // [[0, 1], [-2, -3]]: λ² + 3λ + 2.
+/// let p = berkowitz(&[vec![0.0, 1.0], vec![-2.0, -3.0]]);
+/// assert_eq!(p, vec![1.0, 3.0, 2.0]);
+/// ```
+pub fn berkowitz<T>(a: &[Vec<T>]) -> Vec<T>
+where
+    T: Copy
+        + num_traits::Zero
+        + num_traits::One
+        + std::ops::Neg<Output = T>
+        + std::ops::Sub<Output = T>,
+{
+    let mut p = vec![T::one()];
+    for k in 0..a.len() {
+        // t = (1, −a_kk, −r·c, −r·A_k c, …): A_k^j c by repeated products.
+        let mut t = vec![T::one(), -a[k][k]];
+        let mut v: Vec<T> = (0..k).map(|i| a[i][k]).collect();
+        for _ in 0..k {
+            let rv = (0..k).fold(T::zero(), |s, i| s + a[k][i] * v[i]);
+            t.push(-rv);
+            v = (0..k)
+                .map(|i| (0..k).fold(T::zero(), |s, j| s + a[i][j] * v[j]))
+                .collect();
+        }
+        p = (0..=k + 1)
+            .map(|i| {
+                (0..=i.min(k))
+                    .filter(|&j| i - j < t.len())
+                    .fold(T::zero(), |s, j| s + t[i - j] * p[j])
+            })
+            .collect();
+    }
+    p
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -179,6 +227,23 @@ mod tests {
         let got = char_poly(&a);
         for (g, e) in got.iter().zip(&exact) {
             assert!(((g - e) / e).abs() < 1e-10, "{g} vs {e}");
+        }
+    }
+
+    #[test]
+    fn berkowitz_matches_exact_integer_polynomials() {
+        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        for n in 1..=9 {
+            for _ in 0..10 {
+                let ai: Vec<Vec<i128>> = (0..n)
+                    .map(|_| {
+                        (0..n)
+                            .map(|_| (xorshift(&mut seed) % 19) as i128 - 9)
+                            .collect()
+                    })
+                    .collect();
+                assert_eq!(berkowitz(&ai), exact_char_poly(&ai));
+            }
         }
     }
 

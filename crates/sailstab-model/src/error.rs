@@ -114,6 +114,10 @@ pub enum ModelError {
     /// Something evaluated to NaN or infinity.
     #[error("{what} is not finite")]
     NonFinite { what: &'static str },
+    /// No rigorous enclosure of the characteristic polynomial (module
+    /// `enclosure`): why.
+    #[error("the characteristic polynomial cannot be enclosed: {0}")]
+    NotEnclosed(&'static str),
 }
 
 /// Checks that `value` is finite.

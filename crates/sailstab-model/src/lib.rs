@@ -26,6 +26,7 @@ pub mod any;
 pub mod charpoly;
 pub mod dalembert;
 pub mod design;
+pub mod enclosure;
 pub mod equilibrium;
 pub mod error;
 pub mod geometry;

@@ -25,6 +25,7 @@
 //! ```
 
 pub mod balance;
+pub mod ball;
 pub mod error;
 pub mod jet;
 pub mod pencil;
