@@ -1,7 +1,8 @@
 //! The roots-and-verdict part of the documents, specified once:
 //! `"roots"`/`"eigenvalues"`: `[{"re", "im", "radius", "multiplicity"}]`,
-//! `"stability"`: `asymptotically_stable` | `marginally_stable` | `unstable`,
-//! `"verdict_basis"`: `discs` | `exact`, `"routh_hurwitz"`: `{"rhp",
+//! `"stability"`: `asymptotically_stable` | `marginally_stable` | `unstable`
+//! | `undecided`, `"verdict_basis"`: `discs` | `exact` | `routh_balls` |
+//! `structure`, `"routh_hurwitz"`: `{"rhp",
 //! "imag_axis", "lhp", "hurwitz": [Δ1…Δn], "lienard_chipart",
 //! "consistent_with_discs"}`, `"spectral_abscissa"`: `{"value", "radius"}`.
 //!
@@ -145,6 +146,11 @@ impl Analysis {
         self.verdict.basis
     }
 
+    /// Why the verdict is undecided, where it is.
+    pub fn verdict_note(&self) -> Option<String> {
+        self.verdict.note.map(str::to_string)
+    }
+
     pub fn spectral_abscissa_json(&self) -> SpectralAbscissaJson {
         let (value, radius) = self.roots.spectral_abscissa();
         SpectralAbscissaJson { radius, value }
@@ -155,6 +161,10 @@ impl Analysis {
 pub fn basis_words(basis: VerdictBasis) -> &'static str {
     match basis {
         VerdictBasis::Exact => "exact counts",
+        VerdictBasis::RouthBalls => "Routh table in balls over the coefficient bounds",
+        VerdictBasis::Structure => {
+            "undamped structure (roots of q(lambda^2) real, negative, simple)"
+        }
         _ => "root discs",
     }
 }

@@ -605,6 +605,15 @@ pub enum AnySail {
     Design(DesignSail),
 }
 
+/// [`crate::enclosure::char_poly_enclosure`] from a state given as a slice.
+fn enclose<S: Sail<N>, const N: usize>(
+    sail: &S,
+    state: &[f64],
+) -> Result<Vec<sailstab_poly::ball::Ball>, ModelError> {
+    let z: [f64; N] = std::array::from_fn(|i| state.get(i).copied().unwrap_or(0.0));
+    crate::enclosure::char_poly_enclosure(sail, &z)
+}
+
 /// Runs `$body` with `$s` bound to the sail's [`Sail`] implementation.
 macro_rules! each {
     ($sail:expr, $s:ident => $body:expr) => {
@@ -783,6 +792,28 @@ impl AnySail {
     /// route's characteristic polynomial ([`linearise`]).
     pub fn linearise(&self) -> Result<Linearisation, ModelError> {
         each!(self, s => linearise(s))
+    }
+
+    /// Upper bounds on the errors of floating coefficients `coeffs` of the
+    /// sail's characteristic polynomial (from any route), from the rigorous
+    /// enclosure about the Newton equilibrium ([`crate::enclosure`]; a
+    /// design through its unfolded reference route).
+    pub fn char_poly_errors(&self, coeffs: &[f64]) -> Result<Vec<f64>, ModelError> {
+        let state = self.equilibrium()?.state;
+        let enclosure = match self {
+            AnySail::Design(d) => {
+                let design = (**d.design()).clone().unfolded();
+                let twin = DesignSail::new(Arc::new(design), d.values().to_vec())?;
+                each_design!(&twin, s => enclose(s, &state))
+            }
+            _ => each!(self, s => enclose(s, &state)),
+        }?;
+        if enclosure.len() != coeffs.len() {
+            return Err(ModelError::NotEnclosed(
+                "its degree differs from the floating polynomial's",
+            ));
+        }
+        Ok(crate::enclosure::coefficient_errors(coeffs, &enclosure))
     }
 
     /// The exact (AD) Jacobian at the equilibrium, rows as vectors.

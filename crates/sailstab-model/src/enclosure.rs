@@ -21,6 +21,18 @@
 //! does not cover: the parameters, a design's literal numbers and its
 //! masses are taken as the doubles they are (the masses evaluated once, in
 //! double precision), and libm's elementary functions as within 4 ulp.
+//! The built-in MM sail computes sin φ, cos φ and ε(1 − ε) once in double
+//! precision, outside the scalar: their rounding is not covered either
+//! (its design twin, `data/designs/mm.toml`, is enclosed without this gap).
+//!
+//! How tight: the ball around the equilibrium dominates. Its residual
+//! F(z̃) is exactly 0 for a symmetric sail, but its balls cannot cancel
+//! (the mirrors' two equal terms each carry their radius), so ρ ≈ |F′⁻¹|
+//! times a few roundings: for the MM sail at the defaults ρ ≈ 1e-13 and
+//! the bounds are about 1e-11 of the coefficients, while the floating
+//! coefficients are within 1e-14. The commands do not use these bounds
+//! yet; a residual evaluated in higher precision would bring ρ to the
+//! rounding of z̃ itself.
 
 use crate::charpoly::berkowitz;
 use crate::error::ModelError;
@@ -181,7 +193,7 @@ mod tests {
     /// The enclosure holds the floating coefficients of both routes, MM's
     /// (equilibrium exact in floating point, Krawczyk's ball around it) and
     /// MA's (equilibrium from Newton), with radii far below the
-    /// coefficients.
+    /// coefficients (1e-8 of them: see the comment on MM's).
     #[test]
     fn the_enclosure_holds_both_routes_coefficients() {
         let mm = MmSail(MmSpec::default().resolve().unwrap());
@@ -196,8 +208,10 @@ mod tests {
                 (b.mid() - cf).abs() <= b.rad() + 8.0 * f64::EPSILON * cf.abs(),
                 "{b}: {cf}"
             );
-            assert!(b.distance_bound(ad) <= 1e-10 * b.mid().abs(), "{b}: {ad}");
-            assert!(b.rad() <= 1e-10 * b.mid().abs(), "{b}");
+            // Loose: the ball around the equilibrium (its residual's balls
+            // cancel nothing, ρ ≈ 1e-13) dominates the radii, not rounding.
+            assert!(b.distance_bound(ad) <= 1e-8 * b.mid().abs(), "{b}: {ad}");
+            assert!(b.rad() <= 1e-8 * b.mid().abs(), "{b}");
         }
         let ma = MaSail(DEFAULT);
         let lin = linearise(&ma).unwrap();
@@ -212,5 +226,30 @@ mod tests {
         }
         let errors = coefficient_errors(&lin.char_poly, &balls);
         assert!(errors.iter().zip(&balls).all(|(e, b)| *e >= b.rad()));
+    }
+
+    /// A design's enclosure (unfolded reference route) holds the compiled
+    /// route's coefficients of the same sail, and the hand-typed MM
+    /// sail's closed form within its radius and their rounding.
+    #[test]
+    fn a_design_is_enclosed_through_its_reference_route() {
+        use crate::any::{AnySail, Model, SailSpec};
+        use crate::design::file::Design;
+        use std::sync::Arc;
+        let path = format!("{}/../../data/designs/mm.toml", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let sail = SailSpec::design(Arc::new(design)).resolve().unwrap();
+        let p = sail.linearise().unwrap().char_poly;
+        let errors = sail.char_poly_errors(&p).unwrap();
+        let mm = SailSpec::new(Model::Mm).resolve().unwrap();
+        let closed = mm.char_poly(crate::any::CharPolyRoute::ClosedForm).unwrap();
+        assert!(matches!(sail, AnySail::Design(_)));
+        for ((&c, &e), &cf) in p.iter().zip(&errors).zip(&closed) {
+            assert!(e <= 1e-8 * c.abs().max(1.0), "{c} ± {e}");
+            assert!(
+                (c - cf).abs() <= e + 8.0 * f64::EPSILON * cf.abs(),
+                "{c} ± {e} vs {cf}"
+            );
+        }
     }
 }

@@ -154,7 +154,9 @@ impl Ball {
     /// The ball whose members are 0 ± |x − m| + r for every x: the bound on
     /// the distance of a floating value `x` from this ball's members.
     pub fn distance_bound(&self, x: f64) -> f64 {
-        up(up((x - self.mid).abs()) + self.rad)
+        let d = x - self.mid;
+        let d = if d == 0.0 { 0.0 } else { up(d.abs()) };
+        add_up(d, self.rad)
     }
 
     /// The lower and upper ends, rounded outwards.

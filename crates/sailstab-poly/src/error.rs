@@ -21,6 +21,16 @@ pub enum PolyError {
     /// The companion matrix's eigenvalue solver failed.
     #[error("the companion-matrix eigenvalue solver failed")]
     CompanionFailed,
+    /// Error bounds given for a different number of coefficients.
+    #[error("{errors} error bounds for {coefficients} coefficients")]
+    ErrorsLength { coefficients: usize, errors: usize },
+    /// An error bound is negative or not finite.
+    #[error("error bound {index} is {value}, not a finite non-negative number")]
+    BadError { index: usize, value: f64 },
+    /// The leading coefficient's error reaches its modulus: the degree is
+    /// not certain.
+    #[error("the leading coefficient's error bound reaches its modulus (the degree is uncertain)")]
+    UncertainDegree,
     /// An iteration did not converge.
     #[error("{method} did not converge within {iterations} iterations")]
     NoConvergence {

@@ -28,9 +28,16 @@ pub fn abs(z: Complex64) -> f64 {
 
 /// A real polynomial p(z) = a₀zⁿ + a₁zⁿ⁻¹ + … + aₙ, a₀ ≠ 0, stored in
 /// descending powers (`coeffs()[0]` = a₀).
+///
+/// A polynomial may carry bounds on its coefficients' errors
+/// ([`Poly::with_errors`]): it then stands for every polynomial within
+/// them, and its roots' radii and verdicts hold for all of those.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Poly {
     coeffs: Vec<f64>,
+    /// |ã_i − a_i| ≤ errors[i] for the exact coefficients a_i; `None`:
+    /// the coefficients are exact.
+    errors: Option<Vec<f64>>,
 }
 
 impl Poly {
@@ -67,7 +74,59 @@ impl Poly {
             .position(|&c| c != 0.0)
             .ok_or(PolyError::AllZero)?;
         coeffs.drain(..first);
-        Ok(Poly { coeffs })
+        Ok(Poly {
+            coeffs,
+            errors: None,
+        })
+    }
+
+    /// The polynomial within `errors` of `coeffs` (absolute bounds, one per
+    /// coefficient, descending): every polynomial whose coefficients lie
+    /// within them. The leading coefficient must be nonzero with an error
+    /// below its modulus (the degree is then certain).
+    ///
+    /// ```
+    /// use sailstab_poly::poly::Poly;
+    /// let p = Poly::with_errors(&[1.0, 0.0, -2.0], &[0.0, 0.0, 1e-12]).unwrap();
+    /// let r = p.roots().unwrap();
+    /// // √2 ± (1e-12)/(2√2) at least: the radii cover the coefficient's error.
+    /// assert!(r.roots.iter().all(|r| r.radius >= 3.5e-13));
+    /// ```
+    pub fn with_errors(coeffs: &[f64], errors: &[f64]) -> Result<Poly, PolyError> {
+        if errors.len() != coeffs.len() {
+            return Err(PolyError::ErrorsLength {
+                coefficients: coeffs.len(),
+                errors: errors.len(),
+            });
+        }
+        if let Some((index, &value)) = errors
+            .iter()
+            .enumerate()
+            .find(|(_, e)| !(e.is_finite() && **e >= 0.0))
+        {
+            return Err(PolyError::BadError { index, value });
+        }
+        if coeffs.is_empty() {
+            return Err(PolyError::Empty);
+        }
+        if coeffs[0].abs() <= errors[0] || coeffs[0].is_nan() {
+            return Err(PolyError::UncertainDegree);
+        }
+        let mut p = Poly::new(coeffs)?;
+        if errors.iter().any(|&e| e > 0.0) {
+            p.errors = Some(errors.to_vec());
+        }
+        Ok(p)
+    }
+
+    /// The coefficients' error bounds, where they are not exact.
+    pub fn errors(&self) -> Option<&[f64]> {
+        self.errors.as_deref()
+    }
+
+    /// Whether the coefficients are exact (no error bounds).
+    pub fn is_exact(&self) -> bool {
+        self.errors.is_none()
     }
 
     /// The coefficients, descending, leading one nonzero.

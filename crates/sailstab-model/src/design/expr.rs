@@ -487,6 +487,23 @@ impl Formula {
         Formula::from_code(code)
     }
 
+    /// [`Formula::bind`] without folding: every operation of the formula
+    /// stays for the evaluation's scalar to run (in ball arithmetic, its
+    /// rounding is then bounded; a folded constant's is not).
+    pub fn bind_unfolded(&self, first: usize, values: &[f64]) -> Formula {
+        let end = first + values.len();
+        let code = self
+            .code
+            .iter()
+            .map(|op| match *op {
+                Op::Var(i) if (first..end).contains(&i) => Op::Const(values[i - first]),
+                Op::Var(i) if i >= end => Op::Var(i - values.len()),
+                op => op,
+            })
+            .collect();
+        Formula::from_code(code)
+    }
+
     /// The formula's value if it reads no slot.
     pub fn constant(&self) -> Option<f64> {
         match self.code.as_slice() {

@@ -269,6 +269,8 @@ pub struct Design {
     pub route: Route,
     /// The compiled programs, built on first use.
     compiled: Cache<Arc<Compiled>>,
+    /// Whether formulas are bound without folding constants ([`Design::unfolded`]).
+    unfolded: bool,
 }
 
 /// A value computed on first use from the rest of its owner, so that it
@@ -823,6 +825,7 @@ impl Design {
             start,
             printed,
             route: Route::Compiled,
+            unfolded: false,
             compiled: Cache::default(),
         })
     }
@@ -835,6 +838,15 @@ impl Design {
     /// The design with its equations evaluated by `route`.
     pub fn with_route(mut self, route: Route) -> Design {
         self.route = route;
+        self
+    }
+
+    /// The design on the reference route with its formulas bound unfolded
+    /// ([`Formula::bind_unfolded`]): the form a ball evaluation encloses
+    /// ([`crate::enclosure`]).
+    pub fn unfolded(mut self) -> Design {
+        self.route = Route::Reference;
+        self.unfolded = true;
         self
     }
 
@@ -972,7 +984,13 @@ impl Design {
     /// constants folded (the reference route's form).
     fn bind_formulas(&self, values: &[f64]) -> Formulas {
         let q = self.coordinates.len();
-        let b = |f: &Formula| f.bind(2 * q, values);
+        let b = |f: &Formula| {
+            if self.unfolded {
+                f.bind_unfolded(2 * q, values)
+            } else {
+                f.bind(2 * q, values)
+            }
+        };
         Formulas {
             positions: self.masses.iter().map(|m| [b(&m.x), b(&m.y)]).collect(),
             mirrors: self

@@ -38,7 +38,9 @@ use num_complex::Complex64;
 /// }
 /// ```
 pub fn find_roots_batch(polys: &[Poly], params: &RootParams) -> Vec<Result<Roots, PolyError>> {
-    if params.kernel == Kernel::Reference {
+    // The lanes know only exact coefficients: polynomials with error
+    // bounds go one at a time.
+    if params.kernel == Kernel::Reference || polys.iter().any(|p| !p.is_exact()) {
         return polys.iter().map(|p| find_roots(p, params)).collect();
     }
     // Blocks small enough for the working set (starts, approximations,

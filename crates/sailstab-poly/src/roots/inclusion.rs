@@ -49,6 +49,40 @@ pub fn reference_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
         .collect()
 }
 
+/// Widens the radii `r` of the approximations `z` of `p`'s roots to hold
+/// the roots of every polynomial within `p`'s coefficient errors
+/// ([`Poly::with_errors`]; unchanged for exact coefficients).
+///
+/// For q within the bounds e_i, |q(z_k)| ≤ |p(z_k)| + Σ e_i |z_k|^{n−i}
+/// and |q₀| ≥ |a₀| − e₀, so the Weierstrass–Gerschgorin radius of q at z_k
+/// is at most r_k |a₀|/(|a₀| − e₀) + n Σ e_i |z_k|^{n−i} / ((|a₀| − e₀)
+/// ∏_{j≠k} |z_k − z_j|) (the theorem and its count then hold for each q;
+/// MPSolve's treatment of approximate coefficients, Bini & Fiorentino
+/// 2000, §3). Every step rounds upwards.
+pub fn widen_for_errors(p: &Poly, z: &[Complex64], r: &mut [f64]) {
+    let Some(e) = p.errors() else {
+        return;
+    };
+    let n = z.len();
+    let a0 = p.coeffs()[0].abs();
+    let lead = ((a0 - e[0]) * (1.0 - gamma(1))).max(0.0);
+    let scale = (a0 / lead * (1.0 + gamma(2))).next_up();
+    for k in 0..n {
+        let x = abs(z[k]) * (1.0 + gamma(2));
+        // Σ e_i x^{n−i} by Horner on non-negatives, each step rounded up.
+        let sum = e
+            .iter()
+            .fold(0.0f64, |acc, &ei| (acc * x).next_up().max(0.0) + ei)
+            * (1.0 + gamma(2 * n + 2));
+        let extra = n as f64 * sum / (lead * distance_product_lower(z, k)) * (1.0 + gamma(4));
+        let widened = if e[0] > 0.0 { r[k] * scale } else { r[k] };
+        r[k] = (widened + extra).next_up();
+        if r[k].is_nan() {
+            r[k] = f64::INFINITY;
+        }
+    }
+}
+
 /// The radii as a `pulp` operation (inlined once per instruction set).
 struct Radii<'a> {
     a: &'a [f64],

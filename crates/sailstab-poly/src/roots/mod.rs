@@ -141,7 +141,21 @@ pub fn find_roots_from(
         Kernel::Reference => inclusion::reference_radii(q, &z),
         Kernel::Auto => inclusion_radii(q, &z),
     };
-    finish(q, zeros, &z, &mut r, method, iterations)
+    inclusion::widen_for_errors(q, &z, &mut r);
+    let mut roots = finish(q, zeros, &z, &mut r, method, iterations)?;
+    if zeros > 0
+        && p.errors()
+            .is_some_and(|e| e[e.len() - zeros..].iter().any(|&x| x > 0.0))
+    {
+        // Zero coefficients with errors: the zero roots are not exact, and
+        // nothing here bounds them.
+        for root in &mut roots.roots {
+            if root.re == 0.0 && root.im == 0.0 {
+                root.radius = f64::INFINITY;
+            }
+        }
+    }
+    Ok(roots)
 }
 
 /// The roots from `zeros` exact zero roots and the symmetric, distinct
@@ -193,10 +207,12 @@ fn deflate(p: &Poly) -> Result<(std::borrow::Cow<'_, Poly>, usize), PolyError> {
     if zeros == 0 {
         return Ok((std::borrow::Cow::Borrowed(p), 0));
     }
-    Ok((
-        std::borrow::Cow::Owned(Poly::new(&c[..c.len() - zeros])?),
-        zeros,
-    ))
+    let kept = &c[..c.len() - zeros];
+    let q = match p.errors() {
+        Some(e) => Poly::with_errors(kept, &e[..kept.len()])?,
+        None => Poly::new(kept)?,
+    };
+    Ok((std::borrow::Cow::Owned(q), zeros))
 }
 
 /// Converged, conjugate-symmetric approximations of the roots of `q`

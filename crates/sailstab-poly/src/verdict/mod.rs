@@ -9,6 +9,7 @@ use lienard_chipart::lienard_chipart_with;
 use routh::batch::{RegularTables, MAX_DEGREE as BATCH_DEGREE, WIDTH};
 use routh::{routh, Counts, Routh, Values};
 
+pub mod balls;
 pub mod exact;
 pub mod hurwitz;
 pub mod lienard_chipart;
@@ -16,7 +17,7 @@ pub mod routh;
 
 /// The verdict on the zero solution of a linear system with this
 /// characteristic polynomial (in documents: `asymptotically_stable`,
-/// `marginally_stable`, `unstable`).
+/// `marginally_stable`, `unstable`, `undecided`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Stability {
@@ -26,6 +27,10 @@ pub enum Stability {
     MarginallyStable,
     /// A root to the right, or a multiple root on the axis.
     Unstable,
+    /// Not decided: the coefficients are known only within error bounds
+    /// ([`Poly::with_errors`]), and a root's disc meets the imaginary axis
+    /// with nothing (Routh's table in balls, structure) to place it.
+    Undecided,
 }
 
 impl Stability {
@@ -35,6 +40,7 @@ impl Stability {
             Stability::AsymptoticallyStable => "asymptotically_stable",
             Stability::MarginallyStable => "marginally_stable",
             Stability::Unstable => "unstable",
+            Stability::Undecided => "undecided",
         }
     }
 }
@@ -56,9 +62,13 @@ pub struct Verdict {
     pub consistent: bool,
     /// What decided the verdict.
     pub basis: Basis,
+    /// Why the verdict is what it is where the words alone do not say it
+    /// (an `undecided` verdict's reason).
+    pub note: Option<&'static str>,
 }
 
-/// What decided a verdict (in documents: `discs`, `exact`).
+/// What decided a verdict (in documents: `discs`, `exact`, `routh_balls`,
+/// `structure`).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, serde::Serialize, serde::Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Basis {
@@ -69,6 +79,16 @@ pub enum Basis {
     /// where the discs or the floating table could not decide; the counts
     /// in [`Verdict::routh`] are then the exact ones.
     Exact,
+    /// Routh's table in ball arithmetic over the coefficients' error
+    /// bounds ([`balls::certain_counts`]): every first-column entry of
+    /// certain sign, for every polynomial within the bounds.
+    RouthBalls,
+    /// The structure of an undamped sail: p(λ) = q(λ²) with exact zero odd
+    /// coefficients, and every root of q proven real, negative and simple
+    /// (a disc that holds one root of a real polynomial, symmetric about
+    /// the real axis, holds a real root), so each root of p is a simple
+    /// root on the axis, for every polynomial within the bounds.
+    Structure,
 }
 
 impl Basis {
@@ -77,6 +97,8 @@ impl Basis {
         match self {
             Basis::Discs => "discs",
             Basis::Exact => "exact",
+            Basis::RouthBalls => "routh_balls",
+            Basis::Structure => "structure",
         }
     }
 }
@@ -209,6 +231,9 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     let a = p.coeffs();
     let rc = table.counts;
     let consistent = rc == disc;
+    if !p.is_exact() {
+        return classify_inexact(p, disc, multiple_on_axis, table);
+    }
     let hurwitz = from_routh(&table).unwrap_or_else(|| {
         let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
         hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
@@ -237,6 +262,7 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
             hurwitz,
             consistent,
             basis: Basis::Discs,
+            note: None,
         };
     };
     // The discs are certain of their left and right counts; the exact counts
@@ -256,7 +282,119 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
         hurwitz,
         consistent,
         basis: Basis::Exact,
+        note: None,
     }
+}
+
+/// Why an `undecided` verdict is undecided.
+pub const UNDECIDED_NOTE: &str = "a root's inclusion disc meets the imaginary axis, and with the \
+    coefficients known only within their error bounds neither Routh's table in balls nor the \
+    sail's structure decides on which side the root lies";
+
+/// [`classify_with`] for a polynomial with coefficient error bounds: the
+/// verdict must hold for every polynomial within them (module `balls`).
+/// In order: the discs where none meets the axis; Routh's table in balls;
+/// a disc right of the axis (unstable); the undamped structure q(λ²);
+/// otherwise `undecided`. The exact rational counts of the rounded
+/// coefficients, which speak for one polynomial of the box only, are not
+/// used.
+fn classify_inexact(p: &Poly, disc: Counts, multiple_on_axis: bool, table: Routh) -> Verdict {
+    let a = p.coeffs();
+    let hurwitz = from_routh(&table).unwrap_or_else(|| {
+        let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
+    });
+    let lienard_chipart = lienard_chipart_with(a, &hurwitz);
+    let certain = balls::certain_counts(p);
+    let verdict = |stability, counts: Counts, basis, note| Verdict {
+        stability,
+        disc_counts: disc,
+        routh: Routh {
+            counts,
+            ..table.clone()
+        },
+        hurwitz: hurwitz.clone(),
+        lienard_chipart,
+        consistent: certain.is_none_or(|c| {
+            c.rhp >= disc.rhp
+                && c.lhp >= disc.lhp
+                && c.rhp <= disc.rhp + disc.imag_axis
+                && c.lhp <= disc.lhp + disc.imag_axis
+        }),
+        basis,
+        note,
+    };
+    let from_counts = |c: &Counts| {
+        if c.rhp > 0 {
+            Stability::Unstable
+        } else {
+            Stability::AsymptoticallyStable
+        }
+    };
+    if disc.imag_axis == 0 {
+        let counts = certain.unwrap_or(disc);
+        return verdict(from_counts(&disc), counts, Basis::Discs, None);
+    }
+    if let Some(c) = certain {
+        return verdict(from_counts(&c), c, Basis::RouthBalls, None);
+    }
+    if disc.rhp > 0 {
+        return verdict(Stability::Unstable, disc, Basis::Discs, None);
+    }
+    match undamped_structure(p) {
+        Some(true) if !multiple_on_axis => {
+            let counts = Counts {
+                rhp: 0,
+                imag_axis: p.degree(),
+                lhp: 0,
+            };
+            verdict(Stability::MarginallyStable, counts, Basis::Structure, None)
+        }
+        Some(false) => verdict(Stability::Unstable, disc, Basis::Structure, None),
+        _ => verdict(
+            Stability::Undecided,
+            disc,
+            Basis::Discs,
+            Some(UNDECIDED_NOTE),
+        ),
+    }
+}
+
+/// For p(λ) = q(λ²) (every odd coefficient an exact zero): `Some(true)`
+/// where every root of q is proven real, negative and simple (every root
+/// of p simple on the axis), `Some(false)` where a root of q is proven off
+/// the closed negative half-line (a root of p right of the axis), `None`
+/// otherwise.
+fn undamped_structure(p: &Poly) -> Option<bool> {
+    let a = p.coeffs();
+    let e = p.errors().unwrap_or(&[]);
+    let odd_exact = (1..a.len())
+        .step_by(2)
+        .all(|i| a[i] == 0.0 && e.get(i).is_none_or(|&x| x == 0.0));
+    if a.len().is_multiple_of(2) || !odd_exact {
+        return None;
+    }
+    let qc: Vec<f64> = a.iter().step_by(2).copied().collect();
+    let qe: Vec<f64> = (0..a.len())
+        .step_by(2)
+        .map(|i| e.get(i).copied().unwrap_or(0.0))
+        .collect();
+    let q = Poly::with_errors(&qc, &qe).ok()?;
+    let roots = q.roots().ok()?;
+    let mut all_negative = true;
+    for r in &roots.roots {
+        let real = r.im == 0.0 && r.multiplicity == 1;
+        if real && r.re + r.radius < 0.0 {
+            continue;
+        }
+        all_negative = false;
+        // Off the closed negative half-line for certain: a disc right of 0,
+        // or one clear of the real axis.
+        if r.re - r.radius > 0.0 || r.im.abs() > r.radius {
+            return Some(false);
+        }
+    }
+    all_negative.then_some(true)
 }
 
 #[cfg(test)]
@@ -305,5 +443,89 @@ mod tests {
     fn one_degree_is_classified_in_order() {
         // 100 polynomials of degree 6: several chunks and a partial one.
         each_verdict_is_classifys(&with_singular_tables(100, 59, |_| 6));
+    }
+
+    /// Coefficients with error bounds: the discs, Routh's table in balls
+    /// and the undamped structure decide where they can; `undecided`
+    /// otherwise, never `marginally_stable` from the rounded coefficients.
+    #[test]
+    fn inexact_coefficients_are_decided_only_where_every_polynomial_agrees() {
+        let verdict = |c: &[f64], e: &[f64]| {
+            let p = Poly::with_errors(c, e).unwrap();
+            classify(&p, &p.roots().unwrap())
+        };
+        // (λ² + 1)(λ² + 4), even coefficients ± 1e-12, odd exact zeros.
+        let undamped = [1.0, 0.0, 5.0, 0.0, 4.0];
+        let v = verdict(&undamped, &[0.0, 0.0, 1e-12, 0.0, 1e-12]);
+        assert_eq!(
+            (v.stability, v.basis),
+            (Stability::MarginallyStable, Basis::Structure)
+        );
+        // An odd coefficient uncertain: the roots may leave the axis either way.
+        let v = verdict(&undamped, &[0.0, 1e-12, 1e-12, 0.0, 1e-12]);
+        assert_eq!(v.stability, Stability::Undecided);
+        assert_eq!(v.note, Some(UNDECIDED_NOTE));
+        // Exact, the rational counts decide as before.
+        let p = Poly::new(&undamped).unwrap();
+        assert_eq!(
+            classify(&p, &p.roots().unwrap()).stability,
+            Stability::MarginallyStable
+        );
+        // Damped, certain from the discs; weakly damped within the bounds'
+        // reach of the axis, from Routh's table in balls.
+        let v = verdict(&[1.0, 2.0, 1.0], &[0.0, 1e-9, 1e-9]);
+        assert_eq!(
+            (v.stability, v.basis),
+            (Stability::AsymptoticallyStable, Basis::Discs)
+        );
+        let v = verdict(&[1.0, 1e-8, 1.0], &[0.0, 1e-12, 1e-3]);
+        assert_eq!(v.stability, Stability::AsymptoticallyStable);
+        // A root right of the axis for every polynomial in the box.
+        let v = verdict(&[1.0, -1.0, 2.0], &[0.0, 1e-9, 1e-9]);
+        assert_eq!(v.stability, Stability::Unstable);
+        // q(μ) = μ² − 5μ + 4: λ² = 1 gives λ = ±1, unstable by structure or discs.
+        let v = verdict(&[1.0, 0.0, -5.0, 0.0, 4.0], &[0.0, 0.0, 1e-12, 0.0, 1e-12]);
+        assert_eq!(v.stability, Stability::Unstable);
+    }
+
+    /// Every root of every polynomial at the corners of the error box lies
+    /// in a disc of the bounded polynomial.
+    #[test]
+    fn radii_cover_the_roots_of_every_polynomial_within_the_bounds() {
+        let mut s = sailstab_testkit::Stream::new(20261222);
+        for i in 0..200 {
+            let n = 2 + i % 7;
+            let c: Vec<f64> = std::iter::once(1.0)
+                .chain((0..n).map(|_| s.signed()))
+                .collect();
+            let rel = [1e-12, 1e-9, 1e-6][i % 3];
+            let e: Vec<f64> = c
+                .iter()
+                .enumerate()
+                .map(|(k, x)| if k == 0 { 0.0 } else { rel * x.abs() })
+                .collect();
+            let bounded = Poly::with_errors(&c, &e).unwrap().roots().unwrap();
+            for corner in 0..8u32 {
+                let q: Vec<f64> = c
+                    .iter()
+                    .zip(&e)
+                    .enumerate()
+                    .map(|(k, (x, d))| {
+                        if corner >> (k % 3) & 1 == 1 {
+                            x + d
+                        } else {
+                            x - d
+                        }
+                    })
+                    .collect();
+                for r in &Poly::new(&q).unwrap().roots().unwrap().roots {
+                    let inside = bounded
+                        .roots
+                        .iter()
+                        .any(|b| (r.value() - b.value()).norm() <= b.radius + r.radius);
+                    assert!(inside, "{c:?} ± {rel}: root {:?} of {q:?}", r.value());
+                }
+            }
+        }
     }
 }
