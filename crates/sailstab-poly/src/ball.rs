@@ -22,7 +22,9 @@
 //!
 //! [`Ball`] implements num-dual's `DualNum`, so a model's generic right-hand
 //! side evaluated on `DualSVec<Ball, N>` encloses its exact Jacobian
-//! ([`dual_num`]).
+//! ([`dual_num`]). The operations are kept out of line (`#[inline(never)]`):
+//! an enclosure instantiates every model at every state size, and inlined
+//! they made the model crate's release build about four times as long.
 //!
 //! ```
 //! use sailstab_poly::ball::Ball;
@@ -185,6 +187,7 @@ impl Ball {
 
     /// The ball of f(x) for an elementary function `f` evaluated by libm at
     /// the midpoint, `lipschitz` bounding |f′| over the ball.
+    #[inline(never)]
     fn elementary(self, value: f64, lipschitz: f64) -> Ball {
         let spread = if self.rad == 0.0 {
             0.0
@@ -201,6 +204,7 @@ impl Ball {
     }
 
     /// √x; unbounded where the ball reaches below 0 (but for exact 0).
+    #[inline(never)]
     pub fn sqrt(self) -> Ball {
         let m = self.mid.sqrt();
         if self.mid == 0.0 && self.rad == 0.0 {
@@ -217,6 +221,7 @@ impl Ball {
     }
 
     /// sin x and cos x (|f′| ≤ 1).
+    #[inline(never)]
     pub fn sin_cos(self) -> (Ball, Ball) {
         if self.mid == 0.0 && self.rad == 0.0 {
             // sin 0 = 0 and cos 0 = 1, exactly (libm returns them exactly).
@@ -227,6 +232,7 @@ impl Ball {
     }
 
     /// eˣ.
+    #[inline(never)]
     pub fn exp(self) -> Ball {
         if self.mid == 0.0 && self.rad == 0.0 {
             return Ball::exact(1.0);
@@ -236,6 +242,7 @@ impl Ball {
     }
 
     /// ln x; unbounded where the ball reaches 0.
+    #[inline(never)]
     pub fn ln(self) -> Ball {
         let (lo, _) = self.bounds();
         if !positive(lo) {
@@ -246,6 +253,7 @@ impl Ball {
 
     /// atan2(self, x) = arg(x + i·self); unbounded where the ball of the
     /// point meets the branch cut (x ≤ 0, y = 0) or the origin.
+    #[inline(never)]
     pub fn atan2(self, x: Ball) -> Ball {
         let y = self;
         let value = y.mid.atan2(x.mid);
@@ -268,6 +276,7 @@ impl Ball {
     }
 
     /// xⁿ by repeated squaring in balls.
+    #[inline(never)]
     pub fn powi(self, n: i32) -> Ball {
         if n < 0 {
             return self.powi(n.saturating_neg()).recip();
@@ -317,6 +326,7 @@ impl PartialOrd for Ball {
 
 impl Neg for Ball {
     type Output = Ball;
+    #[inline(never)]
     fn neg(self) -> Ball {
         Ball {
             mid: -self.mid,
@@ -327,6 +337,7 @@ impl Neg for Ball {
 
 impl Add for Ball {
     type Output = Ball;
+    #[inline(never)]
     fn add(self, b: Ball) -> Ball {
         let (s, e) = two_sum(self.mid, b.mid);
         Ball::new(s, add_up(add_up(self.rad, b.rad), e.abs()))
@@ -335,6 +346,7 @@ impl Add for Ball {
 
 impl Sub for Ball {
     type Output = Ball;
+    #[inline(never)]
     fn sub(self, b: Ball) -> Ball {
         self + (-b)
     }
@@ -342,6 +354,7 @@ impl Sub for Ball {
 
 impl Mul for Ball {
     type Output = Ball;
+    #[inline(never)]
     fn mul(self, b: Ball) -> Ball {
         let p = self.mid * b.mid;
         // The residual of the product is exact unless it underflows (TINY).
@@ -359,6 +372,7 @@ impl Mul for Ball {
 
 impl Div for Ball {
     type Output = Ball;
+    #[inline(never)]
     fn div(self, b: Ball) -> Ball {
         let q = self.mid / b.mid;
         let floor = down(b.mid.abs() - b.rad);
