@@ -165,18 +165,19 @@ mod tests {
         *state
     }
 
+    /// An n × n matrix of integers in −9..=9 from `seed`.
+    fn integer_matrix(seed: &mut u64, n: usize) -> Vec<Vec<i128>> {
+        (0..n)
+            .map(|_| (0..n).map(|_| (xorshift(seed) % 19) as i128 - 9).collect())
+            .collect()
+    }
+
     #[test]
     fn la_budde_matches_exact_integer_polynomials() {
         let mut seed = 0x9E37_79B9_7F4A_7C15u64;
         for n in 1..=10 {
             for _ in 0..20 {
-                let ai: Vec<Vec<i128>> = (0..n)
-                    .map(|_| {
-                        (0..n)
-                            .map(|_| (xorshift(&mut seed) % 19) as i128 - 9)
-                            .collect()
-                    })
-                    .collect();
+                let ai = integer_matrix(&mut seed, n);
                 let exact = exact_char_poly(&ai);
                 let a = DMatrix::from_fn(n, n, |i, j| ai[i][j] as f64);
                 let got = char_poly(&a);
@@ -235,13 +236,7 @@ mod tests {
         let mut seed = 0x2545_F491_4F6C_DD1Du64;
         for n in 1..=9 {
             for _ in 0..10 {
-                let ai: Vec<Vec<i128>> = (0..n)
-                    .map(|_| {
-                        (0..n)
-                            .map(|_| (xorshift(&mut seed) % 19) as i128 - 9)
-                            .collect()
-                    })
-                    .collect();
+                let ai = integer_matrix(&mut seed, n);
                 assert_eq!(berkowitz(&ai), exact_char_poly(&ai));
             }
         }

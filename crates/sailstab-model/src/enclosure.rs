@@ -36,6 +36,7 @@
 
 use crate::charpoly::berkowitz;
 use crate::error::ModelError;
+use crate::linearise::{check_cyclic, even_in_lambda, stiffness_block, without_cyclic};
 use crate::sail::Sail;
 use nalgebra::{DMatrix, SVector};
 use num_dual::{jacobian, DualSVec};
@@ -117,61 +118,14 @@ pub fn char_poly_enclosure<S: Sail<N>, const N: usize>(
     z: &[f64; N],
 ) -> Result<Vec<Ball>, ModelError> {
     let j = equilibrium_jacobian(sail, z)?;
-    let y = sail.cyclic();
-    let vy = N / 2 + y;
-    for (row, r) in j.iter().enumerate() {
-        for col in [y, vy] {
-            let expect = if row == y && col == vy { 1.0 } else { 0.0 };
-            if r[col] != Ball::exact(expect) {
-                return Err(ModelError::NotCyclic {
-                    row,
-                    col,
-                    value: r[col].mid(),
-                });
-            }
-        }
-    }
-    let keep: Vec<usize> = (0..N).filter(|&i| i != y && i != vy).collect();
-    let reduced: Vec<Vec<Ball>> = keep
-        .iter()
-        .map(|&r| keep.iter().map(|&c| j[r][c]).collect())
-        .collect();
+    let (y, vy) = (sail.cyclic(), N / 2 + sail.cyclic());
+    check_cyclic(&j, y, vy)?;
+    let reduced = without_cyclic(&j, y, vy);
     Ok(match stiffness_block(&reduced) {
         // det(λ²I − K): the odd coefficients exact zeros.
-        Some(k) => {
-            let q = berkowitz(&k);
-            let mut p = Vec::with_capacity(2 * q.len() - 1);
-            for (i, c) in q.into_iter().enumerate() {
-                if i > 0 {
-                    p.push(Ball::exact(0.0));
-                }
-                p.push(c);
-            }
-            p
-        }
+        Some(k) => even_in_lambda(&berkowitz(&k)),
         None => berkowitz(&reduced),
     })
-}
-
-/// K for a reduced Jacobian [[0, I], [K, 0]] whose structural entries are
-/// exact (as [`crate::linearise`]'s floating route tests them).
-fn stiffness_block(j: &[Vec<Ball>]) -> Option<Vec<Vec<Ball>>> {
-    let n = j.len() / 2;
-    if n == 0 || j.len() != 2 * n {
-        return None;
-    }
-    for r in 0..n {
-        for c in 0..n {
-            let identity = Ball::exact(if r == c { 1.0 } else { 0.0 });
-            if j[r][c] != Ball::exact(0.0)
-                || j[r][n + c] != identity
-                || j[n + r][n + c] != Ball::exact(0.0)
-            {
-                return None;
-            }
-        }
-    }
-    Some((0..n).map(|r| j[n + r][..n].to_vec()).collect())
 }
 
 /// Upper bounds on |c̃_k − c_k| for floating coefficients `c` of the

@@ -7,6 +7,8 @@ use crate::equilibrium::{solve_with_jacobian, Equilibrium, NewtonParams};
 use crate::error::ModelError;
 use crate::sail::Sail;
 use nalgebra::DMatrix;
+use num_dual::DualStruct;
+use num_traits::{One, Zero};
 use serde::Serialize;
 
 /// The result of linearising a sail about its equilibrium.
@@ -73,11 +75,11 @@ fn non_trivial_factor<const N: usize>(j: &[[f64; N]; N], y: usize) -> Result<Vec
     }
     let vy = N / 2 + y;
     check_cyclic(j, y, vy)?;
-    let keep: Vec<usize> = (0..N).filter(|&i| i != y && i != vy).collect();
-    let reduced = DMatrix::from_fn(keep.len(), keep.len(), |r, c| j[keep[r]][keep[c]]);
-    let p = match stiffness_only(&reduced) {
-        Some(k) => even_in_lambda(&char_poly(&k)),
-        None => char_poly(&reduced),
+    let reduced = without_cyclic(j, y, vy);
+    let matrix = |rows: &[Vec<f64>]| DMatrix::from_fn(rows.len(), rows.len(), |r, c| rows[r][c]);
+    let p = match stiffness_block(&reduced) {
+        Some(k) => even_in_lambda(&char_poly(&matrix(&k))),
+        None => char_poly(&matrix(&reduced)),
     };
     if p.iter().any(|c| !c.is_finite()) {
         return Err(ModelError::NonFinite {
@@ -87,32 +89,45 @@ fn non_trivial_factor<const N: usize>(j: &[[f64; N]; N], y: usize) -> Result<Vec
     Ok(p)
 }
 
-/// K for a reduced Jacobian of the form [[0, I], [K, 0]] exactly (no force
-/// depends on a velocity there: an undamped sail), else `None`. Then
+/// [`stiffness_block`] on a matrix.
+#[cfg(test)]
+fn stiffness_only(j: &DMatrix<f64>) -> Option<DMatrix<f64>> {
+    let rows: Vec<Vec<f64>> = j.row_iter().map(|r| r.iter().copied().collect()).collect();
+    let k = stiffness_block(&rows)?;
+    Some(DMatrix::from_fn(k.len(), k.len(), |r, c| k[r][c]))
+}
+
+/// K for a reduced Jacobian (rows) of the form [[0, I], [K, 0]] exactly (no
+/// force depends on a velocity there: an undamped sail), else `None`. Then
 /// det(λI − J) = det(λ²I − K), whose odd coefficients are exact zeros,
 /// which Hessenberg reduction of the whole J would leave at rounding level.
-fn stiffness_only(j: &DMatrix<f64>) -> Option<DMatrix<f64>> {
-    let n = j.nrows() / 2;
-    if n == 0 || j.nrows() != 2 * n {
+/// Over any scalar with exact 0 and 1: f64, or the balls of
+/// [`crate::enclosure`], whose structural entries are exact.
+pub(crate) fn stiffness_block<T>(j: &[Vec<T>]) -> Option<Vec<Vec<T>>>
+where
+    T: Copy + PartialEq + Zero + One,
+{
+    let n = j.len() / 2;
+    if n == 0 || j.len() != 2 * n {
         return None;
     }
     for r in 0..n {
         for c in 0..n {
-            let identity = if r == c { 1.0 } else { 0.0 };
-            if j[(r, c)] != 0.0 || j[(r, n + c)] != identity || j[(n + r, n + c)] != 0.0 {
+            let identity = if r == c { T::one() } else { T::zero() };
+            if j[r][c] != T::zero() || j[r][n + c] != identity || j[n + r][n + c] != T::zero() {
                 return None;
             }
         }
     }
-    Some(j.view((n, 0), (n, n)).into_owned())
+    Some((0..n).map(|r| j[n + r][..n].to_vec()).collect())
 }
 
 /// q(λ²) from q's descending coefficients: a zero after each one.
-fn even_in_lambda(q: &[f64]) -> Vec<f64> {
+pub(crate) fn even_in_lambda<T: Copy + Zero>(q: &[T]) -> Vec<T> {
     let mut p = Vec::with_capacity(2 * q.len() - 1);
     for (i, c) in q.iter().enumerate() {
         if i > 0 {
-            p.push(0.0);
+            p.push(T::zero());
         }
         p.push(*c);
     }
@@ -120,20 +135,43 @@ fn even_in_lambda(q: &[f64]) -> Vec<f64> {
 }
 
 /// Checks that the columns of y and ẏ are zero but for J[y][ẏ] = 1.
-fn check_cyclic<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Result<(), ModelError> {
+pub(crate) fn check_cyclic<T, const N: usize>(
+    j: &[[T; N]; N],
+    y: usize,
+    vy: usize,
+) -> Result<(), ModelError>
+where
+    T: Copy + PartialEq + Zero + One + DualStruct<Real = f64>,
+{
     for (row, r) in j.iter().enumerate() {
         for col in [y, vy] {
-            let expect = if row == y && col == vy { 1.0 } else { 0.0 };
+            let expect = if row == y && col == vy {
+                T::one()
+            } else {
+                T::zero()
+            };
             if r[col] != expect {
                 return Err(ModelError::NotCyclic {
                     row,
                     col,
-                    value: r[col],
+                    value: r[col].re(),
                 });
             }
         }
     }
     Ok(())
+}
+
+/// J without the rows and columns of y and ẏ.
+pub(crate) fn without_cyclic<T: Copy, const N: usize>(
+    j: &[[T; N]; N],
+    y: usize,
+    vy: usize,
+) -> Vec<Vec<T>> {
+    let keep: Vec<usize> = (0..N).filter(|&i| i != y && i != vy).collect();
+    keep.iter()
+        .map(|&r| keep.iter().map(|&c| j[r][c]).collect())
+        .collect()
 }
 
 /// Largest relative difference between two routes' coefficients (the AD

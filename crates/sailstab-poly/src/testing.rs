@@ -1,4 +1,5 @@
-//! Polynomials built from their roots, for the crate's tests.
+//! Polynomials built from their roots, or drawn at random, for the
+//! crate's tests.
 
 use num_complex::Complex64;
 
@@ -28,4 +29,12 @@ pub(crate) fn from_listed_roots(roots: &[Complex64]) -> Vec<f64> {
     let w: Vec<Complex64> = roots.iter().filter(|r| r.im > 0.0).copied().collect();
     debug_assert_eq!(x.len() + 2 * w.len(), roots.len());
     from_roots(&x, &w)
+}
+
+/// A monic polynomial of degree `n`, its other coefficients uniform in
+/// [−1, 1) from `s` (descending).
+pub(crate) fn random_monic(s: &mut sailstab_testkit::Stream, n: usize) -> Vec<f64> {
+    std::iter::once(1.0)
+        .chain((0..n).map(|_| s.signed()))
+        .collect()
 }

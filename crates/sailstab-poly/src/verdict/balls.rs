@@ -75,9 +75,7 @@ mod tests {
         let mut s = sailstab_testkit::Stream::new(20261222);
         for i in 0..300 {
             let n = 1 + i % 8;
-            let c: Vec<f64> = std::iter::once(1.0)
-                .chain((0..n).map(|_| s.signed()))
-                .collect();
+            let c = crate::testing::random_monic(&mut s, n);
             let p = Poly::new(&c).unwrap();
             let table = super::super::routh::routh(p.coeffs());
             if let Some(counts) = certain_counts(&p) {

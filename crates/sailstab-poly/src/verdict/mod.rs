@@ -214,6 +214,15 @@ fn batch_verdicts(
     }
 }
 
+/// The Hurwitz determinants of the polynomial `a` (made a₀ > 0): from its
+/// Routh table where that is regular, else directly.
+fn hurwitz_of(a: &[f64], table: &Routh) -> Values {
+    from_routh(table).unwrap_or_else(|| {
+        let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
+        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
+    })
+}
+
 /// [`classify`] with the Routh table of `p` at hand.
 fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     let mut disc = Counts::default();
@@ -234,10 +243,7 @@ fn classify_with(p: &Poly, roots: &Roots, table: Routh) -> Verdict {
     if !p.is_exact() {
         return classify_inexact(p, disc, multiple_on_axis, table);
     }
-    let hurwitz = from_routh(&table).unwrap_or_else(|| {
-        let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
-    });
+    let hurwitz = hurwitz_of(a, &table);
     let lienard_chipart = lienard_chipart_with(a, &hurwitz);
     // Certain from the discs alone: every disc off the axis, and the
     // floating Routh table regular and agreeing with them. Otherwise the
@@ -300,10 +306,7 @@ pub const UNDECIDED_NOTE: &str = "a root's inclusion disc meets the imaginary ax
 /// used.
 fn classify_inexact(p: &Poly, disc: Counts, multiple_on_axis: bool, table: Routh) -> Verdict {
     let a = p.coeffs();
-    let hurwitz = from_routh(&table).unwrap_or_else(|| {
-        let sign = if a[0] < 0.0 { -1.0 } else { 1.0 };
-        hurwitz_determinants(&a.iter().map(|x| x * sign).collect::<Vec<_>>()).into()
-    });
+    let hurwitz = hurwitz_of(a, &table);
     let lienard_chipart = lienard_chipart_with(a, &hurwitz);
     let certain = balls::certain_counts(p);
     let verdict = |stability, counts: Counts, basis, note| Verdict {
@@ -495,9 +498,7 @@ mod tests {
         let mut s = sailstab_testkit::Stream::new(20261222);
         for i in 0..200 {
             let n = 2 + i % 7;
-            let c: Vec<f64> = std::iter::once(1.0)
-                .chain((0..n).map(|_| s.signed()))
-                .collect();
+            let c = crate::testing::random_monic(&mut s, n);
             let rel = [1e-12, 1e-9, 1e-6][i % 3];
             let e: Vec<f64> = c
                 .iter()
