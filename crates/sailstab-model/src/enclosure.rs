@@ -206,4 +206,63 @@ mod tests {
             );
         }
     }
+
+    /// data/designs/mm-pendulum.toml against an independent derivation
+    /// (tools/derivations/mm_pendulum_reference.py: SymPy, mpmath at 60
+    /// digits, data/mm_pendulum_reference.json): at each point the bounds
+    /// hold the true coefficients, and every true root lies in a disc of
+    /// the polynomial within those bounds.
+    #[test]
+    fn the_bounds_hold_the_pendulum_sails_true_coefficients_and_roots() {
+        use crate::any::SailSpec;
+        use crate::design::file::Design;
+        use sailstab_poly::poly::Poly;
+        use std::sync::Arc;
+        let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::parse(
+            &std::fs::read_to_string(format!("{root}/data/designs/mm-pendulum.toml")).unwrap(),
+        )
+        .unwrap();
+        let design = Arc::new(design);
+        let reference: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(format!("{root}/data/mm_pendulum_reference.json")).unwrap(),
+        )
+        .unwrap();
+        let number = |v: &serde_json::Value| v.as_str().unwrap().parse::<f64>().unwrap();
+        let points = reference["points"].as_array().unwrap();
+        assert_eq!(points.len(), 4);
+        for point in points {
+            let mut spec = SailSpec::design(design.clone());
+            for (name, value) in point["params"].as_object().unwrap() {
+                spec = spec.with(name, value.as_f64().unwrap()).unwrap();
+            }
+            let sail = spec.resolve().unwrap();
+            let p = sail.linearise().unwrap().char_poly;
+            let errors = sail.char_poly_errors(&p).unwrap();
+            let truth: Vec<f64> = point["char_poly"]
+                .as_array()
+                .unwrap()
+                .iter()
+                .map(number)
+                .collect();
+            assert_eq!(truth.len(), p.len());
+            for ((&c, &e), &t) in p.iter().zip(&errors).zip(&truth) {
+                // The 30-digit reference itself is within 1e-29 of the truth.
+                assert!((c - t).abs() <= e, "{c} ± {e:e} misses the true {t}");
+            }
+            let roots = Poly::with_errors(&p, &errors).unwrap().roots().unwrap();
+            for z in point["roots"].as_array().unwrap() {
+                let z = num_complex::Complex64::new(number(&z[0]), number(&z[1]));
+                let inside = roots
+                    .roots
+                    .iter()
+                    .any(|r| (r.value() - z).norm() <= r.radius);
+                assert!(
+                    inside,
+                    "the true root {z} lies in no disc: {:?}",
+                    roots.roots
+                );
+            }
+        }
+    }
 }
