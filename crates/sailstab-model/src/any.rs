@@ -609,7 +609,7 @@ pub enum AnySail {
 fn enclose<S: Sail<N>, const N: usize>(
     sail: &S,
     state: &[f64],
-) -> Result<Vec<sailstab_poly::ball::Ball>, ModelError> {
+) -> Result<Vec<sailstab_poly::ball::dd::DdBall>, ModelError> {
     let z: [f64; N] = std::array::from_fn(|i| state.get(i).copied().unwrap_or(0.0));
     crate::enclosure::char_poly_enclosure(sail, &z)
 }

@@ -2,37 +2,39 @@
 //! the exact coefficients of det(λI − J*)/λ², J* the exact Jacobian at the
 //! exact relative equilibrium, for the parameters as the doubles they are.
 //!
-//! Three steps, each in ball arithmetic ([`sailstab_poly::ball`]):
+//! Three steps, each in double-double ball arithmetic
+//! ([`sailstab_poly::ball::dd`]: midpoints of about 106 bits, rigorous
+//! radii):
 //!
-//! 1. **The equilibrium.** Krawczyk's test (Krawczyk 1969; Moore, Kearfott
-//!    & Cloud, *Introduction to Interval Analysis*, §8.2): with F the
-//!    accelerations of the non-cyclic coordinates at rest, z̃ the Newton
-//!    solution, Y ≈ F′(z̃)⁻¹ and Z = z̃ ± ρ, if
-//!    |Y F(z̃)| + |I − Y F′(Z)| ρ ≤ ρ componentwise, then Z holds a zero of F.
-//! 2. **The Jacobian.** The model's generic right-hand side on num-dual's
-//!    `DualSVec<Ball, N>` over Z: every entry encloses ∂f/∂z at every point
-//!    of Z, the exact equilibrium's among them.
+//! 1. **The equilibrium.** The Newton solution z̃ of the accelerations F of
+//!    the non-cyclic coordinates at rest, refined by three Newton steps with
+//!    F evaluated in double-double, then Krawczyk's test (Krawczyk 1969;
+//!    Moore, Kearfott & Cloud, *Introduction to Interval Analysis*, §8.2):
+//!    with Y ≈ F′(z̃)⁻¹ and Z = z̃ ± ρ, if |Y F(z̃)| + |I − Y F′(Z)| ρ ≤ ρ
+//!    componentwise, then Z holds a zero of F.
+//! 2. **The Jacobian.** The model's generic right-hand side
+//!    ([`Sail::rhs_exact`]: every parameter-derived constant in the scalar)
+//!    on num-dual's `DualSVec<DdBall, N>` over Z: every entry encloses
+//!    ∂f/∂z at every point of Z, the exact equilibrium's among them.
 //! 3. **The polynomial.** Berkowitz's division-free recursion
 //!    ([`crate::charpoly::berkowitz`]) on the Jacobian without y and ẏ (or on
 //!    K alone for an undamped [[0, I], [K, 0]], as the floating route does).
 //!
 //! A floating coefficient c̃_k then carries the bound |c̃_k − m_k| + r_k
-//! ([`coefficient_errors`]), whatever route computed it. What the bound
-//! does not cover: the parameters, a design's literal numbers and its
-//! masses are taken as the doubles they are (the masses evaluated once, in
-//! double precision), and libm's elementary functions as within 4 ulp.
-//! The built-in MM sail computes sin φ, cos φ and ε(1 − ε) once in double
-//! precision, outside the scalar: their rounding is not covered either
-//! (its design twin, `data/designs/mm.toml`, is enclosed without this gap).
+//! ([`coefficient_errors`]), whatever route computed it (a recomputation in
+//! double-double with a proven bound). The radii r_k are about 2⁻¹⁰⁶ times
+//! the computation's amplification (1e-25 of the coefficients for the
+//! shipped sails, cancellation included), so the bound is the floating
+//! coefficient's actual error to many digits: for mm-pendulum.toml against
+//! its 60-digit reference, bound − error ≤ 1.1e-24 while the errors are
+//! 2.5e-16…2.8e-15. A bound in double-precision balls instead overestimates
+//! by the amplification at 2⁻⁵³ (1e5–1e7 here: balls cancel nothing).
 //!
-//! How tight: the ball around the equilibrium dominates. Its residual
-//! F(z̃) is exactly 0 for a symmetric sail, but its balls cannot cancel
-//! (the mirrors' two equal terms each carry their radius), so ρ ≈ |F′⁻¹|
-//! times a few roundings: for the MM sail at the defaults ρ ≈ 1e-13 and
-//! the bounds are about 1e-11 of the coefficients, while the floating
-//! coefficients are within 1e-14. The commands do not use these bounds
-//! yet; a residual evaluated in higher precision would bring ρ to the
-//! rounding of z̃ itself.
+//! What the bound does not cover: the parameters, a design's literal
+//! numbers and its masses are taken as the doubles they are (a design's
+//! masses evaluated once, in double precision, as the design route does),
+//! and the functions [`sailstab_poly::ball::dd`] sends through double
+//! balls are enclosed at double precision (rigorous, looser).
 
 use crate::charpoly::berkowitz;
 use crate::error::ModelError;
@@ -40,16 +42,16 @@ use crate::linearise::{check_cyclic, even_in_lambda, stiffness_block, without_cy
 use crate::sail::Sail;
 use nalgebra::{DMatrix, SVector};
 use num_dual::{jacobian, DualSVec};
-use sailstab_poly::ball::Ball;
+use sailstab_poly::ball::dd::DdBall;
 
 /// f(z) and J = ∂f/∂z over the ball state `z`, in balls.
 pub fn jacobian_in_balls<S: Sail<N>, const N: usize>(
     sail: &S,
-    z: &[Ball; N],
-) -> ([Ball; N], [[Ball; N]; N]) {
-    let g = |v: SVector<DualSVec<Ball, N>, N>| {
-        let zd: [DualSVec<Ball, N>; N] = std::array::from_fn(|i| v[i]);
-        SVector::from(sail.rhs(&zd))
+    z: &[DdBall; N],
+) -> ([DdBall; N], [[DdBall; N]; N]) {
+    let g = |v: SVector<DualSVec<DdBall, N>, N>| {
+        let zd: [DualSVec<DdBall, N>; N] = std::array::from_fn(|i| v[i]);
+        SVector::from(sail.rhs_exact(&zd))
     };
     let (f, j) = jacobian(g, &SVector::from(*z));
     (
@@ -58,47 +60,71 @@ pub fn jacobian_in_balls<S: Sail<N>, const N: usize>(
     )
 }
 
+/// Σ_c Y[r][c] v[c] in balls, Y exact doubles.
+fn apply(y: &DMatrix<f64>, v: &[DdBall]) -> Vec<DdBall> {
+    (0..v.len())
+        .map(|r| {
+            (0..v.len()).fold(DdBall::exact(0.0), |s, c| {
+                s + DdBall::exact(y[(r, c)]) * v[c]
+            })
+        })
+        .collect()
+}
+
 /// The Jacobian over a ball Z = z̃ ± ρ proven to hold the equilibrium near
-/// `z` (Krawczyk's test, step 1 of the module); Err where the test fails.
+/// `z` (step 1 of the module): z̃ is `z` refined by Newton steps in
+/// double-double arithmetic, then Krawczyk's test; Err where it fails.
 pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
-) -> Result<[[Ball; N]; N], ModelError> {
+) -> Result<[[DdBall; N]; N], ModelError> {
     let y = sail.cyclic();
     let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != y).collect();
     let m = unknowns.len();
-    let at = |rho: f64| -> [Ball; N] {
+    let fails = || ModelError::NotEnclosed("Krawczyk's test fails at the equilibrium");
+    let mut centre: [DdBall; N] = std::array::from_fn(|i| DdBall::exact(z[i]));
+    let at = |centre: &[DdBall; N], rho: f64| -> [DdBall; N] {
         std::array::from_fn(|i| {
             if unknowns.contains(&i) {
-                Ball::new(z[i], rho)
+                DdBall::new(centre[i].mid_dd().0, centre[i].mid_dd().1, rho)
             } else {
-                Ball::exact(z[i])
+                centre[i]
             }
         })
     };
-    let (f, j) = jacobian_in_balls(sail, &at(0.0));
-    let residual: Vec<Ball> = unknowns.iter().map(|&u| f[N / 2 + u]).collect();
-    if residual.iter().all(|b| b.mid() == 0.0 && b.rad() == 0.0) {
-        // F(z̃) = 0 exactly: z̃ is the equilibrium.
-        return Ok(j);
-    }
-    let fails = || ModelError::NotEnclosed("Krawczyk's test fails at the equilibrium");
+    let residual_at = |centre: &[DdBall; N]| -> Vec<DdBall> {
+        let f = sail.rhs_exact(centre);
+        unknowns.iter().map(|&u| f[N / 2 + u]).collect()
+    };
+    let (_, j) = jacobian_in_balls(sail, &centre);
     let mid = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]].mid());
     let y_inv = mid.try_inverse().ok_or_else(fails)?;
-    let yb = |r: usize, c: usize| Ball::exact(y_inv[(r, c)]);
-    let step: Vec<Ball> = (0..m)
-        .map(|r| (0..m).fold(Ball::exact(0.0), |s, c| s + yb(r, c) * residual[c]))
-        .collect();
-    let delta = step.iter().map(Ball::mag_upper).fold(0.0, f64::max);
+    // Newton in double-double: each step gains about the digits a double
+    // step would (|I − Y F′| is of rounding size), three reach 2⁻¹⁰⁶.
+    let mut residual = residual_at(&centre);
+    for _ in 0..3 {
+        if residual.iter().all(|b| *b == DdBall::exact(0.0)) {
+            // F(z̃) = 0 exactly: z̃ is the equilibrium.
+            return Ok(jacobian_in_balls(sail, &centre).1);
+        }
+        let step = apply(&y_inv, &residual);
+        for (k, &u) in unknowns.iter().enumerate() {
+            centre[u] = (centre[u] - step[k]).center();
+        }
+        residual = residual_at(&centre);
+    }
+    let step = apply(&y_inv, &residual);
+    let delta = step.iter().map(DdBall::mag_upper).fold(0.0, f64::max);
+    let floor = f64::MIN_POSITIVE;
     for factor in [1.0 + 1e-6, 2.0, 16.0] {
-        let rho = (delta * factor).next_up();
-        let (_, jz) = jacobian_in_balls(sail, &at(rho));
+        let rho = (delta * factor).max(floor).next_up();
+        let (_, jz) = jacobian_in_balls(sail, &at(&centre, rho));
         let holds = (0..m).all(|r| {
             let spread = (0..m).fold(0.0f64, |s, c| {
-                let yj = (0..m).fold(Ball::exact(0.0), |s, k| {
-                    s + yb(r, k) * jz[N / 2 + unknowns[k]][unknowns[c]]
+                let yj = (0..m).fold(DdBall::exact(0.0), |s, k| {
+                    s + DdBall::exact(y_inv[(r, k)]) * jz[N / 2 + unknowns[k]][unknowns[c]]
                 });
-                let entry = Ball::exact(if r == c { 1.0 } else { 0.0 }) - yj;
+                let entry = DdBall::exact(if r == c { 1.0 } else { 0.0 }) - yj;
                 (s + (entry.mag_upper() * rho).next_up()).next_up()
             });
             (step[r].mag_upper() + spread).next_up() <= rho
@@ -116,7 +142,7 @@ pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
 pub fn char_poly_enclosure<S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
-) -> Result<Vec<Ball>, ModelError> {
+) -> Result<Vec<DdBall>, ModelError> {
     let j = equilibrium_jacobian(sail, z)?;
     let (y, vy) = (sail.cyclic(), N / 2 + sail.cyclic());
     check_cyclic(&j, y, vy)?;
@@ -130,7 +156,7 @@ pub fn char_poly_enclosure<S: Sail<N>, const N: usize>(
 
 /// Upper bounds on |c̃_k − c_k| for floating coefficients `c` of the
 /// polynomial the balls `enclosure` hold (same length).
-pub fn coefficient_errors(c: &[f64], enclosure: &[Ball]) -> Vec<f64> {
+pub fn coefficient_errors(c: &[f64], enclosure: &[DdBall]) -> Vec<f64> {
     c.iter()
         .zip(enclosure)
         .map(|(&x, b)| b.distance_bound(x))
@@ -144,10 +170,10 @@ mod tests {
     use crate::ma::{MaSail, DEFAULT};
     use crate::mm::{MmSail, MmSpec};
 
-    /// The enclosure holds the floating coefficients of both routes, MM's
-    /// (equilibrium exact in floating point, Krawczyk's ball around it) and
-    /// MA's (equilibrium from Newton), with radii far below the
-    /// coefficients (1e-8 of them: see the comment on MM's).
+    /// The enclosure holds MM's closed form within its rounding and bounds
+    /// the AD route's error of both MM (equilibrium exact in floating
+    /// point) and MA (equilibrium from Newton), with radii at double-double
+    /// level: the bounds are the floating coefficients' errors.
     #[test]
     fn the_enclosure_holds_both_routes_coefficients() {
         let mm = MmSail(MmSpec::default().resolve().unwrap());
@@ -162,10 +188,8 @@ mod tests {
                 (b.mid() - cf).abs() <= b.rad() + 8.0 * f64::EPSILON * cf.abs(),
                 "{b}: {cf}"
             );
-            // Loose: the ball around the equilibrium (its residual's balls
-            // cancel nothing, ρ ≈ 1e-13) dominates the radii, not rounding.
-            assert!(b.distance_bound(ad) <= 1e-8 * b.mid().abs(), "{b}: {ad}");
-            assert!(b.rad() <= 1e-8 * b.mid().abs(), "{b}");
+            assert!(b.distance_bound(ad) <= 1e-13 * b.mid().abs(), "{b}: {ad}");
+            assert!(b.rad() <= 1e-22 * b.mid().abs(), "{b}");
         }
         let ma = MaSail(DEFAULT);
         let lin = linearise(&ma).unwrap();
@@ -173,10 +197,10 @@ mod tests {
         let balls = char_poly_enclosure(&ma, &z).unwrap();
         for (b, &ad) in balls.iter().zip(&lin.char_poly) {
             assert!(
-                b.distance_bound(ad) <= 1e-10 * b.mid().abs().max(1.0),
+                b.distance_bound(ad) <= 1e-13 * b.mid().abs().max(1.0),
                 "{b}: {ad}"
             );
-            assert!(b.rad() <= 1e-10 * b.mid().abs().max(1.0), "{b}");
+            assert!(b.rad() <= 1e-22 * b.mid().abs().max(1.0), "{b}");
         }
         let errors = coefficient_errors(&lin.char_poly, &balls);
         assert!(errors.iter().zip(&balls).all(|(e, b)| *e >= b.rad()));
@@ -199,7 +223,7 @@ mod tests {
         let closed = mm.char_poly(crate::any::CharPolyRoute::ClosedForm).unwrap();
         assert!(matches!(sail, AnySail::Design(_)));
         for ((&c, &e), &cf) in p.iter().zip(&errors).zip(&closed) {
-            assert!(e <= 1e-8 * c.abs().max(1.0), "{c} ± {e}");
+            assert!(e <= 1e-13 * c.abs().max(1.0), "{c} ± {e}");
             assert!(
                 (c - cf).abs() <= e + 8.0 * f64::EPSILON * cf.abs(),
                 "{c} ± {e} vs {cf}"
@@ -210,8 +234,9 @@ mod tests {
     /// data/designs/mm-pendulum.toml against an independent derivation
     /// (tools/derivations/mm_pendulum_reference.py: SymPy, mpmath at 60
     /// digits, data/mm_pendulum_reference.json): at each point the bounds
-    /// hold the true coefficients, and every true root lies in a disc of
-    /// the polynomial within those bounds.
+    /// hold the true coefficients and are nearly their errors, every true
+    /// root lies in a disc of the polynomial within those bounds, and each
+    /// disc's radius is no more than 100× the root's actual error.
     #[test]
     fn the_bounds_hold_the_pendulum_sails_true_coefficients_and_roots() {
         use crate::any::SailSpec;
@@ -228,9 +253,13 @@ mod tests {
             &std::fs::read_to_string(format!("{root}/data/mm_pendulum_reference.json")).unwrap(),
         )
         .unwrap();
-        let number = |v: &serde_json::Value| v.as_str().unwrap().parse::<f64>().unwrap();
+        // The 30-digit reference as balls; it is within 1e-29 (relative) of
+        // the truth, the `slack` below.
+        let truth = |v: &serde_json::Value| DdBall::from_decimal(v.as_str().unwrap()).unwrap();
+        let slack = |t: &DdBall| 1e-29 * t.mid().abs();
         let points = reference["points"].as_array().unwrap();
         assert_eq!(points.len(), 4);
+        let (mut worst, mut excess) = (0.0f64, 0.0f64);
         for point in points {
             let mut spec = SailSpec::design(design.clone());
             for (name, value) in point["params"].as_object().unwrap() {
@@ -239,30 +268,44 @@ mod tests {
             let sail = spec.resolve().unwrap();
             let p = sail.linearise().unwrap().char_poly;
             let errors = sail.char_poly_errors(&p).unwrap();
-            let truth: Vec<f64> = point["char_poly"]
-                .as_array()
-                .unwrap()
-                .iter()
-                .map(number)
-                .collect();
-            assert_eq!(truth.len(), p.len());
-            for ((&c, &e), &t) in p.iter().zip(&errors).zip(&truth) {
-                // The 30-digit reference itself is within 1e-29 of the truth.
-                assert!((c - t).abs() <= e, "{c} ± {e:e} misses the true {t}");
+            let coefficients = point["char_poly"].as_array().unwrap();
+            assert_eq!(coefficients.len(), p.len());
+            for ((&c, &e), t) in p.iter().zip(&errors).zip(coefficients) {
+                let t = truth(t);
+                let error = t.distance_bound(c);
+                assert!(error <= e + slack(&t), "{c} ± {e:e} misses the true {t}");
+                // The bound is the error itself but for the enclosure's
+                // radius (below 1e-23 here; the coefficients are 1e-3…10).
+                assert!(e <= error + 1e-22, "{c} ± {e:e}, error {error:e}");
+                excess = excess.max(e - error);
             }
             let roots = Poly::with_errors(&p, &errors).unwrap().roots().unwrap();
             for z in point["roots"].as_array().unwrap() {
-                let z = num_complex::Complex64::new(number(&z[0]), number(&z[1]));
-                let inside = roots
+                let (re, im) = (truth(&z[0]), truth(&z[1]));
+                let near = |r: &sailstab_poly::roots::Root| {
+                    let v = r.value();
+                    let d = re.distance_bound(v.re).hypot(im.distance_bound(v.im));
+                    d * (1.0 + 1e-15) + slack(&re) + slack(&im)
+                };
+                let (distance, root) = roots
                     .roots
                     .iter()
-                    .any(|r| (r.value() - z).norm() <= r.radius);
+                    .map(|r| (near(r), r))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .unwrap();
                 assert!(
-                    inside,
-                    "the true root {z} lies in no disc: {:?}",
+                    distance <= root.radius,
+                    "the true root {re} + {im}i lies in no disc: {:?}",
                     roots.roots
                 );
+                // No more than about 100× the actual error, or than one
+                // rounding of the root where the error is below it.
+                let floor = f64::EPSILON * root.value().norm();
+                let ratio = root.radius / distance.max(floor);
+                worst = worst.max(ratio);
+                assert!(ratio <= 100.0, "{root:?}: error {distance:e}");
             }
         }
+        eprintln!("largest bound − error: {excess:e}; largest radius / error: {worst:.1}");
     }
 }

@@ -10,6 +10,7 @@ use crate::error::{in_range, ParamError, StateError};
 use crate::params::{Value, HALF_PI};
 use crate::sail::{c, check_finite, Sail, Scalar};
 use serde::Serialize;
+use std::ops::{Div, Mul};
 
 /// Validated parameters of the MM sail (non-dimensional).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -222,9 +223,56 @@ struct Mirrors<D> {
     cr: D,
 }
 
+/// The constants of Eq. `eq:equations_of_motion_mm` that φ and ε
+/// determine: doubles (`K = f64`, the ordinary route) or scalars
+/// (`K = D`, [`Sail::rhs_exact`]: nothing rounded outside the scalar).
+#[derive(Clone, Copy)]
+struct Constants<K> {
+    sin_p: K,
+    cos_p: K,
+    /// 1 − ε.
+    rest: K,
+    /// ε(1 − ε).
+    product: K,
+    /// sin φ/(1 − ε).
+    lever: K,
+}
+
+impl Constants<f64> {
+    fn new(p: &MmParams) -> Constants<f64> {
+        let (sin_p, cos_p) = p.phi.sin_cos();
+        Constants {
+            sin_p,
+            cos_p,
+            rest: 1.0 - p.epsilon,
+            product: p.epsilon * (1.0 - p.epsilon),
+            lever: sin_p / (1.0 - p.epsilon),
+        }
+    }
+}
+
+impl<D: Scalar> Constants<D> {
+    fn exact(p: &MmParams) -> Constants<D> {
+        let (sin_p, cos_p) = c::<D>(p.phi).sin_cos();
+        let e = c::<D>(p.epsilon);
+        let rest = c::<D>(1.0) - e;
+        Constants {
+            sin_p,
+            cos_p,
+            rest,
+            product: e * rest,
+            lever: sin_p / rest,
+        }
+    }
+}
+
 /// [`Mirrors`] at `z`, with θ ∓ φ by the angle-addition formulas (one sine
 /// and cosine of θ; those of φ given).
-fn mirrors<D: Scalar>(p: &MmParams, z: &[D; 8], sin_p: f64, cos_p: f64) -> Mirrors<D> {
+fn mirrors<D, K>(p: &MmParams, z: &[D; 8], k: &Constants<K>) -> Mirrors<D>
+where
+    D: Scalar + Mul<K, Output = D>,
+    K: Copy,
+{
     let (x, th, xi) = (z[0], z[2], z[3]);
     let (sin_t, cos_t) = th.sin_cos();
     let one = c::<D>(1.0);
@@ -233,21 +281,19 @@ fn mirrors<D: Scalar>(p: &MmParams, z: &[D; 8], sin_p: f64, cos_p: f64) -> Mirro
     Mirrors {
         il,
         ir,
-        sl: sin_t * cos_p - cos_t * sin_p,
-        cl: cos_t * cos_p + sin_t * sin_p,
-        sr: sin_t * cos_p + cos_t * sin_p,
-        cr: cos_t * cos_p - sin_t * sin_p,
+        sl: sin_t * k.cos_p - cos_t * k.sin_p,
+        cl: cos_t * k.cos_p + sin_t * k.sin_p,
+        sr: sin_t * k.cos_p + cos_t * k.sin_p,
+        cr: cos_t * k.cos_p - sin_t * k.sin_p,
     }
 }
 
 /// Eq. `eq:equations_of_motion_mm` from the mirrors' terms.
-fn accelerations<D: Scalar>(
-    p: &MmParams,
-    z: &[D; 8],
-    m: &Mirrors<D>,
-    sin_p: f64,
-    cos_p: f64,
-) -> [D; 8] {
+fn accelerations<D, K>(p: &MmParams, z: &[D; 8], m: &Mirrors<D>, k: &Constants<K>) -> [D; 8]
+where
+    D: Scalar + Mul<K, Output = D> + Div<K, Output = D>,
+    K: Copy,
+{
     let e = p.epsilon;
     let [_x, _y, _th, xi, vx, vy, vth, vxi] = *z;
     let one = c::<D>(1.0);
@@ -258,10 +304,10 @@ fn accelerations<D: Scalar>(
     let ay = fl * m.cl + fr * m.cr;
     let inertia = one + exi * xi;
     let ath = -(exi * vxi * vth * 2.0) / inertia
-        - ((one + exi) * fl - (one - exi) * fr) * cos_p / (inertia * (1.0 - e));
+        - ((one + exi) * fl - (one - exi) * fr) * k.cos_p / (inertia * k.rest);
     let axi = xi * vth * vth
-        - (xi * (2.0 * p.k) + vxi * (2.0 * p.gamma)) / (e * (1.0 - e))
-        - (fl - fr) * (sin_p / (1.0 - e));
+        - (xi * (2.0 * p.k) + vxi * (2.0 * p.gamma)) / k.product
+        - (fl - fr) * k.lever;
     [vx, vy, vth, vxi, ax, ay, ath, axi]
 }
 
@@ -285,18 +331,25 @@ impl Sail<8> for MmSail {
     ///
     /// with Ī_{L,R} = δ₀ + (x ∓ (1 ± εξ) cos θ)².
     fn rhs<D: Scalar>(&self, z: &[D; 8]) -> [D; 8] {
-        let (sin_p, cos_p) = self.0.phi.sin_cos();
-        let m = mirrors(&self.0, z, sin_p, cos_p);
-        accelerations(&self.0, z, &m, sin_p, cos_p)
+        let k = Constants::new(&self.0);
+        let m = mirrors(&self.0, z, &k);
+        accelerations(&self.0, z, &m, &k)
+    }
+
+    /// sin φ, cos φ, 1 − ε and ε(1 − ε) computed in `D`.
+    fn rhs_exact<D: Scalar>(&self, z: &[D; 8]) -> [D; 8] {
+        let k = Constants::<D>::exact(&self.0);
+        let m = mirrors(&self.0, z, &k);
+        accelerations(&self.0, z, &m, &k)
     }
 
     /// The right-hand side and both powers from one evaluation of the
     /// mirrors' terms.
     fn rhs_and_powers(&self, z: &[f64; 8]) -> ([f64; 8], Option<f64>, Option<f64>) {
-        let (sin_p, cos_p) = self.0.phi.sin_cos();
-        let m = mirrors(&self.0, z, sin_p, cos_p);
+        let k = Constants::new(&self.0);
+        let m = mirrors(&self.0, z, &k);
         (
-            accelerations(&self.0, z, &m, sin_p, cos_p),
+            accelerations(&self.0, z, &m, &k),
             Some(2.0 * self.0.gamma * z[7] * z[7]),
             Some(m.il * m.cl + m.ir * m.cr),
         )
@@ -337,8 +390,7 @@ impl Sail<8> for MmSail {
     /// Ī_L cos(θ − φ) + Ī_R cos(θ + φ): −n̂·ŷ = cos(θ ∓ φ) for the normals of
     /// Eq. `eq:normals_mirrors`.
     fn intercepted_power(&self, z: &[f64; 8]) -> Option<f64> {
-        let (sin_p, cos_p) = self.0.phi.sin_cos();
-        let m = mirrors(&self.0, z, sin_p, cos_p);
+        let m = mirrors(&self.0, z, &Constants::new(&self.0));
         Some(m.il * m.cl + m.ir * m.cr)
     }
 }

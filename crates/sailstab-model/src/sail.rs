@@ -30,6 +30,15 @@ pub trait Sail<const N: usize> {
     /// The right-hand side f(z; p) of the non-dimensional equations of motion.
     fn rhs<D: Scalar>(&self, z: &[D; N]) -> [D; N];
 
+    /// [`Sail::rhs`] with every constant the parameters determine computed
+    /// in `D` too (sin φ, say), for the rigorous enclosure
+    /// ([`crate::enclosure`]): where `rhs` rounds such a constant once in
+    /// double precision, its rounding would escape the balls. The same as
+    /// `rhs` for a sail that computes nothing outside the scalar.
+    fn rhs_exact<D: Scalar>(&self, z: &[D; N]) -> [D; N] {
+        self.rhs(z)
+    }
+
     /// f(z) and J = ∂f/∂z at `z`, exact: by default the AD Jacobian of
     /// [`Sail::rhs`] ([`crate::jacobian::jacobian`], the reference route). A
     /// sail may answer faster where it can (a design at rest:

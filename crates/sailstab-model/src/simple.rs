@@ -6,7 +6,7 @@
 
 use crate::error::{in_range, ParamError, StateError};
 use crate::params::{Value, HALF_PI};
-use crate::sail::{check_finite, Sail, Scalar};
+use crate::sail::{c, check_finite, Sail, Scalar};
 use serde::Serialize;
 
 /// Validated parameters of the simple sail.
@@ -85,6 +85,25 @@ pub fn phi_min_printed(delta0: f64) -> f64 {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SimpleSail(pub SimpleParams);
 
+/// The right-hand side with cos φ given (a double, or a scalar for
+/// [`Sail::rhs_exact`]).
+fn equations<D, K>(p: &SimpleParams, z: &[D; 6], cos_p: K) -> [D; 6]
+where
+    D: Scalar + std::ops::Mul<K, Output = D>,
+{
+    let [x, _y, th, vx, vy, vth] = *z;
+    let cos_t = th.cos();
+    let (xl, xr) = (x - cos_t, x + cos_t);
+    let (il, ir) = (xl * xl + p.delta0, xr * xr + p.delta0);
+    let (sl, cl) = (th - p.phi).sin_cos();
+    let (sr, cr) = (th + p.phi).sin_cos();
+    let (fl, fr) = (il * cl * cl, ir * cr * cr);
+    let ax = -(fl * sl) - fr * sr;
+    let ay = fl * cl + fr * cr;
+    let ath = -(fl - fr) * cos_p;
+    [vx, vy, vth, ax, ay, ath]
+}
+
 impl Sail<6> for SimpleSail {
     const NAME: &'static str = "simple";
 
@@ -102,18 +121,12 @@ impl Sail<6> for SimpleSail {
     ///
     /// with Ī_{L,R} = δ₀ + (x ∓ cos θ)².
     fn rhs<D: Scalar>(&self, z: &[D; 6]) -> [D; 6] {
-        let p = &self.0;
-        let [x, _y, th, vx, vy, vth] = *z;
-        let cos_t = th.cos();
-        let (xl, xr) = (x - cos_t, x + cos_t);
-        let (il, ir) = (xl * xl + p.delta0, xr * xr + p.delta0);
-        let (sl, cl) = (th - p.phi).sin_cos();
-        let (sr, cr) = (th + p.phi).sin_cos();
-        let (fl, fr) = (il * cl * cl, ir * cr * cr);
-        let ax = -(fl * sl) - fr * sr;
-        let ay = fl * cl + fr * cr;
-        let ath = -(fl - fr) * p.phi.cos();
-        [vx, vy, vth, ax, ay, ath]
+        equations(&self.0, z, self.0.phi.cos())
+    }
+
+    /// cos φ computed in `D`.
+    fn rhs_exact<D: Scalar>(&self, z: &[D; 6]) -> [D; 6] {
+        equations(&self.0, z, c::<D>(self.0.phi).cos())
     }
 
     /// 0 < φ ± θ < π/2, as for the MM sail (Eq. `eq:angle_restriction_mm`).

@@ -34,6 +34,102 @@
 //! assert!(s.contains(0.30000000000000004) || s.contains(0.3));
 //! ```
 
+/// The operator and trait plumbing num-dual's `DualNum` needs, for a ball
+/// type with `exact`, `mid`, `recip` and the four operations (shared by
+/// [`Ball`] and [`dd::DdBall`]).
+macro_rules! plumbing {
+    ($t:ident) => {
+        plumbing!(@ops $t,
+            Add add AddAssign add_assign,
+            Sub sub SubAssign sub_assign,
+            Mul mul MulAssign mul_assign,
+            Div div DivAssign div_assign,
+            Rem rem RemAssign rem_assign);
+
+        impl PartialEq<f64> for $t {
+            fn eq(&self, other: &f64) -> bool {
+                *self == $t::exact(*other)
+            }
+        }
+
+        impl PartialOrd<f64> for $t {
+            fn partial_cmp(&self, other: &f64) -> Option<std::cmp::Ordering> {
+                self.mid().partial_cmp(other)
+            }
+        }
+
+        impl Zero for $t {
+            fn zero() -> $t {
+                $t::exact(0.0)
+            }
+            fn is_zero(&self) -> bool {
+                *self == $t::exact(0.0)
+            }
+        }
+
+        impl One for $t {
+            fn one() -> $t {
+                $t::exact(1.0)
+            }
+        }
+
+        impl Inv for $t {
+            type Output = $t;
+            fn inv(self) -> $t {
+                self.recip()
+            }
+        }
+
+        impl Sum for $t {
+            fn sum<I: Iterator<Item = $t>>(iter: I) -> $t {
+                iter.fold($t::zero(), |a, b| a + b)
+            }
+        }
+
+        impl Product for $t {
+            fn product<I: Iterator<Item = $t>>(iter: I) -> $t {
+                iter.fold($t::one(), |a, b| a * b)
+            }
+        }
+
+        impl DualStruct for $t {
+            type Real = f64;
+            type Inner = $t;
+            fn re(&self) -> f64 {
+                self.mid()
+            }
+            fn from_inner(inner: &$t) -> $t {
+                *inner
+            }
+        }
+
+        impl Mappable<$t> for $t {
+            type Output<O> = O;
+            fn map_dual<M: Fn($t) -> O, O>(self, f: M) -> O {
+                f(self)
+            }
+        }
+    };
+    (@ops $t:ident, $($tr:ident $f:ident $atr:ident $af:ident),*) => {$(
+        impl $tr<&$t> for $t {
+            type Output = $t;
+            fn $f(self, b: &$t) -> $t { $tr::$f(self, *b) }
+        }
+        impl $tr<f64> for $t {
+            type Output = $t;
+            fn $f(self, b: f64) -> $t { $tr::$f(self, $t::exact(b)) }
+        }
+        impl $atr for $t {
+            fn $af(&mut self, b: $t) { *self = $tr::$f(*self, b); }
+        }
+        impl $atr<f64> for $t {
+            fn $af(&mut self, b: f64) { *self = $tr::$f(*self, $t::exact(b)); }
+        }
+    )*};
+}
+use plumbing;
+
+pub mod dd;
 mod dual_num;
 
 use std::fmt;

@@ -24,58 +24,7 @@ impl Rem for Ball {
     }
 }
 
-macro_rules! forward {
-    ($($tr:ident $f:ident $atr:ident $af:ident),*) => {$(
-        impl $tr<&Ball> for Ball {
-            type Output = Ball;
-            fn $f(self, b: &Ball) -> Ball { $tr::$f(self, *b) }
-        }
-        impl $tr<f64> for Ball {
-            type Output = Ball;
-            fn $f(self, b: f64) -> Ball { $tr::$f(self, Ball::exact(b)) }
-        }
-        impl $atr for Ball {
-            fn $af(&mut self, b: Ball) { *self = $tr::$f(*self, b); }
-        }
-        impl $atr<f64> for Ball {
-            fn $af(&mut self, b: f64) { *self = $tr::$f(*self, Ball::exact(b)); }
-        }
-    )*};
-}
-forward!(
-    Add add AddAssign add_assign,
-    Sub sub SubAssign sub_assign,
-    Mul mul MulAssign mul_assign,
-    Div div DivAssign div_assign,
-    Rem rem RemAssign rem_assign
-);
-
-impl PartialEq<f64> for Ball {
-    fn eq(&self, other: &f64) -> bool {
-        self.rad == 0.0 && self.mid == *other
-    }
-}
-
-impl PartialOrd<f64> for Ball {
-    fn partial_cmp(&self, other: &f64) -> Option<std::cmp::Ordering> {
-        self.mid.partial_cmp(other)
-    }
-}
-
-impl Zero for Ball {
-    fn zero() -> Ball {
-        Ball::exact(0.0)
-    }
-    fn is_zero(&self) -> bool {
-        self.mid == 0.0 && self.rad == 0.0
-    }
-}
-
-impl One for Ball {
-    fn one() -> Ball {
-        Ball::exact(1.0)
-    }
-}
+super::plumbing!(Ball);
 
 impl Num for Ball {
     type FromStrRadixErr = <f64 as Num>::FromStrRadixErr;
@@ -114,25 +63,6 @@ impl Signed for Ball {
     }
 }
 
-impl Inv for Ball {
-    type Output = Ball;
-    fn inv(self) -> Ball {
-        self.recip()
-    }
-}
-
-impl Sum for Ball {
-    fn sum<I: Iterator<Item = Ball>>(iter: I) -> Ball {
-        iter.fold(Ball::zero(), |a, b| a + b)
-    }
-}
-
-impl Product for Ball {
-    fn product<I: Iterator<Item = Ball>>(iter: I) -> Ball {
-        iter.fold(Ball::one(), |a, b| a * b)
-    }
-}
-
 /// An integer as a ball: exact where the double holds it.
 fn integer(n: f64, exact: bool) -> Ball {
     if exact {
@@ -153,24 +83,6 @@ impl FromPrimitive for Ball {
     }
     fn from_f64(x: f64) -> Option<Ball> {
         Some(Ball::exact(x))
-    }
-}
-
-impl DualStruct for Ball {
-    type Real = f64;
-    type Inner = Ball;
-    fn re(&self) -> f64 {
-        self.mid
-    }
-    fn from_inner(inner: &Ball) -> Ball {
-        *inner
-    }
-}
-
-impl Mappable<Ball> for Ball {
-    type Output<O> = O;
-    fn map_dual<M: Fn(Ball) -> O, O>(self, f: M) -> O {
-        f(self)
     }
 }
 

@@ -17,6 +17,7 @@
 //! a lower bound (its computed value shrunk by γ_{2n}); the radius is then
 //! inflated by γ_{4}.
 
+use crate::ball::dd::DdBall;
 use crate::poly::{abs, gamma, Poly, UNIT_ROUNDOFF};
 use crate::simd::{flag, horner_value, Blocks, Horner, LANES, MAX_BLOCKS};
 use crate::simd::{Batch, Row, RowMask, MAX_DEGREE, WIDTH};
@@ -58,29 +59,109 @@ pub fn reference_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
 /// is at most r_k |a₀|/(|a₀| − e₀) + n Σ e_i |z_k|^{n−i} / ((|a₀| − e₀)
 /// ∏_{j≠k} |z_k − z_j|) (the theorem and its count then hold for each q;
 /// MPSolve's treatment of approximate coefficients, Bini & Fiorentino
-/// 2000, §3). Every step rounds upwards.
+/// 2000, §3). Where p's discs are pairwise disjoint (one root each),
+/// Rouché's theorem gives a radius without the factor n, nearly the
+/// first-order perturbation ([`rouche_radius`]); the smaller is kept.
+/// Before widening, p's own radii are recomputed from |p(z_k)| in
+/// double-double balls ([`residual_upper`]): the double Horner's rounding
+/// bound would otherwise dominate them. Every step rounds upwards.
 pub fn widen_for_errors(p: &Poly, z: &[Complex64], r: &mut [f64]) {
     let Some(e) = p.errors() else {
         return;
     };
     let n = z.len();
     let a0 = p.coeffs()[0].abs();
+    for k in 0..n {
+        let tight = n as f64 * residual_upper(p.coeffs(), z[k])
+            / (a0 * distance_product_lower(z, k))
+            * (1.0 + gamma(4));
+        if tight < r[k] {
+            r[k] = tight.next_up();
+        }
+    }
     let lead = ((a0 - e[0]) * (1.0 - gamma(1))).max(0.0);
     let scale = (a0 / lead * (1.0 + gamma(2))).next_up();
+    let base = r.to_vec();
+    let disjoint = (0..n).all(|k| {
+        (0..k).all(|j| abs(z[k] - z[j]) * (1.0 - gamma(2)) > (base[k] + base[j]).next_up())
+    });
     for k in 0..n {
         let x = abs(z[k]) * (1.0 + gamma(2));
-        // Σ e_i x^{n−i} by Horner on non-negatives, each step rounded up.
-        let sum = e
-            .iter()
-            .fold(0.0f64, |acc, &ei| (acc * x).next_up().max(0.0) + ei)
-            * (1.0 + gamma(2 * n + 2));
-        let extra = n as f64 * sum / (lead * distance_product_lower(z, k)) * (1.0 + gamma(4));
+        let extra = n as f64 * perturbation(e, x) / (lead * distance_product_lower(z, k))
+            * (1.0 + gamma(4));
         let widened = if e[0] > 0.0 { r[k] * scale } else { r[k] };
         r[k] = (widened + extra).next_up();
+        if disjoint {
+            if let Some(rho) = rouche_radius(a0, e, z, &base, k) {
+                r[k] = r[k].min(rho);
+            }
+        }
         if r[k].is_nan() {
             r[k] = f64::INFINITY;
         }
     }
+}
+
+/// An upper bound on |p(z)| for the polynomial with coefficients `a`
+/// (descending) as the doubles they are: Horner in complex double-double
+/// balls, so the bound exceeds |p(z)| by about 2⁻¹⁰⁶ Σ |a_i||z|^{n−i}.
+pub fn residual_upper(a: &[f64], z: Complex64) -> f64 {
+    let (x, y) = (DdBall::exact(z.re), DdBall::exact(z.im));
+    let (mut re, mut im) = (DdBall::exact(0.0), DdBall::exact(0.0));
+    for &c in a {
+        (re, im) = (re * x - im * y + DdBall::exact(c), re * y + im * x);
+    }
+    (re.mag_upper().hypot(im.mag_upper()) * (1.0 + gamma(1))).next_up()
+}
+
+/// An upper bound on Σ e_i x^{n−i} (x ≥ 0): Horner on non-negatives, each
+/// step rounded up.
+fn perturbation(e: &[f64], x: f64) -> f64 {
+    let n = e.len();
+    e.iter()
+        .fold(0.0f64, |acc, &ei| (acc * x).next_up().max(0.0) + ei)
+        * (1.0 + gamma(2 * n + 2))
+}
+
+/// A radius ρ > r_k about z_k holding exactly one root of every q within
+/// the errors `e` of p (leading coefficient of modulus `a0`), where p's
+/// discs D(z_j, r_j) are pairwise disjoint, each holding one root ζ_j.
+///
+/// Rouché's theorem: on the circle |z − z_k| = ρ, |p(z)| = |a₀| ∏ |z − ζ_j|
+/// ≥ |a₀| (ρ − r_k) ∏_{j≠k} (|z_k − z_j| − ρ − r_j), and |q(z) − p(z)| ≤
+/// Σ e_i (|z_k| + ρ)^{n−i}; where the first exceeds the second, q has as
+/// many roots inside as p, which is one (ζ_k; every other ζ_j lies outside
+/// when |z_k − z_j| − r_j > ρ). ρ starts from the first-order perturbation
+/// r_k + Σ e_i |z_k|^{n−i} / (|a₀| ∏ (|z_k − z_j| − r_j)) and doubles its
+/// excess over r_k until the inequality holds (`None` after eight tries).
+pub fn rouche_radius(a0: f64, e: &[f64], z: &[Complex64], r: &[f64], k: usize) -> Option<f64> {
+    let n = z.len();
+    let lower = |x: f64| x * (1.0 - gamma(2));
+    let gaps: Vec<f64> = (0..n)
+        .filter(|&j| j != k)
+        .map(|j| lower(lower(abs(z[k] - z[j])) - r[j]))
+        .collect();
+    let modulus = abs(z[k]) * (1.0 + gamma(2));
+    let product: f64 = gaps.iter().product::<f64>() * (1.0 - gamma(n + 1));
+    let first = perturbation(e, modulus) / (a0 * product) * (1.0 + gamma(3));
+    if !(first.is_finite() && product > 0.0) {
+        return None;
+    }
+    let mut excess = first * (1.0 + 1e-3) + f64::MIN_POSITIVE;
+    for _ in 0..8 {
+        let rho = (r[k] + excess).next_up();
+        let inside = gaps.iter().all(|&g| g > rho);
+        if inside {
+            let around = gaps.iter().map(|&g| lower(g - rho)).product::<f64>() * (1.0 - gamma(n));
+            let floor = a0 * lower(rho - r[k]) * around * (1.0 - gamma(2));
+            let ceiling = perturbation(e, (modulus + rho) * (1.0 + gamma(1)));
+            if floor > ceiling {
+                return Some(rho);
+            }
+        }
+        excess *= 2.0;
+    }
+    None
 }
 
 /// The radii as a `pulp` operation (inlined once per instruction set).
