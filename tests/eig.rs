@@ -162,3 +162,79 @@ fn simple_sail_has_degree_four_and_corrected_phi_min() {
     assert_eq!(readable.status, 0);
     assert!(readable.stdout.contains("closed form"));
 }
+
+/// The radii and the verdict hold for the exact polynomial: each analysed
+/// coefficient carries a rigorous bound on its rounding
+/// (`coefficient_errors`), the pendulum sail's true roots (60-digit
+/// reference, data/mm_pendulum_reference.json) lie in the discs, a root
+/// exactly on the axis of a damped design is `undecided` with a note, and
+/// the undamped simple sail stays `marginally_stable` by its structure.
+#[test]
+fn radii_and_verdicts_cover_the_coefficients_rounding() {
+    let doc = sailstab(&["eig", "--json"]).json();
+    let c = floats(&doc["char_poly_closed_form"]);
+    let e = floats(&doc["coefficient_errors"]);
+    assert_eq!(e.len(), c.len());
+    assert_eq!(e[0], 0.0, "the leading 1 is exact");
+    assert!(e[1..].iter().all(|&x| x > 0.0));
+    for (x, b) in c.iter().zip(&e) {
+        assert!(*b <= 1e-14 * x.abs().max(1.0), "{x} ± {b}");
+    }
+    assert_eq!(doc["stability"], "asymptotically_stable");
+    assert!(doc.get("verdict_note").is_none());
+
+    let path = format!(
+        "{}/data/designs/mm-pendulum.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let doc = sailstab(&["eig", "--design", &path, "--json"]).json();
+    let reference: serde_json::Value = serde_json::from_str(
+        &std::fs::read_to_string(format!(
+            "{}/data/mm_pendulum_reference.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .unwrap(),
+    )
+    .unwrap();
+    let point = &reference["points"][0];
+    assert_eq!(
+        point["params"]["ell"], 0.5,
+        "the first point is the defaults"
+    );
+    let eigenvalues = doc["eigenvalues"].as_array().unwrap();
+    for z in point["roots"].as_array().unwrap() {
+        let number = |v: &serde_json::Value| v.as_str().unwrap().parse::<f64>().unwrap();
+        let (re, im) = (number(&z[0]), number(&z[1]));
+        // The reference read as doubles: half an ulp of slack each.
+        let slack = f64::EPSILON * re.hypot(im);
+        let inside = eigenvalues.iter().any(|ev| {
+            let (r, i) = (ev["re"].as_f64().unwrap(), ev["im"].as_f64().unwrap());
+            (r - re).hypot(i - im) <= ev["radius"].as_f64().unwrap() + slack
+        });
+        assert!(inside, "{re} + {im}i in no disc: {eigenvalues:?}");
+    }
+
+    let path = format!(
+        "{}/data/designs/cross-mass.toml",
+        env!("CARGO_MANIFEST_DIR")
+    );
+    let run = sailstab(&["eig", "--design", &path]);
+    assert!(
+        run.stdout.contains("stability: undecided"),
+        "{}",
+        run.stdout
+    );
+    let doc = sailstab(&["eig", "--design", &path, "--json"]).json();
+    assert_eq!(doc["stability"], "undecided");
+    assert!(doc["verdict_note"]
+        .as_str()
+        .unwrap()
+        .contains("meets the imaginary axis"));
+
+    let doc = sailstab(&["eig", "--model", "simple", "--json"]).json();
+    assert_eq!(doc["stability"], "marginally_stable");
+    assert_eq!(doc["verdict_basis"], "structure");
+    // The odd coefficients are exact zeros, and so are their bounds.
+    let e = floats(&doc["coefficient_errors"]);
+    assert!(e.iter().skip(1).step_by(2).all(|&x| x == 0.0), "{e:?}");
+}

@@ -11,6 +11,8 @@
 
 use crate::error::AppError;
 use num_complex::Complex64;
+use sailstab_model::any::AnySail;
+use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Kernel, Root, RootParams, Roots};
 use sailstab_poly::verdict::{
@@ -31,6 +33,35 @@ pub fn analyse(p: &Poly) -> Result<Analysis, AppError> {
     let roots = p.roots()?;
     let verdict = classify(p, &roots);
     Ok(Analysis { roots, verdict })
+}
+
+/// Why a verdict is undecided where the coefficients' rounding could not be
+/// bounded.
+pub const UNBOUNDED_NOTE: &str = "the coefficients' rounding errors could not be bounded (the \
+    equilibrium was not enclosed by Krawczyk's test), so the radii hold the rounded polynomial's \
+    roots only";
+
+/// [`analyse`] for floating coefficients `c` of `sail`'s characteristic
+/// polynomial, as the polynomial within their rigorous error bounds
+/// ([`AnySail::char_poly_errors`], [`Poly::with_errors`]): the radii and
+/// the verdict hold for the exact polynomial. The bounds are returned with
+/// the analysis; where the enclosure fails they are `None`, the roots those
+/// of the rounded polynomial and the verdict `undecided`
+/// ([`UNBOUNDED_NOTE`]).
+pub fn analyse_bounded(
+    sail: &AnySail,
+    c: &[f64],
+) -> Result<(Analysis, Option<Vec<f64>>), AppError> {
+    match sail.char_poly_errors(c) {
+        Ok(errors) => Ok((analyse(&Poly::with_errors(c, &errors)?)?, Some(errors))),
+        Err(ModelError::NotEnclosed(_)) => {
+            let mut analysis = analyse(&Poly::new(c)?)?;
+            analysis.verdict.stability = Stability::Undecided;
+            analysis.verdict.note = Some(UNBOUNDED_NOTE);
+            Ok((analysis, None))
+        }
+        Err(e) => Err(e.into()),
+    }
 }
 
 /// [`analyse`] for many polynomials: the roots in batches

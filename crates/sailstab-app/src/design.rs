@@ -5,7 +5,7 @@
 //! (as `eig` does), a printed k_min or φ_min by the verdict on either side
 //! of it.
 
-use crate::analysis::analyse;
+use crate::analysis::analyse_bounded;
 use crate::document::Document;
 use crate::eig::{linearised, EigDocument};
 use crate::error::{usage, AppError};
@@ -13,7 +13,6 @@ use crate::sail::SailRequest;
 use sailstab_model::any::{AnySail, CharPolyRoute};
 use sailstab_model::design::file::Design;
 use sailstab_model::design::sail::PointReport;
-use sailstab_poly::poly::Poly;
 use sailstab_poly::verdict::Stability;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -154,7 +153,9 @@ pub fn design_check(r: &DesignCheckRequest) -> Result<DesignDocument, AppError> 
         }
         let verdict = |v: f64| -> Result<Stability, AppError> {
             let p = spec.with(parameter, v)?.resolve()?;
-            Ok(analyse(&Poly::new(&p.char_poly(CharPolyRoute::Default)?)?)?.stability())
+            Ok(analyse_bounded(&p, &p.char_poly(CharPolyRoute::Default)?)?
+                .0
+                .stability())
         };
         let (below, above) = (
             verdict(value * (1.0 - BOUNDARY_STEP))?,

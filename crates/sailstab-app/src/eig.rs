@@ -5,15 +5,16 @@
 //! "state_names", "residual", "acceleration_y", "iterations",
 //! "paper_point_residual", "paper_point_is_equilibrium"}, "jacobian": [rows],
 //! "char_poly": [1, …] (monic non-trivial factor, descending powers),
-//! "char_poly_closed_form": [1, …], "routes_max_rel_diff", "trivial_zero_roots": 2,
-//! "eigenvalues", "eigenvalues_of", "stability", "verdict_basis",
-//! "routh_hurwitz", "spectral_abscissa"}` (as specified in `analysis.rs`, for
+//! "char_poly_closed_form": [1, …], "coefficient_errors": [bounds] | null,
+//! "routes_max_rel_diff", "trivial_zero_roots": 2, "eigenvalues",
+//! "eigenvalues_of", "stability", "verdict_basis", "verdict_note" (where
+//! there is one), "routh_hurwitz", "spectral_abscissa"}` (as specified in `analysis.rs`, for
 //! the non-trivial factor named by `eigenvalues_of`: the closed form where it
 //! is explicit in the parameters, MM and simple, the AD route's for MA; the
 //! trivial zero roots are the separate count).
 
 use crate::analysis::{
-    analyse, basis_words, root_rows, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
+    analyse_bounded, basis_words, root_rows, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
 };
 use crate::document::Document;
 use crate::error::AppError;
@@ -22,7 +23,6 @@ use crate::units::si_factor;
 use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SiScales};
 use sailstab_model::equilibrium::Equilibrium;
 use sailstab_model::linearise::{routes_max_rel_diff, Linearisation};
-use sailstab_poly::poly::Poly;
 use sailstab_poly::verdict::{Basis, Stability};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -124,6 +124,12 @@ pub struct EigDocument {
     pub char_poly: Vec<f64>,
     /// `null` for a design that prints no closed form.
     pub char_poly_closed_form: Option<Vec<f64>>,
+    /// Rigorous bounds on the errors of the analysed polynomial's
+    /// coefficients (`eigenvalues_of`), which the eigenvalues' radii and the
+    /// verdict cover; `null` where the enclosure failed (the verdict is then
+    /// `undecided`).
+    #[serde(default)]
+    pub coefficient_errors: Option<Vec<f64>>,
     pub eigenvalues: Vec<RootJson>,
     /// Which polynomial the eigenvalues and the verdict are of.
     pub eigenvalues_of: EigenvaluesOf,
@@ -137,6 +143,9 @@ pub struct EigDocument {
     pub stability: Stability,
     pub trivial_zero_roots: usize,
     pub verdict_basis: Basis,
+    /// Why the verdict is what it is, where the words alone do not say it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdict_note: Option<String>,
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub dimensional: Option<Dimensional>,
 }
@@ -167,7 +176,7 @@ pub fn linearised(sail: &AnySail, dimensional: bool) -> Result<EigDocument, AppE
         (CharPolyRoute::ClosedForm, Some(c)) => (c, EigenvaluesOf::CharPolyClosedForm),
         _ => (&char_poly, EigenvaluesOf::CharPoly),
     };
-    let analysis = analyse(&Poly::new(analysed)?)?;
+    let (analysis, coefficient_errors) = analyse_bounded(sail, analysed)?;
     let eigenvalues = analysis.roots_json();
     Ok(EigDocument {
         routes_max_rel_diff: closed
@@ -175,6 +184,7 @@ pub fn linearised(sail: &AnySail, dimensional: bool) -> Result<EigDocument, AppE
             .map(|c| routes_max_rel_diff(&char_poly, c, &jacobian)),
         char_poly,
         char_poly_closed_form: closed,
+        coefficient_errors,
         dimensional: dimensional.then(|| Dimensional::new(sail, &eigenvalues)),
         eigenvalues,
         eigenvalues_of,
@@ -190,6 +200,7 @@ pub fn linearised(sail: &AnySail, dimensional: bool) -> Result<EigDocument, AppE
         stability: analysis.stability(),
         trivial_zero_roots,
         verdict_basis: analysis.verdict_basis(),
+        verdict_note: analysis.verdict_note(),
     })
 }
 
@@ -240,14 +251,34 @@ impl fmt::Display for EigDocument {
         )?;
         writeln!(
             f,
-            "  {:<6} {:>22} {:>22}",
-            "power", "AD route", "closed form"
+            "  {:<6} {:>22} {:>22} {:>12}",
+            "power", "AD route", "closed form", "error bound"
         )?;
         let deg = self.char_poly.len().saturating_sub(1);
         for (i, a) in self.char_poly.iter().enumerate() {
             let c = self.char_poly_closed_form.as_ref().map(|c| c[i]);
-            writeln!(f, "  {:<6} {:>22} {:>22}", deg - i, num(Some(*a)), num(c))?;
+            let e = self.coefficient_errors.as_ref().map_or_else(
+                || "-".to_string(),
+                |e| format!("{:.2e}", e.get(i).copied().unwrap_or(f64::NAN)),
+            );
+            writeln!(
+                f,
+                "  {:<6} {:>22} {:>22} {:>12}",
+                deg - i,
+                num(Some(*a)),
+                num(c),
+                e
+            )?;
         }
+        let of_words = match self.eigenvalues_of {
+            EigenvaluesOf::CharPoly => "the AD route's",
+            EigenvaluesOf::CharPolyClosedForm => "the closed form's",
+        };
+        writeln!(
+            f,
+            "  (error bound: rigorous, of {of_words} coefficients against the exact polynomial; \
+             the radii below cover it)"
+        )?;
         let of = match self.eigenvalues_of {
             EigenvaluesOf::CharPoly => "AD route",
             EigenvaluesOf::CharPolyClosedForm => "closed form",
@@ -259,16 +290,23 @@ impl fmt::Display for EigDocument {
         )?;
         root_rows(f, &self.eigenvalues)?;
         let rh = &self.routh_hurwitz;
+        let decided = if self.stability == Stability::Undecided {
+            "nothing decides it, see below".to_string()
+        } else {
+            format!("decided by the {}", basis_words(self.verdict_basis))
+        };
         writeln!(
             f,
-            "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {}; decided by the {})",
+            "stability: {} (Routh-Hurwitz: {} right, {} on the axis, {} left; Lienard-Chipart {}; {decided})",
             self.stability.as_str(),
             rh.rhp,
             rh.imag_axis,
             rh.lhp,
             rh.lienard_chipart,
-            basis_words(self.verdict_basis)
         )?;
+        if let Some(note) = &self.verdict_note {
+            writeln!(f, "  ({note})")?;
+        }
         let cells: Vec<String> = rh.hurwitz.iter().map(|v| format!("{v:.4e}")).collect();
         writeln!(f, "Hurwitz determinants: {}", cells.join(" "))?;
         if let Some(d) = &self.dimensional {

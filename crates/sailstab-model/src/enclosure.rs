@@ -96,8 +96,9 @@ pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
         let f = sail.rhs_exact(centre);
         unknowns.iter().map(|&u| f[N / 2 + u]).collect()
     };
-    let (_, j) = jacobian_in_balls(sail, &centre);
-    let mid = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]].mid());
+    // Y from the floating Jacobian: any matrix serves Krawczyk's test.
+    let (_, j) = sail.jacobian(z);
+    let mid = DMatrix::from_fn(m, m, |r, c| j[N / 2 + unknowns[r]][unknowns[c]]);
     let y_inv = mid.try_inverse().ok_or_else(fails)?;
     // Newton in double-double: each step gains about the digits a double
     // step would (|I − Y F′| is of rounding size), three reach 2⁻¹⁰⁶.
