@@ -3,8 +3,11 @@
 //! At every grid point: the spectral abscissa max Re λ of the non-trivial
 //! factor, the number of roots whose guaranteed disc lies entirely right of
 //! the imaginary axis (`unstable_roots`) and of those whose disc meets it
-//! (`axis_roots`), and the printed boundaries φ_min and k_min of the model at
-//! that point for comparison (MM: Eq. `eq:kphi_min`; simple: Appendix A's
+//! (`axis_roots`): the discs of the rounded polynomial, which do not cover
+//! the coefficients' own rounding as `eig`'s do (bounding it, about 0.2 ms
+//! of CPU a cell, made a 101 × 101 MM map 20× slower: 0.063 s → 1.25 s),
+//! and the printed boundaries φ_min and k_min of the model at that point
+//! for comparison (MM: Eq. `eq:kphi_min`; simple: Appendix A's
 //! printed φ_min; none for MA), with the first-principles minima φ_min and
 //! k_min there (a ratio axis' scale). Rows run in parallel (rayon).
 //!
