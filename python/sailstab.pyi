@@ -51,9 +51,12 @@ def eig(
     Keys: model, params, equilibrium {state (array), state_names, residual,
     acceleration_y, iterations, paper_point_residual,
     paper_point_is_equilibrium}, jacobian (2-D array), char_poly,
-    char_poly_closed_form (arrays or None), routes_max_rel_diff,
+    char_poly_closed_form (arrays or None), coefficient_errors (array of
+    rigorous bounds on the analysed coefficients' rounding, covered by the
+    radii; None where they could not be bounded), routes_max_rel_diff,
     eigenvalues_of, eigenvalues (complex128 array), radii, multiplicities,
-    trivial_zero_roots, stability, verdict_basis, routh_hurwitz,
+    trivial_zero_roots, stability, verdict_basis, verdict_note (where there
+    is one), routh_hurwitz,
     spectral_abscissa {value, radius}, dimensional (with dimensional=True)."""
 
 def roots(

@@ -394,9 +394,12 @@ fn set_eigenvalues<'py>(
 /// paper_point_residual, paper_point_is_equilibrium}, jacobian (2-D
 /// array), char_poly, char_poly_closed_form (arrays, monic non-trivial
 /// factor, descending powers; None for a design that prints none),
-/// routes_max_rel_diff, eigenvalues_of, eigenvalues (complex128 array,
-/// clusters repeated by multiplicity), radii, multiplicities,
-/// trivial_zero_roots, stability, verdict_basis, routh_hurwitz {rhp,
+/// coefficient_errors (array: rigorous bounds on the analysed
+/// coefficients' rounding, which the radii cover; None where they could
+/// not be bounded), routes_max_rel_diff, eigenvalues_of, eigenvalues
+/// (complex128 array, clusters repeated by multiplicity), radii,
+/// multiplicities, trivial_zero_roots, stability, verdict_basis,
+/// verdict_note (where there is one: why the verdict is undecided), routh_hurwitz {rhp,
 /// imag_axis, lhp, hurwitz, lienard_chipart, consistent_with_discs},
 /// spectral_abscissa {value, radius}, and with dimensional=True
 /// dimensional {eigenvalues, k, gamma, scales, spectral_abscissa_per_s}.
@@ -420,6 +423,9 @@ fn eig<'py>(
     array(py, &d, "char_poly", doc.char_poly.clone())?;
     if let Some(c) = &doc.char_poly_closed_form {
         array(py, &d, "char_poly_closed_form", c.clone())?;
+    }
+    if let Some(e) = &doc.coefficient_errors {
+        array(py, &d, "coefficient_errors", e.clone())?;
     }
     d.set_item(
         "jacobian",

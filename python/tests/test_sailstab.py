@@ -132,7 +132,18 @@ def test_eig_values_equal_the_cli():
         for k in ("stability", "verdict_basis", "routh_hurwitz", "spectral_abscissa",
                   "routes_max_rel_diff", "trivial_zero_roots"):
             assert ours[k] == theirs[k], k
+        assert ours["coefficient_errors"].tolist() == theirs["coefficient_errors"]
         assert ours["eigenvalues"].dtype == np.complex128
+
+
+def test_a_root_on_the_axis_of_a_damped_design_is_undecided():
+    # cross-mass.toml: its x-theta mode meets no damper, the rounding of the
+    # coefficients cannot place it (docs/designs.md).
+    doc = sailstab.eig(design=str(ROOT / "data" / "designs" / "cross-mass.toml"))
+    assert doc["stability"] == "undecided"
+    assert "imaginary axis" in doc["verdict_note"]
+    assert doc["coefficient_errors"].shape == doc["char_poly"].shape
+    assert "verdict_note" not in sailstab.eig()
 
 
 def test_the_paper_numbers():

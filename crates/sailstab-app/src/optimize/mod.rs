@@ -17,7 +17,8 @@
 //!    varied parameter.
 //!
 //! The best end point is the optimum. There the document gives the
-//! eigenvalues with their guaranteed radii, the verdict, the modes tied in
+//! eigenvalues with their guaranteed radii and the verdict (both covering
+//! the coefficients' rounding, as `eig`'s), the modes tied in
 //! real part with the abscissa (within √tol relative, radii included), and
 //! whether the point is an exceptional point in Γ ([`crate::ep`]'s real
 //! double roots) or a coalescence in (k, Γ) (Newton from the optimum, as
@@ -31,12 +32,13 @@
 //! "model", "objective", "optimum": {"agreeing_starts", "params": {NAME:
 //! value}, "radius", "spread": {NAME: relative}, "value"}, "params", "scan", "seed", "sense", "starts": [{"origin",
 //! "from", "params", "value", "evaluations", "restarts", "termination"}],
-//! "symbols", "termination", "tol", "vary", "verdict", "verdict_basis"}`.
+//! "symbols", "termination", "tol", "vary", "verdict", "verdict_basis",
+//! "verdict_note" (where there is one)}`.
 
 pub mod halton;
 pub mod nelder_mead;
 
-use crate::analysis::{analyse, basis_words, root_rows, LambdaJson, RootJson};
+use crate::analysis::{analyse_bounded, basis_words, root_rows, LambdaJson, RootJson};
 use crate::axis::{RangeRequest, Spacing};
 use crate::document::{count, Document};
 use crate::ep::double_roots;
@@ -491,6 +493,9 @@ pub struct OptimizeDocument {
     pub vary: Vec<Varied>,
     pub verdict: Stability,
     pub verdict_basis: VerdictBasis,
+    /// Why the verdict is what it is, where the words alone do not say it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub verdict_note: Option<String>,
 }
 
 fn ended(e: Ended) -> Termination {
@@ -602,7 +607,9 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
     let spec = r.spec_at(&p)?;
     let sail = spec.resolve()?;
     let coeffs = sail.char_poly(CharPolyRoute::Default)?;
-    let a = analyse(&Poly::new(&coeffs)?)?;
+    // Radii and verdict of the exact polynomial (the coefficients' rounding
+    // bounded, as `eig` does).
+    let (a, _) = analyse_bounded(&sail, &coeffs)?;
     let eigenvalues = a.roots_json();
     let abscissa = a.spectral_abscissa_json();
     let radius_max = eigenvalues.iter().map(|e| e.radius).fold(0.0, f64::max);
@@ -668,6 +675,7 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
         vary: r.vary.clone(),
         verdict: a.stability(),
         verdict_basis: a.verdict_basis(),
+        verdict_note: a.verdict_note(),
     })
 }
 
