@@ -377,18 +377,23 @@ impl Ball {
         if n < 0 {
             return self.powi(n.saturating_neg()).recip();
         }
-        let (mut base, mut e, mut acc) = (self, n as u32, Ball::exact(1.0));
-        while e > 0 {
-            if e & 1 == 1 {
-                acc *= base;
-            }
-            e >>= 1;
-            if e > 0 {
-                base = base * base;
-            }
-        }
-        acc
+        squarings(self, n as u32, Ball::exact(1.0))
     }
+}
+
+/// xⁿ by repeated squaring, `one` the unit: shared by both ball types.
+fn squarings<T: Copy + Mul<Output = T>>(x: T, n: u32, one: T) -> T {
+    let (mut base, mut e, mut acc) = (x, n, one);
+    while e > 0 {
+        if e & 1 == 1 {
+            acc = acc * base;
+        }
+        e >>= 1;
+        if e > 0 {
+            base = base * base;
+        }
+    }
+    acc
 }
 
 impl From<f64> for Ball {

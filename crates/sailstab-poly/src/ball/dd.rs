@@ -38,7 +38,7 @@
 
 mod dual_num;
 
-use super::{add_up, down, mul_up, positive, two_sum, up, Ball, TINY};
+use super::{add_up, down, mul_up, positive, squarings, two_sum, up, Ball, TINY};
 use std::fmt;
 use std::ops::{Add, Div, Mul, Neg, Sub};
 
@@ -425,17 +425,7 @@ impl DdBall {
         if n < 0 {
             return self.powi(n.saturating_neg()).recip();
         }
-        let (mut base, mut e, mut acc) = (self, n as u32, DdBall::exact(1.0));
-        while e > 0 {
-            if e & 1 == 1 {
-                acc *= base;
-            }
-            e >>= 1;
-            if e > 0 {
-                base = base * base;
-            }
-        }
-        acc
+        squarings(self, n as u32, DdBall::exact(1.0))
     }
 }
 
