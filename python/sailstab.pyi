@@ -152,6 +152,7 @@ def map(
     y_points: Optional[int] = None,
     x_log: bool = False,
     y_log: bool = False,
+    counts: bool = True,
     model: Optional[str] = None,
     preset: Optional[str] = None,
     design: Optional[_Path] = None,
@@ -163,7 +164,8 @@ def map(
     Keys: model, params, x, y, x_values, y_values, x_spacing, y_spacing, and
     2-D arrays spectral_abscissa, unstable_roots, axis_roots,
     phi_min_printed, k_min_printed, phi_min, k_min; failed (the points that
-    could not be computed, their abscissa NaN: [{x_index, y_index, reason}])."""
+    could not be computed, their abscissa NaN: [{x_index, y_index, reason}]).
+    counts=False leaves the counts NaN and skips the coefficient bounds."""
 
 def locate_ep(
     *,

@@ -809,6 +809,13 @@ fn a_point_that_cannot_be_computed_does_not_lose_the_sweep() {
     assert_eq!(j["failed"].as_array().unwrap().len(), 2, "{j}");
     assert_eq!(j["failed"][0]["x_index"], 2);
     assert!(j["spectral_abscissa"][0][2].is_null(), "{j}");
+    // A failed cell has no counts (null), not zero unstable roots.
+    assert!(j["unstable_roots"][0][2].is_null(), "{j}");
+    assert!(j["axis_roots"][0][2].is_null(), "{j}");
+    assert!(
+        failed.iter().all(|l| l.contains(",NaN,,,")),
+        "the CSV's counts are empty: {text}"
+    );
     let png = dir.join("m.png").to_string_lossy().into_owned();
     let r = sailstab(&["plot", "map", "--input", &csv, "--output", &png]);
     assert_eq!(r.status, 0, "{}", r.stderr);

@@ -961,6 +961,10 @@ pub struct MapArgs {
     pub x: XAxis,
     #[command(flatten)]
     pub y: YAxis,
+    /// The spectral abscissa alone: no root counts (their columns empty),
+    /// which saves the coefficient bounds (about 10× on a design)
+    #[arg(long)]
+    pub no_counts: bool,
     #[command(flatten)]
     pub out: OutputArgs,
 }
@@ -969,7 +973,9 @@ impl MapArgs {
     pub fn request(&self) -> Result<MapRequest, AppError> {
         let x = self.x.request(MapRequest::POINTS)?;
         let y = self.y.request(MapRequest::POINTS)?;
-        MapRequest::new(self.sail.request()?, &x, &y)
+        let mut r = MapRequest::new(self.sail.request()?, &x, &y)?;
+        r.counted = !self.no_counts;
+        Ok(r)
     }
 }
 

@@ -655,7 +655,11 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                     ))
                 }
             };
-            let r = MapRequest::new(a.sail.request()?, &x, &y)?;
+            // The figure draws the abscissa: no root counts.
+            let r = MapRequest {
+                counted: false,
+                ..MapRequest::new(a.sail.request()?, &x, &y)?
+            };
             let doc = map(&r, &Watch::new().work())?;
             let sail = r.sail.sail()?;
             let caption = format!(

@@ -745,19 +745,22 @@ fn trace<'py>(
 }
 
 /// map(x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None,
-/// x_log=False, y_log=False, model=None, preset=None, design=None, design_route=None,
-/// **params) -> dict
+/// x_log=False, y_log=False, counts=True, model=None, preset=None, design=None,
+/// design_route=None, **params) -> dict
 ///
 /// A stability map over two parameters, as `sailstab map --json` gives it
 /// (101 × 101 points by default).
 ///
 /// Keys: model, params, symbols, x, y, x_values, y_values (arrays), x_spacing,
 /// y_spacing, and 2-D arrays (one row per y value) spectral_abscissa,
-/// unstable_roots, axis_roots, phi_min_printed, k_min_printed, phi_min,
-/// k_min (NaN where the model has no such formula); failed (the points that
-/// could not be computed, their abscissa NaN: [{x_index, y_index, reason}]).
+/// unstable_roots, axis_roots (the discs within the coefficients' error
+/// bounds), phi_min_printed, k_min_printed, phi_min, k_min (NaN where the
+/// model has no such formula); failed (the points that could not be
+/// computed, their abscissa and counts NaN: [{x_index, y_index, reason}]).
+/// counts=False skips the counts (NaN everywhere; `--no-counts`), about 10×
+/// faster on a design.
 #[pyfunction]
-#[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, model=None, preset=None, design=None, design_route=None, **params))]
+#[pyo3(signature = (x, x_from, x_to, y, y_from, y_to, *, x_points=None, y_points=None, x_log=false, y_log=false, counts=true, model=None, preset=None, design=None, design_route=None, **params))]
 #[allow(clippy::too_many_arguments)]
 fn map<'py>(
     py: Python<'py>,
@@ -771,6 +774,7 @@ fn map<'py>(
     y_points: Option<&Bound<'py, PyAny>>,
     x_log: bool,
     y_log: bool,
+    counts: bool,
     model: Option<&str>,
     preset: Option<&str>,
     design: Option<&Bound<'py, PyAny>>,
@@ -794,7 +798,8 @@ fn map<'py>(
         y_log,
         MapRequest::POINTS,
     );
-    let r = MapRequest::new(s, &xa, &ya).map_err(app_error)?;
+    let mut r = MapRequest::new(s, &xa, &ya).map_err(app_error)?;
+    r.counted = counts;
     let doc = interruptible(py, move |w| run_map(&r, w))?;
     let d = PyDict::new(py);
     d.set_item("model", &doc.model)?;
@@ -814,8 +819,9 @@ fn map<'py>(
     };
     let opt = |v: Option<f64>| v.unwrap_or(f64::NAN);
     d.set_item("spectral_abscissa", grid(&|c| c.abscissa)?)?;
-    d.set_item("unstable_roots", grid(&|c| c.unstable as f64)?)?;
-    d.set_item("axis_roots", grid(&|c| c.axis as f64)?)?;
+    let count = |v: Option<usize>| v.map_or(f64::NAN, |v| v as f64);
+    d.set_item("unstable_roots", grid(&|c| count(c.unstable))?)?;
+    d.set_item("axis_roots", grid(&|c| count(c.axis))?)?;
     d.set_item("phi_min_printed", grid(&|c| opt(c.phi_min))?)?;
     d.set_item("k_min_printed", grid(&|c| opt(c.k_min))?)?;
     d.set_item("phi_min", grid(&|c| opt(c.resolved_phi_min))?)?;

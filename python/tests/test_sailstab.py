@@ -362,6 +362,12 @@ def test_a_point_that_cannot_be_computed_does_not_lose_the_sweep():
     m = sailstab.map("ell", -1, 1, "phi", 0.9, 1.1, x_points=5, y_points=2, design=PENDULUM)
     assert [(f["x_index"], f["y_index"]) for f in m["failed"]] == [(2, 0), (2, 1)]
     assert np.isnan(m["spectral_abscissa"][:, 2]).all()
+    # A failed cell has no counts; the others have them unless counts=False.
+    assert np.isnan(m["unstable_roots"][:, 2]).all() and np.isnan(m["axis_roots"][:, 2]).all()
+    assert np.isfinite(m["unstable_roots"][:, 3]).all()
+    q = sailstab.map("ell", -1, 1, "phi", 0.9, 1.1, x_points=5, y_points=2, design=PENDULUM, counts=False)
+    assert np.isnan(q["unstable_roots"]).all() and np.isnan(q["axis_roots"]).all()
+    assert np.array_equal(q["spectral_abscissa"], m["spectral_abscissa"], equal_nan=True)
     with pytest.raises(sailstab.NumericalError, match="no point could be computed"):
         sailstab.table("ell", 0, 0, points=1, design=PENDULUM)
 

@@ -3,24 +3,29 @@
 //! At every grid point: the spectral abscissa max Re λ of the non-trivial
 //! factor, the number of roots whose guaranteed disc lies entirely right of
 //! the imaginary axis (`unstable_roots`) and of those whose disc meets it
-//! (`axis_roots`): the discs of the rounded polynomial, which do not cover
-//! the coefficients' own rounding as `eig`'s do (bounding it, about 0.2 ms
-//! of CPU a cell, made a 101 × 101 MM map 20× slower: 0.063 s → 1.25 s),
-//! and the printed boundaries φ_min and k_min of the model at that point
-//! for comparison (MM: Eq. `eq:kphi_min`; simple: Appendix A's
-//! printed φ_min; none for MA), with the first-principles minima φ_min and
-//! k_min there (a ratio axis' scale). Rows run in parallel (rayon).
+//! (`axis_roots`), and the printed boundaries φ_min and k_min of the model
+//! at that point for comparison (MM: Eq. `eq:kphi_min`; simple: Appendix
+//! A's printed φ_min; none for MA), with the first-principles minima φ_min
+//! and k_min there (a ratio axis' scale). Rows run in parallel (rayon).
+//!
+//! The discs are those of every polynomial within the coefficients'
+//! rigorous error bounds ([`AnySail::char_poly_errors_with`]): first the
+//! quick bounds (balls of f64 midpoints, Weierstrass–Gerschgorin radii
+//! widened for them), and only where a disc then meets the axis the tight
+//! ones `eig` uses (double-double balls and Rouché radii); both are
+//! guaranteed, so a count is never taken from an unbounded disc. Where the
+//! equilibrium cannot be enclosed every root counts on the axis.
 //!
 //! CSV: header `{x},{y},spectral_abscissa,unstable_roots,axis_roots,
 //! phi_min_printed,k_min_printed,phi_min,k_min,status` (empty where the
 //! model has no such formula; `status` empty where the point was computed,
-//! else why not, its abscissa NaN), x fastest, read back by
-//! [`MapDocument::read_csv`].
+//! else why not, its abscissa NaN and its counts empty), x fastest, read
+//! back by [`MapDocument::read_csv`].
 //! JSON: `{"model", "params", "x", "y", "x_values", "y_values",
 //! "x_spacing", "y_spacing", "spectral_abscissa", "unstable_roots",
 //! "axis_roots", "phi_min_printed", "k_min_printed", "phi_min", "k_min",
 //! "failed": [{"x_index", "y_index", "reason"}]}`, each grid a list of rows
-//! (one per y value; a failed cell's abscissa null), read back by
+//! (one per y value; a failed cell's abscissa and counts null), read back by
 //! [`MapDocument`]'s `Deserialize`.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
@@ -29,8 +34,10 @@ use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, Work, MAX_POINTS};
 use rayon::prelude::*;
-use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
+use sailstab_model::any::{AnySail, Bounds, CharPolyRoute, ParamValues, SailSpec};
+use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
+use sailstab_poly::roots::{find_roots_from, RootParams, Roots};
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 use serde::{Deserialize, Deserializer};
 use std::collections::BTreeMap;
@@ -43,6 +50,10 @@ pub struct MapRequest {
     pub sail: SailRequest,
     pub x: Axis,
     pub y: Axis,
+    /// Whether the roots are counted against the axis within the
+    /// coefficients' bounds (the map's `unstable_roots`, `axis_roots`);
+    /// `false` for a figure, which draws the abscissa only.
+    pub counted: bool,
 }
 
 impl MapRequest {
@@ -72,7 +83,12 @@ impl MapRequest {
                 xa.name, ya.name
             )));
         }
-        Ok(MapRequest { sail, x: xa, y: ya })
+        Ok(MapRequest {
+            sail,
+            x: xa,
+            y: ya,
+            counted: true,
+        })
     }
 }
 
@@ -80,8 +96,9 @@ impl MapRequest {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Cell {
     pub abscissa: f64,
-    pub unstable: usize,
-    pub axis: usize,
+    /// The root counts, where they were asked for and the point computed.
+    pub unstable: Option<usize>,
+    pub axis: Option<usize>,
     /// The printed boundaries there.
     pub phi_min: Option<f64>,
     pub k_min: Option<f64>,
@@ -98,6 +115,7 @@ fn cell(
     base: &SailSpec,
     x: (&str, f64),
     y: (&str, f64),
+    counted: bool,
 ) -> Result<Result<Cell, AppError>, AppError> {
     let at = format!("at {} = {}, {} = {}", x.0, x.1, y.0, y.1);
     let sail = match base
@@ -109,26 +127,88 @@ fn cell(
         Err(e) if crate::sweep::is_point_failure(&e) => return Ok(Err(AppError::from(e).at(&at))),
         Err(e) => return Err(AppError::from(e).at(&at)),
     };
-    Ok(analysed(&sail, &at))
+    Ok(analysed(&sail, &at, counted))
 }
 
 /// The spectral abscissa at (x, y), where the point can be computed (the
-/// figure's refinement of the stability boundary).
+/// figure's refinement of the stability boundary; no root counts).
 pub fn abscissa_at(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Option<f64> {
-    match cell(base, x, y) {
-        Ok(Ok(c)) => Some(c.abscissa),
-        _ => None,
-    }
+    let sail = base
+        .with(x.0, x.1)
+        .ok()?
+        .with(y.0, y.1)
+        .ok()?
+        .resolve()
+        .ok()?;
+    let c = sail.char_poly(CharPolyRoute::Default).ok()?;
+    Some(Poly::new(&c).ok()?.roots().ok()?.spectral_abscissa().0)
 }
 
-/// The cell of `sail` (at `at`, for messages).
-fn analysed(sail: &sailstab_model::any::AnySail, at: &str) -> Result<Cell, AppError> {
-    let poly = sail
+/// The cell of `sail` (at `at`, for messages): the abscissa of the rounded
+/// polynomial's roots, the counts from the discs of the polynomial within
+/// the coefficients' error bounds ([`AnySail::char_poly_errors`]; every
+/// disc unbounded, so counted on the axis, where they cannot be bounded).
+fn analysed(sail: &AnySail, at: &str, counted: bool) -> Result<Cell, AppError> {
+    let c = sail
         .char_poly(CharPolyRoute::Default)
-        .map_err(AppError::from)
-        .and_then(|p| Ok(Poly::new(&p)?))
-        .map_err(|e| e.at(at))?;
-    let roots = poly.roots().map_err(|e| AppError::from(e).at(at))?;
+        .map_err(|e| AppError::from(e).at(at))?;
+    // Quick bounds and the double residuals' radii first; the tight ones
+    // only where a disc then meets the axis (all guaranteed). The abscissa
+    // is the first analysis'.
+    let fail = |e: AppError| e.at(at);
+    let find = |p: &Poly, start: Option<&[num_complex::Complex64]>, tight_radii| {
+        let params = RootParams {
+            tight_radii,
+            ..RootParams::default()
+        };
+        find_roots_from(p, start, &params).map_err(|e| fail(e.into()))
+    };
+    let (roots, counts) = if counted {
+        let quick = bounded(sail, &c, Bounds::Quick).map_err(fail)?;
+        let roots = find(&quick, None, false)?;
+        let mut counts = disc_counts(&quick, &roots);
+        if counts.1 > 0 && quick.errors().is_some() {
+            let tight = bounded(sail, &c, Bounds::Tight).map_err(fail)?;
+            counts = disc_counts(&tight, &find(&tight, Some(&starts(&roots)), true)?);
+        }
+        (roots, Some(counts))
+    } else {
+        (
+            find(&Poly::new(&c).map_err(|e| fail(e.into()))?, None, true)?,
+            None,
+        )
+    };
+    let printed = sail.printed_boundaries();
+    let v = sail.values();
+    Ok(Cell {
+        abscissa: roots.spectral_abscissa().0,
+        unstable: counts.map(|c| c.0),
+        axis: counts.map(|c| c.1),
+        phi_min: printed.phi_min,
+        k_min: printed.k_min,
+        resolved_phi_min: v.get("phi_min"),
+        resolved_k_min: v.get("k_min"),
+    })
+}
+
+/// `c` as the polynomial within the coefficient bounds `bounds` asks for,
+/// or as the rounded polynomial where they cannot be had (the equilibrium
+/// not enclosed).
+fn bounded(sail: &AnySail, c: &[f64], bounds: Bounds) -> Result<Poly, AppError> {
+    Ok(match sail.char_poly_errors_with(c, bounds) {
+        Ok(errors) => Poly::with_errors(c, &errors)?,
+        Err(ModelError::NotEnclosed(_)) => Poly::new(c)?,
+        Err(e) => return Err(e.into()),
+    })
+}
+
+/// The multiplicities of `p`'s discs entirely right of the imaginary axis
+/// and of those that meet it; every root on the axis where `p` has no
+/// error bounds.
+fn disc_counts(p: &Poly, roots: &Roots) -> (usize, usize) {
+    if p.errors().is_none() {
+        return (0, p.degree());
+    }
     let (mut unstable, mut axis) = (0, 0);
     for r in &roots.roots {
         if r.re - r.radius > 0.0 {
@@ -137,17 +217,18 @@ fn analysed(sail: &sailstab_model::any::AnySail, at: &str) -> Result<Cell, AppEr
             axis += r.multiplicity;
         }
     }
-    let printed = sail.printed_boundaries();
-    let v = sail.values();
-    Ok(Cell {
-        abscissa: roots.spectral_abscissa().0,
-        unstable,
-        axis,
-        phi_min: printed.phi_min,
-        k_min: printed.k_min,
-        resolved_phi_min: v.get("phi_min"),
-        resolved_k_min: v.get("k_min"),
-    })
+    (unstable, axis)
+}
+
+/// Aberth's starts from `roots`: each value as often as its multiplicity,
+/// exact zeros left out (they are split off first).
+fn starts(roots: &Roots) -> Vec<num_complex::Complex64> {
+    roots
+        .roots
+        .iter()
+        .flat_map(|r| std::iter::repeat_n(r.value(), r.multiplicity))
+        .filter(|z| *z != num_complex::Complex64::new(0.0, 0.0))
+        .collect()
 }
 
 /// A grid point that could not be computed, and why.
@@ -163,8 +244,8 @@ impl Cell {
     pub fn failed() -> Cell {
         Cell {
             abscissa: f64::NAN,
-            unstable: 0,
-            axis: 0,
+            unstable: None,
+            axis: None,
             phi_min: None,
             k_min: None,
             resolved_phi_min: None,
@@ -226,8 +307,8 @@ struct CsvRow {
     x: f64,
     y: f64,
     spectral_abscissa: f64,
-    unstable_roots: usize,
-    axis_roots: usize,
+    unstable_roots: Option<usize>,
+    axis_roots: Option<usize>,
     phi_min_printed: Option<f64>,
     k_min_printed: Option<f64>,
     #[serde(default)]
@@ -360,7 +441,8 @@ impl Serialize for MapDocument {
 /// The JSON form as it is read.
 #[derive(Deserialize)]
 struct MapJson {
-    axis_roots: Vec<Vec<usize>>,
+    /// A failed cell's is null.
+    axis_roots: Vec<Vec<Option<usize>>>,
     #[serde(default)]
     failed: Vec<MapFailure>,
     #[serde(default)]
@@ -376,7 +458,8 @@ struct MapJson {
     spectral_abscissa: Vec<Vec<Option<f64>>>,
     #[serde(default)]
     symbols: BTreeMap<String, String>,
-    unstable_roots: Vec<Vec<usize>>,
+    /// A failed cell's is null.
+    unstable_roots: Vec<Vec<Option<usize>>>,
     x: String,
     #[serde(default)]
     x_spacing: Spacing,
@@ -397,7 +480,7 @@ impl<'de> Deserialize<'de> for MapDocument {
         let j = MapJson::deserialize(d)?;
         let (nx, ny) = (j.x_values.len(), j.y_values.len());
         let shaped = |rows: usize, cols: &[usize]| rows == ny && cols.iter().all(|&c| c == nx);
-        let lens_u = |g: &[Vec<usize>]| g.iter().map(Vec::len).collect::<Vec<_>>();
+        let lens_u = |g: &[Vec<Option<usize>>]| g.iter().map(Vec::len).collect::<Vec<_>>();
         let lens_o = |g: &[Vec<Option<f64>>]| g.iter().map(Vec::len).collect::<Vec<_>>();
         let ok = shaped(j.spectral_abscissa.len(), &lens_o(&j.spectral_abscissa))
             && shaped(j.axis_roots.len(), &lens_u(&j.axis_roots))
@@ -467,14 +550,15 @@ impl fmt::Display for MapDocument {
             "k_min_print"
         )?;
         let opt = |v: Option<f64>| v.map_or_else(|| "-".to_string(), |v| format!("{v:.6e}"));
+        let count = |v: Option<usize>| v.map_or_else(|| "-".to_string(), |v| v.to_string());
         for (row, y) in self.grid.iter().zip(&self.y.values) {
             for (c, x) in row.iter().zip(&self.x.values) {
                 writeln!(
                     f,
                     "{x:>14.6e} {y:>14.6e} {:>14.6e} {:>8} {:>6} {:>14} {:>14}",
                     c.abscissa,
-                    c.unstable,
-                    c.axis,
+                    count(c.unstable),
+                    count(c.axis),
                     opt(c.phi_min),
                     opt(c.k_min)
                 )?;
@@ -510,7 +594,8 @@ impl Document for MapDocument {
                     s.push_str(buf.format(*y));
                     s.push(',');
                     s.push_str(buf.format(c.abscissa));
-                    s.push_str(&format!(",{},{},", c.unstable, c.axis));
+                    let count = |v: Option<usize>| v.map_or(String::new(), |v| v.to_string());
+                    s.push_str(&format!(",{},{},", count(c.unstable), count(c.axis)));
                     s.push_str(&opt(c.phi_min, &mut buf));
                     s.push(',');
                     s.push_str(&opt(c.k_min, &mut buf));
@@ -553,7 +638,7 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
             let mut failed = Vec::new();
             let mut row = Vec::with_capacity(x.values.len());
             for (i, &xv) in x.values.iter().enumerate() {
-                row.push(match cell(base, (&x.name, xv), (&y.name, yv))? {
+                row.push(match cell(base, (&x.name, xv), (&y.name, yv), r.counted)? {
                     Ok(c) => c,
                     Err(e) => {
                         failed.push(MapFailure {

@@ -30,6 +30,7 @@
 
 use crate::design::file::Design;
 use crate::design::sail::{each_design, DesignSail};
+use crate::enclosure::EnclosureBall;
 use crate::equilibrium::{solve, Equilibrium, NewtonParams};
 use crate::error::{ModelError, ParamError, StateError};
 use crate::linearise::{linearise, Linearisation};
@@ -41,6 +42,8 @@ use crate::params::Value;
 use crate::presets::{preset, Preset};
 use crate::sail::Sail;
 use crate::simple::{self, SimpleSail, SimpleSpec};
+use sailstab_poly::ball::dd::DdBall;
+use sailstab_poly::ball::Ball;
 use serde::{Deserialize, Serialize};
 use std::borrow::Cow;
 use std::collections::BTreeMap;
@@ -515,6 +518,37 @@ pub enum CharPolyRoute {
     Default,
 }
 
+/// [`crate::enclosure::coefficient_errors`] where the enclosure has the
+/// polynomial's degree.
+fn errors_of<B: EnclosureBall>(coeffs: &[f64], enclosure: Vec<B>) -> Result<Vec<f64>, ModelError> {
+    if enclosure.len() != coeffs.len() {
+        return Err(ModelError::NotEnclosed(
+            "its degree differs from the floating polynomial's",
+        ));
+    }
+    Ok(crate::enclosure::coefficient_errors(coeffs, &enclosure))
+}
+
+/// The MM closed form in balls, monic and descending.
+fn closed_mm<B: EnclosureBall>(p: &mm::MmParams) -> Vec<B> {
+    let l = mm::lambda_enclosure::<B>(p);
+    std::iter::once(B::exact(1.0))
+        .chain(l.into_iter().rev())
+        .collect()
+}
+
+/// How tight a bound on a polynomial's coefficient errors
+/// ([`AnySail::char_poly_errors_with`]) needs to be; both are rigorous.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Bounds {
+    /// The floating coefficients' errors to many digits: double-double
+    /// balls.
+    Tight,
+    /// Within some roundings of the computation's amplification, in double
+    /// balls: some 5× cheaper (the MM closed form 1 µs).
+    Quick,
+}
+
 /// Resolved parameters by name, with the minima the paper defines for the
 /// model (`null` where it defines none): MM `delta0, epsilon, phi, k, gamma,
 /// phi_min, k_min`; MA `delta0, phi, k, gamma, alpha0, phi_min, k_min`;
@@ -606,12 +640,12 @@ pub enum AnySail {
 }
 
 /// [`crate::enclosure::char_poly_enclosure`] from a state given as a slice.
-fn enclose<S: Sail<N>, const N: usize>(
+fn enclose<B: EnclosureBall, S: Sail<N>, const N: usize>(
     sail: &S,
     state: &[f64],
-) -> Result<Vec<sailstab_poly::ball::dd::DdBall>, ModelError> {
+) -> Result<Vec<B>, ModelError> {
     let z: [f64; N] = std::array::from_fn(|i| state.get(i).copied().unwrap_or(0.0));
-    crate::enclosure::char_poly_enclosure(sail, &z)
+    crate::enclosure::char_poly_enclosure::<B, S, N>(sail, &z)
 }
 
 /// Runs `$body` with `$s` bound to the sail's [`Sail`] implementation.
@@ -797,23 +831,40 @@ impl AnySail {
     /// Upper bounds on the errors of floating coefficients `coeffs` of the
     /// sail's characteristic polynomial (from any route), from the rigorous
     /// enclosure about the Newton equilibrium ([`crate::enclosure`]; a
-    /// design through its unfolded reference route).
+    /// design through its unfolded reference route), or for the MM sail
+    /// from its closed form in double-double balls
+    /// ([`mm::lambda_enclosure`], which the tests hold to the enclosure
+    /// through the Jacobian): [`Bounds::Tight`].
     pub fn char_poly_errors(&self, coeffs: &[f64]) -> Result<Vec<f64>, ModelError> {
+        self.char_poly_errors_with(coeffs, Bounds::Tight)
+    }
+
+    /// [`AnySail::char_poly_errors`] as tight as `bounds` asks.
+    pub fn char_poly_errors_with(
+        &self,
+        coeffs: &[f64],
+        bounds: Bounds,
+    ) -> Result<Vec<f64>, ModelError> {
+        match (self, bounds) {
+            (AnySail::Mm(s), Bounds::Tight) => errors_of(coeffs, closed_mm::<DdBall>(&s.0)),
+            (AnySail::Mm(s), Bounds::Quick) => errors_of(coeffs, closed_mm::<Ball>(&s.0)),
+            (_, Bounds::Tight) => errors_of(coeffs, self.enclosure::<DdBall>()?),
+            (_, Bounds::Quick) => errors_of(coeffs, self.enclosure::<Ball>()?),
+        }
+    }
+
+    /// [`crate::enclosure::char_poly_enclosure`] in the arithmetic `B` (a
+    /// design through its unfolded reference route).
+    fn enclosure<B: EnclosureBall>(&self) -> Result<Vec<B>, ModelError> {
         let state = self.equilibrium()?.state;
-        let enclosure = match self {
+        match self {
             AnySail::Design(d) => {
                 let design = (**d.design()).clone().unfolded();
                 let twin = DesignSail::new(Arc::new(design), d.values().to_vec())?;
-                each_design!(&twin, s => enclose(s, &state))
+                each_design!(&twin, s => enclose::<B, _, _>(s, &state))
             }
-            _ => each!(self, s => enclose(s, &state)),
-        }?;
-        if enclosure.len() != coeffs.len() {
-            return Err(ModelError::NotEnclosed(
-                "its degree differs from the floating polynomial's",
-            ));
+            _ => each!(self, s => enclose::<B, _, _>(s, &state)),
         }
-        Ok(crate::enclosure::coefficient_errors(coeffs, &enclosure))
     }
 
     /// The exact (AD) Jacobian at the equilibrium, rows as vectors.

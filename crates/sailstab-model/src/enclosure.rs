@@ -39,18 +39,79 @@
 use crate::charpoly::berkowitz;
 use crate::error::ModelError;
 use crate::linearise::{check_cyclic, even_in_lambda, stiffness_block, without_cyclic};
-use crate::sail::Sail;
+use crate::sail::{Sail, Scalar};
 use nalgebra::{DMatrix, SVector};
 use num_dual::{jacobian, DualSVec};
 use sailstab_poly::ball::dd::DdBall;
+use sailstab_poly::ball::Ball;
+
+/// The ball arithmetic an enclosure runs in: [`DdBall`] for bounds that
+/// are the floating coefficients' errors to many digits, [`Ball`] for
+/// quick ones (the equilibrium's ball then dominates: radii about 1e-11
+/// of the coefficients for the MM sail, some 5× cheaper).
+pub trait EnclosureBall: Scalar + PartialEq + std::fmt::Debug + 'static {
+    /// The Newton steps that refine the floating equilibrium in this
+    /// arithmetic before Krawczyk's test (none where the midpoint is a
+    /// double: the floating Newton solution is as good as it gets).
+    const NEWTON_STEPS: usize;
+    /// x as a ball of radius 0.
+    fn exact(x: f64) -> Self;
+    /// The ball of `self`'s midpoint and radius `rho`.
+    fn around(&self, rho: f64) -> Self;
+    /// The ball's midpoint as a ball of radius 0.
+    fn centre(&self) -> Self;
+    /// An upper bound on every |x| in the ball.
+    fn magnitude(&self) -> f64;
+    /// An upper bound on |x − y| for every y in the ball.
+    fn distance_to(&self, x: f64) -> f64;
+}
+
+impl EnclosureBall for DdBall {
+    const NEWTON_STEPS: usize = 3;
+    fn exact(x: f64) -> Self {
+        DdBall::exact(x)
+    }
+    fn around(&self, rho: f64) -> Self {
+        let (hi, lo) = self.mid_dd();
+        DdBall::new(hi, lo, rho)
+    }
+    fn centre(&self) -> Self {
+        self.center()
+    }
+    fn magnitude(&self) -> f64 {
+        self.mag_upper()
+    }
+    fn distance_to(&self, x: f64) -> f64 {
+        self.distance_bound(x)
+    }
+}
+
+impl EnclosureBall for Ball {
+    const NEWTON_STEPS: usize = 0;
+    fn exact(x: f64) -> Self {
+        Ball::exact(x)
+    }
+    fn around(&self, rho: f64) -> Self {
+        Ball::new(self.mid(), rho)
+    }
+    fn centre(&self) -> Self {
+        Ball::exact(self.mid())
+    }
+    fn magnitude(&self) -> f64 {
+        self.mag_upper()
+    }
+    fn distance_to(&self, x: f64) -> f64 {
+        self.distance_bound(x)
+    }
+}
 
 /// f(z) and J = ∂f/∂z over the ball state `z`, in balls.
-pub fn jacobian_in_balls<S: Sail<N>, const N: usize>(
+pub fn jacobian_in_balls<B: EnclosureBall, S: Sail<N>, const N: usize>(
     sail: &S,
-    z: &[DdBall; N],
-) -> ([DdBall; N], [[DdBall; N]; N]) {
-    let g = |v: SVector<DualSVec<DdBall, N>, N>| {
-        let zd: [DualSVec<DdBall, N>; N] = std::array::from_fn(|i| v[i]);
+    z: &[B; N],
+) -> ([B; N], [[B; N]; N]) {
+    let g = |v: SVector<DualSVec<B, N>, N>| {
+        let zd: [DualSVec<B, N>; N] = std::array::from_fn(|i| v[i]);
         SVector::from(sail.rhs_exact(&zd))
     };
     let (f, j) = jacobian(g, &SVector::from(*z));
@@ -61,38 +122,35 @@ pub fn jacobian_in_balls<S: Sail<N>, const N: usize>(
 }
 
 /// Σ_c Y[r][c] v[c] in balls, Y exact doubles.
-fn apply(y: &DMatrix<f64>, v: &[DdBall]) -> Vec<DdBall> {
+fn apply<B: EnclosureBall>(y: &DMatrix<f64>, v: &[B]) -> Vec<B> {
     (0..v.len())
-        .map(|r| {
-            (0..v.len()).fold(DdBall::exact(0.0), |s, c| {
-                s + DdBall::exact(y[(r, c)]) * v[c]
-            })
-        })
+        .map(|r| (0..v.len()).fold(B::exact(0.0), |s, c| s + B::exact(y[(r, c)]) * v[c]))
         .collect()
 }
 
 /// The Jacobian over a ball Z = z̃ ± ρ proven to hold the equilibrium near
-/// `z` (step 1 of the module): z̃ is `z` refined by Newton steps in
-/// double-double arithmetic, then Krawczyk's test; Err where it fails.
-pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
+/// `z` (step 1 of the module): z̃ is `z` refined by
+/// [`EnclosureBall::NEWTON_STEPS`] Newton steps in the balls' arithmetic,
+/// then Krawczyk's test; Err where it fails.
+pub fn equilibrium_jacobian<B: EnclosureBall, S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
-) -> Result<[[DdBall; N]; N], ModelError> {
+) -> Result<[[B; N]; N], ModelError> {
     let y = sail.cyclic();
     let unknowns: Vec<usize> = (0..N / 2).filter(|&i| i != y).collect();
     let m = unknowns.len();
     let fails = || ModelError::NotEnclosed("Krawczyk's test fails at the equilibrium");
-    let mut centre: [DdBall; N] = std::array::from_fn(|i| DdBall::exact(z[i]));
-    let at = |centre: &[DdBall; N], rho: f64| -> [DdBall; N] {
+    let mut centre: [B; N] = std::array::from_fn(|i| B::exact(z[i]));
+    let at = |centre: &[B; N], rho: f64| -> [B; N] {
         std::array::from_fn(|i| {
             if unknowns.contains(&i) {
-                DdBall::new(centre[i].mid_dd().0, centre[i].mid_dd().1, rho)
+                centre[i].around(rho)
             } else {
                 centre[i]
             }
         })
     };
-    let residual_at = |centre: &[DdBall; N]| -> Vec<DdBall> {
+    let residual_at = |centre: &[B; N]| -> Vec<B> {
         let f = sail.rhs_exact(centre);
         unknowns.iter().map(|&u| f[N / 2 + u]).collect()
     };
@@ -103,32 +161,35 @@ pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
     // Newton in double-double: each step gains about the digits a double
     // step would (|I − Y F′| is of rounding size), three reach 2⁻¹⁰⁶.
     let mut residual = residual_at(&centre);
-    for _ in 0..3 {
-        if residual.iter().all(|b| *b == DdBall::exact(0.0)) {
+    for _ in 0..B::NEWTON_STEPS {
+        if residual.iter().all(|b| *b == B::exact(0.0)) {
             // F(z̃) = 0 exactly: z̃ is the equilibrium.
             return Ok(jacobian_in_balls(sail, &centre).1);
         }
         let step = apply(&y_inv, &residual);
         for (k, &u) in unknowns.iter().enumerate() {
-            centre[u] = (centre[u] - step[k]).center();
+            centre[u] = (centre[u] - step[k]).centre();
         }
         residual = residual_at(&centre);
     }
+    if residual.iter().all(|b| *b == B::exact(0.0)) {
+        return Ok(jacobian_in_balls(sail, &centre).1);
+    }
     let step = apply(&y_inv, &residual);
-    let delta = step.iter().map(DdBall::mag_upper).fold(0.0, f64::max);
+    let delta = step.iter().map(B::magnitude).fold(0.0, f64::max);
     let floor = f64::MIN_POSITIVE;
     for factor in [1.0 + 1e-6, 2.0, 16.0] {
         let rho = (delta * factor).max(floor).next_up();
         let (_, jz) = jacobian_in_balls(sail, &at(&centre, rho));
         let holds = (0..m).all(|r| {
             let spread = (0..m).fold(0.0f64, |s, c| {
-                let yj = (0..m).fold(DdBall::exact(0.0), |s, k| {
-                    s + DdBall::exact(y_inv[(r, k)]) * jz[N / 2 + unknowns[k]][unknowns[c]]
+                let yj = (0..m).fold(B::exact(0.0), |s, k| {
+                    s + B::exact(y_inv[(r, k)]) * jz[N / 2 + unknowns[k]][unknowns[c]]
                 });
-                let entry = DdBall::exact(if r == c { 1.0 } else { 0.0 }) - yj;
-                (s + (entry.mag_upper() * rho).next_up()).next_up()
+                let entry = B::exact(if r == c { 1.0 } else { 0.0 }) - yj;
+                (s + (entry.magnitude() * rho).next_up()).next_up()
             });
-            (step[r].mag_upper() + spread).next_up() <= rho
+            (step[r].magnitude() + spread).next_up() <= rho
         });
         if holds {
             return Ok(jz);
@@ -139,12 +200,13 @@ pub fn equilibrium_jacobian<S: Sail<N>, const N: usize>(
 
 /// Balls holding the exact coefficients of the monic non-trivial factor of
 /// det(λI − J*) (descending, as [`crate::linearise::Linearisation::char_poly`]),
-/// from the Newton equilibrium `z` (steps 1–3 of the module).
-pub fn char_poly_enclosure<S: Sail<N>, const N: usize>(
+/// from the Newton equilibrium `z` (steps 1–3 of the module), in the
+/// arithmetic `B`.
+pub fn char_poly_enclosure<B: EnclosureBall, S: Sail<N>, const N: usize>(
     sail: &S,
     z: &[f64; N],
-) -> Result<Vec<DdBall>, ModelError> {
-    let j = equilibrium_jacobian(sail, z)?;
+) -> Result<Vec<B>, ModelError> {
+    let j = equilibrium_jacobian::<B, S, N>(sail, z)?;
     let (y, vy) = (sail.cyclic(), N / 2 + sail.cyclic());
     check_cyclic(&j, y, vy)?;
     let reduced = without_cyclic(&j, y, vy);
@@ -157,10 +219,10 @@ pub fn char_poly_enclosure<S: Sail<N>, const N: usize>(
 
 /// Upper bounds on |c̃_k − c_k| for floating coefficients `c` of the
 /// polynomial the balls `enclosure` hold (same length).
-pub fn coefficient_errors(c: &[f64], enclosure: &[DdBall]) -> Vec<f64> {
+pub fn coefficient_errors<B: EnclosureBall>(c: &[f64], enclosure: &[B]) -> Vec<f64> {
     c.iter()
         .zip(enclosure)
-        .map(|(&x, b)| b.distance_bound(x))
+        .map(|(&x, b)| b.distance_to(x))
         .collect()
 }
 
@@ -180,7 +242,7 @@ mod tests {
         let mm = MmSail(MmSpec::default().resolve().unwrap());
         let lin = linearise(&mm).unwrap();
         let z: [f64; 8] = std::array::from_fn(|i| lin.equilibrium.state[i]);
-        let balls = char_poly_enclosure(&mm, &z).unwrap();
+        let balls: Vec<DdBall> = char_poly_enclosure(&mm, &z).unwrap();
         let closed = mm.closed_form_char_poly();
         for ((b, &ad), &cf) in balls.iter().zip(&lin.char_poly).zip(&closed) {
             // The closed form is a few roundings from the exact value; the
@@ -195,7 +257,7 @@ mod tests {
         let ma = MaSail(DEFAULT);
         let lin = linearise(&ma).unwrap();
         let z: [f64; 8] = std::array::from_fn(|i| lin.equilibrium.state[i]);
-        let balls = char_poly_enclosure(&ma, &z).unwrap();
+        let balls: Vec<DdBall> = char_poly_enclosure(&ma, &z).unwrap();
         for (b, &ad) in balls.iter().zip(&lin.char_poly) {
             assert!(
                 b.distance_bound(ad) <= 1e-13 * b.mid().abs().max(1.0),
@@ -205,6 +267,36 @@ mod tests {
         }
         let errors = coefficient_errors(&lin.char_poly, &balls);
         assert!(errors.iter().zip(&balls).all(|(e, b)| *e >= b.rad()));
+    }
+
+    /// MM's closed form in balls ([`crate::mm::lambda_enclosure`]) and the
+    /// enclosure through the Jacobian of the equations both hold the exact
+    /// coefficients, so they meet, at random parameters, to about 1e-24 of
+    /// the coefficients: the closed form is the equations' polynomial to
+    /// that many digits (a wrong term, even one of 1e-16, would part them).
+    #[test]
+    fn mms_closed_form_in_balls_meets_the_enclosure_of_its_equations() {
+        use crate::mm::{lambda_enclosure, phi_min, MmParams};
+        let mut s = sailstab_testkit::Stream::new(41);
+        let mut widest = 0.0f64;
+        for _ in 0..40 {
+            let (d, e) = (0.5 * s.unit(), 0.05 + 0.9 * s.unit());
+            let phi = phi_min(d, e) * (0.8 + 0.5 * s.unit()).min(1.9);
+            let phi = phi.min(1.5);
+            let p = MmParams::new(d, e, phi, 0.02 * s.unit(), 0.1 * s.unit()).unwrap();
+            let mm = MmSail(p);
+            let lin = linearise(&mm).unwrap();
+            let z: [f64; 8] = std::array::from_fn(|i| lin.equilibrium.state[i]);
+            let through_jacobian: Vec<DdBall> = char_poly_enclosure(&mm, &z).unwrap();
+            let closed = lambda_enclosure::<DdBall>(&p);
+            for (i, b) in through_jacobian[1..].iter().rev().enumerate() {
+                let apart = (*b - closed[i]).mag_lower();
+                assert_eq!(apart, 0.0, "Λ{i}: {b} and {} are disjoint", closed[i]);
+                let scale = b.mid().abs().max(1e-300);
+                widest = widest.max(b.rad().max(closed[i].rad()) / scale);
+            }
+        }
+        assert!(widest <= 1e-24, "radius {widest:e} of the coefficient");
     }
 
     /// A design's enclosure (unfolded reference route) holds the compiled

@@ -10,7 +10,7 @@ use crate::error::{in_range, ParamError, StateError};
 use crate::params::{Value, HALF_PI};
 use crate::sail::{c, check_finite, Sail, Scalar};
 use serde::Serialize;
-use std::ops::{Div, Mul};
+use std::ops::{Add, Div, Mul, Sub};
 
 /// Validated parameters of the MM sail (non-dimensional).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
@@ -172,25 +172,52 @@ pub fn lambda_printed(p: &MmParams) -> [f64; 6] {
 
 /// [`lambda_printed`] as a generic function of k and Γ.
 pub fn lambda_printed_at<D: Scalar>(p: &MmParams, k: D, g: D) -> [D; 6] {
-    let MmParams {
-        delta0: d,
-        epsilon: e,
-        phi,
-        ..
-    } = *p;
+    lambda_printed_in(p.delta0, p.epsilon, p.phi, k, g)
+}
+
+/// Balls holding the first-principles Λ₀…Λ₅ ([`lambda`]) of the parameters
+/// as the doubles they are: the closed form evaluated in ball arithmetic
+/// `B` (every rounding, sin φ and cos φ included, in the radii; double
+/// balls [`sailstab_poly::ball::Ball`] to about 1e-15 of the coefficients,
+/// double-double balls [`sailstab_poly::ball::dd::DdBall`] to about
+/// 1e-30). The closed form is the
+/// exact polynomial of Eq. `eq:equations_of_motion_mm` (SymPy:
+/// `tools/derivations/mm_char_poly.py`; the tests hold these balls to the
+/// enclosure of the equations themselves through their Jacobian), so the
+/// balls hold the exact coefficients: a bound for any route's floating
+/// coefficients in a few µs, against 0.14 ms through the Jacobian.
+pub fn lambda_enclosure<B: Scalar>(p: &MmParams) -> [B; 6] {
+    let [d, e, phi, k, g] = [p.delta0, p.epsilon, p.phi, p.k, p.gamma].map(c::<B>);
+    let mut l = lambda_printed_in(d, e, phi, k, g);
+    l[5] = g * (c::<B>(2.0) / (e * (c::<B>(1.0) - e)));
+    l
+}
+
+/// Eq. `eq:app:eom_coefficiences_mm`, k and Γ in the scalar `D`, the other
+/// parameters in `K` (doubles: the operations of [`lambda_printed`] one for
+/// one; balls: every rounding covered), the common factors computed once.
+fn lambda_printed_in<D, K>(d: K, e: K, phi: K, k: D, g: D) -> [D; 6]
+where
+    K: Scalar,
+    D: Scalar + Add<K, Output = D> + Sub<K, Output = D> + Mul<K, Output = D> + Div<K, Output = D>,
+{
+    let one = c::<K>(1.0);
     let (s, co) = phi.sin_cos();
     let c2 = co * co;
     let c4 = c2 * c2;
     let c6 = c4 * c2;
-    let den = e * (1.0 - e) * (1.0 - e);
+    let rest = one - e;
+    let den = e * rest * rest;
+    let d1 = one + d;
+    let even = d1 * 16.0 * c6 / den;
+    let odd = (c::<K>(2.0) + d - e) * 8.0 * c2 * s / den;
     [
-        (k - (1.0 + d) * e * e * c2 * s) * (16.0 * (1.0 + d) * c6 / den),
-        g * (16.0 * (1.0 + d) * c6 / den),
-        k * (8.0 * (2.0 + d - e) * c2 * s / den)
-            + 8.0 * (1.0 + d) * c4 * ((1.0 + d * e) * c2 - (1.0 + d) * e) / ((1.0 - e) * (1.0 - e)),
-        g * (8.0 * (2.0 + d - e) * c2 * s / den),
-        (k * 2.0 + 4.0 * (2.0 + d) * e * c2 * s) / (e * (1.0 - e)),
-        g * (2.0 / (1.0 - e)),
+        (k - d1 * e * e * c2 * s) * even,
+        g * even,
+        k * odd + d1 * 8.0 * c4 * ((one + d * e) * c2 - d1 * e) / (rest * rest),
+        g * odd,
+        (k * 2.0 + (c::<K>(2.0) + d) * 4.0 * e * c2 * s) / (e * rest),
+        g * (c::<K>(2.0) / rest),
     ]
 }
 

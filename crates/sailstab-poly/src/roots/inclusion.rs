@@ -64,14 +64,15 @@ pub fn reference_radii(p: &Poly, z: &[Complex64]) -> Vec<f64> {
 /// first-order perturbation ([`rouche_radius`]); the smaller is kept.
 /// Before widening, p's own radii are recomputed from |p(z_k)| in
 /// double-double balls ([`residual_upper`]): the double Horner's rounding
-/// bound would otherwise dominate them. Every step rounds upwards.
-pub fn widen_for_errors(p: &Poly, z: &[Complex64], r: &mut [f64]) {
+/// bound would otherwise dominate them. Both refinements only where
+/// `tight`. Every step rounds upwards.
+pub fn widen_for_errors(p: &Poly, z: &[Complex64], r: &mut [f64], tight: bool) {
     let Some(e) = p.errors() else {
         return;
     };
     let n = z.len();
     let a0 = p.coeffs()[0].abs();
-    for k in 0..n {
+    for k in (0..n).filter(|_| tight) {
         let tight = n as f64 * residual_upper(p.coeffs(), z[k])
             / (a0 * distance_product_lower(z, k))
             * (1.0 + gamma(4));
@@ -82,9 +83,10 @@ pub fn widen_for_errors(p: &Poly, z: &[Complex64], r: &mut [f64]) {
     let lead = ((a0 - e[0]) * (1.0 - gamma(1))).max(0.0);
     let scale = (a0 / lead * (1.0 + gamma(2))).next_up();
     let base = r.to_vec();
-    let disjoint = (0..n).all(|k| {
-        (0..k).all(|j| abs(z[k] - z[j]) * (1.0 - gamma(2)) > (base[k] + base[j]).next_up())
-    });
+    let disjoint = tight
+        && (0..n).all(|k| {
+            (0..k).all(|j| abs(z[k] - z[j]) * (1.0 - gamma(2)) > (base[k] + base[j]).next_up())
+        });
     for k in 0..n {
         let x = abs(z[k]) * (1.0 + gamma(2));
         let extra = n as f64 * perturbation(e, x) / (lead * distance_product_lower(z, k))

@@ -141,7 +141,7 @@ pub fn find_roots_from(
         Kernel::Reference => inclusion::reference_radii(q, &z),
         Kernel::Auto => inclusion_radii(q, &z),
     };
-    inclusion::widen_for_errors(q, &z, &mut r);
+    inclusion::widen_for_errors(q, &z, &mut r, params.tight_radii);
     let mut roots = finish(q, zeros, &z, &mut r, method, iterations)?;
     if zeros > 0
         && p.errors()

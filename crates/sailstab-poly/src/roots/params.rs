@@ -28,6 +28,15 @@ pub struct RootParams {
     pub max_iterations: usize,
     /// The implementation.
     pub kernel: Kernel,
+    /// For a polynomial with coefficient errors ([`crate::poly::Poly::with_errors`]):
+    /// whether its own radii are recomputed from a residual in
+    /// double-double before they are widened, and Rouché's radius tried
+    /// beside the widened one (tight: about 1e-16 of the roots, some
+    /// 50 µs for degree 6), or the radii kept from the double Horner's
+    /// rounding bound and widened by Weierstrass–Gerschgorin's bound alone
+    /// (about 1e-14 of the roots, enough where no disc comes near the
+    /// question asked). Both are guaranteed.
+    pub tight_radii: bool,
 }
 
 impl Default for RootParams {
@@ -35,6 +44,7 @@ impl Default for RootParams {
         RootParams {
             max_iterations: 200,
             kernel: Kernel::Auto,
+            tight_radii: true,
         }
     }
 }
