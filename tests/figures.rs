@@ -34,6 +34,32 @@ fn without_contour(d: Drawn) -> Drawn {
     }
 }
 
+/// A time figure's samples alone: the live route also draws each curve
+/// from the run's ranges between samples, which a file does not hold. The
+/// live figure must have them.
+fn without_bins(d: Drawn) -> Drawn {
+    match d {
+        Drawn::Panels(mut f) => {
+            for c in f.panels.iter_mut().flat_map(|p| p.curves.iter_mut()) {
+                c.bins = None;
+            }
+            Drawn::Panels(f)
+        }
+        other => other,
+    }
+}
+
+fn live_bins(d: &Drawn) -> bool {
+    match d {
+        Drawn::Panels(f) => f
+            .panels
+            .iter()
+            .flat_map(|p| &p.curves)
+            .all(|c| c.bins.is_some()),
+        _ => false,
+    }
+}
+
 fn drawn(kind: &str, args: &[&str]) -> Drawn {
     let mut all = vec!["sailstab", "plot", kind];
     all.extend_from_slice(args);
@@ -256,9 +282,11 @@ fn time_and_heat_from_the_series_file_are_the_live_figures() {
         let f = p(&dir, name);
         write(&["simulate"], SIM, &f);
         for kind in ["time", "heat"] {
+            let live = drawn(kind, SIM);
+            assert!(live_bins(&live), "{kind}: the live curves have their bins");
             assert_eq!(
                 drawn(kind, &["--input", &f]),
-                drawn(kind, SIM),
+                without_bins(live),
                 "{kind} {name}"
             );
         }
@@ -275,7 +303,10 @@ fn time_and_heat_from_the_series_file_are_the_live_figures() {
     ];
     let f = p(&dir, "pendulum.csv");
     write(&["simulate"], &pendulum, &f);
-    assert_eq!(drawn("time", &["--input", &f]), drawn("time", &pendulum));
+    assert_eq!(
+        drawn("time", &["--input", &f]),
+        without_bins(drawn("time", &pendulum))
+    );
 }
 
 const ENS: &[&str] = &[
@@ -416,4 +447,54 @@ fn an_optimum_is_marked_where_optimize_put_it_live_and_from_a_file() {
     let r = sailstab(&args);
     r.assert_refused(2, &args);
     assert!(r.stderr.contains("has no value of"), "{}", r.stderr);
+}
+
+#[test]
+fn a_live_time_figure_draws_the_run_between_its_samples() {
+    // 200 samples over 1000 time units alias the oscillations (periods of
+    // 4–10): the sampled |ẋ| peak falls short of the run's, which the
+    // summary locates on the dense output. The live figure's bins hold the
+    // run's own peak, and nothing beyond it.
+    let args = [
+        "--preset",
+        "fig4",
+        "--init",
+        "x=0.5",
+        "--init",
+        "theta=0.35",
+        "--init",
+        "vx=0.15",
+        "--init",
+        "vtheta=0.15",
+        "--samples",
+        "200",
+    ];
+    let Drawn::Panels(f) = drawn("time", &args) else {
+        panic!("not a time figure")
+    };
+    let mut sim = vec!["simulate", "--json"];
+    sim.extend_from_slice(&args);
+    let doc = sailstab(&sim).json();
+    let peak = doc["peaks"]["vx"]["value"].as_f64().unwrap();
+    let curve = f
+        .panels
+        .iter()
+        .flat_map(|p| &p.curves)
+        .find(|c| c.label == "vx")
+        .unwrap();
+    let bins = curve.bins.as_ref().unwrap();
+    let drawn_peak = bins
+        .lo
+        .iter()
+        .chain(&bins.hi)
+        .fold(0.0_f64, |m, v| m.max(v.abs()));
+    let sampled_peak = curve.y.iter().fold(0.0_f64, |m, v| m.max(v.abs()));
+    assert!(
+        (drawn_peak - peak).abs() <= 1e-9 * peak,
+        "bins {drawn_peak}, the run's peak {peak}"
+    );
+    assert!(
+        sampled_peak < 0.99 * peak,
+        "the samples alias ({sampled_peak} against {peak}), so the check bites"
+    );
 }

@@ -46,8 +46,10 @@ fn svg_texts(s: &str) -> Vec<String> {
         .collect()
 }
 
-/// An SVG with each of `texts` as (part of) a text element, and at least
-/// `lines` polylines or paths.
+/// An SVG with each of `texts` as (part of) a text element or of the text
+/// elements read in order (a typeset label is one per run: "k/k" then
+/// "min" for k/k_min, read "k/kmin"), and at least `lines` polylines or
+/// paths.
 fn check_svg(path: &str, texts: &[&str], lines: usize) -> String {
     let s = std::fs::read_to_string(path).unwrap();
     assert!(
@@ -55,8 +57,13 @@ fn check_svg(path: &str, texts: &[&str], lines: usize) -> String {
         "{path}"
     );
     let found = svg_texts(&s);
+    let squeeze = |t: &str| t.split_whitespace().collect::<String>();
+    let read = squeeze(&found.concat());
     for t in texts {
-        assert!(found.iter().any(|f| f.contains(t)), "{path}: no text '{t}'");
+        assert!(
+            found.iter().any(|f| f.contains(t)) || read.contains(&squeeze(t)),
+            "{path}: no text '{t}'"
+        );
     }
     let n = s.matches("<polyline").count() + s.matches("<path").count();
     assert!(n >= lines, "{path}: {n} lines, expected at least {lines}");
@@ -136,20 +143,20 @@ fn every_kind_draws_svg_and_png_live() {
             "map",
             MAP,
             &[
-                "φ/φ_min",
-                "k/k_min",
+                "φ/φmin",
+                "k/kmin",
                 "max Re λ",
-                "φ_min (printed)",
-                "k_min (printed)",
+                "φₘᵢₙ (printed)",
+                "kₘᵢₙ (printed)",
             ][..],
             2,
         ),
         ("time", SIM, &["θ", "dx/dt", "dξ/dt", "t"][..], 8),
-        ("heat", SIM, &["r_H = W_Γ/E_L", "W_Γ"][..], 2),
+        ("heat", SIM, &["rH = WΓ/EL", "WΓ"][..], 2),
         (
             "ensemble",
             ENS,
-            &["Δt x", "max r_H", "W_Γ", "Γ: 0.01 … 0.1", "index"][..],
+            &["Δtx", "max rH", "WΓ", "Γ: 0.01 … 0.1", "index"][..],
             8,
         ),
     ] {
@@ -237,7 +244,7 @@ fn every_kind_draws_from_files() {
         "--output",
         &p(&dir, "heat.svg"),
     ]);
-    check_svg(&p(&dir, "heat.svg"), &["W_Γ"], 2);
+    check_svg(&p(&dir, "heat.svg"), &["WΓ"], 2);
     let e = p(&dir, "e.json");
     let mut a = vec!["ensemble"];
     a.extend_from_slice(ENS);

@@ -15,7 +15,7 @@ use sailstab_app::ensemble::{ensemble, EnsembleDocument, EnsembleRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::{map, MapDocument, MapRequest};
 use sailstab_app::optimize::{OptimizeDocument, Sense};
-use sailstab_app::simulate::{simulate, Series};
+use sailstab_app::simulate::{simulate, Band, Series};
 use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
 use sailstab_app::units::{si_factor, symbol_in, symbols};
@@ -23,7 +23,7 @@ use sailstab_model::any::{AnySail, ParamValues};
 use sailstab_plot::boxes::{BoxFigure, BoxStat};
 use sailstab_plot::eig::{Branch, EigColumn, EigFigure, Event};
 use sailstab_plot::map::{Boundary, MapFigure, Mark as MapMark};
-use sailstab_plot::series::{Curve, Panel, PanelsFigure};
+use sailstab_plot::series::{Bins, Curve, Panel, PanelsFigure};
 use sailstab_plot::{render, Figure, Frame, ImageFormat, PlotError};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -620,6 +620,9 @@ pub fn optimum_mark(doc: &OptimizeDocument, x: &str, y: &str) -> Result<MapMark,
 
 /// The default number of points per axis of `plot map`.
 const MAP_POINTS: usize = 201;
+/// Time bins of a live run's ranges: several per pixel column at any
+/// width up to 4000 pixels.
+const BANDS: usize = 8192;
 
 fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
     let named = |x: &crate::args::XAxis, y: &crate::args::YAxis| x.named() || y.named();
@@ -759,34 +762,55 @@ fn pretty(name: &str) -> String {
     }
 }
 
-/// Fig. 4 (`heat`: Fig. 5) from a time series; `t_s`: SI units, t in s and
-/// velocities per s.
+/// Fig. 4 (`heat`: Fig. 5) from a time series and, where the run gives
+/// them, its quantities' ranges in fine time bins (`bands`, by column name;
+/// each curve is then drawn from the run itself, not its samples); `si`:
+/// SI units from the time, length and energy units (s, m, J): t in s,
+/// lengths in m, velocities per s and W_Γ in J.
 pub fn time_figure(
     series: &Series,
+    bands: &[(String, Band)],
     heat: bool,
-    t_s: Option<f64>,
+    si: Option<(f64, f64, f64)>,
 ) -> Result<PanelsFigure, AppError> {
+    let t_s = si.map(|s| s.0);
+    let l_s = si.map_or(1.0, |s| s.1);
     let scale = t_s.unwrap_or(1.0);
     let x: Vec<f64> = series.t.iter().map(|t| t * scale).collect();
+    // `name`'s bins, its values times `f`.
+    let bins = |name: &str, f: f64| {
+        let (_, b) = bands.iter().find(|(n, _)| n == name)?;
+        Some(Bins {
+            x0: b.t0 * scale,
+            x1: b.t1 * scale,
+            lo: b.lo.iter().map(|v| v * f).collect(),
+            hi: b.hi.iter().map(|v| v * f).collect(),
+        })
+    };
     let x_label = if t_s.is_some() { "t (s)" } else { "t" }.to_string();
     if heat {
         let e = series.energies.as_ref().ok_or_else(|| {
             AppError::Usage("no heat in this run: the model defines no dissipated power".into())
         })?;
-        let panel = |label: &str, curve: &str, y: &[f64]| Panel {
+        let panel = |label: &str, curve: &str, y: &[f64], column: &str, f: f64| Panel {
             y_label: label.into(),
             curves: vec![Curve {
                 label: curve.into(),
-                y: y.to_vec(),
+                y: y.iter().map(|v| v * f).collect(),
+                bins: bins(column, f),
             }],
+        };
+        let (joule, w_label) = match si {
+            Some((_, _, e)) => (e, "W_Γ (J)"),
+            None => (1.0, "W_Γ"),
         };
         return Ok(PanelsFigure {
             x,
             x_label,
             log_x: false,
             panels: vec![
-                panel("r_H = W_Γ/E_L", "r_H", &e.r_h),
-                panel("W_Γ", "W_Γ", &e.w_gamma),
+                panel("r_H = W_Γ/E_L", "r_H", &e.r_h, "r_H", 1.0),
+                panel(w_label, "W_Γ", &e.w_gamma, "W_gamma", joule),
             ],
             columns: 1,
         });
@@ -805,14 +829,19 @@ pub fn time_figure(
         };
         format!("{} ({u})", pretty(name))
     };
-    let column = |name: &str| -> Option<Vec<f64>> {
-        let c = series.get(name)?;
-        let f = if name.starts_with('v') {
-            1.0 / scale
+    let factor = |name: &str| {
+        let is_angle = matches!(name.trim_start_matches('v'), "theta" | "alpha");
+        let per_s = name.starts_with('v') && name.len() > 1;
+        let length = if is_angle { 1.0 } else { l_s };
+        if per_s {
+            length / scale
         } else {
-            1.0
-        };
-        Some(c.iter().map(|v| v * f).collect())
+            length
+        }
+    };
+    let column = |name: &str| -> Option<Vec<f64>> {
+        let f = factor(name);
+        Some(series.get(name)?.iter().map(|v| v * f).collect())
     };
     // q on the left, q̇ on the right, one row per coordinate.
     let mut panels = Vec::new();
@@ -824,6 +853,7 @@ pub fn time_figure(
                     curves: vec![Curve {
                         label: name.clone(),
                         y,
+                        bins: bins(&name, factor(&name)),
                     }],
                 });
             }
@@ -845,17 +875,30 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
             file_brings_its_own(a.run.named(), "time series")?;
             let series = series_from_file(path)?;
             Ok((
-                time_figure(&series, heat, None)?,
-                format!("from {}", path.display()),
+                time_figure(&series, &[], heat, None)?,
+                format!(
+                    "from {} (sampled: {} samples joined by straight lines)",
+                    path.display(),
+                    series.t.len()
+                ),
             ))
         }
         None => {
-            let r = a.run.request()?;
+            let mut r = a.run.request()?;
+            r.bands = BANDS;
             let doc = simulate(&r)?;
-            let t_s = a.dimensional.then(|| r.resolved.si_scales().t_s);
+            let si = a.dimensional.then(|| {
+                let u = r.resolved.si_scales();
+                (u.t_s, u.l_s, u.m_s * u.l_s * u.l_s / (u.t_s * u.t_s))
+            });
             let init: Vec<String> = a.run.init.iter().map(|(n, v)| format!("{n}={v}")).collect();
+            let units = if si.is_some() {
+                "SI units from Appendix C's nominal sail"
+            } else {
+                "non-dimensional (Appendix C scales)"
+            };
             let caption = format!(
-                "{}; start: equilibrium + ({}); {}; sailstab plot {what}",
+                "{}; start: equilibrium + ({}); {}; {units}; sailstab plot {what}",
                 describe(&doc.model, &doc.params, &symbols(&r.resolved), &[]),
                 if init.is_empty() {
                     "no offset".into()
@@ -864,7 +907,7 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
                 },
                 doc.outcome.name(),
             );
-            Ok((time_figure(&doc.series, heat, t_s)?, caption))
+            Ok((time_figure(&doc.series, &doc.bands, heat, si)?, caption))
         }
     }
 }
@@ -878,11 +921,11 @@ pub fn series_from_file(path: &Path) -> Result<Series, AppError> {
 
 fn quantity_label(q: &str) -> String {
     match q {
-        "dt_x" => "Δt x".into(),
-        "dt_vx" => "Δt dx/dt".into(),
-        "dt_theta" => "Δt θ".into(),
-        "dt_vtheta" => "Δt dθ/dt".into(),
-        "dt_r_H" => "Δt r_H".into(),
+        "dt_x" => "Δt_x".into(),
+        "dt_vx" => "Δt_{dx/dt}".into(),
+        "dt_theta" => "Δt_θ".into(),
+        "dt_vtheta" => "Δt_{dθ/dt}".into(),
+        "dt_r_H" => "Δt_{r_H}".into(),
         "r_H_max" => "max r_H".into(),
         "r_H_final" => "r_H(T)".into(),
         "W_gamma" => "W_Γ".into(),

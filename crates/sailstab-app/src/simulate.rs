@@ -29,6 +29,7 @@ use sailstab_model::any::{AnySail, ParamValues, SiScales};
 use sailstab_sim::damping::{DampingTime, Peak};
 use sailstab_sim::dop853::{Dop853Params, Outcome, OutcomeKind};
 use sailstab_sim::ensemble::check_horizon;
+pub use sailstab_sim::envelope::Band;
 use sailstab_sim::sail::{offsets_by_name, simulate_until as run_simulation, Trajectory};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -78,6 +79,9 @@ pub struct SimulateRequest {
     pub t_end: f64,
     pub params: Dop853Params,
     pub samples: usize,
+    /// Time bins of each quantity's range from the dense output (a
+    /// figure's pixel columns gather them); 0 (the default) for none.
+    pub bands: usize,
 }
 
 impl SimulateRequest {
@@ -132,6 +136,7 @@ impl SimulateRequest {
             t_end,
             params,
             samples,
+            bands: 0,
         })
     }
 }
@@ -418,6 +423,10 @@ pub struct SimulateDocument {
     pub acceleration_y: Option<AccelerationY>,
     #[serde(skip)]
     pub series: Series,
+    /// Each quantity's range in the request's time bins (none unless asked
+    /// for): the run's own values between the samples.
+    #[serde(skip)]
+    pub bands: Vec<(String, Band)>,
 }
 
 /// Runs the request.
@@ -432,7 +441,14 @@ pub fn simulate_until(
     work: &crate::work::Work,
 ) -> Result<SimulateDocument, AppError> {
     let stop = Some(work.cancel);
-    let run = run_simulation(&r.resolved, &r.offsets, r.t_end, &r.params, r.samples, stop)?;
+    let run = run_simulation(
+        &r.resolved,
+        &r.offsets,
+        r.t_end,
+        &r.params,
+        (r.samples, r.bands),
+        stop,
+    )?;
     if run.outcome.kind() == OutcomeKind::Interrupted {
         return Err(AppError::Cancelled);
     }
@@ -517,6 +533,7 @@ fn document(r: &SimulateRequest, run: Trajectory) -> SimulateDocument {
         }),
         acceleration_y,
         series: Series::of(&run),
+        bands: run.bands.clone(),
     }
 }
 

@@ -62,7 +62,6 @@ impl Figure for BoxFigure {
         self.validate()?;
         let panels = area.split_evenly((self.rows.len(), self.columns.len()));
         let ticks = (FONT, 12).into_font();
-        let label = (FONT, 14).into_font();
         let n_max = self
             .cells
             .iter()
@@ -105,19 +104,21 @@ impl Figure for BoxFigure {
                     .map_err(PlotError::draw)?;
                 let mut mesh = chart.configure_mesh();
                 mesh.label_style(ticks.clone())
-                    .axis_desc_style(label.clone())
                     .x_labels(n_max)
                     .x_label_formatter(&|v| format!("{}", v.round() as i64))
                     .y_labels(5)
                     .light_line_style(WHITE)
                     .bold_line_style(BLACK.mix(0.08));
-                if first_col {
-                    mesh.y_desc(&self.rows[r]);
-                }
-                if last_row {
-                    mesh.x_desc("index");
-                }
                 mesh.draw().map_err(PlotError::draw)?;
+                crate::text::axis_labels(
+                    cell,
+                    &chart.plotting_area().get_pixel_range(),
+                    (
+                        last_row.then_some("index"),
+                        first_col.then_some(self.rows[r].as_str()),
+                    ),
+                    (56, 26),
+                )?;
                 let colour = PALETTE[c % PALETTE.len()];
                 for b in boxes {
                     let x = b.index as f64;

@@ -157,32 +157,37 @@ impl Figure for EigFigure {
             let pad = 0.05 * (im_hi - im_lo);
             let im_range = (im_lo - pad)..(im_hi + pad);
             let title = TextStyle::from((FONT, 17).into_font());
-            let label = (FONT, 15).into_font();
             let ticks = (FONT, 13).into_font();
             // Top: real parts.
             let mut chart = ChartBuilder::on(&top)
-                .caption(&c.title, title.clone())
+                .caption(crate::text::unicode(&c.title), title.clone())
                 .margin(8)
+                .margin_right(18)
                 .x_label_area_size(22)
                 .y_label_area_size(62)
                 .build_cartesian_2d(crate::series::XAxis::new(x0, x1, self.log_x), re_axis)
                 .map_err(PlotError::draw)?;
             chart
                 .configure_mesh()
-                .y_desc(&self.re_label)
-                .axis_desc_style(label.clone())
                 .label_style(ticks.clone())
                 .x_label_formatter(&|_| String::new())
                 .light_line_style(WHITE)
                 .bold_line_style(BLACK.mix(0.08))
                 .draw()
                 .map_err(PlotError::draw)?;
+            crate::text::axis_labels(
+                &top,
+                &chart.plotting_area().get_pixel_range(),
+                (None, Some(&self.re_label)),
+                (52, 0),
+            )?;
             draw_events(&mut chart, c, (re_axis.lo, re_axis.hi))?;
             draw_pairs(&mut chart, c, |b| &b.re, true)?;
             crate::legend(&mut chart, SeriesLabelPosition::LowerLeft, ticks.clone())?;
             // Bottom: imaginary parts.
             let mut chart = ChartBuilder::on(&bottom)
                 .margin(8)
+                .margin_right(18)
                 .x_label_area_size(44)
                 .y_label_area_size(62)
                 .build_cartesian_2d(
@@ -192,15 +197,18 @@ impl Figure for EigFigure {
                 .map_err(PlotError::draw)?;
             chart
                 .configure_mesh()
-                .x_desc(&self.x_label)
-                .y_desc(&self.im_label)
-                .axis_desc_style(label.clone())
                 .label_style(ticks.clone())
                 .y_label_formatter(&|v| tick(*v))
                 .light_line_style(WHITE)
                 .bold_line_style(BLACK.mix(0.08))
                 .draw()
                 .map_err(PlotError::draw)?;
+            crate::text::axis_labels(
+                &bottom,
+                &chart.plotting_area().get_pixel_range(),
+                (Some(&self.x_label), Some(&self.im_label)),
+                (52, 34),
+            )?;
             draw_events(&mut chart, c, (im_range.start, im_range.end))?;
             draw_pairs(&mut chart, c, |b| &b.im, false)?;
         }
@@ -239,13 +247,15 @@ fn draw_pairs<DB: DrawingBackend, Y: Ranged<ValueType = f64>>(
                 .map_err(PlotError::draw)?;
                 if legend && m == 0 && r == 0 {
                     let dash = k % 3;
-                    series.label(name.clone()).legend(move |(x, y)| {
-                        let s = colour.stroke_width(2);
-                        match dash {
-                            0 => PathElement::new(vec![(x, y), (x + 22, y)], s),
-                            _ => PathElement::new(vec![(x, y), (x + 8, y)], s),
-                        }
-                    });
+                    series
+                        .label(crate::text::unicode(&name))
+                        .legend(move |(x, y)| {
+                            let s = colour.stroke_width(2);
+                            match dash {
+                                0 => PathElement::new(vec![(x, y), (x + 22, y)], s),
+                                _ => PathElement::new(vec![(x, y), (x + 8, y)], s),
+                            }
+                        });
                 }
             }
         }

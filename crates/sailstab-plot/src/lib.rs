@@ -10,6 +10,7 @@ pub mod eig;
 pub mod map;
 pub mod series;
 pub mod symlog;
+pub mod text;
 
 use plotters::prelude::*;
 use std::sync::OnceLock;
@@ -131,20 +132,63 @@ fn draw_framed<DB: DrawingBackend>(
     figure: &impl Figure,
 ) -> Result<(), PlotError> {
     root.fill(&WHITE).map_err(PlotError::draw)?;
-    let (body, foot) = root.split_vertically(frame.height.saturating_sub(26));
+    let style = TextStyle::from((FONT, 14).into_font()).color(&RGBColor(64, 64, 64));
+    let lines = wrap(&frame.caption, frame.width.saturating_sub(24), |t| {
+        root.estimate_text_size(t, &style).map_or(0, |s| s.0)
+    });
+    let (body, foot) =
+        root.split_vertically(frame.height.saturating_sub(8 + 18 * lines.len() as u32));
     figure.draw(&body)?;
-    caption(&foot, &frame.caption)?;
+    for (k, line) in lines.iter().enumerate() {
+        foot.draw_text(line, &style, (12, 4 + 18 * k as i32))
+            .map_err(PlotError::draw)?;
+    }
     root.present().map_err(PlotError::draw)
 }
 
-fn caption<DB: DrawingBackend>(
-    area: &DrawingArea<DB, plotters::coord::Shift>,
-    text: &str,
-) -> Result<(), PlotError> {
-    let grey = RGBColor(64, 64, 64);
-    let style = TextStyle::from((FONT, 14).into_font()).color(&grey);
-    area.draw_text(text, &style, (12, 6))
-        .map_err(PlotError::draw)
+/// `text` in lines no wider than `width` pixels (by `measure`), broken
+/// after "; " or ", " where it can be, else after a space; a word wider
+/// than the line stands alone.
+pub fn wrap(text: &str, width: u32, measure: impl Fn(&str) -> u32) -> Vec<String> {
+    let mut pieces: Vec<&str> = Vec::new();
+    let mut start = 0;
+    for (i, c) in text.char_indices() {
+        if c == ' ' {
+            pieces.push(&text[start..=i]);
+            start = i + 1;
+        }
+    }
+    pieces.push(&text[start..]);
+    let mut lines: Vec<String> = Vec::new();
+    let mut line = String::new();
+    for p in pieces {
+        let candidate = format!("{line}{p}");
+        if !line.is_empty() && measure(candidate.trim_end()) > width {
+            // Break at the last "; " or ", " of the line if it has one.
+            let cut = line
+                .rfind("; ")
+                .or_else(|| line.rfind(", "))
+                .map(|k| k + 2)
+                .filter(|k| *k < line.len());
+            match cut {
+                Some(k) => {
+                    let rest = line.split_off(k);
+                    lines.push(line.trim_end().to_string());
+                    line = format!("{rest}{p}");
+                }
+                None => {
+                    lines.push(line.trim_end().to_string());
+                    line = p.to_string();
+                }
+            }
+        } else {
+            line = candidate;
+        }
+    }
+    if !line.trim().is_empty() || lines.is_empty() {
+        lines.push(line.trim_end().to_string());
+    }
+    lines
 }
 
 /// The legend of `chart`'s labelled series at `position`: a light box, as
@@ -206,7 +250,7 @@ pub(crate) fn bounds(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
 }
 
 /// A tick label: a short decimal or, for very large or small numbers,
-/// scientific notation.
+/// m×10ⁿ (2.5×10⁵), never the programmer's 2.5e5.
 pub fn tick(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
@@ -218,6 +262,36 @@ pub fn tick(v: f64) -> String {
         s.to_string()
     } else {
         let s = format!("{v:.1e}");
-        s.replace(".0e", "e")
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let m = m.strip_suffix(".0").unwrap_or(m);
+        let e: i32 = e.parse().unwrap_or(0);
+        format!("{m}×10{}", symlog::superscript(e))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{tick, wrap};
+
+    #[test]
+    fn captions_wrap_at_their_clauses() {
+        let m = |t: &str| 10 * t.chars().count() as u32;
+        let l = wrap("MM sail: a = 1, b = 2; start: x=0.5; completed", 250, m);
+        assert!(l.iter().all(|x| m(x) <= 250), "{l:?}");
+        assert_eq!(
+            l.join(" "),
+            "MM sail: a = 1, b = 2; start: x=0.5; completed"
+        );
+        assert_eq!(l[0], "MM sail: a = 1, b = 2;");
+        assert_eq!(wrap("short", 250, m), vec!["short"]);
+    }
+
+    #[test]
+    fn ticks_read_as_a_paper_prints_them() {
+        assert_eq!(tick(250_000.0), "2.5×10⁵");
+        assert_eq!(tick(-1e-5), "-1×10⁻⁵");
+        assert_eq!(tick(0.25), "0.25");
+        assert_eq!(tick(1000.0), "1000");
+        assert_eq!(tick(0.0), "0");
     }
 }

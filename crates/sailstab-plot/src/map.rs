@@ -1,12 +1,13 @@
 //! A stability map: the spectral abscissa on a grid of two parameters as a
-//! heat map in a diverging colour map centred on 0 (blue: stable, red:
-//! unstable; each side scaled to its own extreme, so a small negative
-//! abscissa beside a large positive one still shows), a colour bar, the
+//! heat map in a diverging colour map symmetric about 0 (blue: stable, red:
+//! unstable; |v| on a symmetric log scale, [`ColourScale`], so that −10⁻⁴
+//! beside +10⁻¹ still shows), a colour bar with its decades labelled, the
 //! stability boundary (the abscissa's zero contour, [`crate::contour`])
 //! and boundary curves (the printed φ_min and k_min) drawn over it.
 
-use crate::series::{nice_ticks, XAxis};
-use crate::{finite, tick, Figure, PlotError, FONT};
+use crate::series::XAxis;
+use crate::symlog::SymLog;
+use crate::{finite, Figure, PlotError, FONT};
 use plotters::coord::Shift;
 use plotters::prelude::*;
 
@@ -47,33 +48,90 @@ pub struct MapFigure {
 /// shows.
 pub const LEVELS: f64 = 64.0;
 
-/// The diverging colour of `v` for the extremes `neg` < 0 < `pos`:
-/// white at 0, deep blue at `neg`, deep red at `pos` (square-root scaled,
-/// in [`LEVELS`] steps; any v ≠ 0 at least one step away from white).
-pub fn diverging(v: f64, neg: f64, pos: f64) -> RGBColor {
-    let (t, end) = if v < 0.0 {
-        ((v / neg).clamp(0.0, 1.0), (33.0, 102.0, 172.0))
-    } else {
-        ((v / pos).clamp(0.0, 1.0), (178.0, 24.0, 43.0))
-    };
-    let t = if v == 0.0 {
-        0.0
-    } else {
-        ((t.sqrt() * LEVELS).ceil() / LEVELS).min(1.0)
-    };
-    let mix = |e: f64| (247.0 + (e - 247.0) * t).round() as u8;
-    RGBColor(mix(end.0), mix(end.1), mix(end.2))
+/// The most decades of |v| below the largest that the colour scale spans
+/// (below its threshold it is linear to 0).
+pub const DECADES: i32 = 6;
+
+/// The colour scale of a map: symmetric about 0 out to `extent` (the
+/// largest |v|), on the symmetric log scale [`SymLog`] with `threshold`
+/// a power of ten, so that its ticks are the decades ±10ᵏ and 0.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ColourScale {
+    pub extent: f64,
+    pub threshold: f64,
+}
+
+impl ColourScale {
+    /// The scale of `values` (finite ones; ±1 where all are 0): the
+    /// threshold is the decade of the smallest tenth of the non-zero |v|
+    /// (so that nine cells in ten are coloured by their decade), between
+    /// one and [`DECADES`] decades below the extent's.
+    pub fn of<'a>(values: impl IntoIterator<Item = &'a f64>) -> ColourScale {
+        let mut a: Vec<f64> = values
+            .into_iter()
+            .filter(|v| v.is_finite() && **v != 0.0)
+            .map(|v| v.abs())
+            .collect();
+        a.sort_by(f64::total_cmp);
+        let extent = a.last().copied().unwrap_or(1.0);
+        let top = extent.log10().floor() as i32;
+        let low = a
+            .get(a.len() / 10)
+            .map_or(top - 3, |q| q.log10().floor() as i32);
+        let threshold = 10f64.powi(low.clamp(top - DECADES, top - 1));
+        ColourScale { extent, threshold }
+    }
+
+    /// The colour bar's axis.
+    pub fn axis(&self) -> SymLog {
+        SymLog {
+            lo: -self.extent,
+            hi: self.extent,
+            threshold: self.threshold,
+        }
+    }
+
+    /// Where `v` lies on the scale, −1 (−extent) … 1 (extent).
+    pub fn fraction(&self, v: f64) -> f64 {
+        let a = self.axis();
+        (a.transform(v) / a.transform(self.extent)).clamp(-1.0, 1.0)
+    }
+
+    /// The value at fraction `s` ∈ [−1, 1] (the inverse of [`Self::fraction`]).
+    pub fn value(&self, s: f64) -> f64 {
+        let top = self.axis().transform(self.extent);
+        s.signum() * self.threshold * (10f64.powf(s.abs() * top) - 1.0)
+    }
+
+    /// The colour of `v`: white at 0, deep blue at −extent, deep red at
+    /// +extent, in [`LEVELS`] steps a side (any v ≠ 0 at least one step
+    /// away from white).
+    pub fn colour(&self, v: f64) -> RGBColor {
+        let f = self.fraction(v);
+        let end = if v < 0.0 {
+            (33.0, 102.0, 172.0)
+        } else {
+            (178.0, 24.0, 43.0)
+        };
+        let t = if v == 0.0 {
+            0.0
+        } else {
+            ((f.abs() * LEVELS).ceil() / LEVELS).min(1.0)
+        };
+        let mix = |e: f64| (247.0 + (e - 247.0) * t).round() as u8;
+        RGBColor(mix(end.0), mix(end.1), mix(end.2))
+    }
 }
 
 /// The grey of a point that could not be computed.
 pub const NOT_COMPUTED: RGBColor = RGBColor(170, 170, 170);
 
-/// A cell's colour: [`diverging`], or [`NOT_COMPUTED`] at NaN.
-fn cell_colour(v: f64, neg: f64, pos: f64) -> RGBColor {
+/// A cell's colour: `scale`'s, or [`NOT_COMPUTED`] at NaN.
+fn cell_colour(v: f64, scale: &ColourScale) -> RGBColor {
     if v.is_nan() {
         NOT_COMPUTED
     } else {
-        diverging(v, neg, pos)
+        scale.colour(v)
     }
 }
 
@@ -142,14 +200,8 @@ impl Figure for MapFigure {
         let (main, bar) = area.split_horizontally(w.saturating_sub(110));
         let xe = Self::edges(&self.xs, self.log_x);
         let ye = Self::edges(&self.ys, self.log_y);
-        let neg = self.values.iter().flatten().fold(0.0f64, |a, v| a.min(*v));
-        let pos = self.values.iter().flatten().fold(0.0f64, |a, v| a.max(*v));
-        let (neg, pos) = (
-            if neg < 0.0 { neg } else { -1.0 },
-            if pos > 0.0 { pos } else { 1.0 },
-        );
+        let scale = ColourScale::of(self.values.iter().flatten());
         let ticks = (FONT, 13).into_font();
-        let label = (FONT, 15).into_font();
         let mut chart = ChartBuilder::on(&main)
             .margin(10)
             .x_label_area_size(44)
@@ -161,21 +213,24 @@ impl Figure for MapFigure {
             .map_err(PlotError::draw)?;
         chart
             .configure_mesh()
-            .x_desc(&self.x_label)
-            .y_desc(&self.y_label)
-            .axis_desc_style(label.clone())
             .label_style(ticks.clone())
             .disable_mesh()
             .draw()
             .map_err(PlotError::draw)?;
+        crate::text::axis_labels(
+            &main,
+            &chart.plotting_area().get_pixel_range(),
+            (Some(&self.x_label), Some(&self.y_label)),
+            (56, 34),
+        )?;
         // Cells, a row's runs of one colour drawn as one rectangle.
         let mut rects = Vec::new();
         for (j, row) in self.values.iter().enumerate() {
             let mut i = 0;
             while i < row.len() {
-                let c = cell_colour(row[i], neg, pos);
+                let c = cell_colour(row[i], &scale);
                 let mut k = i + 1;
-                while k < row.len() && cell_colour(row[k], neg, pos) == c {
+                while k < row.len() && cell_colour(row[k], &scale) == c {
                     k += 1;
                 }
                 rects.push(Rectangle::new(
@@ -203,15 +258,25 @@ impl Figure for MapFigure {
                 .label("stability boundary (max Re λ = 0)")
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], band));
         }
-        for (k, b) in self.boundaries.iter().enumerate() {
+        // Only boundaries with a line to draw get a legend entry.
+        let drawn: Vec<(&Boundary, Vec<(f64, f64)>)> = self
+            .boundaries
+            .iter()
+            .map(|b| {
+                let pts: Vec<(f64, f64)> = b
+                    .points
+                    .iter()
+                    .copied()
+                    .filter(|p| p.0.is_finite() && p.1.is_finite())
+                    .collect();
+                (b, pts)
+            })
+            .filter(|(_, pts)| pts.len() >= 2)
+            .collect();
+        for (k, (b, pts)) in drawn.iter().enumerate() {
             let colour = [RGBColor(0, 0, 0), RGBColor(60, 60, 60)][k % 2];
             let style = colour.stroke_width(2);
-            let pts: Vec<(f64, f64)> = b
-                .points
-                .iter()
-                .copied()
-                .filter(|p| p.0.is_finite() && p.1.is_finite())
-                .collect();
+            let pts = pts.clone();
             let s = if k % 2 == 0 {
                 chart.draw_series(LineSeries::new(pts, style))
             } else {
@@ -219,10 +284,11 @@ impl Figure for MapFigure {
             }
             .map_err(PlotError::draw)?;
             let dashed = k % 2 == 1;
-            s.label(b.label.clone()).legend(move |(x, y)| {
-                let end = if dashed { x + 9 } else { x + 22 };
-                PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
-            });
+            s.label(crate::text::unicode(&b.label))
+                .legend(move |(x, y)| {
+                    let end = if dashed { x + 9 } else { x + 22 };
+                    PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
+                });
         }
         // Marks: white-edged stars of five points over the cells, black and
         // then the palette's from its second (orange: seen on blue and red).
@@ -250,38 +316,31 @@ impl Figure for MapFigure {
                     EmptyElement::at((m.x, m.y)) + star(11, WHITE) + star(8, colour),
                 ))
                 .map_err(PlotError::draw)?
-                .label(m.label.clone())
+                .label(crate::text::unicode(&m.label))
                 .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, colour));
         }
-        if !self.boundaries.is_empty() || !self.marks.is_empty() || !self.contour.is_empty() {
+        if !drawn.is_empty() || !self.marks.is_empty() || !self.contour.is_empty() {
             crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
         }
-        // The colour bar: lower half neg…0, upper half 0…pos.
-        // Round values on each side, placed where the bar shows them.
-        let mut marks: Vec<f64> = nice_ticks(neg, 0.0, 4)
-            .into_iter()
-            .map(|v| -v / neg)
-            .chain(nice_ticks(0.0, pos, 4).into_iter().map(|v| v / pos))
-            .collect();
-        marks.sort_by(f64::total_cmp);
-        marks.dedup();
+        // The colour bar: the scale from −extent to +extent, its decades
+        // and 0 labelled.
         let mut bar_chart = ChartBuilder::on(&bar)
             .margin_top(10)
             .margin_bottom(54)
             .margin_right(8)
             .y_label_area_size(0)
             .right_y_label_area_size(62)
-            .build_cartesian_2d(0.0..1.0, BarAxis { marks, neg, pos })
+            .build_cartesian_2d(0.0..1.0, scale.axis())
             .map_err(PlotError::draw)?;
         let steps = 200;
         bar_chart
             .draw_series((0..steps).map(|k| {
-                let s = -1.0 + 2.0 * (k as f64 + 0.5) / steps as f64;
-                let v = if s < 0.0 { -s * neg } else { s * pos };
-                let y0 = -1.0 + 2.0 * k as f64 / steps as f64;
+                let s0 = -1.0 + 2.0 * k as f64 / steps as f64;
+                let s1 = s0 + 2.0 / steps as f64;
+                let v = scale.value(0.5 * (s0 + s1));
                 Rectangle::new(
-                    [(0.0, y0), (1.0, y0 + 2.0 / steps as f64)],
-                    diverging(v, neg, pos).filled(),
+                    [(0.0, scale.value(s0)), (1.0, scale.value(s1))],
+                    scale.colour(v).filled(),
                 )
             }))
             .map_err(PlotError::draw)?;
@@ -290,46 +349,45 @@ impl Figure for MapFigure {
             .disable_x_axis()
             .disable_mesh()
             .label_style(ticks.clone())
-            .y_desc(&self.value_label)
-            .axis_desc_style(label.clone())
             .draw()
             .map_err(PlotError::draw)?;
+        // The bar's label, reading upwards right of its ticks.
+        let (bx, by) = bar_chart.plotting_area().get_pixel_range();
+        let base = bar.get_base_pixel();
+        crate::text::draw_label(
+            &bar,
+            &self.value_label,
+            crate::text::LABEL,
+            (bx.end - base.0 + 52, (by.start + by.end) / 2 - base.1),
+            true,
+            &BLACK,
+        )?;
         Ok(())
     }
 }
 
-/// The colour bar's axis: s ∈ [−1, 1], s < 0 showing s·|neg|, s > 0
-/// showing s·pos, with round values of each side as its ticks.
-struct BarAxis {
-    marks: Vec<f64>,
-    neg: f64,
-    pos: f64,
-}
+#[cfg(test)]
+mod tests {
+    use super::*;
 
-impl plotters::coord::ranged1d::Ranged for BarAxis {
-    type FormatOption = plotters::coord::ranged1d::NoDefaultFormatting;
-    type ValueType = f64;
-
-    fn map(&self, value: &f64, limit: (i32, i32)) -> i32 {
-        let f = (value + 1.0) / 2.0;
-        limit.0 + (f * (limit.1 - limit.0) as f64).round() as i32
-    }
-
-    fn key_points<Hint: plotters::coord::ranged1d::KeyPointHint>(&self, _hint: Hint) -> Vec<f64> {
-        self.marks.clone()
-    }
-
-    fn range(&self) -> std::ops::Range<f64> {
-        -1.0..1.0
-    }
-}
-
-impl plotters::coord::ranged1d::ValueFormatter<f64> for BarAxis {
-    fn format_ext(&self, s: &f64) -> String {
-        tick(if *s < 0.0 {
-            -s * self.neg
-        } else {
-            s * self.pos
-        })
+    #[test]
+    fn the_colour_scale_is_symmetric_and_shows_small_values() {
+        let s = ColourScale::of(&[-1e-4, 0.0, 0.2, f64::NAN]);
+        assert_eq!(s.extent, 0.2);
+        assert_eq!(s.threshold, 1e-4, "the smallest tenth's decade");
+        let wide = ColourScale::of(&[1e-12, -3.0]);
+        assert_eq!(wide.threshold, 1e-6, "at most six decades");
+        assert_eq!(s.fraction(0.2), 1.0);
+        assert_eq!(s.fraction(-0.2), -1.0);
+        assert_eq!(s.fraction(-0.05), -s.fraction(0.05));
+        // −10⁻⁴ beside +0.2 is blue, not white; a decade more, a clear blue.
+        let c = s.colour(-1e-4);
+        assert!(c.2 > c.0 && c != RGBColor(247, 247, 247), "{c:?}");
+        let c = s.colour(-1e-3);
+        assert!(c.0 < 200 && c.2 > c.0, "{c:?}");
+        assert_eq!(s.colour(0.0), RGBColor(247, 247, 247));
+        for f in [-1.0, -0.3, 0.0, 0.01, 0.7, 1.0] {
+            assert!((s.fraction(s.value(f)) - f).abs() < 1e-12, "{f}");
+        }
     }
 }

@@ -76,48 +76,6 @@ pub fn nice_ticks(lo: f64, hi: f64, max: usize) -> Vec<f64> {
         .collect()
 }
 
-/// At most about four points per pixel column of `bins`: in each run of
-/// consecutive points that falls in one column, its first, lowest, highest
-/// and last, in their order (the curve's envelope kept; the raw curve
-/// would be drawn as a staircase of overlapping segments).
-pub fn decimate(x: &[f64], y: &[f64], bins: usize) -> Vec<(f64, f64)> {
-    let n = x.len().min(y.len());
-    if n <= 4 * bins.max(1) {
-        return x.iter().copied().zip(y.iter().copied()).take(n).collect();
-    }
-    let (x0, x1) = (x[0], x[n - 1]);
-    let width = (x1 - x0) / bins as f64;
-    let mut out = Vec::with_capacity(4 * bins + 4);
-    let mut start = 0;
-    while start < n {
-        let b = ((x[start] - x0) / width).floor();
-        let mut end = start + 1;
-        while end < n && ((x[end] - x0) / width).floor() == b {
-            end += 1;
-        }
-        let (mut lo, mut hi) = (start, start);
-        for i in start..end {
-            if y[i] < y[lo] {
-                lo = i;
-            }
-            if y[i] > y[hi] {
-                hi = i;
-            }
-        }
-        let mut idx = [start, lo, hi, end - 1];
-        idx.sort_unstable();
-        let mut last = usize::MAX;
-        for i in idx {
-            if i != last {
-                out.push((x[i], y[i]));
-                last = i;
-            }
-        }
-        start = end;
-    }
-    out
-}
-
 impl Ranged for XAxis {
     type FormatOption = NoDefaultFormatting;
     type ValueType = f64;
@@ -155,11 +113,96 @@ impl ValueFormatter<f64> for XAxis {
     }
 }
 
-/// One curve of a panel.
+/// One curve of a panel: its samples, and where the run's own solution is
+/// known between them, its range in fine time bins.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Curve {
     pub label: String,
     pub y: Vec<f64>,
+    pub bins: Option<Bins>,
+}
+
+/// A curve's least and greatest value in each of `lo.len()` equal bins of
+/// [x0, x1] (from a run's dense output: what happens between samples).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Bins {
+    pub x0: f64,
+    pub x1: f64,
+    pub lo: Vec<f64>,
+    pub hi: Vec<f64>,
+}
+
+/// The range of `y` in each of `columns` equal columns of [x0, x1] (NaN
+/// where a column holds nothing): from `bins`, every bin that overlaps a
+/// column, where there are bins; else from the samples joined by straight
+/// lines (the samples in the column and the lines' values at its edges).
+/// A pixel column drawn from its range shows an oscillation finer than a
+/// pixel as the band it fills, and a resolved curve as a line.
+pub fn column_ranges(
+    x: &[f64],
+    y: &[f64],
+    bins: Option<&Bins>,
+    (x0, x1): (f64, f64),
+    columns: usize,
+) -> Vec<(f64, f64)> {
+    let mut r = vec![(f64::INFINITY, f64::NEG_INFINITY); columns];
+    let width = (x1 - x0) / columns as f64;
+    let col = |t: f64| (((t - x0) / width).floor().max(0.0) as usize).min(columns - 1);
+    let mut take = |j: usize, v: f64| {
+        r[j].0 = r[j].0.min(v);
+        r[j].1 = r[j].1.max(v);
+    };
+    // The last column that holds points strictly before `t`.
+    let before = |t: f64| ((((t - x0) / width).ceil() as i64 - 1).max(0) as usize).min(columns - 1);
+    match bins {
+        Some(b) => {
+            let w = (b.x1 - b.x0) / b.lo.len() as f64;
+            for (i, (&lo, &hi)) in b.lo.iter().zip(&b.hi).enumerate() {
+                let (a, e) = (b.x0 + w * i as f64, b.x0 + w * (i + 1) as f64);
+                for j in col(a)..=before(e).max(col(a)) {
+                    take(j, lo);
+                    take(j, hi);
+                }
+            }
+        }
+        None => {
+            let n = x.len().min(y.len());
+            if n == 1 {
+                take(col(x[0]), y[0]);
+            }
+            // Each line between samples at its ends within each column.
+            for k in 1..n {
+                let (ta, tb) = (x[k - 1], x[k]);
+                if tb < ta {
+                    continue;
+                }
+                let at = |t: f64| {
+                    if tb > ta {
+                        y[k - 1] + (y[k] - y[k - 1]) * (t - ta) / (tb - ta)
+                    } else {
+                        y[k]
+                    }
+                };
+                for j in col(ta)..=col(tb) {
+                    let a = x0 + width * j as f64;
+                    let (ca, cb) = (ta.max(a), tb.min(a + width));
+                    if ca <= cb {
+                        take(j, at(ca));
+                        take(j, at(cb));
+                    }
+                }
+            }
+        }
+    }
+    r.into_iter()
+        .map(|(lo, hi)| {
+            if lo > hi {
+                (f64::NAN, f64::NAN)
+            } else {
+                (lo, hi)
+            }
+        })
+        .collect()
 }
 
 /// One panel: its vertical axis label and its curves.
@@ -220,39 +263,59 @@ impl Figure for PanelsFigure {
         let cells = area.split_evenly((rows, cols));
         let (x0, x1) = bounds(self.x.iter().copied()).unwrap_or((0.0, 1.0));
         let ticks = (FONT, 13).into_font();
-        let label = (FONT, 15).into_font();
         for (k, (p, cell)) in self.panels.iter().zip(&cells).enumerate() {
             let last_row = k / cols == rows - 1 || k + cols >= self.panels.len();
-            let (y0, y1) =
-                bounds(p.curves.iter().flat_map(|c| c.y.iter().copied())).unwrap_or((0.0, 1.0));
+            let (y0, y1) = bounds(p.curves.iter().flat_map(|c| match &c.bins {
+                Some(b) => b.lo.iter().chain(&b.hi).copied().collect::<Vec<_>>(),
+                None => c.y.clone(),
+            }))
+            .unwrap_or((0.0, 1.0));
             let pad = 0.06 * (y1 - y0);
             let mut chart = ChartBuilder::on(cell)
                 .margin(8)
+                .margin_right(24)
                 .x_label_area_size(if last_row { 40 } else { 18 })
-                .y_label_area_size(70)
+                .y_label_area_size(82)
                 .build_cartesian_2d(
                     XAxis::new(x0, x1, self.log_x),
                     XAxis::new(y0 - pad, y1 + pad, false),
                 )
                 .map_err(PlotError::draw)?;
             let mut mesh = chart.configure_mesh();
-            mesh.y_desc(&p.y_label)
-                .axis_desc_style(label.clone())
-                .label_style(ticks.clone())
+            mesh.label_style(ticks.clone())
                 .y_labels(6)
                 .light_line_style(WHITE)
                 .bold_line_style(BLACK.mix(0.08));
-            if last_row {
-                mesh.x_desc(&self.x_label);
-            } else {
+            if !last_row {
                 mesh.x_label_formatter(&|_| String::new());
             }
             mesh.draw().map_err(PlotError::draw)?;
+            crate::text::axis_labels(
+                cell,
+                &chart.plotting_area().get_pixel_range(),
+                (last_row.then_some(self.x_label.as_str()), Some(&p.y_label)),
+                (72, 31),
+            )?;
+            let (w, h) = chart.plotting_area().dim_in_pixel();
+            let (w, h) = (w.max(1) as usize, h.max(1) as f64);
+            let dx = (x1 - x0) / w as f64;
+            let dy = (y1 - y0 + 2.0 * pad) / h;
             for (j, c) in p.curves.iter().enumerate() {
                 let colour = PALETTE[j % PALETTE.len()];
-                let points = decimate(&self.x, &c.y, cell.dim_in_pixel().0 as usize);
+                // Each pixel column its range, 2 px wide and at least
+                // 1.5 px tall: neighbouring columns join into the curve.
+                let ranges = column_ranges(&self.x, &c.y, c.bins.as_ref(), (x0, x1), w);
+                let marks = ranges
+                    .into_iter()
+                    .enumerate()
+                    .filter(|r| r.1 .0.is_finite())
+                    .map(move |(k, (lo, hi))| {
+                        let a = x0 + dx * k as f64;
+                        let e = (a + 2.0 * dx).min(x1);
+                        Rectangle::new([(a, hi + 0.75 * dy), (e, lo - 0.75 * dy)], colour.filled())
+                    });
                 chart
-                    .draw_series(LineSeries::new(points, colour.stroke_width(2)))
+                    .draw_series(marks)
                     .map_err(PlotError::draw)?
                     .label(c.label.clone())
                     .legend(move |(x, y)| {
@@ -272,19 +335,29 @@ mod tests {
     use super::*;
 
     #[test]
-    fn decimation_keeps_the_envelope_and_the_ends() {
+    fn a_column_range_holds_the_lines_between_samples_or_the_bins() {
+        // Samples 0, 10, 0 at t = 0, 1, 2 in 4 columns: the line rises
+        // through columns 0 and 1 (5 at their edge) and falls through 2, 3.
+        let r = column_ranges(&[0.0, 1.0, 2.0], &[0.0, 10.0, 0.0], None, (0.0, 2.0), 4);
+        assert_eq!(r, vec![(0.0, 5.0), (5.0, 10.0), (5.0, 10.0), (0.0, 5.0)]);
+        // 10⁵ samples of a fast sine in 50 columns: each column spans ±1.
         let x: Vec<f64> = (0..100_000).map(|k| k as f64 * 1e-3).collect();
-        let y: Vec<f64> = x
-            .iter()
-            .map(|t| (7.0 * t).sin() * (-t / 30.0).exp())
-            .collect();
-        let d = decimate(&x, &y, 500);
-        assert!(d.len() <= 4 * 501);
-        assert_eq!(d[0], (x[0], y[0]));
-        assert_eq!(*d.last().unwrap(), (x[99_999], y[99_999]));
-        let max = y.iter().copied().fold(f64::MIN, f64::max);
-        assert!(d.iter().any(|p| p.1 == max));
-        assert!(d.windows(2).all(|w| w[0].0 <= w[1].0));
+        let y: Vec<f64> = x.iter().map(|t| (37.0 * t).sin()).collect();
+        let r = column_ranges(&x, &y, None, (0.0, x[99_999]), 50);
+        assert!(
+            r.iter().all(|(lo, hi)| *lo < -0.999 && *hi > 0.999),
+            "{r:?}"
+        );
+        // Bins: a column gathers every bin that overlaps it (not those that
+        // only touch its edge).
+        let bins = Bins {
+            x0: 0.0,
+            x1: 1.0,
+            lo: vec![0.0, 1.0, 2.0, 3.0],
+            hi: vec![0.5, 1.5, 2.5, 3.5],
+        };
+        let r = column_ranges(&[], &[], Some(&bins), (0.0, 1.0), 2);
+        assert_eq!(r, vec![(0.0, 1.5), (2.0, 3.5)]);
     }
 
     #[test]

@@ -51,14 +51,24 @@ impl Ranged for SymLog {
         limit.0 + (f * (limit.1 - limit.0) as f64).round() as i32
     }
 
+    /// The ticks, thinned to every n-th decade counted from the largest
+    /// where there are too many; 0 always kept, and ±threshold (a third
+    /// of a decade from 0 on the axis) left out beside it.
     fn key_points<Hint: KeyPointHint>(&self, hint: Hint) -> Vec<f64> {
-        let t = self.ticks();
+        let mut t = self.ticks();
+        if t.contains(&0.0) && t.len() > 3 {
+            t.retain(|v| v.abs() != self.threshold);
+        }
         let max = hint.max_num_points().max(1);
         if t.len() <= max {
             return t;
         }
-        let step = t.len().div_ceil(max);
-        t.into_iter().step_by(step).collect()
+        let step = t.len().div_ceil(max) as i32;
+        let decade = |v: f64| v.abs().log10().round() as i32;
+        let top = t.iter().map(|v| decade(*v)).max().unwrap_or(0);
+        t.into_iter()
+            .filter(|v| *v == 0.0 || (top - decade(*v)) % step == 0)
+            .collect()
     }
 
     fn range(&self) -> Range<f64> {

@@ -9,5 +9,6 @@ pub mod damping;
 pub mod dense;
 pub mod dop853;
 pub mod ensemble;
+pub mod envelope;
 pub mod journal;
 pub mod sail;

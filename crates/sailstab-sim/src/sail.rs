@@ -9,6 +9,7 @@
 use crate::damping::{analyse, Decay};
 use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
+use crate::envelope::{band, Band};
 use sailstab_model::any::{AnySail, SailVisitor};
 use sailstab_model::equilibrium::{solve, NewtonParams};
 use sailstab_model::error::ModelError;
@@ -59,6 +60,10 @@ pub struct Trajectory {
     pub energies: Option<Energies>,
     /// Peaks, damping times and heat, from the dense output.
     pub summary: Summary,
+    /// Each quantity's range in equal time bins of [0, t] from the dense
+    /// output, where they were asked for: the state components by name,
+    /// then `W_gamma`, `E_L` and `r_H` where the model defines its heat.
+    pub bands: Vec<(String, Band)>,
 }
 
 /// The damper's heat W_Γ and the incident laser energy E_L at a run's
@@ -265,17 +270,18 @@ pub fn simulate(
     params: &Dop853Params,
     samples: usize,
 ) -> Result<Trajectory, SimError> {
-    simulate_until(sail, offsets, t_end, params, samples, None)
+    simulate_until(sail, offsets, t_end, params, (samples, 0), None)
 }
 
-/// [`simulate`], ending as [`Outcome::Interrupted`] within a step of
-/// `stop` being set (a caller's interrupt).
+/// [`simulate`] with each quantity's range in `bands` equal time bins
+/// ([`Trajectory::bands`]; none for 0), ending as [`Outcome::Interrupted`]
+/// within a step of `stop` being set (a caller's interrupt).
 pub fn simulate_until(
     sail: &AnySail,
     offsets: &[f64],
     t_end: f64,
     params: &Dop853Params,
-    samples: usize,
+    (samples, bands): (usize, usize),
     stop: Option<&AtomicBool>,
 ) -> Result<Trajectory, SimError> {
     sail.visit(Simulate {
@@ -283,7 +289,7 @@ pub fn simulate_until(
         offsets,
         t_end,
         params,
-        samples,
+        samples: (samples, bands),
         stop,
     })
 }
@@ -300,17 +306,26 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
     params: &Dop853Params,
     samples: usize,
 ) -> Result<Trajectory, SimError> {
-    simulate_sail_until(sail, laser_factor, offsets, t_end, params, samples, None)
+    simulate_sail_until(
+        sail,
+        laser_factor,
+        offsets,
+        t_end,
+        params,
+        (samples, 0),
+        None,
+    )
 }
 
-/// [`simulate_sail`], stopped within a step of `stop` being set.
+/// [`simulate_sail`] with `bands` time bins of ranges ([`simulate_until`]),
+/// stopped within a step of `stop` being set.
 pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
     sail: &S,
     laser_factor: f64,
     offsets: &[f64],
     t_end: f64,
     params: &Dop853Params,
-    samples: usize,
+    (samples, bands): (usize, usize),
     stop: Option<&AtomicBool>,
 ) -> Result<Trajectory, SimError> {
     crate::ensemble::check_horizon(t_end)?;
@@ -330,7 +345,7 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
     let z0: [f64; N] = std::array::from_fn(|i| equilibrium[i] + offsets[i]);
     let heat_defined = sail.dissipated_power(&z0).is_some();
     let names = sail.state_names().to_vec();
-    let (run, summary) = SCRATCH.with(|scratch| {
+    let (run, summary, bands) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
         let Scratch { sol, grid, rows } = &mut *scratch;
         let mut run = run(sail, z0, t_end, params, samples, (laser_factor, stop), sol);
@@ -359,14 +374,55 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
                 heat: None,
             }
         });
-        (run, summary)
+        let bands = if matches!(run.outcome, Outcome::Interrupted { .. }) {
+            Vec::new()
+        } else {
+            quantity_bands(sol, &names, (run.t, bands), heat_defined)
+        };
+        (run, summary, bands)
     });
     Ok(Trajectory {
         names: names.iter().map(|n| n.to_string()).collect(),
         equilibrium,
         summary,
+        bands,
         ..run
     })
+}
+
+/// Each state component's range, then W_Γ's, E_L's and r_H's where
+/// `heat` (the dense solution holds the state, then W_Γ and E_L), in
+/// `bins` bins of [0, t]; none for 0 bins.
+fn quantity_bands(
+    sol: &DenseSolution,
+    names: &[&str],
+    (t, bins): (f64, usize),
+    heat: bool,
+) -> Vec<(String, Band)> {
+    let n = names.len();
+    type Quantity = Box<dyn Fn(&[f64]) -> f64>;
+    let mut quantities: Vec<(String, Quantity)> = names
+        .iter()
+        .enumerate()
+        .map(|(i, name)| {
+            (
+                name.to_string(),
+                Box::new(move |z: &[f64]| z[i]) as Quantity,
+            )
+        })
+        .collect();
+    if heat {
+        quantities.push(("W_gamma".into(), Box::new(move |z: &[f64]| z[n])));
+        quantities.push(("E_L".into(), Box::new(move |z: &[f64]| z[n + 1])));
+        quantities.push(("r_H".into(), Box::new(move |z: &[f64]| r_h(z[n], z[n + 1]))));
+    }
+    if bins == 0 {
+        return Vec::new();
+    }
+    quantities
+        .into_iter()
+        .filter_map(|(name, f)| Some((name, band(sol, (0.0, t), bins, f)?)))
+        .collect()
 }
 
 /// [`simulate_sail`] for the sail an [`AnySail`] holds.
@@ -375,7 +431,7 @@ struct Simulate<'a> {
     offsets: &'a [f64],
     t_end: f64,
     params: &'a Dop853Params,
-    samples: usize,
+    samples: (usize, usize),
     stop: Option<&'a AtomicBool>,
 }
 
@@ -496,6 +552,7 @@ fn run<S: Sail<N>, const N: usize>(
                 decays: Vec::new(),
                 heat: None,
             },
+            bands: Vec::new(),
         }
     }
 }
@@ -551,7 +608,7 @@ mod tests {
         let offsets = [0.1, 0.0, 0.05, 0.0, 0.0, 0.0, 0.0, 0.0];
         let params = Dop853Params::default();
         let stop = AtomicBool::new(true);
-        let run = simulate_until(&sail, &offsets, 100.0, &params, 11, Some(&stop)).unwrap();
+        let run = simulate_until(&sail, &offsets, 100.0, &params, (11, 0), Some(&stop)).unwrap();
         assert_eq!(run.outcome, Outcome::Interrupted { t: 0.0 });
         let stop = std::sync::Arc::new(AtomicBool::new(false));
         let flag = stop.clone();
@@ -560,7 +617,7 @@ mod tests {
             flag.store(true, Ordering::Relaxed);
         });
         // A horizon that takes seconds to reach.
-        let run = simulate_until(&sail, &offsets, 1e6, &params, 11, Some(&stop)).unwrap();
+        let run = simulate_until(&sail, &offsets, 1e6, &params, (11, 0), Some(&stop)).unwrap();
         setter.join().unwrap();
         let Outcome::Interrupted { t } = run.outcome else {
             panic!("{:?}", run.outcome)
