@@ -360,6 +360,80 @@ fn an_ensemble_from_its_file_is_the_live_figure() {
     assert!(b.rows[0].ends_with("(s)"), "{:?}", b.rows);
 }
 
+/// Figs. 6–7's axes: each box at its parameter's value (Γ on a log axis,
+/// spaced so in the settings), each scaled row named by its divisor to 3
+/// figures, and a base point with nothing to scale by drawn unscaled with
+/// a warning instead of failing after the run.
+#[test]
+fn ensemble_columns_carry_the_parameter_values_and_rows_their_divisors() {
+    let dir = scratch("ens-axes");
+    let f = p(&dir, "e.json");
+    write(&["ensemble"], ENS, &f);
+    let Drawn::Boxes(b) = drawn("ensemble", &["--input", &f]) else {
+        panic!("not boxes")
+    };
+    let doc: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(&f).unwrap()).unwrap();
+    let groups = doc["groups"].as_array().unwrap();
+    for (c, name) in ["gamma", "k_ratio"].iter().enumerate() {
+        let values: Vec<f64> = groups
+            .iter()
+            .filter(|g| g["vary"] == *name)
+            .map(|g| g["value"].as_f64().unwrap())
+            .collect();
+        let drawn: Vec<f64> = b.cells[0][c].iter().map(|s| s.x).collect();
+        assert_eq!(drawn, values, "{name}");
+        assert_eq!(b.columns[c].log, *name == "gamma", "{name}");
+    }
+    assert_eq!(b.columns[1].symbol, "k/k_min");
+    // The divisor: the base point's median dt_x, to 3 figures.
+    let base = groups
+        .iter()
+        .find(|g| g["params"] == doc["settings"]["base"])
+        .unwrap();
+    let m = base["stats"]["dt_x"]["p50"].as_f64().unwrap();
+    let m3 = format!("{:.0}", m);
+    assert!(m > 100.0 && m < 1000.0, "{m}");
+    assert_eq!(b.rows[0], format!("Δt_x / {m3}"));
+    assert!(
+        b.rows.iter().any(|r| r.starts_with("r_H(T) / ")),
+        "{:?}",
+        b.rows
+    );
+    // A base point whose every trajectory is flagged: no median to scale
+    // by. Drawn unscaled, with a warning naming --scale none.
+    let mut broken = doc.clone();
+    for g in broken["groups"].as_array_mut().unwrap() {
+        if g["params"] == doc["settings"]["base"] {
+            g["stats"]["dt_x"]["p50"] = serde_json::Value::Null;
+        }
+    }
+    let bf = p(&dir, "broken.json");
+    std::fs::write(&bf, broken.to_string()).unwrap();
+    let png = p(&dir, "broken.png");
+    let r = crate::util::sailstab(&["plot", "ensemble", "--input", &bf, "--output", &png]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(r.stderr.contains("--scale none"), "{}", r.stderr);
+    assert!(Path::new(&png).exists());
+}
+
+/// `plot ensemble`'s own options are checked before the run: the paper's
+/// 84,035 trajectories would take minutes, the refusal is immediate.
+#[test]
+fn plot_ensemble_refuses_bad_rows_before_the_run() {
+    let dir = scratch("ens-before");
+    let png = p(&dir, "e.png");
+    for (args, says) in [
+        (vec!["--rows", "dt_x,nope"], "'nope' is not a quantity"),
+        (vec!["--dimensional"], "--dimensional needs --scale none"),
+    ] {
+        let all = [&["plot", "ensemble"][..], &args, &["--output", &png]].concat();
+        let r = crate::util::sailstab(&all);
+        r.assert_refused(2, &all);
+        assert!(r.stderr.contains(says), "{all:?}: {}", r.stderr);
+    }
+}
+
 #[test]
 fn an_optimum_is_marked_where_optimize_put_it_live_and_from_a_file() {
     let dir = scratch("mark");

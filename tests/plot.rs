@@ -156,7 +156,7 @@ fn every_kind_draws_svg_and_png_live() {
         (
             "ensemble",
             ENS,
-            &["Δtx", "max rH", "WΓ", "Γ: 0.01 … 0.1", "index"][..],
+            &["Δtx", "rH(T)", "WΓ", "(a) Γ", "25th–75th percentile (box)"][..],
             8,
         ),
     ] {
@@ -369,22 +369,6 @@ fn bad_input_is_refused_and_leaves_no_file() {
         .filter(|n| n.starts_with('x') || n.contains(".tmp-"))
         .collect();
     assert!(left.is_empty(), "files left: {left:?}");
-}
-
-/// `tools/figures.sh` (the README's figures) keeps working.
-#[test]
-fn the_readme_figures_regenerate() {
-    let dir = scratch("figures");
-    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("tools/figures.sh");
-    let status = std::process::Command::new("bash")
-        .arg(script)
-        .arg(&dir)
-        .arg(env!("CARGO_BIN_EXE_sailstab"))
-        .status()
-        .unwrap();
-    assert!(status.success());
-    check_png(&p(&dir, "fig3.png"), 1680);
-    check_png(&p(&dir, "map.png"), 900);
 }
 
 #[test]

@@ -11,6 +11,7 @@ mod docs;
 mod dynamics;
 mod eig;
 mod figures;
+mod gallery;
 mod help;
 mod locate;
 mod map;

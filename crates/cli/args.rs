@@ -823,10 +823,12 @@ pub struct PlotEnsembleArgs {
     #[command(flatten)]
     pub plan: EnsemblePlanArgs,
     /// The rows, comma-separated quantities of the ensemble's statistics
+    /// (the paper's: r_H at the horizon, r_H_final, whose median matches
+    /// Fig. 7's printed scale; r_H_max, its peak, is selectable; E8)
     #[arg(
         long,
         value_delimiter = ',',
-        default_value = "dt_x,dt_vx,dt_theta,dt_vtheta,dt_r_H,r_H_max,W_gamma",
+        default_value = "dt_x,dt_vx,dt_theta,dt_vtheta,dt_r_H,r_H_final,W_gamma",
         value_name = "LIST"
     )]
     pub rows: Vec<String>,

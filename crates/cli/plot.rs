@@ -20,7 +20,7 @@ use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
 use sailstab_app::units::{si_factor, symbol_in, symbols};
 use sailstab_model::any::{AnySail, ParamValues};
-use sailstab_plot::boxes::{BoxFigure, BoxStat};
+use sailstab_plot::boxes::{BoxColumn, BoxFigure, BoxStat};
 use sailstab_plot::eig::{Branch, EigColumn, EigFigure, Event};
 use sailstab_plot::map::{Boundary, MapFigure, Mark as MapMark};
 use sailstab_plot::series::{Bins, Curve, Panel, PanelsFigure};
@@ -45,15 +45,27 @@ pub enum Drawn {
 }
 
 impl Drawn {
+    /// Its layout at `frame` ([`sailstab_plot::inspect`]): where every
+    /// text and data pixel lands, for the checks that nothing is clipped.
+    pub fn inspect(&self, frame: &Frame) -> Result<sailstab_plot::inspect::Layout, PlotError> {
+        use sailstab_plot::inspect::inspect;
+        match self {
+            Drawn::Eig(f) => inspect(frame, f),
+            Drawn::Map(f) => inspect(frame, f),
+            Drawn::Panels(f) => inspect(frame, f),
+            Drawn::Boxes(f) => inspect(frame, f),
+        }
+    }
+
     /// The image's size in pixels when none is given.
-    fn size(&self) -> (u32, u32) {
+    pub fn size(&self) -> (u32, u32) {
         match self {
             Drawn::Eig(f) => (560 * (f.columns.len() as u32).max(1), 760),
             Drawn::Map(_) => (900, 720),
             Drawn::Panels(f) => (1100, 120 + 190 * f.panels.len().div_ceil(f.columns) as u32),
             Drawn::Boxes(f) => (
                 260 * f.columns.len() as u32 + 90,
-                150 * f.rows.len() as u32 + 90,
+                150 * f.rows.len() as u32 + 120,
             ),
         }
     }
@@ -933,25 +945,46 @@ fn quantity_label(q: &str) -> String {
     }
 }
 
-/// Figs. 6–7 from an ensemble's document: the `rows` quantities, scaled as
-/// the paper does or not; `dimensional` (with no scaling): damping times
-/// in s, in the units of the sail the document's settings describe.
-pub fn box_figure(
-    doc: &EnsembleDocument,
+/// What `plot ensemble` can check before any trajectory runs: `rows`
+/// among the ensemble's `quantities`, and `--dimensional` only unscaled.
+fn check_rows(
     rows: &[String],
+    quantities: &[String],
     scale: ScaleArg,
     dimensional: bool,
-) -> Result<BoxFigure, AppError> {
-    let result = &doc.0;
-    let groups = &result.groups;
-    if groups.is_empty() {
-        return Err(AppError::Usage("the ensemble has no groups".into()));
-    }
+) -> Result<(), AppError> {
     if dimensional && scale == ScaleArg::Paper {
         return Err(AppError::Usage(
             "--dimensional needs --scale none (the paper's rows are ratios)".into(),
         ));
     }
+    if let Some(q) = rows.iter().find(|q| !quantities.contains(q)) {
+        return Err(AppError::Usage(format!(
+            "--rows: '{q}' is not a quantity of this ensemble (they are {})",
+            quantities.join(", ")
+        )));
+    }
+    Ok(())
+}
+
+/// Figs. 6–7 from an ensemble's document: the `rows` quantities, scaled as
+/// the paper does or not, each box at its parameter's value (a log axis
+/// where the values were spaced in the logarithm); `dimensional` (with no
+/// scaling): damping times in s, in the units of the sail the document's
+/// settings describe. Also the caption's sentence on the scales, and the
+/// warnings for rows that could not be scaled (drawn unscaled).
+pub fn box_figure(
+    doc: &EnsembleDocument,
+    rows: &[String],
+    scale: ScaleArg,
+    dimensional: bool,
+) -> Result<(BoxFigure, String, Vec<String>), AppError> {
+    let result = &doc.0;
+    let groups = &result.groups;
+    if groups.is_empty() {
+        return Err(AppError::Usage("the ensemble has no groups".into()));
+    }
+    check_rows(rows, &result.quantities, scale, dimensional)?;
     let mut vary: Vec<&str> = Vec::new();
     for g in groups {
         if !vary.contains(&g.vary.as_str()) {
@@ -973,31 +1006,42 @@ pub fn box_figure(
     let sym = symbols(&base_sail);
     let t_s = dimensional.then(|| base_sail.si_scales().t_s);
     let median = |q: &str| base.stats.get(q).and_then(|s| s.p50);
-    let scale_of = |q: &str| -> Result<(f64, String), AppError> {
+    let mut warnings = Vec::new();
+    let mut notes: Vec<String> = Vec::new();
+    let mut scale_of = |q: &str| -> (f64, String) {
         if scale == ScaleArg::None {
-            return Ok(match (t_s, q.starts_with("dt_")) {
+            return match (t_s, q.starts_with("dt_")) {
                 (Some(t), true) => (1.0 / t, " (s)".to_string()),
                 _ => (1.0, String::new()),
-            });
+            };
         }
         let by = if q.starts_with("dt_") { "dt_x" } else { q };
-        let m = median(by).filter(|m| *m != 0.0).ok_or_else(|| {
-            AppError::Usage(format!(
-                "--scale paper: no median {by} at the base point to scale by"
-            ))
-        })?;
-        Ok((m, format!(" / {}", sailstab_plot::tick(m))))
+        match median(by).filter(|m| m.is_finite() && *m != 0.0) {
+            Some(m) => {
+                let m3 = sailstab_plot::significant(m, 3);
+                let note = format!(
+                    "median {} at the base point = {m3}",
+                    sailstab_plot::text::unicode(&quantity_label(by))
+                );
+                if !notes.contains(&note) {
+                    notes.push(note);
+                }
+                (m, format!(" / {m3}"))
+            }
+            None => {
+                warnings.push(format!(
+                    "--scale paper: no median {by} at the base point (every trajectory there \
+                     flagged), so the {} row is drawn unscaled; --scale none draws every row so",
+                    quantity_label(q)
+                ));
+                (1.0, " (unscaled)".to_string())
+            }
+        }
     };
     let mut labels = Vec::new();
     let mut cells = Vec::new();
     for q in rows {
-        if !result.quantities.contains(q) {
-            return Err(AppError::Usage(format!(
-                "--rows: '{q}' is not a quantity of this ensemble (they are {})",
-                result.quantities.join(", ")
-            )));
-        }
-        let (s, note) = scale_of(q)?;
+        let (s, note) = scale_of(q);
         labels.push(format!("{}{note}", quantity_label(q)));
         let row = vary
             .iter()
@@ -1009,7 +1053,7 @@ pub fn box_figure(
                         let st = g.stats.get(q)?;
                         let p = [st.p5?, st.p25?, st.p50?, st.p75?, st.p95?];
                         Some(BoxStat {
-                            index: g.index,
+                            x: g.value,
                             p: p.map(|x| x / s),
                         })
                     })
@@ -1020,29 +1064,41 @@ pub fn box_figure(
     }
     let columns = vary
         .iter()
-        .map(|v| {
-            let vals: Vec<String> = groups
+        .map(|v| BoxColumn {
+            symbol: symbol_in(&sym, v),
+            log: result
+                .settings
+                .vary
                 .iter()
-                .filter(|g| g.vary == *v)
-                .map(|g| sailstab_plot::tick(g.value))
-                .collect();
-            match (vals.first(), vals.last()) {
-                (Some(a), Some(b)) => format!("{}: {a} … {b}", symbol_in(&sym, v)),
-                _ => symbol_in(&sym, v),
-            }
+                .any(|w| w.name == *v && w.spacing == sailstab_model::grid::Spacing::Log),
         })
         .collect();
-    Ok(BoxFigure {
-        rows: labels,
-        columns,
-        cells,
-    })
+    let caption = if notes.is_empty() {
+        String::new()
+    } else {
+        format!("rows divided by the {}", notes.join(", the "))
+    };
+    Ok((
+        BoxFigure {
+            rows: labels,
+            columns,
+            cells,
+        },
+        caption,
+        warnings,
+    ))
 }
 
 fn ensemble_plot(a: &PlotEnsembleArgs) -> Result<(BoxFigure, String), AppError> {
-    let (doc, caption) = match &a.input {
+    let (doc, source) = match &a.input {
         None => {
             let r = a.plan.request()?;
+            check_rows(
+                &a.rows,
+                &r.plan.quantities().names(),
+                a.scale,
+                a.dimensional,
+            )?;
             (
                 ensemble(&r, &Watch::new().work())?,
                 "sailstab plot ensemble".to_string(),
@@ -1056,7 +1112,16 @@ fn ensemble_plot(a: &PlotEnsembleArgs) -> Result<(BoxFigure, String), AppError> 
             )
         }
     };
-    Ok((box_figure(&doc, &a.rows, a.scale, a.dimensional)?, caption))
+    let (figure, scales, warnings) = box_figure(&doc, &a.rows, a.scale, a.dimensional)?;
+    for w in warnings {
+        eprintln!("sailstab: {w}");
+    }
+    let caption = if scales.is_empty() {
+        source
+    } else {
+        format!("{scales}; {source}")
+    };
+    Ok((figure, caption))
 }
 
 /// An `ensemble --json` output ([`EnsembleDocument`]).

@@ -167,6 +167,7 @@ impl Figure for EigFigure {
                 .y_label_area_size(62)
                 .build_cartesian_2d(crate::series::XAxis::new(x0, x1, self.log_x), re_axis)
                 .map_err(PlotError::draw)?;
+            crate::inspect::note_region(chart.plotting_area().get_pixel_range());
             chart
                 .configure_mesh()
                 .label_style(ticks.clone())
@@ -183,7 +184,22 @@ impl Figure for EigFigure {
             )?;
             draw_events(&mut chart, c, (re_axis.lo, re_axis.hi))?;
             draw_pairs(&mut chart, c, |b| &b.re, true)?;
-            crate::legend(&mut chart, SeriesLabelPosition::LowerLeft, ticks.clone())?;
+            let names: Vec<String> = c
+                .branches
+                .chunks(2)
+                .map(|p| {
+                    crate::text::unicode(&pair_label(
+                        &p[0].label,
+                        p.get(1).map(|b| b.label.as_str()),
+                    ))
+                })
+                .collect();
+            crate::legend(
+                &mut chart,
+                SeriesLabelPosition::LowerLeft,
+                ticks.clone(),
+                &names,
+            )?;
             // Bottom: imaginary parts.
             let mut chart = ChartBuilder::on(&bottom)
                 .margin(8)
@@ -195,6 +211,7 @@ impl Figure for EigFigure {
                     im_range.clone(),
                 )
                 .map_err(PlotError::draw)?;
+            crate::inspect::note_region(chart.plotting_area().get_pixel_range());
             chart
                 .configure_mesh()
                 .label_style(ticks.clone())

@@ -7,6 +7,7 @@
 pub mod boxes;
 pub mod contour;
 pub mod eig;
+pub mod inspect;
 pub mod map;
 pub mod series;
 pub mod symlog;
@@ -68,7 +69,7 @@ pub struct Frame {
 }
 
 /// Registers the embedded font once per process.
-fn fonts() -> Result<(), PlotError> {
+pub(crate) fn fonts() -> Result<(), PlotError> {
     static DONE: OnceLock<bool> = OnceLock::new();
     let ok = *DONE.get_or_init(|| {
         plotters::style::register_font(FONT, FontStyle::Normal, DEJAVU_SANS).is_ok()
@@ -126,7 +127,7 @@ pub fn render(frame: &Frame, figure: &impl Figure) -> Result<Vec<u8>, PlotError>
     }
 }
 
-fn draw_framed<DB: DrawingBackend>(
+pub(crate) fn draw_framed<DB: DrawingBackend>(
     root: &DrawingArea<DB, plotters::coord::Shift>,
     frame: &Frame,
     figure: &impl Figure,
@@ -193,11 +194,33 @@ pub fn wrap(text: &str, width: u32, measure: impl Fn(&str) -> u32) -> Vec<String
 
 /// The legend of `chart`'s labelled series at `position`: a light box, as
 /// every figure draws it.
+/// The chart's legend of `labels` (its series' labels) at `position`,
+/// when it fits inside the plotting area; a panel too small for it (a
+/// narrow image of many columns) goes without, rather than let it spill
+/// over the panel's frame.
 pub(crate) fn legend<'a, DB: DrawingBackend + 'a, CT: plotters::coord::CoordTranslate>(
     chart: &mut ChartContext<'a, DB, CT>,
     position: SeriesLabelPosition,
     font: FontDesc<'_>,
+    labels: &[String],
 ) -> Result<(), PlotError> {
+    let area = chart.plotting_area();
+    let (w, h) = area.dim_in_pixel();
+    let size = font.get_size();
+    let mut widest = 0;
+    for l in labels {
+        let (lw, _) = area
+            .estimate_text_size(l, &TextStyle::from(font.clone()))
+            .map_err(PlotError::draw)?;
+        widest = widest.max(lw);
+    }
+    // plotters' legend: a swatch and gap of about 40 px before the text,
+    // a row of the font's size plus 5 px per entry, 10 px of margin.
+    let need_w = widest + 40 + 20;
+    let need_h = labels.len() as u32 * (size as u32 + 5) + 20;
+    if need_w > w || need_h > h {
+        return Ok(());
+    }
     chart
         .configure_series_labels()
         .position(position)
@@ -269,9 +292,54 @@ pub fn tick(v: f64) -> String {
     }
 }
 
+/// `v` to `digits` significant figures, as [`tick`] writes numbers (276,
+/// 0.0424, 1.05×10⁻⁹): a divisor a reader can check.
+pub fn significant(v: f64, digits: usize) -> String {
+    if v == 0.0 || !v.is_finite() {
+        return tick(v);
+    }
+    let digits = digits.max(1);
+    let e = v.abs().log10().floor() as i32;
+    let a = v.abs();
+    if (1e-3..1e4).contains(&a) {
+        let decimals = (digits as i32 - 1 - e).max(0) as usize;
+        let s = format!("{v:.decimals$}");
+        // Rounding may carry into a new digit (9.996 → 10.00): one fewer.
+        let s = if s
+            .trim_start_matches('-')
+            .replace('.', "")
+            .trim_start_matches('0')
+            .len()
+            > digits
+            && decimals > 0
+        {
+            format!("{v:.prec$}", prec = decimals - 1)
+        } else {
+            s
+        };
+        s
+    } else {
+        let s = format!("{v:.prec$e}", prec = digits - 1);
+        let (m, e) = s.split_once('e').unwrap_or((&s, "0"));
+        let e: i32 = e.parse().unwrap_or(0);
+        format!("{m}×10{}", symlog::superscript(e))
+    }
+}
+
 #[cfg(test)]
 mod tests {
-    use super::{tick, wrap};
+    use super::{significant, tick, wrap};
+
+    #[test]
+    fn divisors_read_to_three_figures() {
+        assert_eq!(significant(276.0326, 3), "276");
+        assert_eq!(significant(0.042412, 3), "0.0424");
+        assert_eq!(significant(1.046e-9, 3), "1.05×10⁻⁹");
+        assert_eq!(significant(5.149e-11, 3), "5.15×10⁻¹¹");
+        assert_eq!(significant(9.996, 3), "10.0");
+        assert_eq!(significant(-2.5, 3), "-2.50");
+        assert_eq!(significant(12345.0, 3), "1.23×10⁴");
+    }
 
     #[test]
     fn captions_wrap_at_their_clauses() {

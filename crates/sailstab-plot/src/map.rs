@@ -123,6 +123,9 @@ impl ColourScale {
     }
 }
 
+/// The stability boundary's legend entry.
+const BOUNDARY: &str = "stability boundary (max Re λ = 0)";
+
 /// The grey of a point that could not be computed.
 pub const NOT_COMPUTED: RGBColor = RGBColor(170, 170, 170);
 
@@ -211,6 +214,7 @@ impl Figure for MapFigure {
                 XAxis::new(ye[0], ye[ye.len() - 1], self.log_y),
             )
             .map_err(PlotError::draw)?;
+        crate::inspect::note_region(chart.plotting_area().get_pixel_range());
         chart
             .configure_mesh()
             .label_style(ticks.clone())
@@ -255,7 +259,7 @@ impl Figure for MapFigure {
                         .map(|s| PathElement::new(s.to_vec(), band)),
                 )
                 .map_err(PlotError::draw)?
-                .label("stability boundary (max Re λ = 0)")
+                .label(BOUNDARY)
                 .legend(move |(x, y)| PathElement::new(vec![(x, y), (x + 22, y)], band));
         }
         // Only boundaries with a line to draw get a legend entry.
@@ -319,8 +323,19 @@ impl Figure for MapFigure {
                 .label(crate::text::unicode(&m.label))
                 .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, colour));
         }
-        if !drawn.is_empty() || !self.marks.is_empty() || !self.contour.is_empty() {
-            crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
+        let mut names: Vec<String> = Vec::new();
+        if !self.contour.is_empty() {
+            names.push(BOUNDARY.into());
+        }
+        names.extend(drawn.iter().map(|(b, _)| crate::text::unicode(&b.label)));
+        names.extend(self.marks.iter().map(|m| crate::text::unicode(&m.label)));
+        if !names.is_empty() {
+            crate::legend(
+                &mut chart,
+                SeriesLabelPosition::UpperRight,
+                ticks.clone(),
+                &names,
+            )?;
         }
         // The colour bar: the scale from −extent to +extent, its decades
         // and 0 labelled.
@@ -332,6 +347,7 @@ impl Figure for MapFigure {
             .right_y_label_area_size(62)
             .build_cartesian_2d(0.0..1.0, scale.axis())
             .map_err(PlotError::draw)?;
+        crate::inspect::note_region(bar_chart.plotting_area().get_pixel_range());
         let steps = 200;
         bar_chart
             .draw_series((0..steps).map(|k| {

@@ -281,6 +281,7 @@ impl Figure for PanelsFigure {
                     XAxis::new(y0 - pad, y1 + pad, false),
                 )
                 .map_err(PlotError::draw)?;
+            crate::inspect::note_region(chart.plotting_area().get_pixel_range());
             let mut mesh = chart.configure_mesh();
             mesh.label_style(ticks.clone())
                 .y_labels(6)
@@ -323,7 +324,13 @@ impl Figure for PanelsFigure {
                     });
             }
             if p.curves.len() > 1 {
-                crate::legend(&mut chart, SeriesLabelPosition::UpperRight, ticks.clone())?;
+                let names: Vec<String> = p.curves.iter().map(|c| c.label.clone()).collect();
+                crate::legend(
+                    &mut chart,
+                    SeriesLabelPosition::UpperRight,
+                    ticks.clone(),
+                    &names,
+                )?;
             }
         }
         Ok(())
