@@ -92,10 +92,12 @@ def simulate(
 
     Keys: the CLI's summary (model, params, init, equilibrium, components,
     settings, outcome, outcome_detail, t_end, steps, accepted, rejected,
-    rhs_evaluations, peaks, damping_time, heat, acceleration_y) and the
-    time series: names, t, states {name: array}, W_gamma, E_L, r_H (arrays,
-    None without heat). Reaching max_steps returns the run so far (outcome
-    max_steps_reached) with a RuntimeWarning."""
+    rhs_evaluations, peaks, damping_time, heat, acceleration_y, sampling)
+    and the time series: names, t, states {name: array}, W_gamma, E_L, r_H
+    (arrays, None without heat). Reaching max_steps returns the run so far
+    (outcome max_steps_reached) with a RuntimeWarning; fewer than 10
+    samples per period of the fastest mode (sampling.per_period) a
+    UserWarning."""
 
 def table(
     over: str,

@@ -572,3 +572,67 @@ fn a_live_time_figure_draws_the_run_between_its_samples() {
         "the samples alias ({sampled_peak} against {peak}), so the check bites"
     );
 }
+
+/// A data file with fewer than 10 samples per period of the fastest mode
+/// (2π/max|Im λ| from `eig`) says so on stderr; the default does not.
+#[test]
+fn a_data_file_that_aliases_its_fastest_mode_says_so() {
+    let dir = scratch("alias");
+    let csv = p(&dir, "s.csv");
+    let eig = crate::util::sailstab(&["eig", "--preset", "fig4", "--json"]);
+    assert_eq!(eig.status, 0, "{}", eig.stderr);
+    let v: serde_json::Value = serde_json::from_str(&eig.stdout).unwrap();
+    let omega = v["eigenvalues"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|r| r["im"].as_f64().unwrap().abs())
+        .fold(0.0, f64::max);
+    let period = std::f64::consts::TAU / omega;
+    let base = [
+        "simulate", "--preset", "fig4", "--init", "x=0.5", "--t-end", "100",
+    ];
+    let few = [&base[..], &["--samples", "200", "--output", &csv, "--json"]].concat();
+    let r = crate::util::sailstab(&few);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    let per = period / (100.0 / 199.0);
+    assert!(per < 10.0, "{per}");
+    assert!(r.stderr.contains("samples per period"), "{}", r.stderr);
+    let need = (10.0 * 100.0 / period).ceil() as u64 + 1;
+    assert!(
+        r.stderr.contains(&format!("--samples {need}")),
+        "{}",
+        r.stderr
+    );
+    let doc: serde_json::Value = serde_json::from_str(&r.stdout).unwrap();
+    let got = doc["sampling"]["per_period"].as_f64().unwrap();
+    assert!((got - per).abs() < 1e-9 * per, "{got} {per}");
+    let enough = [&base[..], &["--output", &csv]].concat();
+    let r = crate::util::sailstab(&enough);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("samples per period"), "{}", r.stderr);
+}
+
+/// `plot eig` takes `table`'s sweep aliases (--over/--from/--to/--points/
+/// --log) and draws what the --x flags draw.
+#[test]
+fn plot_eig_takes_the_sweep_aliases_of_table() {
+    let aliases = [
+        "--preset", "fig3a", "--over", "gamma", "--from", "1e-3", "--to", "1", "--points", "40",
+        "--log",
+    ];
+    let x = [
+        "--preset",
+        "fig3a",
+        "--x",
+        "gamma",
+        "--x-from",
+        "1e-3",
+        "--x-to",
+        "1",
+        "--x-points",
+        "40",
+        "--x-log",
+    ];
+    assert_eq!(drawn("eig", &aliases), drawn("eig", &x));
+}

@@ -222,6 +222,15 @@ pub fn simulate_cmd(a: &SimulateArgs) -> Result<(), AppError> {
             a.timing_runs
         );
     }
+    // A data file that aliases its fastest mode says so.
+    if a.output.is_some() || format == Format::Csv {
+        if let Some(s) = doc.sampling.filter(|s| s.undersampled()) {
+            eprintln!(
+                "sailstab: warning: {}",
+                s.warning(doc.settings.t_end, "--samples ")
+            );
+        }
+    }
     if a.output.is_some() {
         series.write(|w| {
             if series_json {

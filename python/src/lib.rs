@@ -598,6 +598,13 @@ fn simulate<'py>(
         .unwrap_or_default();
         PyErr::warn(py, &warning, &message, 1)?;
     }
+    // Arrays too coarse to plot as lines say so, as the command line does.
+    if let Some(s) = doc.sampling.filter(|s| s.undersampled()) {
+        let warning = py.get_type::<pyo3::exceptions::PyUserWarning>();
+        let message =
+            std::ffi::CString::new(s.warning(doc.settings.t_end, "samples=")).unwrap_or_default();
+        PyErr::warn(py, &warning, &message, 1)?;
+    }
     let d = dict(to_py(py, &doc)?)?;
     let series = &doc.series;
     d.set_item("names", series.names.clone())?;

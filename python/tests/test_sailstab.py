@@ -11,6 +11,7 @@ import pathlib
 import re
 import subprocess
 import sys
+import warnings
 
 import numpy as np
 import pytest
@@ -81,9 +82,9 @@ SAME = [
     ("design_check", lambda: sailstab.design_check(PENDULUM, ell=0.4),
      ["design", "check", str(PENDULUM), "--set", "ell=0.4"]),
     ("simulate", lambda: sailstab.simulate(init={"x": 0.5, "theta": 0.35}, t_end=200.0,
-                                           samples=201, preset="fig4"),
+                                           samples=2001, preset="fig4"),
      ["simulate", "--preset", "fig4", "--init", "x=0.5", "--init", "theta=0.35", "--t-end", "200",
-      "--samples", "201"]),
+      "--samples", "2001"]),
     ("ensemble", lambda: sailstab.ensemble(vary="gamma", values=2, ic_points=2, t_end=300.0),
      ["ensemble", "--vary", "gamma", "--values", "2", "--ic-points", "2", "--t-end", "300"]),
     ("optimize", lambda: sailstab.optimize(vary={"k_ratio": (1.01, 40, "log"),
@@ -177,7 +178,8 @@ def test_roots_equal_the_cli():
 
 def test_simulate_equals_the_cli():
     init = {"x": 0.5, "theta": 0.35, "vx": 0.15, "vtheta": 0.15}
-    ours = sailstab.simulate(init=init, t_end=200.0, samples=201, preset="fig4")
+    with pytest.warns(UserWarning, match="samples per period"):
+        ours = sailstab.simulate(init=init, t_end=200.0, samples=201, preset="fig4")
     flags = ["--preset", "fig4", "--t-end", "200", "--samples", "201"]
     for n, v in init.items():
         flags += ["--init", f"{n}={v}"]
@@ -186,6 +188,16 @@ def test_simulate_equals_the_cli():
         assert plain(ours[k]) == theirs[k], k
     assert ours["W_gamma"][-1] == theirs["heat"]["W_gamma"]
     assert ours["states"]["x"][0] == 0.5 and len(ours["t"]) == 201
+
+
+def test_simulate_warns_when_its_arrays_alias_the_fastest_mode():
+    with pytest.warns(UserWarning, match="samples="):
+        d = sailstab.simulate(init={"x": 0.5}, t_end=100.0, samples=50, preset="fig4")
+    assert d["sampling"]["per_period"] < 10
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        d = sailstab.simulate(init={"x": 0.5}, t_end=100.0, preset="fig4")
+    assert d["sampling"]["per_period"] >= 10
 
 
 def test_table_equals_the_cli_and_makes_a_dataframe():

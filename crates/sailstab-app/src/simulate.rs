@@ -421,12 +421,75 @@ pub struct SimulateDocument {
     pub damping_time: BTreeMap<String, DampingTime>,
     pub heat: Option<HeatJson>,
     pub acceleration_y: Option<AccelerationY>,
+    /// The time series' samples against the fastest mode of the
+    /// linearisation at rest (none where no mode oscillates or the sail
+    /// cannot be linearised).
+    #[serde(default)]
+    pub sampling: Option<Sampling>,
     #[serde(skip)]
     pub series: Series,
     /// Each quantity's range in the request's time bins (none unless asked
     /// for): the run's own values between the samples.
     #[serde(skip)]
     pub bands: Vec<(String, Band)>,
+}
+
+/// How finely the time series samples the fastest oscillation: the
+/// period 2π/max|Im λ| of the linearisation at rest, the samples' spacing
+/// and their number per period. Below [`Sampling::ENOUGH`] per period, a
+/// curve drawn through the samples aliases (a figure drawn live does not:
+/// it reads the dense output).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct Sampling {
+    pub fastest_period: f64,
+    pub interval: f64,
+    pub per_period: f64,
+}
+
+impl Sampling {
+    /// Samples per period below which the series is called undersampled.
+    pub const ENOUGH: f64 = 10.0;
+
+    /// The sampling of `samples` points over [0, `t_end`] against `sail`'s
+    /// fastest mode.
+    pub fn of(sail: &AnySail, t_end: f64, samples: usize) -> Option<Sampling> {
+        let doc = crate::eig::linearised(sail, false).ok()?;
+        let omega = doc
+            .eigenvalues
+            .iter()
+            .map(|r| r.im.abs())
+            .fold(0.0, f64::max);
+        if omega.is_nan() || omega <= 0.0 || samples < 2 {
+            return None;
+        }
+        let fastest_period = std::f64::consts::TAU / omega;
+        let interval = t_end / (samples - 1) as f64;
+        Some(Sampling {
+            fastest_period,
+            interval,
+            per_period: fastest_period / interval,
+        })
+    }
+
+    pub fn undersampled(&self) -> bool {
+        self.per_period < Self::ENOUGH
+    }
+
+    /// The warning for an undersampled series: what it is, and the
+    /// samples (after `flag`: `--samples `, `samples=`) that would give
+    /// [`Sampling::ENOUGH`] per period.
+    pub fn warning(&self, t_end: f64, flag: &str) -> String {
+        let need = (Self::ENOUGH * t_end / self.fastest_period).ceil() as u64 + 1;
+        format!(
+            "the time series has {:.1} samples per period of the fastest mode \
+             (2π/max|Im λ| = {:.4}), fewer than {}: drawn through its samples it aliases; \
+             {flag}{need} gives {} (a live `plot time` reads the run itself)",
+            self.per_period,
+            self.fastest_period,
+            Self::ENOUGH,
+            Self::ENOUGH
+        )
+    }
 }
 
 /// Runs the request.
@@ -484,7 +547,9 @@ fn document(r: &SimulateRequest, run: Trajectory) -> SimulateDocument {
             equilibrium: Some(a),
         })
     });
+    let sampling = Sampling::of(sail, r.t_end, r.samples);
     SimulateDocument {
+        sampling,
         model: sail.name().to_string(),
         params: sail.values(),
         init: names
@@ -649,6 +714,13 @@ impl fmt::Display for SimulateDocument {
                      beam pushes the sail backwards"
                 )?;
             }
+        }
+        if let Some(s) = &self.sampling {
+            writeln!(
+                f,
+                "sampling: {} samples, {:.1} per period of the fastest mode (2π/max|Im λ| = {:.4})",
+                self.settings.samples, s.per_period, s.fastest_period
+            )?;
         }
         Ok(())
     }

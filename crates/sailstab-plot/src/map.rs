@@ -108,11 +108,8 @@ impl ColourScale {
     /// away from white).
     pub fn colour(&self, v: f64) -> RGBColor {
         let f = self.fraction(v);
-        let end = if v < 0.0 {
-            (33.0, 102.0, 172.0)
-        } else {
-            (178.0, 24.0, 43.0)
-        };
+        let end = if v < 0.0 { BLUE } else { RED };
+        let end = (end.0 as f64, end.1 as f64, end.2 as f64);
         let t = if v == 0.0 {
             0.0
         } else {
@@ -122,6 +119,10 @@ impl ColourScale {
         RGBColor(mix(end.0), mix(end.1), mix(end.2))
     }
 }
+
+/// The colour scale's ends: stable (max Re λ < 0) and unstable.
+const BLUE: RGBColor = RGBColor(33, 102, 172);
+const RED: RGBColor = RGBColor(178, 24, 43);
 
 /// The stability boundary's legend entry.
 const BOUNDARY: &str = "stability boundary (max Re λ = 0)";
@@ -340,7 +341,7 @@ impl Figure for MapFigure {
         // The colour bar: the scale from −extent to +extent, its decades
         // and 0 labelled.
         let mut bar_chart = ChartBuilder::on(&bar)
-            .margin_top(10)
+            .margin_top(24)
             .margin_bottom(54)
             .margin_right(8)
             .y_label_area_size(0)
@@ -378,6 +379,18 @@ impl Figure for MapFigure {
             true,
             &BLACK,
         )?;
+        // Which end is which: unstable above (max Re λ > 0), stable below.
+        let small = crate::text::LABEL - 3.0;
+        let centre = (bx.start + bx.end) / 2 - base.0;
+        for (text, y, colour) in [
+            ("unstable", by.start - base.1 - 12, RED),
+            ("stable", by.end - base.1 + 12, BLUE),
+        ] {
+            let (w, _) = crate::text::label_size(&bar, text, small)?;
+            // Kept inside the bar's own area on its left edge.
+            let x = centre.max(w as i32 / 2 + 2);
+            crate::text::draw_label(&bar, text, small, (x, y), false, &colour)?;
+        }
         Ok(())
     }
 }

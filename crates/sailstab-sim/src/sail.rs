@@ -9,7 +9,7 @@
 use crate::damping::{analyse, Decay};
 use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
-use crate::envelope::{band, Band};
+use crate::envelope::{bands, Band};
 use sailstab_model::any::{AnySail, SailVisitor};
 use sailstab_model::equilibrium::{solve, NewtonParams};
 use sailstab_model::error::ModelError;
@@ -419,10 +419,10 @@ fn quantity_bands(
     if bins == 0 {
         return Vec::new();
     }
-    quantities
-        .into_iter()
-        .filter_map(|(name, f)| Some((name, band(sol, (0.0, t), bins, f)?)))
-        .collect()
+    let (names, fs): (Vec<String>, Vec<Quantity>) = quantities.into_iter().unzip();
+    bands(sol, (0.0, t), bins, &fs)
+        .map(|b| names.into_iter().zip(b).collect())
+        .unwrap_or_default()
 }
 
 /// [`simulate_sail`] for the sail an [`AnySail`] holds.
