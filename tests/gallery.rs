@@ -71,14 +71,29 @@ fn the_gallery_regenerates_and_docs_show_every_figure() {
     }
 }
 
-/// Every figure of the gallery, at its own size and at widths 400 and
-/// 2000: no text outside the image, no pixel drawn outside it, and every
-/// pixel of a data colour inside a panel (3 pixels' slack for strokes).
+/// Figures beyond the gallery's whose layout is checked too: a design's
+/// eigenvalues (its title the design's), SI units, a design's time series.
+const MORE: &[&str] = &[
+    "sailstab plot eig --design data/designs/pendulum.toml --output x.png",
+    "sailstab plot eig --design data/designs/mm-pendulum.toml --output x.png",
+    "sailstab plot time --preset fig4 --init x=0.5 --init vtheta=0.15 --dimensional --output x.png",
+    "sailstab plot heat --preset fig4 --init x=0.5 --init vtheta=0.15 --dimensional --output x.png",
+    "sailstab plot time --design data/designs/pendulum.toml --init x=0.1 --t-end 200 --output x.png",
+    "sailstab plot map --design data/designs/pendulum.toml --x ell --x-from -1 --x-to 1 --x-points 5 --y phi --y-from 0.5 --y-to 1.5 --y-points 5 --output x.png",
+];
+
+/// Every figure of the gallery and of [`MORE`], at its own size and at
+/// widths 400 and 2000: no text outside the image, no pixel drawn outside
+/// it, and every pixel of a data colour inside a panel (3 pixels' slack
+/// for strokes).
 #[test]
 fn no_figure_clips_its_text_or_lets_a_line_out_of_its_panel() {
     let dir = scratch_dir("gallery", "layout");
     let dir = dir.to_str().unwrap();
-    for words in script_commands(dir) {
+    let more = MORE
+        .iter()
+        .map(|c| c.split_whitespace().map(String::from).collect());
+    for words in script_commands(dir).into_iter().chain(more) {
         let cli = Cli::try_parse_from(&words).unwrap_or_else(|e| panic!("{words:?}: {e}"));
         let Command::Plot(c) = cli.command else {
             panic!("not a plot")

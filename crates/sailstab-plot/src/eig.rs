@@ -8,6 +8,7 @@ use crate::symlog::SymLog;
 use crate::{bounds, finite, tick, Figure, PlotError, FONT, PALETTE};
 use plotters::coord::Shift;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 /// One tracked branch: its label and Re, Im at every x.
 #[derive(Debug, Clone, PartialEq)]
@@ -142,8 +143,33 @@ impl Figure for EigFigure {
         self.validate()?;
         let t = self.threshold();
         let columns = area.split_evenly((1, self.columns.len()));
-        for (c, col_area) in self.columns.iter().zip(&columns) {
-            let (top, bottom) = col_area.split_vertically(col_area.dim_in_pixel().1 / 2);
+        let lettered = self.columns.len() > 1;
+        for (k, (c, col_area)) in self.columns.iter().zip(&columns).enumerate() {
+            // The title, wrapped to the column at its clauses, centred
+            // over it; the paper's column letters where there are several.
+            let title = TextStyle::from((FONT, 17).into_font());
+            let (w, h) = col_area.dim_in_pixel();
+            let text = crate::text::unicode(&c.title);
+            let text = if lettered {
+                format!("({}) {text}", (b'a' + (k % 26) as u8) as char)
+            } else {
+                text
+            };
+            let lines = crate::wrap(&text, w.saturating_sub(16), |t| {
+                col_area.estimate_text_size(t, &title).map_or(0, |s| s.0)
+            });
+            let head = 6 + 22 * lines.len() as u32;
+            let (heading, body) = col_area.split_vertically(head.min(h / 4));
+            for (j, line) in lines.iter().enumerate() {
+                heading
+                    .draw_text(
+                        line,
+                        &title.pos(Pos::new(HPos::Center, VPos::Top)),
+                        (w as i32 / 2, 6 + 22 * j as i32),
+                    )
+                    .map_err(PlotError::draw)?;
+            }
+            let (top, bottom) = body.split_vertically(body.dim_in_pixel().1 / 2);
             let (x0, x1) = bounds(c.x.iter().copied()).unwrap_or((0.0, 1.0));
             let (re_lo, re_hi) =
                 bounds(c.branches.iter().flat_map(|b| b.re.iter().copied())).unwrap_or((-1.0, 0.0));
@@ -156,11 +182,9 @@ impl Figure for EigFigure {
                 bounds(c.branches.iter().flat_map(|b| b.im.iter().copied())).unwrap_or((-1.0, 1.0));
             let pad = 0.05 * (im_hi - im_lo);
             let im_range = (im_lo - pad)..(im_hi + pad);
-            let title = TextStyle::from((FONT, 17).into_font());
             let ticks = (FONT, 13).into_font();
             // Top: real parts.
             let mut chart = ChartBuilder::on(&top)
-                .caption(crate::text::unicode(&c.title), title.clone())
                 .margin(8)
                 .margin_right(18)
                 .x_label_area_size(22)
