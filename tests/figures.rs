@@ -636,3 +636,23 @@ fn plot_eig_takes_the_sweep_aliases_of_table() {
     ];
     assert_eq!(drawn("eig", &aliases), drawn("eig", &x));
 }
+
+/// `plot time` with no offset draws the equilibrium's motion and says how
+/// the paper's Fig. 4 starts; with one it says nothing.
+#[test]
+fn plot_time_without_an_offset_says_how_fig4_starts() {
+    let dir = scratch("no-offset");
+    let png = p(&dir, "t.png");
+    let r = crate::util::sailstab(&["plot", "time", "--t-end", "10", "--output", &png]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("--init x=0.5 --init theta=0.35"),
+        "{}",
+        r.stderr
+    );
+    let r = crate::util::sailstab(&[
+        "plot", "time", "--init", "x=0.1", "--t-end", "10", "--output", &png,
+    ]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(!r.stderr.contains("no --init offset"), "{}", r.stderr);
+}

@@ -898,6 +898,13 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
         None => {
             let mut r = a.run.request()?;
             r.bands = BANDS;
+            if r.offsets.iter().all(|o| *o == 0.0) {
+                eprintln!(
+                    "sailstab: no --init offset: the figure is the equilibrium's own motion \
+                     (the paper's Figs. 4–5 start from --init x=0.5 --init theta=0.35 \
+                     --init vx=0.15 --init vtheta=0.15)"
+                );
+            }
             let doc = simulate(&r)?;
             let si = a.dimensional.then(|| {
                 let u = r.resolved.si_scales();
