@@ -453,12 +453,10 @@ impl Sampling {
     /// The sampling of `samples` points over [0, `t_end`] against `sail`'s
     /// fastest mode.
     pub fn of(sail: &AnySail, t_end: f64, samples: usize) -> Option<Sampling> {
-        let doc = crate::eig::linearised(sail, false).ok()?;
-        let omega = doc
-            .eigenvalues
-            .iter()
-            .map(|r| r.im.abs())
-            .fold(0.0, f64::max);
+        // The frequencies only (no bounds needed for a sampling advice).
+        let c = sail.linearise().ok()?.char_poly;
+        let roots = sailstab_poly::poly::Poly::new(&c).ok()?.roots().ok()?;
+        let omega = roots.roots.iter().map(|r| r.im.abs()).fold(0.0, f64::max);
         if omega.is_nan() || omega <= 0.0 || samples < 2 {
             return None;
         }
