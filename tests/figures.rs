@@ -656,3 +656,51 @@ fn plot_time_without_an_offset_says_how_fig4_starts() {
     assert_eq!(r.status, 0, "{}", r.stderr);
     assert!(!r.stderr.contains("no --init offset"), "{}", r.stderr);
 }
+
+/// A live map with points that cannot be computed (the pendulum at ℓ = 0:
+/// a singular mass matrix) says how many on stderr, draws them grey and
+/// names grey in its legend.
+#[test]
+fn a_map_names_its_cells_that_could_not_be_computed() {
+    let dir = scratch("missing");
+    let svg = p(&dir, "m.svg");
+    let args = [
+        "plot",
+        "map",
+        "--design",
+        "data/designs/pendulum.toml",
+        "--x",
+        "ell",
+        "--x-from",
+        "-1",
+        "--x-to",
+        "1",
+        "--x-points",
+        "5",
+        "--y",
+        "phi",
+        "--y-from",
+        "0.6",
+        "--y-to",
+        "1.2",
+        "--y-points",
+        "3",
+        "--output",
+        &svg,
+    ];
+    let r = crate::util::sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(
+        r.stderr
+            .contains("3 of 15 points could not be computed (their cells grey)"),
+        "{}",
+        r.stderr
+    );
+    let text = std::fs::read_to_string(&svg).unwrap();
+    assert!(text.contains("not computed"), "no legend entry");
+    let Drawn::Map(m) = drawn("map", &args[2..args.len() - 2]) else {
+        panic!("not a map")
+    };
+    let nan: usize = m.values.iter().flatten().filter(|v| v.is_nan()).count();
+    assert_eq!(nan, 3);
+}

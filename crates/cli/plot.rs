@@ -676,6 +676,15 @@ fn map_plot(a: &PlotMapArgs) -> Result<(MapFigure, String), AppError> {
                 ..MapRequest::new(a.sail.request()?, &x, &y)?
             };
             let doc = map(&r, &Watch::new().work())?;
+            if let Some(line) = doc.failure_summary() {
+                eprintln!(
+                    "sailstab: {}",
+                    line.replace(
+                        "their cells are blank, their rows say why",
+                        "their cells grey"
+                    )
+                );
+            }
             let sail = r.sail.sail()?;
             let caption = format!(
                 "{}; spectral abscissa; sailstab plot map",

@@ -124,6 +124,9 @@ impl ColourScale {
 const BLUE: RGBColor = RGBColor(33, 102, 172);
 const RED: RGBColor = RGBColor(178, 24, 43);
 
+/// The legend entry of the cells that could not be computed.
+const MISSING: &str = "not computed";
+
 /// The stability boundary's legend entry.
 const BOUNDARY: &str = "stability boundary (max Re λ = 0)";
 
@@ -246,6 +249,17 @@ impl Figure for MapFigure {
             }
         }
         chart.draw_series(rects).map_err(PlotError::draw)?;
+        // Cells that could not be computed are grey, and the legend says so.
+        let missing = self.values.iter().flatten().any(|v| v.is_nan());
+        if missing {
+            chart
+                .draw_series(std::iter::empty::<Rectangle<(f64, f64)>>())
+                .map_err(PlotError::draw)?
+                .label(MISSING)
+                .legend(|(x, y)| {
+                    Rectangle::new([(x + 4, y - 5), (x + 16, y + 5)], NOT_COMPUTED.filled())
+                });
+        }
         // The stability boundary: a wide orange band (seen on blue, red and
         // white), under the printed boundaries, which then show inside it
         // where they agree.
@@ -325,6 +339,9 @@ impl Figure for MapFigure {
                 .legend(move |(x, y)| EmptyElement::at((x + 10, y)) + star(7, colour));
         }
         let mut names: Vec<String> = Vec::new();
+        if missing {
+            names.push(MISSING.into());
+        }
         if !self.contour.is_empty() {
             names.push(BOUNDARY.into());
         }
