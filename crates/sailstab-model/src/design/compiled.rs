@@ -434,8 +434,17 @@ impl Compiled {
         let mut state = [D::zero(); 16];
         state[..Q].copy_from_slice(q);
         state[Q..2 * Q].copy_from_slice(v);
-        let mut out = [D::zero(); 48];
-        self.motion.run(&frames.motion, &state[..2 * Q], &mut out);
+        // M's upper triangle, F and two powers: 16 for up to 4 coordinates.
+        let need = Q * (Q + 1) / 2 + Q + 2;
+        let mut small = [D::zero(); 16];
+        let mut spill = Vec::new();
+        let out: &mut [D] = if need <= small.len() {
+            &mut small
+        } else {
+            spill.resize(need, D::zero());
+            &mut spill
+        };
+        self.motion.run(&frames.motion, &state[..2 * Q], out);
         let mut m = [[D::zero(); Q]; Q];
         for (e, (a, b)) in upper(Q).enumerate() {
             m[a][b] = out[e];
@@ -718,6 +727,39 @@ mod tests {
             assert!(worst[2] <= 1e-15, "{name}: at rest {shown:?}");
             assert!(worst[4] <= 1e-15, "{name}: dual Jacobian {shown:?}");
             assert_eq!([worst[1], worst[3]], [0.0, 0.0], "{name}: {shown:?}");
+        }
+    }
+
+    /// Every shipped design's programs as machine code against the
+    /// interpreter, bit for bit, at random states about the defaults (the
+    /// same operations in the same order).
+    #[test]
+    fn the_machine_code_is_the_interpreter_bit_for_bit() {
+        let mut s = Stream::new(23);
+        for name in SHIPPED {
+            let design = shipped(name);
+            let c = design.compiled();
+            let params: Vec<f64> = design.params.iter().map(|p| p.default).collect();
+            let frames = c.frames(&params);
+            let n = 2 * design.coordinates.len();
+            for (prog, frame) in [
+                (&c.motion, &frames.motion),
+                (&c.rest, &frames.rest),
+                (&c.valid, &frames.valid),
+                (&c.all, &frames.all),
+            ] {
+                #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+                assert!(prog.is_native(), "{name}: no machine code");
+                for _ in 0..50 {
+                    let state: Vec<f64> = (0..n).map(|_| 0.5 * s.signed()).collect();
+                    let mut a = vec![0.0; prog.outputs()];
+                    let mut b = a.clone();
+                    prog.run(frame, &state, &mut a);
+                    prog.interpret(frame, &state, &mut b);
+                    let bits = |v: &[f64]| v.iter().map(|x| x.to_bits()).collect::<Vec<u64>>();
+                    assert_eq!(bits(&a), bits(&b), "{name} at {state:?}");
+                }
+            }
         }
     }
 

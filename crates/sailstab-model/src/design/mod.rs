@@ -11,6 +11,8 @@ pub mod compiled;
 pub mod expr;
 pub mod file;
 pub mod graph;
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+pub mod native;
 pub mod program;
 pub mod sail;
 pub mod table;

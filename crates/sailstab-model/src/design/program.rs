@@ -173,7 +173,29 @@ pub struct Program {
     outputs: Vec<Reg>,
     /// The tables its reads read.
     tables: Vec<Arc<Table>>,
+    /// The body as machine code, where it can be had.
+    native: Option<NativeCode>,
 }
+
+/// A program's machine code ([`super::native`]), shared by its clones;
+/// two programs of equal operations are equal whatever their code.
+#[derive(Debug, Clone)]
+struct NativeCode(Arc<Native>);
+
+impl PartialEq for NativeCode {
+    fn eq(&self, _: &NativeCode) -> bool {
+        true
+    }
+}
+
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+use super::native::{Native, Op};
+
+/// Where there is no machine code: never built.
+#[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
+#[derive(Debug)]
+#[allow(dead_code)]
+struct Native;
 
 fn children(n: &Node) -> [Option<Id>; 2] {
     match *n {
@@ -355,7 +377,7 @@ impl Program {
         } else {
             Vec::new()
         };
-        Program {
+        let mut p = Program {
             state,
             prelude,
             frame_from,
@@ -366,6 +388,72 @@ impl Program {
             registers,
             outputs: outputs.iter().map(|&o| reg[o as usize]).collect(),
             tables: graph.tables().to_vec(),
+            native: None,
+        };
+        p.native = p.machine_code();
+        p
+    }
+
+    /// The body as machine code (x86-64 Linux).
+    #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+    fn machine_code(&self) -> Option<NativeCode> {
+        let mut code = Vec::new();
+        for b in &self.batches {
+            let (s, e) = (b.start as usize, b.end as usize);
+            let arith = |c: u8| {
+                self.ops[s..e]
+                    .iter()
+                    .map(move |&[d, x, y]| Op::Arith(c, d, x, y))
+            };
+            match b.kind {
+                Kind::Mul => code.extend(arith(0x59)),
+                Kind::Add => code.extend(arith(0x58)),
+                Kind::Sub => code.extend(arith(0x5C)),
+                Kind::Div => code.extend(arith(0x5E)),
+                Kind::Square => {
+                    code.extend(self.ops[s..e].iter().map(|&[d, x, _]| Op::Square(d, x)))
+                }
+                Kind::Neg => code.extend(self.ops[s..e].iter().map(|&[d, x, _]| Op::Neg(d, x))),
+                Kind::Other => code.push(Op::Singles(s, e)),
+            }
+        }
+        Native::compile(&code, self.registers).map(|n| NativeCode(Arc::new(n)))
+    }
+
+    #[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
+    fn machine_code(&self) -> Option<NativeCode> {
+        None
+    }
+
+    /// Whether the body runs as machine code in f64.
+    pub fn is_native(&self) -> bool {
+        self.native.is_some()
+    }
+
+    /// The other operation `singles[k]` on the register file `r` (the
+    /// interpreter's `Other` batches, one by one; the machine code's calls
+    /// back).
+    pub(crate) fn single<D: Scalar>(&self, r: &mut [D], k: usize) {
+        let at = |i: Reg| i as usize;
+        match self.singles[k] {
+            Single::Un(f, d, a) => r[at(d)] = un(f, r[at(a)]),
+            Single::Bin(f, d, a, b) => r[at(d)] = bin(f, r[at(a)], r[at(b)]),
+            Single::PowI(d, a, n) => r[at(d)] = r[at(a)].powi(n),
+            Single::PowF(d, a, n) => r[at(d)] = r[at(a)].powf(n),
+            Single::SinCos(ds, dc, a) => {
+                let (sin, cos) = r[at(a)].sin_cos();
+                r[at(ds)] = sin;
+                r[at(dc)] = cos;
+            }
+            Single::Table(t, d, a, w) => {
+                r[at(d)] = self.tables[t.table as usize].at(
+                    t.comp as usize,
+                    t.da,
+                    t.dw,
+                    r[at(a)],
+                    r[at(w)],
+                )
+            }
         }
     }
 
@@ -419,8 +507,55 @@ impl Program {
     }
 
     /// Runs the body at the state `state` with the prelude's `frame`, and
-    /// writes the outputs into `out` (as many as [`Program::outputs`]).
+    /// writes the outputs into `out` (as many as [`Program::outputs`]): in
+    /// f64 as machine code where there is some (bit for bit the
+    /// interpreter's result), else by [`Program::interpret`].
     pub fn run<D: Scalar>(&self, frame: &[f64], state: &[D], out: &mut [D]) {
+        #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+        if let (Some(native), true) = (
+            &self.native,
+            std::any::TypeId::of::<D>() == std::any::TypeId::of::<f64>(),
+        ) {
+            match self.registers {
+                0..=32 => self.run_native(&native.0, &mut [0.0; 32], frame, state, out),
+                33..=64 => self.run_native(&native.0, &mut [0.0; 64], frame, state, out),
+                65..=128 => self.run_native(&native.0, &mut [0.0; 128], frame, state, out),
+                129..=256 => self.run_native(&native.0, &mut [0.0; 256], frame, state, out),
+                n => self.run_native(&native.0, &mut vec![0.0; n], frame, state, out),
+            }
+            return;
+        }
+        self.interpret(frame, state, out)
+    }
+
+    /// [`Program::run`] as machine code on the register file `r` (at
+    /// least [`Program::registers`] long).
+    #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+    #[inline(always)]
+    fn run_native<D: Scalar>(
+        &self,
+        native: &Native,
+        r: &mut [f64],
+        frame: &[f64],
+        state: &[D],
+        out: &mut [D],
+    ) {
+        // For f64, re() is the value and c() the value back.
+        for (slot, x) in r.iter_mut().zip(&state[..self.state]) {
+            *slot = x.re();
+        }
+        for (slot, &v) in r[self.state..].iter_mut().zip(frame) {
+            *slot = v;
+        }
+        native.run(r, self);
+        for (o, &reg) in out.iter_mut().zip(&self.outputs) {
+            *o = c(r[reg as usize]);
+        }
+    }
+
+    /// [`Program::run`] by the interpreter, over any scalar: the reference
+    /// the machine code is held to.
+    pub fn interpret<D: Scalar>(&self, frame: &[f64], state: &[D], out: &mut [D]) {
         match self.registers {
             0..=64 => self.run_in(&mut [D::zero(); 64], frame, state, out),
             65..=128 => self.run_in(&mut [D::zero(); 128], frame, state, out),
