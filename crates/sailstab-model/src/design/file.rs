@@ -1136,7 +1136,7 @@ impl<const Q: usize> DesignGeometry<Q> {
         let (finite, conditions, mass) = self.design.compiled().start_check(frames, &q);
         finite
             && conditions.iter().all(|v| *v > 0.0)
-            && super::sail::condition_number(&mass) <= max_condition
+            && super::sail::condition_at_most(&mass, max_condition)
     }
 
     /// The compiled programs and their parameter parts, on the compiled
