@@ -118,6 +118,50 @@ impl<const Q: usize> Lu<Q> {
     }
 }
 
+/// M x = b for a symmetric positive definite M (a mass matrix wherever the
+/// geometry is non-degenerate) by M = L D Lᵀ: one division per column,
+/// none in the substitutions. None where a pivot is not positive (the
+/// caller eliminates with pivoting then).
+#[allow(clippy::needless_range_loop)] // textbook factorisation by index
+fn ldl_solve<const Q: usize>(m: &[[f64; Q]; Q], b: &[f64; Q]) -> Option<[f64; Q]> {
+    let mut l = [[0.0; Q]; Q];
+    let mut d = [0.0; Q];
+    let mut inv = [0.0; Q];
+    for j in 0..Q {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            dj -= l[j][k] * l[j][k] * d[k];
+        }
+        if dj.is_nan() || dj <= 0.0 {
+            return None;
+        }
+        d[j] = dj;
+        inv[j] = 1.0 / dj;
+        for i in j + 1..Q {
+            let mut s = m[i][j];
+            for k in 0..j {
+                s -= l[i][k] * l[j][k] * d[k];
+            }
+            l[i][j] = s * inv[j];
+        }
+    }
+    let mut y = *b;
+    for i in 0..Q {
+        for k in 0..i {
+            y[i] -= l[i][k] * y[k];
+        }
+    }
+    let mut x = [0.0; Q];
+    for i in (0..Q).rev() {
+        let mut s = y[i] * inv[i];
+        for k in i + 1..Q {
+            s -= l[k][i] * x[k];
+        }
+        x[i] = s;
+    }
+    Some(x)
+}
+
 /// Entries of the upper triangle of a q × q matrix, row by row.
 fn upper(q: usize) -> impl Iterator<Item = (usize, usize)> {
     (0..q).flat_map(move |a| (a..q).map(move |b| (a, b)))
@@ -489,7 +533,8 @@ impl Compiled {
         v: &[f64; Q],
     ) -> ([f64; Q], Option<f64>, Option<f64>) {
         let (m, f, dissipated, intercepted) = self.motion(frames, q, v);
-        (crate::dalembert::solve(m, f), dissipated, intercepted)
+        let a = ldl_solve(&m, &f).unwrap_or_else(|| crate::dalembert::solve(m, f));
+        (a, dissipated, intercepted)
     }
 
     /// q̈, ∂q̈/∂q and ∂q̈/∂q̇ at rest (q̇ = 0), rows by the component of q̈,
