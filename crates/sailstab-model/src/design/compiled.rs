@@ -775,6 +775,32 @@ mod tests {
         }
     }
 
+    /// L D Lᵀ against Gaussian elimination with pivoting on random
+    /// positive definite matrices, to the rounding of their condition; an
+    /// indefinite matrix is left to the elimination.
+    #[test]
+    fn ldl_solves_as_the_elimination_does() {
+        let mut s = Stream::new(31);
+        for k in 0..500 {
+            let a: [[f64; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| s.signed()));
+            let shift = 10f64.powf(-3.0 * (k % 4) as f64 / 3.0);
+            let mut m: [[f64; 4]; 4] = std::array::from_fn(|i| {
+                std::array::from_fn(|j| (0..4).map(|t| a[i][t] * a[j][t]).sum::<f64>())
+            });
+            for (i, row) in m.iter_mut().enumerate() {
+                row[i] += shift;
+            }
+            let b: [f64; 4] = std::array::from_fn(|_| s.signed());
+            let fast = ldl_solve(&m, &b).expect("positive definite");
+            let slow = crate::dalembert::solve(m, b);
+            let cond = crate::design::sail::condition_number(&m);
+            let d = scaled_diff(&fast, &slow);
+            assert!(d <= 8.0 * cond * f64::EPSILON, "{d} at condition {cond}");
+        }
+        let indefinite = [[1.0, 2.0], [2.0, 1.0]];
+        assert!(ldl_solve(&indefinite, &[1.0, 0.0]).is_none());
+    }
+
     /// Every shipped design's programs as machine code against the
     /// interpreter, bit for bit, at random states about the defaults (the
     /// same operations in the same order).
