@@ -48,6 +48,9 @@ pub enum Route {
 pub struct Compiled {
     q: usize,
     motion: Program,
+    /// q̈ = M⁻¹F by M = L D Lᵀ written out on the graph (then D's pivots),
+    /// and the powers: the f64 right-hand side in one run.
+    accel: Program,
     rest: Program,
     valid: Program,
     /// Every formula at rest (velocities zero; the beam at the first
@@ -64,6 +67,7 @@ pub struct Compiled {
 #[derive(Debug, Clone, PartialEq)]
 pub struct Frames {
     motion: Vec<f64>,
+    accel: Vec<f64>,
     rest: Vec<f64>,
     valid: Vec<f64>,
     all: Vec<f64>,
@@ -160,6 +164,57 @@ fn ldl_solve<const Q: usize>(m: &[[f64; Q]; Q], b: &[f64; Q]) -> Option<[f64; Q]
         x[i] = s;
     }
     Some(x)
+}
+
+/// [`ldl_solve`] on the graph: M x = b for M given by its upper
+/// triangle, row by row, the same operations in the same order (constant
+/// entries fold, a zero of M's pattern costs nothing). The solution and
+/// D's pivots; the solution stands where every pivot is positive.
+fn ldl_nodes(g: &mut Graph, q: usize, upper_m: &[Id], b: &[Id]) -> (Vec<Id>, Vec<Id>) {
+    let mut m = vec![vec![0; q]; q];
+    for (e, (a, c)) in upper(q).enumerate() {
+        m[a][c] = upper_m[e];
+        m[c][a] = upper_m[e];
+    }
+    let one = g.constant(1.0);
+    let mut l = vec![vec![g.constant(0.0); q]; q];
+    let (mut d, mut inv) = (Vec::new(), Vec::new());
+    for j in 0..q {
+        let mut dj = m[j][j];
+        for k in 0..j {
+            let t = g.mul(l[j][k], l[j][k]);
+            let t = g.mul(t, d[k]);
+            dj = g.sub(dj, t);
+        }
+        d.push(dj);
+        inv.push(g.div(one, dj));
+        for i in j + 1..q {
+            let mut s = m[i][j];
+            for k in 0..j {
+                let t = g.mul(l[i][k], l[j][k]);
+                let t = g.mul(t, d[k]);
+                s = g.sub(s, t);
+            }
+            l[i][j] = g.mul(s, inv[j]);
+        }
+    }
+    let mut y = b.to_vec();
+    for i in 0..q {
+        for k in 0..i {
+            let t = g.mul(l[i][k], y[k]);
+            y[i] = g.sub(y[i], t);
+        }
+    }
+    let mut x = vec![g.constant(0.0); q];
+    for i in (0..q).rev() {
+        let mut s = g.mul(y[i], inv[i]);
+        for k in i + 1..q {
+            let t = g.mul(l[k][i], x[k]);
+            s = g.sub(s, t);
+        }
+        x[i] = s;
+    }
+    (x, d)
 }
 
 /// Entries of the upper triangle of a q × q matrix, row by row.
@@ -386,6 +441,10 @@ impl Compiled {
         let eq = equations(d, &mut g);
         let mut motion: Vec<Id> = eq.mass.iter().chain(&eq.force).copied().collect();
         motion.extend(eq.dissipated.iter().chain(&eq.intercepted));
+        let (acc, pivots) = ldl_nodes(&mut g, q, &eq.mass, &eq.force);
+        let mut accel: Vec<Id> = acc.into_iter().chain(pivots).collect();
+        accel.extend(eq.dissipated.iter().chain(&eq.intercepted));
+        let accel = g.split_angles(&accel, 2 * q as u32);
         // At rest: M, F, ∂M/∂q_k, ∂F/∂q_k, ∂F/∂q̇_k, with q̇ = 0 after
         // differentiating.
         let mut rest: Vec<Id> = eq.mass.iter().chain(&eq.force).copied().collect();
@@ -433,6 +492,7 @@ impl Compiled {
             constants: Program::new(&g, 2 * q, &constants),
             all: Program::new(&g, 2 * q, &all),
             motion: Program::new(&g, 2 * q, &motion),
+            accel: Program::new(&g, 2 * q, &accel),
             rest: Program::new(&g, 2 * q, &rest),
             valid: Program::new(&g, 2 * q, &valid),
             dissipated: eq.dissipated.is_some(),
@@ -444,6 +504,7 @@ impl Compiled {
     pub fn frames(&self, params: &[f64]) -> Frames {
         Frames {
             motion: self.motion.frame(params),
+            accel: self.accel.frame(params),
             rest: self.rest.frame(params),
             valid: self.valid.frame(params),
             all: self.all.frame(params),
@@ -532,7 +593,34 @@ impl Compiled {
         q: &[f64; Q],
         v: &[f64; Q],
     ) -> ([f64; Q], Option<f64>, Option<f64>) {
-        let (m, f, dissipated, intercepted) = self.motion(frames, q, v);
+        debug_assert_eq!(Q, self.q);
+        let mut state = [0.0; 16];
+        state[..Q].copy_from_slice(q);
+        state[Q..2 * Q].copy_from_slice(v);
+        // q̈, the pivots and two powers: 16 for up to 7 coordinates.
+        let mut small = [0.0; 16];
+        let mut spill = Vec::new();
+        let out: &mut [f64] = if 2 * Q + 2 <= small.len() {
+            &mut small
+        } else {
+            spill.resize(2 * Q + 2, 0.0);
+            &mut spill
+        };
+        self.accel.run(&frames.accel, &state[..2 * Q], out);
+        let mut next = 2 * Q;
+        let mut take = |defined: bool| {
+            defined.then(|| {
+                next += 1;
+                out[next - 1]
+            })
+        };
+        let dissipated = take(self.dissipated);
+        let intercepted = take(self.intercepted);
+        if out[Q..2 * Q].iter().all(|&d| d > 0.0) {
+            return (std::array::from_fn(|i| out[i]), dissipated, intercepted);
+        }
+        // A pivot not positive: eliminate with pivoting.
+        let (m, f, _, _) = self.motion(frames, q, v);
         let a = ldl_solve(&m, &f).unwrap_or_else(|| crate::dalembert::solve(m, f));
         (a, dissipated, intercepted)
     }
@@ -632,6 +720,7 @@ mod tests {
     use crate::dalembert::{accelerations, rest_derivatives, Geometry};
     use crate::design::file::DesignGeometry;
     use num_dual::DualSVec64;
+    use sailstab_poly::ball::dd::DdBall;
     use sailstab_testkit::{rel_diff, Stream};
     use std::sync::Arc;
 
@@ -666,14 +755,17 @@ mod tests {
 
     /// The compiled route against the reference route (the d'Alembert
     /// engine over the formula interpreter) at random states and
-    /// parameter points of every shipped design with 4 coordinates.
-    fn compare<const Q: usize>(name: &str, seed: u64) -> [f64; 5] {
+    /// parameter points of every shipped design with 4 coordinates: the
+    /// worst scaled differences of q̈ (from the double-double truth), the
+    /// powers, the rest derivatives, the conditions, the dual Jacobian, and
+    /// the reference route's own q̈ from the truth.
+    fn compare<const Q: usize>(name: &str, seed: u64) -> [f64; 6] {
         let design = shipped(name);
         assert_eq!(design.coordinates.len(), Q, "{name}");
         let reference = Arc::new(design.clone().with_route(Route::Reference));
         let compiled = Arc::new(design);
         let mut s = Stream::new(seed);
-        let mut worst = [0.0f64; 5];
+        let mut worst = [0.0f64; 6];
         let mut tried = 0;
         while tried < 40 {
             // Parameters within 20 % of the defaults (and their ranges).
@@ -708,7 +800,16 @@ mod tests {
                 .map(|(c, f)| c.accelerations_and_powers(f, &q, &v))
                 .unwrap();
             let slow = accelerations(&b, &q, &v);
-            worst[0] = worst[0].max(scaled_diff(&fast, &slow));
+            // Both against q̈ in double-double balls through the reference
+            // route (radii below 1e-29: the truth, for this purpose).
+            let exact =
+                |x: &[f64; Q]| -> [DdBall; Q] { std::array::from_fn(|k| DdBall::exact(x[k])) };
+            let truth: Vec<f64> = accelerations(&b, &exact(&q), &exact(&v))
+                .iter()
+                .map(|x| x.mid())
+                .collect();
+            worst[0] = worst[0].max(scaled_diff(&fast, &truth));
+            worst[5] = worst[5].max(scaled_diff(&slow, &truth));
             let e2 = b.dissipated_power(&q, &v);
             let p2 = b.intercepted_power(&q);
             assert_eq!((e1.is_some(), p1.is_some()), (e2.is_some(), p2.is_some()));
@@ -754,10 +855,13 @@ mod tests {
         worst
     }
 
-    /// Every shipped design, 40 states each: q̈, q̈'s derivatives at rest
-    /// and its dual-number Jacobian away from rest to 1e-15 of their scale
-    /// (other operations in another order: measured 6e-16 at most); the
-    /// powers and the validity conditions bit for bit (the same operations).
+    /// Every shipped design, 40 states each: the f64 q̈ (L D Lᵀ, angles
+    /// split) no farther from q̈ in double-double than the reference route
+    /// is, plus 1e-15 of its scale (measured: 2.0e-15 against the
+    /// reference's 3.1e-15 on `pendulum.toml`, under 1e-15 elsewhere);
+    /// q̈'s derivatives at rest, its dual-number Jacobian away from rest
+    /// and the powers to 1e-15 of their scale (other operations in another
+    /// order); the validity conditions bit for bit (the same operations).
     #[test]
     fn the_compiled_route_is_the_reference_route() {
         for name in SHIPPED {
@@ -768,10 +872,16 @@ mod tests {
                 _ => panic!("{name}: {q} coordinates"),
             };
             let shown = worst.map(|w| format!("{w:.1e}"));
-            assert!(worst[0] <= 1e-15, "{name}: q̈ {shown:?}");
+            // q̈ by other operations (L D Lᵀ, split angles): no farther from
+            // the truth than the reference route's own rounding and 1e-15
+            // (both reach a few 1e-15 where M is ill-conditioned).
+            assert!(worst[0] <= worst[5] + 1e-15, "{name}: q̈ {shown:?}");
             assert!(worst[2] <= 1e-15, "{name}: at rest {shown:?}");
             assert!(worst[4] <= 1e-15, "{name}: dual Jacobian {shown:?}");
-            assert_eq!([worst[1], worst[3]], [0.0, 0.0], "{name}: {shown:?}");
+            // The powers through the split angles (Graph::split_angles);
+            // the conditions by the same operations, bit for bit.
+            assert!(worst[1] <= 1e-15, "{name}: powers {shown:?}");
+            assert_eq!(worst[3], 0.0, "{name}: {shown:?}");
         }
     }
 
@@ -815,6 +925,7 @@ mod tests {
             let n = 2 * design.coordinates.len();
             for (prog, frame) in [
                 (&c.motion, &frames.motion),
+                (&c.accel, &frames.accel),
                 (&c.rest, &frames.rest),
                 (&c.valid, &frames.valid),
                 (&c.all, &frames.all),
@@ -831,6 +942,67 @@ mod tests {
                     assert_eq!(bits(&a), bits(&b), "{name} at {state:?}");
                 }
             }
+        }
+    }
+
+    /// The graph's L D Lᵀ ([`ldl_nodes`], angles unsplit) is
+    /// [`ldl_solve`] on the same program's M and F, bit for bit, on random
+    /// states of every shipped design, and its pivots say when that
+    /// applies.
+    #[test]
+    fn the_graphs_ldl_is_the_solvers() {
+        let mut s = Stream::new(29);
+        for name in SHIPPED {
+            let design = shipped(name);
+            let q = design.coordinates.len();
+            let mut g = Graph::with_tables(design.tables.clone());
+            let eq = equations(&design, &mut g);
+            let (acc, pivots) = ldl_nodes(&mut g, q, &eq.mass, &eq.force);
+            let outputs: Vec<Id> = eq
+                .mass
+                .iter()
+                .chain(&eq.force)
+                .chain(&acc)
+                .chain(&pivots)
+                .copied()
+                .collect();
+            let p = Program::new(&g, 2 * q, &outputs);
+            let params: Vec<f64> = design.params.iter().map(|p| p.default).collect();
+            let frame = p.frame(&params);
+            let u = q * (q + 1) / 2;
+            let mut checked = 0;
+            for _ in 0..50 {
+                let state: Vec<f64> = (0..2 * q).map(|_| 0.5 * s.signed()).collect();
+                let mut out = vec![0.0; p.outputs()];
+                p.run(&frame, &state, &mut out);
+                let (a, d) = out[u + q..].split_at(q);
+                macro_rules! check {
+                    ($($n:literal),*) => {
+                        match q {
+                            $($n => {
+                                let mut m = [[0.0; $n]; $n];
+                                for (e, (i, j)) in upper($n).enumerate() {
+                                    m[i][j] = out[e];
+                                    m[j][i] = out[e];
+                                }
+                                let f: [f64; $n] = std::array::from_fn(|i| out[u + i]);
+                                if let Some(x) = ldl_solve(&m, &f) {
+                                    assert!(d.iter().all(|&d| d > 0.0), "{name}");
+                                    for (xi, ai) in x.iter().zip(a) {
+                                        assert_eq!(xi.to_bits(), ai.to_bits(), "{name} at {state:?}");
+                                    }
+                                    checked += 1;
+                                } else {
+                                    assert!(d.iter().any(|&d| d.is_nan() || d <= 0.0), "{name}");
+                                }
+                            })*
+                            _ => panic!("{name}: {q} coordinates"),
+                        }
+                    };
+                }
+                check!(1, 2, 3, 4, 5, 6);
+            }
+            assert!(checked > 25, "{name}: {checked} positive definite states");
         }
     }
 

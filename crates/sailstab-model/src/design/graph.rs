@@ -566,6 +566,157 @@ impl Graph {
         s
     }
 
+    /// `ids` rebuilt with every sine and cosine of a sum or difference of
+    /// a state-dependent u and a state-free w (inputs below `state` are
+    /// the state) split by the addition theorems,
+    ///
+    /// $$ \sin(u \pm w) = \sin u \cos w \pm \cos u \sin w, \qquad
+    ///    \cos(u \pm w) = \cos u \cos w \mp \sin u \sin w, $$
+    ///
+    /// so that sin w and cos w join the parameters' part and sin u, cos u
+    /// are shared: `mm.toml`'s sin and cos of θ, θ − φ and θ + φ become
+    /// one sin_cos. The split's rounding is a few units in the last place
+    /// of 1, the order of the rounding of u ± w itself, which sin(u ± w)
+    /// carries.
+    pub fn split_angles(&mut self, ids: &[Id], state: u32) -> Vec<Id> {
+        let mut memo: HashMap<Id, Id> = HashMap::new();
+        let mut reads: HashMap<Id, bool> = HashMap::new();
+        ids.iter()
+            .map(|&id| self.split_memo(id, state, &mut memo, &mut reads))
+            .collect()
+    }
+
+    /// Whether node `id` reads an input below `state`.
+    fn reads_state(&self, id: Id, state: u32, memo: &mut HashMap<Id, bool>) -> bool {
+        if let Some(&r) = memo.get(&id) {
+            return r;
+        }
+        let r = match self.nodes[id as usize] {
+            Node::Const(_) => false,
+            Node::Input(i) => i < state,
+            Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => {
+                self.reads_state(a, state, memo)
+            }
+            Node::Bin(_, a, b) | Node::Table(_, a, b) => {
+                self.reads_state(a, state, memo) || self.reads_state(b, state, memo)
+            }
+        };
+        memo.insert(id, r);
+        r
+    }
+
+    fn split_memo(
+        &mut self,
+        id: Id,
+        state: u32,
+        memo: &mut HashMap<Id, Id>,
+        reads: &mut HashMap<Id, bool>,
+    ) -> Id {
+        if let Some(&s) = memo.get(&id) {
+            return s;
+        }
+        macro_rules! go {
+            ($a:expr) => {{
+                let a = $a;
+                self.split_memo(a, state, memo, reads)
+            }};
+        }
+        let s = match self.nodes[id as usize] {
+            Node::Const(_) | Node::Input(_) => id,
+            Node::Un(f @ (Un::Sin | Un::Cos), a) => {
+                let a = go!(a);
+                match self.angle_parts(a, state, reads) {
+                    // a = u ± w (sigma: +), or a = w − u (flip).
+                    Some((u, w, sigma, flip)) => {
+                        let su = self.un(Un::Sin, u);
+                        let su = go!(su);
+                        let cu = self.un(Un::Cos, u);
+                        let cu = go!(cu);
+                        let (sw, cw) = (self.un(Un::Sin, w), self.un(Un::Cos, w));
+                        match (f, flip) {
+                            // sin(u ± w), cos(u ± w)
+                            (Un::Sin, false) => {
+                                let (x, y) = (self.mul(su, cw), self.mul(cu, sw));
+                                if sigma {
+                                    self.add(x, y)
+                                } else {
+                                    self.sub(x, y)
+                                }
+                            }
+                            (_, false) => {
+                                let (x, y) = (self.mul(cu, cw), self.mul(su, sw));
+                                if sigma {
+                                    self.sub(x, y)
+                                } else {
+                                    self.add(x, y)
+                                }
+                            }
+                            // sin(w − u) = sin w cos u − cos w sin u
+                            (Un::Sin, true) => {
+                                let (x, y) = (self.mul(sw, cu), self.mul(cw, su));
+                                self.sub(x, y)
+                            }
+                            // cos(w − u) = cos w cos u + sin w sin u
+                            (_, true) => {
+                                let (x, y) = (self.mul(cw, cu), self.mul(sw, su));
+                                self.add(x, y)
+                            }
+                        }
+                    }
+                    None => self.un(f, a),
+                }
+            }
+            Node::Un(f, a) => {
+                let a = go!(a);
+                self.un(f, a)
+            }
+            Node::Bin(f, a, b) => {
+                let a = go!(a);
+                let b = go!(b);
+                self.bin(f, a, b)
+            }
+            Node::PowI(a, n) => {
+                let a = go!(a);
+                self.powi(a, n)
+            }
+            Node::PowF(a, e) => {
+                let a = go!(a);
+                self.powf(a, e)
+            }
+            Node::Table(r, a, w) => {
+                let a = go!(a);
+                let w = go!(w);
+                self.table(r, a, w)
+            }
+        };
+        memo.insert(id, s);
+        s
+    }
+
+    /// An angle a as u + w (sign true), u − w (false), or w − u (flip),
+    /// u reading the state and w not; None otherwise.
+    fn angle_parts(
+        &self,
+        a: Id,
+        state: u32,
+        reads: &mut HashMap<Id, bool>,
+    ) -> Option<(Id, Id, bool, bool)> {
+        let Node::Bin(f @ (Bin::Add | Bin::Sub), x, y) = self.nodes[a as usize] else {
+            return None;
+        };
+        match (
+            f,
+            self.reads_state(x, state, reads),
+            self.reads_state(y, state, reads),
+        ) {
+            (Bin::Add, true, false) => Some((x, y, true, false)),
+            (Bin::Add, false, true) => Some((y, x, true, false)),
+            (Bin::Sub, true, false) => Some((x, y, false, false)),
+            (Bin::Sub, false, true) => Some((y, x, false, true)),
+            _ => None,
+        }
+    }
+
     /// The value of node `id` with input i = `inputs[i]` (the reference
     /// evaluation, a node at a time, for tests).
     pub fn eval<D: Scalar>(&self, id: Id, inputs: &[D]) -> D {
@@ -690,5 +841,73 @@ mod tests {
         let s = g.substitute(root, &two);
         let want = f.eval(&[0.3, 2.0]);
         assert_close!(g.eval(s, &[0.3, 99.0]), want, 1e-15);
+    }
+
+    /// The addition theorems leave one sine and cosine of the state part
+    /// and of the parameter part, with the values to a few units of 1's
+    /// last place.
+    #[test]
+    fn split_angles_share_one_sin_cos() {
+        let mut g = Graph::new();
+        let names = ["x", "v", "p", "q"];
+        let texts = [
+            "sin(x - p)",
+            "cos(x - p)",
+            "sin(x + p)",
+            "cos(p + x)",
+            "sin(p - x)",
+            "cos(p - x)",
+            "sin(x + v)*cos(x)",
+            "sin(p + q)",
+        ];
+        let roots: Vec<Id> = texts
+            .iter()
+            .map(|t| {
+                let f = Formula::parse(t, &names).unwrap();
+                g.formula(&f, |g, i| g.input(i as u32))
+            })
+            .collect();
+        let split = g.split_angles(&roots, 2);
+        // The trigonometric nodes the split roots read.
+        let mut seen = vec![false; g.nodes().len()];
+        let mut stack = split.clone();
+        while let Some(id) = stack.pop() {
+            if std::mem::replace(&mut seen[id as usize], true) {
+                continue;
+            }
+            match g.nodes()[id as usize] {
+                Node::Const(_) | Node::Input(_) => {}
+                Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => stack.push(a),
+                Node::Bin(_, a, b) | Node::Table(_, a, b) => stack.extend([a, b]),
+            }
+        }
+        let trig: Vec<Node> = (0..g.nodes().len())
+            .filter(|&i| seen[i])
+            .map(|i| g.nodes()[i])
+            .filter(|n| matches!(n, Node::Un(Un::Sin | Un::Cos, _)))
+            .collect();
+        let (x, v, p, q) = (g.input(0), g.input(1), g.input(2), g.input(3));
+        let sum_xv = g.add(x, v);
+        let pq = g.add(p, q);
+        let want = [
+            Node::Un(Un::Sin, x),
+            Node::Un(Un::Cos, x),
+            Node::Un(Un::Sin, p),
+            Node::Un(Un::Cos, p),
+            // Two state parts, or none: left whole.
+            Node::Un(Un::Sin, sum_xv),
+            Node::Un(Un::Sin, pq),
+        ];
+        assert_eq!(trig.len(), want.len(), "{trig:?}");
+        for w in want {
+            assert!(trig.contains(&w), "{w:?} not in {trig:?}");
+        }
+        let mut s = Stream::new(5);
+        for _ in 0..200 {
+            let v: [f64; 4] = std::array::from_fn(|_| 4.0 * s.signed());
+            for (&a, &b) in roots.iter().zip(&split) {
+                assert_close!(g.eval(b, &v), g.eval(a, &v), 2e-15, 1.0);
+            }
+        }
     }
 }

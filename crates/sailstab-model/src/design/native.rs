@@ -1,10 +1,20 @@
 //! A [`Program`]'s body as x86-64 machine code, for its f64 evaluations:
-//! the interpreter's batches written out as straight-line SSE2 (one load,
-//! one operation, one store per operation, the register file in memory
-//! behind `rbx`), so no operation is dispatched or decoded at run time.
-//! The operations outside the batched kinds (sin and cos, powers, table
-//! reads, the other functions) are calls back into [`Program::single`],
-//! the interpreter's own code for them.
+//! the interpreter's batches written out as straight-line SSE2, so no
+//! operation is dispatched or decoded at run time. The operations outside
+//! the batched kinds (sin and cos, powers, table reads, the other
+//! functions) are calls back into [`Program::single`], the interpreter's
+//! own code for them.
+//!
+//! The register file lives in memory behind `rbx`; its values are kept in
+//! the processor's xmm registers between operations. Fifteen of them
+//! (xmm0–xmm14) cache register-file values; xmm15 holds the sign mask for
+//! negations. Since the body is straight-line, every value's next reader
+//! is known when the code is written (one backward pass): a value is
+//! stored to memory only when it is still to be read after it leaves its
+//! xmm register (evicted, the one read furthest ahead first; or before a
+//! call back, which reads and writes the file in memory and clobbers
+//! every xmm register; or an output at the end). A temporary read only by
+//! the next few operations never touches memory.
 //!
 //! Each arithmetic operation is the instruction the interpreter's f64
 //! arithmetic compiles to (`mulsd`, `addsd`, `subsd`, `divsd`; a negation
@@ -56,16 +66,88 @@ pub(super) enum Op {
     Square(u32, u32),
     /// d = −x.
     Neg(u32, u32),
-    /// singles[start..end].
-    Singles(usize, usize),
+    /// singles[start..end], which read the registers `reads` and write
+    /// `writes`.
+    Singles {
+        start: usize,
+        end: usize,
+        reads: Vec<u32>,
+        writes: Vec<u32>,
+    },
+}
+
+/// An operation's reads and writes, as the backward pass needs them.
+impl Op {
+    fn reads(&self) -> Vec<u32> {
+        match self {
+            Op::Arith(_, _, x, y) => vec![*x, *y],
+            Op::Square(_, x) | Op::Neg(_, x) => vec![*x],
+            Op::Singles { reads, .. } => reads.clone(),
+        }
+    }
+
+    fn writes(&self) -> Vec<u32> {
+        match self {
+            Op::Arith(_, d, ..) | Op::Square(d, _) | Op::Neg(d, _) => vec![*d],
+            Op::Singles { writes, .. } => writes.clone(),
+        }
+    }
+}
+
+/// No later reader.
+const NEVER: usize = usize::MAX;
+
+/// For each operation, the next reader of its result and of each operand
+/// after it (an index into the operations; `ops.len()` for an output,
+/// [`NEVER`] for a value no one reads again).
+struct NextUse {
+    result: Vec<usize>,
+    operands: Vec<[usize; 2]>,
+}
+
+fn next_uses(ops: &[Op], registers: usize, outputs: &[u32]) -> NextUse {
+    let mut next = vec![NEVER; registers];
+    for &o in outputs {
+        next[o as usize] = ops.len();
+    }
+    let mut result = vec![NEVER; ops.len()];
+    let mut operands = vec![[NEVER; 2]; ops.len()];
+    for (i, op) in ops.iter().enumerate().rev() {
+        // The write happens after the reads: seen backwards, first.
+        for w in op.writes() {
+            result[i] = next[w as usize];
+            next[w as usize] = NEVER;
+        }
+        let reads = op.reads();
+        for (k, &r) in reads.iter().enumerate().take(2) {
+            operands[i][k] = next[r as usize];
+        }
+        for r in reads {
+            next[r as usize] = i;
+        }
+    }
+    NextUse { result, operands }
 }
 
 /// The machine code of a body, built instruction by instruction.
 struct Asm(Vec<u8>);
 
+/// The xmm registers that cache values (xmm15 is the sign mask).
+const CACHED: usize = 15;
+const MASK: u8 = 15;
+
 impl Asm {
     fn bytes(&mut self, b: &[u8]) {
         self.0.extend_from_slice(b);
+    }
+
+    /// The REX prefix for xmm registers `r` (ModRM.reg) and `b`
+    /// (ModRM.rm), where either is above 7.
+    fn rex(&mut self, r: u8, b: u8) {
+        let v = 0x40 | ((r >> 3) << 2) | (b >> 3);
+        if v != 0x40 {
+            self.0.push(v);
+        }
     }
 
     /// [rbx + 8 r] as a 32-bit displacement.
@@ -74,22 +156,41 @@ impl Asm {
         self.0.extend_from_slice(&d.to_le_bytes());
     }
 
-    /// movsd xmm0, [rbx + 8 r]
-    fn load(&mut self, r: u32) {
-        self.bytes(&[0xF2, 0x0F, 0x10, 0x83]);
+    /// `[prefix] 0F opcode xmm, [rbx + 8 r]`
+    fn mem(&mut self, prefix: Option<u8>, opcode: u8, xmm: u8, r: u32) {
+        self.0.extend(prefix);
+        self.rex(xmm, 0);
+        self.bytes(&[0x0F, opcode, 0x80 | ((xmm & 7) << 3) | 3]);
         self.disp(r);
     }
 
-    /// OPsd xmm0, [rbx + 8 r]
-    fn arith(&mut self, opcode: u8, r: u32) {
-        self.bytes(&[0xF2, 0x0F, opcode, 0x83]);
-        self.disp(r);
+    /// `[prefix] 0F opcode dst, src`
+    fn reg(&mut self, prefix: Option<u8>, opcode: u8, dst: u8, src: u8) {
+        self.0.extend(prefix);
+        self.rex(dst, src);
+        self.bytes(&[0x0F, opcode, 0xC0 | ((dst & 7) << 3) | (src & 7)]);
     }
 
-    /// movsd [rbx + 8 r], xmm0
-    fn store(&mut self, r: u32) {
-        self.bytes(&[0xF2, 0x0F, 0x11, 0x83]);
-        self.disp(r);
+    /// movsd xmm, [rbx + 8 r]
+    fn load(&mut self, xmm: u8, r: u32) {
+        self.mem(Some(0xF2), 0x10, xmm, r);
+    }
+
+    /// movsd [rbx + 8 r], xmm
+    fn store(&mut self, xmm: u8, r: u32) {
+        self.mem(Some(0xF2), 0x11, xmm, r);
+    }
+
+    /// movaps dst, src
+    fn copy(&mut self, dst: u8, src: u8) {
+        self.reg(None, 0x28, dst, src);
+    }
+
+    /// mov rax, 1 << 63; movq xmm15, rax
+    fn sign_mask(&mut self) {
+        self.bytes(&[0x48, 0xB8]);
+        self.imm64(1 << 63);
+        self.bytes(&[0x66, 0x4C, 0x0F, 0x6E, 0xF8]);
     }
 
     fn imm64(&mut self, v: u64) {
@@ -97,56 +198,187 @@ impl Asm {
     }
 }
 
+/// A cached value: the register-file slot it belongs to, its next reader,
+/// and whether memory lacks it.
+#[derive(Clone, Copy)]
+struct Slot {
+    reg: u32,
+    next: usize,
+    dirty: bool,
+}
+
+/// The xmm registers' contents while the code is written.
+struct Cache {
+    slots: [Option<Slot>; CACHED],
+}
+
+impl Cache {
+    fn find(&self, reg: u32) -> Option<u8> {
+        (0..CACHED)
+            .find(|&i| self.slots[i].is_some_and(|s| s.reg == reg))
+            .map(|i| i as u8)
+    }
+
+    /// A free xmm register: an empty one, else the one whose value is read
+    /// furthest ahead (stored first where it is still to be read). The
+    /// current operation's operands, read now, are never taken.
+    fn take(&mut self, a: &mut Asm) -> u8 {
+        if let Some(i) = (0..CACHED).find(|&i| self.slots[i].is_none()) {
+            return i as u8;
+        }
+        let i = (0..CACHED)
+            .max_by_key(|&i| self.slots[i].map_or(0, |s| s.next))
+            .unwrap_or(0);
+        self.evict(a, i as u8);
+        i as u8
+    }
+
+    /// Empties xmm `i`, storing its value where it is still to be read.
+    fn evict(&mut self, a: &mut Asm, i: u8) {
+        if let Some(s) = self.slots[i as usize].take() {
+            if s.dirty && s.next != NEVER {
+                a.store(i, s.reg);
+            }
+        }
+    }
+
+    /// The xmm register holding `reg`'s value, loading it if needed.
+    fn get(&mut self, a: &mut Asm, reg: u32, now: usize) -> u8 {
+        if let Some(i) = self.find(reg) {
+            return i;
+        }
+        let i = self.take(a);
+        a.load(i, reg);
+        self.slots[i as usize] = Some(Slot {
+            reg,
+            next: now,
+            dirty: false,
+        });
+        i
+    }
+
+    /// After reading `reg` at an operation: its next reader, and the
+    /// register freed where there is none.
+    fn read(&mut self, reg: u32, next: usize) {
+        if let Some(i) = self.find(reg) {
+            if next == NEVER {
+                self.slots[i as usize] = None;
+            } else if let Some(s) = &mut self.slots[i as usize] {
+                s.next = next;
+            }
+        }
+    }
+
+    /// The new value of `reg` in xmm `i` (any older copy of `reg` dropped:
+    /// it is overwritten).
+    fn write(&mut self, i: u8, reg: u32, next: usize) {
+        for (k, s) in self.slots.iter_mut().enumerate() {
+            if k != i as usize && s.is_some_and(|s| s.reg == reg) {
+                *s = None;
+            }
+        }
+        self.slots[i as usize] = (next != NEVER).then_some(Slot {
+            reg,
+            next,
+            dirty: true,
+        });
+    }
+
+    /// Stores every value still to be read and empties the cache.
+    fn flush(&mut self, a: &mut Asm) {
+        for i in 0..CACHED {
+            self.evict(a, i as u8);
+        }
+    }
+}
+
 impl Native {
-    /// The code for `ops` on a register file of `registers` values; None
-    /// where executable memory cannot be had or a register lies beyond a
-    /// 32-bit displacement.
-    pub(super) fn compile(ops: &[Op], registers: usize) -> Option<Native> {
+    /// The code for `ops` on a register file of `registers` values whose
+    /// `outputs` are read after it; None where executable memory cannot be
+    /// had or a register lies beyond a 32-bit displacement.
+    pub(super) fn compile(ops: &[Op], registers: usize, outputs: &[u32]) -> Option<Native> {
         if registers.checked_mul(8)? > i32::MAX as usize {
             return None;
         }
+        let uses = next_uses(ops, registers, outputs);
         let mut a = Asm(Vec::new());
         // push rbx; push r12; sub rsp, 8 (the stack 16-aligned for calls);
         // mov rbx, rdi; mov r12, rsi.
         a.bytes(&[0x53, 0x41, 0x54, 0x48, 0x83, 0xEC, 0x08]);
         a.bytes(&[0x48, 0x89, 0xFB, 0x49, 0x89, 0xF4]);
-        for op in ops {
-            match *op {
-                Op::Arith(code, d, x, y) => {
-                    a.load(x);
-                    a.arith(code, y);
-                    a.store(d);
+        a.sign_mask();
+        let mut cache = Cache {
+            slots: [None; CACHED],
+        };
+        for (i, op) in ops.iter().enumerate() {
+            let [xn, yn] = uses.operands[i];
+            let dn = uses.result[i];
+            match op {
+                &Op::Arith(code, d, x, y) => {
+                    let xs = cache.get(&mut a, x, i);
+                    let t = if xn != NEVER {
+                        let t = cache.take(&mut a);
+                        a.copy(t, xs);
+                        t
+                    } else {
+                        xs
+                    };
+                    match cache.find(y) {
+                        Some(ys) => a.reg(Some(0xF2), code, t, ys),
+                        None => a.mem(Some(0xF2), code, t, y),
+                    }
+                    if t != xs {
+                        cache.read(x, xn);
+                    } else {
+                        cache.slots[xs as usize] = None;
+                    }
+                    if y != x {
+                        cache.read(y, yn);
+                    }
+                    cache.write(t, d, dn);
                 }
-                Op::Square(d, x) => {
-                    a.load(x);
-                    // mulsd xmm0, xmm0
-                    a.bytes(&[0xF2, 0x0F, 0x59, 0xC0]);
-                    a.store(d);
+                &Op::Square(d, x) | &Op::Neg(d, x) => {
+                    let xs = cache.get(&mut a, x, i);
+                    let t = if xn != NEVER {
+                        let t = cache.take(&mut a);
+                        a.copy(t, xs);
+                        t
+                    } else {
+                        xs
+                    };
+                    if matches!(op, Op::Square(..)) {
+                        // mulsd t, t
+                        a.reg(Some(0xF2), 0x59, t, t);
+                    } else {
+                        // xorps t, xmm15
+                        a.reg(None, 0x57, t, MASK);
+                    }
+                    if t != xs {
+                        cache.read(x, xn);
+                    } else {
+                        cache.slots[xs as usize] = None;
+                    }
+                    cache.write(t, d, dn);
                 }
-                Op::Neg(d, x) => {
-                    // mov rax, [rbx + 8x]; btc rax, 63; mov [rbx + 8d], rax
-                    a.bytes(&[0x48, 0x8B, 0x83]);
-                    a.disp(x);
-                    a.bytes(&[0x48, 0x0F, 0xBA, 0xF8, 0x3F]);
-                    a.bytes(&[0x48, 0x89, 0x83]);
-                    a.disp(d);
-                }
-                Op::Singles(start, end) => {
+                Op::Singles { start, end, .. } => {
+                    cache.flush(&mut a);
                     // mov rdi, rbx; mov rsi, r12; mov rdx, start;
                     // mov rcx, end; mov rax, singles; call rax
                     a.bytes(&[0x48, 0x89, 0xDF, 0x4C, 0x89, 0xE6]);
                     a.bytes(&[0x48, 0xBA]);
-                    a.imm64(start as u64);
+                    a.imm64(*start as u64);
                     a.bytes(&[0x48, 0xB9]);
-                    a.imm64(end as u64);
+                    a.imm64(*end as u64);
                     a.bytes(&[0x48, 0xB8]);
                     let callback: unsafe extern "C" fn(*mut f64, *const Program, usize, usize) =
                         singles;
                     a.imm64(callback as usize as u64);
                     a.bytes(&[0xFF, 0xD0]);
+                    a.sign_mask();
                 }
             }
         }
+        cache.flush(&mut a);
         // add rsp, 8; pop r12; pop rbx; ret
         a.bytes(&[0x48, 0x83, 0xC4, 0x08, 0x41, 0x5C, 0x5B, 0xC3]);
         let mut map = memmap2::MmapMut::map_anon(a.0.len()).ok()?;
@@ -154,7 +386,6 @@ impl Native {
         let code = map.make_exec().ok()?;
         Some(Native { code })
     }
-
     /// Runs the body on `regs` (the state and the frame loaded, at least
     /// `program.registers()` values) for `program`, the program it was
     /// compiled from.

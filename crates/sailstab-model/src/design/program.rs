@@ -30,6 +30,12 @@ use std::sync::Arc;
 /// A register index.
 type Reg = u32;
 
+#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+thread_local! {
+    /// The register file machine code runs in, one per thread.
+    static FILE: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
+}
+
 /// The body's loop over the registers `$r`, indexed through `$at`.
 macro_rules! body {
     ($self:ident, $r:ident, $ops:expr, $at:expr, $at1:expr) => {{
@@ -131,6 +137,23 @@ enum Single {
     SinCos(Reg, Reg, Reg),
     /// A table read into d at (a, w).
     Table(Read, Reg, Reg, Reg),
+}
+
+impl Single {
+    /// The registers it reads and those it writes.
+    #[cfg_attr(
+        not(all(target_arch = "x86_64", target_os = "linux")),
+        allow(dead_code)
+    )]
+    fn registers(&self) -> (Vec<Reg>, Vec<Reg>) {
+        match *self {
+            Single::Un(_, d, a) | Single::PowI(d, a, _) | Single::PowF(d, a, _) => {
+                (vec![a], vec![d])
+            }
+            Single::Bin(_, d, a, b) | Single::Table(_, d, a, b) => (vec![a, b], vec![d]),
+            Single::SinCos(s, c, a) => (vec![a], vec![s, c]),
+        }
+    }
 }
 
 /// A run of operations of one kind: `ops[start..end]` (dst, a, b) for the
@@ -414,10 +437,23 @@ impl Program {
                     code.extend(self.ops[s..e].iter().map(|&[d, x, _]| Op::Square(d, x)))
                 }
                 Kind::Neg => code.extend(self.ops[s..e].iter().map(|&[d, x, _]| Op::Neg(d, x))),
-                Kind::Other => code.push(Op::Singles(s, e)),
+                Kind::Other => {
+                    let (mut reads, mut writes) = (Vec::new(), Vec::new());
+                    for single in &self.singles[s..e] {
+                        let (r, w) = single.registers();
+                        reads.extend(r);
+                        writes.extend(w);
+                    }
+                    code.push(Op::Singles {
+                        start: s,
+                        end: e,
+                        reads,
+                        writes,
+                    })
+                }
             }
         }
-        Native::compile(&code, self.registers).map(|n| NativeCode(Arc::new(n)))
+        Native::compile(&code, self.registers, &self.outputs).map(|n| NativeCode(Arc::new(n)))
     }
 
     #[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
@@ -516,6 +552,21 @@ impl Program {
             &self.native,
             std::any::TypeId::of::<D>() == std::any::TypeId::of::<f64>(),
         ) {
+            // The thread's register file, kept between runs (the body
+            // writes every temporary before it reads it): no zeroing.
+            let ran = FILE.with(|file| {
+                let Ok(mut r) = file.try_borrow_mut() else {
+                    return false;
+                };
+                if r.len() < self.registers {
+                    r.resize(self.registers, 0.0);
+                }
+                self.run_native(&native.0, &mut r, frame, state, out);
+                true
+            });
+            if ran {
+                return;
+            }
             match self.registers {
                 0..=32 => self.run_native(&native.0, &mut [0.0; 32], frame, state, out),
                 33..=64 => self.run_native(&native.0, &mut [0.0; 64], frame, state, out),
@@ -622,11 +673,13 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
         }
     }
     // sin(a) and cos(a) in the body: one sin_cos.
-    let mut cos_of: HashMap<Id, Id> = HashMap::new();
+    let (mut sin_of, mut cos_of): (HashMap<Id, Id>, HashMap<Id, Id>) = Default::default();
     for id in (0..n).filter(|&id| in_body(id)) {
-        if let Node::Un(Un::Cos, a) = nodes[id] {
-            cos_of.insert(a, id as Id);
-        }
+        match nodes[id] {
+            Node::Un(Un::Sin, a) => sin_of.insert(a, id as Id),
+            Node::Un(Un::Cos, a) => cos_of.insert(a, id as Id),
+            _ => None,
+        };
     }
     let mut ready: HashMap<Kind, Vec<Id>> = HashMap::new();
     for id in (0..n).filter(|&id| in_body(id) && waiting[id] == 0) {
@@ -661,12 +714,20 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
             if done[id as usize] {
                 continue;
             }
-            let mut item = vec![id];
-            if let Node::Un(Un::Sin, a) = nodes[id as usize] {
-                if let Some(&cos) = cos_of.get(&a).filter(|&&cos| !done[cos as usize]) {
-                    item.push(cos);
-                }
-            }
+            // (sin, cos) whichever of the two comes first.
+            let free =
+                |of: &HashMap<Id, Id>, a: &Id| of.get(a).copied().filter(|&i| !done[i as usize]);
+            let item = match nodes[id as usize] {
+                Node::Un(Un::Sin, a) => match free(&cos_of, &a) {
+                    Some(cos) => vec![id, cos],
+                    None => vec![id],
+                },
+                Node::Un(Un::Cos, a) => match free(&sin_of, &a) {
+                    Some(sin) => vec![sin, id],
+                    None => vec![id],
+                },
+                _ => vec![id],
+            };
             for &i in &item {
                 done[i as usize] = true;
             }
@@ -733,6 +794,53 @@ mod tests {
             p.run(&frame, &dual, &mut dout);
             for (k, o) in dout[..texts.len()].iter().enumerate() {
                 assert_close!(o.eps, out[texts.len() + k], 1e-14, 1.0);
+            }
+        }
+    }
+
+    /// Random graphs of every batched kind and some calls back, with
+    /// more live values than the machine code has xmm registers (so values
+    /// are evicted, stored and reloaded): the machine code's outputs are
+    /// the interpreter's bit for bit.
+    #[test]
+    fn machine_code_with_many_live_values_is_the_interpreter() {
+        let mut s = Stream::new(41);
+        for trial in 0..40 {
+            let mut g = Graph::new();
+            let mut pool: Vec<Id> = (0..3).map(|i| g.input(i)).collect();
+            for _ in 0..(20 + 10 * trial) {
+                let pick =
+                    |s: &mut Stream, n: usize| ((s.signed().abs() * n as f64) as usize).min(n - 1);
+                let (a, b) = (
+                    pool[pick(&mut s, pool.len())],
+                    pool[pick(&mut s, pool.len())],
+                );
+                let id = match pick(&mut s, 8) {
+                    0 => g.mul(a, b),
+                    1 => g.add(a, b),
+                    2 => g.sub(a, b),
+                    3 => g.bin(Bin::Div, a, b),
+                    4 => g.neg(a),
+                    5 => g.powi(a, 2),
+                    6 => g.un(Un::Sin, a),
+                    _ => g.mul(a, a),
+                };
+                pool.push(id);
+            }
+            let outputs: Vec<Id> = pool.iter().rev().step_by(3).copied().collect();
+            let p = Program::new(&g, 2, &outputs);
+            #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+            assert!(p.is_native());
+            for _ in 0..5 {
+                let v: [f64; 3] = std::array::from_fn(|_| s.signed());
+                let frame = p.frame(&v[2..]);
+                let mut a = vec![0.0; p.outputs()];
+                let mut b = a.clone();
+                p.run(&frame, &v[..2], &mut a);
+                p.interpret(&frame, &v[..2], &mut b);
+                for (x, y) in a.iter().zip(&b) {
+                    assert_eq!(x.to_bits(), y.to_bits(), "trial {trial}");
+                }
             }
         }
     }
