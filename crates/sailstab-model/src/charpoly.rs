@@ -46,6 +46,111 @@ pub fn char_poly(a: &DMatrix<f64>) -> Vec<f64> {
     la_budde(&h)
 }
 
+/// The largest order [`char_poly_small`] takes on the stack.
+pub const SMALL: usize = 16;
+
+/// [`char_poly`] of the row-major `n × n` matrix `rows` (n ≤ [`SMALL`]),
+/// the same method on stack arrays, no heap but the result: balancing, the
+/// Householder reduction of [`hessenberg_in_place`], La Budde's recursion.
+/// The orthogonal reduction's rounding differs from nalgebra's in order
+/// only (tests hold the two together); None above [`SMALL`].
+pub fn char_poly_small(rows: &[f64], n: usize) -> Option<Vec<f64>> {
+    if n > SMALL || rows.len() != n * n {
+        return None;
+    }
+    if n == 0 {
+        return Some(vec![1.0]);
+    }
+    let mut a = [0.0; SMALL * SMALL];
+    let a = &mut a[..n * n];
+    a.copy_from_slice(rows);
+    balance(a, n);
+    hessenberg_in_place(a, n);
+    // p[i] holds p_i in ascending powers (i + 1 of them).
+    let mut p = [[0.0; SMALL + 1]; SMALL + 1];
+    p[0][0] = 1.0;
+    for i in 0..n {
+        let h = |r: usize, c: usize| a[r * n + c];
+        let mut next = [0.0; SMALL + 1];
+        for d in 0..=i {
+            let c = p[i][d];
+            next[d + 1] += c;
+            next[d] -= h(i, i) * c;
+        }
+        let mut beta = 1.0;
+        for m in 1..=i {
+            beta *= h(i - m + 1, i - m);
+            let w = h(i - m, i) * beta;
+            if w != 0.0 {
+                for d in 0..=i - m {
+                    next[d] -= w * p[i - m][d];
+                }
+            }
+        }
+        p[i + 1] = next;
+    }
+    Some(p[n][..=n].iter().rev().copied().collect())
+}
+
+/// Reduces the row-major `n × n` matrix `a` in place to upper Hessenberg
+/// form by Householder reflections (Golub & Van Loan, *Matrix
+/// Computations*, Algorithm 7.4.2): for each column k, the reflection
+/// I − βvvᵀ that maps a[k+1.., k] to (α, 0, …, 0), α = −sign(a₍ₖ₊₁,ₖ₎)‖·‖,
+/// applied from the left to rows k+1.. and from the right to columns
+/// k+1... The entries below the subdiagonal are set to exact zeros.
+pub fn hessenberg_in_place(a: &mut [f64], n: usize) {
+    let mut v = [0.0; SMALL];
+    let mut big = Vec::new();
+    let v: &mut [f64] = if n <= SMALL {
+        &mut v[..n]
+    } else {
+        big.resize(n, 0.0);
+        &mut big
+    };
+    for k in 0..n.saturating_sub(2) {
+        let m = n - k - 1;
+        let norm = (0..m)
+            .map(|i| a[(k + 1 + i) * n + k].powi(2))
+            .sum::<f64>()
+            .sqrt();
+        if norm == 0.0 {
+            continue;
+        }
+        let x0 = a[(k + 1) * n + k];
+        let alpha = if x0 > 0.0 { -norm } else { norm };
+        for i in 0..m {
+            v[i] = a[(k + 1 + i) * n + k];
+        }
+        v[0] -= alpha;
+        let vv: f64 = v[..m].iter().map(|x| x * x).sum();
+        if vv == 0.0 {
+            continue;
+        }
+        let beta = 2.0 / vv;
+        // From the left: rows k+1.., columns k+1.. (column k is set below).
+        for j in k + 1..n {
+            let s: f64 = (0..m).map(|i| v[i] * a[(k + 1 + i) * n + j]).sum();
+            let s = beta * s;
+            for i in 0..m {
+                a[(k + 1 + i) * n + j] -= s * v[i];
+            }
+        }
+        a[(k + 1) * n + k] = alpha;
+        for i in 1..m {
+            a[(k + 1 + i) * n + k] = 0.0;
+        }
+        // From the right: every row, columns k+1...
+        for r in 0..n {
+            let row = &mut a[r * n + k + 1..r * n + n];
+            let s: f64 = row.iter().zip(&v[..m]).map(|(x, y)| x * y).sum();
+            let s = beta * s;
+            for (x, y) in row.iter_mut().zip(&v[..m]) {
+                *x -= s * y;
+            }
+        }
+    }
+}
+
 /// La Budde's recursion on an upper Hessenberg matrix `h` (entries below the
 /// subdiagonal are ignored). Descending coefficients.
 pub fn la_budde(h: &DMatrix<f64>) -> Vec<f64> {
@@ -225,9 +330,89 @@ mod tests {
         });
         let tinv = t.clone().try_inverse().unwrap();
         let a = &t * d * tinv;
-        let got = char_poly(&a);
-        for (g, e) in got.iter().zip(&exact) {
-            assert!(((g - e) / e).abs() < 1e-10, "{g} vs {e}");
+        let rows: Vec<f64> = (0..n)
+            .flat_map(|i| (0..n).map(move |j| (i, j)))
+            .map(|(i, j)| a[(i, j)])
+            .collect();
+        for got in [char_poly(&a), char_poly_small(&rows, n).unwrap()] {
+            for (g, e) in got.iter().zip(&exact) {
+                assert!(((g - e) / e).abs() < 1e-10, "{g} vs {e}");
+            }
+        }
+    }
+
+    /// The stack route is the nalgebra route to rounding (1e-14 of the
+    /// coefficients' scale C(n,k)‖A‖^k) on random and integer matrices,
+    /// and exact integer polynomials to the same bound as [`char_poly`].
+    #[test]
+    fn the_stack_route_is_the_nalgebra_route() {
+        let mut seed = 0x1234_5678_9ABC_DEF1u64;
+        for n in 0..=SMALL {
+            for trial in 0..20 {
+                let ai = integer_matrix(&mut seed, n);
+                // Half integer matrices, half graded ones.
+                let a = DMatrix::from_fn(n, n, |i, j| {
+                    let v = ai[i][j] as f64;
+                    if trial % 2 == 0 {
+                        v
+                    } else {
+                        v * 10f64.powi(i as i32 - j as i32)
+                    }
+                });
+                let rows: Vec<f64> = (0..n)
+                    .flat_map(|i| (0..n).map(move |j| (i, j)))
+                    .map(|(i, j)| a[(i, j)])
+                    .collect();
+                let fast = char_poly_small(&rows, n).unwrap();
+                let slow = char_poly(&a);
+                assert_eq!(fast.len(), n + 1);
+                let exact = exact_char_poly(&ai);
+                let mut b = rows.clone();
+                balance(&mut b, n);
+                let norm = b.iter().map(|x| x * x).sum::<f64>().sqrt();
+                for (k, (f, s)) in fast.iter().zip(&slow).enumerate() {
+                    let scale = binomial(n, k) * norm.powi(k as i32);
+                    assert!(
+                        (f - s).abs() <= 1e-14 * scale.max(1.0),
+                        "n={n} k={k}: {f} vs {s}"
+                    );
+                    if trial % 2 == 0 {
+                        let err = (f - exact[k] as f64).abs();
+                        assert!(
+                            err <= 64.0 * f64::EPSILON * scale * n as f64,
+                            "n={n} k={k}: {f} vs {}",
+                            exact[k]
+                        );
+                    }
+                }
+            }
+        }
+        assert!(char_poly_small(&[0.0; (SMALL + 1) * (SMALL + 1)], SMALL + 1).is_none());
+    }
+
+    /// The reduction is an orthogonal similarity to Hessenberg form: zeros
+    /// below the subdiagonal, the trace and the Frobenius norm kept.
+    #[test]
+    fn householder_reduction_is_hessenberg_and_orthogonal() {
+        let mut seed = 0x0BAD_F00D_DEAD_BEEFu64;
+        for n in 1..=12 {
+            let ai = integer_matrix(&mut seed, n);
+            let mut a: Vec<f64> = ai.iter().flatten().map(|&v| v as f64).collect();
+            let (trace, frob) = (
+                (0..n).map(|i| a[i * n + i]).sum::<f64>(),
+                a.iter().map(|x| x * x).sum::<f64>(),
+            );
+            hessenberg_in_place(&mut a, n);
+            for i in 0..n {
+                for j in 0..i.saturating_sub(1) {
+                    assert_eq!(a[i * n + j], 0.0);
+                }
+            }
+            assert!(
+                ((0..n).map(|i| a[i * n + i]).sum::<f64>() - trace).abs()
+                    <= 1e-12 * frob.sqrt().max(1.0)
+            );
+            assert!((a.iter().map(|x| x * x).sum::<f64>() - frob).abs() <= 1e-13 * frob.max(1.0));
         }
     }
 

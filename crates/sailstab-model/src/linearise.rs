@@ -2,7 +2,7 @@
 //! exact split of the trivial λ² of the cyclic y, and the monic non-trivial
 //! factor of the characteristic polynomial.
 
-use crate::charpoly::char_poly;
+use crate::charpoly::{char_poly, char_poly_small, SMALL};
 use crate::equilibrium::{solve_with_jacobian, Equilibrium, NewtonParams};
 use crate::error::ModelError;
 use crate::sail::Sail;
@@ -75,18 +75,62 @@ fn non_trivial_factor<const N: usize>(j: &[[f64; N]; N], y: usize) -> Result<Vec
     }
     let vy = N / 2 + y;
     check_cyclic(j, y, vy)?;
-    let reduced = without_cyclic(j, y, vy);
-    let matrix = |rows: &[Vec<f64>]| DMatrix::from_fn(rows.len(), rows.len(), |r, c| rows[r][c]);
-    let p = match stiffness_block(&reduced) {
-        Some(k) => even_in_lambda(&char_poly(&matrix(&k))),
-        None => char_poly(&matrix(&reduced)),
-    };
+    let p = reduced_char_poly_small(j, y, vy).unwrap_or_else(|| reduced_char_poly(j, y, vy));
     if p.iter().any(|c| !c.is_finite()) {
         return Err(ModelError::NonFinite {
             what: "the characteristic polynomial",
         });
     }
     Ok(p)
+}
+
+/// det(λI − J) without the cyclic rows and columns: det(λ²I − K) where the
+/// rest has the undamped form [[0, I], [K, 0]] ([`stiffness_block`]).
+fn reduced_char_poly<const N: usize>(j: &[[f64; N]; N], y: usize, vy: usize) -> Vec<f64> {
+    let reduced = without_cyclic(j, y, vy);
+    let matrix = |rows: &[Vec<f64>]| DMatrix::from_fn(rows.len(), rows.len(), |r, c| rows[r][c]);
+    match stiffness_block(&reduced) {
+        Some(k) => even_in_lambda(&char_poly(&matrix(&k))),
+        None => char_poly(&matrix(&reduced)),
+    }
+}
+
+/// [`reduced_char_poly`] on the stack ([`char_poly_small`]), for a reduced
+/// order up to [`SMALL`]; None above.
+fn reduced_char_poly_small<const N: usize>(
+    j: &[[f64; N]; N],
+    y: usize,
+    vy: usize,
+) -> Option<Vec<f64>> {
+    let m = N.checked_sub(2)?;
+    if m > SMALL {
+        return None;
+    }
+    let mut a = [0.0; SMALL * SMALL];
+    let keep = (0..N).filter(|&i| i != y && i != vy);
+    for (r, jr) in keep.clone().enumerate() {
+        for (c, jc) in keep.clone().enumerate() {
+            a[r * m + c] = j[jr][jc];
+        }
+    }
+    let h = m / 2;
+    let undamped = h > 0
+        && m == 2 * h
+        && (0..h).all(|r| {
+            (0..h).all(|c| {
+                a[r * m + c] == 0.0
+                    && a[r * m + h + c] == f64::from(u8::from(r == c))
+                    && a[(h + r) * m + h + c] == 0.0
+            })
+        });
+    if undamped {
+        let mut k = [0.0; SMALL * SMALL];
+        for r in 0..h {
+            k[r * h..(r + 1) * h].copy_from_slice(&a[(h + r) * m..(h + r) * m + h]);
+        }
+        return Some(even_in_lambda(&char_poly_small(&k[..h * h], h)?));
+    }
+    char_poly_small(&a[..m * m], m)
 }
 
 /// [`stiffness_block`] on a matrix.
@@ -207,6 +251,46 @@ pub fn routes_max_rel_diff(ad: &[f64], closed: &[f64], j: &[Vec<f64>]) -> f64 {
 mod tests {
     use super::*;
     use sailstab_testkit::max_rel_diff;
+
+    /// The stack route is the nalgebra route to 1e-14 of the coefficients'
+    /// scale on random cyclic Jacobians, damped and undamped (then with
+    /// exact odd zeros on both).
+    #[test]
+    fn the_stack_route_reduces_as_the_reference_does() {
+        let mut s = sailstab_testkit::Stream::new(17);
+        for undamped in [false, true] {
+            for _ in 0..50 {
+                const N: usize = 8;
+                let (y, vy) = (1, 5);
+                let mut j = [[0.0; N]; N];
+                for (r, row) in j.iter_mut().enumerate() {
+                    for (c, v) in row.iter_mut().enumerate() {
+                        *v = match (r < N / 2, c < N / 2) {
+                            _ if c == y || c == vy => 0.0,
+                            (true, true) if undamped => 0.0,
+                            (true, false) if undamped => f64::from(u8::from(c - N / 2 == r)),
+                            (false, false) if undamped => 0.0,
+                            _ => s.signed(),
+                        };
+                    }
+                }
+                j[y][vy] = 1.0;
+                let fast = reduced_char_poly_small(&j, y, vy).unwrap();
+                let slow = reduced_char_poly(&j, y, vy);
+                assert_eq!(fast.len(), slow.len());
+                let norm = j.iter().flatten().map(|v| v * v).sum::<f64>().sqrt();
+                for (k, (f, r)) in fast.iter().zip(&slow).enumerate() {
+                    assert!(
+                        (f - r).abs() <= 1e-14 * norm.max(1.0).powi(k as i32) * 20.0,
+                        "{k}: {f} vs {r}"
+                    );
+                    if undamped && k % 2 == 1 {
+                        assert_eq!((*f, *r), (0.0, 0.0));
+                    }
+                }
+            }
+        }
+    }
 
     /// [[0, I], [K, 0]] gives det(λ²I − K) with exact odd zeros, equal to
     /// the whole matrix's polynomial to rounding.

@@ -30,6 +30,7 @@ use super::file::Design;
 use super::graph::{Bin, Graph, Id, Read};
 use super::program::Program;
 use crate::sail::Scalar;
+use std::sync::OnceLock;
 
 /// Which route evaluates a design's equations.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, serde::Serialize, serde::Deserialize)]
@@ -63,14 +64,28 @@ pub struct Compiled {
     intercepted: bool,
 }
 
-/// The programs' parameter parts at one parameter point.
-#[derive(Debug, Clone, PartialEq)]
+/// The programs' parameter parts at one parameter point, each computed
+/// when first needed (a sweep's point builds only those its work runs).
+#[derive(Debug, Clone)]
 pub struct Frames {
-    motion: Vec<f64>,
-    accel: Vec<f64>,
-    rest: Vec<f64>,
-    valid: Vec<f64>,
-    all: Vec<f64>,
+    params: Vec<f64>,
+    motion: OnceLock<Vec<f64>>,
+    accel: OnceLock<Vec<f64>>,
+    rest: OnceLock<Vec<f64>>,
+    valid: OnceLock<Vec<f64>>,
+    all: OnceLock<Vec<f64>>,
+}
+
+/// Frames are equal where their parameters are.
+impl PartialEq for Frames {
+    fn eq(&self, other: &Frames) -> bool {
+        self.params == other.params
+    }
+}
+
+/// `program`'s frame in `cell`, computed at `params` the first time.
+fn frame<'a>(cell: &'a OnceLock<Vec<f64>>, program: &Program, params: &[f64]) -> &'a [f64] {
+    cell.get_or_init(|| program.frame(params))
 }
 
 /// A matrix factored once as PA = LU (Gaussian elimination with partial
@@ -503,11 +518,12 @@ impl Compiled {
     /// The programs' parameter parts at `params` (one per parameter).
     pub fn frames(&self, params: &[f64]) -> Frames {
         Frames {
-            motion: self.motion.frame(params),
-            accel: self.accel.frame(params),
-            rest: self.rest.frame(params),
-            valid: self.valid.frame(params),
-            all: self.all.frame(params),
+            params: params.to_vec(),
+            motion: OnceLock::new(),
+            accel: OnceLock::new(),
+            rest: OnceLock::new(),
+            valid: OnceLock::new(),
+            all: OnceLock::new(),
         }
     }
 
@@ -549,7 +565,11 @@ impl Compiled {
             spill.resize(need, D::zero());
             &mut spill
         };
-        self.motion.run(&frames.motion, &state[..2 * Q], out);
+        self.motion.run(
+            frame(&frames.motion, &self.motion, &frames.params),
+            &state[..2 * Q],
+            out,
+        );
         let mut m = [[D::zero(); Q]; Q];
         for (e, (a, b)) in upper(Q).enumerate() {
             m[a][b] = out[e];
@@ -606,7 +626,11 @@ impl Compiled {
             spill.resize(2 * Q + 2, 0.0);
             &mut spill
         };
-        self.accel.run(&frames.accel, &state[..2 * Q], out);
+        self.accel.run(
+            frame(&frames.accel, &self.accel, &frames.params),
+            &state[..2 * Q],
+            out,
+        );
         let mut next = 2 * Q;
         let mut take = |defined: bool| {
             defined.then(|| {
@@ -638,7 +662,11 @@ impl Compiled {
         let mut state = [0.0; 16];
         state[..Q].copy_from_slice(q);
         let mut out = vec![0.0; self.rest.outputs()];
-        self.rest.run(&frames.rest, &state[..2 * Q], &mut out);
+        self.rest.run(
+            frame(&frames.rest, &self.rest, &frames.params),
+            &state[..2 * Q],
+            &mut out,
+        );
         let u = Q * (Q + 1) / 2;
         let sym = |block: &[f64]| {
             let mut m = [[0.0; Q]; Q];
@@ -676,7 +704,11 @@ impl Compiled {
     pub fn conditions<const Q: usize>(&self, frames: &Frames, q: &[f64; Q], out: &mut [f64]) {
         let mut state = [0.0; 16];
         state[..Q].copy_from_slice(q);
-        self.valid.run(&frames.valid, &state[..2 * Q], out);
+        self.valid.run(
+            frame(&frames.valid, &self.valid, &frames.params),
+            &state[..2 * Q],
+            out,
+        );
     }
 
     /// Whether every formula is finite at q with the velocities zero (the
@@ -696,7 +728,11 @@ impl Compiled {
         let mut state = [0.0; 16];
         state[..Q].copy_from_slice(q);
         let mut out = vec![0.0; self.all.outputs()];
-        self.all.run(&frames.all, &state[..2 * Q], &mut out);
+        self.all.run(
+            frame(&frames.all, &self.all, &frames.params),
+            &state[..2 * Q],
+            &mut out,
+        );
         let u = Q * (Q + 1) / 2;
         let (formulas, mass) = out.split_at(out.len() - u);
         let mut m = [[0.0; Q]; Q];
@@ -924,11 +960,11 @@ mod tests {
             let frames = c.frames(&params);
             let n = 2 * design.coordinates.len();
             for (prog, frame) in [
-                (&c.motion, &frames.motion),
-                (&c.accel, &frames.accel),
-                (&c.rest, &frames.rest),
-                (&c.valid, &frames.valid),
-                (&c.all, &frames.all),
+                (&c.motion, frame(&frames.motion, &c.motion, &frames.params)),
+                (&c.accel, frame(&frames.accel, &c.accel, &frames.params)),
+                (&c.rest, frame(&frames.rest, &c.rest, &frames.params)),
+                (&c.valid, frame(&frames.valid, &c.valid, &frames.params)),
+                (&c.all, frame(&frames.all, &c.all, &frames.params)),
             ] {
                 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
                 assert!(prog.is_native(), "{name}: no machine code");
