@@ -5,8 +5,12 @@
 //! functions) are calls back into [`Program::single`], the interpreter's
 //! own code for them.
 //!
-//! The register file lives in memory behind `rbx`; its values are kept in
-//! the processor's xmm registers between operations. Fifteen of them
+//! The body reads the state and the parameters' frame where the caller
+//! keeps them (behind `r13` and `r14`) and writes its outputs where the
+//! caller wants them (behind `r15`); its temporaries live in a register
+//! file in memory behind `rbx` (with a copy of each state or frame value
+//! the calls back read), and are kept in the processor's xmm registers
+//! between operations. Fifteen of them
 //! (xmm0–xmm14) cache register-file values; xmm15 holds the sign mask for
 //! negations. Since the body is straight-line, every value's next reader
 //! is known when the code is written (one backward pass): a value is
@@ -36,9 +40,40 @@ impl std::fmt::Debug for Native {
     }
 }
 
-/// The entry point: the register file and the program (for the calls
-/// back).
-type Entry = unsafe extern "C" fn(regs: *mut f64, program: *const Program);
+/// The entry point: the register file, the program (for the calls back),
+/// the state, the frame and the outputs.
+type Entry = unsafe extern "C" fn(
+    regs: *mut f64,
+    program: *const Program,
+    state: *const f64,
+    frame: *const f64,
+    out: *mut f64,
+);
+
+/// Where the body's registers live: below `state` the state (behind r13),
+/// then `frame` frame values (behind r14), then the register file (rbx).
+#[derive(Clone, Copy)]
+pub(super) struct Layout {
+    pub state: u32,
+    pub frame: u32,
+}
+
+impl Layout {
+    /// The base register (x86 number) and displacement of register `r`.
+    fn place(&self, r: u32) -> (u8, u32) {
+        if r < self.state {
+            (13, r)
+        } else if r < self.state + self.frame {
+            (14, r - self.state)
+        } else {
+            (3, r)
+        }
+    }
+
+    fn pinned(&self, r: u32) -> bool {
+        r < self.state + self.frame
+    }
+}
 
 /// The call back for a batch of other operations: `singles[start..end]`
 /// of `program` on the register file.
@@ -130,7 +165,10 @@ fn next_uses(ops: &[Op], registers: usize, outputs: &[u32]) -> NextUse {
 }
 
 /// The machine code of a body, built instruction by instruction.
-struct Asm(Vec<u8>);
+struct Asm {
+    code: Vec<u8>,
+    layout: Layout,
+}
 
 /// The xmm registers that cache values (xmm15 is the sign mask).
 const CACHED: usize = 15;
@@ -138,7 +176,7 @@ const MASK: u8 = 15;
 
 impl Asm {
     fn bytes(&mut self, b: &[u8]) {
-        self.0.extend_from_slice(b);
+        self.code.extend_from_slice(b);
     }
 
     /// The REX prefix for xmm registers `r` (ModRM.reg) and `b`
@@ -146,27 +184,34 @@ impl Asm {
     fn rex(&mut self, r: u8, b: u8) {
         let v = 0x40 | ((r >> 3) << 2) | (b >> 3);
         if v != 0x40 {
-            self.0.push(v);
+            self.code.push(v);
         }
     }
 
     /// [rbx + 8 r] as a 32-bit displacement.
     fn disp(&mut self, r: u32) {
         let d = i32::try_from(8 * u64::from(r)).unwrap_or(i32::MAX);
-        self.0.extend_from_slice(&d.to_le_bytes());
+        self.code.extend_from_slice(&d.to_le_bytes());
     }
 
-    /// `[prefix] 0F opcode xmm, [rbx + 8 r]`
+    /// `[prefix] 0F opcode xmm, [base + 8 slot]` (base rbx, r13, r14 or
+    /// r15: none needs a SIB byte with a 32-bit displacement).
+    fn at(&mut self, prefix: Option<u8>, opcode: u8, xmm: u8, base: u8, slot: u32) {
+        self.code.extend(prefix);
+        self.rex(xmm, base);
+        self.bytes(&[0x0F, opcode, 0x80 | ((xmm & 7) << 3) | (base & 7)]);
+        self.disp(slot);
+    }
+
+    /// `[prefix] 0F opcode xmm, [where register r lives]`
     fn mem(&mut self, prefix: Option<u8>, opcode: u8, xmm: u8, r: u32) {
-        self.0.extend(prefix);
-        self.rex(xmm, 0);
-        self.bytes(&[0x0F, opcode, 0x80 | ((xmm & 7) << 3) | 3]);
-        self.disp(r);
+        let (base, slot) = self.layout.place(r);
+        self.at(prefix, opcode, xmm, base, slot);
     }
 
     /// `[prefix] 0F opcode dst, src`
     fn reg(&mut self, prefix: Option<u8>, opcode: u8, dst: u8, src: u8) {
-        self.0.extend(prefix);
+        self.code.extend(prefix);
         self.rex(dst, src);
         self.bytes(&[0x0F, opcode, 0xC0 | ((dst & 7) << 3) | (src & 7)]);
     }
@@ -176,9 +221,10 @@ impl Asm {
         self.mem(Some(0xF2), 0x10, xmm, r);
     }
 
-    /// movsd [rbx + 8 r], xmm
+    /// movsd [rbx + 8 r], xmm (only temporaries are stored, and copies
+    /// of pinned values into the file)
     fn store(&mut self, xmm: u8, r: u32) {
-        self.mem(Some(0xF2), 0x11, xmm, r);
+        self.at(Some(0xF2), 0x11, xmm, 3, r);
     }
 
     /// movaps dst, src
@@ -194,7 +240,7 @@ impl Asm {
     }
 
     fn imm64(&mut self, v: u64) {
-        self.0.extend_from_slice(&v.to_le_bytes());
+        self.code.extend_from_slice(&v.to_le_bytes());
     }
 }
 
@@ -293,19 +339,43 @@ impl Cache {
 }
 
 impl Native {
-    /// The code for `ops` on a register file of `registers` values whose
-    /// `outputs` are read after it; None where executable memory cannot be
-    /// had or a register lies beyond a 32-bit displacement.
-    pub(super) fn compile(ops: &[Op], registers: usize, outputs: &[u32]) -> Option<Native> {
-        if registers.checked_mul(8)? > i32::MAX as usize {
+    /// The code for `ops` on a register file of `registers` values laid
+    /// out as `layout` says, writing `outputs` (registers) to the output
+    /// array; None where executable memory cannot be had or a register
+    /// lies beyond a 32-bit displacement.
+    pub(super) fn compile(
+        ops: &[Op],
+        registers: usize,
+        layout: Layout,
+        outputs: &[u32],
+    ) -> Option<Native> {
+        if registers.max(outputs.len()).checked_mul(8)? > i32::MAX as usize {
             return None;
         }
         let uses = next_uses(ops, registers, outputs);
-        let mut a = Asm(Vec::new());
-        // push rbx; push r12; sub rsp, 8 (the stack 16-aligned for calls);
-        // mov rbx, rdi; mov r12, rsi.
-        a.bytes(&[0x53, 0x41, 0x54, 0x48, 0x83, 0xEC, 0x08]);
-        a.bytes(&[0x48, 0x89, 0xFB, 0x49, 0x89, 0xF4]);
+        let mut a = Asm {
+            code: Vec::new(),
+            layout,
+        };
+        // push rbx, r12, r13, r14, r15 (the stack 16-aligned for calls);
+        // mov rbx, rdi; mov r12, rsi; mov r13, rdx; mov r14, rcx;
+        // mov r15, r8.
+        a.bytes(&[0x53, 0x41, 0x54, 0x41, 0x55, 0x41, 0x56, 0x41, 0x57]);
+        a.bytes(&[0x48, 0x89, 0xFB, 0x49, 0x89, 0xF4, 0x49, 0x89, 0xD5]);
+        a.bytes(&[0x49, 0x89, 0xCE, 0x4D, 0x89, 0xC7]);
+        // The state and frame values the calls back read, into the file.
+        let mut copied: Vec<u32> = ops
+            .iter()
+            .filter(|op| matches!(op, Op::Singles { .. }))
+            .flat_map(|op| op.reads())
+            .filter(|&r| layout.pinned(r))
+            .collect();
+        copied.sort_unstable();
+        copied.dedup();
+        for r in copied {
+            a.load(0, r);
+            a.store(0, r);
+        }
         a.sign_mask();
         let mut cache = Cache {
             slots: [None; CACHED],
@@ -378,30 +448,58 @@ impl Native {
                 }
             }
         }
-        cache.flush(&mut a);
-        // add rsp, 8; pop r12; pop rbx; ret
-        a.bytes(&[0x48, 0x83, 0xC4, 0x08, 0x41, 0x5C, 0x5B, 0xC3]);
-        let mut map = memmap2::MmapMut::map_anon(a.0.len()).ok()?;
-        map.copy_from_slice(&a.0);
+        // The outputs, from their xmm registers or where they live.
+        for (i, &r) in outputs.iter().enumerate() {
+            let x = match cache.find(r) {
+                Some(x) => x,
+                None => {
+                    a.load(MASK, r);
+                    MASK
+                }
+            };
+            a.at(Some(0xF2), 0x11, x, 15, i as u32);
+        }
+        // pop r15, r14, r13, r12, rbx; ret
+        a.bytes(&[0x41, 0x5F, 0x41, 0x5E, 0x41, 0x5D, 0x41, 0x5C, 0x5B, 0xC3]);
+        let mut map = memmap2::MmapMut::map_anon(a.code.len()).ok()?;
+        map.copy_from_slice(&a.code);
         let code = map.make_exec().ok()?;
         Some(Native { code })
     }
-    /// Runs the body on `regs` (the state and the frame loaded, at least
-    /// `program.registers()` values) for `program`, the program it was
-    /// compiled from.
-    pub(super) fn run(&self, regs: &mut [f64], program: &Program) {
+    /// Runs the body for `program`, the program it was compiled from, on
+    /// the register file `regs` (at least `program.registers()` values),
+    /// reading `state` and `frame` and writing the outputs to `out`.
+    pub(super) fn run(
+        &self,
+        regs: &mut [f64],
+        program: &Program,
+        state: &[f64],
+        frame: &[f64],
+        out: &mut [f64],
+    ) {
         assert!(
-            regs.len() >= program.registers(),
-            "a register file too small"
+            regs.len() >= program.registers()
+                && state.len() >= program.state_inputs()
+                && frame.len() >= program.frame_len()
+                && out.len() >= program.outputs(),
+            "arrays too small for the program"
         );
         // SAFETY: the code is the body `compile` wrote for this program:
-        // it reads and writes only registers below `program.registers()`
-        // (its operands and results are the program's), keeps the stack
-        // aligned and the callee-saved registers it uses, and calls back
-        // only `singles` with these same two pointers.
+        // it reads the state below `program.state_inputs()`, the frame
+        // below `program.frame_len()`, reads and writes the file only
+        // below `program.registers()` and writes `program.outputs()`
+        // outputs (all checked above); it keeps the stack aligned and the
+        // callee-saved registers it uses, and calls back only `singles`
+        // with the file and the program.
         unsafe {
             let entry: Entry = std::mem::transmute::<*const u8, Entry>(self.code.as_ptr());
-            entry(regs.as_mut_ptr(), program);
+            entry(
+                regs.as_mut_ptr(),
+                program,
+                state.as_ptr(),
+                frame.as_ptr(),
+                out.as_mut_ptr(),
+            );
         }
     }
 }

@@ -212,7 +212,7 @@ impl PartialEq for NativeCode {
 }
 
 #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-use super::native::{Native, Op};
+use super::native::{Layout, Native, Op};
 
 /// Where there is no machine code: never built.
 #[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
@@ -453,7 +453,12 @@ impl Program {
                 }
             }
         }
-        Native::compile(&code, self.registers, &self.outputs).map(|n| NativeCode(Arc::new(n)))
+        let layout = Layout {
+            state: self.state as u32,
+            frame: self.frame_from.len() as u32,
+        };
+        Native::compile(&code, self.registers, layout, &self.outputs)
+            .map(|n| NativeCode(Arc::new(n)))
     }
 
     #[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
@@ -580,7 +585,8 @@ impl Program {
     }
 
     /// [`Program::run`] as machine code on the register file `r` (at
-    /// least [`Program::registers`] long).
+    /// least [`Program::registers`] long), for D = f64 (checked by the
+    /// caller).
     #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
     #[inline(always)]
     fn run_native<D: Scalar>(
@@ -591,17 +597,25 @@ impl Program {
         state: &[D],
         out: &mut [D],
     ) {
-        // For f64, re() is the value and c() the value back.
-        for (slot, x) in r.iter_mut().zip(&state[..self.state]) {
-            *slot = x.re();
-        }
-        for (slot, &v) in r[self.state..].iter_mut().zip(frame) {
-            *slot = v;
-        }
-        native.run(r, self);
-        for (o, &reg) in out.iter_mut().zip(&self.outputs) {
-            *o = c(r[reg as usize]);
-        }
+        assert_eq!(std::any::TypeId::of::<D>(), std::any::TypeId::of::<f64>());
+        // SAFETY: D is f64 (asserted): the same type, reborrowed.
+        let (state, out) = unsafe {
+            (
+                std::slice::from_raw_parts(state.as_ptr().cast::<f64>(), state.len()),
+                std::slice::from_raw_parts_mut(out.as_mut_ptr().cast::<f64>(), out.len()),
+            )
+        };
+        native.run(r, self, state, frame, out);
+    }
+
+    /// The number of state inputs.
+    pub(crate) fn state_inputs(&self) -> usize {
+        self.state
+    }
+
+    /// The number of frame values the body reads.
+    pub(crate) fn frame_len(&self) -> usize {
+        self.frame_from.len()
     }
 
     /// [`Program::run`] by the interpreter, over any scalar: the reference
