@@ -41,15 +41,16 @@ pub(crate) fn point_poly(
     name: &str,
     v: f64,
 ) -> Result<Result<Vec<f64>, AppError>, AppError> {
-    let at = format!("at {name} = {v}");
+    // Formatted only for a failure.
+    let at = || format!("at {name} = {v}");
     let sail = match base.with(name, v).and_then(|s| s.resolve()) {
         Ok(s) => s,
-        Err(e) if is_point_failure(&e) => return Ok(Err(AppError::from(e).at(&at))),
-        Err(e) => return Err(AppError::from(e).at(&at)),
+        Err(e) if is_point_failure(&e) => return Ok(Err(AppError::from(e).at(&at()))),
+        Err(e) => return Err(AppError::from(e).at(&at())),
     };
     Ok(sail
         .char_poly(CharPolyRoute::Default)
-        .map_err(|e| AppError::from(e).at(&at)))
+        .map_err(|e| AppError::from(e).at(&at())))
 }
 
 /// A point of a sweep that could not be computed: its index, its value

@@ -935,18 +935,19 @@ impl Design {
         let q = self.coordinates.len();
         // Slots: the state (zero: these formulas read none), the
         // parameters, X.
-        let mut slots = vec![0.0; 2 * q];
-        slots.extend_from_slice(values);
-        slots.push(0.0);
         let values_of: Vec<f64> = match self.route {
             Route::Compiled => self.compiled().constants(values),
-            Route::Reference => self
-                .masses
-                .iter()
-                .map(|m| &m.mass)
-                .chain(&self.start)
-                .map(|f| f.eval::<f64>(&slots))
-                .collect(),
+            Route::Reference => {
+                let mut slots = vec![0.0; 2 * q];
+                slots.extend_from_slice(values);
+                slots.push(0.0);
+                self.masses
+                    .iter()
+                    .map(|m| &m.mass)
+                    .chain(&self.start)
+                    .map(|f| f.eval::<f64>(&slots))
+                    .collect()
+            }
         };
         let (masses, start) = values_of.split_at(self.masses.len());
         Ok(Bound {

@@ -525,8 +525,16 @@ impl Program {
 
     /// The prelude's values the body reads, at the parameters `params`.
     pub fn frame(&self, params: &[f64]) -> Vec<f64> {
-        let mut r: Vec<f64> = Vec::with_capacity(self.prelude.len());
-        for s in &self.prelude {
+        // The prelude's registers on the stack where they fit.
+        let mut small = [0.0; 64];
+        let mut big = Vec::new();
+        let r: &mut [f64] = if self.prelude.len() <= small.len() {
+            &mut small
+        } else {
+            big.resize(self.prelude.len(), 0.0);
+            &mut big
+        };
+        for (i, s) in self.prelude.iter().enumerate() {
             let v = match *s {
                 Step::Const(v) => v,
                 Step::Param(j) => params[j as usize],
@@ -542,7 +550,7 @@ impl Program {
                     r[w as usize],
                 ),
             };
-            r.push(v);
+            r[i] = v;
         }
         self.frame_from.iter().map(|&i| r[i as usize]).collect()
     }
@@ -609,11 +617,19 @@ impl Program {
     }
 
     /// The number of state inputs.
+    #[cfg_attr(
+        not(all(target_arch = "x86_64", target_os = "linux")),
+        allow(dead_code)
+    )]
     pub(crate) fn state_inputs(&self) -> usize {
         self.state
     }
 
     /// The number of frame values the body reads.
+    #[cfg_attr(
+        not(all(target_arch = "x86_64", target_os = "linux")),
+        allow(dead_code)
+    )]
     pub(crate) fn frame_len(&self) -> usize {
         self.frame_from.len()
     }
