@@ -47,7 +47,7 @@ pub fn char_poly(a: &DMatrix<f64>) -> Vec<f64> {
 }
 
 /// The largest order [`char_poly_small`] takes on the stack.
-pub const SMALL: usize = 16;
+pub const SMALL: usize = 12;
 
 /// [`char_poly`] of the row-major `n × n` matrix `rows` (n ≤ [`SMALL`]),
 /// the same method on stack arrays, no heap but the result: balancing, the
