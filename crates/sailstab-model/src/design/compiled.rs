@@ -12,16 +12,20 @@
 //!    F(q, \dot q) = Q_{\rm extra} + \sum_i J_i^{\mathsf T}\big(F_i - m_i h_i\big), \qquad
 //!    M\ddot q = F, $$
 //!
-//! with the mirrors' laser force of Eq. `eq:laser_force`. Three programs
+//! with the mirrors' laser force of Eq. `eq:laser_force`. These programs
 //! come out of the graph, their common subexpressions shared and the
 //! parameters' part run once per parameter point:
 //!
 //! - *motion*: M (upper triangle), F, and the dissipated and intercepted
 //!   powers, for the right-hand side over any scalar;
+//! - *accel*: q̈ = M⁻¹F by M = L D Lᵀ on the graph, D's pivots and the
+//!   powers, with the sines and cosines of θ ± φ split
+//!   ([`Graph::split_angles`]): the f64 right-hand side in one run;
 //! - *rest*: at q̇ = 0, M, F and their exact derivatives ∂M/∂q_k,
 //!   ∂F/∂q_k, ∂F/∂q̇_k, for the Jacobian at rest
 //!   ([`crate::dalembert::rest_derivatives`]'s formula);
-//! - *valid*: the validity conditions.
+//! - *valid*: the validity conditions; *all*: every formula at rest, for
+//!   the start check; *constants*: the masses and the start.
 //!
 //! Tests hold every program to the reference route on random states of
 //! every shipped design.
