@@ -87,6 +87,17 @@ pub enum Node {
     Table(Read, Id, Id),
 }
 
+impl Node {
+    /// The node's operands (none, one or two).
+    pub fn children(&self) -> [Option<Id>; 2] {
+        match *self {
+            Node::Const(_) | Node::Input(_) => [None, None],
+            Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => [Some(a), None],
+            Node::Bin(_, a, b) | Node::Table(_, a, b) => [Some(a), Some(b)],
+        }
+    }
+}
+
 /// A node as a hash key (constants by their bits).
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 enum Key {
@@ -536,34 +547,33 @@ impl Graph {
         if let Some(&s) = memo.get(&id) {
             return s;
         }
-        let s = match self.nodes[id as usize] {
+        let n = self.nodes[id as usize];
+        let s = match n {
             Node::Const(_) => id,
             Node::Input(i) => map(self, i).unwrap_or(id),
-            Node::Un(f, a) => {
-                let a = self.substitute_memo(a, map, memo);
-                self.un(f, a)
-            }
-            Node::Bin(f, a, b) => {
-                let a = self.substitute_memo(a, map, memo);
-                let b = self.substitute_memo(b, map, memo);
-                self.bin(f, a, b)
-            }
-            Node::PowI(a, n) => {
-                let a = self.substitute_memo(a, map, memo);
-                self.powi(a, n)
-            }
-            Node::PowF(a, e) => {
-                let a = self.substitute_memo(a, map, memo);
-                self.powf(a, e)
-            }
-            Node::Table(r, a, w) => {
-                let a = self.substitute_memo(a, map, memo);
-                let w = self.substitute_memo(w, map, memo);
-                self.table(r, a, w)
+            _ => {
+                let [a, b] = n
+                    .children()
+                    .map(|c| c.map(|c| self.substitute_memo(c, map, memo)));
+                self.rebuilt(id, a, b)
             }
         };
         memo.insert(id, s);
         s
+    }
+
+    /// Node `id` on the operands `a`, `b` (its children, rebuilt), through
+    /// the simplifying builder; a constant or an input is itself.
+    fn rebuilt(&mut self, id: Id, a: Option<Id>, b: Option<Id>) -> Id {
+        let (a, b) = (a.unwrap_or(0), b.unwrap_or(0));
+        match self.nodes[id as usize] {
+            Node::Const(_) | Node::Input(_) => id,
+            Node::Un(f, _) => self.un(f, a),
+            Node::Bin(f, _, _) => self.bin(f, a, b),
+            Node::PowI(_, k) => self.powi(a, k),
+            Node::PowF(_, e) => self.powf(a, e),
+            Node::Table(r, _, _) => self.table(r, a, b),
+        }
     }
 
     /// `ids` rebuilt with every sine and cosine of a sum or difference of
@@ -591,15 +601,14 @@ impl Graph {
         if let Some(&r) = memo.get(&id) {
             return r;
         }
-        let r = match self.nodes[id as usize] {
-            Node::Const(_) => false,
+        let n = self.nodes[id as usize];
+        let r = match n {
             Node::Input(i) => i < state,
-            Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => {
-                self.reads_state(a, state, memo)
-            }
-            Node::Bin(_, a, b) | Node::Table(_, a, b) => {
-                self.reads_state(a, state, memo) || self.reads_state(b, state, memo)
-            }
+            _ => n
+                .children()
+                .into_iter()
+                .flatten()
+                .any(|c| self.reads_state(c, state, memo)),
         };
         memo.insert(id, r);
         r
@@ -666,27 +675,9 @@ impl Graph {
                     None => self.un(f, a),
                 }
             }
-            Node::Un(f, a) => {
-                let a = go!(a);
-                self.un(f, a)
-            }
-            Node::Bin(f, a, b) => {
-                let a = go!(a);
-                let b = go!(b);
-                self.bin(f, a, b)
-            }
-            Node::PowI(a, n) => {
-                let a = go!(a);
-                self.powi(a, n)
-            }
-            Node::PowF(a, e) => {
-                let a = go!(a);
-                self.powf(a, e)
-            }
-            Node::Table(r, a, w) => {
-                let a = go!(a);
-                let w = go!(w);
-                self.table(r, a, w)
+            n => {
+                let [a, b] = n.children().map(|c| c.map(|c| go!(c)));
+                self.rebuilt(id, a, b)
             }
         };
         memo.insert(id, s);
@@ -875,11 +866,7 @@ mod tests {
             if std::mem::replace(&mut seen[id as usize], true) {
                 continue;
             }
-            match g.nodes()[id as usize] {
-                Node::Const(_) | Node::Input(_) => {}
-                Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => stack.push(a),
-                Node::Bin(_, a, b) | Node::Table(_, a, b) => stack.extend([a, b]),
-            }
+            stack.extend(g.nodes()[id as usize].children().into_iter().flatten());
         }
         let trig: Vec<Node> = (0..g.nodes().len())
             .filter(|&i| seen[i])

@@ -220,14 +220,6 @@ use super::native::{Layout, Native, Op};
 #[allow(dead_code)]
 struct Native;
 
-fn children(n: &Node) -> [Option<Id>; 2] {
-    match *n {
-        Node::Const(_) | Node::Input(_) => [None, None],
-        Node::Un(_, a) | Node::PowI(a, _) | Node::PowF(a, _) => [Some(a), None],
-        Node::Bin(_, a, b) | Node::Table(_, a, b) => [Some(a), Some(b)],
-    }
-}
-
 fn kind(n: &Node) -> Kind {
     match *n {
         Node::Bin(Bin::Mul, ..) => Kind::Mul,
@@ -252,7 +244,7 @@ impl Program {
         }
         for id in (0..nodes.len()).rev() {
             if needed[id] {
-                for ch in children(&nodes[id]).into_iter().flatten() {
+                for ch in nodes[id].children().into_iter().flatten() {
                     needed[ch as usize] = true;
                 }
             }
@@ -261,7 +253,8 @@ impl Program {
         for (id, n) in nodes.iter().enumerate() {
             live[id] = match *n {
                 Node::Input(i) => (i as usize) < state,
-                _ => children(n)
+                _ => n
+                    .children()
                     .into_iter()
                     .flatten()
                     .any(|ch| live[ch as usize]),
@@ -294,7 +287,7 @@ impl Program {
         for (_, items) in &groups {
             for item in items {
                 for &id in item {
-                    for ch in children(&nodes[id as usize]).into_iter().flatten() {
+                    for ch in nodes[id as usize].children().into_iter().flatten() {
                         last[ch as usize] = at;
                     }
                 }
@@ -323,7 +316,7 @@ impl Program {
         };
         for (_, items) in &groups {
             for &id in items.iter().flatten() {
-                for ch in children(&nodes[id as usize]).into_iter().flatten() {
+                for ch in nodes[id as usize].children().into_iter().flatten() {
                     to_frame(ch as usize, &mut reg);
                 }
             }
@@ -343,7 +336,8 @@ impl Program {
                 ops.len()
             };
             for item in items {
-                let operands: Vec<Id> = children(&nodes[item[0] as usize])
+                let operands: Vec<Id> = nodes[item[0] as usize]
+                    .children()
                     .into_iter()
                     .flatten()
                     .collect();
@@ -694,7 +688,7 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
     let mut readers: Vec<Vec<Id>> = vec![Vec::new(); n];
     for id in (0..n).filter(|&id| in_body(id)) {
         let mut seen: Option<Id> = None;
-        for ch in children(&nodes[id]).into_iter().flatten() {
+        for ch in nodes[id].children().into_iter().flatten() {
             if in_body(ch as usize) && seen != Some(ch) {
                 waiting[id] += 1;
                 readers[ch as usize].push(id as Id);
