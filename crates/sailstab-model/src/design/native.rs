@@ -330,6 +330,29 @@ impl Cache {
         });
     }
 
+    /// For an operation on `x` at `now` whose result overwrites its first
+    /// operand's xmm register: x's register, and the one the result goes
+    /// to (a copy of x where x is still to be read after, at `next`).
+    fn target(&mut self, a: &mut Asm, x: u32, now: usize, next: usize) -> (u8, u8) {
+        let xs = self.get(a, x, now);
+        if next == NEVER {
+            return (xs, xs);
+        }
+        let t = self.take(a);
+        a.copy(t, xs);
+        (xs, t)
+    }
+
+    /// After the operation of [`Cache::target`]: x's next reader where
+    /// it was copied; else its register now holds the result.
+    fn done(&mut self, xs: u8, t: u8, x: u32, next: usize) {
+        if t != xs {
+            self.read(x, next);
+        } else {
+            self.slots[xs as usize] = None;
+        }
+    }
+
     /// Stores every value still to be read and empties the cache.
     fn flush(&mut self, a: &mut Asm) {
         for i in 0..CACHED {
@@ -385,37 +408,19 @@ impl Native {
             let dn = uses.result[i];
             match op {
                 &Op::Arith(code, d, x, y) => {
-                    let xs = cache.get(&mut a, x, i);
-                    let t = if xn != NEVER {
-                        let t = cache.take(&mut a);
-                        a.copy(t, xs);
-                        t
-                    } else {
-                        xs
-                    };
+                    let (xs, t) = cache.target(&mut a, x, i, xn);
                     match cache.find(y) {
                         Some(ys) => a.reg(Some(0xF2), code, t, ys),
                         None => a.mem(Some(0xF2), code, t, y),
                     }
-                    if t != xs {
-                        cache.read(x, xn);
-                    } else {
-                        cache.slots[xs as usize] = None;
-                    }
+                    cache.done(xs, t, x, xn);
                     if y != x {
                         cache.read(y, yn);
                     }
                     cache.write(t, d, dn);
                 }
                 &Op::Square(d, x) | &Op::Neg(d, x) => {
-                    let xs = cache.get(&mut a, x, i);
-                    let t = if xn != NEVER {
-                        let t = cache.take(&mut a);
-                        a.copy(t, xs);
-                        t
-                    } else {
-                        xs
-                    };
+                    let (xs, t) = cache.target(&mut a, x, i, xn);
                     if matches!(op, Op::Square(..)) {
                         // mulsd t, t
                         a.reg(Some(0xF2), 0x59, t, t);
@@ -423,11 +428,7 @@ impl Native {
                         // xorps t, xmm15
                         a.reg(None, 0x57, t, MASK);
                     }
-                    if t != xs {
-                        cache.read(x, xn);
-                    } else {
-                        cache.slots[xs as usize] = None;
-                    }
+                    cache.done(xs, t, x, xn);
                     cache.write(t, d, dn);
                 }
                 Op::Singles { start, end, .. } => {
