@@ -471,6 +471,10 @@ fn settings_and_outputs_are_checked_before_the_work() {
             vec!["ensemble", "--vary", "gamma", "--ic-points", "1"],
             "at least 2",
         ),
+        (
+            vec!["ensemble", "--vary", "gamma", "--gamma", "0.05"],
+            "--gamma conflicts with --vary gamma",
+        ),
     ];
     for (args, says) in cases {
         let start = std::time::Instant::now();

@@ -287,6 +287,8 @@ def test_ranges_and_vary_as_documented():
         sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1.0, 2.0, "log", 4)})
     with pytest.raises(ValueError, match="inverted"):
         sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
+    with pytest.raises(ValueError, match="conflicts with --vary gamma"):
+        sailstab.ensemble(vary=["gamma"], values=2, ic_points=2, gamma=0.05)
 
 
 def test_optimize_equals_the_cli():

@@ -116,6 +116,13 @@ impl EnsembleRequest {
             if vary_names[..i].contains(name) {
                 return Err(usage(format!("--vary: '{name}' is named twice")));
             }
+            if let Some(given) = sail.sets(name) {
+                return Err(usage(format!(
+                    "{} conflicts with --vary {name}: the varied parameter takes its group's \
+                     values (give them with --range {name}=FROM:TO)",
+                    sail.quoted(given)
+                )));
+            }
         }
         let ic_names = o.ic.clone().unwrap_or_else(Self::default_ic);
         let per_group = (ic_points as u128).checked_pow(ic_names.len() as u32);
