@@ -63,7 +63,7 @@ proptest! {
     fn mm_roots_are_the_jacobian_eigenvalues(
         d in 0.0..0.5f64, e in 0.05..0.5f64, phi in 0.3..1.4f64, k in 0.0..1.0f64, g in 0.0..1.0f64,
     ) {
-        let sail = MmSail(MmParams::new(d, e, phi, k, g).unwrap());
+        let sail = MmSail::new(MmParams::new(d, e, phi, k, g).unwrap());
         let lin = linearise(&sail).unwrap();
         let poly = Poly::new(&lin.char_poly).unwrap();
         let roots = poly.roots().unwrap();

@@ -114,7 +114,7 @@ fn eom(s: &Settings) -> Check {
             });
             compare_rhs(
                 &Engine(MmGeometry(p)),
-                &MmSail(p),
+                &MmSail::new(p),
                 &z,
                 &mut w,
                 &params_json(&p),

@@ -425,7 +425,7 @@ impl SailSpec {
     /// The validated sail (relative values resolved against the minima).
     pub fn resolve(&self) -> Result<AnySail, ParamError> {
         Ok(match &self.0 {
-            Spec::Mm(s) => AnySail::Mm(MmSail(s.resolve()?)),
+            Spec::Mm(s) => AnySail::Mm(MmSail::new(s.resolve()?)),
             Spec::Ma(s) => AnySail::Ma(MaSail(s.resolve()?)),
             Spec::Simple(s) => AnySail::Simple(SimpleSail(s.resolve()?)),
             Spec::Design(d, v) => AnySail::Design(DesignSail::new(d.clone(), v.clone())?),
@@ -737,7 +737,7 @@ impl AnySail {
     pub fn values(&self) -> ParamValues {
         let entries: Vec<(&str, Option<f64>)> = match self {
             AnySail::Mm(s) => {
-                let p = s.0;
+                let p = *s.params();
                 vec![
                     ("delta0", Some(p.delta0)),
                     ("epsilon", Some(p.epsilon)),
@@ -798,7 +798,7 @@ impl AnySail {
     pub fn printed_boundaries(&self) -> PrintedBoundaries {
         match self {
             AnySail::Mm(s) => {
-                let p = s.0;
+                let p = *s.params();
                 PrintedBoundaries {
                     phi_min: Some(mm::phi_min(p.delta0, p.epsilon)),
                     k_min: Some(mm::k_min(p.delta0, p.epsilon, p.phi)),
@@ -846,8 +846,8 @@ impl AnySail {
         bounds: Bounds,
     ) -> Result<Vec<f64>, ModelError> {
         match (self, bounds) {
-            (AnySail::Mm(s), Bounds::Tight) => errors_of(coeffs, closed_mm::<DdBall>(&s.0)),
-            (AnySail::Mm(s), Bounds::Quick) => errors_of(coeffs, closed_mm::<Ball>(&s.0)),
+            (AnySail::Mm(s), Bounds::Tight) => errors_of(coeffs, closed_mm::<DdBall>(s.params())),
+            (AnySail::Mm(s), Bounds::Quick) => errors_of(coeffs, closed_mm::<Ball>(s.params())),
             (_, Bounds::Tight) => errors_of(coeffs, self.enclosure::<DdBall>()?),
             (_, Bounds::Quick) => errors_of(coeffs, self.enclosure::<Ball>()?),
         }
@@ -935,7 +935,7 @@ impl AnySail {
     /// or a design whose polynomial is not bilinear in them.
     pub fn k_gamma_family(&self) -> Result<Box<dyn KGammaFamily + '_>, ModelError> {
         match self {
-            AnySail::Mm(s) => Ok(Box::new(s.0)),
+            AnySail::Mm(s) => Ok(Box::new(*s.params())),
             AnySail::Ma(s) => Ok(Box::new(s.0)),
             AnySail::Simple(_) => Err(ParamError::NotApplicable(
                 "the simple sail has no spring constant or damping to solve for".into(),

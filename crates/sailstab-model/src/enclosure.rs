@@ -239,7 +239,7 @@ mod tests {
     /// level: the bounds are the floating coefficients' errors.
     #[test]
     fn the_enclosure_holds_both_routes_coefficients() {
-        let mm = MmSail(MmSpec::default().resolve().unwrap());
+        let mm = MmSail::new(MmSpec::default().resolve().unwrap());
         let lin = linearise(&mm).unwrap();
         let z: [f64; 8] = std::array::from_fn(|i| lin.equilibrium.state[i]);
         let balls: Vec<DdBall> = char_poly_enclosure(&mm, &z).unwrap();
@@ -284,7 +284,7 @@ mod tests {
             let phi = phi_min(d, e) * (0.8 + 0.5 * s.unit()).min(1.9);
             let phi = phi.min(1.5);
             let p = MmParams::new(d, e, phi, 0.02 * s.unit(), 0.1 * s.unit()).unwrap();
-            let mm = MmSail(p);
+            let mm = MmSail::new(p);
             let lin = linearise(&mm).unwrap();
             let z: [f64; 8] = std::array::from_fn(|i| lin.equilibrium.state[i]);
             let through_jacobian: Vec<DdBall> = char_poly_enclosure(&mm, &z).unwrap();

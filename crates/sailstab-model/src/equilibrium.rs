@@ -200,7 +200,7 @@ mod tests {
     #[test]
     fn mm_and_simple_paper_points_are_equilibria() {
         let mm = solve(
-            &MmSail(MmSpec::default().resolve().unwrap()),
+            &MmSail::new(MmSpec::default().resolve().unwrap()),
             &NewtonParams::default(),
         )
         .unwrap();
@@ -223,7 +223,7 @@ mod tests {
         }
         .resolve()
         .unwrap();
-        let eq = solve(&MmSail(p), &NewtonParams::default()).unwrap();
+        let eq = solve(&MmSail::new(p), &NewtonParams::default()).unwrap();
         let expect = 2.0 * 1.1 * p.phi.cos().powi(3);
         assert!((eq.acceleration_y - expect).abs() < 1e-15);
     }

@@ -120,7 +120,7 @@ impl Geometry<4> for MmGeometry {
         ]
     }
     fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
-        MmSail(self.0).check_state(&at_rest::<4, 8>(q))
+        MmSail::new(self.0).check_state(&at_rest::<4, 8>(q))
     }
     /// Minus the power of the dampers' forces (Γξ̇ r̂ on each mirror,
     /// −2Γξ̇ r̂ on the mass, Eq. `eq:spring_force_mm`), from the masses'
@@ -331,7 +331,7 @@ impl Geometry<4> for CrossMassGeometry {
         ]
     }
     fn check(&self, q: &[f64; 4]) -> Result<(), StateError> {
-        MmSail(self.0).check_state(&at_rest::<4, 8>(q))
+        MmSail::new(self.0).check_state(&at_rest::<4, 8>(q))
     }
     /// Minus the power of the dampers' forces (Γη̇ n̂ on each mirror,
     /// −2Γη̇ n̂ on the mass), from the masses' velocities.
@@ -409,7 +409,7 @@ mod tests {
     fn power_flows_agree_with_the_closed_forms() {
         let mut u = stream(41);
         let mm = crate::mm::MmSpec::default().resolve().unwrap();
-        let (g, hand) = (Engine(MmGeometry(mm)), MmSail(mm));
+        let (g, hand) = (Engine(MmGeometry(mm)), MmSail::new(mm));
         for z in states(&mut u, [0.0; 8], 200) {
             let (a, b) = (
                 g.dissipated_power(&z).unwrap(),
@@ -445,7 +445,7 @@ mod tests {
         let mut u = stream(11);
         for _ in 0..20 {
             let p = MmParams::new(u(), 0.05 + 0.8 * u(), 0.7 + 0.6 * u(), u(), u()).unwrap();
-            let (engine, printed) = (Engine(MmGeometry(p)), MmSail(p));
+            let (engine, printed) = (Engine(MmGeometry(p)), MmSail::new(p));
             for z in states(&mut u, [0.0; 8], 10) {
                 let (a, b) = (engine.rhs(&z), printed.rhs(&z));
                 assert!(
@@ -496,7 +496,7 @@ mod tests {
     fn engine_linearisation_gives_the_closed_form_mm_polynomial() {
         let p = crate::mm::MmSpec::default().resolve().unwrap();
         let from_geometry = linearise(&Engine(MmGeometry(p))).unwrap().char_poly;
-        let closed = MmSail(p).closed_form_char_poly();
+        let closed = MmSail::new(p).closed_form_char_poly();
         assert!(
             max_rel_diff(&from_geometry, &closed, 1e-12) < 1e-10,
             "{from_geometry:?}\n{closed:?}"
@@ -684,7 +684,7 @@ mod energy_tests {
                 0.3 * s.signed(),
             ];
             let z = [q[0], q[1], q[2], q[3], v[0], v[1], v[2], v[3]];
-            let sail = MmSail(p);
+            let sail = MmSail::new(p);
             if sail.check_state(&z).is_err() {
                 continue;
             }

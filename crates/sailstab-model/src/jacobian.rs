@@ -10,11 +10,11 @@ use num_dual::{jacobian as ad_jacobian, DualSVec64};
 ///
 /// ```
 /// use sailstab_model::{jacobian::jacobian, mm::{MmSail, MmSpec}};
-/// let sail = MmSail(MmSpec::default().resolve().unwrap());
+/// let sail = MmSail::new(MmSpec::default().resolve().unwrap());
 /// let (f, j) = jacobian(&sail, &[0.0; 8]);
 /// assert_eq!(f[4], 0.0);          // no lateral force at the equilibrium
 /// assert_eq!(j[0][4], 1.0);       // dx/dt = ẋ
-/// assert_eq!(j[7][7], -2.0 * sail.0.gamma / (0.1 * 0.9)); // ∂ξ̈/∂ξ̇
+/// assert_eq!(j[7][7], -2.0 * sail.params().gamma / (0.1 * 0.9)); // ∂ξ̈/∂ξ̇
 /// ```
 pub fn jacobian<S: Sail<N>, const N: usize>(sail: &S, z: &[f64; N]) -> ([f64; N], [[f64; N]; N]) {
     let g = |v: SVector<DualSVec64<N>, N>| {

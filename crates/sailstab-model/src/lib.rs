@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use sailstab_model::{linearise::linearise, mm::{MmSail, MmSpec}};
-//! let sail = MmSail(MmSpec::default().resolve()?);  // the paper's Sec. VI defaults
+//! let sail = MmSail::new(MmSpec::default().resolve()?);  // the paper's Sec. VI defaults
 //! let lin = linearise(&sail)?;
 //! assert_eq!(lin.char_poly.len(), 7);               // monic, degree 6
 //! # Ok::<(), sailstab_model::error::ModelError>(())

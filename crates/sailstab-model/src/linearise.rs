@@ -34,10 +34,10 @@ pub struct Linearisation {
 ///
 /// ```
 /// use sailstab_model::{linearise::linearise, mm::{MmSail, MmSpec, lambda}};
-/// let sail = MmSail(MmSpec::default().resolve().unwrap());
+/// let sail = MmSail::new(MmSpec::default().resolve().unwrap());
 /// let lin = linearise(&sail).unwrap();
 /// assert_eq!(lin.trivial_zero_roots, 2);
-/// let l = lambda(&sail.0);
+/// let l = lambda(sail.params());
 /// assert!((lin.char_poly[6] - l[0]).abs() < 1e-12 * l[0].abs());
 /// ```
 pub fn linearise<S: Sail<N>, const N: usize>(sail: &S) -> Result<Linearisation, ModelError> {

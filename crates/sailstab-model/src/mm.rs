@@ -228,9 +228,26 @@ pub fn descending(lambda: &[f64; 6]) -> Vec<f64> {
         .collect()
 }
 
-/// The MM sail with its parameters.
+/// The MM sail with its parameters, and the constants of its equations of
+/// motion that they determine (computed once, not at every evaluation).
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct MmSail(pub MmParams);
+pub struct MmSail {
+    params: MmParams,
+    constants: Constants<f64>,
+}
+
+impl MmSail {
+    pub fn new(params: MmParams) -> MmSail {
+        MmSail {
+            params,
+            constants: Constants::new(&params),
+        }
+    }
+
+    pub fn params(&self) -> &MmParams {
+        &self.params
+    }
+}
 
 /// Intensities Ī(x_L), Ī(x_R) of Eq. `eq:beam_profile` at the mirrors.
 fn intensities<D: Scalar>(delta0: f64, x: D, reach_l: D, reach_r: D, cos_t: D) -> (D, D) {
@@ -253,7 +270,7 @@ struct Mirrors<D> {
 /// The constants of Eq. `eq:equations_of_motion_mm` that φ and ε
 /// determine: doubles (`K = f64`, the ordinary route) or scalars
 /// (`K = D`, [`Sail::rhs_exact`]: nothing rounded outside the scalar).
-#[derive(Clone, Copy)]
+#[derive(Debug, Clone, Copy, PartialEq)]
 struct Constants<K> {
     sin_p: K,
     cos_p: K,
@@ -358,26 +375,26 @@ impl Sail<8> for MmSail {
     ///
     /// with Ī_{L,R} = δ₀ + (x ∓ (1 ± εξ) cos θ)².
     fn rhs<D: Scalar>(&self, z: &[D; 8]) -> [D; 8] {
-        let k = Constants::new(&self.0);
-        let m = mirrors(&self.0, z, &k);
-        accelerations(&self.0, z, &m, &k)
+        let k = &self.constants;
+        let m = mirrors(&self.params, z, k);
+        accelerations(&self.params, z, &m, k)
     }
 
     /// sin φ, cos φ, 1 − ε and ε(1 − ε) computed in `D`.
     fn rhs_exact<D: Scalar>(&self, z: &[D; 8]) -> [D; 8] {
-        let k = Constants::<D>::exact(&self.0);
-        let m = mirrors(&self.0, z, &k);
-        accelerations(&self.0, z, &m, &k)
+        let k = Constants::<D>::exact(&self.params);
+        let m = mirrors(&self.params, z, &k);
+        accelerations(&self.params, z, &m, &k)
     }
 
     /// The right-hand side and both powers from one evaluation of the
     /// mirrors' terms.
     fn rhs_and_powers(&self, z: &[f64; 8]) -> ([f64; 8], Option<f64>, Option<f64>) {
-        let k = Constants::new(&self.0);
-        let m = mirrors(&self.0, z, &k);
+        let k = &self.constants;
+        let m = mirrors(&self.params, z, k);
         (
-            accelerations(&self.0, z, &m, &k),
-            Some(2.0 * self.0.gamma * z[7] * z[7]),
+            accelerations(&self.params, z, &m, k),
+            Some(2.0 * self.params.gamma * z[7] * z[7]),
             Some(m.il * m.cl + m.ir * m.cr),
         )
     }
@@ -386,8 +403,8 @@ impl Sail<8> for MmSail {
     fn check_state(&self, z: &[f64; 8]) -> Result<(), StateError> {
         check_finite(&self.state_names(), z)?;
         for (condition, value) in [
-            ("0 < phi + theta < pi/2", self.0.phi + z[2]),
-            ("0 < phi - theta < pi/2", self.0.phi - z[2]),
+            ("0 < phi + theta < pi/2", self.params.phi + z[2]),
+            ("0 < phi - theta < pi/2", self.params.phi - z[2]),
         ] {
             if !(value > 0.0 && value < HALF_PI) {
                 return Err(StateError::Invalid {
@@ -405,19 +422,19 @@ impl Sail<8> for MmSail {
     }
 
     fn closed_form_char_poly(&self) -> Vec<f64> {
-        descending(&lambda(&self.0))
+        descending(&lambda(&self.params))
     }
 
     /// Eq. `eq:heat_generated`: the damped springs dissipate 2Γξ̇² (the
     /// generalised force on ξ is −2(kξ + Γξ̇)).
     fn dissipated_power(&self, z: &[f64; 8]) -> Option<f64> {
-        Some(2.0 * self.0.gamma * z[7] * z[7])
+        Some(2.0 * self.params.gamma * z[7] * z[7])
     }
 
     /// Ī_L cos(θ − φ) + Ī_R cos(θ + φ): −n̂·ŷ = cos(θ ∓ φ) for the normals of
     /// Eq. `eq:normals_mirrors`.
     fn intercepted_power(&self, z: &[f64; 8]) -> Option<f64> {
-        let m = mirrors(&self.0, z, &Constants::new(&self.0));
+        let m = mirrors(&self.params, z, &self.constants);
         Some(m.il * m.cl + m.ir * m.cr)
     }
 }
@@ -430,7 +447,7 @@ mod tests {
     /// the bit, at random states.
     #[test]
     fn the_shared_route_equals_the_three_methods() {
-        let sail = MmSail(MmSpec::default().resolve().unwrap());
+        let sail = MmSail::new(MmSpec::default().resolve().unwrap());
         let mut s = sailstab_testkit::Stream::new(29);
         for _ in 0..200 {
             let z: [f64; 8] = std::array::from_fn(|_| 0.5 * s.signed());
@@ -484,7 +501,7 @@ mod tests {
 
     #[test]
     fn validity_region() {
-        let s = MmSail(MmSpec::default().resolve().unwrap());
+        let s = MmSail::new(MmSpec::default().resolve().unwrap());
         let mut z = [0.0; 8];
         assert!(s.check_state(&z).is_ok());
         z[2] = 0.9;

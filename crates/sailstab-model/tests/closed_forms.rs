@@ -62,7 +62,7 @@ proptest! {
 
     #[test]
     fn mm_lambda_matches_ad(p in mm_params()) {
-        let lin = linearise(&MmSail(p)).unwrap();
+        let lin = linearise(&MmSail::new(p)).unwrap();
         let closed = mm::descending(&mm::lambda(&p));
         let d = poly_diff(&lin.char_poly, &closed, &lin.jacobian);
         prop_assert!(d <= TOL, "max relative difference {d:e} at {p:?}\nAD {:?}\nclosed {:?}", lin.char_poly, closed);

@@ -15,7 +15,7 @@ use sailstab_testkit::rel_diff;
 
 /// The AD polynomial of the MM sail.
 fn mm_poly(d: f64, e: f64, phi: f64, k: f64, g: f64) -> Vec<f64> {
-    linearise(&MmSail(MmParams::new(d, e, phi, k, g).unwrap()))
+    linearise(&MmSail::new(MmParams::new(d, e, phi, k, g).unwrap()))
         .unwrap()
         .char_poly
 }

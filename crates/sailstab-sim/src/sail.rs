@@ -646,7 +646,7 @@ mod tests {
             .laser_energy;
         let offsets = [0.1, 0.0, 0.05, 0.0, 0.0, 0.0, 0.02, 0.0];
         let params = Dop853Params::default();
-        let hand = simulate_sail(&MmSail(p), factor, &offsets, 100.0, &params, 11).unwrap();
+        let hand = simulate_sail(&MmSail::new(p), factor, &offsets, 100.0, &params, 11).unwrap();
         let engine =
             simulate_sail(&Engine(MmGeometry(p)), factor, &offsets, 100.0, &params, 11).unwrap();
         assert_eq!(engine.outcome, Outcome::Completed);

@@ -1487,7 +1487,7 @@ mod tests {
                 k: values.get("k").unwrap(),
                 gamma,
             };
-            let hand = MmSail(p);
+            let hand = MmSail::new(p);
             // The design's parameters in its file's order (sorted names).
             let by_name = |n: &str| match n {
                 "delta0" => p.delta0,
