@@ -12,7 +12,7 @@
 
 use crate::damping::Flag;
 use crate::dop853::{Dop853Params, Outcome, OutcomeKind};
-use crate::sail::{simulate, SimError};
+use crate::sail::{simulate_decays, SimError};
 use rayon::prelude::*;
 use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
 use sailstab_model::design::file::Design;
@@ -440,7 +440,11 @@ pub fn run_job(
             offsets[i] = *v;
         }
     }
-    let run = simulate(&g.sail, &offsets, plan.t_end, &plan.params, 2)?;
+    let summarised: Vec<String> = (quantities.decaying.iter())
+        .chain(&quantities.peaks)
+        .cloned()
+        .collect();
+    let run = simulate_decays(&g.sail, &offsets, plan.t_end, &plan.params, &summarised)?;
     let completed = run.outcome == Outcome::Completed;
     let decay = |name: &str| run.summary.decays.iter().find(|(n, _)| *n == name);
     let mut values = Vec::new();

@@ -141,59 +141,88 @@ pub fn decaying_components(names: &[&str]) -> Vec<usize> {
         .collect()
 }
 
-/// The summary of a run from its dense solution (state components, then
-/// W_Γ and E_L).
 /// A thread's buffers for runs, reused from run to run (an ensemble's runs
 /// would otherwise map and unmap megabytes each).
 #[derive(Default)]
 struct Scratch {
     sol: DenseSolution,
     grid: Vec<f64>,
-    rows: Vec<f64>,
+    /// Each summarised quantity's values on the grid, one after another.
+    columns: Vec<f64>,
 }
 
 thread_local! {
     static SCRATCH: std::cell::RefCell<Scratch> = std::cell::RefCell::new(Scratch::default());
 }
 
+/// The summary of a run from its dense solution (state components, then
+/// W_Γ and E_L): the decay of each of [`decaying_components`] that
+/// `decays` names (every one for None), and r_H's and the heat where
+/// `heat_defined`. None when `stop` is set part way.
+#[allow(clippy::too_many_arguments)]
 fn summarise(
     sol: &DenseSolution,
-    (grid, rows): (&mut Vec<f64>, &mut Vec<f64>),
+    (grid, columns): (&mut Vec<f64>, &mut Vec<f64>),
     names: &[&str],
     equilibrium: &[f64],
     t_end: f64,
     (completed, heat_defined): (bool, bool),
+    decays: Option<&[String]>,
     stop: Option<&AtomicBool>,
 ) -> Option<Summary> {
     let stopped = || stop.is_some_and(|s| s.load(Ordering::Relaxed));
     let dim = sol.dim();
     let n = names.len();
-    // The grid and every component there, row after row (dim per point).
+    // The quantities: a state component's distance from the equilibrium,
+    // or r_H (None).
+    let mut quantities: Vec<Option<usize>> = decaying_components(names)
+        .into_iter()
+        .filter(|&i| decays.is_none_or(|d| d.iter().any(|w| w == names[i])))
+        .map(Some)
+        .collect();
+    if heat_defined {
+        quantities.push(None);
+    }
+    let value = |q: Option<usize>, z: &[f64]| match q {
+        Some(i) => (z[i] - equilibrium[i]).abs(),
+        None => r_h(z[n], z[n + 1]),
+    };
+    // The grid, and every quantity there (column after column).
+    let steps = sol.steps();
+    let points = if steps == 0 {
+        0
+    } else {
+        steps * GRID_PER_STEP + 1
+    };
     grid.clear();
-    rows.clear();
+    columns.clear();
+    columns.resize(quantities.len() * points, 0.0);
     let mut z = vec![0.0; dim];
-    for s in 0..sol.steps() {
+    for s in 0..steps {
         if s % 4096 == 0 && stopped() {
             return None;
         }
         let (a, b) = sol.step_interval(s);
-        let points = if s + 1 == sol.steps() {
+        let last = if s + 1 == steps {
             GRID_PER_STEP + 1
         } else {
             GRID_PER_STEP
         };
-        for j in 0..points {
+        for j in 0..last {
             let t = a + (b - a) * j as f64 / GRID_PER_STEP as f64;
             sol.eval_all_in(s, t, &mut z);
+            let p = grid.len();
             grid.push(t);
-            rows.extend_from_slice(&z);
+            for (k, &q) in quantities.iter().enumerate() {
+                columns[k * points + p] = value(q, &z);
+            }
         }
     }
     let mut decays = Vec::new();
     if grid.is_empty() {
         return Some(Summary { decays, heat: None });
     }
-    for i in decaying_components(names) {
+    for (k, &q) in quantities.iter().enumerate() {
         if stopped() {
             return None;
         }
@@ -201,35 +230,23 @@ fn summarise(
         let g = |t: f64| {
             let s = sol.step_near(t, hint.get());
             hint.set(s);
-            (sol.eval_in(s, i, t) - equilibrium[i]).abs()
+            match q {
+                Some(i) => (sol.eval_in(s, i, t) - equilibrium[i]).abs(),
+                None => r_h(sol.eval_in(s, n, t), sol.eval_in(s, n + 1, t)),
+            }
         };
-        let values: Vec<f64> = rows
-            .chunks_exact(dim)
-            .map(|z| (z[i] - equilibrium[i]).abs())
-            .collect();
-        decays.push((
-            names[i].to_string(),
-            analyse(g, grid, &values, t_end, completed),
-        ));
+        let values = &columns[k * points..(k + 1) * points];
+        let name = q.map_or("r_H", |i| names[i]);
+        decays.push((name.to_string(), analyse(g, grid, values, t_end, completed)));
     }
+    // z: the state and the quadratures at the run's end, the grid's last
+    // point.
     let heat = heat_defined.then(|| {
-        let hint = std::cell::Cell::new(0);
-        let g = |t: f64| {
-            let s = sol.step_near(t, hint.get());
-            hint.set(s);
-            r_h(sol.eval_in(s, n, t), sol.eval_in(s, n + 1, t))
-        };
-        let values: Vec<f64> = rows
-            .chunks_exact(dim)
-            .map(|z| r_h(z[n], z[n + 1]))
-            .collect();
-        let d = analyse(g, grid, &values, t_end, completed);
-        decays.push(("r_H".to_string(), d));
-        let end = &rows[rows.len() - dim..];
+        let d = decays[decays.len() - 1].1;
         Heat {
-            w_gamma: end[n],
-            e_l: end[n + 1],
-            r_h_final: r_h(end[n], end[n + 1]),
+            w_gamma: z[n],
+            e_l: z[n + 1],
+            r_h_final: r_h(z[n], z[n + 1]),
             r_h_max: d.peak.value,
             r_h_max_t: d.peak.t,
         }
@@ -291,6 +308,7 @@ pub fn simulate_until(
         params,
         samples: (samples, bands),
         stop,
+        decays: None,
     })
 }
 
@@ -328,6 +346,52 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
     (samples, bands): (usize, usize),
     stop: Option<&AtomicBool>,
 ) -> Result<Trajectory, SimError> {
+    simulate_sail_summarising(
+        sail,
+        laser_factor,
+        offsets,
+        t_end,
+        params,
+        (samples, bands),
+        stop,
+        None,
+    )
+}
+
+/// [`simulate`] whose summary holds the decays of the state components
+/// `decays` names (and r_H's, where the sail defines its heat) only: what
+/// an ensemble's records read.
+pub fn simulate_decays(
+    sail: &AnySail,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    decays: &[String],
+) -> Result<Trajectory, SimError> {
+    sail.visit(Simulate {
+        laser_factor: sail.si_scales().laser_energy,
+        offsets,
+        t_end,
+        params,
+        samples: (2, 0),
+        stop: None,
+        decays: Some(decays),
+    })
+}
+
+/// [`simulate_sail_until`], summarising the decays `decays` names (every
+/// one for None).
+#[allow(clippy::too_many_arguments)]
+fn simulate_sail_summarising<S: Sail<N>, const N: usize>(
+    sail: &S,
+    laser_factor: f64,
+    offsets: &[f64],
+    t_end: f64,
+    params: &Dop853Params,
+    (samples, bands): (usize, usize),
+    stop: Option<&AtomicBool>,
+    decays: Option<&[String]>,
+) -> Result<Trajectory, SimError> {
     crate::ensemble::check_horizon(t_end)?;
     params.validate().map_err(SimError::Settings)?;
     if samples < 2 {
@@ -347,7 +411,7 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
     let names = sail.state_names().to_vec();
     let (run, summary, bands) = SCRATCH.with(|scratch| {
         let mut scratch = scratch.borrow_mut();
-        let Scratch { sol, grid, rows } = &mut *scratch;
+        let Scratch { sol, grid, columns } = &mut *scratch;
         let mut run = run(sail, z0, t_end, params, samples, (laser_factor, stop), sol);
         if !heat_defined {
             run.energies = None;
@@ -359,11 +423,12 @@ pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
         } else {
             summarise(
                 sol,
-                (grid, rows),
+                (grid, columns),
                 &names,
                 &equilibrium,
                 t_end,
                 (run.outcome == Outcome::Completed, heat_defined),
+                decays,
                 stop,
             )
         };
@@ -433,13 +498,14 @@ struct Simulate<'a> {
     params: &'a Dop853Params,
     samples: (usize, usize),
     stop: Option<&'a AtomicBool>,
+    decays: Option<&'a [String]>,
 }
 
 impl SailVisitor for Simulate<'_> {
     type Output = Result<Trajectory, SimError>;
 
     fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output {
-        simulate_sail_until(
+        simulate_sail_summarising(
             sail,
             self.laser_factor,
             self.offsets,
@@ -447,6 +513,7 @@ impl SailVisitor for Simulate<'_> {
             self.params,
             self.samples,
             self.stop,
+            self.decays,
         )
     }
 }
@@ -602,6 +669,31 @@ mod tests {
     /// A run asked to stop ends within a step as `interrupted`, wherever
     /// it is: set before it starts, at its start; set from another thread
     /// while it runs, long before its horizon.
+    /// A summary of some decays holds exactly what the full summary says
+    /// of them, and nothing else (the ensemble's route).
+    #[test]
+    fn a_summary_of_some_decays_is_the_full_summary_s() {
+        let sail = SailSpec::preset("fig4").unwrap().resolve().unwrap();
+        let offsets = [0.3, 0.0, 0.2, 0.0, 0.1, 0.0, 0.1, 0.0];
+        let p = Dop853Params::default();
+        let full = simulate(&sail, &offsets, 300.0, &p, 2).unwrap();
+        let wanted = ["x", "vtheta"].map(String::from);
+        let some = simulate_decays(&sail, &offsets, 300.0, &p, &wanted).unwrap();
+        let names: Vec<&str> = some
+            .summary
+            .decays
+            .iter()
+            .map(|(n, _)| n.as_str())
+            .collect();
+        assert_eq!(names, ["x", "vtheta", "r_H"]);
+        for (name, d) in &some.summary.decays {
+            let theirs = full.summary.decays.iter().find(|(n, _)| n == name).unwrap();
+            assert_eq!(*d, theirs.1, "{name}");
+        }
+        assert_eq!(some.summary.heat, full.summary.heat);
+        assert_eq!(some.states, full.states);
+    }
+
     #[test]
     fn a_stopped_run_ends_as_interrupted() {
         let sail = SailSpec::preset("sec6-default").unwrap().resolve().unwrap();
