@@ -302,13 +302,9 @@ pub fn simulate_until(
     stop: Option<&AtomicBool>,
 ) -> Result<Trajectory, SimError> {
     sail.visit(Simulate {
-        laser_factor: sail.si_scales().laser_energy,
-        offsets,
-        t_end,
-        params,
         samples: (samples, bands),
         stop,
-        decays: None,
+        ..Simulate::of(sail, offsets, t_end, params)
     })
 }
 
@@ -332,28 +328,6 @@ pub fn simulate_sail<S: Sail<N>, const N: usize>(
         params,
         (samples, 0),
         None,
-    )
-}
-
-/// [`simulate_sail`] with `bands` time bins of ranges ([`simulate_until`]),
-/// stopped within a step of `stop` being set.
-pub fn simulate_sail_until<S: Sail<N>, const N: usize>(
-    sail: &S,
-    laser_factor: f64,
-    offsets: &[f64],
-    t_end: f64,
-    params: &Dop853Params,
-    (samples, bands): (usize, usize),
-    stop: Option<&AtomicBool>,
-) -> Result<Trajectory, SimError> {
-    simulate_sail_summarising(
-        sail,
-        laser_factor,
-        offsets,
-        t_end,
-        params,
-        (samples, bands),
-        stop,
         None,
     )
 }
@@ -369,20 +343,16 @@ pub fn simulate_decays(
     decays: &[String],
 ) -> Result<Trajectory, SimError> {
     sail.visit(Simulate {
-        laser_factor: sail.si_scales().laser_energy,
-        offsets,
-        t_end,
-        params,
-        samples: (2, 0),
-        stop: None,
         decays: Some(decays),
+        ..Simulate::of(sail, offsets, t_end, params)
     })
 }
 
-/// [`simulate_sail_until`], summarising the decays `decays` names (every
-/// one for None).
+/// [`simulate_sail`] with `bands` time bins of ranges ([`simulate_until`]),
+/// stopped within a step of `stop` being set, summarising the decays
+/// `decays` names (every one for None).
 #[allow(clippy::too_many_arguments)]
-fn simulate_sail_summarising<S: Sail<N>, const N: usize>(
+fn simulate_sail_until<S: Sail<N>, const N: usize>(
     sail: &S,
     laser_factor: f64,
     offsets: &[f64],
@@ -501,11 +471,32 @@ struct Simulate<'a> {
     decays: Option<&'a [String]>,
 }
 
+impl<'a> Simulate<'a> {
+    /// A run of `sail` with two samples, no bins, no interrupt and every
+    /// decay summarised.
+    fn of(
+        sail: &AnySail,
+        offsets: &'a [f64],
+        t_end: f64,
+        params: &'a Dop853Params,
+    ) -> Simulate<'a> {
+        Simulate {
+            laser_factor: sail.si_scales().laser_energy,
+            offsets,
+            t_end,
+            params,
+            samples: (2, 0),
+            stop: None,
+            decays: None,
+        }
+    }
+}
+
 impl SailVisitor for Simulate<'_> {
     type Output = Result<Trajectory, SimError>;
 
     fn visit<S: Sail<N>, const N: usize>(self, sail: &S) -> Self::Output {
-        simulate_sail_summarising(
+        simulate_sail_until(
             sail,
             self.laser_factor,
             self.offsets,
