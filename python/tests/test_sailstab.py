@@ -486,74 +486,32 @@ def test_the_tutorial_runs(tmp_path, monkeypatch):
     assert (tmp_path / "fig3a.png").stat().st_size > 10_000
 
 
-def test_ctrl_c_interrupts_a_long_simulate_as_its_first_call():
-    """SIGINT 1 s into one long trajectory (the first call of the process;
-    its integration alone would take some 10 s) raises KeyboardInterrupt at
-    once, and the integration stops with it: the process's CPU time in the
-    second after the interrupt is a fraction of that second."""
+def _interrupted_after_a_second(call):
+    """Runs `call` (Python source) as the first call of a fresh process,
+    sends SIGINT 1 s after it began and returns the process's stdout and
+    stderr and the seconds from the signal to its end. The process prints
+    'interrupted' and the CPU seconds it spent in the second after the
+    KeyboardInterrupt (work left running in the background would show
+    there), or 'finished' if the call ended first."""
     import signal
-    import sys
-    import time
-
-    code = (
-        "import signal, resource, time\n"
-        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
-        "import sailstab\n"
-        "print('calling', flush=True)\n"
-        "try:\n"
-        "    sailstab.simulate(init={'x': 0.1}, t_end=1e7, samples=11)\n"
-        "except KeyboardInterrupt:\n"
-        "    cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
-        "    time.sleep(1.0)\n"
-        "    later = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
-        "    print('interrupted', later - cpu, flush=True)\n"
-    )
-    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
-                         stderr=subprocess.PIPE, text=True)
-    assert p.stdout.readline() == "calling\n"
-    time.sleep(1.0)
-    start = time.perf_counter()
-    p.send_signal(signal.SIGINT)
-    try:
-        out, err = p.communicate(timeout=30)
-    except subprocess.TimeoutExpired:
-        p.kill()
-        out, err = p.communicate()
-        raise AssertionError(f"still running 30 s after SIGINT; stdout {out!r}, stderr {err!r}")
-    assert "interrupted" in out, err
-    assert "PanicException" not in err, err
-    assert time.perf_counter() - start < 3.0
-    # The integration thread stopped: no CPU spent in the second after.
-    assert float(out.split()[1]) < 0.3, out
-
-
-def test_max_steps_returns_the_partial_run_with_a_warning():
-    with pytest.warns(RuntimeWarning, match="max_steps_reached"):
-        r = sailstab.simulate(init={"x": 0.1}, t_end=1000.0, max_steps=10)
-    assert r["outcome"] == "max_steps_reached"
-    assert 0.0 < r["t_end"] < 1000.0
-    assert r["steps"] == 10
-
-
-def test_ctrl_c_interrupts_a_long_call():
-    """SIGINT during the paper's full ensemble (minutes of work) raises
-    KeyboardInterrupt within a second, and the process ends."""
-    import signal
-    import sys
     import time
 
     # Python's own SIGINT handler, even where the parent ignores SIGINT (a
     # job started in the background of a non-interactive shell inherits
     # SIG_IGN, and Python installs no handler then).
     code = (
-        "import signal\n"
+        "import signal, resource, time\n"
         "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
         "import sailstab\n"
         "print('calling', flush=True)\n"
         "try:\n"
-        "    sailstab.ensemble()\n"
+        f"    {call}\n"
+        "    print('finished', flush=True)\n"
         "except KeyboardInterrupt:\n"
-        "    print('interrupted', flush=True)\n"
+        "    cpu = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
+        "    time.sleep(1.0)\n"
+        "    later = resource.getrusage(resource.RUSAGE_SELF).ru_utime\n"
+        "    print('interrupted', later - cpu, flush=True)\n"
     )
     p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE,
                          stderr=subprocess.PIPE, text=True)
@@ -569,5 +527,55 @@ def test_ctrl_c_interrupts_a_long_call():
         p.kill()
         out, err = p.communicate()
         raise AssertionError(f"still running 30 s after SIGINT; stdout {out!r}, stderr {err!r}")
+    return out, err, time.perf_counter() - start
+
+
+def test_ctrl_c_interrupts_a_long_simulate_as_its_first_call():
+    """SIGINT 1 s into one long trajectory (its integration alone would take
+    some 10 s) raises KeyboardInterrupt at once, and the integration stops
+    with it: the process's CPU time in the second after the interrupt is a
+    fraction of that second."""
+    out, err, took = _interrupted_after_a_second(
+        "sailstab.simulate(init={'x': 0.1}, t_end=1e7, samples=11)")
     assert "interrupted" in out, err
-    assert time.perf_counter() - start < 5.0
+    assert "PanicException" not in err, err
+    assert took < 3.0
+    assert float(out.split()[1]) < 0.3, out
+
+
+# Each takes some 4 s or (much) more on two cores of this machine.
+LONG_CALLS = {
+    "table": "sailstab.table('k', 0.5, 2.0, points=10**6, model='ma')",
+    "trace": "sailstab.trace('k', 0.5, 2.0, points=10**6, model='ma')",
+    "map": "sailstab.map('phi', 0.8, 1.0, 'k', 0.004, 0.02, x_points=1500, y_points=1500, "
+           f"design={str(ROOT / 'data' / 'designs' / 'mm.toml')!r})",
+    "check": "sailstab.check(samples=10**6)",
+    "optimize": "sailstab.optimize(vary={'gamma': (1e-3, 1.0, 'log'), "
+                "'k_ratio': (1.01, 40.0, 'log')}, preset='fig3b', starts=100000)",
+}
+
+
+@pytest.mark.parametrize("name", sorted(LONG_CALLS))
+def test_ctrl_c_stops_sweeps_maps_checks_and_searches(name):
+    """KeyboardInterrupt within a fraction of a second, and the work stops
+    with it (no CPU in the second after)."""
+    out, err, took = _interrupted_after_a_second(LONG_CALLS[name])
+    assert "interrupted" in out, (out, err)
+    assert took < 3.0
+    assert float(out.split()[1]) < 0.3, out
+
+
+def test_max_steps_returns_the_partial_run_with_a_warning():
+    with pytest.warns(RuntimeWarning, match="max_steps_reached"):
+        r = sailstab.simulate(init={"x": 0.1}, t_end=1000.0, max_steps=10)
+    assert r["outcome"] == "max_steps_reached"
+    assert 0.0 < r["t_end"] < 1000.0
+    assert r["steps"] == 10
+
+
+def test_ctrl_c_interrupts_a_long_call():
+    """SIGINT during the paper's full ensemble (minutes of work) raises
+    KeyboardInterrupt within a second, and the process ends."""
+    out, err, took = _interrupted_after_a_second("sailstab.ensemble()")
+    assert "interrupted" in out, err
+    assert took < 5.0

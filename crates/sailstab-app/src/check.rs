@@ -69,6 +69,7 @@ pub fn check(r: &CheckRequest, work: &Work) -> Result<CheckDocument, AppError> {
     let checks = run(&Settings {
         samples: r.samples,
         seed: r.seed,
+        stop: Some(work.cancel),
     });
     work.check()?;
     let agrees = checks.iter().filter(|c| c.agrees()).count();

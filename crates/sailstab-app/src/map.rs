@@ -634,10 +634,10 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
         .par_iter()
         .enumerate()
         .map(|(j, &yv)| {
-            work.check()?;
             let mut failed = Vec::new();
             let mut row = Vec::with_capacity(x.values.len());
             for (i, &xv) in x.values.iter().enumerate() {
+                work.check()?;
                 row.push(match cell(base, (&x.name, xv), (&y.name, yv), r.counted)? {
                     Ok(c) => c,
                     Err(e) => {

@@ -10,7 +10,8 @@
 //! of their last printed digit). A disagreement is a finding, not an error.
 //!
 //! ```
-//! let checks = sailstab_check::run(&sailstab_check::Settings { samples: 2, seed: 1 });
+//! let settings = sailstab_check::Settings { samples: 2, seed: 1, stop: None };
+//! let checks = sailstab_check::run(&settings);
 //! let k_min = checks.iter().find(|c| c.name == "mm.k_min").unwrap();
 //! assert!(k_min.agrees());
 //! ```
@@ -23,6 +24,7 @@ mod simple;
 
 pub use sample::Sampler;
 use serde_json::{json, Value as Json};
+use std::sync::atomic::{AtomicBool, Ordering};
 
 /// Largest relative difference at which a computed item agrees.
 pub const AGREE_TOL: f64 = 1e-8;
@@ -70,20 +72,32 @@ impl Check {
 }
 
 /// Sampling settings.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Settings {
+#[derive(Debug, Clone, Copy)]
+pub struct Settings<'a> {
     /// Random parameter points per check (states per point for equations of
     /// motion).
     pub samples: usize,
     pub seed: u64,
+    /// Set by a caller that wants the work stopped (an interrupt): every
+    /// check's sampling ends at its next point, and the checks are then
+    /// partial.
+    pub stop: Option<&'a AtomicBool>,
 }
 
-impl Default for Settings {
+impl Default for Settings<'static> {
     fn default() -> Self {
         Settings {
             samples: 12,
             seed: 20261213,
+            stop: None,
         }
+    }
+}
+
+impl Settings<'_> {
+    /// The sample indices 0..samples, cut short once `stop` is set.
+    pub(crate) fn draws(&self) -> impl Iterator<Item = usize> + '_ {
+        (0..self.samples).take_while(|_| !self.stop.is_some_and(|s| s.load(Ordering::Relaxed)))
     }
 }
 

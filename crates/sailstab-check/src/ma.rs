@@ -18,7 +18,7 @@ fn params_json(p: &MaParams) -> Json {
 fn eom(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x31);
     let mut w = Worst::new();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.ma();
         for _ in 0..4 {
             let mut z: [f64; 8] = std::array::from_fn(|_| u.offset(0.1));
@@ -60,7 +60,7 @@ fn time_scale() -> Check {
 fn equilibrium(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x32);
     let mut w = Worst::new();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.ma();
         let Ok(lin) = linearise(&Engine(MaGeometry(p))) else {
             w.see(f64::NAN, || params_json(&p));
@@ -94,7 +94,7 @@ fn engine_at_alpha0(p: &MaParams) -> Option<Vec<f64>> {
 fn deltas(s: &Settings) -> Vec<Check> {
     let mut u = Sampler::new(s.seed ^ 0x33);
     let mut w: Vec<Worst> = (0..3).map(|_| Worst::new()).collect();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.ma();
         let Some(c) = engine_at_alpha0(&p) else {
             w.iter_mut()
@@ -143,7 +143,7 @@ fn roots(c: &[f64]) -> Vec<num_complex::Complex64> {
 fn eigenvalues(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x34);
     let mut w = Worst::new();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.ma();
         let computed = engine_at_alpha0(&p).map(|c| roots(&c)).unwrap_or_default();
         let d = ma::eigenvalues_printed(&p)
@@ -171,7 +171,7 @@ fn damped_modes(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x35);
     let (mut violations, mut n, mut printed_unstable) = (0usize, 0usize, 0usize);
     let mut worst = Json::Null;
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.ma();
         let Ok(lin) = linearise(&Engine(MaInternalGeometry(p))) else {
             continue;

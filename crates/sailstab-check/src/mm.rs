@@ -102,7 +102,7 @@ fn with_k(p: &MmParams, k: f64) -> Option<MmParams> {
 fn eom(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x11);
     let mut w = Worst::new();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.mm();
         for _ in 0..4 {
             let z: [f64; 8] = std::array::from_fn(|i| {
@@ -141,7 +141,7 @@ fn lambdas(s: &Settings) -> Vec<Check> {
     let mut u = Sampler::new(s.seed ^ 0x12);
     let mut worst: Vec<Worst> = (0..6).map(|_| Worst::new()).collect();
     let mut ratio5 = Vec::new();
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.mm();
         let printed = mm::lambda_printed(&p);
         let Some(ad) = engine_poly(&p) else {
@@ -187,7 +187,7 @@ pub(crate) fn k_min_against(s: &Settings, formula: fn(f64, f64, f64) -> f64) -> 
     let mut w = WorstAgainst::new();
     let mut undamped_at_zero = 0;
     let (mut n, mut bracketed) = (0, 0);
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.mm();
         let printed = formula(p.delta0, p.epsilon, p.phi);
         let poly = |k: f64| with_k(&p, k).and_then(|q| engine_poly(&q));
@@ -223,7 +223,7 @@ pub(crate) fn phi_min_against(s: &Settings, formula: fn(f64, f64) -> f64) -> Che
     let mut u = Sampler::new(s.seed ^ 0x14);
     let mut w = WorstAgainst::new();
     let (mut n, mut bracketed) = (0, 0);
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.mm();
         let printed = formula(p.delta0, p.epsilon);
         let k_ratio = p.k / mm::k_min(p.delta0, p.epsilon, p.phi);
@@ -271,6 +271,7 @@ mod tests {
         let s = Settings {
             samples: 200,
             seed: 7,
+            stop: None,
         };
         assert!(phi_min_against(&s, mm::phi_min).agrees());
         assert!(k_min_against(&s, mm::k_min).agrees());

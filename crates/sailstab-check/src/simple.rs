@@ -17,7 +17,7 @@ fn engine_poly(p: &SimpleParams) -> Option<Vec<f64>> {
 fn lambdas(s: &Settings) -> Vec<Check> {
     let mut u = Sampler::new(s.seed ^ 0x21);
     let (mut w2, mut w4) = (Worst::new(), Worst::new());
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let p = u.simple();
         let point = || json!({"delta0": p.delta0, "phi": p.phi});
         let Some(c) = engine_poly(&p) else {
@@ -53,7 +53,7 @@ fn phi_min(s: &Settings) -> Check {
     let mut u = Sampler::new(s.seed ^ 0x22);
     let mut w = Worst::new();
     let mut corrected = 0.0f64;
-    for _ in 0..s.samples {
+    for _ in s.draws() {
         let d = u.uniform(0.0, 1.0);
         let printed = simple::phi_min_printed(d);
         let first = simple::phi_min(d);

@@ -127,7 +127,17 @@ pub fn minimize(
     let mut start = x0.to_vec();
     project(&mut start);
     let mut pts = simplex(&start, s.step);
-    let mut vals: Vec<f64> = pts.iter().map(|p| eval(p, &mut evaluations)).collect();
+    // Nothing is evaluated once stopped (the loop then ends at once).
+    let mut vals: Vec<f64> = pts
+        .iter()
+        .map(|p| {
+            if stop() {
+                f64::INFINITY
+            } else {
+                eval(p, &mut evaluations)
+            }
+        })
+        .collect();
     let (mut restarts, mut before) = (0, f64::INFINITY);
     let ended = loop {
         let mut order: Vec<usize> = (0..=d).collect();
