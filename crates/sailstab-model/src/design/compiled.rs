@@ -581,16 +581,17 @@ impl Compiled {
         }
         let u = Q * (Q + 1) / 2;
         let f = std::array::from_fn(|a| out[u + a]);
-        let mut next = u + Q;
-        let mut take = |defined: bool| {
-            defined.then(|| {
-                next += 1;
-                out[next - 1]
-            })
-        };
-        let dissipated = take(self.dissipated);
-        let intercepted = take(self.intercepted);
+        let (dissipated, intercepted) = self.powers(&out[u + Q..]);
         (m, f, dissipated, intercepted)
+    }
+
+    /// The dissipated and intercepted powers where the design defines
+    /// them, from a program's outputs after q̈ (or M and F): the first
+    /// value the dissipated power's, the next the intercepted power's.
+    fn powers<D: Copy>(&self, rest: &[D]) -> (Option<D>, Option<D>) {
+        let dissipated = self.dissipated.then(|| rest[0]);
+        let next = usize::from(self.dissipated);
+        (dissipated, self.intercepted.then(|| rest[next]))
     }
 
     /// The mass matrix M(q).
@@ -635,15 +636,7 @@ impl Compiled {
             &state[..2 * Q],
             out,
         );
-        let mut next = 2 * Q;
-        let mut take = |defined: bool| {
-            defined.then(|| {
-                next += 1;
-                out[next - 1]
-            })
-        };
-        let dissipated = take(self.dissipated);
-        let intercepted = take(self.intercepted);
+        let (dissipated, intercepted) = self.powers(&out[2 * Q..]);
         if out[Q..2 * Q].iter().all(|&d| d > 0.0) {
             return (std::array::from_fn(|i| out[i]), dissipated, intercepted);
         }
