@@ -882,3 +882,65 @@ fn a_point_that_cannot_be_computed_does_not_lose_the_sweep() {
     ]);
     assert_eq!(r.status, 2, "{}", r.stderr);
 }
+
+/// `mm.toml` with the left mirror's spring force `fx` lengthened by
+/// `pairs` terms `+xi-xi` (a left-deep sum of 2·pairs + 1 terms, the shape
+/// that once overflowed the stack in the graph's passes).
+fn long_design(dir: &Path, pairs: usize) -> PathBuf {
+    let text = std::fs::read_to_string(design("mm.toml")).expect("mm.toml");
+    let force = "fx = \"(k*xi + gamma*vxi)*cos(theta)";
+    assert!(text.contains(force));
+    let long = format!("{force}{}", "+xi-xi".repeat(pairs));
+    let path = dir.join(format!("long-{pairs}.toml"));
+    std::fs::write(&path, text.replacen(force, &long, 1)).expect("a scratch design");
+    path
+}
+
+/// A 500 KB design file (a sum of 10⁵ terms) is refused before it is read
+/// as TOML, and a formula of 10⁶ terms in a smaller file could not be: the
+/// file's limit names both sizes (exit 2, one line). A formula just under
+/// its own limit (some 21,800 terms in one left-deep sum) works in every
+/// step, its graph walked without recursion.
+#[test]
+fn long_files_and_formulas_are_refused_or_work() {
+    let dir = scratch("long");
+    let big = dir.join("big.toml");
+    let text = std::fs::read_to_string(design("mm.toml")).expect("mm.toml");
+    let sum = format!("fx = \"xi{}\"", "+xi".repeat(170_000));
+    std::fs::write(&big, text.replacen("fx = \"", &format!("{sum}\nq = \""), 1)).unwrap();
+    assert!(std::fs::metadata(&big).unwrap().len() > 500_000);
+    for path in [big, long_design(&dir, 1_000_000 / 2)] {
+        let r = sailstab(&["design", "check", path.to_str().unwrap()]);
+        assert_eq!(r.status, 2, "{}", r.stderr);
+        assert_eq!(r.stderr.lines().count(), 1, "{}", r.stderr);
+        assert!(r.stderr.contains("at most 262144 are read"), "{}", r.stderr);
+    }
+    // Within the file's limit, a formula over its own.
+    let over = long_design(&dir, 11_000);
+    let r = sailstab(&["design", "check", over.to_str().unwrap()]);
+    assert_eq!(r.status, 2, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("at most 65536 are allowed"),
+        "{}",
+        r.stderr
+    );
+    // Just under: parsed, compiled, checked, linearised and integrated.
+    let under = long_design(&dir, 10_900);
+    let r = sailstab(&["design", "check", under.to_str().unwrap()]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(
+        r.stdout.contains("stability: asymptotically_stable"),
+        "{}",
+        r.stdout
+    );
+    let r = sailstab(&[
+        "simulate",
+        "--design",
+        under.to_str().unwrap(),
+        "--init",
+        "x=0.1",
+        "--t-end",
+        "20",
+    ]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+}

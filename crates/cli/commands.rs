@@ -221,6 +221,9 @@ pub fn simulate_cmd(a: &SimulateArgs) -> Result<(), AppError> {
             best * 1e3,
             a.timing_runs
         );
+        if let sailstab_model::any::AnySail::Design(d) = &r.resolved {
+            eprintln!("sailstab: design route: {}", d.design().route_description());
+        }
     }
     // A data file that aliases its fastest mode says so.
     if a.output.is_some() || format == Format::Csv {

@@ -116,6 +116,9 @@ pub struct DesignDocument {
     pub forces: usize,
     pub generalised_forces: usize,
     pub dissipated_power: bool,
+    /// Which route evaluates the equations, and which code runs them.
+    #[serde(default)]
+    pub route: String,
     pub conditions: Vec<String>,
     /// The start of the equilibrium search.
     pub start: PointReport,
@@ -227,6 +230,7 @@ pub fn design_check(r: &DesignCheckRequest) -> Result<DesignDocument, AppError> 
         forces,
         generalised_forces,
         dissipated_power: design.has_dissipated_power(),
+        route: d.design().route_description(),
         conditions: design
             .condition_names()
             .into_iter()
@@ -303,6 +307,7 @@ impl fmt::Display for DesignDocument {
                 "not defined"
             }
         )?;
+        writeln!(f, "route: {}", self.route)?;
         for t in &self.tables {
             write!(
                 f,

@@ -31,8 +31,8 @@
 //! every shipped design.
 
 use super::file::Design;
-use super::graph::{Bin, Graph, Id, Read};
-use super::program::Program;
+use super::graph::{self, Bin, Graph, Id, Read};
+use super::program::{BodyRoute, Program};
 use crate::sail::Scalar;
 use std::sync::OnceLock;
 
@@ -47,6 +47,15 @@ pub enum Route {
     /// cross-checks.
     Reference,
 }
+
+/// A design whose equations need more than [`graph::MAX_NODES`] graph
+/// nodes.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error(
+    "the design's equations and their derivatives need more than {} expression-graph nodes",
+    graph::MAX_NODES
+)]
+pub struct TooLarge;
 
 /// A design's programs.
 #[derive(Debug, Clone, PartialEq)]
@@ -453,8 +462,9 @@ fn every_formula(d: &Design, g: &mut Graph) -> Vec<Id> {
 }
 
 impl Compiled {
-    /// Compiles a design's equations.
-    pub fn new(d: &Design) -> Compiled {
+    /// Compiles a design's equations; a design whose graph would exceed
+    /// [`graph::MAX_NODES`] nodes is refused.
+    pub fn new(d: &Design) -> Result<Compiled, TooLarge> {
         let q = d.coordinates.len();
         let mut g = Graph::with_tables(d.tables.clone());
         let eq = equations(d, &mut g);
@@ -506,7 +516,10 @@ impl Compiled {
         for f in d.start_formulas() {
             constants.push(param_only(&mut g, f));
         }
-        Compiled {
+        if g.is_full() {
+            return Err(TooLarge);
+        }
+        Ok(Compiled {
             q,
             constants: Program::new(&g, 2 * q, &constants),
             all: Program::new(&g, 2 * q, &all),
@@ -516,6 +529,39 @@ impl Compiled {
             valid: Program::new(&g, 2 * q, &valid),
             dissipated: eq.dissipated.is_some(),
             intercepted: eq.intercepted.is_some(),
+        })
+    }
+
+    /// Which code runs the programs' f64 bodies: machine code for every
+    /// one, or the interpreter for those named, and why.
+    pub fn route(&self) -> String {
+        let programs = [
+            ("motion", &self.motion),
+            ("accel", &self.accel),
+            ("rest", &self.rest),
+            ("valid", &self.valid),
+            ("all", &self.all),
+            ("constants", &self.constants),
+        ];
+        let interpreted: Vec<String> = programs
+            .iter()
+            .filter_map(|(name, p)| match p.route() {
+                BodyRoute::MachineCode => None,
+                BodyRoute::Interpreter(why) => Some(format!("{name}: {why}")),
+            })
+            .collect();
+        if interpreted.is_empty() {
+            format!(
+                "compiled, as x86-64 machine code ({} programs)",
+                programs.len()
+            )
+        } else {
+            format!(
+                "compiled, by the interpreter for {} of {} programs ({})",
+                interpreted.len(),
+                programs.len(),
+                interpreted.join("; ")
+            )
         }
     }
 
@@ -963,7 +1009,7 @@ mod tests {
                 (&c.valid, frame(&frames.valid, &c.valid, &frames.params)),
                 (&c.all, frame(&frames.all, &c.all, &frames.params)),
             ] {
-                #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+                #[cfg(target_arch = "x86_64")]
                 assert!(prog.is_native(), "{name}: no machine code");
                 for _ in 0..50 {
                     let state: Vec<f64> = (0..n).map(|_| 0.5 * s.signed()).collect();

@@ -44,8 +44,13 @@ pub const FUNCTIONS: [(&str, usize); 12] = [
     ("pow", 2),
 ];
 
-/// The deepest evaluation stack a formula may need.
+/// The deepest evaluation stack a formula may need (and the deepest
+/// nesting of parentheses, function calls and operators of rising
+/// precedence).
 pub const MAX_DEPTH: usize = 64;
+
+/// The longest formula, in bytes of its text (a sum of some 30,000 terms).
+pub const MAX_FORMULA_BYTES: usize = 65_536;
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Func {
@@ -168,22 +173,16 @@ impl Lexer<'_> {
     }
 }
 
-/// The syntax tree, short-lived: compiled at once.
-#[derive(Debug, Clone, PartialEq)]
-enum Node {
-    Num(f64),
-    Var(usize),
-    Neg(Box<Node>),
-    Bin(char, Box<Node>, Box<Node>),
-    Call(String, Vec<Node>),
-}
-
+/// The parser, which writes the postfix code as it reads: no syntax tree
+/// is built, so a long formula costs no recursion (only nesting does, up
+/// to [`MAX_DEPTH`]).
 struct Parser<'a, 'n> {
     lexer: Lexer<'a>,
     token: Token,
     at: usize,
     names: &'n [&'n str],
     depth: usize,
+    code: Vec<Op>,
 }
 
 impl Parser<'_, '_> {
@@ -213,13 +212,14 @@ impl Parser<'_, '_> {
         }
     }
 
-    /// An expression whose operators bind tighter than `min`.
-    fn expr(&mut self, min: u8) -> Result<Node, FormulaError> {
+    /// An expression whose operators bind tighter than `min`, appended to
+    /// the code.
+    fn expr(&mut self, min: u8) -> Result<(), FormulaError> {
         self.depth += 1;
         if self.depth > MAX_DEPTH {
             return self.error("the formula is nested too deeply");
         }
-        let mut lhs = self.prefix()?;
+        self.prefix()?;
         loop {
             let (op, prec, right) = match self.token {
                 Token::Op(c @ ('+' | '-')) => (c, 1, false),
@@ -231,23 +231,46 @@ impl Parser<'_, '_> {
                 break;
             }
             self.advance()?;
-            let rhs = self.expr(if right { prec } else { prec + 1 })?;
-            lhs = Node::Bin(op, Box::new(lhs), Box::new(rhs));
+            let start = self.code.len();
+            self.expr(if right { prec } else { prec + 1 })?;
+            let op = match op {
+                '+' => Op::Add,
+                '-' => Op::Sub,
+                '*' => Op::Mul,
+                '/' => Op::Div,
+                // A constant exponent (a number alone, as written) is a
+                // specialised power.
+                _ => match self.code[start..] {
+                    [Op::Const(e)] => {
+                        self.code.truncate(start);
+                        if e == e.trunc() && e.abs() <= 64.0 {
+                            Op::PowI(e as i32)
+                        } else {
+                            Op::PowF(e)
+                        }
+                    }
+                    _ => Op::Pow,
+                },
+            };
+            self.code.push(op);
         }
         self.depth -= 1;
-        Ok(lhs)
+        Ok(())
     }
 
-    fn prefix(&mut self) -> Result<Node, FormulaError> {
+    fn prefix(&mut self) -> Result<(), FormulaError> {
         match self.token.clone() {
             Token::Num(v) => {
                 self.advance()?;
-                Ok(Node::Num(v))
+                self.code.push(Op::Const(v));
+                Ok(())
             }
             Token::Op('-') => {
                 self.advance()?;
                 // Unary minus binds looser than ^: −x² is −(x²).
-                Ok(Node::Neg(Box::new(self.expr(3)?)))
+                self.expr(3)?;
+                self.code.push(Op::Neg);
+                Ok(())
             }
             Token::Op('+') => {
                 self.advance()?;
@@ -256,7 +279,7 @@ impl Parser<'_, '_> {
             Token::Open => {
                 let open = self.at;
                 self.advance()?;
-                let e = self.expr(0)?;
+                self.expr(0)?;
                 if self.token != Token::Close {
                     // At the '(' left open, not where the formula ran out.
                     return Err(FormulaError {
@@ -267,8 +290,7 @@ impl Parser<'_, '_> {
                         ),
                     });
                 }
-                self.advance()?;
-                Ok(e)
+                self.advance()
             }
             Token::Name(name) => {
                 let at = self.at;
@@ -286,10 +308,12 @@ impl Parser<'_, '_> {
                     };
                     let open = self.at;
                     self.advance()?;
-                    let mut args = vec![self.expr(0)?];
+                    self.expr(0)?;
+                    let mut args = 1;
                     while self.token == Token::Comma {
                         self.advance()?;
-                        args.push(self.expr(0)?);
+                        self.expr(0)?;
+                        args += 1;
                     }
                     if self.token != Token::Close {
                         return Err(FormulaError {
@@ -301,23 +325,27 @@ impl Parser<'_, '_> {
                         });
                     }
                     self.advance()?;
-                    if args.len() != arity {
+                    if args != arity {
                         return Err(FormulaError {
                             offset: at,
                             message: format!(
-                                "{name} takes {arity} argument{}, not {}",
+                                "{name} takes {arity} argument{}, not {args}",
                                 if arity == 1 { "" } else { "s" },
-                                args.len()
                             ),
                         });
                     }
-                    return Ok(Node::Call(name, args));
+                    self.code.push(call(&name));
+                    return Ok(());
                 }
                 if name == "pi" {
-                    return Ok(Node::Num(std::f64::consts::PI));
+                    self.code.push(Op::Const(std::f64::consts::PI));
+                    return Ok(());
                 }
                 match self.names.iter().position(|n| *n == name) {
-                    Some(i) => Ok(Node::Var(i)),
+                    Some(i) => {
+                        self.code.push(Op::Var(i));
+                        Ok(())
+                    }
                     None => {
                         let message = if FUNCTIONS.iter().any(|(f, _)| *f == name) {
                             format!("expected '(' after the function {name}")
@@ -349,25 +377,34 @@ impl Parser<'_, '_> {
 impl Formula {
     /// Parses and compiles `text`, whose names are `names` (slot i of the
     /// evaluation's values is `names[i]`).
+    /// A formula longer than [`MAX_FORMULA_BYTES`] is refused.
     pub fn parse(text: &str, names: &[&str]) -> Result<Formula, FormulaError> {
+        if text.len() > MAX_FORMULA_BYTES {
+            return Err(FormulaError {
+                offset: 0,
+                message: format!(
+                    "the formula is {} bytes long: at most {MAX_FORMULA_BYTES} are allowed",
+                    text.len()
+                ),
+            });
+        }
         let mut p = Parser {
             lexer: Lexer { text, pos: 0 },
             token: Token::End,
             at: 0,
             names,
             depth: 0,
+            code: Vec::new(),
         };
         p.advance()?;
-        let tree = p.expr(0)?;
+        p.expr(0)?;
         if p.token != Token::End {
             return p.error(format!(
                 "expected an operator or the end, found {}",
                 p.found()
             ));
         }
-        let mut code = Vec::new();
-        compile(&tree, &mut code);
-        let f = Formula::from_code(code);
+        let f = Formula::from_code(p.code);
         if f.depth > MAX_DEPTH {
             return Err(FormulaError {
                 offset: 0,
@@ -599,55 +636,21 @@ fn push_folded(code: &mut Vec<Op>, op: Op) {
     code.push(op);
 }
 
-/// Postfix code for `n` (constant exponents specialised).
-fn compile(n: &Node, code: &mut Vec<Op>) {
-    match n {
-        Node::Num(v) => code.push(Op::Const(*v)),
-        Node::Var(i) => code.push(Op::Var(*i)),
-        Node::Neg(a) => {
-            compile(a, code);
-            code.push(Op::Neg);
-        }
-        Node::Bin('^', a, b) => {
-            compile(a, code);
-            match **b {
-                Node::Num(e) if e == e.trunc() && e.abs() <= 64.0 => code.push(Op::PowI(e as i32)),
-                Node::Num(e) => code.push(Op::PowF(e)),
-                _ => {
-                    compile(b, code);
-                    code.push(Op::Pow);
-                }
-            }
-        }
-        Node::Bin(op, a, b) => {
-            compile(a, code);
-            compile(b, code);
-            code.push(match op {
-                '+' => Op::Add,
-                '-' => Op::Sub,
-                '*' => Op::Mul,
-                _ => Op::Div,
-            });
-        }
-        Node::Call(name, args) => {
-            for a in args {
-                compile(a, code);
-            }
-            code.push(match name.as_str() {
-                "sin" => Op::Call(Func::Sin),
-                "cos" => Op::Call(Func::Cos),
-                "tan" => Op::Call(Func::Tan),
-                "asin" => Op::Call(Func::Asin),
-                "acos" => Op::Call(Func::Acos),
-                "atan" => Op::Call(Func::Atan),
-                "sqrt" => Op::Call(Func::Sqrt),
-                "exp" => Op::Call(Func::Exp),
-                "ln" => Op::Call(Func::Ln),
-                "abs" => Op::Call(Func::Abs),
-                "pow" => Op::Pow,
-                _ => Op::Atan2,
-            });
-        }
+/// The operation of the function `name` (one of [`FUNCTIONS`]).
+fn call(name: &str) -> Op {
+    match name {
+        "sin" => Op::Call(Func::Sin),
+        "cos" => Op::Call(Func::Cos),
+        "tan" => Op::Call(Func::Tan),
+        "asin" => Op::Call(Func::Asin),
+        "acos" => Op::Call(Func::Acos),
+        "atan" => Op::Call(Func::Atan),
+        "sqrt" => Op::Call(Func::Sqrt),
+        "exp" => Op::Call(Func::Exp),
+        "ln" => Op::Call(Func::Ln),
+        "abs" => Op::Call(Func::Abs),
+        "pow" => Op::Pow,
+        _ => Op::Atan2,
     }
 }
 

@@ -364,6 +364,15 @@ fn toml_message(text: &str, offset: usize, message: &str) -> String {
     }
 }
 
+/// The largest design file, in bytes (the shipped ones are 1–4 KB); its
+/// formulas are bounded by [`super::expr::MAX_FORMULA_BYTES`] each, and
+/// its equations by [`super::graph::MAX_NODES`] graph nodes.
+pub const MAX_FILE_BYTES: usize = 262_144;
+
+fn too_long(bytes: u64) -> String {
+    format!("the design file is {bytes} bytes long: at most {MAX_FILE_BYTES} are read")
+}
+
 /// Where a design's tables come from: a table's path as the file names it
 /// → its text, or why it cannot be had.
 pub type TableSource<'a> = &'a dyn Fn(&str) -> Result<String, String>;
@@ -383,6 +392,8 @@ impl Design {
 
     /// Parses and checks the design file's `text`, its response tables'
     /// texts from `tables`.
+    /// A text longer than [`MAX_FILE_BYTES`] is refused before it is read
+    /// as TOML.
     pub fn parse_with(text: &str, tables: TableSource) -> Result<Design, DesignError> {
         let at = |offset: usize, message: String| {
             let (line, column) = line_col(text, offset);
@@ -392,6 +403,9 @@ impl Design {
                 message,
             }
         };
+        if text.len() > MAX_FILE_BYTES {
+            return Err(at(0, too_long(text.len() as u64)));
+        }
         let raw: RawDesign = toml::from_str(text).map_err(|e| {
             let offset = e.span().map_or(0, |s| s.start);
             at(offset, toml_message(text, offset, e.message()))
@@ -801,7 +815,7 @@ impl Design {
                 unit: p.unit,
             })
             .collect();
-        Ok(Design {
+        let design = Design {
             state_names,
             name: raw.name.clone(),
             description: raw.description,
@@ -827,12 +841,30 @@ impl Design {
             route: Route::Compiled,
             unfolded: false,
             compiled: Cache::default(),
-        })
+        };
+        let compiled = Compiled::new(&design).map_err(|e| at(0, e.to_string()))?;
+        design.compiled.get_or_init(|| Arc::new(compiled));
+        Ok(design)
     }
 
     /// The design's compiled programs ([`Compiled`]), built on first use.
     pub fn compiled(&self) -> &Arc<Compiled> {
-        self.compiled.get_or_init(|| Arc::new(Compiled::new(self)))
+        self.compiled.get_or_init(|| {
+            // Compiled when parsed (Design::parse_with), where a design too
+            // large to compile is refused; a design is built no other way.
+            Arc::new(Compiled::new(self).expect("a parsed design compiles"))
+        })
+    }
+
+    /// Which route evaluates its equations, and (compiled) which code
+    /// runs them and why.
+    pub fn route_description(&self) -> String {
+        match self.route {
+            Route::Compiled => self.compiled().route(),
+            Route::Reference => {
+                "reference: the d'Alembert engine over the formula interpreter".to_string()
+            }
+        }
     }
 
     /// The design with its equations evaluated by `route`.
@@ -853,10 +885,31 @@ impl Design {
     /// Reads and checks the design file at `path`; messages name it.
     pub fn read(path: &std::path::Path) -> Result<Design, DesignFileError> {
         let shown = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|source| DesignFileError::Io {
+        let io = |source| DesignFileError::Io {
             path: shown.clone(),
             source,
-        })?;
+        };
+        // No more than the limit is read, whatever the file's size.
+        let mut text = String::new();
+        std::io::Read::read_to_string(
+            &mut std::io::Read::take(
+                std::fs::File::open(path).map_err(io)?,
+                1 + MAX_FILE_BYTES as u64,
+            ),
+            &mut text,
+        )
+        .map_err(io)?;
+        if text.len() > MAX_FILE_BYTES {
+            let size = std::fs::metadata(path).map_or(text.len() as u64, |m| m.len());
+            return Err(DesignFileError::Parse {
+                path: shown,
+                error: DesignError {
+                    line: 1,
+                    column: 1,
+                    message: too_long(size),
+                },
+            });
+        }
         let dir = path.parent().unwrap_or(std::path::Path::new(""));
         let tables = |p: &str| {
             let at = dir.join(p);

@@ -164,13 +164,21 @@ pub fn bin<D: Scalar>(f: Bin, a: D, b: D) -> D {
 
 /// An expression graph: nodes, their index, the derivatives taken, and
 /// the tables its [`Node::Table`] reads.
+///
+/// A graph holds at most [`MAX_NODES`] nodes: past that, building a new
+/// node gives node 0 instead and marks the graph [`Graph::is_full`], whose
+/// nodes then no longer mean what was built (the caller refuses it).
 #[derive(Debug, Clone, Default)]
 pub struct Graph {
     nodes: Vec<Node>,
     index: HashMap<Key, Id>,
     derivatives: HashMap<(Id, u32), Id>,
     tables: Vec<Arc<Table>>,
+    full: bool,
 }
+
+/// The most nodes a graph holds (some 50 MB of nodes and index).
+pub const MAX_NODES: usize = 1 << 20;
 
 impl Graph {
     pub fn new() -> Graph {
@@ -205,6 +213,12 @@ impl Graph {
         self.intern(Node::Table(r, angle, wavelength))
     }
 
+    /// Whether a node was refused for want of room ([`MAX_NODES`]): the
+    /// graph is then not the one built.
+    pub fn is_full(&self) -> bool {
+        self.full
+    }
+
     /// The nodes, children before parents.
     pub fn nodes(&self) -> &[Node] {
         &self.nodes
@@ -214,6 +228,10 @@ impl Graph {
         let key = Key::from(n);
         if let Some(&id) = self.index.get(&key) {
             return id;
+        }
+        if self.nodes.len() >= MAX_NODES {
+            self.full = true;
+            return 0;
         }
         let id = self.nodes.len() as Id;
         self.nodes.push(n);
@@ -387,16 +405,36 @@ impl Graph {
         stack.pop().expect("a compiled formula has a value")
     }
 
-    /// ∂(node)/∂(input k), memoised.
+    /// ∂(node)/∂(input k), memoised. The chain rule is walked with an
+    /// explicit stack (a node's derivative waits on its operands'), so a
+    /// deep graph costs no recursion.
     pub fn diff(&mut self, id: Id, k: u32) -> Id {
-        if let Some(&d) = self.derivatives.get(&(id, k)) {
-            return d;
+        let mut stack = vec![id];
+        while let Some(&top) = stack.last() {
+            if self.derivatives.contains_key(&(top, k)) {
+                stack.pop();
+                continue;
+            }
+            match self.diff_step(top, k) {
+                Ok(d) => {
+                    self.derivatives.insert((top, k), d);
+                    stack.pop();
+                }
+                Err(operand) => stack.push(operand),
+            }
         }
-        let d = match self.nodes[id as usize] {
+        self.derivatives[&(id, k)]
+    }
+
+    /// ∂(node)/∂(input k) from its operands' derivatives, or the first
+    /// operand whose derivative is not yet known (nothing built then).
+    fn diff_step(&mut self, id: Id, k: u32) -> Result<Id, Id> {
+        let d = |g: &Graph, c: Id| g.derivatives.get(&(c, k)).copied().ok_or(c);
+        Ok(match self.nodes[id as usize] {
             Node::Const(_) => self.constant(0.0),
             Node::Input(i) => self.constant(if i == k { 1.0 } else { 0.0 }),
             Node::Un(f, a) => {
-                let da = self.diff(a, k);
+                let da = d(self, a)?;
                 if self.is(da, 0.0) || f == Un::Sign {
                     self.constant(0.0)
                 } else {
@@ -404,18 +442,18 @@ impl Graph {
                 }
             }
             Node::Bin(f, a, b) => {
-                let (da, db) = (self.diff(a, k), self.diff(b, k));
+                let (da, db) = (d(self, a)?, d(self, b)?);
                 self.diff_bin(f, id, a, b, da, db)
             }
             Node::PowI(a, n) => {
-                let da = self.diff(a, k);
+                let da = d(self, a)?;
                 let p = self.powi(a, n - 1);
                 let n = self.constant(f64::from(n));
                 let t = self.mul(n, p);
                 self.mul(t, da)
             }
             Node::PowF(a, e) => {
-                let da = self.diff(a, k);
+                let da = d(self, a)?;
                 let p = self.powf(a, e - 1.0);
                 let e = self.constant(e);
                 let t = self.mul(e, p);
@@ -423,15 +461,13 @@ impl Graph {
             }
             Node::Table(r, a, w) => {
                 // ∂_ϑ T · dϑ + ∂_λ T · dλ.
-                let (da, dw) = (self.diff(a, k), self.diff(w, k));
+                let (da, dw) = (d(self, a)?, d(self, w)?);
                 let ta = self.table(Read { da: r.da + 1, ..r }, a, w);
                 let tw = self.table(Read { dw: r.dw + 1, ..r }, a, w);
                 let (x, y) = (self.mul(ta, da), self.mul(tw, dw));
                 self.add(x, y)
             }
-        };
-        self.derivatives.insert((id, k), d);
-        d
+        })
     }
 
     /// d f(a) from da, with `id` the node f(a).
@@ -544,22 +580,44 @@ impl Graph {
         map: &impl Fn(&mut Graph, u32) -> Option<Id>,
         memo: &mut HashMap<Id, Id>,
     ) -> Id {
-        if let Some(&s) = memo.get(&id) {
-            return s;
-        }
-        let n = self.nodes[id as usize];
-        let s = match n {
-            Node::Const(_) => id,
-            Node::Input(i) => map(self, i).unwrap_or(id),
-            _ => {
-                let [a, b] = n
-                    .children()
-                    .map(|c| c.map(|c| self.substitute_memo(c, map, memo)));
-                self.rebuilt(id, a, b)
+        self.walk(id, memo, |g, id, memo| {
+            let n = g.nodes[id as usize];
+            Ok(match n {
+                Node::Const(_) => id,
+                Node::Input(i) => map(g, i).unwrap_or(id),
+                _ => {
+                    let [a, b] = operands(n, memo)?;
+                    g.rebuilt(id, a, b)
+                }
+            })
+        })
+    }
+
+    /// A memoised rebuild of node `id` walked with an explicit stack:
+    /// `step(graph, node, memo)` gives a node's result, or names an operand
+    /// whose result it needs first (and then builds nothing, so that the
+    /// nodes are built in the order a recursion would build them).
+    fn walk(
+        &mut self,
+        id: Id,
+        memo: &mut HashMap<Id, Id>,
+        mut step: impl FnMut(&mut Graph, Id, &HashMap<Id, Id>) -> Result<Id, Id>,
+    ) -> Id {
+        let mut stack = vec![id];
+        while let Some(&top) = stack.last() {
+            if memo.contains_key(&top) {
+                stack.pop();
+                continue;
             }
-        };
-        memo.insert(id, s);
-        s
+            match step(self, top, memo) {
+                Ok(s) => {
+                    memo.insert(top, s);
+                    stack.pop();
+                }
+                Err(operand) => stack.push(operand),
+            }
+        }
+        memo[&id]
     }
 
     /// Node `id` on the operands `a`, `b` (its children, rebuilt), through
@@ -596,22 +654,43 @@ impl Graph {
             .collect()
     }
 
-    /// Whether node `id` reads an input below `state`.
+    /// Whether node `id` reads an input below `state` (memoised, walked
+    /// with an explicit stack).
     fn reads_state(&self, id: Id, state: u32, memo: &mut HashMap<Id, bool>) -> bool {
-        if let Some(&r) = memo.get(&id) {
-            return r;
+        let mut stack = vec![id];
+        while let Some(&top) = stack.last() {
+            if memo.contains_key(&top) {
+                stack.pop();
+                continue;
+            }
+            let n = self.nodes[top as usize];
+            let r = match n {
+                Node::Input(i) => Some(i < state),
+                _ => {
+                    let mut r = Some(false);
+                    for c in n.children().into_iter().flatten() {
+                        match memo.get(&c) {
+                            Some(true) => {
+                                r = Some(true);
+                                break;
+                            }
+                            Some(false) => {}
+                            None => {
+                                r = None;
+                                stack.push(c);
+                                break;
+                            }
+                        }
+                    }
+                    r
+                }
+            };
+            if let Some(r) = r {
+                memo.insert(top, r);
+                stack.pop();
+            }
         }
-        let n = self.nodes[id as usize];
-        let r = match n {
-            Node::Input(i) => i < state,
-            _ => n
-                .children()
-                .into_iter()
-                .flatten()
-                .any(|c| self.reads_state(c, state, memo)),
-        };
-        memo.insert(id, r);
-        r
+        memo[&id]
     }
 
     fn split_memo(
@@ -621,16 +700,25 @@ impl Graph {
         memo: &mut HashMap<Id, Id>,
         reads: &mut HashMap<Id, bool>,
     ) -> Id {
-        if let Some(&s) = memo.get(&id) {
-            return s;
-        }
+        self.walk(id, memo, |g, id, memo| g.split_step(id, state, memo, reads))
+    }
+
+    /// One node of [`Graph::split_angles`] from its operands' results, or
+    /// the first node whose result it needs.
+    fn split_step(
+        &mut self,
+        id: Id,
+        state: u32,
+        memo: &HashMap<Id, Id>,
+        reads: &mut HashMap<Id, bool>,
+    ) -> Result<Id, Id> {
         macro_rules! go {
             ($a:expr) => {{
                 let a = $a;
-                self.split_memo(a, state, memo, reads)
+                *memo.get(&a).ok_or(a)?
             }};
         }
-        let s = match self.nodes[id as usize] {
+        Ok(match self.nodes[id as usize] {
             Node::Const(_) | Node::Input(_) => id,
             Node::Un(f @ (Un::Sin | Un::Cos), a) => {
                 let a = go!(a);
@@ -676,12 +764,10 @@ impl Graph {
                 }
             }
             n => {
-                let [a, b] = n.children().map(|c| c.map(|c| go!(c)));
+                let [a, b] = operands(n, memo)?;
                 self.rebuilt(id, a, b)
             }
-        };
-        memo.insert(id, s);
-        s
+        })
     }
 
     /// An angle a as u + w (sign true), u − w (false), or w − u (flip),
@@ -732,6 +818,17 @@ impl Graph {
         }
         values[id as usize]
     }
+}
+
+/// A node's operands' results in `memo`, or the first operand without one.
+fn operands(n: Node, memo: &HashMap<Id, Id>) -> Result<[Option<Id>; 2], Id> {
+    let mut out = [None, None];
+    for (o, c) in out.iter_mut().zip(n.children()) {
+        if let Some(c) = c {
+            *o = Some(*memo.get(&c).ok_or(c)?);
+        }
+    }
+    Ok(out)
 }
 
 fn func(f: Func) -> Un {

@@ -11,7 +11,7 @@ pub mod compiled;
 pub mod expr;
 pub mod file;
 pub mod graph;
-#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[cfg(target_arch = "x86_64")]
 pub mod native;
 pub mod program;
 pub mod sail;

@@ -23,11 +23,23 @@
 //! Each arithmetic operation is the instruction the interpreter's f64
 //! arithmetic compiles to (`mulsd`, `addsd`, `subsd`, `divsd`; a negation
 //! flips the sign bit), in the same order on the same operands, so the
-//! two agree bit for bit; tests hold them so on every shipped design.
-//! Only on x86-64 Linux (`mmap` for executable memory); elsewhere the
-//! interpreter runs.
+//! two agree bit for bit; tests hold them so on every shipped design and
+//! on generated programs of every operation.
+//!
+//! The code is written for the System V calling convention (`extern
+//! "sysv64"`, which Rust also provides on Windows), so it is the same on
+//! every x86-64 system with executable memory (memmap2); elsewhere the
+//! interpreter runs. Before a byte is written, [`validate`] checks every
+//! invariant the code's safety rests on, and refuses the program
+//! ([`Refused`]) where one fails: then, too, the interpreter runs, and
+//! [`super::program::Program::route`] says why. A panic in a call back is
+//! caught at the boundary and resumed once the machine code has returned,
+//! as the interpreter's own panic would be: it never aborts the process.
+//! With `SAILSTAB_PERF_MAP` set (to anything but 0), each body is named in
+//! `/tmp/perf-PID.map`, where `perf report` finds it.
 
 use super::program::Program;
+use std::io::Write;
 
 /// Executable code for one program's body.
 pub struct Native {
@@ -42,7 +54,7 @@ impl std::fmt::Debug for Native {
 
 /// The entry point: the register file, the program (for the calls back),
 /// the state, the frame and the outputs.
-type Entry = unsafe extern "C" fn(
+type Entry = unsafe extern "sysv64" fn(
     regs: *mut f64,
     program: *const Program,
     state: *const f64,
@@ -75,21 +87,208 @@ impl Layout {
     }
 }
 
+/// The call back's type.
+type CallBack = unsafe extern "sysv64" fn(*mut f64, *const Program, usize, usize);
+
+thread_local! {
+    /// A panic caught in a call back on this thread, to resume once the
+    /// machine code has returned.
+    static PANIC: std::cell::Cell<Option<Box<dyn std::any::Any + Send>>> =
+        const { std::cell::Cell::new(None) };
+}
+
 /// The call back for a batch of other operations: `singles[start..end]`
-/// of `program` on the register file.
+/// of `program` on the register file. A panic stops at this boundary
+/// (unwinding through machine code would abort): the batch's remaining
+/// operations are skipped, and [`Native::run`] resumes the panic.
 ///
 /// # Safety
 /// `regs` points to at least `program.registers()` values and `program`
 /// to the program whose code calls it, as [`Native::run`] passes them.
-unsafe extern "C" fn singles(regs: *mut f64, program: *const Program, start: usize, end: usize) {
+unsafe extern "sysv64" fn singles(
+    regs: *mut f64,
+    program: *const Program,
+    start: usize,
+    end: usize,
+) {
     // SAFETY: as the caller promises (Native::run's arguments, unchanged).
     let (r, p) = unsafe {
         let p = &*program;
         (std::slice::from_raw_parts_mut(regs, p.registers()), p)
     };
-    for k in start..end {
-        p.single(r, k);
+    let run = std::panic::AssertUnwindSafe(|| {
+        for k in start..end {
+            p.single(r, k);
+        }
+    });
+    if let Err(payload) = std::panic::catch_unwind(run) {
+        PANIC.with(|slot| {
+            // The first panic of a run is the one resumed.
+            let first = slot.take().unwrap_or(payload);
+            slot.set(Some(first));
+        });
     }
+}
+
+/// Why a program's body was not compiled to machine code: an invariant
+/// the code's safety relies on does not hold (a bug in the scheduler,
+/// never the user's input), or the system gives no executable memory.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum Refused {
+    #[error("operation {op} names register {reg}, not below the program's {registers}")]
+    Register {
+        op: usize,
+        reg: u32,
+        registers: usize,
+    },
+    #[error("operation {op} writes register {reg}, a pinned state or frame value")]
+    Pinned { op: usize, reg: u32 },
+    #[error("operation {op} calls back singles {start}..{end}, outside the program's {singles}")]
+    Singles {
+        op: usize,
+        start: usize,
+        end: usize,
+        singles: usize,
+    },
+    #[error(
+        "operation {op}: single {single} uses register {reg}, which the call back does not declare"
+    )]
+    Undeclared { op: usize, single: usize, reg: u32 },
+    #[error("output {index} is register {reg}, not below the program's {registers}")]
+    Output {
+        index: usize,
+        reg: u32,
+        registers: usize,
+    },
+    #[error("the layout ({state} state, {frame} frame values) is not the program's ({state_inputs}, {frame_len}) or exceeds its {registers} registers")]
+    Layout {
+        state: u32,
+        frame: u32,
+        state_inputs: usize,
+        frame_len: usize,
+        registers: usize,
+    },
+    #[error(
+        "{count} outputs and {registers} registers do not fit the program's ({outputs} outputs)"
+    )]
+    Outputs {
+        count: usize,
+        outputs: usize,
+        registers: usize,
+    },
+    #[error("a displacement of {bytes} bytes does not fit in 32 bits")]
+    Displacement { bytes: u64 },
+    #[error("no executable memory: {0}")]
+    Memory(String),
+}
+
+/// Checks every invariant [`Native::run`]'s safety relies on, for `ops`
+/// compiled from `program` with `layout` and `outputs`:
+///
+/// - the layout is the program's (its state and frame sizes, which
+///   [`Native::run`] checks against the arrays it is given), and fits its
+///   registers;
+/// - every register an operation reads or writes is below the program's
+///   [`Program::registers`] (the register file's length), and no
+///   operation writes a pinned (state or frame) register, which the code
+///   reads from the caller's arrays;
+/// - every call back's range of singles lies in the program's, and each
+///   single's registers are declared in its reads and writes (so that the
+///   cache stores them before the call and reloads them after);
+/// - the outputs are the program's in number, each below the registers;
+/// - every displacement (8 × a register or an output index) fits in a
+///   signed 32-bit field.
+pub(super) fn validate(
+    ops: &[Op],
+    program: &Program,
+    layout: Layout,
+    outputs: &[u32],
+) -> Result<(), Refused> {
+    let registers = program.registers();
+    let pinned = u64::from(layout.state) + u64::from(layout.frame);
+    if layout.state as usize != program.state_inputs()
+        || layout.frame as usize != program.frame_len()
+        || pinned > registers as u64
+    {
+        return Err(Refused::Layout {
+            state: layout.state,
+            frame: layout.frame,
+            state_inputs: program.state_inputs(),
+            frame_len: program.frame_len(),
+            registers,
+        });
+    }
+    if outputs.len() != program.outputs() {
+        return Err(Refused::Outputs {
+            count: outputs.len(),
+            outputs: program.outputs(),
+            registers,
+        });
+    }
+    let bytes = 8 * registers.max(outputs.len()) as u64;
+    if bytes > i32::MAX as u64 {
+        return Err(Refused::Displacement { bytes });
+    }
+    let in_file = |op: usize, reg: u32| {
+        if (reg as usize) < registers {
+            Ok(())
+        } else {
+            Err(Refused::Register { op, reg, registers })
+        }
+    };
+    for (i, op) in ops.iter().enumerate() {
+        for r in op.reads() {
+            in_file(i, r)?;
+        }
+        for w in op.writes() {
+            in_file(i, w)?;
+            if layout.pinned(w) {
+                return Err(Refused::Pinned { op: i, reg: w });
+            }
+        }
+        if let Op::Singles {
+            start,
+            end,
+            reads,
+            writes,
+        } = op
+        {
+            if start > end || *end > program.singles_len() {
+                return Err(Refused::Singles {
+                    op: i,
+                    start: *start,
+                    end: *end,
+                    singles: program.singles_len(),
+                });
+            }
+            for k in *start..*end {
+                let (r, w) = program.single_registers(k);
+                for (reg, declared) in r
+                    .iter()
+                    .map(|x| (x, reads))
+                    .chain(w.iter().map(|x| (x, writes)))
+                {
+                    if !declared.contains(reg) {
+                        return Err(Refused::Undeclared {
+                            op: i,
+                            single: k,
+                            reg: *reg,
+                        });
+                    }
+                }
+            }
+        }
+    }
+    for (index, &reg) in outputs.iter().enumerate() {
+        if reg as usize >= registers {
+            return Err(Refused::Output {
+                index,
+                reg,
+                registers,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// The kinds of instruction the body needs.
@@ -168,6 +367,8 @@ fn next_uses(ops: &[Op], registers: usize, outputs: &[u32]) -> NextUse {
 struct Asm {
     code: Vec<u8>,
     layout: Layout,
+    /// A displacement that did not fit (refused, never saturated).
+    overflow: Option<u64>,
 }
 
 /// The xmm registers that cache values (xmm15 is the sign mask).
@@ -190,7 +391,11 @@ impl Asm {
 
     /// [rbx + 8 r] as a 32-bit displacement.
     fn disp(&mut self, r: u32) {
-        let d = i32::try_from(8 * u64::from(r)).unwrap_or(i32::MAX);
+        let bytes = 8 * u64::from(r);
+        let d = i32::try_from(bytes).unwrap_or_else(|_| {
+            self.overflow.get_or_insert(bytes);
+            0
+        });
         self.code.extend_from_slice(&d.to_le_bytes());
     }
 
@@ -362,23 +567,23 @@ impl Cache {
 }
 
 impl Native {
-    /// The code for `ops` on a register file of `registers` values laid
-    /// out as `layout` says, writing `outputs` (registers) to the output
-    /// array; None where executable memory cannot be had or a register
-    /// lies beyond a 32-bit displacement.
+    /// The code for `ops`, the body of `program`, on its register file
+    /// laid out as `layout` says, writing `outputs` (registers) to the
+    /// output array; refused where [`validate`] finds an invariant broken
+    /// or executable memory cannot be had.
     pub(super) fn compile(
         ops: &[Op],
-        registers: usize,
+        program: &Program,
         layout: Layout,
         outputs: &[u32],
-    ) -> Option<Native> {
-        if registers.max(outputs.len()).checked_mul(8)? > i32::MAX as usize {
-            return None;
-        }
+    ) -> Result<Native, Refused> {
+        validate(ops, program, layout, outputs)?;
+        let registers = program.registers();
         let uses = next_uses(ops, registers, outputs);
         let mut a = Asm {
             code: Vec::new(),
             layout,
+            overflow: None,
         };
         // push rbx, r12, r13, r14, r15 (the stack 16-aligned for calls);
         // mov rbx, rdi; mov r12, rsi; mov r13, rdx; mov r14, rcx;
@@ -441,8 +646,7 @@ impl Native {
                     a.bytes(&[0x48, 0xB9]);
                     a.imm64(*end as u64);
                     a.bytes(&[0x48, 0xB8]);
-                    let callback: unsafe extern "C" fn(*mut f64, *const Program, usize, usize) =
-                        singles;
+                    let callback: CallBack = singles;
                     a.imm64(callback as usize as u64);
                     a.bytes(&[0xFF, 0xD0]);
                     a.sign_mask();
@@ -462,10 +666,15 @@ impl Native {
         }
         // pop r15, r14, r13, r12, rbx; ret
         a.bytes(&[0x41, 0x5F, 0x41, 0x5E, 0x41, 0x5D, 0x41, 0x5C, 0x5B, 0xC3]);
-        let mut map = memmap2::MmapMut::map_anon(a.code.len()).ok()?;
+        if let Some(bytes) = a.overflow {
+            return Err(Refused::Displacement { bytes });
+        }
+        let memory = |e: std::io::Error| Refused::Memory(e.to_string());
+        let mut map = memmap2::MmapMut::map_anon(a.code.len()).map_err(memory)?;
         map.copy_from_slice(&a.code);
-        let code = map.make_exec().ok()?;
-        Some(Native { code })
+        let code = map.make_exec().map_err(memory)?;
+        perf_map(&code, ops.len());
+        Ok(Native { code })
     }
     /// Runs the body for `program`, the program it was compiled from, on
     /// the register file `regs` (at least `program.registers()` values),
@@ -502,5 +711,36 @@ impl Native {
                 out.as_mut_ptr(),
             );
         }
+        if let Some(payload) = PANIC.with(|slot| slot.take()) {
+            std::panic::resume_unwind(payload);
+        }
     }
+}
+
+/// Names the code in `/tmp/perf-PID.map` (perf's convention for
+/// generated code: `START SIZE NAME`, hexadecimal) where
+/// `SAILSTAB_PERF_MAP` is set to anything but `0`; an unwritable map is
+/// ignored, as perf ignores a missing one.
+fn perf_map(code: &[u8], ops: usize) {
+    static ON: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+    static BODIES: std::sync::atomic::AtomicUsize = std::sync::atomic::AtomicUsize::new(0);
+    let on = *ON.get_or_init(|| std::env::var_os("SAILSTAB_PERF_MAP").is_some_and(|v| v != "0"));
+    if !on {
+        return;
+    }
+    let n = BODIES.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+    let path = format!("/tmp/perf-{}.map", std::process::id());
+    let line = perf_map_line(code, &format!("sailstab-design-body-{n}-{ops}-ops"));
+    if let Ok(mut f) = std::fs::OpenOptions::new()
+        .create(true)
+        .append(true)
+        .open(path)
+    {
+        let _ = f.write_all(line.as_bytes());
+    }
+}
+
+/// One line of a perf map for `code` named `name`.
+fn perf_map_line(code: &[u8], name: &str) -> String {
+    format!("{:x} {:x} {name}\n", code.as_ptr() as usize, code.len())
 }

@@ -30,7 +30,7 @@ use std::sync::Arc;
 /// A register index.
 type Reg = u32;
 
-#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[cfg(target_arch = "x86_64")]
 thread_local! {
     /// The register file machine code runs in, one per thread.
     static FILE: std::cell::RefCell<Vec<f64>> = const { std::cell::RefCell::new(Vec::new()) };
@@ -141,10 +141,7 @@ enum Single {
 
 impl Single {
     /// The registers it reads and those it writes.
-    #[cfg_attr(
-        not(all(target_arch = "x86_64", target_os = "linux")),
-        allow(dead_code)
-    )]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     fn registers(&self) -> (Vec<Reg>, Vec<Reg>) {
         match *self {
             Single::Un(_, d, a) | Single::PowI(d, a, _) | Single::PowF(d, a, _) => {
@@ -198,6 +195,18 @@ pub struct Program {
     tables: Vec<Arc<Table>>,
     /// The body as machine code, where it can be had.
     native: Option<NativeCode>,
+    /// Why there is none, where there is none.
+    interpreted: Option<String>,
+}
+
+/// Which code runs a program's f64 body ([`Program::route`]); other
+/// scalars (dual numbers, balls) always run the interpreter.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum BodyRoute {
+    /// x86-64 machine code ([`super::native`]).
+    MachineCode,
+    /// The interpreter, and why.
+    Interpreter(String),
 }
 
 /// A program's machine code ([`super::native`]), shared by its clones;
@@ -211,11 +220,11 @@ impl PartialEq for NativeCode {
     }
 }
 
-#[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+#[cfg(target_arch = "x86_64")]
 use super::native::{Layout, Native, Op};
 
 /// Where there is no machine code: never built.
-#[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
+#[cfg(not(target_arch = "x86_64"))]
 #[derive(Debug)]
 #[allow(dead_code)]
 struct Native;
@@ -406,14 +415,18 @@ impl Program {
             outputs: outputs.iter().map(|&o| reg[o as usize]).collect(),
             tables: graph.tables().to_vec(),
             native: None,
+            interpreted: None,
         };
-        p.native = p.machine_code();
+        match p.machine_code() {
+            Ok(code) => p.native = Some(code),
+            Err(why) => p.interpreted = Some(why),
+        }
         p
     }
 
-    /// The body as machine code (x86-64 Linux).
-    #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
-    fn machine_code(&self) -> Option<NativeCode> {
+    /// The body as machine code (x86-64), or why not.
+    #[cfg(target_arch = "x86_64")]
+    fn machine_code(&self) -> Result<NativeCode, String> {
         let mut code = Vec::new();
         for b in &self.batches {
             let (s, e) = (b.start as usize, b.end as usize);
@@ -451,18 +464,42 @@ impl Program {
             state: self.state as u32,
             frame: self.frame_from.len() as u32,
         };
-        Native::compile(&code, self.registers, layout, &self.outputs)
+        Native::compile(&code, self, layout, &self.outputs)
             .map(|n| NativeCode(Arc::new(n)))
+            .map_err(|e| format!("the machine code was refused: {e}"))
     }
 
-    #[cfg(not(all(target_arch = "x86_64", target_os = "linux")))]
-    fn machine_code(&self) -> Option<NativeCode> {
-        None
+    #[cfg(not(target_arch = "x86_64"))]
+    fn machine_code(&self) -> Result<NativeCode, String> {
+        Err(format!(
+            "no machine code on {}: it is written for x86-64",
+            std::env::consts::ARCH
+        ))
     }
 
     /// Whether the body runs as machine code in f64.
     pub fn is_native(&self) -> bool {
         self.native.is_some()
+    }
+
+    /// Which code runs the body in f64, and why.
+    pub fn route(&self) -> BodyRoute {
+        match &self.interpreted {
+            None => BodyRoute::MachineCode,
+            Some(why) => BodyRoute::Interpreter(why.clone()),
+        }
+    }
+
+    /// The number of other operations (the calls back's range).
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    pub(crate) fn singles_len(&self) -> usize {
+        self.singles.len()
+    }
+
+    /// The registers `singles[k]` reads and writes.
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
+    pub(crate) fn single_registers(&self, k: usize) -> (Vec<Reg>, Vec<Reg>) {
+        self.singles[k].registers()
     }
 
     /// The other operation `singles[k]` on the register file `r` (the
@@ -554,7 +591,7 @@ impl Program {
     /// f64 as machine code where there is some (bit for bit the
     /// interpreter's result), else by [`Program::interpret`].
     pub fn run<D: Scalar>(&self, frame: &[f64], state: &[D], out: &mut [D]) {
-        #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+        #[cfg(target_arch = "x86_64")]
         if let (Some(native), true) = (
             &self.native,
             std::any::TypeId::of::<D>() == std::any::TypeId::of::<f64>(),
@@ -589,7 +626,7 @@ impl Program {
     /// [`Program::run`] as machine code on the register file `r` (at
     /// least [`Program::registers`] long), for D = f64 (checked by the
     /// caller).
-    #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+    #[cfg(target_arch = "x86_64")]
     #[inline(always)]
     fn run_native<D: Scalar>(
         &self,
@@ -611,19 +648,13 @@ impl Program {
     }
 
     /// The number of state inputs.
-    #[cfg_attr(
-        not(all(target_arch = "x86_64", target_os = "linux")),
-        allow(dead_code)
-    )]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) fn state_inputs(&self) -> usize {
         self.state
     }
 
     /// The number of frame values the body reads.
-    #[cfg_attr(
-        not(all(target_arch = "x86_64", target_os = "linux")),
-        allow(dead_code)
-    )]
+    #[cfg_attr(not(target_arch = "x86_64"), allow(dead_code))]
     pub(crate) fn frame_len(&self) -> usize {
         self.frame_from.len()
     }
@@ -853,7 +884,7 @@ mod tests {
             }
             let outputs: Vec<Id> = pool.iter().rev().step_by(3).copied().collect();
             let p = Program::new(&g, 2, &outputs);
-            #[cfg(all(target_arch = "x86_64", target_os = "linux"))]
+            #[cfg(target_arch = "x86_64")]
             assert!(p.is_native());
             for _ in 0..5 {
                 let v: [f64; 3] = std::array::from_fn(|_| s.signed());
