@@ -944,3 +944,70 @@ fn long_files_and_formulas_are_refused_or_work() {
     ]);
     assert_eq!(r.status, 0, "{}", r.stderr);
 }
+
+/// The route a design runs is named, in `design check` (text and JSON)
+/// and in `simulate --timing`; with `SAILSTAB_PERF_MAP=1` the process
+/// names each body of machine code in perf's map, `/tmp/perf-PID.map`
+/// (start, size, name), and without it writes none.
+#[test]
+fn the_route_is_named_and_the_perf_map_written_on_request() {
+    let mm = design("mm.toml");
+    let r = sailstab(&["design", "check", &mm]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    let route = if cfg!(target_arch = "x86_64") {
+        "compiled, as x86-64 machine code (6 programs)"
+    } else {
+        "compiled, by the interpreter for 6 of 6 programs"
+    };
+    assert!(
+        r.stdout.contains(&format!("\nroute: {route}")),
+        "{}",
+        r.stdout
+    );
+    let r = sailstab(&["design", "check", &mm, "--format", "json"]);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    let json = r.json();
+    assert!(
+        json["route"].as_str().unwrap_or("?").starts_with(route),
+        "{json}"
+    );
+    let args = [
+        "simulate", "--design", &mm, "--init", "x=0.1", "--t-end", "5", "--timing",
+    ];
+    let r = sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert!(
+        r.stderr.contains("sailstab: design route: compiled"),
+        "{}",
+        r.stderr
+    );
+    if !cfg!(target_arch = "x86_64") {
+        return;
+    }
+    for on in ["1", "0"] {
+        let child = std::process::Command::new(env!("CARGO_BIN_EXE_sailstab"))
+            .args(&args[..7])
+            .env("SAILSTAB_PERF_MAP", on)
+            .stdout(std::process::Stdio::null())
+            .spawn()
+            .expect("the sailstab binary runs");
+        let map = PathBuf::from(format!("/tmp/perf-{}.map", child.id()));
+        let out = child.wait_with_output().unwrap();
+        assert!(out.status.success());
+        let text = std::fs::read_to_string(&map).unwrap_or_default();
+        let _ = std::fs::remove_file(&map);
+        if on == "0" {
+            assert_eq!(text, "", "a map written with SAILSTAB_PERF_MAP=0");
+            continue;
+        }
+        let bodies: Vec<&str> = text.lines().collect();
+        assert!(bodies.len() >= 6, "{text}");
+        for line in bodies {
+            let f: Vec<&str> = line.split(' ').collect();
+            assert_eq!(f.len(), 3, "{line}");
+            assert!(u64::from_str_radix(f[0], 16).is_ok_and(|a| a > 0), "{line}");
+            assert!(u64::from_str_radix(f[1], 16).is_ok_and(|n| n > 0), "{line}");
+            assert!(f[2].starts_with("sailstab-design-body-"), "{line}");
+        }
+    }
+}

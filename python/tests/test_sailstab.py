@@ -579,3 +579,34 @@ def test_ctrl_c_interrupts_a_long_call():
     out, err, took = _interrupted_after_a_second("sailstab.ensemble()")
     assert "interrupted" in out, err
     assert took < 5.0
+
+
+def _long_mm(tmp_path, pairs):
+    """mm.toml with the left mirror's spring force lengthened by `pairs`
+    terms `+xi-xi` (one left-deep sum)."""
+    text = (ROOT / "data" / "designs" / "mm.toml").read_text()
+    force = 'fx = "(k*xi + gamma*vxi)*cos(theta)'
+    assert force in text
+    path = tmp_path / f"long-{pairs}.toml"
+    path.write_text(text.replace(force, force + "+xi-xi" * pairs, 1))
+    return path
+
+
+def test_long_designs_are_refused_or_work_on_the_worker_thread(tmp_path):
+    # A 500 KB file (10^5 terms in one sum): ValueError with the limit.
+    text = (ROOT / "data" / "designs" / "mm.toml").read_text()
+    big = tmp_path / "big.toml"
+    big.write_text(text.replace('fx = "', 'fx = "xi' + "+xi" * 170_000 + '"\nq = "', 1))
+    assert big.stat().st_size > 500_000
+    with pytest.raises(ValueError, match="at most 262144 are read"):
+        sailstab.design_check(big)
+    with pytest.raises(ValueError, match="at most 262144 are read"):
+        sailstab.eig(design=big)
+    # A formula over its own limit, then one just under it: the graph's
+    # passes run on the worker thread's stack without recursion.
+    with pytest.raises(ValueError, match="at most 65536 are allowed"):
+        sailstab.design_check(_long_mm(tmp_path, 11_000))
+    under = _long_mm(tmp_path, 10_900)
+    assert sailstab.design_check(under)["eig"]["stability"] == "asymptotically_stable"
+    run = sailstab.simulate(design=under, init={"x": 0.1}, t_end=20)
+    assert run["outcome"] == "completed"

@@ -744,3 +744,221 @@ fn perf_map(code: &[u8], ops: usize) {
 fn perf_map_line(code: &[u8], name: &str) -> String {
     format!("{:x} {:x} {name}\n", code.as_ptr() as usize, code.len())
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::design::graph::{Bin, Graph, Id, Read, Un};
+    use crate::design::table::Table;
+    use std::sync::Arc;
+
+    /// A small response table (one axis), for programs with table reads.
+    fn table() -> Arc<Table> {
+        let text =
+            "angle,fx,fy\n-0.5,0.1,0.9\n-0.2,0.05,0.97\n0,0,1\n0.2,-0.05,0.97\n0.5,-0.1,0.9\n";
+        Arc::new(Table::parse(text, "test").unwrap())
+    }
+
+    /// A program of every kind the body has: arithmetic batches, sine
+    /// and cosine of one argument (one call back writing two registers),
+    /// a power, an arctangent and a table read of component `comp`.
+    fn program(comp: u8) -> Program {
+        let mut g = Graph::with_tables(vec![table()]);
+        let (x, v, a) = (g.input(0), g.input(1), g.input(2));
+        let xa = g.mul(x, a);
+        let s = g.un(Un::Sin, xa);
+        let c = g.un(Un::Cos, xa);
+        let q = g.bin(Bin::Div, s, v);
+        let p = g.powf(q, 1.5);
+        let t = g.bin(Bin::Atan2, p, c);
+        let zero = g.constant(0.0);
+        let read = Read {
+            table: 0,
+            comp,
+            da: 0,
+            dw: 0,
+        };
+        let f = g.table(read, x, zero);
+        let sum = g.add(t, f);
+        let n = g.neg(sum);
+        let outputs: Vec<Id> = vec![n, s, c, g.mul(n, n)];
+        Program::new(&g, 2, &outputs)
+    }
+
+    /// The operations `program` compiles to, and its first batch of
+    /// calls back (its index).
+    fn ops_of(p: &Program) -> (Vec<Op>, usize) {
+        let ops = p.native_ops();
+        let k = ops
+            .iter()
+            .position(|op| matches!(op, Op::Singles { reads, .. } if !reads.is_empty()))
+            .expect("a call back");
+        (ops, k)
+    }
+
+    /// The program as the scheduler writes it passes; each invariant
+    /// broken on purpose (as a scheduler bug would break it) is refused,
+    /// naming what broke, by the validation pass and by `compile`, which
+    /// therefore never writes such code.
+    #[test]
+    fn a_corrupted_program_is_refused() {
+        let p = program(1);
+        assert!(p.is_native(), "{:?}", p.route());
+        let (ops, k) = ops_of(&p);
+        let (layout, outputs) = (p.layout(), p.output_registers().to_vec());
+        assert_eq!(validate(&ops, &p, layout, &outputs), Ok(()));
+        let registers = p.registers() as u32;
+        let arith = ops
+            .iter()
+            .position(|op| matches!(op, Op::Arith(..)))
+            .unwrap();
+        let refused = |ops: &[Op], layout: Layout, outputs: &[u32]| {
+            let v = validate(ops, &p, layout, outputs).unwrap_err();
+            let c = Native::compile(ops, &p, layout, outputs).unwrap_err();
+            assert_eq!(v, c);
+            v
+        };
+        let with = |i: usize, op: Op| {
+            let mut o = p.native_ops();
+            o[i] = op;
+            o
+        };
+        let Op::Arith(code, d, x, y) = ops[arith] else {
+            unreachable!()
+        };
+        // A register past the file, read or written.
+        let e = refused(
+            &with(arith, Op::Arith(code, registers, x, y)),
+            layout,
+            &outputs,
+        );
+        assert!(
+            matches!(e, Refused::Register { reg, .. } if reg == registers),
+            "{e}"
+        );
+        let e = refused(&with(arith, Op::Neg(d, registers + 7)), layout, &outputs);
+        assert!(
+            matches!(e, Refused::Register { reg, .. } if reg == registers + 7),
+            "{e}"
+        );
+        // A write to a pinned register: the state's first, the frame's.
+        let e = refused(&with(arith, Op::Arith(code, 0, x, y)), layout, &outputs);
+        assert!(matches!(e, Refused::Pinned { reg: 0, .. }), "{e}");
+        let frame = layout.state;
+        let e = refused(&with(arith, Op::Square(frame, x)), layout, &outputs);
+        assert!(
+            matches!(e, Refused::Pinned { reg, .. } if reg == frame),
+            "{e}"
+        );
+        // Calls back past the program's singles, or backwards.
+        let Op::Singles {
+            start,
+            end,
+            reads,
+            writes,
+        } = &ops[k]
+        else {
+            unreachable!()
+        };
+        let n = p.singles_len();
+        for (s, e) in [(*start, n + 1), (n + 2, n + 3), (*end, *start)] {
+            let op = Op::Singles {
+                start: s,
+                end: e,
+                reads: reads.clone(),
+                writes: writes.clone(),
+            };
+            if s == e {
+                continue;
+            }
+            let err = refused(&with(k, op), layout, &outputs);
+            assert!(matches!(err, Refused::Singles { .. }), "{err}");
+        }
+        // A call back whose reads or writes leave out a register its
+        // singles use (the cache would not store or reload it).
+        for (r, w) in [
+            (reads[1..].to_vec(), writes.clone()),
+            (reads.clone(), writes[1..].to_vec()),
+        ] {
+            let op = Op::Singles {
+                start: *start,
+                end: *end,
+                reads: r,
+                writes: w,
+            };
+            let err = refused(&with(k, op), layout, &outputs);
+            assert!(matches!(err, Refused::Undeclared { .. }), "{err}");
+        }
+        // Outputs: too many, too few, or past the file.
+        let mut more = outputs.clone();
+        more.push(outputs[0]);
+        let e = refused(&ops, layout, &more);
+        assert!(matches!(e, Refused::Outputs { .. }), "{e}");
+        let e = refused(&ops, layout, &outputs[1..]);
+        assert!(matches!(e, Refused::Outputs { .. }), "{e}");
+        let mut past = outputs.clone();
+        past[2] = registers;
+        let e = refused(&ops, layout, &past);
+        assert!(matches!(e, Refused::Output { index: 2, .. }), "{e}");
+        // A layout that is not the program's.
+        for wrong in [
+            Layout {
+                state: layout.state + 1,
+                frame: layout.frame,
+            },
+            Layout {
+                state: layout.state,
+                frame: layout.frame + 1,
+            },
+        ] {
+            let e = refused(&ops, wrong, &outputs);
+            assert!(matches!(e, Refused::Layout { .. }), "{e}");
+        }
+    }
+
+    /// A panic in a call back (a table read of a component the table does
+    /// not have, as only a bug could ask) reaches the caller as the same
+    /// panic, through the machine code, without aborting; the thread runs
+    /// programs normally afterwards, the panic not resumed twice.
+    #[test]
+    fn a_panic_in_a_call_back_is_resumed_after_the_code_returns() {
+        let bad = program(9);
+        assert!(bad.is_native(), "{:?}", bad.route());
+        let frame = bad.frame(&[0.4]);
+        let run = || {
+            let mut out = vec![0.0; bad.outputs()];
+            bad.run(&frame, &[0.1, 0.7], &mut out);
+        };
+        let payload = std::panic::catch_unwind(run).unwrap_err();
+        let message = payload
+            .downcast_ref::<String>()
+            .map(String::as_str)
+            .or_else(|| payload.downcast_ref::<&str>().copied())
+            .unwrap_or("");
+        assert!(message.contains("index out of bounds"), "{message}");
+        let good = program(1);
+        let frame = good.frame(&[0.4]);
+        let (mut a, mut b) = (vec![0.0f64; good.outputs()], vec![0.0; good.outputs()]);
+        good.run(&frame, &[0.1, 0.7], &mut a);
+        good.interpret(&frame, &[0.1, 0.7], &mut b);
+        assert_eq!(a, b);
+        assert!(a.iter().all(|v| v.is_finite()), "{a:?}");
+    }
+
+    /// A perf map line is perf's `START SIZE NAME`, in hexadecimal, of the
+    /// code's own address and length.
+    #[test]
+    fn a_perf_map_line_names_the_code() {
+        let code = [0xC3u8; 300];
+        let line = perf_map_line(&code, "sailstab-design-body-0-12-ops");
+        let fields: Vec<&str> = line.trim_end().split(' ').collect();
+        assert_eq!(fields.len(), 3, "{line}");
+        assert_eq!(
+            usize::from_str_radix(fields[0], 16).unwrap(),
+            code.as_ptr() as usize
+        );
+        assert_eq!(usize::from_str_radix(fields[1], 16).unwrap(), 300);
+        assert_eq!(fields[2], "sailstab-design-body-0-12-ops");
+        assert!(line.ends_with('\n'));
+    }
+}

@@ -427,6 +427,16 @@ impl Program {
     /// The body as machine code (x86-64), or why not.
     #[cfg(target_arch = "x86_64")]
     fn machine_code(&self) -> Result<NativeCode, String> {
+        Native::compile(&self.native_ops(), self, self.layout(), &self.outputs)
+            .map(|n| NativeCode(Arc::new(n)))
+            .map_err(|e| format!("the machine code was refused: {e}"))
+    }
+
+    /// The body as the machine code's operations: each batch of
+    /// arithmetic one instruction per operation, each batch of other
+    /// operations one call back with the registers it reads and writes.
+    #[cfg(target_arch = "x86_64")]
+    pub(super) fn native_ops(&self) -> Vec<Op> {
         let mut code = Vec::new();
         for b in &self.batches {
             let (s, e) = (b.start as usize, b.end as usize);
@@ -460,13 +470,22 @@ impl Program {
                 }
             }
         }
-        let layout = Layout {
+        code
+    }
+
+    /// Where the machine code finds the body's registers.
+    #[cfg(target_arch = "x86_64")]
+    pub(super) fn layout(&self) -> Layout {
+        Layout {
             state: self.state as u32,
             frame: self.frame_from.len() as u32,
-        };
-        Native::compile(&code, self, layout, &self.outputs)
-            .map(|n| NativeCode(Arc::new(n)))
-            .map_err(|e| format!("the machine code was refused: {e}"))
+        }
+    }
+
+    /// The body's output registers.
+    #[cfg(all(test, target_arch = "x86_64"))]
+    pub(super) fn output_registers(&self) -> &[Reg] {
+        &self.outputs
     }
 
     #[cfg(not(target_arch = "x86_64"))]
@@ -853,51 +872,170 @@ mod tests {
         }
     }
 
-    /// Random graphs of every batched kind and some calls back, with
-    /// more live values than the machine code has xmm registers (so values
-    /// are evicted, stored and reloaded): the machine code's outputs are
-    /// the interpreter's bit for bit.
-    #[test]
-    fn machine_code_with_many_live_values_is_the_interpreter() {
-        let mut s = Stream::new(41);
-        for trial in 0..40 {
-            let mut g = Graph::new();
-            let mut pool: Vec<Id> = (0..3).map(|i| g.input(i)).collect();
-            for _ in 0..(20 + 10 * trial) {
-                let pick =
-                    |s: &mut Stream, n: usize| ((s.signed().abs() * n as f64) as usize).min(n - 1);
-                let (a, b) = (
-                    pool[pick(&mut s, pool.len())],
-                    pool[pick(&mut s, pool.len())],
-                );
-                let id = match pick(&mut s, 8) {
-                    0 => g.mul(a, b),
-                    1 => g.add(a, b),
-                    2 => g.sub(a, b),
-                    3 => g.bin(Bin::Div, a, b),
-                    4 => g.neg(a),
-                    5 => g.powi(a, 2),
-                    6 => g.un(Un::Sin, a),
-                    _ => g.mul(a, a),
-                };
-                pool.push(id);
-            }
-            let outputs: Vec<Id> = pool.iter().rev().step_by(3).copied().collect();
-            let p = Program::new(&g, 2, &outputs);
-            #[cfg(target_arch = "x86_64")]
-            assert!(p.is_native());
-            for _ in 0..5 {
-                let v: [f64; 3] = std::array::from_fn(|_| s.signed());
-                let frame = p.frame(&v[2..]);
-                let mut a = vec![0.0; p.outputs()];
-                let mut b = a.clone();
-                p.run(&frame, &v[..2], &mut a);
-                p.interpret(&frame, &v[..2], &mut b);
-                for (x, y) in a.iter().zip(&b) {
-                    assert_eq!(x.to_bits(), y.to_bits(), "trial {trial}");
-                }
+    /// One step of a generated program: which operation, on which two
+    /// earlier values (indices into the values so far), with which
+    /// constant (an exponent, a derivative order, a literal).
+    #[derive(Debug, Clone)]
+    struct Step {
+        op: u8,
+        a: u16,
+        b: u16,
+        k: f64,
+    }
+
+    /// The values a differential test needs: NaN, both zeros, both
+    /// infinities, subnormals, the extremes and the ordinary.
+    fn special() -> impl proptest::strategy::Strategy<Value = f64> {
+        use proptest::prelude::*;
+        prop_oneof![
+            3 => prop::sample::select(vec![
+                f64::NAN,
+                -f64::NAN,
+                0.0,
+                -0.0,
+                f64::INFINITY,
+                f64::NEG_INFINITY,
+                f64::MIN_POSITIVE,
+                -f64::MIN_POSITIVE,
+                5e-324,
+                -1e-310,
+                f64::MAX,
+                -f64::MAX,
+                1e300,
+                -1e-300,
+                1.0,
+                -1.0,
+                0.5,
+                2.0,
+                std::f64::consts::FRAC_PI_2,
+            ]),
+            4 => -2.0f64..2.0,
+            1 => proptest::num::f64::ANY,
+        ]
+    }
+
+    /// Two response tables, one over the angle and one over the angle and
+    /// the wavelength, whose reads cover both of `Table::at`'s routes.
+    fn tables() -> Vec<Arc<Table>> {
+        let one =
+            "angle,fx,fy\n-0.6,0.2,0.8\n-0.3,0.1,0.95\n0,0,1\n0.25,-0.07,0.96\n0.6,-0.2,0.8\n";
+        let mut two = String::from("angle,fx,fy,wavelength\n");
+        for a in [-0.6, -0.2, 0.0, 0.3, 0.6] {
+            for w in [0.9, 1.0, 1.15, 1.3] {
+                let (fx, fy) = (-a * w * 0.3, 1.0 - a * a / w);
+                two.push_str(&format!("{a},{fx},{fy},{w}\n"));
             }
         }
+        vec![
+            Arc::new(Table::parse(one, "one").unwrap()),
+            Arc::new(Table::parse(&two, "two").unwrap()),
+        ]
+    }
+
+    /// The graph of `steps` over three inputs (two state, one parameter)
+    /// and its outputs: the last value and every third before it.
+    fn generated(steps: &[Step]) -> (Graph, Vec<Id>) {
+        use Un::*;
+        const UNARY: [Un; 12] = [
+            Neg, Sin, Cos, Tan, Asin, Acos, Atan, Sqrt, Exp, Ln, Abs, Sign,
+        ];
+        let mut g = Graph::with_tables(tables());
+        let mut pool: Vec<Id> = (0..3).map(|i| g.input(i)).collect();
+        for s in steps {
+            let a = pool[s.a as usize % pool.len()];
+            let b = pool[s.b as usize % pool.len()];
+            let order = (s.k.abs() * 4.0) as u8 % 4;
+            let id = match s.op {
+                0 => g.mul(a, b),
+                1 => g.add(a, b),
+                2 => g.sub(a, b),
+                3 => g.div(a, b),
+                4 => g.neg(a),
+                5 => g.powi(a, (s.k * 3.0) as i32),
+                6 => g.powf(a, s.k),
+                7..=18 => g.un(UNARY[(s.op - 7) as usize], a),
+                19 => g.bin(Bin::Pow, a, b),
+                20 => g.bin(Bin::Atan2, a, b),
+                21 => {
+                    // sin and cos of one argument: one call back, two
+                    // registers written.
+                    let sin = g.un(Sin, a);
+                    pool.push(sin);
+                    g.un(Cos, a)
+                }
+                22 => {
+                    let zero = g.constant(0.0);
+                    let read = Read {
+                        table: 0,
+                        comp: order % 2,
+                        da: order,
+                        dw: 0,
+                    };
+                    g.table(read, a, zero)
+                }
+                23 => {
+                    let read = Read {
+                        table: 1,
+                        comp: order % 2,
+                        da: order,
+                        dw: (s.b % 3) as u8,
+                    };
+                    g.table(read, a, b)
+                }
+                _ => g.constant(s.k),
+            };
+            pool.push(id);
+        }
+        let outputs = pool.iter().rev().step_by(3).copied().collect();
+        (g, outputs)
+    }
+
+    /// Machine code against the interpreter on generated programs of
+    /// every operation (the batched arithmetic, every function, powers,
+    /// sine–cosine pairs, both kinds of table read, constants), with
+    /// inputs among NaN, ±0, ±∞, subnormals and the extremes, and enough
+    /// live values to evict: the same bits, a NaN for a NaN. Cases:
+    /// `SAILSTAB_DIFF_CASES` (5000 by default; the seed is proptest's,
+    /// `PROPTEST_RNG_SEED` in CI).
+    #[test]
+    fn machine_code_is_the_interpreter_on_generated_programs() {
+        use proptest::prelude::*;
+        let cases = std::env::var("SAILSTAB_DIFF_CASES")
+            .ok()
+            .and_then(|v| v.parse().ok())
+            .unwrap_or(5000);
+        let step = (0u8..26, any::<u16>(), any::<u16>(), special())
+            .prop_map(|(op, a, b, k)| Step { op, a, b, k });
+        let config = ProptestConfig {
+            cases,
+            ..ProptestConfig::default()
+        };
+        proptest!(config, |(
+            steps in prop::collection::vec(step, 1..160),
+            inputs in prop::collection::vec(special(), 3),
+        )| {
+            let (g, outputs) = generated(&steps);
+            let p = Program::new(&g, 2, &outputs);
+            #[cfg(target_arch = "x86_64")]
+            prop_assert!(p.is_native(), "{:?}", p.route());
+            let frame = p.frame(&inputs[2..]);
+            let mut a = vec![0.0; p.outputs()];
+            let mut b = a.clone();
+            p.run(&frame, &inputs[..2], &mut a);
+            p.interpret(&frame, &inputs[..2], &mut b);
+            for (i, (x, y)) in a.iter().zip(&b).enumerate() {
+                prop_assert!(
+                    x.to_bits() == y.to_bits() || (x.is_nan() && y.is_nan()),
+                    "output {}: machine code {:e}, interpreter {:e}", i, x, y
+                );
+                // The graph's own evaluation is the reference both follow.
+                let r = g.eval(outputs[i], &inputs);
+                prop_assert!(
+                    y.to_bits() == r.to_bits() || (y.is_nan() && r.is_nan()),
+                    "output {}: interpreter {:e}, graph {:e}", i, y, r
+                );
+            }
+        });
     }
 
     /// A program with more live values than 256 registers runs on the
