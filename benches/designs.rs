@@ -7,10 +7,10 @@
 //! runs it once (`--test`) so that it keeps running.
 
 use criterion::{criterion_group, criterion_main, Criterion};
+use sailstab_design::compiled::Route;
+use sailstab_design::file::Design;
+use sailstab_design::sail::DesignSail;
 use sailstab_model::dalembert::Engine;
-use sailstab_model::design::compiled::Route;
-use sailstab_model::design::file::Design;
-use sailstab_model::design::sail::DesignSail;
 use sailstab_model::geometry::MaInternalGeometry;
 use sailstab_model::ma::MaSpec;
 use sailstab_model::sail::Sail;
@@ -28,7 +28,7 @@ fn trajectory<S: Sail<8>>(sail: &S) -> usize {
     run.stats.rhs_evaluations
 }
 
-fn design(route: Route) -> Engine<sailstab_model::design::file::DesignGeometry<4>> {
+fn design(route: Route) -> sailstab_design::file::DesignEngine<4> {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/designs/ma-internal.toml");
     let design = Design::read(std::path::Path::new(path)).expect("the shipped design reads");
     let values = design.defaults();

@@ -1,6 +1,6 @@
 //! The main job (`cargo run --release`), the tests (`cargo test --workspace`)
 //! and `pip install ./python` build the shared dependencies with the same
-//! features (`crates/sailstab-unify`), so each compiles them once.
+//! features (`crates/sailstab-workspace-hack`), so each compiles them once.
 
 use std::collections::BTreeMap;
 use std::process::Command;
@@ -40,7 +40,7 @@ fn feature_sets_agree() {
                 all.get(package),
                 Some(f),
                 "{selection:?}: {package} is built with [{f}], the workspace with [{}]; \
-                 add the difference to crates/sailstab-unify",
+                 add the difference to crates/sailstab-workspace-hack",
                 all.get(package).map_or("-", String::as_str)
             );
         }

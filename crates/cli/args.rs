@@ -19,7 +19,7 @@ use sailstab_app::sail::{flag, SailRequest};
 use sailstab_app::simulate::{IntegratorRequest, SimulateRequest};
 use sailstab_app::table::TableRequest;
 use sailstab_app::trace::TraceRequest;
-use sailstab_model::any::canonical_name;
+use sailstab_design::any::canonical_name;
 
 /// A count of points or samples: a whole number of at least 1 (a sign or a
 /// fraction is named as such).
@@ -293,7 +293,7 @@ pub enum DesignRouteArg {
     Reference,
 }
 
-impl From<DesignRouteArg> for sailstab_model::design::compiled::Route {
+impl From<DesignRouteArg> for sailstab_design::compiled::Route {
     fn from(r: DesignRouteArg) -> Self {
         match r {
             DesignRouteArg::Compiled => Self::Compiled,
@@ -305,7 +305,7 @@ impl From<DesignRouteArg> for sailstab_model::design::compiled::Route {
 impl SailArgs {
     /// The parameters given, by name: the named flags, then every --set.
     pub fn given(&self) -> Vec<(String, f64)> {
-        sailstab_model::any::given_values([
+        sailstab_design::any::given_values([
             self.delta0,
             self.epsilon,
             self.phi,

@@ -38,7 +38,7 @@ use sailstab_app::simulate::{simulate_until as run_simulate, IntegratorRequest, 
 use sailstab_app::table::{table as run_table, TableRequest};
 use sailstab_app::trace::{trace as run_trace, TraceRequest};
 use sailstab_app::work::{Silent, Work};
-use sailstab_model::design::compiled::Route;
+use sailstab_design::compiled::Route;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Kernel;
 use std::path::PathBuf;
@@ -161,7 +161,7 @@ fn sail(
     if let Some(params) = params {
         for (k, v) in params.iter() {
             let key: String = k.extract()?;
-            let name = sailstab_model::any::canonical_name(&key);
+            let name = sailstab_design::any::canonical_name(&key);
             let spec = origin.spec();
             if spec.param(&name).is_none() {
                 let why = spec

@@ -11,7 +11,7 @@
 
 use crate::error::AppError;
 use num_complex::Complex64;
-use sailstab_model::any::AnySail;
+use sailstab_design::any::AnySail;
 use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Kernel, Root, RootParams, Roots};

@@ -6,7 +6,7 @@
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
-use sailstab_model::any::canonical_name;
+use sailstab_design::any::canonical_name;
 pub use sailstab_model::grid::Spacing;
 use sailstab_model::grid::{spaced, GridError};
 use serde::{Deserialize, Serialize};

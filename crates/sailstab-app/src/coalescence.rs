@@ -16,7 +16,7 @@ use crate::analysis::{LambdaJson, RootJson};
 use crate::document::Document;
 use crate::error::{numerical, usage, AppError};
 use crate::sail::SailRequest;
-use sailstab_model::any::ParamValues;
+use sailstab_design::any::ParamValues;
 use sailstab_model::error::ModelError;
 use sailstab_model::parametric::KGammaFamily;
 use sailstab_poly::poly::Poly;

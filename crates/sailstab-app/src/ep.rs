@@ -24,7 +24,7 @@ use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_model::any::{CharPolyRoute, ParamValues, SailSpec};
+use sailstab_design::any::{CharPolyRoute, ParamValues, SailSpec};
 use sailstab_poly::pencil::{real_double_roots, Meeting};
 use sailstab_poly::poly::Poly;
 use serde::ser::{Serialize, SerializeMap, Serializer};

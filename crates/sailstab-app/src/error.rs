@@ -5,7 +5,7 @@
 //! `TypeError`, `ValueError`, `sailstab.NumericalError`, `OSError`,
 //! `KeyboardInterrupt`).
 
-use sailstab_model::design::file::DesignFileError;
+use sailstab_design::file::DesignFileError;
 use sailstab_model::error::{ModelError, ParamError};
 use sailstab_poly::error::PolyError;
 use sailstab_sim::journal::JournalError;

@@ -34,7 +34,7 @@ use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, Work, MAX_POINTS};
 use rayon::prelude::*;
-use sailstab_model::any::{AnySail, Bounds, CharPolyRoute, ParamValues, SailSpec};
+use sailstab_design::any::{AnySail, Bounds, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_from, RootParams, Roots};

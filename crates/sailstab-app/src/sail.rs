@@ -3,9 +3,9 @@
 //! front ends.
 
 use crate::error::{usage, AppError};
-use sailstab_model::any::{canonical_name, AnySail, Model, SailSpec};
-use sailstab_model::design::compiled::Route;
-use sailstab_model::design::file::Design;
+use sailstab_design::any::{canonical_name, AnySail, Model, SailSpec};
+use sailstab_design::compiled::Route;
+use sailstab_design::file::Design;
 use sailstab_model::presets::preset;
 use std::path::Path;
 use std::sync::Arc;

@@ -5,7 +5,7 @@ use crate::axis::Axis;
 use crate::error::AppError;
 use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_model::any::{CharPolyRoute, SailSpec};
+use sailstab_design::any::{CharPolyRoute, SailSpec};
 use sailstab_model::error::ParamError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{approximate_roots_from, RootParams};

@@ -28,7 +28,7 @@ use crate::sweep::{poly_at, sweep};
 use crate::units::si_factor;
 use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_model::any::{AnySail, CharPolyRoute, ParamValues, SailSpec};
+use sailstab_design::any::{AnySail, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::modes::petermann_factor;
 use sailstab_poly::poly::Poly;
 use sailstab_trace::events::{find_events, Detail, Event, EventError, EventParams};

@@ -287,7 +287,7 @@ pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
 /// parts, generic over the scalar (the mass matrix is symmetric positive
 /// definite wherever the geometry is non-degenerate).
 #[allow(clippy::needless_range_loop)] // textbook elimination, rows and columns by index
-pub(crate) fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q] {
+pub fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S; Q] {
     for col in 0..Q {
         let pivot = (col..Q)
             .max_by(|&r, &s| a[r][col].re().abs().total_cmp(&a[s][col].re().abs()))
@@ -346,15 +346,15 @@ pub struct Engine<G>(pub G);
 
 /// Implements [`crate::sail::Sail`] for `Engine<G>` with `Q` coordinates and
 /// `N = 2Q` states. The state names are an expression (in the second form,
-/// of the sail bound to `$this`); the second form also takes more trait
+/// of the sail bound to `$this`). The second form implements it for any
+/// type `for S` whose field `.0` is the geometry (another crate's own
+/// wrapper, as the orphan rule asks: a design's), and takes more trait
 /// items (a design's cyclic index and Jacobian at rest).
+#[macro_export]
 macro_rules! engine_sail {
-    ($geometry:ty, $q:literal, $n:literal, $name:literal, $names:expr) => {
-        $crate::dalembert::engine_sail!($geometry, $q, $n, $name, |_this| $names, {});
-    };
-    ($geometry:ty, $q:literal, $n:literal, $name:literal, |$this:ident| $names:expr,
+    (for $sail:ty, $q:literal, $n:literal, $name:literal, |$this:ident| $names:expr,
      { $($extra:item)* }) => {
-        impl $crate::sail::Sail<$n> for $crate::dalembert::Engine<$geometry> {
+        impl $crate::sail::Sail<$n> for $sail {
             const NAME: &'static str = $name;
 
             fn state_names(&self) -> [&str; $n] {
@@ -402,8 +402,12 @@ macro_rules! engine_sail {
             }
         }
     };
+    ($geometry:ty, $q:literal, $n:literal, $name:literal, $names:expr) => {
+        $crate::engine_sail!(
+            for $crate::dalembert::Engine<$geometry>, $q, $n, $name, |_this| $names, {}
+        );
+    };
 }
-pub(crate) use engine_sail;
 
 /// 1 as the scalar type (for geometry descriptions).
 pub fn one<S: Scalar>() -> S {

@@ -5,7 +5,8 @@
 //! Eq. `eq:MLT_scale_factors_ma` with m_s = m₁ (MA; see `docs/errata.md`, E3).
 //! The validity regions are those of the hand-typed models.
 
-use crate::dalembert::{engine_sail, intercepted, laser_force, one, Geometry, Vec2};
+use crate::dalembert::{intercepted, laser_force, one, Geometry, Vec2};
+use crate::engine_sail;
 use crate::error::StateError;
 use crate::ma::{MaParams, MaSail};
 use crate::mm::{MmParams, MmSail};

@@ -22,10 +22,9 @@
 //! # Ok::<(), sailstab_model::error::ModelError>(())
 //! ```
 
-pub mod any;
+pub mod catalog;
 pub mod charpoly;
 pub mod dalembert;
-pub mod design;
 pub mod enclosure;
 pub mod equilibrium;
 pub mod error;

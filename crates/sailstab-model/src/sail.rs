@@ -89,10 +89,7 @@ pub trait Sail<const N: usize> {
 }
 
 /// Checks every component of `z` for finiteness.
-pub(crate) fn check_finite<const N: usize>(
-    names: &[&str; N],
-    z: &[f64; N],
-) -> Result<(), StateError> {
+pub fn check_finite<const N: usize>(names: &[&str; N], z: &[f64; N]) -> Result<(), StateError> {
     for (name, &value) in names.iter().zip(z) {
         if !value.is_finite() {
             return Err(StateError::NotFinite {
@@ -106,6 +103,6 @@ pub(crate) fn check_finite<const N: usize>(
 
 /// Builds a constant of the scalar type.
 #[inline]
-pub(crate) fn c<D: Scalar>(x: f64) -> D {
+pub fn c<D: Scalar>(x: f64) -> D {
     D::from(x)
 }

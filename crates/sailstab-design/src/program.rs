@@ -23,7 +23,7 @@
 
 use super::graph::{bin, un, Bin, Graph, Id, Node, Read, Un};
 use super::table::Table;
-use crate::sail::{c, Scalar};
+use sailstab_model::sail::{c, Scalar};
 use std::collections::HashMap;
 use std::sync::Arc;
 
@@ -424,9 +424,16 @@ impl Program {
         p
     }
 
-    /// The body as machine code (x86-64), or why not.
+    /// The body as machine code (x86-64), or why not: the interpreter
+    /// where `SAILSTAB_MACHINE_CODE=0` asks for it (to measure it, or to
+    /// rule the machine code out), and the route says so.
     #[cfg(target_arch = "x86_64")]
     fn machine_code(&self) -> Result<NativeCode, String> {
+        static OFF: std::sync::OnceLock<bool> = std::sync::OnceLock::new();
+        if *OFF.get_or_init(|| std::env::var_os("SAILSTAB_MACHINE_CODE").is_some_and(|v| v == "0"))
+        {
+            return Err("the interpreter, as SAILSTAB_MACHINE_CODE=0 asks".into());
+        }
         Native::compile(&self.native_ops(), self, self.layout(), &self.outputs)
             .map(|n| NativeCode(Arc::new(n)))
             .map_err(|e| format!("the machine code was refused: {e}"))
@@ -825,7 +832,7 @@ fn schedule(nodes: &[Node], in_body: &impl Fn(usize) -> bool) -> Vec<(Kind, Vec<
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::expr::Formula;
+    use crate::expr::Formula;
     use num_dual::Dual64;
     use sailstab_testkit::{assert_close, Stream};
 

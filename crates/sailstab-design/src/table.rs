@@ -28,7 +28,7 @@
 //! mirror's angle (and wavelength) inside, so that the commands name the
 //! table when a state leaves it.
 
-use crate::sail::{c, Scalar};
+use sailstab_model::sail::{c, Scalar};
 
 /// What is wrong with a table: its line (1-based; 0 for the file as a
 /// whole) and what.

@@ -17,7 +17,7 @@
 //! one more variant without changing a caller.
 //!
 //! ```
-//! use sailstab_model::any::{CharPolyRoute, SailSpec};
+//! use sailstab_design::any::{CharPolyRoute, SailSpec};
 //! let mut spec = SailSpec::preset("fig3b")?;
 //! spec.set("gamma", 0.02)?;
 //! let sail = spec.resolve()?;
@@ -28,251 +28,28 @@
 //! # Ok::<(), sailstab_model::error::ModelError>(())
 //! ```
 
-use crate::design::file::Design;
-use crate::design::sail::{each_design, DesignSail};
-use crate::enclosure::EnclosureBall;
-use crate::equilibrium::{solve, Equilibrium, NewtonParams};
-use crate::error::{ModelError, ParamError, StateError};
-use crate::linearise::{linearise, Linearisation};
-use crate::ma::{self, MaSail, MaSpec};
-use crate::mm::{self, MmSail, MmSpec};
-use crate::nominal::{ma_time_scale, NominalInputs, Scales, C};
-use crate::parametric::{Bilinear, KGammaFamily};
-use crate::params::Value;
-use crate::presets::{preset, Preset};
-use crate::sail::Sail;
-use crate::simple::{self, SimpleSail, SimpleSpec};
+pub use sailstab_model::catalog::{
+    canonical_name, given_values, Model, ParamInfo, SiScales, UnitKind, BUILT_IN_PARAMS,
+};
+
+use crate::file::Design;
+use crate::sail::{each_design, DesignSail};
+use sailstab_model::enclosure::EnclosureBall;
+use sailstab_model::equilibrium::{solve, Equilibrium, NewtonParams};
+use sailstab_model::error::{ModelError, ParamError, StateError};
+use sailstab_model::linearise::{linearise, Linearisation};
+use sailstab_model::ma::{self, MaSail, MaSpec};
+use sailstab_model::mm::{self, MmSail, MmSpec};
+use sailstab_model::parametric::{Bilinear, KGammaFamily};
+use sailstab_model::params::Value;
+use sailstab_model::presets::{preset, Preset};
+use sailstab_model::sail::Sail;
+use sailstab_model::simple::{self, SimpleSail, SimpleSpec};
 use sailstab_poly::ball::dd::DdBall;
 use sailstab_poly::ball::Ball;
 use serde::{Deserialize, Serialize};
-use std::borrow::Cow;
 use std::collections::BTreeMap;
 use std::sync::Arc;
-
-/// The sail models of the library; the default is the paper's main one,
-/// the MM sail.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Model {
-    /// Moveable Mass sail (Sec. III, Fig. 2b).
-    #[default]
-    Mm,
-    /// Moving Arms sail (Appendix B, Fig. 2c).
-    Ma,
-    /// Simple rigid sail (Appendix A, Fig. 2a).
-    Simple,
-}
-
-/// One parameter of a model, as a user names it (the built-in models'
-/// names borrowed, a design's owned).
-#[derive(Debug, Clone, PartialEq, Serialize)]
-pub struct ParamInfo {
-    /// The one spelling used in flags (`--phi-ratio` is `phi_ratio` with
-    /// dashes), CSV headers and JSON keys.
-    pub name: Cow<'static, str>,
-    /// The paper's symbol.
-    pub symbol: Cow<'static, str>,
-    /// The allowed values (non-dimensional, Appendix C scales).
-    pub range: Cow<'static, str>,
-    /// For a parameter given relative to the paper's minimum, the absolute
-    /// one it sets (`phi` for `phi_ratio`); the two exclude each other.
-    pub ratio_of: Option<Cow<'static, str>>,
-    /// What kind of quantity it is, which gives its SI unit
-    /// ([`SiScales::factor`]).
-    pub unit: UnitKind,
-}
-
-/// The kind of a parameter's quantity, in the paper's Appendix C scales
-/// ([`SiScales`]): a pure number, an angle (radians in both systems), or a
-/// dimensional quantity whose non-dimensional value times its scale is SI.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Default, Serialize, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum UnitKind {
-    /// A pure number (δ₀, ε, a ratio).
-    #[default]
-    None,
-    /// An angle, rad.
-    Angle,
-    /// A length: × L (m).
-    Length,
-    /// A mass: × m_s (kg).
-    Mass,
-    /// A time: × t_s (s).
-    Time,
-    /// A rate: / t_s (1/s).
-    Rate,
-    /// A spring constant: × k_s (MM, simple kg/s²; MA N).
-    Stiffness,
-    /// A damping coefficient: × Γ_s (MM, simple kg/s; MA N s).
-    Damping,
-}
-
-impl UnitKind {
-    pub const ALL: [UnitKind; 8] = [
-        UnitKind::None,
-        UnitKind::Angle,
-        UnitKind::Length,
-        UnitKind::Mass,
-        UnitKind::Time,
-        UnitKind::Rate,
-        UnitKind::Stiffness,
-        UnitKind::Damping,
-    ];
-
-    /// The name a design file gives it (`none`, `angle`, `length`, `mass`,
-    /// `time`, `rate`, `stiffness`, `damping`).
-    pub fn name(self) -> &'static str {
-        match self {
-            UnitKind::None => "none",
-            UnitKind::Angle => "angle",
-            UnitKind::Length => "length",
-            UnitKind::Mass => "mass",
-            UnitKind::Time => "time",
-            UnitKind::Rate => "rate",
-            UnitKind::Stiffness => "stiffness",
-            UnitKind::Damping => "damping",
-        }
-    }
-
-    /// The kind called `name`.
-    pub fn from_name(name: &str) -> Option<UnitKind> {
-        UnitKind::ALL.into_iter().find(|u| u.name() == name)
-    }
-}
-
-const fn param(
-    name: &'static str,
-    symbol: &'static str,
-    range: &'static str,
-    unit: UnitKind,
-) -> ParamInfo {
-    ParamInfo {
-        name: Cow::Borrowed(name),
-        symbol: Cow::Borrowed(symbol),
-        range: Cow::Borrowed(range),
-        ratio_of: None,
-        unit,
-    }
-}
-
-const fn ratio(name: &'static str, symbol: &'static str, of: &'static str) -> ParamInfo {
-    ParamInfo {
-        name: Cow::Borrowed(name),
-        symbol: Cow::Borrowed(symbol),
-        range: Cow::Borrowed("(0, inf)"),
-        ratio_of: Some(Cow::Borrowed(of)),
-        unit: UnitKind::None,
-    }
-}
-
-const DELTA0: ParamInfo = param("delta0", "δ₀", "[0, inf)", UnitKind::None);
-const PHI: ParamInfo = param("phi", "φ", "(0, pi/2)", UnitKind::Angle);
-const PHI_RATIO: ParamInfo = ratio("phi_ratio", "φ/φ_min", "phi");
-const K: ParamInfo = param("k", "k", "[0, inf)", UnitKind::Stiffness);
-const GAMMA: ParamInfo = param("gamma", "Γ", "[0, inf)", UnitKind::Damping);
-
-static MM_PARAMS: [ParamInfo; 7] = [
-    DELTA0,
-    param("epsilon", "ε", "(0, 1)", UnitKind::None),
-    PHI,
-    PHI_RATIO,
-    K,
-    ratio("k_ratio", "k/k_min", "k"),
-    GAMMA,
-];
-static MA_PARAMS: [ParamInfo; 5] = [
-    DELTA0,
-    PHI,
-    K,
-    GAMMA,
-    param("alpha0", "α₀", "(0, pi/2) or (pi/2, pi)", UnitKind::Angle),
-];
-static SIMPLE_PARAMS: [ParamInfo; 3] = [DELTA0, PHI, PHI_RATIO];
-
-impl Model {
-    /// Every model, in the order the command line lists them.
-    pub const ALL: [Model; 3] = [Model::Mm, Model::Ma, Model::Simple];
-
-    /// The short name (`mm`, `ma`, `simple`).
-    pub fn name(self) -> &'static str {
-        match self {
-            Model::Mm => MmSail::NAME,
-            Model::Ma => MaSail::NAME,
-            Model::Simple => SimpleSail::NAME,
-        }
-    }
-
-    /// The model called `name`.
-    pub fn from_name(name: &str) -> Result<Model, ParamError> {
-        Model::ALL
-            .into_iter()
-            .find(|m| m.name().eq_ignore_ascii_case(name))
-            .ok_or_else(|| {
-                let known: Vec<&str> = Model::ALL.iter().map(|m| m.name()).collect();
-                ParamError::UnknownModel(name.to_string(), known.join(", "))
-            })
-    }
-
-    /// The parameters a [`SailSpec`] of this model takes.
-    pub fn params(self) -> &'static [ParamInfo] {
-        match self {
-            Model::Mm => &MM_PARAMS,
-            Model::Ma => &MA_PARAMS,
-            Model::Simple => &SIMPLE_PARAMS,
-        }
-    }
-
-    /// The SI scales of the nominal sail ([`SiScales`]) in the model's
-    /// units.
-    pub fn si_scales(self) -> SiScales {
-        let inputs = NominalInputs::default();
-        let mm = Scales::from_inputs(&inputs);
-        let (l, area) = (inputs.l, inputs.area);
-        let of_mass =
-            |m: f64, t_s: f64, len: f64, k_unit: &str, gamma_unit: &str, halves: f64| SiScales {
-                t_s,
-                m_s: m,
-                l_s: l,
-                k_s: m * len / (t_s * t_s),
-                k_unit: k_unit.into(),
-                gamma_s: m * len / t_s,
-                gamma_unit: gamma_unit.into(),
-                laser_energy: C * t_s / (halves * l),
-            };
-        match self {
-            Model::Mm => of_mass(mm.m_s, mm.t_s, 1.0, "kg/s^2", "kg/s", 2.0),
-            Model::Simple => {
-                let m = 2.0 * mm.m1;
-                let t_s = (m * l * C / (2.0 * mm.i0 * area)).sqrt();
-                of_mass(m, t_s, 1.0, "kg/s^2", "kg/s", 2.0)
-            }
-            Model::Ma => {
-                let t_s = ma_time_scale(mm.m1, l, mm.i0, area);
-                of_mass(mm.m1, t_s, l, "N", "N s", 1.0)
-            }
-        }
-    }
-
-    /// Why a relative parameter this model does not define is missing.
-    fn no_relative_form(self, name: &str) -> Option<ParamError> {
-        let (name, why) = match (self, name) {
-            (Model::Ma, "phi_ratio") => ("phi_ratio", "the paper gives no phi_min for it; use phi"),
-            (Model::Ma, "k_ratio") => ("k_ratio", "the paper gives no k_min for it; use k"),
-            _ => return None,
-        };
-        Some(ParamError::NoRelativeForm {
-            name,
-            model: self.name().to_string(),
-            why,
-        })
-    }
-}
-
-/// A parameter name in its one spelling: `phi-ratio` and `phi_ratio` are
-/// both `phi_ratio`.
-pub fn canonical_name(name: &str) -> String {
-    name.replace('-', "_")
-}
 
 /// A sail's parameters as a user states them, before validation: a
 /// built-in model's, or a design file's ([`SailSpec::design`]).
@@ -323,7 +100,7 @@ impl SailSpec {
     /// The same design with its equations evaluated by `route` (the
     /// compiled programs or the reference interpreter); `None` for a
     /// built-in model.
-    pub fn with_design_route(&self, route: crate::design::compiled::Route) -> Option<SailSpec> {
+    pub fn with_design_route(&self, route: crate::compiled::Route) -> Option<SailSpec> {
         match &self.0 {
             Spec::Design(d, values) => {
                 let design = Arc::new(Design::clone(d).with_route(route));
@@ -461,44 +238,6 @@ impl SailSpec {
     }
 }
 
-/// The parameters of the built-in models, in the order presets and flags
-/// list them.
-pub const BUILT_IN_PARAMS: [&str; 8] = [
-    "delta0",
-    "epsilon",
-    "phi",
-    "phi_ratio",
-    "k",
-    "k_ratio",
-    "gamma",
-    "alpha0",
-];
-
-/// The values given among `values` (in the order of [`BUILT_IN_PARAMS`]),
-/// by name.
-pub fn given_values(values: [Option<f64>; 8]) -> impl Iterator<Item = (&'static str, f64)> {
-    BUILT_IN_PARAMS
-        .into_iter()
-        .zip(values)
-        .filter_map(|(name, v)| v.map(|v| (name, v)))
-}
-
-impl Preset {
-    /// The values the preset sets, by parameter name.
-    pub fn values(&self) -> impl Iterator<Item = (&'static str, f64)> {
-        given_values([
-            self.delta0,
-            self.epsilon,
-            self.phi,
-            self.phi_ratio,
-            self.k,
-            self.k_ratio,
-            self.gamma,
-            self.alpha0,
-        ])
-    }
-}
-
 /// How [`AnySail::char_poly`] computes the monic non-trivial factor of the
 /// characteristic polynomial.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
@@ -518,7 +257,7 @@ pub enum CharPolyRoute {
     Default,
 }
 
-/// [`crate::enclosure::coefficient_errors`] where the enclosure has the
+/// [`sailstab_model::enclosure::coefficient_errors`] where the enclosure has the
 /// polynomial's degree.
 fn errors_of<B: EnclosureBall>(coeffs: &[f64], enclosure: Vec<B>) -> Result<Vec<f64>, ModelError> {
     if enclosure.len() != coeffs.len() {
@@ -526,7 +265,9 @@ fn errors_of<B: EnclosureBall>(coeffs: &[f64], enclosure: Vec<B>) -> Result<Vec<
             "its degree differs from the floating polynomial's",
         ));
     }
-    Ok(crate::enclosure::coefficient_errors(coeffs, &enclosure))
+    Ok(sailstab_model::enclosure::coefficient_errors(
+        coeffs, &enclosure,
+    ))
 }
 
 /// The MM closed form in balls, monic and descending.
@@ -574,54 +315,6 @@ pub struct PrintedBoundaries {
     pub k_min: Option<f64>,
 }
 
-/// The SI values of the non-dimensional units, from Appendix C's nominal
-/// sail (δ₀ = 0.1, ε = 0.1, φ/φ_min = 1.15, mirrors of A = 10⁻² m² at
-/// L = 1 m, accelerated as the 1 g, 10 m² reference sail to 0.2c in
-/// 15 min), as the paper gives its dimensional results ("Henceforth, our
-/// dimensional results are obtained in terms of these nominal values").
-/// MM: t_s = √(MLc/2I₀A), k_s = M/t_s², Γ_s = M/t_s (Eq.
-/// `eq:MLT_scale_factors`); simple: the same with M = 2m₁; MA:
-/// t_s = √(m₁Lc/I₀A) (the first-principles scale, `docs/errata.md` E3),
-/// k_s = m₁L/t_s², Γ_s = m₁L/t_s (Appendix B).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-pub struct SiScales {
-    /// The time unit, s (a rate λ is λ/t_s in 1/s, rad/s).
-    pub t_s: f64,
-    /// The mass unit, kg.
-    pub m_s: f64,
-    /// The length unit L, m.
-    pub l_s: f64,
-    /// The unit of k, in `k_unit`.
-    pub k_s: f64,
-    pub k_unit: String,
-    /// The unit of Γ, in `gamma_unit`.
-    pub gamma_s: f64,
-    pub gamma_unit: String,
-    /// The factor of Eq. `eq:energy_absorbed` that turns the integral of
-    /// the intercepted power ([`AnySail::intercepted_power`]) into the
-    /// incident laser energy E_L in the model's energy unit: c t_s/(2L) in
-    /// the MM and simple units (energy unit 2I₀AL/c), c t_s/L in the MA
-    /// units (I₀AL/c).
-    pub laser_energy: f64,
-}
-
-impl SiScales {
-    /// The factor that turns a non-dimensional quantity of kind `unit`
-    /// into SI, and the unit's name; None for a pure number or an angle
-    /// (radians either way).
-    pub fn factor(&self, unit: UnitKind) -> Option<(f64, String)> {
-        match unit {
-            UnitKind::None | UnitKind::Angle => None,
-            UnitKind::Length => Some((self.l_s, "m".into())),
-            UnitKind::Mass => Some((self.m_s, "kg".into())),
-            UnitKind::Time => Some((self.t_s, "s".into())),
-            UnitKind::Rate => Some((1.0 / self.t_s, "1/s".into())),
-            UnitKind::Stiffness => Some((self.k_s, self.k_unit.clone())),
-            UnitKind::Damping => Some((self.gamma_s, self.gamma_unit.clone())),
-        }
-    }
-}
-
 /// Code generic over one model's state dimension, run by [`AnySail::visit`]
 /// monomorphised for the model it holds (the time integrator's route to
 /// states on the stack).
@@ -639,13 +332,13 @@ pub enum AnySail {
     Design(DesignSail),
 }
 
-/// [`crate::enclosure::char_poly_enclosure`] from a state given as a slice.
+/// [`sailstab_model::enclosure::char_poly_enclosure`] from a state given as a slice.
 fn enclose<B: EnclosureBall, S: Sail<N>, const N: usize>(
     sail: &S,
     state: &[f64],
 ) -> Result<Vec<B>, ModelError> {
     let z: [f64; N] = std::array::from_fn(|i| state.get(i).copied().unwrap_or(0.0));
-    crate::enclosure::char_poly_enclosure::<B, S, N>(sail, &z)
+    sailstab_model::enclosure::char_poly_enclosure::<B, S, N>(sail, &z)
 }
 
 /// Runs `$body` with `$s` bound to the sail's [`Sail`] implementation.
@@ -853,7 +546,7 @@ impl AnySail {
         }
     }
 
-    /// [`crate::enclosure::char_poly_enclosure`] in the arithmetic `B` (a
+    /// [`sailstab_model::enclosure::char_poly_enclosure`] in the arithmetic `B` (a
     /// design through its unfolded reference route).
     fn enclosure<B: EnclosureBall>(&self) -> Result<Vec<B>, ModelError> {
         let state = self.equilibrium()?.state;
@@ -1001,7 +694,7 @@ mod tests {
 
     #[test]
     fn presets_resolve_and_name_their_model() {
-        for (name, p) in crate::presets::presets() {
+        for (name, p) in sailstab_model::presets::presets() {
             let sail = SailSpec::preset(&name).unwrap().resolve().unwrap();
             assert_eq!(sail.name(), p.model, "{name}");
         }
@@ -1093,5 +786,110 @@ mod tests {
         assert!(sailstab_testkit::max_rel_diff(&p, &affine, 1e-15) < 1e-13);
         let e = SailSpec::new(Model::Simple).gamma_pencil().unwrap_err();
         assert!(e.to_string().contains("no damping"), "{e}");
+    }
+
+    // The enclosure of a design's polynomial (sailstab_model::enclosure).
+
+    /// A design's enclosure (unfolded reference route) holds the compiled
+    /// route's coefficients of the same sail, and the hand-typed MM
+    /// sail's closed form within its radius and their rounding.
+    #[test]
+    fn a_design_is_enclosed_through_its_reference_route() {
+        use crate::any::{AnySail, Model, SailSpec};
+        use crate::file::Design;
+        use std::sync::Arc;
+        let path = format!("{}/../../data/designs/mm.toml", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::parse(&std::fs::read_to_string(path).unwrap()).unwrap();
+        let sail = SailSpec::design(Arc::new(design)).resolve().unwrap();
+        let p = sail.linearise().unwrap().char_poly;
+        let errors = sail.char_poly_errors(&p).unwrap();
+        let mm = SailSpec::new(Model::Mm).resolve().unwrap();
+        let closed = mm.char_poly(crate::any::CharPolyRoute::ClosedForm).unwrap();
+        assert!(matches!(sail, AnySail::Design(_)));
+        for ((&c, &e), &cf) in p.iter().zip(&errors).zip(&closed) {
+            assert!(e <= 1e-13 * c.abs().max(1.0), "{c} ± {e}");
+            assert!(
+                (c - cf).abs() <= e + 8.0 * f64::EPSILON * cf.abs(),
+                "{c} ± {e} vs {cf}"
+            );
+        }
+    }
+
+    /// data/designs/mm-pendulum.toml against an independent derivation
+    /// (tools/derivations/mm_pendulum_reference.py: SymPy, mpmath at 60
+    /// digits, data/mm_pendulum_reference.json): at each point the bounds
+    /// hold the true coefficients and are nearly their errors, every true
+    /// root lies in a disc of the polynomial within those bounds, and each
+    /// disc's radius is no more than 100× the root's actual error.
+    #[test]
+    fn the_bounds_hold_the_pendulum_sails_true_coefficients_and_roots() {
+        use crate::any::SailSpec;
+        use crate::file::Design;
+        use sailstab_poly::poly::Poly;
+        use std::sync::Arc;
+        let root = format!("{}/../..", env!("CARGO_MANIFEST_DIR"));
+        let design = Design::parse(
+            &std::fs::read_to_string(format!("{root}/data/designs/mm-pendulum.toml")).unwrap(),
+        )
+        .unwrap();
+        let design = Arc::new(design);
+        let reference: serde_json::Value = serde_json::from_str(
+            &std::fs::read_to_string(format!("{root}/data/mm_pendulum_reference.json")).unwrap(),
+        )
+        .unwrap();
+        // The 30-digit reference as balls; it is within 1e-29 (relative) of
+        // the truth, the `slack` below.
+        let truth = |v: &serde_json::Value| DdBall::from_decimal(v.as_str().unwrap()).unwrap();
+        let slack = |t: &DdBall| 1e-29 * t.mid().abs();
+        let points = reference["points"].as_array().unwrap();
+        assert_eq!(points.len(), 4);
+        let (mut worst, mut excess) = (0.0f64, 0.0f64);
+        for point in points {
+            let mut spec = SailSpec::design(design.clone());
+            for (name, value) in point["params"].as_object().unwrap() {
+                spec = spec.with(name, value.as_f64().unwrap()).unwrap();
+            }
+            let sail = spec.resolve().unwrap();
+            let p = sail.linearise().unwrap().char_poly;
+            let errors = sail.char_poly_errors(&p).unwrap();
+            let coefficients = point["char_poly"].as_array().unwrap();
+            assert_eq!(coefficients.len(), p.len());
+            for ((&c, &e), t) in p.iter().zip(&errors).zip(coefficients) {
+                let t = truth(t);
+                let error = t.distance_bound(c);
+                assert!(error <= e + slack(&t), "{c} ± {e:e} misses the true {t}");
+                // The bound is the error itself but for the enclosure's
+                // radius (below 1e-23 here; the coefficients are 1e-3…10).
+                assert!(e <= error + 1e-22, "{c} ± {e:e}, error {error:e}");
+                excess = excess.max(e - error);
+            }
+            let roots = Poly::with_errors(&p, &errors).unwrap().roots().unwrap();
+            for z in point["roots"].as_array().unwrap() {
+                let (re, im) = (truth(&z[0]), truth(&z[1]));
+                let near = |r: &sailstab_poly::roots::Root| {
+                    let v = r.value();
+                    let d = re.distance_bound(v.re).hypot(im.distance_bound(v.im));
+                    d * (1.0 + 1e-15) + slack(&re) + slack(&im)
+                };
+                let (distance, root) = roots
+                    .roots
+                    .iter()
+                    .map(|r| (near(r), r))
+                    .min_by(|a, b| a.0.total_cmp(&b.0))
+                    .unwrap();
+                assert!(
+                    distance <= root.radius,
+                    "the true root {re} + {im}i lies in no disc: {:?}",
+                    roots.roots
+                );
+                // No more than about 100× the actual error, or than one
+                // rounding of the root where the error is below it.
+                let floor = f64::EPSILON * root.value().norm();
+                let ratio = root.radius / distance.max(floor);
+                worst = worst.max(ratio);
+                assert!(ratio <= 100.0, "{root:?}: error {distance:e}");
+            }
+        }
+        eprintln!("largest bound − error: {excess:e}; largest radius / error: {worst:.1}");
     }
 }

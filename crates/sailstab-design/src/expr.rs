@@ -9,7 +9,8 @@
 //! Precedence, lowest first: `+ -`; `* /`; unary `-`; `^` (right
 //! associative, so `-x^2` is −(x²) and `2^3^2` is 2⁹).
 
-use crate::sail::{c, Scalar};
+use crate::functions::{function, un, Bin, Function, Un, FUNCTIONS};
+use sailstab_model::sail::{c, Scalar};
 use std::fmt;
 
 /// Why a formula does not parse or names what it may not.
@@ -28,22 +29,6 @@ impl fmt::Display for FormulaError {
 
 impl std::error::Error for FormulaError {}
 
-/// The functions a formula may call, with their number of arguments.
-pub const FUNCTIONS: [(&str, usize); 12] = [
-    ("sin", 1),
-    ("cos", 1),
-    ("tan", 1),
-    ("asin", 1),
-    ("acos", 1),
-    ("atan", 1),
-    ("atan2", 2),
-    ("sqrt", 1),
-    ("exp", 1),
-    ("ln", 1),
-    ("abs", 1),
-    ("pow", 2),
-];
-
 /// The deepest evaluation stack a formula may need (and the deepest
 /// nesting of parentheses, function calls and operators of rising
 /// precedence).
@@ -51,20 +36,6 @@ pub const MAX_DEPTH: usize = 64;
 
 /// The longest formula, in bytes of its text (a sum of some 30,000 terms).
 pub const MAX_FORMULA_BYTES: usize = 65_536;
-
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub(super) enum Func {
-    Sin,
-    Cos,
-    Tan,
-    Asin,
-    Acos,
-    Atan,
-    Sqrt,
-    Exp,
-    Ln,
-    Abs,
-}
 
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) enum Op {
@@ -82,7 +53,7 @@ pub(super) enum Op {
     /// x^y.
     Pow,
     Atan2,
-    Call(Func),
+    Call(Un),
 }
 
 /// A compiled formula.
@@ -296,7 +267,7 @@ impl Parser<'_, '_> {
                 let at = self.at;
                 self.advance()?;
                 if self.token == Token::Open {
-                    let Some(&(_, arity)) = FUNCTIONS.iter().find(|(f, _)| *f == name) else {
+                    let Some(arity) = function(&name).map(Function::arity) else {
                         let known: Vec<&str> = FUNCTIONS.iter().map(|(f, _)| *f).collect();
                         return Err(FormulaError {
                             offset: at,
@@ -347,7 +318,7 @@ impl Parser<'_, '_> {
                         Ok(())
                     }
                     None => {
-                        let message = if FUNCTIONS.iter().any(|(f, _)| *f == name) {
+                        let message = if function(&name).is_some() {
                             format!("expected '(' after the function {name}")
                         } else {
                             format!(
@@ -560,27 +531,7 @@ fn apply<D: Scalar>(op: Op, stack: &mut [D], top: usize) -> usize {
         Op::Neg => stack[top - 1] = -stack[top - 1],
         Op::PowI(n) => stack[top - 1] = stack[top - 1].powi(n),
         Op::PowF(a) => stack[top - 1] = stack[top - 1].powf(a),
-        Op::Call(f) => {
-            let x = stack[top - 1];
-            stack[top - 1] = match f {
-                Func::Sin => x.sin(),
-                Func::Cos => x.cos(),
-                Func::Tan => x.tan(),
-                Func::Asin => x.asin(),
-                Func::Acos => x.acos(),
-                Func::Atan => x.atan(),
-                Func::Sqrt => x.sqrt(),
-                Func::Exp => x.exp(),
-                Func::Ln => x.ln(),
-                Func::Abs => {
-                    if x.re() < 0.0 {
-                        -x
-                    } else {
-                        x
-                    }
-                }
-            };
-        }
+        Op::Call(f) => stack[top - 1] = un(f, stack[top - 1]),
         Op::Add | Op::Sub | Op::Mul | Op::Div | Op::Pow | Op::Atan2 => {
             let (a, b) = (stack[top - 2], stack[top - 1]);
             stack[top - 2] = match op {
@@ -638,19 +589,10 @@ fn push_folded(code: &mut Vec<Op>, op: Op) {
 
 /// The operation of the function `name` (one of [`FUNCTIONS`]).
 fn call(name: &str) -> Op {
-    match name {
-        "sin" => Op::Call(Func::Sin),
-        "cos" => Op::Call(Func::Cos),
-        "tan" => Op::Call(Func::Tan),
-        "asin" => Op::Call(Func::Asin),
-        "acos" => Op::Call(Func::Acos),
-        "atan" => Op::Call(Func::Atan),
-        "sqrt" => Op::Call(Func::Sqrt),
-        "exp" => Op::Call(Func::Exp),
-        "ln" => Op::Call(Func::Ln),
-        "abs" => Op::Call(Func::Abs),
-        "pow" => Op::Pow,
-        _ => Op::Atan2,
+    match function(name) {
+        Some(Function::Unary(f)) => Op::Call(f),
+        Some(Function::Binary(Bin::Atan2)) => Op::Atan2,
+        _ => Op::Pow,
     }
 }
 

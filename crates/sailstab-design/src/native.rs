@@ -748,8 +748,8 @@ fn perf_map_line(code: &[u8], name: &str) -> String {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::design::graph::{Bin, Graph, Id, Read, Un};
-    use crate::design::table::Table;
+    use crate::graph::{Bin, Graph, Id, Read, Un};
+    use crate::table::Table;
     use std::sync::Arc;
 
     /// A small response table (one axis), for programs with table reads.

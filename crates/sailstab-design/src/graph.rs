@@ -18,46 +18,15 @@
 //! [`super::program`] schedules a graph's nodes as a straight-line
 //! program.
 
-use super::expr::{Formula, Func, Op};
+use super::expr::{Formula, Op};
+pub use super::functions::{bin, un, Bin, Un};
 use super::table::Table;
-use crate::sail::{c, Scalar};
+use sailstab_model::sail::{c, Scalar};
 use std::collections::HashMap;
 use std::sync::Arc;
 
 /// A node's index in its graph.
 pub type Id = u32;
-
-/// A function of one argument.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Un {
-    Neg,
-    Sin,
-    Cos,
-    Tan,
-    Asin,
-    Acos,
-    Atan,
-    Sqrt,
-    Exp,
-    Ln,
-    Abs,
-    /// −1 where the argument is negative, else 1 (the derivative of |x|,
-    /// as the formulas' `abs` takes it); its own derivative is 0.
-    Sign,
-}
-
-/// A function of two arguments.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-pub enum Bin {
-    Add,
-    Sub,
-    Mul,
-    Div,
-    /// x^y.
-    Pow,
-    /// atan2(y, x).
-    Atan2,
-}
 
 /// A read of a design's response table ([`Table::at`]): which table,
 /// which component (0: f_x, 1: f_y), and the derivative orders along the
@@ -121,44 +90,6 @@ impl From<Node> for Key {
             Node::PowF(a, e) => Key::PowF(a, e.to_bits()),
             Node::Table(r, a, w) => Key::Table(r, a, w),
         }
-    }
-}
-
-/// f(x) over any scalar, as a formula's evaluation computes it.
-#[inline]
-pub fn un<D: Scalar>(f: Un, x: D) -> D {
-    match f {
-        Un::Neg => -x,
-        Un::Sin => x.sin(),
-        Un::Cos => x.cos(),
-        Un::Tan => x.tan(),
-        Un::Asin => x.asin(),
-        Un::Acos => x.acos(),
-        Un::Atan => x.atan(),
-        Un::Sqrt => x.sqrt(),
-        Un::Exp => x.exp(),
-        Un::Ln => x.ln(),
-        Un::Abs => {
-            if x.re() < 0.0 {
-                -x
-            } else {
-                x
-            }
-        }
-        Un::Sign => c(if x.re() < 0.0 { -1.0 } else { 1.0 }),
-    }
-}
-
-/// f(a, b) over any scalar, as a formula's evaluation computes it.
-#[inline]
-pub fn bin<D: Scalar>(f: Bin, a: D, b: D) -> D {
-    match f {
-        Bin::Add => a + b,
-        Bin::Sub => a - b,
-        Bin::Mul => a * b,
-        Bin::Div => a / b,
-        Bin::Pow => a.powd(b),
-        Bin::Atan2 => a.atan2(b),
     }
 }
 
@@ -382,7 +313,7 @@ impl Graph {
                         Op::Neg => self.neg(a),
                         Op::PowI(n) => self.powi(a, n),
                         Op::PowF(e) => self.powf(a, e),
-                        Op::Call(f) => self.un(func(f), a),
+                        Op::Call(f) => self.un(f, a),
                         _ => unreachable!(),
                     }
                 }
@@ -831,21 +762,6 @@ fn operands(n: Node, memo: &HashMap<Id, Id>) -> Result<[Option<Id>; 2], Id> {
     Ok(out)
 }
 
-fn func(f: Func) -> Un {
-    match f {
-        Func::Sin => Un::Sin,
-        Func::Cos => Un::Cos,
-        Func::Tan => Un::Tan,
-        Func::Asin => Un::Asin,
-        Func::Acos => Un::Acos,
-        Func::Atan => Un::Atan,
-        Func::Sqrt => Un::Sqrt,
-        Func::Exp => Un::Exp,
-        Func::Ln => Un::Ln,
-        Func::Abs => Un::Abs,
-    }
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -993,5 +909,25 @@ mod tests {
                 assert_close!(g.eval(b, &v), g.eval(a, &v), 2e-15, 1.0);
             }
         }
+    }
+
+    /// A graph takes at most MAX_NODES nodes: the next distinct node is
+    /// refused (node 0 given, the graph marked full), while a node it
+    /// already holds is still found.
+    #[test]
+    fn a_graph_past_its_limit_is_marked_full() {
+        let mut g = Graph::new();
+        let x = g.input(0);
+        for i in 1..MAX_NODES {
+            g.constant(i as f64);
+        }
+        assert_eq!(g.nodes().len(), MAX_NODES);
+        assert!(!g.is_full());
+        assert_eq!(g.constant(7.0), g.constant(7.0));
+        assert_eq!(g.input(0), x);
+        assert!(!g.is_full());
+        assert_eq!(g.constant(-1.5), 0);
+        assert!(g.is_full());
+        assert_eq!(g.nodes().len(), MAX_NODES);
     }
 }

@@ -7,9 +7,11 @@
 //! expression graph with shared subexpressions and exact symbolic
 //! derivatives ([`graph`]), run as register programs ([`program`]).
 
+pub mod any;
 pub mod compiled;
 pub mod expr;
 pub mod file;
+pub mod functions;
 pub mod graph;
 #[cfg(target_arch = "x86_64")]
 pub mod native;

@@ -8,11 +8,11 @@
 //! validity conditions met and the mass matrix non-singular
 //! ([`DesignSail::new`]).
 
-use super::file::{Design, DesignGeometry};
-use crate::dalembert::{mass_matrix, Engine, Geometry};
-use crate::error::ParamError;
-use crate::sail::Sail;
+use super::file::{Design, DesignEngine, DesignGeometry};
 use nalgebra::{DMatrix, SymmetricEigen};
+use sailstab_model::dalembert::{mass_matrix, Geometry};
+use sailstab_model::error::ParamError;
+use sailstab_model::sail::Sail;
 use std::sync::Arc;
 
 /// The largest condition number of the mass matrix at the start that a
@@ -23,28 +23,28 @@ pub const MAX_MASS_CONDITION: f64 = 1e12;
 /// A design at one parameter point, by its number of coordinates.
 #[derive(Debug, Clone, PartialEq)]
 pub enum DesignSail {
-    Q1(Engine<DesignGeometry<1>>),
-    Q2(Engine<DesignGeometry<2>>),
-    Q3(Engine<DesignGeometry<3>>),
-    Q4(Engine<DesignGeometry<4>>),
-    Q5(Engine<DesignGeometry<5>>),
-    Q6(Engine<DesignGeometry<6>>),
-    Q7(Engine<DesignGeometry<7>>),
-    Q8(Engine<DesignGeometry<8>>),
+    Q1(DesignEngine<1>),
+    Q2(DesignEngine<2>),
+    Q3(DesignEngine<3>),
+    Q4(DesignEngine<4>),
+    Q5(DesignEngine<5>),
+    Q6(DesignEngine<6>),
+    Q7(DesignEngine<7>),
+    Q8(DesignEngine<8>),
 }
 
-/// Runs `$body` with `$s` bound to the variant's `Engine<DesignGeometry<Q>>`.
+/// Runs `$body` with `$s` bound to the variant's `DesignEngine<Q>>`.
 macro_rules! each_design {
     ($sail:expr, $s:ident => $body:expr) => {
         match $sail {
-            $crate::design::sail::DesignSail::Q1($s) => $body,
-            $crate::design::sail::DesignSail::Q2($s) => $body,
-            $crate::design::sail::DesignSail::Q3($s) => $body,
-            $crate::design::sail::DesignSail::Q4($s) => $body,
-            $crate::design::sail::DesignSail::Q5($s) => $body,
-            $crate::design::sail::DesignSail::Q6($s) => $body,
-            $crate::design::sail::DesignSail::Q7($s) => $body,
-            $crate::design::sail::DesignSail::Q8($s) => $body,
+            $crate::sail::DesignSail::Q1($s) => $body,
+            $crate::sail::DesignSail::Q2($s) => $body,
+            $crate::sail::DesignSail::Q3($s) => $body,
+            $crate::sail::DesignSail::Q4($s) => $body,
+            $crate::sail::DesignSail::Q5($s) => $body,
+            $crate::sail::DesignSail::Q6($s) => $body,
+            $crate::sail::DesignSail::Q7($s) => $body,
+            $crate::sail::DesignSail::Q8($s) => $body,
         }
     };
 }
@@ -60,7 +60,7 @@ pub struct PointReport {
     pub mass_matrix: Vec<Vec<f64>>,
     /// Its condition number (largest over smallest eigenvalue; infinite
     /// if it is singular; written as `null` then).
-    #[serde(deserialize_with = "crate::params::null_as_nan")]
+    #[serde(deserialize_with = "sailstab_model::params::null_as_nan")]
     pub mass_condition: f64,
     /// The validity conditions' values there, by name.
     pub conditions: Vec<(String, f64)>,
@@ -75,7 +75,7 @@ impl DesignSail {
         macro_rules! of {
             ($($q:literal => $v:ident),*) => {
                 match design.coordinates.len() {
-                    $($q => DesignSail::$v(Engine(DesignGeometry::<$q>::new(design, values)?)),)*
+                    $($q => DesignSail::$v(DesignEngine(DesignGeometry::<$q>::new(design, values)?)),)*
                     q => return Err(ParamError::Arity(format!(
                         "{q} coordinates: a design has 1 to 8"
                     ))),

@@ -1,7 +1,7 @@
 //! A design's equations of motion compiled once into register programs
 //! ([`Compiled`]), the fast route beside the reference route (the
 //! d'Alembert engine pushing dual numbers through each formula,
-//! [`crate::dalembert`]).
+//! [`sailstab_model::dalembert`]).
 //!
 //! The same mathematics, written out symbolically on one expression graph
 //! ([`super::graph`]): with the positions x_i(q), their Jacobians
@@ -23,7 +23,7 @@
 //!   ([`Graph::split_angles`]): the f64 right-hand side in one run;
 //! - *rest*: at q̇ = 0, M, F and their exact derivatives ∂M/∂q_k,
 //!   ∂F/∂q_k, ∂F/∂q̇_k, for the Jacobian at rest
-//!   ([`crate::dalembert::rest_derivatives`]'s formula);
+//!   ([`sailstab_model::dalembert::rest_derivatives`]'s formula);
 //! - *valid*: the validity conditions; *all*: every formula at rest, for
 //!   the start check; *constants*: the masses and the start.
 //!
@@ -33,7 +33,7 @@
 use super::file::Design;
 use super::graph::{self, Bin, Graph, Id, Read};
 use super::program::{BodyRoute, Program};
-use crate::sail::Scalar;
+use sailstab_model::sail::Scalar;
 use std::sync::OnceLock;
 
 /// Which route evaluates a design's equations.
@@ -102,7 +102,7 @@ fn frame<'a>(cell: &'a OnceLock<Vec<f64>>, program: &Program, params: &[f64]) ->
 }
 
 /// A matrix factored once as PA = LU (Gaussian elimination with partial
-/// pivoting, as [`crate::dalembert`]'s solve eliminates), for several
+/// pivoting, as [`sailstab_model::dalembert`]'s solve eliminates), for several
 /// right-hand sides.
 struct Lu<const Q: usize> {
     lu: [[f64; Q]; Q],
@@ -543,26 +543,34 @@ impl Compiled {
             ("all", &self.all),
             ("constants", &self.constants),
         ];
-        let interpreted: Vec<String> = programs
+        let interpreted: Vec<(&str, String)> = programs
             .iter()
             .filter_map(|(name, p)| match p.route() {
                 BodyRoute::MachineCode => None,
-                BodyRoute::Interpreter(why) => Some(format!("{name}: {why}")),
+                BodyRoute::Interpreter(why) => Some((*name, why)),
             })
             .collect();
-        if interpreted.is_empty() {
-            format!(
+        let Some((_, first)) = interpreted.first() else {
+            return format!(
                 "compiled, as x86-64 machine code ({} programs)",
                 programs.len()
-            )
+            );
+        };
+        // One reason for all is said once.
+        let why = if interpreted.iter().all(|(_, w)| w == first) {
+            first.clone()
         } else {
-            format!(
-                "compiled, by the interpreter for {} of {} programs ({})",
-                interpreted.len(),
-                programs.len(),
-                interpreted.join("; ")
-            )
-        }
+            let each: Vec<String> = interpreted
+                .iter()
+                .map(|(name, why)| format!("{name}: {why}"))
+                .collect();
+            each.join("; ")
+        };
+        format!(
+            "compiled, by the interpreter for {} of {} programs ({why})",
+            interpreted.len(),
+            programs.len(),
+        )
     }
 
     /// The programs' parameter parts at `params` (one per parameter).
@@ -653,7 +661,7 @@ impl Compiled {
         v: &[D; Q],
     ) -> [D; Q] {
         let (m, f, _, _) = self.motion(frames, q, v);
-        crate::dalembert::solve(m, f)
+        sailstab_model::dalembert::solve(m, f)
     }
 
     /// q̈ at (q, q̇), with the dissipated and intercepted powers where the
@@ -688,12 +696,12 @@ impl Compiled {
         }
         // A pivot not positive: eliminate with pivoting.
         let (m, f, _, _) = self.motion(frames, q, v);
-        let a = ldl_solve(&m, &f).unwrap_or_else(|| crate::dalembert::solve(m, f));
+        let a = ldl_solve(&m, &f).unwrap_or_else(|| sailstab_model::dalembert::solve(m, f));
         (a, dissipated, intercepted)
     }
 
     /// q̈, ∂q̈/∂q and ∂q̈/∂q̇ at rest (q̇ = 0), rows by the component of q̈,
-    /// as [`crate::dalembert::rest_derivatives`] defines them:
+    /// as [`sailstab_model::dalembert::rest_derivatives`] defines them:
     /// q̈ = M⁻¹F, ∂q̈/∂q_k = M⁻¹(∂F/∂q_k − (∂M/∂q_k) q̈),
     /// ∂q̈/∂q̇_k = M⁻¹ ∂F/∂q̇_k.
     #[allow(clippy::type_complexity, clippy::needless_range_loop)]
@@ -796,9 +804,9 @@ impl Compiled {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::dalembert::{accelerations, rest_derivatives, Geometry};
-    use crate::design::file::DesignGeometry;
+    use crate::file::DesignGeometry;
     use num_dual::DualSVec64;
+    use sailstab_model::dalembert::{accelerations, rest_derivatives, Geometry};
     use sailstab_poly::ball::dd::DdBall;
     use sailstab_testkit::{rel_diff, Stream};
     use std::sync::Arc;
@@ -981,8 +989,8 @@ mod tests {
             }
             let b: [f64; 4] = std::array::from_fn(|_| s.signed());
             let fast = ldl_solve(&m, &b).expect("positive definite");
-            let slow = crate::dalembert::solve(m, b);
-            let cond = crate::design::sail::condition_number(&m);
+            let slow = sailstab_model::dalembert::solve(m, b);
+            let cond = crate::sail::condition_number(&m);
             let d = scaled_diff(&fast, &slow);
             assert!(d <= 8.0 * cond * f64::EPSILON, "{d} at condition {cond}");
         }
@@ -1089,7 +1097,7 @@ mod tests {
     /// the same characteristic polynomial at the equilibrium.
     #[test]
     fn both_routes_give_the_same_linearisation() {
-        use crate::design::sail::DesignSail;
+        use crate::sail::DesignSail;
         for name in SHIPPED {
             let design = shipped(name);
             let values = design.defaults();
