@@ -16,7 +16,9 @@
 #   simulate       one trajectory, x = θ = ẋ = θ̇ = 0.15 off the
 #                  equilibrium to t = 1000 (the process's own time,
 #                  `--timing --timing-runs 10`), and the same on the
-#                  reference route (`--design-route reference`)
+#                  reference route (`--design-route reference`) and on the
+#                  interpreter other architectures run
+#                  (`SAILSTAB_MACHINE_CODE=0`)
 # Every table is written to /dev/shm, one thread.
 set -euo pipefail
 sailstab=${1:-target/release/sailstab}
@@ -58,12 +60,14 @@ sim_ms() {
 }
 
 sim_row() {
-    local model=$1 a b c
+    local model=$1 a b c d
     a=$(sim_ms --model "$model")
     b=$(sim_ms --design "data/designs/$model.toml")
     c=$(sim_ms --design "data/designs/$model.toml" --design-route reference)
-    printf '%-12s %-3s built-in %8.3f ms design %8.3f ms ratio %6.2f  (reference route %8.3f ms, ratio %6.2f)\n' \
-        simulate "$model" "$a" "$b" "$(echo "$b / $a" | bc -l)" "$c" "$(echo "$c / $a" | bc -l)"
+    d=$(SAILSTAB_MACHINE_CODE=0 sim_ms --design "data/designs/$model.toml")
+    printf '%-12s %-3s built-in %8.3f ms design %8.3f ms ratio %6.2f  (reference route %8.3f ms, ratio %6.2f; interpreter %8.3f ms, ratio %6.2f)\n' \
+        simulate "$model" "$a" "$b" "$(echo "$b / $a" | bc -l)" "$c" "$(echo "$c / $a" | bc -l)" \
+        "$d" "$(echo "$d / $a" | bc -l)"
 }
 
 echo "# $(date -u +%F) $(git rev-parse --short HEAD) best of $runs, one thread"
