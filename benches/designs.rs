@@ -29,7 +29,10 @@ fn trajectory<S: Sail<8>>(sail: &S) -> usize {
 }
 
 fn design(route: Route) -> sailstab_design::file::DesignEngine<4> {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/data/designs/ma-internal.toml");
+    let path = concat!(
+        env!("CARGO_MANIFEST_DIR"),
+        "/../data/designs/ma-internal.toml"
+    );
     let design = Design::read(std::path::Path::new(path)).expect("the shipped design reads");
     let values = design.defaults();
     match DesignSail::new(Arc::new(design.with_route(route)), values) {

@@ -21,11 +21,21 @@ fn run(args: &[&str]) {
 
 /// A PNG that decodes to the expected size and shows many colours.
 fn check_png(path: &str, width: u32) {
-    let img = image::open(path)
-        .unwrap_or_else(|e| panic!("{path}: {e}"))
-        .to_rgb8();
-    assert_eq!(img.width(), width, "{path}");
-    let mut colours: Vec<[u8; 3]> = img.pixels().map(|p| p.0).collect();
+    let file = std::fs::File::open(path).unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut reader = png::Decoder::new(std::io::BufReader::new(file))
+        .read_info()
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
+    let mut pixels = vec![0; reader.output_buffer_size()];
+    let info = reader
+        .next_frame(&mut pixels)
+        .unwrap_or_else(|e| panic!("{path}: {e}"));
+    assert_eq!(info.width, width, "{path}");
+    assert_eq!(
+        (info.color_type, info.bit_depth),
+        (png::ColorType::Rgb, png::BitDepth::Eight),
+        "{path}"
+    );
+    let mut colours: Vec<&[u8]> = pixels[..info.buffer_size()].chunks_exact(3).collect();
     colours.sort_unstable();
     colours.dedup();
     assert!(

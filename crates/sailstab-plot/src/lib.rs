@@ -117,10 +117,17 @@ pub fn render(frame: &Frame, figure: &impl Figure) -> Result<Vec<u8>, PlotError>
                 let root = BitMapBackend::with_buffer(&mut pixels, size).into_drawing_area();
                 draw_framed(&root, frame, figure)?;
             }
+            // 8-bit RGB, fast compression, adaptive filters.
             let mut png = Vec::new();
-            use image::ImageEncoder;
-            image::codecs::png::PngEncoder::new(&mut png)
-                .write_image(&pixels, frame.width, frame.height, image::ColorType::Rgb8)
+            let mut encoder = png::Encoder::new(&mut png, frame.width, frame.height);
+            encoder.set_color(png::ColorType::Rgb);
+            encoder.set_depth(png::BitDepth::Eight);
+            encoder.set_compression(png::Compression::Fast);
+            encoder.set_filter(png::FilterType::Sub);
+            encoder.set_adaptive_filter(png::AdaptiveFilterType::Adaptive);
+            encoder
+                .write_header()
+                .and_then(|mut w| w.write_image_data(&pixels))
                 .map_err(PlotError::draw)?;
             Ok(png)
         }
