@@ -9,11 +9,11 @@
 use criterion::{criterion_group, criterion_main, Criterion};
 use sailstab_design::compiled::Route;
 use sailstab_design::file::Design;
-use sailstab_design::sail::DesignSail;
 use sailstab_model::dalembert::Engine;
 use sailstab_model::geometry::MaInternalGeometry;
 use sailstab_model::ma::MaSpec;
 use sailstab_model::sail::Sail;
+use sailstab_sails::design::DesignSail;
 use sailstab_sim::dop853::Dop853Params;
 use sailstab_sim::sail::simulate_sail;
 use std::hint::black_box;
@@ -28,7 +28,7 @@ fn trajectory<S: Sail<8>>(sail: &S) -> usize {
     run.stats.rhs_evaluations
 }
 
-fn design(route: Route) -> sailstab_design::file::DesignEngine<4> {
+fn design(route: Route) -> sailstab_sails::design::DesignEngine<4> {
     let path = concat!(
         env!("CARGO_MANIFEST_DIR"),
         "/../data/designs/ma-internal.toml"

@@ -19,7 +19,7 @@ use sailstab_app::sail::{flag, SailRequest};
 use sailstab_app::simulate::{IntegratorRequest, SimulateRequest};
 use sailstab_app::table::TableRequest;
 use sailstab_app::trace::TraceRequest;
-use sailstab_design::any::canonical_name;
+use sailstab_sails::any::canonical_name;
 
 /// A count of points or samples: a whole number of at least 1 (a sign or a
 /// fraction is named as such).
@@ -305,7 +305,7 @@ impl From<DesignRouteArg> for sailstab_design::compiled::Route {
 impl SailArgs {
     /// The parameters given, by name: the named flags, then every --set.
     pub fn given(&self) -> Vec<(String, f64)> {
-        sailstab_design::any::given_values([
+        sailstab_sails::any::given_values([
             self.delta0,
             self.epsilon,
             self.phi,

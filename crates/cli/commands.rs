@@ -221,7 +221,7 @@ pub fn simulate_cmd(a: &SimulateArgs) -> Result<(), AppError> {
             best * 1e3,
             a.timing_runs
         );
-        if let sailstab_design::any::AnySail::Design(d) = &r.resolved {
+        if let sailstab_sails::any::AnySail::Design(d) = &r.resolved {
             eprintln!("sailstab: design route: {}", d.design().route_description());
         }
     }

@@ -19,12 +19,12 @@ use sailstab_app::simulate::{simulate, Band, Series};
 use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
 use sailstab_app::units::{si_factor, symbol_in, symbols};
-use sailstab_design::any::{AnySail, ParamValues};
 use sailstab_plot::boxes::{BoxColumn, BoxFigure, BoxStat};
 use sailstab_plot::eig::{Branch, EigColumn, EigFigure, Event};
 use sailstab_plot::map::{Boundary, MapFigure, Mark as MapMark};
 use sailstab_plot::series::{Bins, Curve, Panel, PanelsFigure};
 use sailstab_plot::{render, Figure, Frame, ImageFormat, PlotError};
+use sailstab_sails::any::{AnySail, ParamValues};
 use std::collections::BTreeMap;
 use std::path::Path;
 
@@ -358,7 +358,7 @@ pub fn eig_live(a: &PlotEigArgs) -> Result<Vec<EigSource>, AppError> {
             Spacing::Linear
         },
     };
-    let over = sailstab_design::any::canonical_name(&name);
+    let over = sailstab_sails::any::canonical_name(&name);
     let k_given = sail.sets("k").is_some();
     let ratios: Vec<Option<f64>> = match &a.k_ratios {
         Some(_) if k_given => {

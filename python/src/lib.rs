@@ -161,7 +161,7 @@ fn sail(
     if let Some(params) = params {
         for (k, v) in params.iter() {
             let key: String = k.extract()?;
-            let name = sailstab_design::any::canonical_name(&key);
+            let name = sailstab_sails::any::canonical_name(&key);
             let spec = origin.spec();
             if spec.param(&name).is_none() {
                 let why = spec

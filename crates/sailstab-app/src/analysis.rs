@@ -11,13 +11,13 @@
 
 use crate::error::AppError;
 use num_complex::Complex64;
-use sailstab_design::any::AnySail;
 use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Kernel, Root, RootParams, Roots};
 use sailstab_poly::verdict::{
     classify, classify_all_with, Basis as VerdictBasis, Stability, Verdict,
 };
+use sailstab_sails::any::AnySail;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 

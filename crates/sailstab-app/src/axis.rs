@@ -6,9 +6,9 @@
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
-use sailstab_design::any::canonical_name;
 pub use sailstab_model::grid::Spacing;
 use sailstab_model::grid::{spaced, GridError};
+use sailstab_sails::any::canonical_name;
 use serde::{Deserialize, Serialize};
 
 /// A swept parameter: `points` values of `name` from `from` to `to`, ends

@@ -16,11 +16,11 @@ use crate::analysis::{LambdaJson, RootJson};
 use crate::document::Document;
 use crate::error::{numerical, usage, AppError};
 use crate::sail::SailRequest;
-use sailstab_design::any::ParamValues;
 use sailstab_model::error::ModelError;
 use sailstab_model::parametric::KGammaFamily;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Root;
+use sailstab_sails::any::ParamValues;
 use sailstab_trace::coalescence::{
     closest_upper_pair, locate, scan_start, Coalescence, CoalescenceError, CoalescenceParams, Start,
 };

@@ -20,10 +20,10 @@ use crate::document::Document;
 use crate::error::AppError;
 use crate::sail::SailRequest;
 use crate::units::si_factor;
-use sailstab_design::any::{AnySail, CharPolyRoute, ParamValues, SiScales};
 use sailstab_model::equilibrium::Equilibrium;
 use sailstab_model::linearise::{routes_max_rel_diff, Linearisation};
 use sailstab_poly::verdict::{Basis, Stability};
+use sailstab_sails::any::{AnySail, CharPolyRoute, ParamValues, SiScales};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::fmt;
@@ -61,7 +61,7 @@ pub struct SiValue {
 }
 
 /// `eig --dimensional`: the eigenvalues and every parameter with a unit
-/// (its kind, [`sailstab_design::any::UnitKind`]) in SI units; k and Γ also
+/// (its kind, [`sailstab_sails::any::UnitKind`]) in SI units; k and Γ also
 /// on their own.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Dimensional {

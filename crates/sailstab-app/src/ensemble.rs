@@ -14,7 +14,7 @@ use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::simulate::{horizon, IntegratorRequest};
 use crate::work::{too_many, Work, MAX_TRAJECTORIES};
-use sailstab_design::any::canonical_name;
+use sailstab_sails::any::canonical_name;
 use sailstab_sim::ensemble::{
     run_jobs, statistics, EnsembleResult, Group, Plan, Record, Settings, Vary, PAPER_IC,
     PAPER_RANGES,

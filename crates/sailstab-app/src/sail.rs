@@ -3,10 +3,10 @@
 //! front ends.
 
 use crate::error::{usage, AppError};
-use sailstab_design::any::{canonical_name, AnySail, Model, SailSpec};
 use sailstab_design::compiled::Route;
 use sailstab_design::file::Design;
 use sailstab_model::presets::preset;
+use sailstab_sails::any::{canonical_name, AnySail, Model, SailSpec};
 use std::path::Path;
 use std::sync::Arc;
 

@@ -25,7 +25,7 @@ use crate::document::{csv_reader, Document, Format};
 use crate::error::{usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
-use sailstab_design::any::{AnySail, ParamValues, SiScales};
+use sailstab_sails::any::{AnySail, ParamValues, SiScales};
 use sailstab_sim::damping::{DampingTime, Peak};
 use sailstab_sim::dop853::{Dop853Params, Outcome, OutcomeKind};
 use sailstab_sim::ensemble::check_horizon;

@@ -5,10 +5,10 @@ use crate::axis::Axis;
 use crate::error::AppError;
 use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_design::any::{CharPolyRoute, SailSpec};
 use sailstab_model::error::ParamError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{approximate_roots_from, RootParams};
+use sailstab_sails::any::{CharPolyRoute, SailSpec};
 use sailstab_trace::track::{track_parallel, TrackParams, Tracked};
 
 /// Values per piece of a sweep: each piece is tracked on its own, from a

@@ -23,7 +23,7 @@ use crate::sweep::{sweep_points, Failure};
 use crate::units::{si_factor, symbols};
 use crate::work::Work;
 use num_complex::Complex64;
-use sailstab_design::any::{AnySail, ParamValues};
+use sailstab_sails::any::{AnySail, ParamValues};
 use sailstab_trace::track::Tracked;
 use serde::ser::{Serialize, SerializeStruct, Serializer};
 use serde::{Deserialize, Deserializer};

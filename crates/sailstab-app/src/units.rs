@@ -3,9 +3,9 @@
 //! the design file's `symbol` and `unit`), and its SI unit follows from
 //! the kind and Appendix C's nominal sail ([`SiScales::factor`]).
 //!
-//! [`SiScales::factor`]: sailstab_design::any::SiScales::factor
+//! [`SiScales::factor`]: sailstab_sails::any::SiScales::factor
 
-use sailstab_design::any::{AnySail, Model, ParamInfo};
+use sailstab_sails::any::{AnySail, Model, ParamInfo};
 use std::collections::BTreeMap;
 
 /// The factor that turns parameter `name` of `sail` into SI units, and the

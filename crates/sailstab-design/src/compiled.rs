@@ -990,7 +990,7 @@ mod tests {
             let b: [f64; 4] = std::array::from_fn(|_| s.signed());
             let fast = ldl_solve(&m, &b).expect("positive definite");
             let slow = sailstab_model::dalembert::solve(m, b);
-            let cond = crate::sail::condition_number(&m);
+            let cond = crate::conditioning::condition_number(&m);
             let d = scaled_diff(&fast, &slow);
             assert!(d <= 8.0 * cond * f64::EPSILON, "{d} at condition {cond}");
         }
@@ -1090,30 +1090,6 @@ mod tests {
                 check!(1, 2, 3, 4, 5, 6);
             }
             assert!(checked > 25, "{name}: {checked} positive definite states");
-        }
-    }
-
-    /// The design sail on the compiled route and on the reference route:
-    /// the same characteristic polynomial at the equilibrium.
-    #[test]
-    fn both_routes_give_the_same_linearisation() {
-        use crate::sail::DesignSail;
-        for name in SHIPPED {
-            let design = shipped(name);
-            let values = design.defaults();
-            let fast = DesignSail::new(Arc::new(design.clone()), values.clone()).unwrap();
-            let slow =
-                DesignSail::new(Arc::new(design.with_route(Route::Reference)), values).unwrap();
-            let (a, b) = (
-                crate::any::AnySail::Design(fast).linearise().unwrap(),
-                crate::any::AnySail::Design(slow).linearise().unwrap(),
-            );
-            assert!(
-                sailstab_testkit::max_rel_diff(&a.char_poly, &b.char_poly, 1e-12) <= 1e-12,
-                "{name}: {:?} against {:?}",
-                a.char_poly,
-                b.char_poly
-            );
         }
     }
 }

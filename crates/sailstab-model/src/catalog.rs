@@ -2,7 +2,7 @@
 //! the parameters each takes ([`ParamInfo`], with its kind of quantity,
 //! [`UnitKind`]), the SI values of their units ([`SiScales`], Appendix C)
 //! and the one spelling of a parameter's name ([`canonical_name`]).
-//! `sailstab_design::any` builds sails of any kind on it, designs read
+//! `sailstab_sails::any` builds sails of any kind on it, designs read
 //! from files among them.
 
 use crate::error::ParamError;

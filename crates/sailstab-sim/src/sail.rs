@@ -10,10 +10,10 @@ use crate::damping::{analyse, Decay};
 use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
 use crate::envelope::{bands, Band};
-use sailstab_design::any::{AnySail, SailVisitor};
 use sailstab_model::equilibrium::{solve, NewtonParams};
 use sailstab_model::error::ModelError;
 use sailstab_model::sail::Sail;
+use sailstab_sails::any::{AnySail, SailVisitor};
 use std::sync::atomic::{AtomicBool, Ordering};
 use thiserror::Error;
 
@@ -311,7 +311,7 @@ pub fn simulate_until(
 /// [`simulate`] for any [`Sail`]: a built-in model, or a sail the
 /// d'Alembert engine builds from a geometry (`Engine<G>`);
 /// `laser_factor` turns its intercepted power into E_L in its units
-/// ([`sailstab_design::any::SiScales::laser_energy`]).
+/// ([`sailstab_sails::any::SiScales::laser_energy`]).
 pub fn simulate_sail<S: Sail<N>, const N: usize>(
     sail: &S,
     laser_factor: f64,
@@ -618,8 +618,8 @@ fn run<S: Sail<N>, const N: usize>(
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sailstab_design::any::{CharPolyRoute, SailSpec};
     use sailstab_poly::poly::Poly;
+    use sailstab_sails::any::{CharPolyRoute, SailSpec};
 
     /// A small perturbation of the Fig. 4 sail decays at the rate of its
     /// slowest eigenvalue (the linearisation's spectral abscissa): the

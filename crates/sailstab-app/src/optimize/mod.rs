@@ -47,10 +47,10 @@ use crate::sail::SailRequest;
 use crate::work::Work;
 use nelder_mead::{minimize, Ended, Settings};
 use rayon::prelude::*;
-use sailstab_design::any::{canonical_name, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_model::error::ParamError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::verdict::{Basis as VerdictBasis, Stability};
+use sailstab_sails::any::{canonical_name, CharPolyRoute, ParamValues, SailSpec};
 use sailstab_trace::coalescence::{closest_upper_pair, locate, CoalescenceParams, Start};
 use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
@@ -941,7 +941,7 @@ mod tests {
         let (found, _) = event_at(&at, &at.resolve().unwrap().values());
         assert_eq!(found.map(|f| f.0), Some(EventKind::ExceptionalPoint));
         // A sail without damping says what it could not check.
-        let simple = SailSpec::new(sailstab_design::any::Model::Simple);
+        let simple = SailSpec::new(sailstab_sails::any::Model::Simple);
         let (found, unchecked) = event_at(&simple, &simple.resolve().unwrap().values());
         assert_eq!(found, None);
         assert!(unchecked[0].contains("no damping"), "{unchecked:?}");

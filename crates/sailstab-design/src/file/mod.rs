@@ -17,7 +17,7 @@
 use super::compiled::{Compiled, Frames, Route};
 use super::expr::{line_col, Formula, FormulaError};
 use super::table::Table;
-use crate::any::{ParamInfo, UnitKind};
+use sailstab_model::catalog::{ParamInfo, UnitKind};
 use sailstab_model::dalembert::{Geometry, Vec2};
 use sailstab_model::error::{ParamError, StateError};
 use sailstab_model::sail::{c, Scalar};
@@ -45,7 +45,7 @@ mod geometry;
 mod schema;
 mod validation;
 
-pub use geometry::{DesignEngine, DesignGeometry, MAX_Q};
+pub use geometry::{DesignGeometry, MAX_Q};
 
 /// A formula's place in the file.
 #[derive(Debug, Clone, PartialEq)]
@@ -126,9 +126,9 @@ pub struct Design {
     /// The paper's unit system the formulas are written in (`units`:
     /// `mm`, the default, `ma` or `simple`), which gives the SI scales and
     /// the laser energy's factor.
-    pub units: crate::any::Model,
+    pub units: sailstab_model::catalog::Model,
     pub params: Vec<DesignParam>,
-    /// The parameters as [`SailSpec`](crate::any::SailSpec) lists them.
+    /// The parameters as [`SailSpec`](sailstab_model::catalog::ParamInfo) lists them.
     pub param_info: Vec<ParamInfo>,
     /// The file's text (an ensemble's settings carry it, so that its
     /// shards can be merged without the file).
@@ -363,80 +363,6 @@ pub struct TableRead {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use sailstab_model::linearise::linearise;
-    use sailstab_model::mm::MmSail;
-    use sailstab_model::sail::Sail;
-    use sailstab_testkit::max_rel_diff;
-
-    fn shipped(name: &str) -> Arc<Design> {
-        let path = format!("{}/../../data/designs/{name}", env!("CARGO_MANIFEST_DIR"));
-        let text = std::fs::read_to_string(&path).unwrap();
-        Arc::new(Design::parse(&text).unwrap_or_else(|e| panic!("{path}:{e}")))
-    }
-
-    /// data/designs/mm.toml is the MM sail: the same equations of motion at
-    /// random states, the same equilibrium and characteristic polynomial,
-    /// at the defaults and at other parameter points.
-    #[test]
-    fn the_mm_design_is_the_mm_model() {
-        let design = shipped("mm.toml");
-        let mut s = sailstab_testkit::Stream::new(19);
-        for (delta0, epsilon, phi_ratio, k_ratio, gamma) in [
-            (0.0, 0.1, 1.05, 1.1, 0.01),
-            (0.1, 0.1, 1.15, 4.6869, 0.04),
-            (0.3, 0.35, 1.2, 2.0, 0.1),
-        ] {
-            let spec = crate::any::SailSpec::new(crate::any::Model::Mm)
-                .with("delta0", delta0)
-                .and_then(|s| s.with("epsilon", epsilon))
-                .and_then(|s| s.with("phi_ratio", phi_ratio))
-                .and_then(|s| s.with("k_ratio", k_ratio))
-                .and_then(|s| s.with("gamma", gamma))
-                .unwrap();
-            let values = spec.resolve().unwrap().values();
-            let p = sailstab_model::mm::MmParams {
-                delta0,
-                epsilon,
-                phi: values.get("phi").unwrap(),
-                k: values.get("k").unwrap(),
-                gamma,
-            };
-            let hand = MmSail::new(p);
-            // The design's parameters in its file's order (sorted names).
-            let by_name = |n: &str| match n {
-                "delta0" => p.delta0,
-                "epsilon" => p.epsilon,
-                "phi" => p.phi,
-                "k" => p.k,
-                _ => p.gamma,
-            };
-            let vals: Vec<f64> = design.params.iter().map(|q| by_name(&q.name)).collect();
-            let file = DesignEngine(DesignGeometry::<4>::new(design.clone(), vals).unwrap());
-            for _ in 0..50 {
-                let z: [f64; 8] = std::array::from_fn(|_| 0.3 * s.signed());
-                let (a, b) = (file.rhs(&z), hand.rhs(&z));
-                assert!(max_rel_diff(&a, &b, 1e-3) < 1e-12, "{a:?}\n{b:?}");
-                let (w1, w2) = (
-                    file.dissipated_power(&z).unwrap(),
-                    hand.dissipated_power(&z).unwrap(),
-                );
-                assert!((w1 - w2).abs() <= 1e-14 * w2.abs().max(1e-3));
-                let (e1, e2) = (
-                    file.intercepted_power(&z).unwrap(),
-                    hand.intercepted_power(&z).unwrap(),
-                );
-                assert!((e1 - e2).abs() <= 1e-13 * e2.abs());
-            }
-            let (l1, l2) = (linearise(&file).unwrap(), linearise(&hand).unwrap());
-            assert!(max_rel_diff(&l1.equilibrium.state, &l2.equilibrium.state, 1e-3) < 1e-12);
-            assert!(
-                max_rel_diff(&l1.char_poly, &l2.char_poly, 0.0) < 1e-12,
-                "{:?}\n{:?}",
-                l1.char_poly,
-                l2.char_poly
-            );
-        }
-    }
 
     #[test]
     fn errors_name_the_line_and_column() {

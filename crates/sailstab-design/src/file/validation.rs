@@ -434,8 +434,8 @@ impl Design {
             )
         })?;
         let units = match &raw.units {
-            None => crate::any::Model::Mm,
-            Some(u) => crate::any::Model::from_name(u.get_ref()).map_err(|_| {
+            None => sailstab_model::catalog::Model::Mm,
+            Some(u) => sailstab_model::catalog::Model::from_name(u.get_ref()).map_err(|_| {
                 at(
                     u.span().start,
                     format!(
@@ -486,120 +486,5 @@ impl Design {
         let compiled = Compiled::new(&design).map_err(|e| at(0, e.to_string()))?;
         design.compiled.get_or_init(|| Arc::new(compiled));
         Ok(design)
-    }
-}
-
-#[cfg(test)]
-mod mutations {
-    use super::*;
-    use crate::any::SailSpec;
-    use proptest::prelude::*;
-
-    const SHIPPED: [&str; 9] = [
-        "mm.toml",
-        "simple.toml",
-        "ma.toml",
-        "ma-internal.toml",
-        "cross-mass.toml",
-        "pendulum.toml",
-        "mm-table.toml",
-        "grating-table.toml",
-        "grating.toml",
-    ];
-
-    fn text(name: &str) -> String {
-        std::fs::read_to_string(format!(
-            "{}/../../data/designs/{name}",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .unwrap()
-    }
-
-    /// Whatever parses goes the whole way: the sail at its defaults, its
-    /// equilibrium and linearisation, and the equations away from rest;
-    /// every failure is an error, not a panic.
-    fn all_the_way(text: &str) -> Result<(), TestCaseError> {
-        all_the_way_with(text, &shipped_table)
-    }
-
-    /// A shipped table, by the path a design names it with.
-    fn shipped_table(path: &str) -> Result<String, String> {
-        std::fs::read_to_string(format!(
-            "{}/../../data/designs/{path}",
-            env!("CARGO_MANIFEST_DIR")
-        ))
-        .map_err(|e| e.to_string())
-    }
-
-    fn all_the_way_with(text: &str, tables: TableSource) -> Result<(), TestCaseError> {
-        match Design::parse_with(text, tables) {
-            Err(e) => prop_assert!(e.line >= 1 && e.column >= 1),
-            Ok(d) => {
-                if let Ok(sail) = SailSpec::design(Arc::new(d)).resolve() {
-                    let _ = sail.linearise();
-                    let _ = sail.rhs(&vec![0.01; sail.dim()]);
-                    let _ = sail.dissipated_power(&vec![0.01; sail.dim()]);
-                }
-            }
-        }
-        Ok(())
-    }
-
-    proptest! {
-        #![proptest_config(ProptestConfig::with_cases(200))]
-
-        /// Random edits of a shipped file (a character replaced, deleted or
-        /// inserted, several times) never panic: the file is refused with a
-        /// position, or it parses and the sail built from it answers or
-        /// fails with an error.
-        #[test]
-        fn mutated_files_never_panic(
-            file in 0usize..SHIPPED.len(),
-            edits in proptest::collection::vec((any::<u16>(), 0u8..3, "[-+*/^()=\\[\\]{}\",.a-z0-9 \n]"), 1..6)
-        ) {
-            let mut text: Vec<char> = text(SHIPPED[file]).chars().collect();
-            for (at, kind, ch) in edits {
-                let i = at as usize % text.len().max(1);
-                let c = ch.chars().next().unwrap_or(' ');
-                match kind {
-                    0 => text[i] = c,
-                    1 => { text.remove(i); }
-                    _ => text.insert(i, c),
-                }
-            }
-            all_the_way(&text.into_iter().collect::<String>())?;
-        }
-
-        /// Random edits of a shipped response table never panic: the
-        /// design is refused with a position, or it answers or fails with
-        /// an error.
-        #[test]
-        fn mutated_tables_never_panic(
-            which in 0usize..2,
-            edits in proptest::collection::vec((any::<u16>(), 0u8..3, "[-+.,e0-9 \n#a-z]"), 1..6)
-        ) {
-            let (design, table) = [
-                ("mm-table.toml", "tables/mm-ideal.csv"),
-                ("grating-table.toml", "tables/grating.csv"),
-            ][which];
-            let mut csv: Vec<char> = shipped_table(table).unwrap().chars().collect();
-            for (at, kind, ch) in edits {
-                let i = at as usize % csv.len().max(1);
-                let c = ch.chars().next().unwrap_or(' ');
-                match kind {
-                    0 => csv[i] = c,
-                    1 => { csv.remove(i); }
-                    _ => csv.insert(i, c),
-                }
-            }
-            let csv: String = csv.into_iter().collect();
-            all_the_way_with(&text(design), &|_| Ok(csv.clone()))?;
-        }
-
-        /// Random bytes never panic.
-        #[test]
-        fn random_bytes_never_panic(bytes in proptest::collection::vec(any::<u8>(), 0..400)) {
-            all_the_way(&String::from_utf8_lossy(&bytes))?;
-        }
     }
 }

@@ -8,17 +8,12 @@
 //! validity conditions met and the mass matrix non-singular
 //! ([`DesignSail::new`]).
 
-use super::file::{Design, DesignEngine, DesignGeometry};
-use nalgebra::{DMatrix, SymmetricEigen};
-use sailstab_model::dalembert::{mass_matrix, Geometry};
+use sailstab_design::conditioning::{condition_number, MAX_MASS_CONDITION};
+use sailstab_design::file::{Design, DesignGeometry, TableRead};
+use sailstab_model::dalembert::Geometry;
 use sailstab_model::error::ParamError;
 use sailstab_model::sail::Sail;
 use std::sync::Arc;
-
-/// The largest condition number of the mass matrix at the start that a
-/// design may have: beyond it, q̈ loses all digits (a coordinate that
-/// moves no mass there, or two that move the same).
-pub const MAX_MASS_CONDITION: f64 = 1e12;
 
 /// A design at one parameter point, by its number of coordinates.
 #[derive(Debug, Clone, PartialEq)]
@@ -37,14 +32,14 @@ pub enum DesignSail {
 macro_rules! each_design {
     ($sail:expr, $s:ident => $body:expr) => {
         match $sail {
-            $crate::sail::DesignSail::Q1($s) => $body,
-            $crate::sail::DesignSail::Q2($s) => $body,
-            $crate::sail::DesignSail::Q3($s) => $body,
-            $crate::sail::DesignSail::Q4($s) => $body,
-            $crate::sail::DesignSail::Q5($s) => $body,
-            $crate::sail::DesignSail::Q6($s) => $body,
-            $crate::sail::DesignSail::Q7($s) => $body,
-            $crate::sail::DesignSail::Q8($s) => $body,
+            $crate::design::DesignSail::Q1($s) => $body,
+            $crate::design::DesignSail::Q2($s) => $body,
+            $crate::design::DesignSail::Q3($s) => $body,
+            $crate::design::DesignSail::Q4($s) => $body,
+            $crate::design::DesignSail::Q5($s) => $body,
+            $crate::design::DesignSail::Q6($s) => $body,
+            $crate::design::DesignSail::Q7($s) => $body,
+            $crate::design::DesignSail::Q8($s) => $body,
         }
     };
 }
@@ -124,7 +119,7 @@ impl DesignSail {
 
     /// Where each mirror with a response table reads it at the
     /// coordinates `q` (as many as the design has; missing ones are 0).
-    pub fn table_reads(&self, q: &[f64]) -> Vec<super::file::TableRead> {
+    pub fn table_reads(&self, q: &[f64]) -> Vec<TableRead> {
         each_design!(self, s => {
             let q = std::array::from_fn(|k| q.get(k).copied().unwrap_or(0.0));
             s.0.table_reads(&q)
@@ -187,10 +182,7 @@ impl DesignSail {
     }
 }
 
-fn point_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(
-    g: &G,
-    q: &[f64; Q],
-) -> PointReport {
+fn point_report<const Q: usize>(g: &DesignGeometry<Q>, q: &[f64; Q]) -> PointReport {
     let m = g.mass_at(q);
     let mass_condition = condition_number(&m);
     PointReport {
@@ -201,146 +193,69 @@ fn point_report<G: Geometry<Q> + ConditionSource<Q>, const Q: usize>(
     }
 }
 
-/// The condition number of a symmetric matrix (largest over smallest
-/// eigenvalue; infinite if it is not positive definite, NaN if an entry is
-/// NaN).
-pub fn condition_number<const Q: usize>(m: &[[f64; Q]; Q]) -> f64 {
-    if m.iter().flatten().any(|v| v.is_nan()) {
-        return f64::NAN;
-    }
-    let eig = SymmetricEigen::new(DMatrix::from_fn(Q, Q, |r, c| m[r][c]));
-    let (lo, hi) = eig
-        .eigenvalues
-        .iter()
-        .fold((f64::INFINITY, 0.0f64), |(lo, hi), &l| {
-            (lo.min(l), hi.max(l.abs()))
-        });
-    if lo > 0.0 {
-        hi / lo
-    } else {
-        f64::INFINITY
-    }
-}
+/// A design's geometry as a sail: the d'Alembert engine
+/// ([`sailstab_model::dalembert::Engine`]) for a design, a type of this
+/// crate's own, so that it may implement the model crate's
+/// [`sailstab_model::sail::Sail`].
+#[derive(Debug, Clone, PartialEq)]
+pub struct DesignEngine<const Q: usize>(pub DesignGeometry<Q>);
 
-/// Whether [`condition_number`]`(m) <= max`, cheaply where it is clearly
-/// so: a Cholesky factor proves M positive definite, and
-/// ‖M‖∞‖M⁻¹‖∞ bounds its condition number from above (for a symmetric
-/// matrix the 2-norm is at most the ∞-norm); a bound within half of `max`
-/// answers, anything else goes to the eigenvalues. The same answer as
-/// `condition_number(m) <= max`, without the eigen decomposition's heap
-/// at every parameter point of a sweep.
-#[allow(clippy::needless_range_loop)] // textbook Cholesky, by index
-pub fn condition_at_most<const Q: usize>(m: &[[f64; Q]; Q], max: f64) -> bool {
-    let exact = || condition_number(m) <= max;
-    if m.iter().flatten().any(|v| !v.is_finite()) {
-        return exact();
-    }
-    // M = L Lᵀ.
-    let mut l = [[0.0; Q]; Q];
-    for j in 0..Q {
-        let d = m[j][j] - (0..j).map(|k| l[j][k] * l[j][k]).sum::<f64>();
-        if d.is_nan() || d <= 0.0 {
-            return exact();
-        }
-        l[j][j] = d.sqrt();
-        for i in j + 1..Q {
-            l[i][j] = (m[i][j] - (0..j).map(|k| l[i][k] * l[j][k]).sum::<f64>()) / l[j][j];
-        }
-    }
-    // M⁻¹'s columns, by forward and back substitution.
-    let mut inv_norm = 0.0f64;
-    let mut row_sums = [0.0; Q];
-    for c in 0..Q {
-        let mut y = [0.0; Q];
-        for i in 0..Q {
-            let e = if i == c { 1.0 } else { 0.0 };
-            y[i] = (e - (0..i).map(|k| l[i][k] * y[k]).sum::<f64>()) / l[i][i];
-        }
-        let mut x = [0.0; Q];
-        for i in (0..Q).rev() {
-            x[i] = (y[i] - (i + 1..Q).map(|k| l[k][i] * x[k]).sum::<f64>()) / l[i][i];
-        }
-        for i in 0..Q {
-            row_sums[i] += x[i].abs();
-        }
-    }
-    for v in row_sums {
-        inv_norm = inv_norm.max(v);
-    }
-    let norm = m
-        .iter()
-        .map(|r| r.iter().map(|v| v.abs()).sum::<f64>())
-        .fold(0.0, f64::max);
-    let bound = norm * inv_norm;
-    if bound.is_finite() && bound <= 0.5 * max {
-        true
-    } else {
-        exact()
-    }
-}
+/// `DesignEngine<Q>` as a [`sailstab_model::sail::Sail`] of 2Q states
+/// (the engine's equations; the state names and the beam coordinate the
+/// design's; the Jacobian at rest by the fast path).
+macro_rules! design_sail {
+    ($($q:literal => $n:literal),*) => {$(
+        sailstab_model::engine_sail!(
+            for DesignEngine<$q>, $q, $n, "design",
+            |sail| std::array::from_fn(|i| sail.0.design.state_names[i].as_str()),
+            {
+                fn cyclic(&self) -> usize {
+                    self.0.design.y
+                }
 
-/// The mass matrix and the validity conditions' values, for
-/// [`point_report`].
-trait ConditionSource<const Q: usize> {
-    fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)>;
-    fn mass_at(&self, q: &[f64; Q]) -> [[f64; Q]; Q];
-}
+                /// On the compiled route, one program run for q̈ and both
+                /// powers.
+                fn rhs_and_powers(&self, z: &[f64; $n]) -> ([f64; $n], Option<f64>, Option<f64>) {
+                    let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                    let v: [f64; $q] = std::array::from_fn(|i| z[$q + i]);
+                    let (a, dissipated, intercepted) = match self.0.compiled_frames() {
+                        Some((compiled, frames)) => compiled.accelerations_and_powers(frames, &q, &v),
+                        None => (
+                            sailstab_model::dalembert::accelerations(&self.0, &q, &v),
+                            Geometry::dissipated_power(&self.0, &q, &v),
+                            Geometry::intercepted_power(&self.0, &q),
+                        ),
+                    };
+                    (std::array::from_fn(|i| if i < $q { v[i] } else { a[i - $q] }), dissipated, intercepted)
+                }
 
-impl<const Q: usize> ConditionSource<Q> for DesignGeometry<Q> {
-    fn mass_at(&self, q: &[f64; Q]) -> [[f64; Q]; Q] {
-        match self.compiled_frames() {
-            Some((compiled, frames)) => compiled.mass_matrix(frames, q),
-            None => mass_matrix(self, q),
-        }
-    }
-
-    fn named_conditions(&self, q: &[f64; Q]) -> Vec<(String, f64)> {
-        self.design
-            .condition_names()
-            .into_iter()
-            .map(String::from)
-            .zip(self.conditions(q))
-            .collect()
-    }
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use sailstab_testkit::Stream;
-
-    /// The cheap test answers as the eigenvalues do: random symmetric
-    /// matrices well and badly conditioned, indefinite, singular and NaN,
-    /// against limits around their condition numbers.
-    #[test]
-    fn the_cheap_condition_test_answers_as_the_eigenvalues_do() {
-        let mut s = Stream::new(5);
-        let mut cheap = 0usize;
-        for k in 0..2000 {
-            // A Aᵀ + shift I: positive definite for shift > 0, the shift
-            // setting the condition; some indefinite (shift < 0).
-            let a: [[f64; 4]; 4] = std::array::from_fn(|_| std::array::from_fn(|_| s.signed()));
-            let shift =
-                10f64.powf(-8.0 * (k % 9) as f64 / 8.0) * if k % 7 == 0 { -1.0 } else { 1.0 };
-            let mut m: [[f64; 4]; 4] = std::array::from_fn(|i| {
-                std::array::from_fn(|j| (0..4).map(|t| a[i][t] * a[j][t]).sum::<f64>())
-            });
-            for (i, row) in m.iter_mut().enumerate() {
-                row[i] += shift;
+                /// At rest (every velocity zero, as at every Newton iterate
+                /// of the equilibrium) by
+                /// [`sailstab_model::dalembert::rest_derivatives`]; elsewhere the AD
+                /// Jacobian of the equations.
+                fn jacobian(&self, z: &[f64; $n]) -> ([f64; $n], [[f64; $n]; $n]) {
+                    if z[$q..].iter().any(|v| *v != 0.0) {
+                        return sailstab_model::jacobian::jacobian(self, z);
+                    }
+                    let q: [f64; $q] = std::array::from_fn(|i| z[i]);
+                    let (a, da_dq, da_dv) = match self.0.compiled_frames() {
+                        Some((compiled, frames)) => compiled.rest(frames, &q),
+                        None => sailstab_model::dalembert::rest_derivatives(&self.0, &q),
+                    };
+                    let f = std::array::from_fn(|i| if i < $q { 0.0 } else { a[i - $q] });
+                    let j = std::array::from_fn(|r| {
+                        std::array::from_fn(|c| match (r < $q, c < $q) {
+                            (true, true) => 0.0,
+                            (true, false) => f64::from(u8::from(c - $q == r)),
+                            (false, true) => da_dq[r - $q][c],
+                            (false, false) => da_dv[r - $q][c - $q],
+                        })
+                    });
+                    (f, j)
+                }
             }
-            let c = condition_number(&m);
-            for max in [1e2, 1e4, 1e6, 1e9, 1e12] {
-                let fast = condition_at_most(&m, max);
-                assert_eq!(fast, c <= max, "{m:?}: condition {c}, limit {max}");
-                cheap += usize::from(fast);
-            }
-        }
-        assert!(
-            cheap > 1000,
-            "too few within their limits to test the bound: {cheap}"
         );
-        let singular = [[1.0, 1.0], [1.0, 1.0]];
-        assert!(!condition_at_most(&singular, 1e12));
-        assert!(!condition_at_most(&[[f64::NAN, 0.0], [0.0, 1.0]], 1e12));
-    }
+    )*};
 }
+
+design_sail!(1 => 2, 2 => 4, 3 => 6, 4 => 8, 5 => 10, 6 => 12, 7 => 14, 8 => 16);
