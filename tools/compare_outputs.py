@@ -2,7 +2,8 @@
 """Holds a new `sailstab` binary to an old one's output.
 
 Runs a fixed list of commands (every command and example of the README,
-`roots` on the three benchmark sets of benches/numpy_ratio.py, `check`)
+`roots` on the three benchmark sets of benches/numpy_ratio.py, `check`,
+and every shipped design in `design check`, `eig`, `table` and `simulate`)
 with both binaries and requires that every key and value of the old
 JSON output is present and equal in the new one (new keys are allowed);
 CSV outputs must keep every old column with equal cells. Exit status 0
@@ -34,6 +35,8 @@ FIG3A_GAMMA = ["--preset", "fig3a", "--over", "gamma", "--from", "1e-4", "--to",
 FIG3B_TRACE = ["--preset", "fig3b", "--over", "gamma", "--from", "1e-4", "--to", "1", "--points", "300", "--log"]
 MAP = ["--x", "phi-ratio", "--x-from", "0.9", "--x-to", "1.3", "--y", "k-ratio", "--y-from", "0.5",
        "--y-to", "5", "--x-points", "21", "--y-points", "17"]
+
+DESIGNS = sorted(f for f in os.listdir(os.path.join(ROOT, "data", "designs")) if f.endswith(".toml"))
 
 COMMANDS = [
     # eig: the README's main job, every preset, every model.
@@ -73,6 +76,18 @@ COMMANDS = [
                     "--y-from", "0", "--y-to", "0.3", "--x-points", "7", "--y-points", "5", "--json"], None),
     # check
     ("check", ["check", "--json"], None),
+    # designs: every shipped file checked, linearised, swept and integrated
+    # (the machine code's and the interpreter's results alike).
+    *[(f"design check {d}", ["design", "check", f"data/designs/{d}", "--format", "json"], None)
+      for d in DESIGNS],
+    *[(f"eig design {d}", ["eig", "--design", f"data/designs/{d}", "--json"], None) for d in DESIGNS],
+    ("table design pendulum", ["table", "--design", "data/designs/pendulum.toml", "--over", "ell",
+                               "--from", "-0.5", "--to", "0.5", "--points", "41", "--json"], None),
+    ("table design grating-table", ["table", "--design", "data/designs/grating-table.toml", "--over", "gamma",
+                                    "--from", "0.001", "--to", "0.1", "--points", "30", "--json"], None),
+    *[(f"simulate design {d}", ["simulate", "--design", f"data/designs/{d}", "--init", "x=0.05",
+                                "--t-end", "200", "--format", "json"], None)
+      for d in ["mm.toml", "pendulum.toml", "grating-table.toml", "ma-internal.toml"]],
 ]
 
 
