@@ -345,11 +345,20 @@ fn a_set_value_is_quoted_as_typed() {
         ),
         (
             &["eig", "--set", "gamma=0.1", "--set", "gamma=0.2"],
-            "--set gamma=0.2 is given twice",
+            "--set gamma=0.2 is given twice (first as --set gamma=0.1)",
         ),
         (
             &["eig", "--phi", "0.8", "--set", "phi_ratio=1.1"],
             "--set phi_ratio=1.1 conflicts with --phi",
+        ),
+        // Once by --set and once by its flag: a conflict, not "twice".
+        (
+            &["eig", "--set", "gamma=0.02", "--gamma", "0.03"],
+            "--set gamma=0.02 conflicts with --gamma 0.03: both set gamma",
+        ),
+        (
+            &["eig", "--set", "k-ratio=2", "--k-ratio", "3"],
+            "--set k_ratio=2 conflicts with --k-ratio 3",
         ),
         (
             &[
@@ -504,4 +513,65 @@ fn a_start_outside_the_valid_region_a_missing_shard_and_sample_counts() {
         r.assert_refused(2, &["simulate --samples", n]);
         assert!(r.stderr.contains("must be at least 2"), "{n}: {}", r.stderr);
     }
+}
+
+/// A command that needs one of its own says which (`sailstab plot`: its
+/// kinds), as the top level does.
+#[test]
+fn a_missing_command_lists_the_choices() {
+    for (args, says) in [
+        (&[][..], "no command given; try 'sailstab --help'"),
+        (
+            &["plot"],
+            "plot needs one of: eig, map, time, heat, ensemble; try 'sailstab plot --help'",
+        ),
+        (
+            &["locate"],
+            "locate needs one of: ep, ep-curve, coalescence",
+        ),
+        (&["design"], "design needs one of: check"),
+    ] {
+        let r = sailstab(args);
+        r.assert_refused(2, args);
+        assert!(r.stderr.contains(says), "{args:?}: {}", r.stderr);
+    }
+}
+
+/// One point of a range would drop its other end: refused, naming the
+/// flags; one point at a single value still works.
+#[test]
+fn one_point_of_a_range_is_refused() {
+    let args = [
+        "table",
+        "--x",
+        "gamma",
+        "--x-from",
+        "0",
+        "--x-to",
+        "1",
+        "--x-points",
+        "1",
+    ];
+    let r = sailstab(&args);
+    r.assert_refused(2, &args);
+    assert!(
+        r.stderr
+            .contains("--x-points 1 is one point, but --x-from 0 --x-to 1 is a range"),
+        "{}",
+        r.stderr
+    );
+    let one = [
+        "table",
+        "--x",
+        "gamma",
+        "--x-from",
+        "0.5",
+        "--x-to",
+        "0.5",
+        "--x-points",
+        "1",
+    ];
+    let r = sailstab(&one);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert_eq!(r.stdout.lines().count(), 2, "{}", r.stdout);
 }

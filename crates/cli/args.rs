@@ -347,6 +347,9 @@ impl SailArgs {
     /// value given by `--set` quotes it as typed (`--set muu=0.1`), not as
     /// a flag that was never given.
     pub fn request(&self) -> Result<SailRequest, AppError> {
+        if let Some(e) = self.repeated() {
+            return Err(e);
+        }
         SailRequest::new(
             self.model.as_deref(),
             self.preset.as_deref(),
@@ -363,6 +366,41 @@ impl SailArgs {
                 .collect();
             r.typed_as(typed)
         })
+    }
+
+    /// A parameter given twice, named as the user gave it: by `--set` and
+    /// by its own flag, or by two `--set`.
+    fn repeated(&self) -> Option<AppError> {
+        let named: Vec<(&str, f64)> = sailstab_sails::any::given_values([
+            self.delta0,
+            self.epsilon,
+            self.phi,
+            self.phi_ratio,
+            self.k,
+            self.k_ratio,
+            self.gamma,
+            self.alpha0,
+        ])
+        .collect();
+        for (i, (n, v)) in self.set.iter().enumerate() {
+            let name = canonical_name(n.trim());
+            if let Some((f, w)) = named.iter().find(|(f, _)| *f == name) {
+                return Some(AppError::Usage(format!(
+                    "--set {n}={v} conflicts with --{} {w}: both set {name}; give one",
+                    flag(f)
+                )));
+            }
+            let before = &self.set[..i];
+            if let Some((m, w)) = before
+                .iter()
+                .find(|(m, _)| canonical_name(m.trim()) == name)
+            {
+                return Some(AppError::Usage(format!(
+                    "--set {n}={v} is given twice (first as --set {m}={w}): give it once"
+                )));
+            }
+        }
+        None
     }
 
     fn as_typed(&self, e: AppError) -> AppError {

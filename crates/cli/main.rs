@@ -5,7 +5,7 @@
 //! `sailstab: `; a closed stdout pipe is success.
 
 use clap::error::ErrorKind;
-use clap::Parser;
+use clap::{CommandFactory, Parser};
 use sailstab_app::error::AppError;
 use sailstab_cli::args::{Cli, Command, DesignCommand};
 use sailstab_cli::commands::{
@@ -23,9 +23,7 @@ fn main() -> ExitCode {
             return ExitCode::SUCCESS;
         }
         Err(e) if e.kind() == ErrorKind::DisplayHelpOnMissingArgumentOrSubcommand => {
-            return fail(&AppError::Usage(
-                "no command given; try 'sailstab --help'".into(),
-            ));
+            return fail(&AppError::Usage(missing_command(std::env::args())));
         }
         Err(e) => return fail(&AppError::Usage(first_line(&e.to_string()))),
     };
@@ -98,6 +96,37 @@ fn plain_negative_numbers(
 /// clap's message on one line, without its `error: ` prefix: the first line,
 /// and when it ends in a colon (a list follows, e.g. of missing arguments)
 /// the listed items up to the usage line.
+/// What to say when a command is missing: the top level's, or a
+/// command's own (`sailstab plot`: its kinds), by the words given.
+fn missing_command(args: impl Iterator<Item = String>) -> String {
+    let mut command = Cli::command();
+    let mut path = vec!["sailstab".to_string()];
+    for word in args.skip(1).filter(|a| !a.starts_with('-')) {
+        match command.find_subcommand(&word) {
+            Some(sub) => {
+                let sub = sub.clone();
+                path.push(word);
+                command = sub;
+            }
+            None => break,
+        }
+    }
+    if path.len() == 1 {
+        return "no command given; try 'sailstab --help'".into();
+    }
+    let kinds: Vec<&str> = command
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .filter(|n| *n != "help")
+        .collect();
+    format!(
+        "{} needs one of: {}; try '{} --help'",
+        path[1..].join(" "),
+        kinds.join(", "),
+        path.join(" ")
+    )
+}
+
 fn first_line(s: &str) -> String {
     let mut lines = s.lines().map(str::trim).filter(|l| !l.is_empty());
     let first = lines

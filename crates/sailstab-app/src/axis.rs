@@ -79,7 +79,9 @@ impl AxisRequest {
 }
 
 /// [`spaced`] with its errors in the flags' words (`p` their prefix); at
-/// most [`MAX_POINTS`] points, checked before anything is allocated.
+/// most [`MAX_POINTS`] points, checked before anything is allocated; one
+/// point only where both ends are the same (one point of a range would
+/// drop its other end).
 pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>, AppError> {
     if n > MAX_POINTS {
         return Err(too_many(
@@ -88,6 +90,13 @@ pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<V
             MAX_POINTS,
             200,
         ));
+    }
+    // One point of a range would silently drop its other end.
+    if n == 1 && from != to && from.is_finite() && to.is_finite() {
+        return Err(usage(format!(
+            "--{p}-points 1 is one point, but --{p}-from {from} --{p}-to {to} is a range: \
+             give 2 points or more, or the same value to both"
+        )));
     }
     spaced(from, to, n, spacing).map_err(|e| {
         usage(match e {
