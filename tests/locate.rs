@@ -124,6 +124,24 @@ fn coalescence_is_the_same_point_from_different_starts() {
     assert!(rel_diff(x, y, 0.0) < 1e-12, "Re λ: {x} vs {y}");
 }
 
+/// The document's parameters are the located point's (k and Γ the located
+/// values, the rest the preset's), which `eig` at those parameters holds:
+/// the start is reported apart, under `start`.
+#[test]
+fn coalescence_params_are_the_located_points() {
+    for (preset, near) in [("fig3b", "4.69"), ("fig3c", "33.7")] {
+        let doc = coalescence(preset, near, &[]);
+        let p = &doc["params"];
+        assert_eq!(p["k"], doc["k"], "{doc}");
+        assert_eq!(p["gamma"], doc["gamma"], "{doc}");
+        assert_ne!(p["gamma"], doc["start"]["gamma"], "{doc}");
+        let eig = sailstab(&["eig", "--preset", preset, "--json"]).json();
+        for key in ["delta0", "epsilon", "phi", "k_min", "phi_min"] {
+            assert_eq!(p[key], eig["params"][key], "{key}: {doc}");
+        }
+    }
+}
+
 #[test]
 fn coalescence_is_a_double_root_for_eig_too() {
     // Independent of the Newton code: `eig` at the located (k, Γ) reports two

@@ -188,6 +188,8 @@ pub struct CoalescenceDocument {
     pub k_ratio: Option<f64>,
     pub lambda: LambdaJson,
     pub model: String,
+    /// The sail's parameters at the located point (`k` and `gamma` the
+    /// located values; the start's are in `start`).
     pub params: ParamValues,
     pub residual: f64,
     pub start: StartJson,
@@ -227,6 +229,13 @@ pub fn coalescence(r: &CoalescenceRequest) -> Result<CoalescenceDocument, AppErr
     let s = start(f, r.near_gamma, start_k(r.near_k, sail.name(), k_min)?)?;
     let c = locate(|k, g| f.jet(k, g), s, &CoalescenceParams::default()).map_err(newton_error)?;
     let cluster = cluster_at(f, &c)?;
+    // The parameters at the located point, not at the start.
+    let mut params = sail.values();
+    for (name, value) in [("k", c.k), ("gamma", c.gamma)] {
+        if let Some(v) = params.0.get_mut(name) {
+            *v = Some(value);
+        }
+    }
     let confirmed =
         cluster.multiplicity == 2 && (cluster.value() - c.lambda).norm() <= cluster.radius;
     Ok(CoalescenceDocument {
@@ -238,7 +247,7 @@ pub fn coalescence(r: &CoalescenceRequest) -> Result<CoalescenceDocument, AppErr
         k_ratio: k_min.map(|m| c.k / m),
         lambda: c.lambda.into(),
         model: sail.name().to_string(),
-        params: sail.values(),
+        params,
         residual: c.residual,
         start: StartJson {
             gamma: s.gamma,
