@@ -3,7 +3,7 @@
 //! file, and ensembles that give the same bytes sharded, merged, killed and
 //! resumed.
 
-use crate::util::sailstab;
+use crate::util::{sailstab, sailstab_env};
 use sailstab_testkit::rel_diff;
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -535,14 +535,17 @@ fn progress(line: &str) -> Option<(u64, u64, f64)> {
 }
 
 /// Where stderr is not a terminal (a batch job's log), long work prints a
-/// plain line at every tenth: done/total, the rate, the ETA. A resumed
-/// ensemble counts on from the journal's trajectories (its rate from this
-/// run's alone: the unit test of `Lines` in crates/cli/output.rs).
+/// plain line at every tenth: done/total, the rate, the ETA, once it has
+/// run a second (`SAILSTAB_PROGRESS_AFTER=0` shows a quick run's). A
+/// resumed ensemble counts on from the journal's trajectories (its rate
+/// from this run's alone: the unit test of `Lines` in
+/// crates/cli/output.rs). `--quiet` (`-q`) and `SAILSTAB_QUIET=1` silence
+/// it.
 #[test]
 fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
     let dir = scratch("progress");
     let out = dir.join("t.csv");
-    let r = sailstab(&[
+    let args = [
         "table",
         "--preset",
         "fig3a",
@@ -557,7 +560,13 @@ fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
         "20000",
         "--output",
         out.to_str().unwrap(),
-    ]);
+    ];
+    let now = [("SAILSTAB_PROGRESS_AFTER", "0")];
+    // A quick run (some 20 ms) shows nothing.
+    let r = sailstab(&args);
+    assert_eq!(r.status, 0, "{}", r.stderr);
+    assert_eq!(r.stderr, "", "a quick run's progress");
+    let r = sailstab_env(&args, &now);
     assert_eq!(r.status, 0, "{}", r.stderr);
     let lines: Vec<(u64, u64, f64)> = r.stderr.lines().filter_map(progress).collect();
     assert!((5..=12).contains(&lines.len()), "{}", r.stderr);
@@ -568,11 +577,29 @@ fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
         "{}",
         r.stderr
     );
+    // Silenced by the flag (before or after the command) or the variable.
+    let mut quiet = args.to_vec();
+    quiet.push("--quiet");
+    let mut short = vec!["-q"];
+    short.extend_from_slice(&args);
+    for (a, env) in [
+        (&quiet[..], &now[..]),
+        (&short[..], &now[..]),
+        (
+            &args[..],
+            &[("SAILSTAB_PROGRESS_AFTER", "0"), ("SAILSTAB_QUIET", "1")][..],
+        ),
+    ] {
+        let r = sailstab_env(a, env);
+        assert_eq!(r.status, 0, "{}", r.stderr);
+        assert_eq!(r.stderr, "", "{a:?} {env:?}");
+    }
     // An ensemble killed and resumed: its first line's rate is this run's.
     let journal = dir.join("j.jsonl");
     let j = journal.to_str().unwrap().to_string();
     let mut child = Command::new(env!("CARGO_BIN_EXE_sailstab"))
         .args(small(&["--json", "--trajectories", &j]))
+        .env("SAILSTAB_PROGRESS_AFTER", "0")
         .stdout(Stdio::null())
         .stderr(Stdio::null())
         .spawn()
@@ -582,7 +609,9 @@ fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
     let _ = child.wait();
     let before = std::fs::read_to_string(&journal).unwrap_or_default();
     let done = before.lines().count().saturating_sub(1) as u64;
-    let resumed = run(&small(&["--json", "--trajectories", &j, "--resume"]));
+    let resumed_args = small(&["--json", "--trajectories", &j, "--resume"]);
+    let a: Vec<&str> = resumed_args.iter().map(String::as_str).collect();
+    let resumed = sailstab_env(&a, &now);
     assert_eq!(resumed.status, 0, "{}", resumed.stderr);
     let lines: Vec<(u64, u64, f64)> = resumed.stderr.lines().filter_map(progress).collect();
     assert!(!lines.is_empty(), "{}", resumed.stderr);

@@ -26,6 +26,24 @@ pub fn sailstab(args: &[&str]) -> Run {
     }
 }
 
+/// Runs `sailstab` with `args` and the environment variables `env`.
+pub fn sailstab_env(args: &[&str], env: &[(&str, &str)]) -> Run {
+    let Output {
+        status,
+        stdout,
+        stderr,
+    } = Command::new(env!("CARGO_BIN_EXE_sailstab"))
+        .args(args)
+        .envs(env.iter().copied())
+        .output()
+        .expect("the sailstab binary runs");
+    Run {
+        status: status.code().unwrap_or(-1),
+        stdout: String::from_utf8_lossy(&stdout).into_owned(),
+        stderr: String::from_utf8_lossy(&stderr).into_owned(),
+    }
+}
+
 /// Runs `sailstab` with `args` and `input` on standard input.
 pub fn sailstab_stdin(args: &[&str], input: &str) -> Run {
     use std::io::Write;

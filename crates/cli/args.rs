@@ -142,6 +142,9 @@ fn shard(s: &str) -> Result<(usize, usize), String> {
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// No progress on stderr (as SAILSTAB_QUIET=1 does)
+    #[arg(long, short = 'q', global = true)]
+    pub quiet: bool,
 }
 
 #[derive(Debug, Subcommand)]

@@ -27,6 +27,9 @@ fn main() -> ExitCode {
         }
         Err(e) => return fail(&AppError::Usage(first_line(&e.to_string()))),
     };
+    if cli.quiet {
+        sailstab_cli::output::quiet();
+    }
     match run(&cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => fail(&e),

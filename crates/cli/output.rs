@@ -17,7 +17,7 @@
 //! once begun, to stdout or to a file, is exit status 1.
 
 use clap::{Args, ValueEnum};
-use indicatif::{ProgressBar, ProgressStyle};
+use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use sailstab_app::document::{Document, Format};
 use sailstab_app::error::AppError;
 use sailstab_app::work::Progress;
@@ -306,16 +306,52 @@ fn written(path: &Path, e: io::Error) -> AppError {
 /// The progress of long work on stderr ([`Progress`]: the application
 /// layer says what is long): a bar where stderr is a terminal; elsewhere
 /// (a batch job's log) a plain line at every tenth of the work and at
-/// least every [`LINE_EVERY`]. Rates and ETAs count this run's steps only
-/// (a resumed run's earlier ones are where it starts).
+/// least every [`LINE_EVERY`]. Nothing shows before the work has run
+/// [`SHOW_AFTER`] (`SAILSTAB_PROGRESS_AFTER` seconds, where set), so a
+/// quick run prints nothing; nothing at all with `--quiet` ([`quiet`]) or
+/// `SAILSTAB_QUIET` set to anything but 0. Rates and ETAs count this run's
+/// steps only (a resumed run's earlier ones are where it starts).
 #[derive(Default)]
 pub struct Bar(Mutex<Option<Shown>>);
 
 /// How often a plain progress line is printed at the least.
 pub const LINE_EVERY: std::time::Duration = std::time::Duration::from_secs(30);
 
+/// How long work runs before its progress shows.
+pub const SHOW_AFTER: std::time::Duration = std::time::Duration::from_secs(1);
+
+static QUIET: std::sync::atomic::AtomicBool = std::sync::atomic::AtomicBool::new(false);
+
+/// No progress from here on (`--quiet`).
+pub fn quiet() {
+    QUIET.store(true, std::sync::atomic::Ordering::Relaxed);
+}
+
+/// Whether progress is silenced: `--quiet`, or `SAILSTAB_QUIET` set to
+/// anything but 0.
+fn is_quiet() -> bool {
+    QUIET.load(std::sync::atomic::Ordering::Relaxed)
+        || std::env::var_os("SAILSTAB_QUIET").is_some_and(|v| v != "0")
+}
+
+/// How long work runs before its progress shows: [`SHOW_AFTER`], or
+/// `SAILSTAB_PROGRESS_AFTER` seconds where that is a number ≥ 0.
+fn show_after() -> std::time::Duration {
+    std::env::var("SAILSTAB_PROGRESS_AFTER")
+        .ok()
+        .and_then(|v| v.trim().parse::<f64>().ok())
+        .and_then(|s| std::time::Duration::try_from_secs_f64(s).ok())
+        .unwrap_or(SHOW_AFTER)
+}
+
 enum Shown {
-    Bar(ProgressBar),
+    /// A bar, drawn once the work has run long enough.
+    Bar {
+        bar: ProgressBar,
+        started: std::time::Instant,
+        after: std::time::Duration,
+        drawn: bool,
+    },
     Lines(Lines),
 }
 
@@ -330,6 +366,8 @@ struct Lines {
     printed: std::time::Instant,
     /// The last tenth printed.
     tenth: u64,
+    /// How long the work runs before a line is printed.
+    after: std::time::Duration,
 }
 
 impl Lines {
@@ -357,8 +395,12 @@ impl Lines {
 
 impl Progress for Bar {
     fn start(&self, len: u64, done: u64, unit: &'static str) {
+        if is_quiet() {
+            return;
+        }
+        let after = show_after();
         let shown = if io::stderr().is_terminal() {
-            let b = ProgressBar::new(len);
+            let b = ProgressBar::with_draw_target(Some(len), ProgressDrawTarget::hidden());
             let template = match unit {
                 "trajectories" => "{bar:40} {pos}/{len} trajectories, {per_sec}, ETA {eta}",
                 _ => "{bar:40} {pos}/{len} {eta}",
@@ -369,7 +411,12 @@ impl Progress for Bar {
             b.set_position(done);
             // The rate from this run's steps, not the resumed ones.
             b.reset_eta();
-            Shown::Bar(b)
+            Shown::Bar {
+                bar: b,
+                started: std::time::Instant::now(),
+                after,
+                drawn: false,
+            }
         } else {
             let now = std::time::Instant::now();
             Shown::Lines(Lines {
@@ -380,6 +427,7 @@ impl Progress for Bar {
                 started: now,
                 printed: now,
                 tenth: done * 10 / len.max(1),
+                after,
             })
         };
         *self.0.lock().unwrap_or_else(|e| e.into_inner()) = Some(shown);
@@ -387,14 +435,28 @@ impl Progress for Bar {
 
     fn advance(&self, n: u64) {
         match self.0.lock().unwrap_or_else(|e| e.into_inner()).as_mut() {
-            Some(Shown::Bar(b)) => b.inc(n),
+            Some(Shown::Bar {
+                bar,
+                started,
+                after,
+                drawn,
+            }) => {
+                bar.inc(n);
+                if !*drawn && started.elapsed() >= *after {
+                    *drawn = true;
+                    bar.set_draw_target(ProgressDrawTarget::stderr());
+                }
+            }
             Some(Shown::Lines(l)) => {
                 l.done = (l.done + n).min(l.len);
                 let tenth = l.done * 10 / l.len.max(1);
-                if tenth > l.tenth || l.printed.elapsed() >= LINE_EVERY {
+                let due = tenth > l.tenth || l.printed.elapsed() >= LINE_EVERY;
+                if due {
                     l.tenth = tenth;
-                    l.printed = std::time::Instant::now();
-                    eprintln!("{}", l.line());
+                    if l.started.elapsed() >= l.after {
+                        l.printed = std::time::Instant::now();
+                        eprintln!("{}", l.line());
+                    }
                 }
             }
             None => {}
@@ -402,8 +464,10 @@ impl Progress for Bar {
     }
 
     fn finish(&self) {
-        if let Some(Shown::Bar(b)) = self.0.lock().unwrap_or_else(|e| e.into_inner()).take() {
-            b.finish_and_clear();
+        if let Some(Shown::Bar { bar, .. }) =
+            self.0.lock().unwrap_or_else(|e| e.into_inner()).take()
+        {
+            bar.finish_and_clear();
         }
     }
 }
@@ -428,6 +492,7 @@ mod tests {
             started,
             printed: started,
             tenth: 5,
+            after: SHOW_AFTER,
         };
         let line = l.line();
         assert!(
