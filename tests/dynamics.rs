@@ -622,3 +622,50 @@ fn progress_is_plain_lines_where_stderr_is_not_a_terminal() {
     );
     assert!(lines.iter().all(|l| l.2.is_finite()), "{}", resumed.stderr);
 }
+
+/// A varied parameter's given value is the base of the other groups
+/// (`--vary k_ratio,gamma --gamma 0.05`: the k_ratio groups run at
+/// Γ = 0.05, the Γ groups over their range as without it), and is in the
+/// settings' base; varied alone it would be used by no group, and is
+/// refused.
+#[test]
+fn a_varied_parameters_value_is_the_other_groups_base() {
+    let plan = [
+        "ensemble",
+        "--vary",
+        "k_ratio,gamma",
+        "--values",
+        "2",
+        "--ic-points",
+        "2",
+        "--t-end",
+        "50",
+        "--json",
+        "--quiet",
+    ];
+    let mut with = plan.to_vec();
+    with.extend(["--gamma", "0.05"]);
+    let (a, b) = (sailstab(&with).json(), sailstab(&plan).json());
+    let groups = |d: &serde_json::Value| d["groups"].as_array().unwrap().clone();
+    let (ga, gb) = (groups(&a), groups(&b));
+    assert_eq!(ga.len(), 4);
+    for (x, y) in ga.iter().zip(&gb) {
+        assert_eq!(x["vary"], y["vary"]);
+        assert_eq!(x["value"], y["value"]);
+        if x["vary"] == "gamma" {
+            assert_eq!(x["stats"], y["stats"], "{x}");
+        } else {
+            assert_ne!(x["stats"], y["stats"], "{x}");
+        }
+    }
+    let base = a["settings"]["base_given"].to_string();
+    assert!(base.contains("gamma") && base.contains("0.05"), "{base}");
+    let alone = ["ensemble", "--vary", "gamma", "--gamma", "0.05"];
+    let r = sailstab(&alone);
+    r.assert_refused(2, &alone);
+    assert!(
+        r.stderr.contains("no other group is varied"),
+        "{}",
+        r.stderr
+    );
+}

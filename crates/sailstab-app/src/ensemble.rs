@@ -76,7 +76,9 @@ impl EnsembleRequest {
 
     /// The plan about the base point `sail`, checked: every varied
     /// parameter the sail's, once, with a range (the paper's, or one of
-    /// `ranges`, each of which must be among them); at least one value and
+    /// `ranges`, each of which must be among them; a value `sail` gives a
+    /// varied parameter is the other groups' base, refused where it is
+    /// varied alone); at least one value and
     /// one initial condition; every group a valid sail; the components in
     /// every group's state; a finite positive horizon and a finite
     /// amplitude ≥ 0; valid integrator settings.
@@ -116,10 +118,13 @@ impl EnsembleRequest {
             if vary_names[..i].contains(name) {
                 return Err(usage(format!("--vary: '{name}' is named twice")));
             }
-            if let Some(given) = sail.sets(name) {
+            // A varied parameter's given value is the base the other groups
+            // use; varied alone, no group would use it.
+            if let (Some(given), 1) = (sail.sets(name), vary_names.len()) {
                 return Err(usage(format!(
                     "{} conflicts with --vary {name}: the varied parameter takes its group's \
-                     values (give them with --range {name}=FROM:TO)",
+                     values (give them with --range {name}=FROM:TO), and no other group is \
+                     varied to use it as their base",
                     sail.quoted(given)
                 )));
             }
