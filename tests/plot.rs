@@ -469,3 +469,46 @@ fn flags_a_file_input_makes_meaningless_are_refused() {
     let ok = sailstab(&["plot", "heat", "--input", &ts, "--output", &png]);
     assert_eq!(ok.status, 0, "{}", ok.stderr);
 }
+
+/// An ensemble whose base point is in no group (Γ varied over a range
+/// without the base's 0.01): the caption names the group its scale comes
+/// from, never "the base point"; with the base point among the groups it
+/// names the base point.
+#[test]
+fn the_ensemble_caption_names_the_group_it_scales_by() {
+    let dir = scratch("base-point");
+    let caption = |extra: &[&str]| {
+        let json = p(&dir, "e.json");
+        let svg = p(&dir, "e.svg");
+        let mut args = vec![
+            "ensemble",
+            "--ic-points",
+            "2",
+            "--t-end",
+            "200",
+            "--json",
+            "--quiet",
+            "--output",
+            &json,
+        ];
+        args.extend_from_slice(extra);
+        run(&args);
+        run(&["plot", "ensemble", "--input", &json, "--output", &svg]);
+        let texts = svg_texts(&std::fs::read_to_string(&svg).unwrap()).join(" ");
+        texts.split_whitespace().collect::<Vec<_>>().join(" ")
+    };
+    let off = caption(&[
+        "--vary",
+        "gamma",
+        "--values",
+        "2",
+        "--range",
+        "gamma=0.02:0.05",
+    ]);
+    assert!(off.contains("no group is at the base point"), "{off}");
+    assert!(off.contains("in the group gamma = 0.0200"), "{off}");
+    assert!(!off.contains("at the base point ="), "{off}");
+    let on = caption(&["--vary", "gamma,k_ratio", "--values", "3"]);
+    assert!(on.contains("at the base point ="), "{on}");
+    assert!(!on.contains("no group"), "{on}");
+}

@@ -1008,11 +1008,21 @@ pub fn box_figure(
         }
     }
     // The base point's group: params equal to the settings' base, else the
-    // first group.
-    let base = groups
-        .iter()
-        .find(|g| g.params == result.settings.base)
-        .unwrap_or(&groups[0]);
+    // first group, named as such (the base point itself was not run).
+    let (base, at) = match groups.iter().find(|g| g.params == result.settings.base) {
+        Some(g) => (g, "at the base point".to_string()),
+        None => {
+            let g = &groups[0];
+            let v = sailstab_plot::significant(g.value, 3);
+            (
+                g,
+                format!(
+                    "in the group {} = {v} (no group is at the base point)",
+                    g.vary
+                ),
+            )
+        }
+    };
     // The sail the settings describe (a design by its text) gives the
     // units and the symbols.
     let base_sail = EnsembleRequest::from_settings(&result.settings)?
@@ -1036,7 +1046,7 @@ pub fn box_figure(
             Some(m) => {
                 let m3 = sailstab_plot::significant(m, 3);
                 let note = format!(
-                    "median {} at the base point = {m3}",
+                    "median {} {at} = {m3}",
                     sailstab_plot::text::unicode(&quantity_label(by))
                 );
                 if !notes.contains(&note) {
@@ -1046,8 +1056,8 @@ pub fn box_figure(
             }
             None => {
                 warnings.push(format!(
-                    "--scale paper: no median {by} at the base point (every trajectory there \
-                     flagged), so the {} row is drawn unscaled; --scale none draws every row so",
+                    "--scale paper: no median {by} {at} (every trajectory there flagged), so \
+                     the {} row is drawn unscaled; --scale none draws every row so",
                     quantity_label(q)
                 ));
                 (1.0, " (unscaled)".to_string())
