@@ -687,18 +687,7 @@ fn table<'py>(
     d.set_item("branches", z.into_pyarray(py).reshape([n, nb])?)?;
     let labels: Vec<String> = (1..=nb).map(|b| format!("lambda{b}")).collect();
     d.set_item("labels", labels)?;
-    let abscissa: Vec<f64> = (0..n)
-        .map(|i| {
-            if t.branches.first().is_some_and(|b| b[i].re.is_nan()) {
-                return f64::NAN;
-            }
-            t.branches
-                .iter()
-                .map(|b| b[i].re)
-                .fold(f64::NEG_INFINITY, f64::max)
-        })
-        .collect();
-    array(py, &d, "spectral_abscissa", abscissa)?;
+    array(py, &d, "spectral_abscissa", doc.spectral_abscissa())?;
     d.set_item("failed", to_py(py, &doc.failed)?)?;
     d.set_item("refined_steps", t.refined_steps)?;
     d.set_item("unresolved_steps", t.unresolved_steps)?;

@@ -183,6 +183,17 @@ pub struct TableDocument {
     pub units: Option<Units>,
 }
 
+impl TableDocument {
+    /// max Re λ at each point (NaN at a point that failed), as the CSV and
+    /// JSON forms give it.
+    pub fn spectral_abscissa(&self) -> Vec<f64> {
+        let t = &self.tracked;
+        (0..t.values.len())
+            .map(|i| spectral_abscissa(t, i))
+            .collect()
+    }
+}
+
 /// The SI units of a `--dimensional` table.
 #[derive(Debug, Clone, PartialEq, serde::Serialize, Deserialize)]
 pub struct Units {
