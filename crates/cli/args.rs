@@ -308,6 +308,14 @@ impl From<DesignRouteArg> for sailstab_design::compiled::Route {
 impl SailArgs {
     /// The parameters given, by name: the named flags, then every --set.
     pub fn given(&self) -> Vec<(String, f64)> {
+        self.flags()
+            .map(|(n, v)| (n.to_string(), v))
+            .chain(self.set.iter().cloned())
+            .collect()
+    }
+
+    /// The parameters given by their own flags, by name.
+    fn flags(&self) -> impl Iterator<Item = (&'static str, f64)> {
         sailstab_sails::any::given_values([
             self.delta0,
             self.epsilon,
@@ -318,9 +326,6 @@ impl SailArgs {
             self.gamma,
             self.alpha0,
         ])
-        .map(|(n, v)| (n.to_string(), v))
-        .chain(self.set.iter().cloned())
-        .collect()
     }
 
     /// The first sail flag given, if any (for a refusal where a file
@@ -374,17 +379,7 @@ impl SailArgs {
     /// A parameter given twice, named as the user gave it: by `--set` and
     /// by its own flag, or by two `--set`.
     fn repeated(&self) -> Option<AppError> {
-        let named: Vec<(&str, f64)> = sailstab_sails::any::given_values([
-            self.delta0,
-            self.epsilon,
-            self.phi,
-            self.phi_ratio,
-            self.k,
-            self.k_ratio,
-            self.gamma,
-            self.alpha0,
-        ])
-        .collect();
+        let named: Vec<(&str, f64)> = self.flags().collect();
         for (i, (n, v)) in self.set.iter().enumerate() {
             let name = canonical_name(n.trim());
             if let Some((f, w)) = named.iter().find(|(f, _)| *f == name) {

@@ -1009,20 +1009,17 @@ pub fn box_figure(
     }
     // The base point's group: params equal to the settings' base, else the
     // first group, named as such (the base point itself was not run).
-    let (base, at) = match groups.iter().find(|g| g.params == result.settings.base) {
-        Some(g) => (g, "at the base point".to_string()),
+    let (base, at, off) = match groups.iter().find(|g| g.params == result.settings.base) {
+        Some(g) => (g, "at the base point".to_string(), ""),
         None => {
             let g = &groups[0];
             let v = sailstab_plot::significant(g.value, 3);
-            (
-                g,
-                format!(
-                    "in the group {} = {v} (no group is at the base point)",
-                    g.vary
-                ),
-            )
+            let at = format!("in the group {} = {v}", g.vary);
+            (g, at, " (no group is at the base point)")
         }
     };
+    // "at the base point = 104", "in the group gamma = 0.0200 is 99.7".
+    let is = if off.is_empty() { "=" } else { "is" };
     // The sail the settings describe (a design by its text) gives the
     // units and the symbols.
     let base_sail = EnsembleRequest::from_settings(&result.settings)?
@@ -1046,7 +1043,7 @@ pub fn box_figure(
             Some(m) => {
                 let m3 = sailstab_plot::significant(m, 3);
                 let note = format!(
-                    "median {} {at} = {m3}",
+                    "median {} {at} {is} {m3}",
                     sailstab_plot::text::unicode(&quantity_label(by))
                 );
                 if !notes.contains(&note) {
@@ -1102,7 +1099,7 @@ pub fn box_figure(
     let caption = if notes.is_empty() {
         String::new()
     } else {
-        format!("rows divided by the {}", notes.join(", the "))
+        format!("rows divided by the {}{off}", notes.join(", the "))
     };
     Ok((
         BoxFigure {
