@@ -669,3 +669,82 @@ fn a_varied_parameters_value_is_the_other_groups_base() {
         r.stderr
     );
 }
+
+/// A run of a design whose equilibrium is solved numerically (the grating's
+/// tilted rod) drifts from it by the integrator's error alone (about
+/// 1e-10 by t = 1000). With no offset that drift is no perturbation: every
+/// damping time is flagged `no_perturbation`, in a run and in an ensemble,
+/// where the centre of the grid is left out of the statistics. A start
+/// far below the integrator's error gives components that never rise
+/// clear of it: `below_noise_floor`.
+#[test]
+fn integration_noise_is_not_a_damping_time() {
+    let design = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/designs/grating.toml");
+    let design = design.to_str().unwrap();
+    let run = sailstab(&["simulate", "--design", design, "--json"]).json();
+    let times = run["damping_time"].as_object().unwrap();
+    for (name, t) in times {
+        assert_eq!(t["flag"], "no_perturbation", "{name}");
+        assert_eq!(t["envelope_flag"], "no_perturbation", "{name}");
+        assert!(t["last_crossing"].is_null() && t["envelope_fit"].is_null());
+    }
+    // The drift itself is there, above zero: the flag is not a zero peak.
+    assert!(
+        run["peaks"]["vxi"]["value"].as_f64().unwrap() > 0.0,
+        "{run}"
+    );
+    let tiny = sailstab(&[
+        "simulate", "--design", design, "--init", "x=1e-13", "--json",
+    ])
+    .json();
+    for name in ["x", "theta", "xi", "vx", "vtheta", "vxi"] {
+        let t = &tiny["damping_time"][name];
+        assert_eq!(t["flag"], "below_noise_floor", "{name}: {tiny}");
+        assert!(t["last_crossing"].is_null());
+    }
+    // An ensemble over x = −0.15, 0, 0.15: the centre's times and peaks
+    // are flagged, so every statistic counts at most the two others.
+    let dir = scratch("noise");
+    let journal = dir.join("trajectories.jsonl");
+    let doc = sailstab(&[
+        "ensemble",
+        "--design",
+        design,
+        "--vary",
+        "gamma",
+        "--values",
+        "1",
+        "--ic",
+        "x",
+        "--ic-points",
+        "3",
+        "--t-end",
+        "200",
+        "--trajectories",
+        journal.to_str().unwrap(),
+        "--json",
+    ])
+    .json();
+    let text = std::fs::read_to_string(&journal).unwrap();
+    let centre: serde_json::Value = text
+        .lines()
+        .skip(1)
+        .map(|l| serde_json::from_str::<serde_json::Value>(l).unwrap())
+        .find(|r| r["ic"] == 1)
+        .unwrap();
+    let quantities = doc["quantities"].as_array().unwrap();
+    for (q, flag) in quantities.iter().zip(centre["flags"].as_array().unwrap()) {
+        let q = q.as_str().unwrap();
+        if q.starts_with("dt_") || q.starts_with("peak_") {
+            assert_eq!(flag, "no_perturbation", "{q}");
+            assert!(doc["groups"][0]["stats"][q]["count"].as_u64().unwrap() <= 2);
+        }
+    }
+    // The two others were perturbed (their r_H is zero: this design has no
+    // laser energy, E_L = 0, so r_H is no_perturbation in each).
+    let others = text.lines().skip(1).filter(|l| !l.contains("\"ic\":1,"));
+    for r in others {
+        let r: serde_json::Value = serde_json::from_str(r).unwrap();
+        assert_ne!(r["flags"][0], "no_perturbation", "{r}");
+    }
+}

@@ -15,16 +15,19 @@
 //!   envelope of the absolute values", with the envelope taken as one
 //!   exponential over the whole run after the peak.
 //!
-//! The flags say when a number is not to be read as a damping time.
+//! The flags say when a number is not to be read as a damping time: among
+//! them, when the component never rose clear of the run's **noise floor**,
+//! the error the integrator was allowed to make on it (its tolerance
+//! atol + rtol·|q| at each accepted step, summed over the steps: what a
+//! trajectory started at the equilibrium drifts by). A damping time is
+//! read only where g_p/e lies above the floor, and the envelope is fitted
+//! through the maxima above it; a run with no offset at all has no
+//! perturbation to measure, whatever its rounding does.
 
 use serde::{Deserialize, Serialize};
 
 /// Crossings are located to this in t.
 pub const CROSSING_TOLERANCE: f64 = 1e-12;
-
-/// A peak at or below this is no perturbation (the state started at the
-/// equilibrium, up to its rounding).
-pub const NO_PERTURBATION: f64 = 1e-12;
 
 /// The share of the run at its end in which g still above g_p/e means the
 /// horizon was too short for the damping time.
@@ -34,8 +37,12 @@ pub const HORIZON_TAIL: f64 = 0.2;
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Flag {
-    /// The peak is zero (at most [`NO_PERTURBATION`]).
+    /// The run started at the equilibrium (no offset), or the peak is zero.
     NoPerturbation,
+    /// g_p/e, the level the damping time is measured to, is at or below
+    /// the run's noise floor: the component never rose clear of the
+    /// integrator's own error.
+    BelowNoiseFloor,
     /// g exceeds g_p/e somewhere in the last [`HORIZON_TAIL`] of the run.
     HorizonTooShort,
     /// The run ended before its horizon (left the valid region, diverged,
@@ -47,6 +54,7 @@ impl Flag {
     pub fn name(self) -> &'static str {
         match self {
             Flag::NoPerturbation => "no_perturbation",
+            Flag::BelowNoiseFloor => "below_noise_floor",
             Flag::HorizonTooShort => "horizon_too_short",
             Flag::RunEndedEarly => "run_ended_early",
         }
@@ -84,14 +92,25 @@ pub struct Decay {
     pub damping_time: DampingTime,
 }
 
+/// The noise floor of a quantity that the integrator carried with
+/// tolerances `rtol`, `atol` over `steps` accepted steps, at most `scale`
+/// in size: steps·(atol + rtol·scale), the sum of the local errors each
+/// step was allowed.
+pub fn noise_floor(steps: usize, rtol: f64, atol: f64, scale: f64) -> f64 {
+    steps as f64 * (atol + rtol * scale.abs())
+}
+
 /// Analyses g ≥ 0 on the increasing `grid` (its values there in `values`),
-/// for a run over [grid₀, t_horizon] that `completed` or not.
+/// for a run over [grid₀, t_horizon] that `completed` or not, whose noise
+/// floor in g is `floor` ([`noise_floor`]; None for a run that started at
+/// the equilibrium, which has no perturbation to measure).
 pub fn analyse(
     g: impl Fn(f64) -> f64,
     grid: &[f64],
     values: &[f64],
     t_horizon: f64,
     completed: bool,
+    floor: Option<f64>,
 ) -> Decay {
     assert_eq!(grid.len(), values.len());
     let last = grid.len() - 1;
@@ -114,21 +133,28 @@ pub fn analyse(
             }
         }
     };
-    if peak.value <= NO_PERTURBATION {
+    let threshold = peak.value / std::f64::consts::E;
+    let unread = match floor {
+        None => Some(Flag::NoPerturbation),
+        Some(_) if peak.value == 0.0 => Some(Flag::NoPerturbation),
+        Some(f) if threshold <= f => Some(Flag::BelowNoiseFloor),
+        Some(_) => None,
+    };
+    if let Some(flag) = unread {
         return Decay {
             peak,
             damping_time: DampingTime {
                 last_crossing: None,
                 envelope_fit: None,
                 envelope_crossing: None,
-                flag: Some(Flag::NoPerturbation),
-                envelope_flag: Some(Flag::NoPerturbation),
+                flag: Some(flag),
+                envelope_flag: Some(flag),
             },
         };
     }
-    let threshold = peak.value / std::f64::consts::E;
-    // The local maxima after the peak, each refined between its grid
-    // neighbours.
+    let floor = floor.unwrap_or(0.0);
+    // The local maxima after the peak above the noise floor, each refined
+    // between its grid neighbours.
     let mut maxima: Vec<(f64, f64)> = Vec::new();
     for j in j_peak + 1..last {
         if values[j] > values[j - 1] && values[j] >= values[j + 1] {
@@ -139,7 +165,7 @@ pub fn analyse(
             } else {
                 (grid[j], values[j])
             };
-            if v > 0.0 && t > maxima.last().map_or(peak.t, |m| m.0) {
+            if v > floor && t > maxima.last().map_or(peak.t, |m| m.0) {
                 maxima.push((t, v));
             }
         }
@@ -342,7 +368,7 @@ mod tests {
         let ts = grid(60.0, 600);
         let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
         assert!(vs.iter().skip(101).all(|v| *v < threshold));
-        let d = analyse(g, &ts, &vs, 60.0, true);
+        let d = analyse(g, &ts, &vs, 60.0, true, Some(0.0));
         assert_eq!(d.peak.t, 0.0);
         let lc = d.damping_time.last_crossing.unwrap();
         // The crossing of the bump alone, where e^{−t/10} < bump.
@@ -351,7 +377,7 @@ mod tests {
         // Without the bump: the base's crossing at 10.
         let base = |t: f64| (-t / 10.0).exp();
         let vs: Vec<f64> = ts.iter().map(|&t| base(t)).collect();
-        let d = analyse(base, &ts, &vs, 60.0, true);
+        let d = analyse(base, &ts, &vs, 60.0, true, Some(0.0));
         assert!((d.damping_time.last_crossing.unwrap() - 10.0).abs() < 1e-9);
     }
 
@@ -366,7 +392,7 @@ mod tests {
         let g = |t: f64| (-t / tau).exp() * (omega * t).cos().abs();
         let ts = grid(400.0, 4000);
         let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
-        let d = analyse(g, &ts, &vs, 400.0, true);
+        let d = analyse(g, &ts, &vs, 400.0, true, Some(0.0));
         assert!(d.peak.t.abs() < 1e-8 && rel_diff(d.peak.value, 1.0, 0.0) < 1e-14);
         let fit = d.damping_time.envelope_fit.unwrap();
         assert!(rel_diff(fit, tau, 0.0) < 1e-9, "{fit}");
@@ -383,22 +409,22 @@ mod tests {
         let ts = grid(100.0, 1000);
         // No perturbation.
         let zero = |_t: f64| 0.0;
-        let d = analyse(zero, &ts, &vec![0.0; ts.len()], 100.0, true);
+        let d = analyse(zero, &ts, &vec![0.0; ts.len()], 100.0, true, Some(0.0));
         assert_eq!(d.damping_time.flag, Some(Flag::NoPerturbation));
         // Too slow a decay for the horizon: never below 1/e.
         let slow = |t: f64| (-t / 500.0).exp() * (t).cos().abs();
         let vs: Vec<f64> = ts.iter().map(|&t| slow(t)).collect();
-        let d = analyse(slow, &ts, &vs, 100.0, true);
+        let d = analyse(slow, &ts, &vs, 100.0, true, Some(0.0));
         assert_eq!(d.damping_time.flag, Some(Flag::HorizonTooShort));
         assert_eq!(d.damping_time.last_crossing, None);
         // Crossing inside the last 20 %.
         let late = |t: f64| (-t / 85.0).exp();
         let vs: Vec<f64> = ts.iter().map(|&t| late(t)).collect();
-        let d = analyse(late, &ts, &vs, 100.0, true);
+        let d = analyse(late, &ts, &vs, 100.0, true, Some(0.0));
         assert_eq!(d.damping_time.flag, Some(Flag::HorizonTooShort));
         assert!(rel_diff(d.damping_time.last_crossing.unwrap(), 85.0, 0.0) < 1e-12);
         // A run that ended early.
-        let d = analyse(late, &ts, &vs, 100.0, false);
+        let d = analyse(late, &ts, &vs, 100.0, false, Some(0.0));
         assert_eq!(d.damping_time.flag, Some(Flag::RunEndedEarly));
         assert_eq!(d.damping_time.envelope_flag, Some(Flag::RunEndedEarly));
         // A fast first decay and a slow tail: the last crossing (about 5)
@@ -407,7 +433,7 @@ mod tests {
         let two =
             |t: f64| (0.9 * (-t / 5.0).exp() + 0.1 * (-t / 2000.0).exp()) * (3.0 * t).cos().abs();
         let vs: Vec<f64> = ts.iter().map(|&t| two(t)).collect();
-        let d = analyse(two, &ts, &vs, 100.0, true);
+        let d = analyse(two, &ts, &vs, 100.0, true, Some(0.0));
         let fit = d.damping_time.envelope_fit.unwrap();
         assert!(fit > 80.0, "{fit}");
         assert!(d.damping_time.last_crossing.unwrap() < 20.0);
@@ -418,9 +444,53 @@ mod tests {
         let ts = grid(400.0, 4000);
         let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
         assert_eq!(
-            analyse(g, &ts, &vs, 400.0, true).damping_time.envelope_flag,
+            analyse(g, &ts, &vs, 400.0, true, Some(0.0))
+                .damping_time
+                .envelope_flag,
             None
         );
+    }
+
+    /// A decay that falls into a floor of noise: g = e^{−t/10}|cos 2t| plus
+    /// a wobble of size 10⁻⁸. Above a floor of 10⁻⁷ the maxima are the
+    /// decay's own, the wobble at most 20 % of the lowest (0.18 in ln g
+    /// over the fit's span of 16), so their line has the slope −1/10 to
+    /// 1 %; with no floor the fit runs on through the wobble's maxima
+    /// and is far from 10. A quantity whose g_p/e lies under the floor
+    /// (the wobble alone) is `below_noise_floor`, and a run with no offset
+    /// is `no_perturbation` whatever it did.
+    #[test]
+    fn the_noise_floor_bounds_what_is_read() {
+        let g = |t: f64| (-t / 10.0).exp() * (2.0 * t).cos().abs() + 1e-8 * (1.0 + (7.0 * t).sin());
+        let ts = grid(400.0, 8000);
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        let with = analyse(g, &ts, &vs, 400.0, true, Some(1e-7)).damping_time;
+        let fit = with.envelope_fit.unwrap();
+        assert!(rel_diff(fit, 10.0, 0.0) < 1e-2, "{fit}");
+        assert_eq!((with.flag, with.envelope_flag), (None, None));
+        let without = analyse(g, &ts, &vs, 400.0, true, Some(0.0)).damping_time;
+        assert!(without.envelope_fit.unwrap() > 20.0, "{without:?}");
+        // The last crossing does not depend on the floor.
+        assert_eq!(with.last_crossing, without.last_crossing);
+        let wobble = |t: f64| 1e-8 * (1.0 + (7.0 * t).sin());
+        let vs: Vec<f64> = ts.iter().map(|&t| wobble(t)).collect();
+        let d = analyse(wobble, &ts, &vs, 400.0, true, Some(1e-8)).damping_time;
+        assert_eq!(d.flag, Some(Flag::BelowNoiseFloor));
+        assert_eq!(d.envelope_flag, Some(Flag::BelowNoiseFloor));
+        assert_eq!((d.last_crossing, d.envelope_fit), (None, None));
+        let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
+        let d = analyse(g, &ts, &vs, 400.0, true, None);
+        assert_eq!(d.damping_time.flag, Some(Flag::NoPerturbation));
+        assert!(rel_diff(d.peak.value, 1.0 + 1e-8, 0.0) < 1e-12);
+    }
+
+    #[test]
+    fn the_noise_floor_sums_the_allowed_local_errors() {
+        assert_eq!(
+            noise_floor(300, 1e-10, 1e-12, -2.0),
+            300.0 * (1e-12 + 2e-10)
+        );
+        assert_eq!(noise_floor(0, 1e-10, 1e-12, 1.0), 0.0);
     }
 
     #[test]
@@ -428,7 +498,7 @@ mod tests {
         let g = |t: f64| (-(t - 3.3) * (t - 3.3)).exp();
         let ts = grid(10.0, 10);
         let vs: Vec<f64> = ts.iter().map(|&t| g(t)).collect();
-        let d = analyse(g, &ts, &vs, 10.0, true);
+        let d = analyse(g, &ts, &vs, 10.0, true, Some(0.0));
         assert!((d.peak.t - 3.3).abs() < 1e-6, "{:?}", d.peak);
     }
 }

@@ -470,10 +470,14 @@ pub fn run_job(
     }
     let early = (!completed).then_some(Flag::RunEndedEarly);
     for name in &quantities.peaks {
-        let peak = decay(name).map(|(_, d)| d.peak);
-        let none = peak.is_some_and(|p| p.value <= crate::damping::NO_PERTURBATION);
-        values.push(peak.map(|p| p.value));
-        flags.push(early.or(none.then_some(Flag::NoPerturbation)));
+        // A peak is noise where its damping time is (no offset, or not
+        // clear of the run's noise floor).
+        let d = decay(name).map(|(_, d)| d);
+        let noise = d
+            .and_then(|d| d.damping_time.flag)
+            .filter(|f| matches!(f, Flag::NoPerturbation | Flag::BelowNoiseFloor));
+        values.push(d.map(|d| d.peak.value));
+        flags.push(early.or(noise));
     }
     if quantities.heat {
         let heat = run.summary.heat;

@@ -6,7 +6,7 @@
 //! holding. Any model, through [`AnySail::visit`]: the state on the stack,
 //! the right-hand side monomorphised.
 
-use crate::damping::{analyse, Decay};
+use crate::damping::{analyse, noise_floor, Decay};
 use crate::dense::DenseSolution;
 use crate::dop853::{self, integrate, Dop853Params, Outcome, Problem, Stats};
 use crate::envelope::{bands, Band};
@@ -158,14 +158,16 @@ thread_local! {
 /// The summary of a run from its dense solution (state components, then
 /// W_Γ and E_L): the decay of each of [`decaying_components`] that
 /// `decays` names (every one for None), and r_H's and the heat where
-/// `heat_defined`. None when `stop` is set part way.
+/// `heat_defined`, measured above the noise floor of a run of `accepted`
+/// steps with `params`' tolerances (`accepted` None for a run with no
+/// offset: no perturbation). None when `stop` is set part way.
 #[allow(clippy::too_many_arguments)]
 fn summarise(
     sol: &DenseSolution,
     (grid, columns): (&mut Vec<f64>, &mut Vec<f64>),
     names: &[&str],
     equilibrium: &[f64],
-    t_end: f64,
+    (t_end, params, accepted): (f64, &Dop853Params, Option<usize>),
     (completed, heat_defined): (bool, bool),
     decays: Option<&[String]>,
     stop: Option<&AtomicBool>,
@@ -237,7 +239,26 @@ fn summarise(
         };
         let values = &columns[k * points..(k + 1) * points];
         let name = q.map_or("r_H", |i| names[i]);
-        decays.push((name.to_string(), analyse(g, grid, values, t_end, completed)));
+        // The floor: q's own, at its largest |q| on the grid; r_H's, W_Γ's
+        // (at its end, where it is largest) over E_L there.
+        let floor = accepted.map(|steps| {
+            let floor = |scale| noise_floor(steps, params.rtol, params.atol, scale);
+            match q {
+                Some(i) => floor(equilibrium[i].abs() + values.iter().fold(0.0, |a, &v| v.max(a))),
+                None => {
+                    let e_l = z_end(sol, n + 1);
+                    if e_l > 0.0 {
+                        floor(z_end(sol, n)) / e_l
+                    } else {
+                        0.0
+                    }
+                }
+            }
+        });
+        decays.push((
+            name.to_string(),
+            analyse(g, grid, values, t_end, completed, floor),
+        ));
     }
     // z: the state and the quadratures at the run's end, the grid's last
     // point.
@@ -252,6 +273,12 @@ fn summarise(
         }
     });
     Some(Summary { decays, heat })
+}
+
+/// Component `i` of a dense solution at its end.
+fn z_end(sol: &DenseSolution, i: usize) -> f64 {
+    let s = sol.steps() - 1;
+    sol.eval_in(s, i, sol.step_interval(s).1)
 }
 
 /// The offsets vector from `NAME=VALUE` pairs over the sail's state names
@@ -396,7 +423,14 @@ fn simulate_sail_until<S: Sail<N>, const N: usize>(
                 (grid, columns),
                 &names,
                 &equilibrium,
-                t_end,
+                (
+                    t_end,
+                    params,
+                    offsets
+                        .iter()
+                        .any(|o| *o != 0.0)
+                        .then_some(run.stats.accepted),
+                ),
                 (run.outcome == Outcome::Completed, heat_defined),
                 decays,
                 stop,
