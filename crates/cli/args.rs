@@ -23,6 +23,20 @@ use sailstab_sails::any::canonical_name;
 
 /// A count of points or samples: a whole number of at least 1 (a sign or a
 /// fraction is named as such).
+/// A request's field as the command line spells it: its flag
+/// (`ic_points` is `--ic-points`), the value after it where one is given.
+pub fn cli_spelling(name: &str, value: Option<&str>) -> String {
+    match value {
+        Some(v) => format!("--{} {v}", flag(name)),
+        None => format!("--{}", flag(name)),
+    }
+}
+
+/// The error with its fields spelled as flags.
+pub fn spelled(e: AppError) -> AppError {
+    e.spelled(&cli_spelling)
+}
+
 fn count(s: &str) -> Result<usize, String> {
     match s.parse::<usize>() {
         Ok(0) => Err("must be at least 1".into()),
@@ -402,6 +416,7 @@ impl SailArgs {
     }
 
     fn as_typed(&self, e: AppError) -> AppError {
+        let e = spelled(e);
         let rewrite = |m: &str| -> Option<String> {
             self.set.iter().rev().find_map(|(n, v)| {
                 let rest = m.strip_prefix(&format!("--{}", flag(n)))?;

@@ -55,7 +55,10 @@ fn run(cli: &Cli) -> Result<(), AppError> {
 }
 
 fn fail(e: &AppError) -> ExitCode {
-    eprintln!("sailstab: {}", e.message());
+    eprintln!(
+        "sailstab: {}",
+        e.message_as(&sailstab_cli::args::cli_spelling)
+    );
     exit_code(e)
 }
 

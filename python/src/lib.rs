@@ -52,8 +52,56 @@ pyo3::create_exception!(
     "A computation failed on valid input (no convergence, a non-finite value)."
 );
 
-/// The application layer's error as the Python exception of its kind.
+/// A request's field as Python spells it: its keyword argument (the
+/// request's field name, but `ranges` for a range), `name=value` with a
+/// number, `name='value'` with a name, `name['key']` for a dict entry
+/// (`vary['gamma']` for the range `gamma=1e-3:1`).
+fn python_spelling(name: &str, value: Option<&str>) -> String {
+    let name = if name == "range" { "ranges" } else { name };
+    match value {
+        None => name.to_string(),
+        Some(v) => match v.split_once('=') {
+            Some((key, _)) => format!("{name}['{key}']"),
+            None if v.parse::<f64>().is_ok() => format!("{name}={v}"),
+            None => format!("{name}='{v}'"),
+        },
+    }
+}
+
+/// The keyword arguments of `table` and `trace` for the axis' fields.
+const OVER: &[(&str, &str)] = &[
+    ("x", "over"),
+    ("x_from", "start"),
+    ("x_to", "stop"),
+    ("x_points", "points"),
+    ("x_log", "log"),
+];
+
+/// The keyword arguments of `locate_ep_curve` for the axis' fields.
+const CURVE: &[(&str, &str)] = &[("x_points", "points"), ("x_log", "log")];
+
+/// [`app_error`] for a function whose keyword arguments for some fields
+/// are not the fields' names (`renamed`: field, keyword).
+fn app_error_as(renamed: &'static [(&'static str, &'static str)]) -> impl Fn(AppError) -> PyErr {
+    move |e| {
+        let spelling = |name: &str, value: Option<&str>| {
+            let name = renamed
+                .iter()
+                .find(|(f, _)| *f == name)
+                .map_or(name, |(_, k)| k);
+            python_spelling(name, value)
+        };
+        exception(e.spelled(&spelling))
+    }
+}
+
+/// The application layer's error as the Python exception of its kind, its
+/// fields spelled as the keyword arguments.
 fn app_error(e: AppError) -> PyErr {
+    exception(e.spelled(&python_spelling))
+}
+
+fn exception(e: AppError) -> PyErr {
     let m = e.message();
     match e {
         AppError::UnknownName { .. } => PyTypeError::new_err(m),
@@ -669,7 +717,7 @@ fn table<'py>(
         log,
         AxisRequest::POINTS,
     );
-    let r = TableRequest::new(s, &x, dimensional).map_err(app_error)?;
+    let r = TableRequest::new(s, &x, dimensional).map_err(app_error_as(OVER))?;
     let doc = interruptible(py, move |w| run_table(&r, w))?;
     let t = &doc.tracked;
     let d = PyDict::new(py);
@@ -735,7 +783,8 @@ fn trace<'py>(
         log,
         AxisRequest::POINTS,
     );
-    let r = TraceRequest::new(s, &x, coalescence_distance, dimensional).map_err(app_error)?;
+    let r =
+        TraceRequest::new(s, &x, coalescence_distance, dimensional).map_err(app_error_as(OVER))?;
     let doc = interruptible(py, move |w| run_trace(&r, w))?;
     to_py(py, &doc)
 }
@@ -887,7 +936,7 @@ fn locate_ep_curve<'py>(
         log,
         EpCurveRequest::POINTS,
     );
-    let r = EpCurveRequest::new(s, &xa).map_err(app_error)?;
+    let r = EpCurveRequest::new(s, &xa).map_err(app_error_as(CURVE))?;
     let doc = interruptible(py, move |w| ep_curve(&r, w))?;
     to_py(py, &doc)
 }

@@ -240,7 +240,47 @@ def test_the_cli_s_conflicts_are_refused_with_its_message():
     for kwargs, flags in cases:
         with pytest.raises(ValueError) as e:
             sailstab.eig(**kwargs)
-        assert str(e.value) == cli_refusal(*flags), kwargs
+        # The same message, each flag spelled as its keyword argument.
+        python = re.sub(r"--([a-z][a-z0-9-]*)", lambda m: m[1].replace("-", "_"),
+                        cli_refusal(*flags))
+        assert str(e.value) == python, kwargs
+
+
+def test_messages_name_the_keyword_arguments_not_the_flags():
+    cases = [
+        (lambda: sailstab.ensemble(ic_points=1), "ic_points=1: at least 2",
+         ["ensemble", "--ic-points", "1"], "--ic-points 1: at least 2"),
+        (lambda: sailstab.ensemble(ic_max=-1.0), "ic_max=-1 must be finite",
+         ["ensemble", "--ic-max", "-1"], "--ic-max -1 must be finite"),
+        (lambda: sailstab.ensemble(vary="gamma", gamma=0.2),
+         "gamma conflicts with vary='gamma'",
+         ["ensemble", "--vary", "gamma", "--gamma", "0.2"], "--gamma conflicts with --vary gamma"),
+        (lambda: sailstab.ensemble(vary="k", ranges={"gamma": (0.1, 0.2)}),
+         "ranges['gamma']: 'gamma' is not among vary",
+         ["ensemble", "--vary", "k", "--range", "gamma=0.1:0.2"],
+         "--range gamma=0.1:0.2: 'gamma' is not among --vary"),
+        (lambda: sailstab.table("gamma", 0.0, 1.0, points=1),
+         "points=1 is one point, but start=0 stop=1 is a range",
+         ["table", "--x", "gamma", "--x-from", "0", "--x-to", "1", "--x-points", "1"],
+         "--x-points 1 is one point, but --x-from 0 --x-to 1 is a range"),
+        (lambda: sailstab.simulate(t_end=0.0), "t_end=0 must be finite",
+         ["simulate", "--t-end", "0"], "--t-end 0 must be finite"),
+        (lambda: sailstab.optimize(vary={"gamma": (1.0, 0.1)}), "vary['gamma']: LO must be below HI",
+         ["optimize", "--vary", "gamma=1:0.1"], "--vary gamma=1:0.1: LO must be below HI"),
+        (lambda: sailstab.locate_coalescence(near_k=1.0, near_k_ratio=2.0),
+         "near_k conflicts with near_k_ratio",
+         ["locate", "coalescence", "--near-k", "1", "--near-k-ratio", "2"],
+         "--near-k conflicts with --near-k-ratio"),
+        (lambda: sailstab.eig(design=str(PENDULUM), design_route="reference", model="mm"),
+         "design conflicts with model", ["eig", "--design", str(PENDULUM), "--model", "mm"],
+         "--design conflicts with --model"),
+    ]
+    for call, python, flags, cli in cases:
+        with pytest.raises(ValueError) as e:
+            call()
+        assert python in str(e.value), (str(e.value), python)
+        assert "--" not in str(e.value), str(e.value)
+        assert cli in cli_refusal(*flags), (cli_refusal(*flags), cli)
 
 
 def test_unknown_keywords_and_wrong_types_are_type_errors():
@@ -287,7 +327,7 @@ def test_ranges_and_vary_as_documented():
         sailstab.ensemble(vary=["gamma"], values=3, ranges={"gamma": (1.0, 2.0, "log", 4)})
     with pytest.raises(ValueError, match="inverted"):
         sailstab.ensemble(vary=["gamma"], ranges={"gamma": (0.1, 0.01)})
-    with pytest.raises(ValueError, match="conflicts with --vary gamma"):
+    with pytest.raises(ValueError, match="conflicts with vary='gamma'"):
         sailstab.ensemble(vary=["gamma"], values=2, ic_points=2, gamma=0.05)
 
 
@@ -304,7 +344,10 @@ def test_optimize_equals_the_cli():
     assert isinstance(mine["active_modes"][0], np.complex128)
     with pytest.raises(ValueError) as e:
         sailstab.optimize(vary={"gamma": (0.1, 1.0)}, gamma=0.2)
-    assert str(e.value) == cli_refusal("optimize", "--vary", "gamma=0.1:1", "--gamma", "0.2")
+    assert str(e.value) == (
+        "gamma conflicts with vary['gamma']: the varied parameter takes the search's values")
+    assert cli_refusal("optimize", "--vary", "gamma=0.1:1", "--gamma", "0.2") == (
+        "--gamma conflicts with --vary gamma=0.1:1: the varied parameter takes the search's values")
     with pytest.raises(ValueError, match="log"):
         sailstab.optimize(vary={"gamma": (1e-3, 1.0, "lg")})
     with pytest.raises(ValueError, match="starts"):

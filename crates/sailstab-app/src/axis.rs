@@ -3,7 +3,7 @@
 //! ([`Axis`]: checked against the sail, its values on the one grid of
 //! [`sailstab_model::grid`]).
 
-use crate::error::{usage, AppError};
+use crate::error::{field, field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
 pub use sailstab_model::grid::Spacing;
@@ -49,24 +49,25 @@ pub struct Axis {
 impl AxisRequest {
     /// The axis, checked: the sail must have the parameter, the request
     /// must not set it (or its other form: `phi` and `phi_ratio`), and the
-    /// spacing must make sense. `p` is the axis' flag prefix in messages
-    /// (`x` for `--x-from`).
+    /// spacing must make sense. `p` is the axis' field prefix in messages
+    /// (`x` for `x_from`).
     pub fn resolve(&self, p: &str, sail: &SailRequest) -> Result<Axis, AppError> {
         let spec = sail.spec();
         let name = canonical_name(self.name.trim());
         let info = spec.param(&name).ok_or_else(|| {
             let known: Vec<&str> = spec.params().iter().map(|q| q.name.as_ref()).collect();
             usage(format!(
-                "--{p} {}: the {} sail has no such parameter (its parameters: {})",
-                self.name,
+                "{}: the {} sail has no such parameter (its parameters: {})",
+                field_is(p, &self.name),
                 spec.name(),
                 known.join(", ")
             ))
         })?;
         if let Some(given) = sail.sets(&info.name) {
             return Err(usage(format!(
-                "{} conflicts with --{p} {name}: the swept parameter takes the sweep's values",
-                sail.quoted(given)
+                "{} conflicts with {}: the swept parameter takes the sweep's values",
+                sail.quoted(given),
+                field_is(p, &name)
             )));
         }
         let values = grid(p, self.from, self.to, self.points, self.spacing)?;
@@ -78,39 +79,47 @@ impl AxisRequest {
     }
 }
 
-/// [`spaced`] with its errors in the flags' words (`p` their prefix); at
+/// [`spaced`] with its errors in the fields' words (`p` their prefix); at
 /// most [`MAX_POINTS`] points, checked before anything is allocated; one
 /// point only where both ends are the same (one point of a range would
 /// drop its other end).
 pub fn grid(p: &str, from: f64, to: f64, n: usize, spacing: Spacing) -> Result<Vec<f64>, AppError> {
     if n > MAX_POINTS {
         return Err(too_many(
-            &format!("--{p}-points {n}"),
+            &field_is(&format!("{p}_points"), n),
             n as u128,
             MAX_POINTS,
             200,
         ));
     }
     // One point of a range would silently drop its other end.
+    let f = |suffix: &str| field(&format!("{p}_{suffix}"));
+    let (from_is, to_is) = (
+        field_is(&format!("{p}_from"), from),
+        field_is(&format!("{p}_to"), to),
+    );
     if n == 1 && from != to && from.is_finite() && to.is_finite() {
         return Err(usage(format!(
-            "--{p}-points 1 is one point, but --{p}-from {from} --{p}-to {to} is a range: \
-             give 2 points or more, or the same value to both"
+            "{} is one point, but {from_is} {to_is} is a range: \
+             give 2 points or more, or the same value to both",
+            field_is(&format!("{p}_points"), 1)
         )));
     }
     spaced(from, to, n, spacing).map_err(|e| {
         usage(match e {
-            GridError::NoPoints => format!("--{p}-points must be at least 1"),
-            GridError::NotFinite { .. } => {
-                format!("--{p}-from {from} and --{p}-to {to} must be finite")
-            }
+            GridError::NoPoints => format!("{} must be at least 1", f("points")),
+            GridError::NotFinite { .. } => format!("{from_is} and {to_is} must be finite"),
             GridError::NotPositive { .. } => {
-                format!("--{p}-log needs positive bounds, got --{p}-from {from} --{p}-to {to}")
+                format!("{} needs positive bounds, got {from_is} {to_is}", f("log"))
             }
             GridError::Empty(_) => {
-                format!("--{p}-from and --{p}-to are both {from}: nothing to sweep")
+                format!(
+                    "{} and {} are both {from}: nothing to sweep",
+                    f("from"),
+                    f("to")
+                )
             }
-            other => format!("--{p}: {other}"),
+            other => format!("{}: {other}", field(p)),
         })
     })
 }

@@ -8,7 +8,7 @@
 //! "disagrees"}}`.
 
 use crate::document::{Document, Format};
-use crate::error::{usage, AppError};
+use crate::error::{field, usage, AppError};
 use crate::work::Work;
 use sailstab_check::{run, to_markdown, to_table, Check, Settings};
 use serde::{Deserialize, Serialize};
@@ -40,7 +40,7 @@ impl CheckRequest {
         let d = CheckRequest::default();
         let samples = samples.unwrap_or(d.samples);
         if samples == 0 {
-            return Err(usage("--samples must be at least 1"));
+            return Err(usage(format!("{} must be at least 1", field("samples"))));
         }
         Ok(CheckRequest {
             samples,

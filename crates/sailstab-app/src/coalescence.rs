@@ -14,7 +14,7 @@
 
 use crate::analysis::{LambdaJson, RootJson};
 use crate::document::Document;
-use crate::error::{numerical, usage, AppError};
+use crate::error::{field, field_is, numerical, usage, AppError};
 use crate::sail::SailRequest;
 use sailstab_model::error::ModelError;
 use sailstab_model::parametric::KGammaFamily;
@@ -60,32 +60,44 @@ impl CoalescenceRequest {
         let has_k_min = sail.sail()?.k_min().is_some();
         let near = match (near_k, near_k_ratio) {
             (Some(_), Some(_)) => {
-                return Err(usage(
-                    "--near-k conflicts with --near-k-ratio: give one start",
-                ))
+                return Err(usage(format!(
+                    "{} conflicts with {}: give one start",
+                    field("near_k"),
+                    field("near_k_ratio")
+                )))
             }
             (Some(k), None) => NearK::K(k),
             (None, Some(r)) => NearK::Ratio(r),
             (None, None) if has_k_min => {
-                return Err(usage("give a start: --near-k-ratio or --near-k"))
+                return Err(usage(format!(
+                    "give a start: {} or {}",
+                    field("near_k_ratio"),
+                    field("near_k")
+                )))
             }
             (None, None) => {
                 return Err(usage(format!(
-                    "give a start: --near-k (the {model} model has no k_min for --near-k-ratio)"
+                    "give a start: {} (the {model} model has no k_min for {})",
+                    field("near_k"),
+                    field("near_k_ratio")
                 )))
             }
         };
         let (NearK::K(v) | NearK::Ratio(v)) = near;
         if !(v.is_finite() && v > 0.0) {
             let what = match near {
-                NearK::K(_) => "--near-k",
-                NearK::Ratio(_) => "--near-k-ratio",
+                NearK::K(_) => "near_k",
+                NearK::Ratio(_) => "near_k_ratio",
             };
-            return Err(usage(format!("{what} {v} must be finite and positive")));
+            return Err(usage(format!(
+                "{} must be finite and positive",
+                field_is(what, v)
+            )));
         }
         if let Some(g) = near_gamma.filter(|g| !(g.is_finite() && *g > 0.0)) {
             return Err(usage(format!(
-                "--near-gamma {g} must be finite and positive"
+                "{} must be finite and positive",
+                field_is("near_gamma", g)
             )));
         }
         Ok(CoalescenceRequest {
@@ -110,7 +122,9 @@ fn start_k(near: NearK, model: &str, k_min: Option<f64>) -> Result<f64, AppError
         (NearK::Ratio(r), Some(k_min)) => r * k_min,
         (NearK::Ratio(_), None) => {
             return Err(usage(format!(
-                "--near-k-ratio needs k_min, which the {model} model does not define; use --near-k"
+                "{} needs k_min, which the {model} model does not define; use {}",
+                field("near_k_ratio"),
+                field("near_k")
             )))
         }
     };

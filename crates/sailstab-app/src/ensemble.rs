@@ -10,7 +10,7 @@
 
 pub use crate::axis::RangeRequest;
 use crate::document::{Document, Format};
-use crate::error::{usage, AppError};
+use crate::error::{field, field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::simulate::{horizon, IntegratorRequest};
 use crate::work::{too_many, Work, MAX_TRAJECTORIES};
@@ -88,12 +88,13 @@ impl EnsembleRequest {
         let values = o.values.unwrap_or(Self::VALUES);
         let ic_points = o.ic_points.unwrap_or(Self::IC_POINTS);
         if values == 0 {
-            return Err(usage("--values must be at least 1"));
+            return Err(usage(format!("{} must be at least 1", field("values"))));
         }
         if ic_points < 2 {
             return Err(usage(format!(
-                "--ic-points {ic_points}: at least 2 (one point is the zero offset alone, where \
-                 every trajectory starts at the equilibrium)"
+                "{}: at least 2 (one point is the zero offset alone, where every trajectory \
+                 starts at the equilibrium)",
+                field_is("ic_points", ic_points)
             )));
         }
         let vary_names: Vec<String> = o
@@ -104,28 +105,33 @@ impl EnsembleRequest {
             .map(|n| canonical_name(n.trim()))
             .collect();
         if vary_names.is_empty() {
-            return Err(usage("--vary: name at least one parameter"));
+            return Err(usage(format!(
+                "{}: name at least one parameter",
+                field("vary")
+            )));
         }
         for (i, name) in vary_names.iter().enumerate() {
             if spec.param(name).is_none() {
                 let known: Vec<&str> = spec.params().iter().map(|p| p.name.as_ref()).collect();
                 return Err(usage(format!(
-                    "--vary: '{name}' is not a parameter of the {} sail (it has {})",
+                    "{}: '{name}' is not a parameter of the {} sail (it has {})",
+                    field("vary"),
                     spec.name(),
                     known.join(", ")
                 )));
             }
             if vary_names[..i].contains(name) {
-                return Err(usage(format!("--vary: '{name}' is named twice")));
+                return Err(usage(format!("{}: '{name}' is named twice", field("vary"))));
             }
             // A varied parameter's given value is the base the other groups
             // use; varied alone, no group would use it.
             if let (Some(given), 1) = (sail.sets(name), vary_names.len()) {
                 return Err(usage(format!(
-                    "{} conflicts with --vary {name}: the varied parameter takes its group's \
-                     values (give them with --range {name}=FROM:TO), and no other group is \
-                     varied to use it as their base",
-                    sail.quoted(given)
+                    "{} conflicts with {}: the varied parameter takes its group's values \
+                     (give them with {}), and no other group is varied to use it as their base",
+                    sail.quoted(given),
+                    field_is("vary", name),
+                    field_is("range", format!("{name}=FROM:TO"))
                 )));
             }
         }
@@ -138,7 +144,9 @@ impl EnsembleRequest {
         if total > MAX_TRAJECTORIES as u128 {
             return Err(too_many(
                 &format!(
-                    "--values {values} and --ic-points {ic_points} ({} components, {} varied) give trajectories",
+                    "{} and {} ({} components, {} varied) give trajectories",
+                    field_is("values", values),
+                    field_is("ic_points", ic_points),
                     ic_names.len(),
                     vary_names.len()
                 ),
@@ -158,8 +166,10 @@ impl EnsembleRequest {
         for r in &ranges {
             if !vary_names.contains(&r.name) {
                 return Err(usage(format!(
-                    "--range {}: '{}' is not among --vary",
-                    r.name, r.name
+                    "{}: '{}' is not among {}",
+                    field_is("range", format!("{}={}:{}", r.name, r.from, r.to)),
+                    r.name,
+                    field("vary")
                 )));
             }
         }
@@ -179,7 +189,9 @@ impl EnsembleRequest {
                     })
                     .ok_or_else(|| {
                         usage(format!(
-                            "--vary {name}: no default range; give --range {name}=FROM:TO"
+                            "{}: no default range; give {}",
+                            field_is("vary", name),
+                            field_is("range", format!("{name}=FROM:TO"))
                         ))
                     })?;
                 Ok(Vary::spaced(name, from, to, values, spacing)?)
@@ -189,7 +201,8 @@ impl EnsembleRequest {
         let ic_max = o.ic_max.unwrap_or(Self::IC_MAX);
         if !(ic_max.is_finite() && ic_max >= 0.0) {
             return Err(usage(format!(
-                "--ic-max {ic_max} must be finite and at least 0"
+                "{} must be finite and at least 0",
+                field_is("ic_max", ic_max)
             )));
         }
         let (origin, base) = sail.base();
@@ -257,11 +270,18 @@ impl RunOptions {
         shard: Option<(usize, usize)>,
     ) -> Result<Self, AppError> {
         if resume && trajectories.is_none() {
-            return Err(usage("--resume needs --trajectories FILE"));
+            return Err(usage(format!(
+                "{} needs {}",
+                field("resume"),
+                field("trajectories")
+            )));
         }
         if let Some((i, n)) = shard {
             if n == 0 || i == 0 || i > n {
-                return Err(usage(format!("--shard {i}/{n}: I must be between 1 and N")));
+                return Err(usage(format!(
+                    "{}: I must be between 1 and N",
+                    field_is("shard", format!("{i}/{n}"))
+                )));
             }
         }
         Ok(RunOptions {
@@ -350,8 +370,9 @@ pub fn merge(shards: &[PathBuf]) -> Result<EnsembleDocument, AppError> {
     for p in shards {
         if !p.is_file() {
             return Err(usage(format!(
-                "{}: no such shard file (give the files `ensemble --shard I/N` wrote)",
-                p.display()
+                "{}: no such shard file (give the files an ensemble with {} wrote)",
+                p.display(),
+                field("shard")
             )));
         }
     }

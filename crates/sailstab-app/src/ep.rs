@@ -20,7 +20,7 @@
 use crate::analysis::LambdaJson;
 use crate::axis::{Axis, AxisRequest};
 use crate::document::{count, Document};
-use crate::error::{usage, AppError};
+use crate::error::{field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::Work;
 use num_complex::Complex64;
@@ -55,9 +55,10 @@ impl EpCurveRequest {
     pub fn new(sail: SailRequest, x: &AxisRequest) -> Result<Self, AppError> {
         let x = x.resolve("x", &sail)?;
         if x.name == "gamma" {
-            return Err(usage(
-                "--x gamma: the curve gives gamma at each x; choose another parameter",
-            ));
+            return Err(usage(format!(
+                "{}: the curve gives gamma at each x; choose another parameter",
+                field_is("x", "gamma")
+            )));
         }
         Ok(EpCurveRequest { sail, x })
     }

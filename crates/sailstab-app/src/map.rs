@@ -30,7 +30,7 @@
 
 use crate::axis::{Axis, AxisRequest, Spacing};
 use crate::document::{csv_reader, Document, Format};
-use crate::error::{usage, AppError};
+use crate::error::{field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, Work, MAX_POINTS};
 use rayon::prelude::*;
@@ -66,7 +66,11 @@ impl MapRequest {
         let cells = x.points as u128 * y.points as u128;
         if cells > MAX_POINTS as u128 {
             return Err(too_many(
-                &format!("--x-points {} × --y-points {}", x.points, y.points),
+                &format!(
+                    "{} × {}",
+                    field_is("x_points", x.points),
+                    field_is("y_points", y.points)
+                ),
                 cells,
                 MAX_POINTS,
                 100,
@@ -79,8 +83,9 @@ impl MapRequest {
             || base.param(&ya.name).and_then(|p| p.ratio_of.as_deref()) == Some(&xa.name);
         if same {
             return Err(usage(format!(
-                "--x {} and --y {} set the same parameter: a map needs two",
-                xa.name, ya.name
+                "{} and {} set the same parameter: a map needs two",
+                field_is("x", &xa.name),
+                field_is("y", &ya.name)
             )));
         }
         Ok(MapRequest {

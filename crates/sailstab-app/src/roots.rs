@@ -14,7 +14,7 @@ use crate::analysis::{
     analyse_all, basis_words, root_rows, Analysis, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
 };
 use crate::document::{Document, Format};
-use crate::error::{usage, AppError};
+use crate::error::{field, usage, AppError};
 use num_complex::Complex64;
 use rayon::prelude::*;
 use sailstab_poly::poly::Poly;
@@ -43,9 +43,10 @@ impl RootsRequest {
     /// One polynomial from its coefficients.
     pub fn from_coefficients(coefficients: &[f64], kernel: Kernel) -> Result<Self, AppError> {
         if coefficients.is_empty() {
-            return Err(usage(
-                "give coefficients (descending powers) or --file FILE",
-            ));
+            return Err(usage(format!(
+                "give coefficients (descending powers) or {}",
+                field("file")
+            )));
         }
         let p = Poly::new(coefficients).map_err(|e| usage(e.to_string()))?;
         Ok(RootsRequest {

@@ -2,7 +2,7 @@
 //! or a design file, and the parameters set over it, checked once for both
 //! front ends.
 
-use crate::error::{usage, AppError};
+use crate::error::{field, usage, AppError};
 use sailstab_design::compiled::Route;
 use sailstab_design::file::Design;
 use sailstab_model::presets::preset;
@@ -51,14 +51,18 @@ impl SailRequest {
         let model = model.map(Model::from_name).transpose()?;
         let (origin, preset_values) = match (design, preset_name, model) {
             (Some(_), _, Some(_)) => {
-                return Err(usage(
-                    "--design conflicts with --model: a design file is a sail of its own",
-                ))
+                return Err(usage(format!(
+                    "{} conflicts with {}: a design file is a sail of its own",
+                    field("design"),
+                    field("model")
+                )))
             }
             (Some(_), Some(_), None) => {
-                return Err(usage(
-                    "--design conflicts with --preset: presets are for the built-in models",
-                ))
+                return Err(usage(format!(
+                    "{} conflicts with {}: presets are for the built-in models",
+                    field("design"),
+                    field("preset")
+                )))
             }
             (Some(path), None, None) => (SailSpec::design(Arc::new(Design::read(path)?)), vec![]),
             (None, Some(name), model) => {
@@ -66,9 +70,10 @@ impl SailRequest {
                 let own = Model::from_name(&p.model)?;
                 if let Some(m) = model.filter(|&m| m != own) {
                     return Err(usage(format!(
-                        "preset '{name}' is for the {} model, not the {} model given by --model",
+                        "preset '{name}' is for the {} model, not the {} model given by {}",
                         own.name(),
-                        m.name()
+                        m.name(),
+                        field("model")
                     )));
                 }
                 let values = p.values().map(|(n, v)| (n.to_string(), v)).collect();
@@ -103,10 +108,11 @@ impl SailRequest {
                 Ok(self)
             }
             _ if route == Route::Compiled => Ok(self),
-            _ => Err(usage(
-                "--design-route applies to design files (--design): the built-in models have \
-                 one route",
-            )),
+            _ => Err(usage(format!(
+                "{} applies to design files ({}): the built-in models have one route",
+                field("design_route"),
+                field("design")
+            ))),
         }
     }
 
@@ -131,7 +137,7 @@ impl SailRequest {
         for (i, (name, _)) in given.iter().enumerate() {
             let before = &given[..i];
             if before.iter().any(|(n, _)| n == name) {
-                return Err(usage(format!("--{} is given twice", flag(name))));
+                return Err(usage(format!("{} is given twice", field(name))));
             }
             let partner =
                 |a: &str, b: &str| origin.param(a).and_then(|p| p.ratio_of.as_deref()) == Some(b);
@@ -140,15 +146,15 @@ impl SailRequest {
                 .find(|(n, _)| partner(n, name) || partner(name, n))
             {
                 return Err(usage(format!(
-                    "--{} conflicts with --{}: they set the same parameter; give one",
-                    flag(name),
-                    flag(other)
+                    "{} conflicts with {}: they set the same parameter; give one",
+                    field(name),
+                    field(other)
                 )));
             }
         }
         for (name, v) in &given {
             spec.set(name, *v)
-                .map_err(|e| AppError::from(e).at(&format!("--{}", flag(name))))?;
+                .map_err(|e| AppError::from(e).at(&field(name)))?;
         }
         let mut settings = preset_values;
         settings.extend(given.iter().cloned());
@@ -183,13 +189,13 @@ impl SailRequest {
         self
     }
 
-    /// A given value as the user typed it: `--set gamma=0.2`, or the flag
-    /// `--gamma`.
+    /// A given value as the user typed it (`--set gamma=0.2`), or the
+    /// parameter as a field (`--gamma`, `gamma`).
     pub fn quoted(&self, name: &str) -> String {
         self.typed
             .iter()
             .find(|(n, _)| n == name)
-            .map_or_else(|| format!("--{}", flag(name)), |(_, t)| t.clone())
+            .map_or_else(|| field(name), |(_, t)| t.clone())
     }
 
     /// Whether the user gave `name` or its other form (`phi` and
@@ -244,24 +250,18 @@ mod tests {
     fn conflicts_are_refused_with_both_names() {
         let e = req(None, None, &[("phi", 0.8), ("phi_ratio", 1.1)]).unwrap_err();
         assert!(
-            e.to_string().contains("--phi-ratio conflicts with --phi"),
+            e.to_string().contains("phi_ratio conflicts with phi"),
             "{e}"
         );
         let e = req(None, None, &[("k_ratio", 2.0), ("k", 0.004)]).unwrap_err();
-        assert!(
-            e.to_string().contains("--k conflicts with --k-ratio"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("k conflicts with k_ratio"), "{e}");
         let e = req(None, None, &[("gamma", 0.1), ("gamma", 0.2)]).unwrap_err();
         assert!(e.to_string().contains("given twice"), "{e}");
         let e = req(Some("ma"), Some("fig3a"), &[]).unwrap_err();
         assert!(e.to_string().contains("is for the mm model"), "{e}");
         let e =
             SailRequest::new(Some("simple"), None, Some(Path::new("x.toml")), vec![]).unwrap_err();
-        assert!(
-            e.to_string().contains("--design conflicts with --model"),
-            "{e}"
-        );
+        assert!(e.to_string().contains("design conflicts with model"), "{e}");
     }
 
     #[test]
@@ -271,7 +271,7 @@ mod tests {
             matches!(&e, AppError::UnknownName { name, .. } if name == "gammma"),
             "{e:?}"
         );
-        assert!(e.to_string().starts_with("--gammma: "), "{e}");
+        assert!(e.to_string().starts_with("gammma: "), "{e}");
     }
 
     #[test]

@@ -22,7 +22,7 @@
 //! heat null then). Both are read back by [`Series::read`].
 
 use crate::document::{csv_reader, Document, Format};
-use crate::error::{usage, AppError};
+use crate::error::{field, field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
 use sailstab_sails::any::{AnySail, ParamValues, SiScales};
@@ -55,16 +55,23 @@ impl IntegratorRequest {
             max_steps: self.max_steps.unwrap_or(d.max_steps),
             ..d
         };
-        p.validate().map_err(|e| usage(format!("--{e}")))?;
+        // The message starts with the field it is about (`rtol = 0 must …`).
+        p.validate().map_err(|e| {
+            let (name, rest) = e.split_once(' ').unwrap_or((&e, ""));
+            usage(format!("{} {rest}", field(name)))
+        })?;
         Ok(p)
     }
 }
 
-/// A horizon, checked ([`check_horizon`]), in the flag's words.
+/// A horizon, checked ([`check_horizon`]), in the field's words.
 pub(crate) fn horizon(t_end: f64) -> Result<f64, AppError> {
-    check_horizon(t_end)
-        .map(|_| t_end)
-        .map_err(|_| usage(format!("--t-end {t_end} must be finite and positive")))
+    check_horizon(t_end).map(|_| t_end).map_err(|_| {
+        usage(format!(
+            "{} must be finite and positive",
+            field_is("t_end", t_end)
+        ))
+    })
 }
 
 /// `sailstab simulate`: a sail, the offsets from its equilibrium by state
@@ -102,7 +109,8 @@ impl SimulateRequest {
     ) -> Result<Self, AppError> {
         let resolved = sail.sail()?;
         let names = resolved.state_names();
-        let offsets = offsets_by_name(&names, init).map_err(|e| usage(format!("--init: {e}")))?;
+        let offsets =
+            offsets_by_name(&names, init).map_err(|e| usage(format!("{}: {e}", field("init"))))?;
         // A start already outside the valid region is bad input, not a run
         // that left it at t = 0 (where the equilibrium cannot be found,
         // the run reports that).
@@ -110,7 +118,9 @@ impl SimulateRequest {
             let z0: Vec<f64> = eq.state.iter().zip(&offsets).map(|(a, b)| a + b).collect();
             if let Err(e) = resolved.rhs(&z0) {
                 return Err(usage(format!(
-                    "--init: the start (the equilibrium plus the offsets) is outside the sail's valid region: {e}"
+                    "{}: the start (the equilibrium plus the offsets) is outside the sail's \
+                     valid region: {e}",
+                    field("init")
                 )));
             }
         }
@@ -118,12 +128,12 @@ impl SimulateRequest {
         let t_end = horizon(t_end.unwrap_or(Self::T_END))?;
         let samples = samples.unwrap_or(Self::SAMPLES);
         if samples < 2 {
-            return Err(usage("--samples must be at least 2"));
+            return Err(usage(format!("{} must be at least 2", field("samples"))));
         }
         if samples > MAX_POINTS {
             let each = 8 * (names.len() as u128 + 4);
             return Err(too_many(
-                &format!("--samples {samples}"),
+                &field_is("samples", samples),
                 samples as u128,
                 MAX_POINTS,
                 each,
@@ -770,7 +780,7 @@ mod tests {
     }
 
     #[test]
-    fn bad_settings_name_their_flag() {
+    fn bad_settings_name_their_field() {
         let req = |t: Option<f64>, samples: Option<usize>, init: &[(String, f64)]| {
             SimulateRequest::new(
                 SailRequest::default(),
@@ -782,15 +792,15 @@ mod tests {
             .unwrap_err()
             .to_string()
         };
-        assert!(req(Some(0.0), None, &[]).contains("--t-end 0"));
-        assert!(req(None, Some(1), &[]).contains("--samples"));
+        assert!(req(Some(0.0), None, &[]).contains("t_end = 0"));
+        assert!(req(None, Some(1), &[]).contains("samples"));
         let e = req(None, None, &[("zeta".into(), 0.1)]);
-        assert!(e.starts_with("--init: 'zeta'"), "{e}");
+        assert!(e.starts_with("init: 'zeta'"), "{e}");
         let bad = IntegratorRequest {
             rtol: Some(0.0),
             ..Default::default()
         };
         let e = bad.params().unwrap_err().to_string();
-        assert!(e.starts_with("--rtol"), "{e}");
+        assert!(e.starts_with("rtol = 0"), "{e}");
     }
 }

@@ -22,7 +22,7 @@
 use crate::analysis::LambdaJson;
 use crate::axis::{Axis, AxisRequest, Spacing};
 use crate::document::{count, Document};
-use crate::error::{numerical, usage, AppError};
+use crate::error::{field_is, numerical, usage, AppError};
 use crate::sail::SailRequest;
 use crate::sweep::{poly_at, sweep};
 use crate::units::si_factor;
@@ -69,7 +69,8 @@ impl TraceRequest {
         let d = coalescence_distance.unwrap_or(Self::COALESCENCE_DISTANCE);
         if !(d.is_finite() && d > 0.0) {
             return Err(usage(format!(
-                "--coalescence-distance {d} must be finite and positive"
+                "{} must be finite and positive",
+                field_is("coalescence_distance", d)
             )));
         }
         let axis = x.resolve("x", &sail)?;

@@ -42,7 +42,7 @@ use crate::analysis::{analyse_bounded, basis_words, root_rows, LambdaJson, RootJ
 use crate::axis::{RangeRequest, Spacing};
 use crate::document::{count, Document};
 use crate::ep::double_roots;
-use crate::error::{numerical, usage, AppError};
+use crate::error::{field, field_is, numerical, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::Work;
 use nelder_mead::{minimize, Ended, Settings};
@@ -181,13 +181,16 @@ impl OptimizeRequest {
         let spec = sail.spec().clone();
         sail.sail()?;
         if vary.is_empty() {
-            return Err(usage(
-                "--vary: name at least one parameter and its range, e.g. --vary gamma=1e-3:1:log",
-            ));
+            return Err(usage(format!(
+                "{}: name at least one parameter and its range, e.g. {}",
+                field("vary"),
+                field_is("vary", "gamma=1e-3:1:log")
+            )));
         }
         if vary.len() > Self::MAX_VARIED {
             return Err(usage(format!(
-                "--vary: at most {} parameters, got {}",
+                "{}: at most {} parameters, got {}",
+                field("vary"),
                 Self::MAX_VARIED,
                 vary.len()
             )));
@@ -195,11 +198,14 @@ impl OptimizeRequest {
         let mut out: Vec<Varied> = Vec::new();
         for r in vary {
             let name = canonical_name(r.name.trim());
-            let shown = format!(
-                "--vary {name}={}:{}{}",
-                r.from,
-                r.to,
-                if r.spacing.is_log() { ":log" } else { "" }
+            let shown = field_is(
+                "vary",
+                format!(
+                    "{name}={}:{}{}",
+                    r.from,
+                    r.to,
+                    if r.spacing.is_log() { ":log" } else { "" }
+                ),
             );
             let info = spec.param(&name).ok_or_else(|| {
                 let known: Vec<&str> = spec.params().iter().map(|q| q.name.as_ref()).collect();
@@ -216,18 +222,19 @@ impl OptimizeRequest {
                 .find(|v| v.name == name || partner(&v.name, &name) || partner(&name, &v.name))
             {
                 return Err(usage(if other.name == name {
-                    format!("--vary: '{name}' is varied twice")
+                    format!("{}: '{name}' is varied twice", field("vary"))
                 } else {
                     format!(
-                        "--vary: '{name}' and '{}' are the same parameter; vary one",
+                        "{}: '{name}' and '{}' are the same parameter; vary one",
+                        field("vary"),
                         other.name
                     )
                 }));
             }
             if let Some(given) = sail.sets(&info.name) {
                 return Err(usage(format!(
-                    "{} conflicts with --vary {name}: the varied parameter takes the search's values",
-                    sail.quoted(given)
+                    "{} conflicts with {shown}: the varied parameter takes the search's values",
+                    sail.quoted(given),
                 )));
             }
             if !(r.from.is_finite() && r.to.is_finite()) {
@@ -262,17 +269,21 @@ impl OptimizeRequest {
         }
         let starts = o.starts.unwrap_or(Self::STARTS_PER_PARAMETER * out.len());
         if starts == 0 {
-            return Err(usage("--starts must be at least 1"));
+            return Err(usage(format!("{} must be at least 1", field("starts"))));
         }
         if starts > Self::MAX_STARTS {
             return Err(usage(format!(
-                "--starts {starts}: at most {}",
+                "{}: at most {}",
+                field_is("starts", starts),
                 Self::MAX_STARTS
             )));
         }
         let tol = o.tol.unwrap_or(Self::TOL);
         if !(1e-15..=0.1).contains(&tol) {
-            return Err(usage(format!("--tol {tol} must be between 1e-15 and 0.1")));
+            return Err(usage(format!(
+                "{} must be between 1e-15 and 0.1",
+                field_is("tol", tol)
+            )));
         }
         Ok(OptimizeRequest {
             sail,
@@ -966,9 +977,9 @@ mod tests {
         ))
         .contains("are the same parameter"));
         assert!(msg(req(&[("gamma", 0.1, 1.0, Linear)], &[("gamma", 0.2)]))
-            .contains("--gamma conflicts with --vary gamma"));
+            .contains("gamma conflicts with vary = gamma="));
         assert!(msg(req(&[("k", 0.01, 0.1, Linear)], &[("k_ratio", 2.0)]))
-            .contains("--k-ratio conflicts with --vary k"));
+            .contains("k_ratio conflicts with vary = k="));
         assert!(msg(req(&[], &[])).contains("name at least one"));
         let nine: Vec<(&str, f64, f64, Spacing)> = ["delta0", "epsilon", "phi", "k", "gamma"]
             .iter()
