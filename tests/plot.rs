@@ -512,3 +512,81 @@ fn the_ensemble_caption_names_the_group_it_scales_by() {
     assert!(on.contains("at the base point ="), "{on}");
     assert!(!on.contains("no group"), "{on}");
 }
+
+/// The figures' rough edges (issue 45's list): a band is one outline, not
+/// a rectangle per pixel column; negative numbers carry the minus sign; a
+/// printed boundary on the frame's edge is drawn inside it and named; a
+/// one-column `plot eig` does not repeat its title in its caption; a time
+/// series from a coarsely sampled file warns that it aliases.
+#[test]
+fn figures_read_as_printed_and_say_what_they_cannot_show() {
+    let dir = scratch("edges");
+    // Bands: a handful of outlines (one per curve and run), no pixel rects.
+    let time = p(&dir, "time.svg");
+    run(&with("time", SIM, &time));
+    let s = std::fs::read_to_string(&time).unwrap();
+    assert!(
+        s.matches("<rect").count() < 20,
+        "{} rects",
+        s.matches("<rect").count()
+    );
+    let outlines = s.matches("<polygon").count();
+    assert!((8..=40).contains(&outlines), "{outlines} outlines");
+    // The minus sign, never a hyphen before a digit.
+    let texts = svg_texts(&s);
+    assert!(texts.iter().any(|t| t.starts_with('−')), "{texts:?}");
+    assert!(!texts.iter().any(|t| t.starts_with('-')), "{texts:?}");
+    // k_min at k/k_min = 1, the axis' first value: on the lower edge.
+    let map = p(&dir, "map.svg");
+    let mut a = with("map", MAP, &map);
+    let from = a.iter().position(|w| *w == "--y-from").unwrap();
+    a[from + 1] = "1";
+    // Fine rows: the first row's lower half, below the line, under 3 px.
+    let points = a.iter().position(|w| *w == "--y-points").unwrap();
+    a[points + 1] = "400";
+    run(&a);
+    let read: String = svg_texts(&std::fs::read_to_string(&map).unwrap()).concat();
+    assert!(read.contains("on the lower edge"), "{read}");
+    // One column: the sail and its parameters once, in the title.
+    let design = Path::new(env!("CARGO_MANIFEST_DIR")).join("data/designs/pendulum.toml");
+    let eig = p(&dir, "eig.svg");
+    run(&[
+        "plot",
+        "eig",
+        "--design",
+        design.to_str().unwrap(),
+        "--x-points",
+        "40",
+        "--output",
+        &eig,
+    ]);
+    let texts = svg_texts(&std::fs::read_to_string(&eig).unwrap());
+    let mentions = texts.iter().filter(|t| t.contains("PENDULUM sail")).count();
+    assert_eq!(mentions, 1, "{texts:?}");
+    // A coarse file warns when drawn; a fine one does not.
+    for (samples, warns) in [("101", true), ("3001", false)] {
+        let csv = p(&dir, &format!("s{samples}.csv"));
+        let png = p(&dir, &format!("s{samples}.png"));
+        run(&[
+            "simulate",
+            "--preset",
+            "fig4",
+            "--init",
+            "x=0.5",
+            "--t-end",
+            "300",
+            "--samples",
+            samples,
+            "--output",
+            &csv,
+        ]);
+        let r = sailstab(&["plot", "time", "--input", &csv, "--output", &png]);
+        assert_eq!(r.status, 0, "{}", r.stderr);
+        assert_eq!(
+            r.stderr.contains("aliases"),
+            warns,
+            "{samples}: {}",
+            r.stderr
+        );
+    }
+}

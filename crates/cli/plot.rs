@@ -15,7 +15,7 @@ use sailstab_app::ensemble::{ensemble, EnsembleDocument, EnsembleRequest};
 use sailstab_app::error::AppError;
 use sailstab_app::map::{map, MapDocument, MapRequest};
 use sailstab_app::optimize::{OptimizeDocument, Sense};
-use sailstab_app::simulate::{simulate, Band, Series};
+use sailstab_app::simulate::{simulate, Band, Sampling, Series};
 use sailstab_app::table::{table, TableDocument, TableRequest};
 use sailstab_app::trace::{marks, Mark};
 use sailstab_app::units::{si_factor, symbol_in, symbols};
@@ -283,18 +283,16 @@ fn eig(a: &PlotEigArgs) -> Result<(EigFigure, String), AppError> {
         let sources = eig_live(a)?;
         let t = &sources[0].table;
         let x = &t.tracked.values;
+        // One column's title is the sail and its parameters already: the
+        // caption does not repeat them.
+        let sail = if sources.len() > 1 {
+            let skip = [t.over.as_str(), "k", "k_ratio"];
+            format!("{}; ", describe(&t.model, &t.params, &t.symbols, &skip))
+        } else {
+            String::new()
+        };
         let caption = format!(
-            "{}; {} from {} to {}{}; sailstab plot eig{}",
-            describe(
-                &t.model,
-                &t.params,
-                &t.symbols,
-                &if sources.len() > 1 {
-                    vec![t.over.as_str(), "k", "k_ratio"]
-                } else {
-                    vec![t.over.as_str()]
-                }
-            ),
+            "{sail}{} from {} to {}{}; sailstab plot eig{}",
             symbol_in(&t.symbols, &t.over),
             x.first().copied().unwrap_or(f64::NAN),
             x.last().copied().unwrap_or(f64::NAN),
@@ -895,12 +893,29 @@ fn time(a: &PlotSimArgs, heat: bool) -> Result<(PanelsFigure, String), AppError>
         Some(path) => {
             file_brings_its_own(a.run.named(), "time series")?;
             let series = series_from_file(path)?;
+            // The file does not say its sail: its samples say how finely
+            // they follow the fastest oscillation.
+            let aliased = series
+                .samples_per_oscillation()
+                .filter(|v| *v < Sampling::ENOUGH);
+            if let Some(v) = aliased {
+                eprintln!(
+                    "sailstab: warning: {}: about {v:.1} samples per oscillation (from the \
+                     turning points of its samples), fewer than {}: drawn through its samples \
+                     it aliases (a live `plot time` reads the run itself)",
+                    path.display(),
+                    Sampling::ENOUGH
+                );
+            }
             Ok((
                 time_figure(&series, &[], heat, None)?,
                 format!(
-                    "from {} (sampled: {} samples joined by straight lines)",
+                    "from {} (sampled: {} samples joined by straight lines{})",
                     path.display(),
-                    series.t.len()
+                    series.t.len(),
+                    aliased.map_or(String::new(), |v| format!(
+                        "; aliased: about {v:.1} samples per oscillation"
+                    ))
                 ),
             ))
         }

@@ -262,6 +262,29 @@ impl Series {
         }
     }
 
+    /// The fewest samples per oscillation among the state components but
+    /// y and ẏ, read off the samples alone (for a series whose sail is not
+    /// at hand): 2 × samples / turning points, a turning point being a
+    /// sample above or below both neighbours. A component sampled finely
+    /// turns twice a period, so this is its samples per period; one
+    /// sampled below the Nyquist rate turns at nearly every other sample
+    /// and reads 3 or 4. None where no component turns.
+    pub fn samples_per_oscillation(&self) -> Option<f64> {
+        let n = self.t.len();
+        self.names
+            .iter()
+            .zip(&self.columns)
+            .filter(|(name, _)| !matches!(name.as_str(), "y" | "vy"))
+            .filter_map(|(_, c)| {
+                let turns = c
+                    .windows(3)
+                    .filter(|w| (w[1] - w[0]) * (w[2] - w[1]) < 0.0)
+                    .count();
+                (turns > 0).then(|| 2.0 * n as f64 / turns as f64)
+            })
+            .min_by(f64::total_cmp)
+    }
+
     /// The CSV form: `t,` the state names, `W_gamma,E_L,r_H`.
     pub fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
         let mut buf = zmij::Buffer::new();

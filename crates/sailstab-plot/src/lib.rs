@@ -279,9 +279,23 @@ pub(crate) fn bounds(v: impl IntoIterator<Item = f64>) -> Option<(f64, f64)> {
     Some((lo, hi))
 }
 
+/// A negative number's sign as the minus sign (U+2212), as print has it,
+/// not the hyphen.
+fn minus(s: String) -> String {
+    match s.strip_prefix('-') {
+        Some(rest) => format!("−{rest}"),
+        None => s,
+    }
+}
+
 /// A tick label: a short decimal or, for very large or small numbers,
-/// m×10ⁿ (2.5×10⁵), never the programmer's 2.5e5.
+/// m×10ⁿ (2.5×10⁵), never the programmer's 2.5e5; a negative number with
+/// the minus sign (−0.02).
 pub fn tick(v: f64) -> String {
+    minus(tick_ascii(v))
+}
+
+fn tick_ascii(v: f64) -> String {
     if v == 0.0 {
         return "0".into();
     }
@@ -300,10 +314,14 @@ pub fn tick(v: f64) -> String {
 }
 
 /// `v` to `digits` significant figures, as [`tick`] writes numbers (276,
-/// 0.0424, 1.05×10⁻⁹): a divisor a reader can check.
+/// 0.0424, 1.05×10⁻⁹, −2.50): a divisor a reader can check.
 pub fn significant(v: f64, digits: usize) -> String {
+    minus(significant_ascii(v, digits))
+}
+
+fn significant_ascii(v: f64, digits: usize) -> String {
     if v == 0.0 || !v.is_finite() {
-        return tick(v);
+        return tick_ascii(v);
     }
     let digits = digits.max(1);
     let e = v.abs().log10().floor() as i32;
@@ -344,7 +362,7 @@ mod tests {
         assert_eq!(significant(1.046e-9, 3), "1.05×10⁻⁹");
         assert_eq!(significant(5.149e-11, 3), "5.15×10⁻¹¹");
         assert_eq!(significant(9.996, 3), "10.0");
-        assert_eq!(significant(-2.5, 3), "-2.50");
+        assert_eq!(significant(-2.5, 3), "−2.50");
         assert_eq!(significant(12345.0, 3), "1.23×10⁴");
     }
 
@@ -364,7 +382,8 @@ mod tests {
     #[test]
     fn ticks_read_as_a_paper_prints_them() {
         assert_eq!(tick(250_000.0), "2.5×10⁵");
-        assert_eq!(tick(-1e-5), "-1×10⁻⁵");
+        assert_eq!(tick(-1e-5), "−1×10⁻⁵");
+        assert_eq!(tick(-0.0201), "−0.0201");
         assert_eq!(tick(0.25), "0.25");
         assert_eq!(tick(1000.0), "1000");
         assert_eq!(tick(0.0), "0");

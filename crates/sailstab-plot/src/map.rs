@@ -127,6 +127,41 @@ const RED: RGBColor = RGBColor(178, 24, 43);
 /// The legend entry of the cells that could not be computed.
 const MISSING: &str = "not computed";
 
+/// A line within [`EDGE`] pixels of a side of the frame, where the frame
+/// would hide it: moved to that distance inside, and the side named (for
+/// its legend entry). `x`, `y`: the axes and their lengths in pixels.
+fn off_the_edge(
+    pts: &[(f64, f64)],
+    (x, x_px): (&XAxis, f64),
+    (y, y_px): (&XAxis, f64),
+) -> (Vec<(f64, f64)>, Option<&'static str>) {
+    let near = |axis: &XAxis, px: f64, v: &dyn Fn(&(f64, f64)) -> f64| -> Option<f64> {
+        let t: Vec<f64> = pts.iter().map(|p| axis.fraction(v(p))).collect();
+        let d = EDGE / px;
+        if t.iter().all(|t| *t < d) {
+            Some(d)
+        } else if t.iter().all(|t| *t > 1.0 - d) {
+            Some(1.0 - d)
+        } else {
+            None
+        }
+    };
+    if let Some(t) = near(y, y_px, &|p| p.1) {
+        let v = y.at_fraction(t);
+        let side = if t < 0.5 { "lower" } else { "upper" };
+        return (pts.iter().map(|p| (p.0, v)).collect(), Some(side));
+    }
+    if let Some(t) = near(x, x_px, &|p| p.0) {
+        let v = x.at_fraction(t);
+        let side = if t < 0.5 { "left" } else { "right" };
+        return (pts.iter().map(|p| (v, p.1)).collect(), Some(side));
+    }
+    (pts.to_vec(), None)
+}
+
+/// How far inside the frame, in pixels, a line along its edge is drawn.
+const EDGE: f64 = 3.0;
+
 /// The stability boundary's legend entry.
 const BOUNDARY: &str = "stability boundary (max Re λ = 0)";
 
@@ -292,10 +327,16 @@ impl Figure for MapFigure {
             })
             .filter(|(_, pts)| pts.len() >= 2)
             .collect();
+        let (xa, ya) = (
+            XAxis::new(xe[0], xe[xe.len() - 1], self.log_x),
+            XAxis::new(ye[0], ye[ye.len() - 1], self.log_y),
+        );
+        let (px, py) = chart.plotting_area().get_pixel_range();
+        let span = |r: &std::ops::Range<i32>| (r.end - r.start).max(1) as f64;
         for (k, (b, pts)) in drawn.iter().enumerate() {
             let colour = [RGBColor(0, 0, 0), RGBColor(60, 60, 60)][k % 2];
             let style = colour.stroke_width(2);
-            let pts = pts.clone();
+            let (pts, edge) = off_the_edge(pts, (&xa, span(&px)), (&ya, span(&py)));
             let s = if k % 2 == 0 {
                 chart.draw_series(LineSeries::new(pts, style))
             } else {
@@ -303,11 +344,15 @@ impl Figure for MapFigure {
             }
             .map_err(PlotError::draw)?;
             let dashed = k % 2 == 1;
-            s.label(crate::text::unicode(&b.label))
-                .legend(move |(x, y)| {
-                    let end = if dashed { x + 9 } else { x + 22 };
-                    PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
-                });
+            let label = match (edge, b.label.strip_suffix(')')) {
+                (Some(e), Some(open)) => format!("{open}, on the {e} edge)"),
+                (Some(e), None) => format!("{} (on the {e} edge)", b.label),
+                (None, _) => b.label.clone(),
+            };
+            s.label(crate::text::unicode(&label)).legend(move |(x, y)| {
+                let end = if dashed { x + 9 } else { x + 22 };
+                PathElement::new(vec![(x, y), (end, y)], colour.stroke_width(2))
+            });
         }
         // Marks: white-edged stars of five points over the cells, black and
         // then the palette's from its second (orange: seen on blue and red).
@@ -415,6 +460,29 @@ impl Figure for MapFigure {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// k_min at k/k_min = 1 on an axis from 1: drawn 3 pixels inside and
+    /// named; a line inside the frame stays where it is.
+    #[test]
+    fn a_line_on_the_frame_is_moved_inside_and_named() {
+        let (x, y) = (XAxis::new(0.9, 1.3, false), XAxis::new(1.0, 5.0, false));
+        let pts = [(0.9, 1.0), (1.3, 1.0)];
+        let (moved, side) = off_the_edge(&pts, (&x, 700.0), (&y, 600.0));
+        assert_eq!(side, Some("lower"));
+        let v = 1.0 + 4.0 * 3.0 / 600.0;
+        assert!(moved.iter().all(|p| (p.1 - v).abs() < 1e-12), "{moved:?}");
+        assert_eq!((moved[0].0, moved[1].0), (0.9, 1.3));
+        let right = [(1.3, 1.0), (1.3, 5.0)];
+        assert_eq!(
+            off_the_edge(&right, (&x, 700.0), (&y, 600.0)).1,
+            Some("right")
+        );
+        let inside = [(0.9, 2.0), (1.3, 2.0)];
+        assert_eq!(
+            off_the_edge(&inside, (&x, 700.0), (&y, 600.0)),
+            (inside.to_vec(), None)
+        );
+    }
 
     #[test]
     fn the_colour_scale_is_symmetric_and_shows_small_values() {

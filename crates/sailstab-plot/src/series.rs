@@ -30,6 +30,22 @@ impl XAxis {
         }
     }
 
+    /// Where `v` lies along the axis, 0 at `lo` and 1 at `hi`.
+    pub fn fraction(&self, v: f64) -> f64 {
+        (self.f(v) - self.f(self.lo)) / (self.f(self.hi) - self.f(self.lo))
+    }
+
+    /// The value at fraction `t` of the axis (the inverse of
+    /// [`Self::fraction`]).
+    pub fn at_fraction(&self, t: f64) -> f64 {
+        let u = self.f(self.lo) + t * (self.f(self.hi) - self.f(self.lo));
+        if self.log {
+            10f64.powf(u)
+        } else {
+            u
+        }
+    }
+
     /// Ticks: decades on a log axis (with 2 and 5 between when there are
     /// few), round steps of 1, 2 or 5 times a power of ten on a linear one.
     pub fn ticks(&self, max: usize) -> Vec<f64> {
@@ -95,21 +111,39 @@ impl Ranged for XAxis {
     }
 }
 
-impl ValueFormatter<f64> for XAxis {
-    /// Decades on a log axis as powers of ten (10⁻⁴), else [`tick`].
-    fn format_ext(&self, value: &f64) -> String {
-        if self.log && *value > 0.0 {
-            let e = value.log10();
-            if (e - e.round()).abs() < 1e-9 {
-                return format!("10{}", crate::symlog::superscript(e.round() as i32));
-            }
-            let d = e.floor();
-            let m = value / 10f64.powf(d);
-            if (m - m.round()).abs() < 1e-9 && !(-2.0..=3.0).contains(&d) {
-                return format!("{}×10{}", m.round(), crate::symlog::superscript(d as i32));
-            }
+impl XAxis {
+    /// A tick's label, in one style along the axis: on a log axis of
+    /// decades alone, powers of ten (10⁻⁴, 10⁻³); where 2 and 5 stand
+    /// between the decades, plain decimals if every tick reads as one
+    /// (1, 2, 5, 10, 20), else m×10ⁿ throughout (10⁻³, 2×10⁻³, 5×10⁻³);
+    /// on a linear axis [`tick`].
+    pub fn label(&self, value: f64) -> String {
+        if !(self.log && value > 0.0) {
+            return tick(value);
         }
-        tick(*value)
+        let ticks = self.ticks(10);
+        let decade = |v: f64| (v.log10() - v.log10().round()).abs() < 1e-9;
+        let decimal = |v: f64| (1e-3..1e4).contains(&v);
+        if !ticks.iter().all(|&t| decade(t)) && ticks.iter().all(|&t| decimal(t)) {
+            return tick(value);
+        }
+        let d = value.log10().floor();
+        let m = value / 10f64.powf(d);
+        if decade(value) {
+            let e = value.log10().round() as i32;
+            format!("10{}", crate::symlog::superscript(e))
+        } else if (m - m.round()).abs() < 1e-9 {
+            format!("{}×10{}", m.round(), crate::symlog::superscript(d as i32))
+        } else {
+            tick(value)
+        }
+    }
+}
+
+impl ValueFormatter<f64> for XAxis {
+    /// [`XAxis::label`].
+    fn format_ext(&self, value: &f64) -> String {
+        self.label(*value)
     }
 }
 
@@ -299,22 +333,16 @@ impl Figure for PanelsFigure {
             )?;
             let (w, h) = chart.plotting_area().dim_in_pixel();
             let (w, h) = (w.max(1) as usize, h.max(1) as f64);
-            let dx = (x1 - x0) / w as f64;
             let dy = (y1 - y0 + 2.0 * pad) / h;
             for (j, c) in p.curves.iter().enumerate() {
                 let colour = PALETTE[j % PALETTE.len()];
-                // Each pixel column its range, 2 px wide and at least
-                // 1.5 px tall: neighbouring columns join into the curve.
+                // Each pixel column its range, half a pixel more each way
+                // (a flat stretch is a line two pixels tall), and each run
+                // of columns one outline.
                 let ranges = column_ranges(&self.x, &c.y, c.bins.as_ref(), (x0, x1), w);
-                let marks = ranges
+                let marks = band_outlines(&ranges, (x0, x1), 0.5 * dy)
                     .into_iter()
-                    .enumerate()
-                    .filter(|r| r.1 .0.is_finite())
-                    .map(move |(k, (lo, hi))| {
-                        let a = x0 + dx * k as f64;
-                        let e = (a + 2.0 * dx).min(x1);
-                        Rectangle::new([(a, hi + 0.75 * dy), (e, lo - 0.75 * dy)], colour.filled())
-                    });
+                    .map(move |outline| Polygon::new(outline, colour.filled()));
                 chart
                     .draw_series(marks)
                     .map_err(PlotError::draw)?
@@ -337,9 +365,99 @@ impl Figure for PanelsFigure {
     }
 }
 
+/// The outlines of a curve drawn from its pixel columns' ranges (as
+/// [`column_ranges`] gives them, NaN where a column holds nothing, across
+/// [x0, x1]): each column's range widened by `pad` each way, 2 columns
+/// wide so that neighbours join, and each run of columns that hold
+/// something as one outline: a staircase along its top, left to right,
+/// and back along its bottom (one path in an SVG, not a rectangle per
+/// pixel).
+pub fn band_outlines(
+    ranges: &[(f64, f64)],
+    (x0, x1): (f64, f64),
+    pad: f64,
+) -> Vec<Vec<(f64, f64)>> {
+    let w = ranges.len();
+    if w == 0 {
+        return Vec::new();
+    }
+    let dx = (x1 - x0) / w as f64;
+    let held = |j: usize| ranges.get(j).filter(|r| r.0.is_finite() && r.1.is_finite());
+    // Column j is covered by its own mark and by its left neighbour's.
+    let cover = |j: usize| -> Option<(f64, f64)> {
+        let own = held(j);
+        let left = j.checked_sub(1).and_then(held);
+        match (own, left) {
+            (Some(a), Some(b)) => Some((a.0.min(b.0), a.1.max(b.1))),
+            (Some(a), None) | (None, Some(a)) => Some(*a),
+            (None, None) => None,
+        }
+    };
+    let mut out = Vec::new();
+    let mut j = 0;
+    while j < w {
+        if cover(j).is_none() {
+            j += 1;
+            continue;
+        }
+        let start = j;
+        while j < w && cover(j).is_some() {
+            j += 1;
+        }
+        let columns: Vec<(f64, f64, f64, f64)> = (start..j)
+            .filter_map(|k| {
+                let (lo, hi) = cover(k)?;
+                let a = x0 + dx * k as f64;
+                Some((a, (a + dx).min(x1), lo - pad, hi + pad))
+            })
+            .collect();
+        let mut outline = Vec::with_capacity(4 * columns.len());
+        for &(a, b, _, hi) in &columns {
+            outline.push((a, hi));
+            outline.push((b, hi));
+        }
+        for &(a, b, lo, _) in columns.iter().rev() {
+            outline.push((b, lo));
+            outline.push((a, lo));
+        }
+        out.push(outline);
+    }
+    out
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// Two runs of columns (a gap between) are two outlines; each column
+    /// spans its own range and its left neighbour's, widened by the pad.
+    #[test]
+    fn a_band_is_one_outline_per_run_of_columns() {
+        let nan = f64::NAN;
+        let ranges = [(0.0, 1.0), (1.0, 3.0), (nan, nan), (nan, nan), (5.0, 6.0)];
+        let o = band_outlines(&ranges, (0.0, 5.0), 0.5);
+        assert_eq!(o.len(), 2, "{o:?}");
+        // Columns 0..=2 (column 2 is column 1's mark's right half).
+        assert_eq!(
+            o[0],
+            vec![
+                (0.0, 1.5),
+                (1.0, 1.5),
+                (1.0, 3.5),
+                (2.0, 3.5),
+                (2.0, 3.5),
+                (3.0, 3.5),
+                (3.0, 0.5),
+                (2.0, 0.5),
+                (2.0, -0.5),
+                (1.0, -0.5),
+                (1.0, -0.5),
+                (0.0, -0.5),
+            ]
+        );
+        assert_eq!(o[1], vec![(4.0, 6.5), (5.0, 6.5), (5.0, 4.5), (4.0, 4.5)]);
+        assert!(band_outlines(&[(nan, nan)], (0.0, 1.0), 0.1).is_empty());
+    }
 
     #[test]
     fn a_column_range_holds_the_lines_between_samples_or_the_bins() {
@@ -365,6 +483,35 @@ mod tests {
         };
         let r = column_ranges(&[], &[], Some(&bins), (0.0, 1.0), 2);
         assert_eq!(r, vec![(0.0, 1.5), (2.0, 3.5)]);
+    }
+
+    /// One style along an axis: "10⁰, 2, 5, 10¹, 20" and "2×10⁻³ … 0.02,
+    /// 10⁻¹" mixed powers and decimals.
+    #[test]
+    fn a_log_axis_labels_its_ticks_in_one_style() {
+        let labels = |lo: f64, hi: f64| -> Vec<String> {
+            let a = XAxis::new(lo, hi, true);
+            a.ticks(10).into_iter().map(|t| a.label(t)).collect()
+        };
+        assert_eq!(labels(1.0, 30.0), ["1", "2", "5", "10", "20"]);
+        assert_eq!(
+            labels(2e-3, 0.3),
+            ["0.002", "0.005", "0.01", "0.02", "0.05", "0.1", "0.2"]
+        );
+        assert_eq!(
+            labels(2e-4, 0.03),
+            [
+                "2×10⁻⁴",
+                "5×10⁻⁴",
+                "10⁻³",
+                "2×10⁻³",
+                "5×10⁻³",
+                "10⁻²",
+                "2×10⁻²"
+            ]
+        );
+        assert_eq!(labels(1e-4, 1.0), ["10⁻⁴", "10⁻³", "10⁻²", "10⁻¹", "10⁰"]);
+        assert_eq!(XAxis::new(-1.0, 1.0, false).label(-0.5), "−0.5");
     }
 
     #[test]
