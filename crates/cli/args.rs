@@ -37,6 +37,12 @@ pub fn spelled(e: AppError) -> AppError {
     e.spelled(&cli_spelling)
 }
 
+/// A message of the application layer (a warning) with its fields
+/// spelled as flags.
+pub fn spelled_text(m: &str) -> String {
+    sailstab_app::error::spell(m, &cli_spelling)
+}
+
 fn count(s: &str) -> Result<usize, String> {
     match s.parse::<usize>() {
         Ok(0) => Err("must be at least 1".into()),

@@ -149,33 +149,6 @@ impl AppError {
     }
 }
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn fields_are_spelled_by_each_front_end() {
-        let e = usage(format!(
-            "{}: at least 2, with {}",
-            field_is("ic_points", 1),
-            field("t_end")
-        ));
-        let cli = |n: &str, v: Option<&str>| {
-            let f = format!("--{}", n.replace('_', "-"));
-            v.map_or(f.clone(), |v| format!("{f} {v}"))
-        };
-        assert_eq!(
-            e.message_as(&cli),
-            "--ic-points 1: at least 2, with --t-end"
-        );
-        assert_eq!(e.message(), "ic_points = 1: at least 2, with t_end");
-        assert_eq!(e.to_string(), e.message());
-        // Text without fields, and an unclosed marker, pass through.
-        assert_eq!(spell("no fields", &cli), "no fields");
-        assert_eq!(spell("a \u{1}b", &cli), "a b");
-    }
-}
-
 /// Bad input.
 pub(crate) fn usage(m: impl Into<String>) -> AppError {
     AppError::Usage(m.into())
@@ -249,5 +222,32 @@ impl From<JournalError> for AppError {
 impl From<DesignFileError> for AppError {
     fn from(e: DesignFileError) -> Self {
         AppError::Usage(e.to_string())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn fields_are_spelled_by_each_front_end() {
+        let e = usage(format!(
+            "{}: at least 2, with {}",
+            field_is("ic_points", 1),
+            field("t_end")
+        ));
+        let cli = |n: &str, v: Option<&str>| {
+            let f = format!("--{}", n.replace('_', "-"));
+            v.map_or(f.clone(), |v| format!("{f} {v}"))
+        };
+        assert_eq!(
+            e.message_as(&cli),
+            "--ic-points 1: at least 2, with --t-end"
+        );
+        assert_eq!(e.message(), "ic_points = 1: at least 2, with t_end");
+        assert_eq!(e.to_string(), e.message());
+        // Text without fields, and an unclosed marker, pass through.
+        assert_eq!(spell("no fields", &cli), "no fields");
+        assert_eq!(spell("a \u{1}b", &cli), "a b");
     }
 }

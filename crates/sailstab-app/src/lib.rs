@@ -37,6 +37,7 @@ pub mod ep;
 pub mod error;
 pub mod map;
 pub mod optimize;
+pub mod plot;
 pub mod roots;
 pub mod sail;
 pub mod simulate;
