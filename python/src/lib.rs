@@ -39,7 +39,6 @@ use sailstab_app::table::{table as run_table, TableRequest};
 use sailstab_app::trace::{trace as run_trace, TraceRequest};
 use sailstab_app::work::{Silent, Work};
 use sailstab_design::compiled::Route;
-use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::Kernel;
 use std::path::PathBuf;
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -538,29 +537,9 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
         }
     };
     drop(ro);
-    if rows.is_empty() || rows[0].is_empty() {
-        return Err(value_error("coeffs: no coefficients"));
-    }
-    let polys = rows
-        .into_iter()
-        .enumerate()
-        .map(|(i, r)| Poly::from_vec(r).map_err(|e| value_error(format!("row {i}: {e}"))))
-        .collect::<PyResult<Vec<Poly>>>()?;
-    let degree = polys[0].degree();
-    if let Some(i) = polys.iter().position(|p| p.degree() != degree) {
-        return Err(value_error(format!(
-            "row {i}: degree {} where row 0 has {degree} (a leading zero?)",
-            polys[i].degree()
-        )));
-    }
-    let n = polys.len();
-    let r = RootsRequest {
-        lines: (1..=n).collect(),
-        polys,
-        kernel: Kernel::Auto,
-        runs: 1,
-        parallel: shape.len() == 2,
-    };
+    let r = RootsRequest::from_rows(rows, Kernel::Auto)
+        .map_err(|e| value_error(format!("coeffs: {}", e.message())))?;
+    let (n, degree) = (r.polys.len(), r.polys[0].degree());
     let (doc, _) = interruptible(py, move |_| run_roots(&r))?;
     let lines = &doc.polynomials;
     let (z, rad, m) = expanded(py, lines.iter().flat_map(RootsLine::expanded));

@@ -80,10 +80,7 @@ pub fn analyse_all(
         // The previous run's results are freed first, as a single run finds them.
         drop(std::mem::take(&mut found));
         let start = std::time::Instant::now();
-        let params = RootParams {
-            kernel,
-            ..RootParams::default()
-        };
+        let params = RootParams::default().with_kernel(kernel);
         let roots = find_roots_batch(polys, &params)
             .into_iter()
             .enumerate()

@@ -107,6 +107,34 @@ pub(crate) fn push_num(s: &mut Vec<u8>, buf: &mut zmij::Buffer, x: f64) -> std::
     a..s.len()
 }
 
+/// A writer of a document's CSV form over `w` (`csv`: a field quoted
+/// where it needs it, a record ended by `\n`), its rows serialised from
+/// typed records: the one writer of every table the tool writes.
+pub(crate) fn csv_writer(w: &mut dyn Write) -> csv::Writer<&mut dyn Write> {
+    csv::WriterBuilder::new().from_writer(w)
+}
+
+/// A CSV writer's error as the I/O error the documents' writers return.
+pub(crate) fn csv_error(e: csv::Error) -> io::Error {
+    match e.into_kind() {
+        csv::ErrorKind::Io(e) => e,
+        other => io::Error::other(format!("{other:?}")),
+    }
+}
+
+/// `x` in the shortest digits that read back to it (Żmij), as a CSV field.
+pub(crate) fn csv_num<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(zmij::Buffer::new().format(*x))
+}
+
+/// [`csv_num`] for a value that may be absent (an empty field).
+pub(crate) fn csv_opt_num<S: serde::Serializer>(x: &Option<f64>, s: S) -> Result<S::Ok, S::Error> {
+    match x {
+        Some(x) => csv_num(x, s),
+        None => s.serialize_str(""),
+    }
+}
+
 /// A reader of the CSV form a document wrote (`csv`, with serde) and its
 /// header: the one header convention of every table the tool writes.
 pub(crate) fn csv_reader(text: &str) -> Result<(csv::Reader<&[u8]>, Vec<String>), String> {

@@ -9,7 +9,7 @@
 //! `docs/dynamics.md` defines the quantities.
 
 pub use crate::axis::RangeRequest;
-use crate::document::{Document, Format};
+use crate::document::{csv_error, csv_num, csv_opt_num, csv_writer, Document, Format};
 use crate::error::{field, field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::simulate::{horizon, IntegratorRequest};
@@ -480,35 +480,55 @@ impl fmt::Display for EnsembleDocument {
     }
 }
 
+/// A row of an ensemble's CSV form: a group's statistics of one quantity.
+#[derive(Serialize)]
+struct StatsRow<'a> {
+    vary: &'a str,
+    index: usize,
+    #[serde(serialize_with = "csv_num")]
+    value: f64,
+    quantity: &'a str,
+    #[serde(serialize_with = "csv_opt_num")]
+    p5: Option<f64>,
+    #[serde(serialize_with = "csv_opt_num")]
+    p25: Option<f64>,
+    #[serde(serialize_with = "csv_opt_num")]
+    p50: Option<f64>,
+    #[serde(serialize_with = "csv_opt_num")]
+    p75: Option<f64>,
+    #[serde(serialize_with = "csv_opt_num")]
+    p95: Option<f64>,
+    count: usize,
+    flagged: usize,
+    undefined: usize,
+}
+
 impl Document for EnsembleDocument {
     const FORMATS: &'static [Format] = &[Format::Text, Format::Json, Format::Csv];
 
+    /// One row per group and quantity ([`StatsRow`]).
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        writeln!(
-            w,
-            "vary,index,value,quantity,p5,p25,p50,p75,p95,count,flagged,undefined"
-        )?;
-        let num = |v: Option<f64>| v.map_or(String::new(), |v| format!("{v:?}"));
+        let mut out = csv_writer(w);
         for g in &self.0.groups {
             for q in &self.0.quantities {
                 let Some(s) = g.stats.get(q) else { continue };
-                writeln!(
-                    w,
-                    "{},{},{:?},{q},{},{},{},{},{},{},{},{}",
-                    g.vary,
-                    g.index,
-                    g.value,
-                    num(s.p5),
-                    num(s.p25),
-                    num(s.p50),
-                    num(s.p75),
-                    num(s.p95),
-                    s.count,
-                    s.flagged,
-                    s.undefined
-                )?;
+                out.serialize(StatsRow {
+                    vary: &g.vary,
+                    index: g.index,
+                    value: g.value,
+                    quantity: q,
+                    p5: s.p5,
+                    p25: s.p25,
+                    p50: s.p50,
+                    p75: s.p75,
+                    p95: s.p95,
+                    count: s.count,
+                    flagged: s.flagged,
+                    undefined: s.undefined,
+                })
+                .map_err(csv_error)?;
             }
         }
-        Ok(())
+        out.flush()
     }
 }

@@ -29,7 +29,7 @@
 //! [`MapDocument`]'s `Deserialize`.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
-use crate::document::{csv_reader, Document, Format};
+use crate::document::{csv_error, csv_reader, csv_writer, Document, Format};
 use crate::error::{field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, Work, MAX_POINTS};
@@ -162,10 +162,7 @@ fn analysed(sail: &AnySail, at: &str, counted: bool) -> Result<Cell, AppError> {
     // is the first analysis'.
     let fail = |e: AppError| e.at(at);
     let find = |p: &Poly, start: Option<&[num_complex::Complex64]>, tight_radii| {
-        let params = RootParams {
-            tight_radii,
-            ..RootParams::default()
-        };
+        let params = RootParams::default().with_tight_radii(tight_radii);
         find_roots_from(p, start, &params).map_err(|e| fail(e.into()))
     };
     let (roots, counts) = if counted {
@@ -573,6 +570,50 @@ impl fmt::Display for MapDocument {
     }
 }
 
+impl MapDocument {
+    /// The CSV form as the `csv` writer writes it, one record per cell
+    /// (rows of y, x fastest): the reference the fast `write_csv` (rows
+    /// formatted in parallel) is held to, byte for byte.
+    pub fn write_csv_reference(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut out = csv_writer(w);
+        out.write_record([
+            self.x.name.as_str(),
+            self.y.name.as_str(),
+            "spectral_abscissa",
+            "unstable_roots",
+            "axis_roots",
+            "phi_min_printed",
+            "k_min_printed",
+            "phi_min",
+            "k_min",
+            "status",
+        ])
+        .map_err(csv_error)?;
+        let mut buf = zmij::Buffer::new();
+        let num = |v: f64, buf: &mut zmij::Buffer| buf.format(v).to_string();
+        let opt = |v: Option<f64>, buf: &mut zmij::Buffer| v.map_or(String::new(), |v| num(v, buf));
+        let count = |v: Option<usize>| v.map_or(String::new(), |v| v.to_string());
+        for (j, (row, y)) in self.grid.iter().zip(&self.y.values).enumerate() {
+            for (i, (c, x)) in row.iter().zip(&self.x.values).enumerate() {
+                out.write_record([
+                    num(*x, &mut buf),
+                    num(*y, &mut buf),
+                    num(c.abscissa, &mut buf),
+                    count(c.unstable),
+                    count(c.axis),
+                    opt(c.phi_min, &mut buf),
+                    opt(c.k_min, &mut buf),
+                    opt(c.resolved_phi_min, &mut buf),
+                    opt(c.resolved_k_min, &mut buf),
+                    self.failure(i, j).unwrap_or("").to_string(),
+                ])
+                .map_err(csv_error)?;
+            }
+        }
+        out.flush()
+    }
+}
+
 impl Document for MapDocument {
     const FORMATS: &'static [Format] = &[Format::Csv, Format::Json, Format::Text];
 
@@ -610,9 +651,13 @@ impl Document for MapDocument {
                     s.push_str(&opt(c.resolved_k_min, &mut buf));
                     s.push(',');
                     if let Some(f) = self.failure(i, j) {
-                        s.push('"');
-                        s.push_str(&f.replace('"', "\"\""));
-                        s.push('"');
+                        if f.contains([',', '"', '\n', '\r']) {
+                            s.push('"');
+                            s.push_str(&f.replace('"', "\"\""));
+                            s.push('"');
+                        } else {
+                            s.push_str(f);
+                        }
                     }
                     s.push('\n');
                 }
@@ -676,4 +721,40 @@ pub fn map(r: &MapRequest, work: &Work) -> Result<MapDocument, AppError> {
         grid,
         failed,
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::axis::{AxisRequest, Spacing};
+    use crate::document::Document;
+
+    /// The fast writer is the `csv` writer, byte for byte, on a map with
+    /// cells that cannot be computed (the pendulum design at ℓ = 0).
+    #[test]
+    fn the_fast_csv_is_the_csv_writers() {
+        let design = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../data/designs/pendulum.toml");
+        let sail = SailRequest::new(None, None, Some(&design), vec![]).unwrap();
+        let axis = |name: &str, from: f64, to: f64| AxisRequest {
+            name: name.into(),
+            from,
+            to,
+            points: 21,
+            spacing: Spacing::Linear,
+        };
+        let r = MapRequest::new(sail, &axis("ell", -1.0, 1.0), &axis("phi", 0.5, 1.5)).unwrap();
+        let doc = map(&r, &Work::quiet()).unwrap();
+        let (mut fast, mut reference) = (Vec::new(), Vec::new());
+        doc.write_csv(&mut fast).unwrap();
+        doc.write_csv_reference(&mut reference).unwrap();
+        assert_eq!(
+            String::from_utf8(fast).unwrap(),
+            String::from_utf8(reference).unwrap()
+        );
+        assert!(
+            !doc.failed.is_empty(),
+            "no failed cell to test the status with"
+        );
+    }
 }

@@ -13,7 +13,7 @@
 use crate::analysis::{
     analyse_all, basis_words, root_rows, Analysis, RootJson, RouthHurwitzJson, SpectralAbscissaJson,
 };
-use crate::document::{Document, Format};
+use crate::document::{csv_error, csv_writer, Document, Format};
 use crate::error::{field, usage, AppError};
 use num_complex::Complex64;
 use rayon::prelude::*;
@@ -58,6 +58,36 @@ impl RootsRequest {
         })
     }
 
+    /// A batch of polynomials of one degree, one per row of coefficients
+    /// (descending powers; an array's rows), numbered from 1 as lines; on
+    /// the rayon pool where there are several. Refused: no coefficients, a
+    /// row that is no polynomial, a row of another degree (a leading
+    /// zero), each named by its row from 0.
+    pub fn from_rows(rows: Vec<Vec<f64>>, kernel: Kernel) -> Result<Self, AppError> {
+        if rows.first().is_none_or(|r| r.is_empty()) {
+            return Err(usage("no coefficients"));
+        }
+        let polys = rows
+            .into_iter()
+            .enumerate()
+            .map(|(i, r)| Poly::from_vec(r).map_err(|e| usage(format!("row {i}: {e}"))))
+            .collect::<Result<Vec<Poly>, AppError>>()?;
+        let degree = polys[0].degree();
+        if let Some(i) = polys.iter().position(|p| p.degree() != degree) {
+            return Err(usage(format!(
+                "row {i}: degree {} where row 0 has {degree} (a leading zero?)",
+                polys[i].degree()
+            )));
+        }
+        Ok(RootsRequest {
+            lines: (1..=polys.len()).collect(),
+            parallel: polys.len() > 1,
+            polys,
+            kernel,
+            runs: 1,
+        })
+    }
+
     /// One polynomial per line of `text` (whitespace or comma separated;
     /// blank lines and lines starting with `#` skipped); `what` names the
     /// text in messages.
@@ -96,6 +126,26 @@ fn parse_line(line: &str, number: usize) -> Result<Poly, AppError> {
         coeffs.push(v);
     }
     Poly::new(&coeffs).map_err(|e| usage(format!("line {number}: {e}")))
+}
+
+/// A row of the CSV form: one root, with its polynomial's line, degree
+/// and verdict (the numbers as `{:e}` writes them: `-1.8e-3`).
+#[derive(Serialize)]
+struct RootRow<'a> {
+    line: usize,
+    degree: usize,
+    #[serde(serialize_with = "exp")]
+    re: f64,
+    #[serde(serialize_with = "exp")]
+    im: f64,
+    #[serde(serialize_with = "exp")]
+    radius: f64,
+    multiplicity: usize,
+    stability: &'a str,
+}
+
+fn exp<S: serde::Serializer>(x: &f64, s: S) -> Result<S::Ok, S::Error> {
+    s.serialize_str(&format!("{x:e}"))
 }
 
 /// One polynomial's analysis (fields in alphabetical order).
@@ -223,23 +273,52 @@ impl Document for RootsDocument {
         Ok(())
     }
 
+    /// One row per root ([`RootRow`]).
     fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
-        w.write_all(b"line,degree,re,im,radius,multiplicity,stability\n")?;
+        let mut out = csv_writer(w);
         for p in &self.polynomials {
             for r in &p.roots {
-                writeln!(
-                    w,
-                    "{},{},{:e},{:e},{:e},{},{}",
-                    p.line,
-                    p.degree,
-                    r.re,
-                    r.im,
-                    r.radius,
-                    r.multiplicity,
-                    p.stability.as_str()
-                )?;
+                out.serialize(RootRow {
+                    line: p.line,
+                    degree: p.degree,
+                    re: r.re,
+                    im: r.im,
+                    radius: r.radius,
+                    multiplicity: r.multiplicity,
+                    stability: p.stability.as_str(),
+                })
+                .map_err(csv_error)?;
             }
         }
-        Ok(())
+        out.flush()
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// An array's rows as a batch: numbered as lines from 1, on the pool
+    /// where there are several; the refusals name the row.
+    #[test]
+    fn rows_are_a_batch_of_one_degree() {
+        let r = RootsRequest::from_rows(
+            vec![vec![1.0, -3.0, 2.0], vec![1.0, 0.0, 1.0]],
+            Kernel::Auto,
+        )
+        .unwrap();
+        assert_eq!((r.lines.clone(), r.parallel), (vec![1, 2], true));
+        let doc = roots(&r).unwrap().0;
+        assert_eq!(doc.polynomials[0].stability, Stability::Unstable);
+        let one = RootsRequest::from_rows(vec![vec![1.0, 2.0]], Kernel::Auto).unwrap();
+        assert!(!one.parallel);
+        let e = RootsRequest::from_rows(vec![vec![1.0, 2.0], vec![0.0, 1.0]], Kernel::Auto)
+            .unwrap_err();
+        assert_eq!(
+            e.message(),
+            "row 1: degree 0 where row 0 has 1 (a leading zero?)"
+        );
+        let e = RootsRequest::from_rows(vec![], Kernel::Auto).unwrap_err();
+        assert_eq!(e.message(), "no coefficients");
     }
 }

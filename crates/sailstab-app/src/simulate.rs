@@ -21,7 +21,7 @@
 //! heat); JSON `{"names", "t", NAME: […], "W_gamma", "E_L", "r_H"}` (the
 //! heat null then). Both are read back by [`Series::read`].
 
-use crate::document::{csv_reader, Document, Format};
+use crate::document::{csv_error, csv_reader, csv_writer, Document, Format};
 use crate::error::{field, field_is, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::{too_many, MAX_POINTS};
@@ -49,12 +49,10 @@ impl IntegratorRequest {
     /// The settings, checked ([`Dop853Params::validate`]).
     pub fn params(&self) -> Result<Dop853Params, AppError> {
         let d = Dop853Params::default();
-        let p = Dop853Params {
-            rtol: self.rtol.unwrap_or(d.rtol),
-            atol: self.atol.unwrap_or(d.atol),
-            max_steps: self.max_steps.unwrap_or(d.max_steps),
-            ..d
-        };
+        let p = d
+            .with_rtol(self.rtol.unwrap_or(d.rtol))
+            .with_atol(self.atol.unwrap_or(d.atol))
+            .with_max_steps(self.max_steps.unwrap_or(d.max_steps));
         // The message starts with the field it is about (`rtol = 0 must …`).
         p.validate().map_err(|e| {
             let (name, rest) = e.split_once(' ').unwrap_or((&e, ""));
@@ -285,35 +283,34 @@ impl Series {
             .min_by(f64::total_cmp)
     }
 
-    /// The CSV form: `t,` the state names, `W_gamma,E_L,r_H`.
+    /// The CSV form: `t,` the state names, `W_gamma,E_L,r_H` (empty where
+    /// the sail defines no heat), every number in its shortest round-trip
+    /// digits.
     pub fn write_csv(&self, w: &mut dyn Write) -> std::io::Result<()> {
+        let mut out = csv_writer(w);
+        let header = std::iter::once("t")
+            .chain(self.names.iter().map(String::as_str))
+            .chain(ENERGY_COLUMNS);
+        out.write_record(header).map_err(csv_error)?;
         let mut buf = zmij::Buffer::new();
-        let mut line = Vec::with_capacity(256);
-        line.extend_from_slice(b"t");
-        for n in self.names.iter().map(String::as_str).chain(ENERGY_COLUMNS) {
-            line.push(b',');
-            line.extend_from_slice(n.as_bytes());
-        }
-        line.push(b'\n');
-        w.write_all(&line)?;
+        let mut row = csv::ByteRecord::new();
         for (k, t) in self.t.iter().enumerate() {
-            line.clear();
-            line.extend_from_slice(buf.format(*t).as_bytes());
+            row.clear();
+            row.push_field(buf.format(*t).as_bytes());
             for c in &self.columns {
-                line.push(b',');
-                line.extend_from_slice(buf.format(c[k]).as_bytes());
+                row.push_field(buf.format(c[k]).as_bytes());
             }
             for i in 0..3 {
-                line.push(b',');
-                if let Some(e) = &self.energies {
-                    let v = [e.w_gamma[k], e.e_l[k], e.r_h[k]][i];
-                    line.extend_from_slice(buf.format(v).as_bytes());
+                match &self.energies {
+                    Some(e) => {
+                        row.push_field(buf.format([e.w_gamma[k], e.e_l[k], e.r_h[k]][i]).as_bytes())
+                    }
+                    None => row.push_field(b""),
                 }
             }
-            line.push(b'\n');
-            w.write_all(&line)?;
+            out.write_byte_record(&row).map_err(csv_error)?;
         }
-        Ok(())
+        out.flush()
     }
 
     /// The JSON form: `{"names", "t", NAME: […], "W_gamma", "E_L", "r_H"}`.

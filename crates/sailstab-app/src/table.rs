@@ -16,7 +16,7 @@
 //! core, or `RAYON_NUM_THREADS`), stitched at the shared end points.
 
 use crate::axis::{Axis, AxisRequest, Spacing};
-use crate::document::{csv_reader, push_num, Document, Format};
+use crate::document::{csv_error, csv_reader, csv_writer, push_num, Document, Format};
 use crate::error::AppError;
 use crate::sail::SailRequest;
 use crate::sweep::{sweep_points, Failure};
@@ -71,14 +71,49 @@ fn failure(failed: &[Failure], i: usize) -> Option<&str> {
         .map(|k| failed[k].reason.as_str())
 }
 
-/// A CSV field: quoted, with its quotes doubled.
-fn csv_field(s: &mut Vec<u8>, text: &str) {
-    s.push(b'"');
-    s.extend_from_slice(text.replace('"', "\"\"").as_bytes());
-    s.push(b'"');
+/// The CSV table as the `csv` writer writes it, one record per point:
+/// the swept value, each branch's real and imaginary parts, the spectral
+/// abscissa and the reason the point failed (empty where it did not), in
+/// the shortest round-trip digits. The reference the fast [`write_csv`]
+/// is held to, byte for byte.
+pub fn write_csv_reference(
+    t: &Tracked,
+    failed: &[Failure],
+    header: &str,
+    w: &mut dyn Write,
+) -> std::io::Result<()> {
+    let mut out = csv_writer(w);
+    out.write_record(header.trim_end().split(','))
+        .map_err(csv_error)?;
+    let mut buf = zmij::Buffer::new();
+    let mut row = csv::ByteRecord::new();
+    for i in 0..t.values.len() {
+        row.clear();
+        row.push_field(buf.format(t.values[i]).as_bytes());
+        for b in &t.branches {
+            row.push_field(buf.format(b[i].re).as_bytes());
+            row.push_field(buf.format(b[i].im).as_bytes());
+        }
+        row.push_field(buf.format(spectral_abscissa(t, i)).as_bytes());
+        row.push_field(failure(failed, i).unwrap_or("").as_bytes());
+        out.write_byte_record(&row).map_err(csv_error)?;
+    }
+    out.flush()
 }
 
-/// Writes the CSV table: the header, then the rows formatted in parallel
+/// A CSV field as the `csv` writer writes it: quoted (its quotes doubled)
+/// where it holds a comma, a quote or a line break.
+fn csv_field(s: &mut Vec<u8>, text: &str) {
+    if text.contains([',', '"', '\n', '\r']) {
+        s.push(b'"');
+        s.extend_from_slice(text.replace('"', "\"\"").as_bytes());
+        s.push(b'"');
+    } else {
+        s.extend_from_slice(text.as_bytes());
+    }
+}
+
+/// Writes the CSV table ([`write_csv_reference`], fast): the header, then the rows formatted in parallel
 /// blocks and written in order, a batch of blocks at a time (the table is
 /// never held in memory whole). The blocks' buffers are reused from batch
 /// to batch.
@@ -539,5 +574,72 @@ impl TableDocument {
             f.value *= factor;
         }
         factor
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use crate::axis::AxisRequest;
+    use num_complex::Complex64;
+
+    fn both(t: &Tracked, failed: &[Failure], header: &str) -> (String, String) {
+        let (mut fast, mut reference) = (Vec::new(), Vec::new());
+        write_csv(t, failed, header, &mut fast).unwrap();
+        write_csv_reference(t, failed, header, &mut reference).unwrap();
+        (
+            String::from_utf8(fast).unwrap(),
+            String::from_utf8(reference).unwrap(),
+        )
+    }
+
+    /// The fast writer is the `csv` writer, byte for byte: on Fig. 3(a)'s
+    /// sweep, and on the cases its shortcuts touch (conjugates reusing
+    /// digits, −0, a point not computed, a reason that needs quoting and
+    /// one that does not), across its blocks.
+    #[test]
+    fn the_fast_csv_is_the_csv_writers() {
+        let sail = SailRequest::new(None, Some("fig3a"), None, vec![]).unwrap();
+        let x = AxisRequest {
+            name: "gamma".into(),
+            from: 1e-4,
+            to: 1.0,
+            points: 9000,
+            spacing: Spacing::Log,
+        };
+        let doc = table(&TableRequest::new(sail, &x, false).unwrap(), &Work::quiet()).unwrap();
+        let (fast, reference) = both(&doc.tracked, &doc.failed, &doc.header());
+        assert_eq!(fast, reference);
+        let z = |re: f64, im: f64| Complex64::new(re, im);
+        let nan = f64::NAN;
+        let t = Tracked {
+            values: vec![0.0, -0.0, 1.5, 2.0],
+            branches: vec![
+                vec![z(-1.0, 2.0), z(-0.0, -0.0), z(nan, nan), z(-3.0, 0.0)],
+                vec![z(-1.0, -2.0), z(-0.0, 0.0), z(nan, nan), z(-3.0, -0.0)],
+            ],
+            refined_steps: 0,
+            unresolved_steps: 0,
+        };
+        let failed = [
+            Failure {
+                index: 2,
+                value: 1.5,
+                reason: "no root \"here\", none".into(),
+            },
+            Failure {
+                index: 3,
+                value: 2.0,
+                reason: "plain".into(),
+            },
+        ];
+        let (fast, reference) = both(
+            &t,
+            &failed,
+            "gamma,re1,im1,re2,im2,spectral_abscissa,status\n",
+        );
+        assert_eq!(fast, reference);
+        assert!(fast.contains("\"no root \"\"here\"\", none\""), "{fast}");
+        assert!(fast.ends_with(",plain\n"), "{fast}");
     }
 }

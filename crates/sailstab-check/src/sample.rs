@@ -1,28 +1,25 @@
-//! Reproducible random parameter points (xorshift64, seeded).
+//! Reproducible random parameter points, from the workspace's one
+//! pseudo-random stream ([`sailstab_testkit::Stream`], xorshift64).
 
 use sailstab_model::ma::MaParams;
 use sailstab_model::mm::{self, MmParams};
 use sailstab_model::params::Value;
 use sailstab_model::simple::{self, SimpleParams, SimpleSpec};
+use sailstab_testkit::Stream;
 
 /// A seeded stream of parameter points.
 #[derive(Debug, Clone)]
-pub struct Sampler(u64);
+pub struct Sampler(Stream);
 
 impl Sampler {
     pub fn new(seed: u64) -> Self {
         // Zero is a fixed point of xorshift; mix the seed first.
-        Sampler(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1)
+        Sampler(Stream::new(seed.wrapping_mul(0x9E37_79B9_7F4A_7C15) | 1))
     }
 
     /// Uniform in [0, 1).
     pub fn unit(&mut self) -> f64 {
-        let mut s = self.0;
-        s ^= s << 13;
-        s ^= s >> 7;
-        s ^= s << 17;
-        self.0 = s;
-        (s >> 11) as f64 / (1u64 << 53) as f64
+        self.0.unit()
     }
 
     pub fn uniform(&mut self, a: f64, b: f64) -> f64 {

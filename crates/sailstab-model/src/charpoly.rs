@@ -230,6 +230,7 @@ where
 #[cfg(test)]
 mod tests {
     use super::*;
+    use sailstab_testkit::Stream;
 
     /// Exact det(λI − A) for an integer matrix by the Faddeev–LeVerrier
     /// recursion in i128 (every division is exact for integer A).
@@ -262,24 +263,16 @@ mod tests {
         c
     }
 
-    /// A small deterministic generator (xorshift) for reproducible matrices.
-    fn xorshift(state: &mut u64) -> u64 {
-        *state ^= *state << 13;
-        *state ^= *state >> 7;
-        *state ^= *state << 17;
-        *state
-    }
-
-    /// An n × n matrix of integers in −9..=9 from `seed`.
-    fn integer_matrix(seed: &mut u64, n: usize) -> Vec<Vec<i128>> {
+    /// An n × n matrix of integers in −9..=9 from the stream.
+    fn integer_matrix(seed: &mut Stream, n: usize) -> Vec<Vec<i128>> {
         (0..n)
-            .map(|_| (0..n).map(|_| (xorshift(seed) % 19) as i128 - 9).collect())
+            .map(|_| (0..n).map(|_| (seed.next_u64() % 19) as i128 - 9).collect())
             .collect()
     }
 
     #[test]
     fn la_budde_matches_exact_integer_polynomials() {
-        let mut seed = 0x9E37_79B9_7F4A_7C15u64;
+        let mut seed = Stream::new(0x9E37_79B9_7F4A_7C15);
         for n in 1..=10 {
             for _ in 0..20 {
                 let ai = integer_matrix(&mut seed, n);
@@ -346,7 +339,7 @@ mod tests {
     /// and exact integer polynomials to the same bound as [`char_poly`].
     #[test]
     fn the_stack_route_is_the_nalgebra_route() {
-        let mut seed = 0x1234_5678_9ABC_DEF1u64;
+        let mut seed = Stream::new(0x1234_5678_9ABC_DEF1);
         for n in 0..=SMALL {
             for trial in 0..20 {
                 let ai = integer_matrix(&mut seed, n);
@@ -394,7 +387,7 @@ mod tests {
     /// below the subdiagonal, the trace and the Frobenius norm kept.
     #[test]
     fn householder_reduction_is_hessenberg_and_orthogonal() {
-        let mut seed = 0x0BAD_F00D_DEAD_BEEFu64;
+        let mut seed = Stream::new(0x0BAD_F00D_DEAD_BEEF);
         for n in 1..=12 {
             let ai = integer_matrix(&mut seed, n);
             let mut a: Vec<f64> = ai.iter().flatten().map(|&v| v as f64).collect();
@@ -418,7 +411,7 @@ mod tests {
 
     #[test]
     fn berkowitz_matches_exact_integer_polynomials() {
-        let mut seed = 0x2545_F491_4F6C_DD1Du64;
+        let mut seed = Stream::new(0x2545_F491_4F6C_DD1D);
         for n in 1..=9 {
             for _ in 0..10 {
                 let ai = integer_matrix(&mut seed, n);

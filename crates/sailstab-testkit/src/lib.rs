@@ -59,6 +59,10 @@ macro_rules! assert_close {
 /// let x = s.unit();
 /// assert!((0.0..1.0).contains(&x));
 /// assert!((-1.0..1.0).contains(&s.signed()));
+/// // Marsaglia's xorshift64 (13, 7, 17) from 1: 1 ^ 1 << 13 = 8193,
+/// // ^ 8193 >> 7 = 8257, ^ 8257 << 17 = 1082269761. `sailstab check`'s
+/// // sampler and every test draw from this one stream.
+/// assert_eq!(sailstab_testkit::Stream::new(1).next_u64(), 1_082_269_761);
 /// ```
 #[derive(Debug, Clone)]
 pub struct Stream(u64);
@@ -69,14 +73,19 @@ impl Stream {
         Stream(seed)
     }
 
-    /// Uniform in [0, 1).
-    pub fn unit(&mut self) -> f64 {
+    /// The next 64-bit word (Marsaglia's xorshift64: 13, 7, 17).
+    pub fn next_u64(&mut self) -> u64 {
         let mut s = self.0;
         s ^= s << 13;
         s ^= s >> 7;
         s ^= s << 17;
         self.0 = s;
-        (s >> 11) as f64 / (1u64 << 53) as f64
+        s
+    }
+
+    /// Uniform in [0, 1): the next word's top 53 bits.
+    pub fn unit(&mut self) -> f64 {
+        (self.next_u64() >> 11) as f64 / (1u64 << 53) as f64
     }
 
     /// Uniform in [−1, 1).

@@ -45,7 +45,8 @@ use crate::ep::double_roots;
 use crate::error::{field, field_is, numerical, usage, AppError};
 use crate::sail::SailRequest;
 use crate::work::Work;
-use nelder_mead::{minimize, Ended, Settings};
+pub use nelder_mead::Termination;
+use nelder_mead::{minimize, Settings};
 use rayon::prelude::*;
 use sailstab_model::error::ParamError;
 use sailstab_poly::poly::Poly;
@@ -390,26 +391,6 @@ pub enum Origin {
     Halton,
 }
 
-/// How a search ended, as the document says it.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Termination {
-    /// The simplex within `tol` of its best point, and a restart there
-    /// brought no improvement.
-    Converged,
-    /// The budget of evaluations was spent first.
-    MaxEvaluations,
-}
-
-impl Termination {
-    pub fn words(self) -> &'static str {
-        match self {
-            Termination::Converged => "converged",
-            Termination::MaxEvaluations => "evaluation budget spent",
-        }
-    }
-}
-
 /// One local search: where it started and the best it reached.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct StartRun {
@@ -509,13 +490,6 @@ pub struct OptimizeDocument {
     pub verdict_note: Option<String>,
 }
 
-fn ended(e: Ended) -> Termination {
-    match e {
-        Ended::Converged | Ended::Cancelled => Termination::Converged,
-        Ended::MaxEvaluations => Termination::MaxEvaluations,
-    }
-}
-
 /// Runs the search the request asks for.
 pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, AppError> {
     let d = r.vary.len();
@@ -609,7 +583,7 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
             origin: *origin,
             params: r.named(&r.values_at(&m.x)),
             restarts: m.restarts,
-            termination: ended(m.ended),
+            termination: m.ended,
             value: sign * m.value,
         })
         .collect();
@@ -681,7 +655,7 @@ pub fn optimize(r: &OptimizeRequest, work: &Work) -> Result<OptimizeDocument, Ap
             .iter()
             .map(|p| (p.name.to_string(), p.symbol.to_string()))
             .collect(),
-        termination: ended(runs[best].ended),
+        termination: runs[best].ended,
         tol: r.tol,
         vary: r.vary.clone(),
         verdict: a.stability(),
@@ -886,6 +860,7 @@ impl fmt::Display for OptimizeDocument {
                 match s.termination {
                     Termination::Converged => "",
                     Termination::MaxEvaluations => " (budget spent)",
+                    Termination::Cancelled => " (stopped)",
                 }
             )?;
         }

@@ -13,16 +13,30 @@
 //! In more than two dimensions the coefficients follow the dimension (Gao
 //! and Han 2012).
 
-/// How a local search ended.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-pub enum Ended {
+use serde::{Deserialize, Serialize};
+
+/// How a local search ended (the document's `termination`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Termination {
     /// Every vertex within the tolerance of the best, and a restart there
     /// brought no improvement.
     Converged,
     /// The budget of evaluations was spent first.
     MaxEvaluations,
-    /// The caller asked the search to stop.
+    /// The caller asked the search to stop (a document never holds it: a
+    /// stopped search is an interrupted command).
     Cancelled,
+}
+
+impl Termination {
+    pub fn words(self) -> &'static str {
+        match self {
+            Termination::Converged => "converged",
+            Termination::MaxEvaluations => "evaluation budget spent",
+            Termination::Cancelled => "stopped",
+        }
+    }
 }
 
 /// The settings of one local search.
@@ -56,7 +70,7 @@ pub struct Minimum {
     pub value: f64,
     pub evaluations: usize,
     pub restarts: usize,
-    pub ended: Ended,
+    pub ended: Termination,
 }
 
 /// The reflection, expansion, contraction and shrink coefficients in `d`
@@ -145,13 +159,13 @@ pub fn minimize(
         pts = order.iter().map(|&i| pts[i].clone()).collect();
         vals = order.iter().map(|&i| vals[i]).collect();
         if stop() {
-            break Ended::Cancelled;
+            break Termination::Cancelled;
         }
         if pts[1..].iter().all(|p| close(&pts[0], p)) {
             // Converged: restart about the best point unless the last
             // restart brought nothing.
             if vals[0] >= before || restarts == s.restarts {
-                break Ended::Converged;
+                break Termination::Converged;
             }
             before = vals[0];
             restarts += 1;
@@ -163,7 +177,7 @@ pub fn minimize(
             continue;
         }
         if evaluations >= s.max_evaluations {
-            break Ended::MaxEvaluations;
+            break Termination::MaxEvaluations;
         }
         let worst = pts[d].clone();
         let centroid: Vec<f64> = (0..d)
@@ -226,7 +240,7 @@ mod tests {
             &mut |x| (x[0] - 0.3).powi(2) + 10.0 * (x[1] - 0.7).powi(2),
             &[0.9, 0.1],
         );
-        assert_eq!(m.ended, Ended::Converged);
+        assert_eq!(m.ended, Termination::Converged);
         assert!(
             (m.x[0] - 0.3).abs() < 1e-6 && (m.x[1] - 0.7).abs() < 1e-6,
             "{m:?}"
@@ -274,9 +288,9 @@ mod tests {
         };
         let mut f = |x: &[f64]| (x[0] - 0.5).powi(2);
         let m = minimize(&mut f, &[0.1], &|_, _| false, &|| false, &s);
-        assert_eq!(m.ended, Ended::MaxEvaluations);
+        assert_eq!(m.ended, Termination::MaxEvaluations);
         let m = minimize(&mut f, &[0.1], &near, &|| true, &s);
-        assert_eq!(m.ended, Ended::Cancelled);
+        assert_eq!(m.ended, Termination::Cancelled);
     }
 
     #[test]

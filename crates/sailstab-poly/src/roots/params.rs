@@ -20,8 +20,24 @@ pub enum Kernel {
     Auto,
 }
 
-/// Settings of root finding.
+/// Settings of root finding: the defaults ([`Default`]) changed by the
+/// `with_*` methods, as faer's parameter structs are (new settings can be
+/// added without breaking a caller):
+///
+/// ```
+/// use sailstab_poly::roots::{Kernel, RootParams};
+/// let p = RootParams::default().with_kernel(Kernel::Reference).with_tight_radii(false);
+/// assert_eq!((p.kernel, p.tight_radii, p.max_iterations), (Kernel::Reference, false, 200));
+/// ```
+///
+/// and never by a struct literal from another crate:
+///
+/// ```compile_fail
+/// use sailstab_poly::roots::{Kernel, RootParams};
+/// let p = RootParams { max_iterations: 10, kernel: Kernel::Auto, tight_radii: true };
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct RootParams {
     /// Largest number of sweeps of Aberth's iteration over all
     /// approximations.
@@ -52,9 +68,27 @@ impl Default for RootParams {
 impl RootParams {
     /// The default settings with the reference kernel.
     pub fn reference() -> Self {
+        RootParams::default().with_kernel(Kernel::Reference)
+    }
+
+    /// The same settings with the kernel `kernel`.
+    pub fn with_kernel(self, kernel: Kernel) -> Self {
+        RootParams { kernel, ..self }
+    }
+
+    /// The same settings with `tight_radii`.
+    pub fn with_tight_radii(self, tight_radii: bool) -> Self {
         RootParams {
-            kernel: Kernel::Reference,
-            ..RootParams::default()
+            tight_radii,
+            ..self
+        }
+    }
+
+    /// The same settings with at most `max_iterations` sweeps.
+    pub fn with_max_iterations(self, max_iterations: usize) -> Self {
+        RootParams {
+            max_iterations,
+            ..self
         }
     }
 }

@@ -81,8 +81,23 @@ impl<const N: usize, F: Fn(f64, &[f64; N]) -> [f64; N]> Problem<N> for F {
     }
 }
 
-/// Settings of a run.
+/// Settings of a run: the defaults ([`Default`]) changed by the `with_*`
+/// methods (new settings can be added without breaking a caller):
+///
+/// ```
+/// use sailstab_sim::dop853::Dop853Params;
+/// let p = Dop853Params::default().with_rtol(1e-8).with_max_steps(500);
+/// assert_eq!((p.rtol, p.atol, p.max_steps), (1e-8, 1e-12, 500));
+/// ```
+///
+/// and never by a struct literal from another crate:
+///
+/// ```compile_fail
+/// use sailstab_sim::dop853::Dop853Params;
+/// let p = Dop853Params { rtol: 1e-8, atol: 1e-10, max_steps: 10, max_step: None, first_step: None, dense: true };
+/// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[non_exhaustive]
 pub struct Dop853Params {
     /// Relative tolerance of the local error.
     pub rtol: f64,
@@ -114,6 +129,38 @@ impl Default for Dop853Params {
 }
 
 impl Dop853Params {
+    /// The same settings with the relative tolerance `rtol`.
+    pub fn with_rtol(self, rtol: f64) -> Self {
+        Dop853Params { rtol, ..self }
+    }
+
+    /// The same settings with the absolute tolerance `atol`.
+    pub fn with_atol(self, atol: f64) -> Self {
+        Dop853Params { atol, ..self }
+    }
+
+    /// The same settings with at most `max_steps` steps.
+    pub fn with_max_steps(self, max_steps: usize) -> Self {
+        Dop853Params { max_steps, ..self }
+    }
+
+    /// The same settings with steps of at most `max_step` (None: the whole
+    /// interval).
+    pub fn with_max_step(self, max_step: Option<f64>) -> Self {
+        Dop853Params { max_step, ..self }
+    }
+
+    /// The same settings with the first step `first_step` (None: Hairer's
+    /// `HINIT` chooses).
+    pub fn with_first_step(self, first_step: Option<f64>) -> Self {
+        Dop853Params { first_step, ..self }
+    }
+
+    /// The same settings with the dense output built or not.
+    pub fn with_dense(self, dense: bool) -> Self {
+        Dop853Params { dense, ..self }
+    }
+
     /// Checks the settings: positive finite tolerances (rtol at least
     /// 10 ε, as `dop853.f` requires), at least one step, a positive step
     /// bound. The message names the setting.
