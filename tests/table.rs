@@ -305,3 +305,52 @@ fn the_output_does_not_depend_on_the_thread_count() {
         }
     }
 }
+
+/// At Γ = 0 the sail is undamped: p(λ) = q(λ²), and the structure proves
+/// every eigenvalue simple and on the axis. The table then says Re λ = 0
+/// exactly (not the ±1e-30 the rounding leaves, which read as a growing
+/// mode), the spectral abscissa is 0, and each conjugate pair keeps its
+/// two labels together; `eig` says the same.
+#[test]
+fn an_undamped_sail_has_its_eigenvalues_on_the_axis() {
+    let out = sailstab(&[
+        "table",
+        "--x",
+        "gamma",
+        "--x-from",
+        "0",
+        "--x-to",
+        "0.01",
+        "--x-points",
+        "3",
+    ]);
+    assert_eq!(out.status, 0, "{}", out.stderr);
+    let row: Vec<f64> = out
+        .stdout
+        .lines()
+        .nth(1)
+        .unwrap()
+        .split(',')
+        .take(14)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    assert_eq!(row[0], 0.0);
+    for b in 0..6 {
+        assert_eq!(
+            row[1 + 2 * b].to_bits(),
+            0f64.to_bits(),
+            "re{}: {row:?}",
+            b + 1
+        );
+    }
+    for pair in 0..3 {
+        let (a, b) = (row[2 + 4 * pair], row[4 + 4 * pair]);
+        assert!(a > 0.0 && b == -a, "pair {pair}: {row:?}");
+    }
+    assert_eq!(row[13], 0.0);
+    let eig = sailstab(&["eig", "--gamma", "0", "--json"]).json();
+    for r in eig["eigenvalues"].as_array().unwrap() {
+        assert_eq!(r["re"].as_f64(), Some(0.0), "{r}");
+    }
+    assert_eq!(eig["stability"], "marginally_stable");
+}

@@ -15,7 +15,7 @@ use sailstab_model::error::ModelError;
 use sailstab_poly::poly::Poly;
 use sailstab_poly::roots::{find_roots_batch, Kernel, Root, RootParams, Roots};
 use sailstab_poly::verdict::{
-    classify, classify_all_with, Basis as VerdictBasis, Stability, Verdict,
+    classify, classify_all_with, roots_on_the_axis, Basis as VerdictBasis, Stability, Verdict,
 };
 use sailstab_sails::any::AnySail;
 use serde::{Deserialize, Serialize};
@@ -30,9 +30,20 @@ pub struct Analysis {
 /// Finds the roots of `p` and classifies it; non-convergence is a numerical
 /// failure.
 pub fn analyse(p: &Poly) -> Result<Analysis, AppError> {
-    let roots = p.roots()?;
+    let mut roots = p.roots()?;
+    on_the_axis(p, roots.roots.iter_mut().map(|r| &mut r.re));
     let verdict = classify(p, &roots);
     Ok(Analysis { roots, verdict })
+}
+
+/// The real parts `re` of `p`'s roots set to exactly 0 where the undamped
+/// structure proves every root on the axis ([`roots_on_the_axis`]: an
+/// undamped sail, Γ = 0), rather than the ±1e-30 their rounding leaves
+/// (which would read as a growing or decaying mode).
+pub fn on_the_axis<'a>(p: &Poly, re: impl Iterator<Item = &'a mut f64>) {
+    if roots_on_the_axis(p) {
+        re.for_each(|x| *x = 0.0);
+    }
 }
 
 /// Why a verdict is undecided where the coefficients' rounding could not be

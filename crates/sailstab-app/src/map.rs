@@ -146,7 +146,10 @@ pub fn abscissa_at(base: &SailSpec, x: (&str, f64), y: (&str, f64)) -> Option<f6
         .resolve()
         .ok()?;
     let c = sail.char_poly(CharPolyRoute::Default).ok()?;
-    Some(Poly::new(&c).ok()?.roots().ok()?.spectral_abscissa().0)
+    let p = Poly::new(&c).ok()?;
+    let mut roots = p.roots().ok()?;
+    crate::analysis::on_the_axis(&p, roots.roots.iter_mut().map(|r| &mut r.re));
+    Some(roots.spectral_abscissa().0)
 }
 
 /// The cell of `sail` (at `at`, for messages): the abscissa of the rounded
@@ -165,7 +168,7 @@ fn analysed(sail: &AnySail, at: &str, counted: bool) -> Result<Cell, AppError> {
         let params = RootParams::default().with_tight_radii(tight_radii);
         find_roots_from(p, start, &params).map_err(|e| fail(e.into()))
     };
-    let (roots, counts) = if counted {
+    let (mut roots, counts) = if counted {
         let quick = bounded(sail, &c, Bounds::Quick).map_err(fail)?;
         let roots = find(&quick, None, false)?;
         let mut counts = disc_counts(&quick, &roots);
@@ -180,6 +183,9 @@ fn analysed(sail: &AnySail, at: &str, counted: bool) -> Result<Cell, AppError> {
             None,
         )
     };
+    if let Ok(p) = Poly::new(&c) {
+        crate::analysis::on_the_axis(&p, roots.roots.iter_mut().map(|r| &mut r.re));
+    }
     let printed = sail.printed_boundaries();
     let v = sail.values();
     Ok(Cell {

@@ -166,8 +166,10 @@ pub fn sweep_points(
             None => Poly::from_vec(point_at_v(v)?.map_err(|e| AppError::Numerical(e.message()))?)?,
         };
         steps.advance(1);
-        approximate_roots_from(&poly, start, &params)
-            .map_err(|e| AppError::from(e).at(&format!("at {name} = {v}")))
+        let mut roots = approximate_roots_from(&poly, start, &params)
+            .map_err(|e| AppError::from(e).at(&format!("at {name} = {v}")))?;
+        crate::analysis::on_the_axis(&poly, roots.iter_mut().map(|z| &mut z.re));
+        Ok(roots)
     };
     // The runs of computed points.
     let mut runs: Vec<(usize, usize)> = Vec::new();

@@ -57,9 +57,16 @@ pub struct Tracked {
     pub unresolved_steps: usize,
 }
 
-/// Orders roots by the paper's labelling convention.
+/// Orders roots by the paper's labelling convention: by real part,
+/// largest first, a conjugate pair together (the larger |Im| first where
+/// real parts tie, as on the axis of an undamped sail), its positive
+/// imaginary part first.
 pub fn paper_order(roots: &mut [Complex64]) {
-    roots.sort_by(|a, b| b.re.total_cmp(&a.re).then(b.im.total_cmp(&a.im)));
+    roots.sort_by(|a, b| {
+        (b.re.total_cmp(&a.re))
+            .then(b.im.abs().total_cmp(&a.im.abs()))
+            .then(b.im.total_cmp(&a.im))
+    });
 }
 
 /// Tracks the roots returned by `roots_at(value, start)` over `values`;

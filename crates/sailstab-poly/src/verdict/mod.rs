@@ -363,6 +363,17 @@ fn classify_inexact(p: &Poly, disc: Counts, multiple_on_axis: bool, table: Routh
     }
 }
 
+/// Whether the undamped structure proves every root of `p` simple and on
+/// the imaginary axis (p(λ) = q(λ²) with exact zero odd coefficients, every
+/// root of q real, negative and simple, for every polynomial within `p`'s
+/// bounds): where it does, each root's real part is exactly 0, whatever
+/// its approximation's rounding left (a root's disc about the
+/// approximation then also holds it about the point on the axis at the
+/// same height).
+pub fn roots_on_the_axis(p: &Poly) -> bool {
+    undamped_structure(p) == Some(true)
+}
+
 /// For p(λ) = q(λ²) (every odd coefficient an exact zero): `Some(true)`
 /// where every root of q is proven real, negative and simple (every root
 /// of p simple on the axis), `Some(false)` where a root of q is proven off
