@@ -933,6 +933,30 @@ mod tests {
         assert!(unchecked[0].contains("no damping"), "{unchecked:?}");
     }
 
+    /// One termination type: the local search's own is the document's,
+    /// by its JSON names, a stopped search named as such.
+    #[test]
+    fn the_search_says_how_it_ended_in_the_documents_words() {
+        for (t, name) in [
+            (Termination::Converged, "\"converged\""),
+            (Termination::MaxEvaluations, "\"max_evaluations\""),
+            (Termination::Cancelled, "\"cancelled\""),
+        ] {
+            assert_eq!(serde_json::to_string(&t).unwrap(), name);
+            assert_eq!(serde_json::from_str::<Termination>(name).unwrap(), t);
+        }
+        let stop = || true;
+        let m = minimize(
+            &mut |x: &[f64]| x[0] * x[0],
+            &[0.5],
+            &|_: &[f64], _: &[f64]| false,
+            &stop,
+            &Settings::default(),
+        );
+        assert_eq!(m.ended, Termination::Cancelled);
+        assert_eq!(m.ended.words(), "stopped");
+    }
+
     #[test]
     fn the_box_is_checked() {
         use Spacing::*;
