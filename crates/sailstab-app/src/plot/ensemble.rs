@@ -208,17 +208,6 @@ pub enum EnsembleSource {
 }
 
 impl EnsemblePlotRequest {
-    /// The paper's rows.
-    pub const ROWS: [&'static str; 7] = [
-        "dt_x",
-        "dt_vx",
-        "dt_theta",
-        "dt_vtheta",
-        "dt_r_H",
-        "r_H_final",
-        "W_gamma",
-    ];
-
     /// The request: `plan` (built only where there is no `input`) with
     /// its rows checked against its quantities, or the file, which refuses
     /// any field of a plan the caller gave (`given`, as it gave it).
