@@ -2,8 +2,10 @@
 //! Eq. `eq:d_alembert`), with no equation of motion typed in by hand.
 //!
 //! A sail is a set of point masses m_i at positions x_i(q) in the plane of
-//! the beam, written generically over the scalar, and the non-constraint
-//! forces F_i on them ([`Geometry`]). With J_i = ∂x_i/∂q, d'Alembert's
+//! the beam (D = 2: x, y) or in space (D = 3: x, y, z, the beam along +y
+//! and the lateral axes x and z, so that a planar sail is the z = 0 slice),
+//! written generically over the scalar, and the non-constraint forces F_i
+//! on them ([`Geometry`]). Every sum below runs over the D components. With J_i = ∂x_i/∂q, d'Alembert's
 //! principle Σ_i (m_i ẍ_i − F_i)·∂x_i/∂q_j = 0 and ẍ_i = J_i q̈ + h_i, where
 //! h_i = q̇ᵀ(∇²x_i)q̇ holds the Coriolis and centrifugal terms, give
 //!
@@ -24,9 +26,13 @@ use num_dual::{Dual, Dual2, Dual2SVec64, DualSVec64};
 /// A point in the plane of the beam, (x, y); the beam points along +y.
 pub type Vec2<S> = [S; 2];
 
+/// A point in space, (x, y, z): the beam along +y, the lateral axes x and z.
+pub type Vec3<S> = [S; 3];
+
 /// A sail described by geometry alone: `Q` generalised coordinates with the
-/// cyclic beam coordinate y at index 1.
-pub trait Geometry<const Q: usize> {
+/// cyclic beam coordinate y at index 1, its masses at points of `D`
+/// components (2, the plane of the beam, unless given).
+pub trait Geometry<const Q: usize, const D: usize = 2> {
     /// Names of the generalised coordinates.
     fn coordinate_names(&self) -> [&str; Q];
 
@@ -34,11 +40,11 @@ pub trait Geometry<const Q: usize> {
     fn masses(&self) -> Vec<f64>;
 
     /// The positions x_i(q), in the order of [`Geometry::masses`].
-    fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<Vec2<S>>;
+    fn positions<S: Scalar>(&self, q: &[S; Q]) -> Vec<[S; D]>;
 
     /// The non-constraint forces on each mass (laser, springs, dampers) at
     /// coordinates `q` and velocities `v`.
-    fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<Vec2<S>>;
+    fn forces<S: Scalar>(&self, q: &[S; Q], v: &[S; Q]) -> Vec<[S; D]>;
 
     /// Generalised forces not carried by point forces (e.g. a torsion spring
     /// at a massless hinge, whose virtual work is a torque times δ(angle)).
@@ -94,23 +100,32 @@ pub fn laser_force<S: Scalar>(delta0: f64, scale: f64, x: &Vec2<S>, n: &Vec2<S>)
     [f * n[0], f * n[1]]
 }
 
+/// [`laser_force`] in space: F = −s Ī(X, Z)(n̂·ŷ)² n̂ on a point mirror
+/// with unit normal `n` at `x`, with Ī = δ₀ + X² + Z² (the planar profile
+/// made axisymmetric about the beam).
+pub fn laser_force_3d<S: Scalar>(delta0: f64, scale: f64, x: &Vec3<S>, n: &Vec3<S>) -> Vec3<S> {
+    let intensity = x[0] * x[0] + x[2] * x[2] + delta0;
+    let f = intensity * n[1] * n[1] * (-scale);
+    [f * n[0], f * n[1], f * n[2]]
+}
+
 /// Positions with the derivative in direction `k` of q (first-order duals).
 fn seeded<S: Scalar, const Q: usize>(q: &[S; Q], k: usize) -> [Dual<S>; Q] {
     std::array::from_fn(|j| Dual::new(q[j], if j == k { S::one() } else { S::zero() }))
 }
 
 /// J_i = ∂x_i/∂q for every mass at q, one dual pass per coordinate.
-fn position_jacobians<G: Geometry<Q>, S: Scalar, const Q: usize>(
+fn position_jacobians<G: Geometry<Q, D>, S: Scalar, const Q: usize, const D: usize>(
     g: &G,
     q: &[S; Q],
-) -> Vec<[Vec2<S>; Q]> {
-    let mut jac: Vec<[Vec2<S>; Q]> = Vec::new();
+) -> Vec<[[S; D]; Q]> {
+    let mut jac: Vec<[[S; D]; Q]> = Vec::new();
     for k in 0..Q {
         for (i, x) in g.positions(&seeded(q, k)).iter().enumerate() {
             if i == jac.len() {
-                jac.push([[S::zero(); 2]; Q]);
+                jac.push([[S::zero(); D]; Q]);
             }
-            jac[i][k] = [x[0].eps, x[1].eps];
+            jac[i][k] = std::array::from_fn(|c| x[c].eps);
         }
     }
     jac
@@ -119,18 +134,18 @@ fn position_jacobians<G: Geometry<Q>, S: Scalar, const Q: usize>(
 /// The mass matrix Σ_i m_i J_iᵀ J_i at q (the left-hand side of
 /// [`accelerations`]), with J_i from one pass of dual numbers over all
 /// of q.
-pub fn mass_matrix<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q]) -> [[f64; Q]; Q] {
+pub fn mass_matrix<G: Geometry<Q, D>, const Q: usize, const D: usize>(
+    g: &G,
+    q: &[f64; Q],
+) -> [[f64; Q]; Q] {
     let seeded: [DualSVec64<Q>; Q] =
         std::array::from_fn(|k| DualSVec64::<Q>::from_re(q[k]).derivative(k));
     let mut mass = [[0.0; Q]; Q];
     for (x, m) in g.positions(&seeded).iter().zip(g.masses()) {
-        let j = [
-            x[0].eps.unwrap_generic(Const::<Q>, U1),
-            x[1].eps.unwrap_generic(Const::<Q>, U1),
-        ];
+        let j: [_; D] = std::array::from_fn(|c| x[c].eps.unwrap_generic(Const::<Q>, U1));
         for a in 0..Q {
             for b in 0..Q {
-                mass[a][b] += (j[0][a] * j[0][b] + j[1][a] * j[1][b]) * m;
+                mass[a][b] += (0..D).map(|c| j[c][a] * j[c][b]).sum::<f64>() * m;
             }
         }
     }
@@ -148,7 +163,7 @@ pub fn mass_matrix<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q]) -> [[f64
 /// assert!(a[0].abs() < 1e-15 && a[1] > 0.0); // pushed along the beam only
 /// ```
 #[allow(clippy::needless_range_loop)] // index loops over J_i[:, k] read as the formula
-pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
+pub fn accelerations<G: Geometry<Q, D>, S: Scalar, const Q: usize, const D: usize>(
     g: &G,
     q: &[S; Q],
     v: &[S; Q],
@@ -157,22 +172,26 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
     let jac = position_jacobians(g, q);
     // h_i = d²/ds² x_i(q + s v) at s = 0.
     let along: [Dual2<S>; Q] = std::array::from_fn(|j| Dual2::new(q[j], v[j], S::zero()));
-    let h: Vec<Vec2<S>> = g
+    let h: Vec<[S; D]> = g
         .positions(&along)
         .iter()
-        .map(|x| [x[0].v2, x[1].v2])
+        .map(|x| std::array::from_fn(|c| x[c].v2))
         .collect();
     let f = g.forces(q, v);
     let mut mass = [[S::zero(); Q]; Q];
     let mut rhs = g.generalised_forces(q, v);
     for i in 0..m.len() {
-        let load = [f[i][0] - h[i][0] * m[i], f[i][1] - h[i][1] * m[i]];
+        let load: [S; D] = std::array::from_fn(|c| f[i][c] - h[i][c] * m[i]);
         for a in 0..Q {
             let ja = jac[i][a];
-            rhs[a] += ja[0] * load[0] + ja[1] * load[1];
+            for c in 0..D {
+                rhs[a] += ja[c] * load[c];
+            }
             for b in 0..Q {
                 let jb = jac[i][b];
-                mass[a][b] += (ja[0] * jb[0] + ja[1] * jb[1]) * m[i];
+                for c in 0..D {
+                    mass[a][b] += ja[c] * jb[c] * m[i];
+                }
             }
         }
     }
@@ -196,7 +215,7 @@ pub fn accelerations<G: Geometry<Q>, S: Scalar, const Q: usize>(
 /// [`accelerations`] and its nested duals. Tests hold the two to rounding.
 /// Not finite if M is singular.
 #[allow(clippy::needless_range_loop)] // index loops read as the formulas
-pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
+pub fn rest_derivatives<G: Geometry<Q, D>, const Q: usize, const D: usize>(
     g: &G,
     q: &[f64; Q],
 ) -> ([f64; Q], [[f64; Q]; Q], [[f64; Q]; Q]) {
@@ -205,10 +224,10 @@ pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
     // x_i's gradient and Hessian in q, per component.
     let q2: [Dual2SVec64<Q>; Q] =
         std::array::from_fn(|k| Dual2SVec64::<Q>::from_re(q[k]).derivative(k));
-    let mut jac = vec![[[0.0; Q]; 2]; n];
-    let mut hess = vec![[[[0.0; Q]; Q]; 2]; n];
+    let mut jac = vec![[[0.0; Q]; D]; n];
+    let mut hess = vec![[[[0.0; Q]; Q]; D]; n];
     for (i, x) in g.positions(&q2).iter().enumerate().take(n) {
-        for c in 0..2 {
+        for c in 0..D {
             let v1 = x[c].v1.unwrap_generic(U1, Const::<Q>);
             let v2 = x[c].v2.unwrap_generic(Const::<Q>, Const::<Q>);
             for a in 0..Q {
@@ -248,7 +267,7 @@ pub fn rest_derivatives<G: Geometry<Q>, const Q: usize>(
         }
     }
     for i in 0..n.min(fq.len()) {
-        for c in 0..2 {
+        for c in 0..D {
             let (f, dfq, dfv) = (fq[i][c].re, grad(&fq[i][c]), grad(&fv[i][c]));
             let (j, h) = (&jac[i][c], &hess[i][c]);
             for a in 0..Q {
@@ -317,25 +336,34 @@ pub fn solve<S: Scalar, const Q: usize>(mut a: [[S; Q]; Q], mut b: [S; Q]) -> [S
 
 /// The total momentum Σ m_i ẋ_i at (q, v) (conserved without external forces).
 #[allow(clippy::needless_range_loop)]
-pub fn momentum<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q], v: &[f64; Q]) -> Vec2<f64> {
+pub fn momentum<G: Geometry<Q, D>, const Q: usize, const D: usize>(
+    g: &G,
+    q: &[f64; Q],
+    v: &[f64; Q],
+) -> [f64; D] {
     let m = g.masses();
-    let mut p = [0.0; 2];
+    let mut p = [0.0; D];
     for k in 0..Q {
         for (i, x) in g.positions(&seeded(q, k)).iter().enumerate() {
-            p[0] += m[i] * x[0].eps * v[k];
-            p[1] += m[i] * x[1].eps * v[k];
+            for c in 0..D {
+                p[c] += m[i] * x[c].eps * v[k];
+            }
         }
     }
     p
 }
 
 /// The kinetic energy ½ Σ m_i |ẋ_i|² at (q, v) (Eq. `eq:kinetic_energy`).
-pub fn kinetic_energy<G: Geometry<Q>, const Q: usize>(g: &G, q: &[f64; Q], v: &[f64; Q]) -> f64 {
+pub fn kinetic_energy<G: Geometry<Q, D>, const Q: usize, const D: usize>(
+    g: &G,
+    q: &[f64; Q],
+    v: &[f64; Q],
+) -> f64 {
     let along: [Dual<f64>; Q] = std::array::from_fn(|j| Dual::new(q[j], v[j]));
     g.positions(&along)
         .iter()
         .zip(g.masses())
-        .map(|(x, m)| 0.5 * m * (x[0].eps * x[0].eps + x[1].eps * x[1].eps))
+        .map(|(x, m)| 0.5 * m * x.iter().map(|c| c.eps * c.eps).sum::<f64>())
         .sum()
 }
 
