@@ -188,3 +188,58 @@ fn the_3d_moveable_mass_sail_is_the_independent_derivation() {
         eprintln!("{name}: worst coefficient difference {worst:.2e} of the scale; spin coefficients {:.1e}, {:.1e}", ours[13], ours[14]);
     }
 }
+
+/// What the third dimension changes: the cross's lateral motions split into
+/// two identical blocks, (x, tilt, ξ) and (z, tilt, ζ), so the degree-12
+/// factor is P₆², and P₆ is the planar MM polynomial (the corrected
+/// Λ₀…Λ₅ of `mm::lambda`) less one term,
+///
+///   P₆ = P_planar − c λ²(λ² + 2Γλ/ε + 2k/ε),   c = 2 sin φ cos²φ/(1 − ε)
+///
+/// (the independent derivation's finding: the e₃ arm's mirrors add lateral
+/// mass but no moment of inertia about ẑ, and their normals tilt with the
+/// e₁ arm's angle). Held here at random points of the parameter box, by
+/// the engine in its own coordinates.
+#[test]
+fn the_cross_is_the_planar_sail_less_one_term_twice() {
+    let mut s = sailstab_testkit::Stream::new(42);
+    for _ in 0..40 {
+        let g = Mm3d {
+            delta0: 0.5 * s.unit(),
+            epsilon: 0.05 + 0.5 * s.unit(),
+            phi: 0.3 + 1.1 * s.unit(),
+            k: 10f64.powf(-3.0 + 3.0 * s.unit()),
+            gamma: 10f64.powf(-3.0 + 3.0 * s.unit()),
+        };
+        let planar =
+            sailstab_model::mm::MmParams::new(g.delta0, g.epsilon, g.phi, g.k, g.gamma).unwrap();
+        let l = sailstab_model::mm::lambda(&planar);
+        let cc = 2.0 * g.phi.sin() * g.phi.cos().powi(2) / (1.0 - g.epsilon);
+        // Descending powers λ⁶ … λ⁰.
+        let p6 = [
+            1.0,
+            l[5],
+            l[4] - cc,
+            l[3] - cc * 2.0 * g.gamma / g.epsilon,
+            l[2] - cc * 2.0 * g.k / g.epsilon,
+            l[1],
+            l[0],
+        ];
+        let mut square = [0.0; 13];
+        for (i, a) in p6.iter().enumerate() {
+            for (j, b) in p6.iter().enumerate() {
+                square[i + j] += a * b;
+            }
+        }
+        let ours = sailstab_model::linearise::linearise(&Mm3dSail(g))
+            .unwrap()
+            .char_poly;
+        let scale = square.iter().fold(1.0f64, |m, v| m.max(v.abs()));
+        for (i, (x, y)) in ours.iter().zip(&square).enumerate() {
+            assert!(
+                (x - y).abs() <= 1e-12 * scale,
+                "{g:?}: coefficient {i}: {x} against {y}"
+            );
+        }
+    }
+}
