@@ -59,18 +59,15 @@ def eig(
     is one), routh_hurwitz,
     spectral_abscissa {value, radius}, dimensional (with dimensional=True)."""
 
-def roots(
-    coeffs: npt.ArrayLike,
-) -> tuple[
-    npt.NDArray[np.complex128],
-    npt.NDArray[np.float64],
-    npt.NDArray[np.uint64],
-    Union[str, npt.NDArray[np.str_]],
-]:
-    """Roots with guaranteed inclusion radii, multiplicities and the verdict
-    of one polynomial (1-D coefficients, descending powers; the verdict a
-    str) or of many (2-D, one per row, all of one degree, solved in parallel
-    batches; the verdicts an array of str)."""
+def roots(coeffs: npt.ArrayLike) -> dict[str, Any]:
+    """Roots with guaranteed inclusion radii and the stability verdict of
+    one polynomial (1-D coefficients, descending powers) or of many (2-D,
+    one per row, all of one degree, solved in parallel batches): the
+    document of `sailstab roots --json` (degree, roots, stability,
+    verdict_basis, routh_hurwitz, spectral_abscissa), the roots as arrays
+    (roots complex128, radii, multiplicities); for a batch every entry an
+    array with one row or entry per polynomial. An (n, 1) array is a
+    ValueError (a column of coefficients, not n constants)."""
 
 def simulate(
     *,

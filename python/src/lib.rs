@@ -488,15 +488,18 @@ fn eig<'py>(
     Ok(d)
 }
 
-/// roots(coeffs) -> (roots, radii, multiplicities, verdicts)
+/// roots(coeffs) -> dict
 ///
 /// Roots of real polynomials (descending powers) with guaranteed
-/// inclusion radii and the stability verdict, as `sailstab roots` gives
-/// them. `coeffs` 1-D: one polynomial; the results are 1-D arrays of
-/// length its degree (a cluster repeated by its multiplicity) and the
-/// verdict as a str. 2-D: one polynomial per row, all of one degree,
-/// solved in parallel batches; the results are 2-D arrays, one row each,
-/// and the verdicts as a 1-D array of str.
+/// inclusion radii and the stability verdict: the document of `sailstab
+/// roots --json` (degree, roots, stability, verdict_basis, routh_hurwitz
+/// {rhp, imag_axis, lhp, hurwitz, lienard_chipart, consistent_with_discs},
+/// spectral_abscissa {value, radius}), the roots as arrays: `roots`
+/// (complex128), `radii`, `multiplicities`, a cluster repeated by its
+/// multiplicity. `coeffs` 1-D: one polynomial. 2-D: one polynomial per
+/// row, all of one degree, solved in parallel batches; every entry then
+/// an array with one row (or entry) per polynomial. An (n, 1) array is
+/// refused: it is a column of coefficients, not n constants.
 #[pyfunction]
 fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py, PyAny>> {
     // A float64 array as it is; anything else through numpy.asarray, but
@@ -526,6 +529,16 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
     let shape = view.shape().to_vec();
     let rows: Vec<Vec<f64>> = match shape.len() {
         1 => vec![view.iter().copied().collect()],
+        // One column is a column of coefficients (a DataFrame's df[["c"]]),
+        // not that many constant polynomials: refused, as np.roots refuses
+        // what is not 1-D.
+        2 if shape[1] == 1 && shape[0] > 1 => {
+            return Err(value_error(format!(
+                "coeffs: an array of shape ({}, 1) would be {} polynomials of degree 0; give one \
+                 polynomial as a 1-D array (a.ravel()) or one polynomial per row",
+                shape[0], shape[0]
+            )))
+        }
         2 => view
             .outer_iter()
             .map(|r| r.iter().copied().collect())
@@ -543,22 +556,70 @@ fn roots<'py>(py: Python<'py>, coeffs: &Bound<'py, PyAny>) -> PyResult<Bound<'py
     let (doc, _) = interruptible(py, move |_| run_roots(&r))?;
     let lines = &doc.polynomials;
     let (z, rad, m) = expanded(py, lines.iter().flat_map(RootsLine::expanded));
-    let verdicts: Vec<&str> = lines.iter().map(|l| l.stability.as_str()).collect();
     if shape.len() == 1 {
-        let t = (z, rad, m, verdicts[0]);
-        return Ok(t.into_pyobject(py)?.into_any());
+        // The CLI's document for the one polynomial, its roots as arrays.
+        let d = dict(to_py(py, &lines[0])?)?;
+        d.del_item("line")?;
+        d.set_item("roots", z)?;
+        d.set_item("radii", rad)?;
+        d.set_item("multiplicities", m)?;
+        return Ok(d.into_any());
     }
+    // The batch: every key of the document, one array entry per row.
+    let np = py.import("numpy")?;
+    let strings = |v: Vec<&str>| np.call_method1("array", (PyList::new(py, v)?,));
     let shape2 = [n, degree];
-    let v = py
-        .import("numpy")?
-        .call_method1("array", (PyList::new(py, verdicts)?,))?;
-    let t = (
-        z.reshape(shape2)?,
-        rad.reshape(shape2)?,
-        m.reshape(shape2)?,
-        v,
-    );
-    Ok(t.into_pyobject(py)?.into_any())
+    let d = PyDict::new(py);
+    d.set_item("degree", degree)?;
+    d.set_item("roots", z.reshape(shape2)?)?;
+    d.set_item("radii", rad.reshape(shape2)?)?;
+    d.set_item("multiplicities", m.reshape(shape2)?)?;
+    d.set_item(
+        "stability",
+        strings(lines.iter().map(|l| l.stability.as_str()).collect())?,
+    )?;
+    d.set_item(
+        "verdict_basis",
+        strings(lines.iter().map(|l| l.verdict_basis.as_str()).collect())?,
+    )?;
+    let sa = PyDict::new(py);
+    array(
+        py,
+        &sa,
+        "value",
+        lines.iter().map(|l| l.spectral_abscissa.value).collect(),
+    )?;
+    array(
+        py,
+        &sa,
+        "radius",
+        lines.iter().map(|l| l.spectral_abscissa.radius).collect(),
+    )?;
+    d.set_item("spectral_abscissa", sa)?;
+    let rh = PyDict::new(py);
+    let counts = |f: fn(&RootsLine) -> usize| -> Vec<usize> { lines.iter().map(f).collect() };
+    rh.set_item("rhp", counts(|l| l.routh_hurwitz.rhp).into_pyarray(py))?;
+    rh.set_item(
+        "imag_axis",
+        counts(|l| l.routh_hurwitz.imag_axis).into_pyarray(py),
+    )?;
+    rh.set_item("lhp", counts(|l| l.routh_hurwitz.lhp).into_pyarray(py))?;
+    let flags = |f: fn(&RootsLine) -> bool| -> Vec<bool> { lines.iter().map(f).collect() };
+    rh.set_item(
+        "lienard_chipart",
+        flags(|l| l.routh_hurwitz.lienard_chipart).into_pyarray(py),
+    )?;
+    rh.set_item(
+        "consistent_with_discs",
+        flags(|l| l.routh_hurwitz.consistent_with_discs).into_pyarray(py),
+    )?;
+    let hurwitz: Vec<f64> = lines
+        .iter()
+        .flat_map(|l| l.routh_hurwitz.hurwitz.iter().copied())
+        .collect();
+    rh.set_item("hurwitz", hurwitz.into_pyarray(py).reshape(shape2)?)?;
+    d.set_item("routh_hurwitz", rh)?;
+    Ok(d.into_any())
 }
 
 /// simulate(*, init=None, t_end=None, rtol=None, atol=None, samples=None,

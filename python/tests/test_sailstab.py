@@ -156,7 +156,8 @@ def test_the_paper_numbers():
 def test_roots_contain_numpy_roots():
     rng = np.random.default_rng(20261217)
     a = rng.standard_normal((500, 7))
-    z, r, m, verdicts = sailstab.roots(a)
+    doc = sailstab.roots(a)
+    z, r, m, verdicts = doc["roots"], doc["radii"], doc["multiplicities"], doc["stability"]
     assert z.shape == (500, 6) and r.shape == (500, 6) and m.shape == (500, 6)
     assert isinstance(verdicts, np.ndarray) and verdicts.shape == (500,)
     for row, zs, rs in zip(a, z, r):
@@ -165,15 +166,33 @@ def test_roots_contain_numpy_roots():
             d = np.abs(zs - w) - rs
             assert d.min() <= 1e-9 * max(1.0, abs(w)), (row, w)
     one = sailstab.roots(a[0])
-    assert np.array_equal(one[0], z[0]) and one[3] == verdicts[0]
-    assert np.array_equal(one[1], r[0])
+    assert np.array_equal(one["roots"], z[0]) and one["stability"] == verdicts[0]
+    assert np.array_equal(one["radii"], r[0])
+    # The batch's every other key, row by row, is the single call's.
+    assert doc["verdict_basis"][0] == one["verdict_basis"]
+    assert doc["spectral_abscissa"]["value"][0] == one["spectral_abscissa"]["value"]
+    assert doc["routh_hurwitz"]["rhp"][0] == one["routh_hurwitz"]["rhp"]
+    assert list(doc["routh_hurwitz"]["hurwitz"][0]) == list(one["routh_hurwitz"]["hurwitz"])
 
 
 def test_roots_equal_the_cli():
+    """The CLI's document, every key (less its line number), the roots as
+    a complex128 array beside their radii and multiplicities."""
     ours = sailstab.roots([1.0, 0.0, -2.0])
     theirs = cli("roots", "1", "0", "-2")
-    assert ours[3] == theirs["stability"]
-    assert sorted(ours[0].real) == sorted(e["re"] for e in theirs["roots"])
+    for key in ("degree", "stability", "verdict_basis", "routh_hurwitz", "spectral_abscissa"):
+        assert plain(ours[key]) == theirs[key], key
+    assert sorted(ours["roots"].real) == sorted(e["re"] for e in theirs["roots"])
+    assert ours["roots"].dtype == np.complex128
+    assert "line" not in ours
+
+
+def test_a_column_of_coefficients_is_not_a_batch_of_constants():
+    """(x − 1)(x − 2) as a column (a DataFrame's df[["c"]]) is refused, not
+    read as three constant polynomials each "asymptotically_stable"."""
+    with pytest.raises(ValueError, match=r"shape \(3, 1\)"):
+        sailstab.roots(np.array([[1.0], [-3.0], [2.0]]))
+    assert sailstab.roots(np.array([1.0, -3.0, 2.0]))["stability"] == "unstable"
 
 
 def test_simulate_equals_the_cli():
@@ -440,7 +459,7 @@ def test_complex_coefficients_are_refused():
         sailstab.roots(np.array([1, 1j, 2]))
     with pytest.raises(TypeError, match="complex"):
         sailstab.roots([1.0, 2.0 + 0j])
-    assert sailstab.roots(np.array([1.0, 0.0, -2.0]))[3] == "unstable"
+    assert sailstab.roots(np.array([1.0, 0.0, -2.0]))["stability"] == "unstable"
 
 
 def test_bad_input_raises_value_error():

@@ -180,18 +180,15 @@ pub fn accelerations<G: Geometry<Q, D>, S: Scalar, const Q: usize, const D: usiz
     let f = g.forces(q, v);
     let mut mass = [[S::zero(); Q]; Q];
     let mut rhs = g.generalised_forces(q, v);
+    // u·w over the D components, summed left to right.
+    let dot = |u: &[S; D], w: &[S; D]| (1..D).fold(u[0] * w[0], |s, c| s + u[c] * w[c]);
     for i in 0..m.len() {
         let load: [S; D] = std::array::from_fn(|c| f[i][c] - h[i][c] * m[i]);
         for a in 0..Q {
             let ja = jac[i][a];
-            for c in 0..D {
-                rhs[a] += ja[c] * load[c];
-            }
+            rhs[a] += dot(&ja, &load);
             for b in 0..Q {
-                let jb = jac[i][b];
-                for c in 0..D {
-                    mass[a][b] += ja[c] * jb[c] * m[i];
-                }
+                mass[a][b] += dot(&ja, &jac[i][b]) * m[i];
             }
         }
     }
