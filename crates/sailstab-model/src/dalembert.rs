@@ -180,15 +180,24 @@ pub fn accelerations<G: Geometry<Q, D>, S: Scalar, const Q: usize, const D: usiz
     let f = g.forces(q, v);
     let mut mass = [[S::zero(); Q]; Q];
     let mut rhs = g.generalised_forces(q, v);
-    // u·w over the D components, summed left to right.
-    let dot = |u: &[S; D], w: &[S; D]| (1..D).fold(u[0] * w[0], |s, c| s + u[c] * w[c]);
     for i in 0..m.len() {
         let load: [S; D] = std::array::from_fn(|c| f[i][c] - h[i][c] * m[i]);
         for a in 0..Q {
             let ja = jac[i][a];
-            rhs[a] += dot(&ja, &load);
+            // Each dot product over the D components summed left to right
+            // before it is added (the planar sums' order, to the bit).
+            let mut work = ja[0] * load[0];
+            for c in 1..D {
+                work += ja[c] * load[c];
+            }
+            rhs[a] += work;
             for b in 0..Q {
-                mass[a][b] += dot(&ja, &jac[i][b]) * m[i];
+                let jb = jac[i][b];
+                let mut inertia = ja[0] * jb[0];
+                for c in 1..D {
+                    inertia += ja[c] * jb[c];
+                }
+                mass[a][b] += inertia * m[i];
             }
         }
     }
